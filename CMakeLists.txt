@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.20)
+project(IntruderMD VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+set(INTRUDERMD_OPTFLAGS "-O3" CACHE STRING "optimisation flags for Release builds")
+set(INTRUDERMD_ARCHFLAGS "-march=native" CACHE STRING "target architecture flags")
+set(INTRUDERMD_SANITIZE "" CACHE STRING "comma-separated sanitizers (address,undefined / thread)")
+option(INTRUDERMD_TIMERS "compile the phase timers in" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(GSL REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+set(CMAKE_CXX_FLAGS_RELEASE "${INTRUDERMD_OPTFLAGS} -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "${INTRUDERMD_OPTFLAGS} -g -DNDEBUG")
+add_compile_options(${INTRUDERMD_ARCHFLAGS})
+if(INTRUDERMD_SANITIZE)
+  add_compile_options(-fsanitize=${INTRUDERMD_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${INTRUDERMD_SANITIZE})
+endif()
+
+# Version stamp for the run records.
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE INTRUDERMD_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT INTRUDERMD_GIT)
+  set(INTRUDERMD_GIT "unknown")
+endif()
+
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(REMOVE_ITEM CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
+add_library(intrudermd_core STATIC ${CORE_SOURCES})
+target_include_directories(intrudermd_core PUBLIC include ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(intrudermd_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen GSL::gsl
+                      tomlplusplus::tomlplusplus)
+target_compile_definitions(intrudermd_core PUBLIC
+  INTRUDERMD_GIT="${INTRUDERMD_GIT}"
+  INTRUDERMD_CXX_FLAGS="${INTRUDERMD_OPTFLAGS} ${INTRUDERMD_ARCHFLAGS}"
+  $<$<BOOL:${INTRUDERMD_TIMERS}>:INTRUDERMD_TIMERS=1>)
+
+add_executable(intrudermd src/main.cpp)
+target_link_libraries(intrudermd PRIVATE intrudermd_core)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

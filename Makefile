@@ -1,0 +1,51 @@
+# Thin driver: reads the machine settings from Makefile.inc and drives CMake in build/.
+include Makefile.inc
+
+BUILD      ?= build
+CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
+              -DINTRUDERMD_OPTFLAGS="$(OPTFLAGS)" -DINTRUDERMD_ARCHFLAGS="$(ARCHFLAGS)"
+NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
+
+.PHONY: all deps configure build test validate run bench asan tsan clean
+
+all: build
+
+deps:
+	@bash tools/install_deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD) $(CMAKE_ARGS) > /dev/null
+
+build: configure
+	@cmake --build $(BUILD) -j $(JOBS)
+
+# Unit tests: the physics guards, minutes not hours.
+test: build
+	@cd $(BUILD) && OMP_NUM_THREADS=$(NTHREADS) ctest --output-on-failure -LE validation
+
+# Long physics validations (statistical tests over long runs).
+validate: build
+	@cd $(BUILD) && OMP_NUM_THREADS=$(NTHREADS) ctest --output-on-failure -L validation
+
+run: build
+	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/intrudermd run
+
+bench: build
+	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/bench/intrudermd_bench --benchmark_repetitions=5 \
+	    --benchmark_report_aggregates_only=true --benchmark_out=$(BUILD)/bench.json \
+	    --benchmark_out_format=json
+
+# Sanitizer builds run the unit tests (OpenMP runtime noise is suppressed for tsan).
+asan: deps
+	@cmake -S . -B build-asan $(CMAKE_ARGS) -DCMAKE_BUILD_TYPE=Debug -DINTRUDERMD_SANITIZE=address,undefined > /dev/null
+	@cmake --build build-asan -j $(JOBS)
+	@cd build-asan && ctest --output-on-failure -LE "validation|nosan"
+
+tsan: deps
+	@cmake -S . -B build-tsan $(CMAKE_ARGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINTRUDERMD_SANITIZE=thread > /dev/null
+	@cmake --build build-tsan -j $(JOBS)
+	@cd build-tsan && TSAN_OPTIONS="suppressions=$(CURDIR)/tools/tsan.supp" OMP_NUM_THREADS=2 \
+	    ctest --output-on-failure -LE "validation|nosan"
+
+clean:
+	rm -rf $(BUILD) build-asan build-tsan

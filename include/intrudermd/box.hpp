@@ -1,0 +1,37 @@
+#pragma once
+// Orthorhombic periodic box with the origin at a corner; positions live in [0, L).
+#include <array>
+#include <cmath>
+
+namespace imd {
+
+struct Box {
+  std::array<double, 3> L{1.0, 1.0, 1.0};
+
+  double volume() const { return L[0] * L[1] * L[2]; }
+
+  // Minimum image of a separation component; exact for |d| < 1.5 L, which holds for two wrapped
+  // positions.
+  double min_image(double d, int a) const {
+    const double h = 0.5 * L[a];
+    if (d > h) return d - L[a];
+    if (d < -h) return d + L[a];
+    return d;
+  }
+
+  // Wraps x into [0, L) and returns the number of box lengths crossed (for unwrapping).
+  int wrap(double& x, int a) const {
+    int n = 0;
+    if (x >= L[a]) {
+      n = static_cast<int>(std::floor(x / L[a]));
+      x -= n * L[a];
+    } else if (x < 0.0) {
+      n = static_cast<int>(std::floor(x / L[a]));
+      x -= n * L[a];
+    }
+    if (x >= L[a]) x = 0.0;  // -tiny wrapped to L by round-off
+    return n;
+  }
+};
+
+}  // namespace imd

@@ -1,0 +1,39 @@
+#pragma once
+// Link cells over the periodic box: each cell at least `min_size` wide, so that all pairs within
+// that range sit in the 27 cells around a particle. The grain-grain range alone sets the size;
+// the intruder walks a wider stencil of its own (NeighbourList::build).
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "intrudermd/box.hpp"
+#include "intrudermd/particles.hpp"
+
+namespace imd {
+
+struct CellGrid {
+  std::array<int, 3> n{1, 1, 1};            // cells along each axis
+  std::array<double, 3> inv_size{1, 1, 1};  // inverse cell edges
+  std::vector<std::uint32_t> start;         // particles of cell c: order[start[c] .. start[c+1])
+  std::vector<std::uint32_t> order;         // particle indices grouped by cell
+  std::vector<std::uint32_t> cell_of;       // cell of each particle
+  // The distinct cells within one cell of cell c (itself included): stencil[stencil_start[c] ..].
+  std::vector<std::uint32_t> stencil_start, stencil;
+
+  // Sets the grid for a box and minimum cell edge (and the stencil table); cheap if unchanged.
+  void resize(const Box& box, double min_size);
+  int count() const { return n[0] * n[1] * n[2]; }
+  int index(int cx, int cy, int cz) const { return (cz * n[1] + cy) * n[0] + cx; }
+  int coordinate(double x, int a) const {
+    int c = static_cast<int>(x * inv_size[a]);
+    return c >= n[a] ? n[a] - 1 : (c < 0 ? 0 : c);
+  }
+  // Counting sort of the grains into cells (stable: equal cells keep their storage order).
+  void bin(const Grains& g);
+
+  // Distinct cell offsets along axis a within `reach` cells, wrapped periodically: a box only a
+  // few cells wide must not visit the same cell twice.
+  std::vector<int> axis_cells(int centre, int reach, int a) const;
+};
+
+}  // namespace imd

@@ -1,0 +1,50 @@
+#pragma once
+// Force evaluation: the grain-grain half-list loop with per-thread force/torque slices reduced in
+// parallel (no atomics), then the intruder's pairs. A template over the friction switch, so a
+// frictionless scene carries no friction or torque code.
+#include <cstdint>
+#include <vector>
+
+#include "intrudermd/aligned.hpp"
+#include "intrudermd/neighbour_list.hpp"
+#include "intrudermd/system.hpp"
+
+namespace imd {
+
+// The closest core overlap met in one evaluation (r < R1 of its pair).
+struct Overlap {
+  bool found = false;
+  std::uint32_t i = 0, j = 0;  // storage indices (j = UINT32_MAX: the intruder)
+  double r = 0.0, core = 0.0;
+};
+
+struct ForceTally {
+  double dissipation = 0.0;  // sum over pairs of mu |F_n| |v_ij| (>= 0): power lost to friction
+  std::uint64_t contacts = 0;
+  Overlap overlap;
+};
+
+// Per-thread force and torque slices for threads 1..T-1 (thread 0 writes the particle arrays).
+struct ForceBuffers {
+  int threads = 1;
+  std::size_t stride = 0;  // padded slice length
+  Array f;                 // [thread-1][component 0..5][particle]
+  std::vector<ForceTally> tally;  // one per thread
+  void resize(int threads, std::size_t n);
+  double* slice(int thread, int component) {
+    return f.data() + (static_cast<std::size_t>(thread - 1) * 6 + component) * stride;
+  }
+};
+
+// Overwrites the forces and torques of grains and intruder (external force included) for the
+// current positions and velocities. Overlapping pairs are skipped and reported in the tally.
+template <bool Friction>
+ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads);
+
+// Runtime-dispatched form for tests and tools; the time loop calls the template directly.
+ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads);
+
+// Total pair potential energy from the lists (pure: touches no forces).
+double potential_energy(const System& sys, const NeighbourList& nl, int threads);
+
+}  // namespace imd

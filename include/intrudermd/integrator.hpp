@@ -1,0 +1,17 @@
+#pragma once
+// Velocity Verlet for positions, velocities and angular velocities. Forces are evaluated after
+// the drift, while v and w still hold their half-step values, so the friction sees
+// v + F dt/2m and w + tau dt/2I (as LAMMPS's fix nve/sphere does).
+#include "intrudermd/system.hpp"
+
+namespace imd {
+
+// v += f dt/2m (and w += tau dt/2I when Rotation) for grains and intruder.
+template <bool Rotation>
+void half_kick(System& sys, double dt, int threads);
+
+// x += v dt, wrapped into the box with image counts. Returns the intruder's x-displacement
+// (for the work done by the external force).
+double drift(System& sys, double dt, int threads);
+
+}  // namespace imd

@@ -1,0 +1,24 @@
+#pragma once
+// The paper's preparation protocol, step by step (MODEL.md, "Preparation protocol").
+#include <cstdint>
+
+#include "intrudermd/system.hpp"
+
+namespace imd {
+
+// Random positions for n grains (and the intruder, if present) with no pair closer than
+// `min_distance` times its core distance: uniform random points, then an overlap-removal
+// relaxation (harmonic repulsion up to that distance, minimised by capped steepest descent).
+// It reaches any phi well below random close packing of the target diameters, and its result is
+// amorphous. Throws InputError if the relaxation cannot separate the particles.
+void place_random(System& sys, std::size_t n, std::uint32_t seed, double min_distance = 1.05);
+
+// Every grain gets the same speed in a random direction, total grain momentum exactly zero
+// (directions come in opposite pairs, plus a 120-degree triple when n is odd). Intruder at rest.
+void assign_equal_speeds(System& sys, double speed, std::uint32_t seed);
+
+// Maxwellian angular velocities at temperature T (component variance T / I), for grains and the
+// intruder.
+void assign_maxwell_spins(System& sys, double temperature, std::uint32_t seed);
+
+}  // namespace imd

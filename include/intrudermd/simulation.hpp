@@ -1,0 +1,94 @@
+#pragma once
+// One trajectory: the system, its neighbour lists and force buffers, the time-step parameters,
+// and the energy books. advance() picks the kernel specialised to the scene's features once
+// (friction, noise, intruder) and runs the time loop without branches it does not need.
+#include <cstdint>
+#include <functional>
+
+#include "intrudermd/forces.hpp"
+#include "intrudermd/neighbour_list.hpp"
+#include "intrudermd/system.hpp"
+#include "intrudermd/timers.hpp"
+
+namespace imd {
+
+struct StepParams {
+  double dt = 0.0005;
+  int n_kick = 200;      // steps between noise kicks
+  double xi = 1.0;       // noise strength (0 = no noise)
+  double skin = 0.3;
+  int sort_every = 1;    // re-sort by cell every this many neighbour builds (0 = never)
+  std::uint32_t seed = 1;
+  int threads = 0;       // 0 = omp_get_max_threads()
+};
+
+// Energy books: E(t) - E(0) = work by F + noise input - frictional dissipation, up to the
+// integrator's error. `dissipated` integrates the pairs' mu |F_n| |v_ij| at the half-step
+// velocities the forces see.
+struct EnergyBooks {
+  double initial = 0.0;
+  double external_work = 0.0;
+  double noise_input = 0.0;
+  double dissipated = 0.0;
+  double residual(double current) const {
+    return current - (initial + external_work + noise_input - dissipated);
+  }
+};
+
+struct Features {
+  bool friction = false;
+  bool noise = false;
+  bool intruder = false;
+};
+
+class Simulation {
+ public:
+  Simulation(System sys, const StepParams& p);
+
+  // Advances `steps` time steps. Throws SimulationError (step, time, particles, numbers) if a
+  // pair crosses its core or a position stops being finite; the state is then that of the
+  // failing step, for diagnosis.
+  void advance(std::int64_t steps);
+
+  // Total energy now: kinetic (both kinds) plus potential from the neighbour list.
+  double total_energy();
+  double potential_energy();
+
+  System& system() { return sys_; }
+  const System& system() const { return sys_; }
+  const NeighbourList& neighbours() const { return nl_; }
+  const StepParams& params() const { return p_; }
+  Features features() const { return features_; }
+  const EnergyBooks& books() const { return books_; }
+  const PhaseTimers& timers() const { return timers_; }
+  std::int64_t step() const { return step_; }
+  double time() const { return time_origin_ + step_ * p_.dt; }
+  void set_time_origin(double t0) { time_origin_ = t0; }
+  int threads() const { return threads_; }
+  const ForceTally& last_tally() const { return tally_; }
+
+  // Re-reads the features from the system (after switching friction, force or noise on) and
+  // recomputes the forces, so that the next step starts consistently.
+  void reconfigure(const StepParams& p);
+
+ private:
+  template <bool Friction, bool Noise, bool HasIntruder>
+  void run(std::int64_t steps);
+  template <bool Friction>
+  void evaluate_forces();
+  void check_tally() const;
+
+  System sys_;
+  StepParams p_;
+  Features features_;
+  NeighbourList nl_;
+  ForceBuffers buf_;
+  ForceTally tally_;
+  EnergyBooks books_;
+  PhaseTimers timers_;
+  std::int64_t step_ = 0;
+  double time_origin_ = 0.0;
+  int threads_ = 1;
+};
+
+}  // namespace imd

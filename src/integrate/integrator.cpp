@@ -1,0 +1,59 @@
+#include "intrudermd/integrator.hpp"
+
+#include <omp.h>
+
+namespace imd {
+
+template <bool Rotation>
+void half_kick(System& sys, double dt, int threads) {
+  Grains& g = sys.grains;
+  const std::size_t n = g.size();
+  const double a = 0.5 * dt / g.mass;
+  const double b = 0.5 * dt / g.inertia;
+#pragma omp parallel for simd num_threads(threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    g.vx[i] += a * g.fx[i];
+    g.vy[i] += a * g.fy[i];
+    g.vz[i] += a * g.fz[i];
+    if constexpr (Rotation) {
+      g.wx[i] += b * g.tx[i];
+      g.wy[i] += b * g.ty[i];
+      g.wz[i] += b * g.tz[i];
+    }
+  }
+  Intruder& in = sys.intruder;
+  if (in.present) {
+    for (int c = 0; c < 3; ++c) {
+      in.v[c] += 0.5 * dt / in.mass * in.f[c];
+      if constexpr (Rotation) in.w[c] += 0.5 * dt / in.inertia * in.t[c];
+    }
+  }
+}
+
+template void half_kick<true>(System&, double, int);
+template void half_kick<false>(System&, double, int);
+
+double drift(System& sys, double dt, int threads) {
+  Grains& g = sys.grains;
+  const Box& box = sys.box;
+  const std::size_t n = g.size();
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    g.x[i] += dt * g.vx[i];
+    g.y[i] += dt * g.vy[i];
+    g.z[i] += dt * g.vz[i];
+    g.ix[i] += box.wrap(g.x[i], 0);
+    g.iy[i] += box.wrap(g.y[i], 1);
+    g.iz[i] += box.wrap(g.z[i], 2);
+  }
+  Intruder& in = sys.intruder;
+  if (!in.present) return 0.0;
+  const double dx = dt * in.v[0];
+  for (int c = 0; c < 3; ++c) {
+    in.x[c] += dt * in.v[c];
+    in.image[c] += box.wrap(in.x[c], c);
+  }
+  return dx;
+}
+
+}  // namespace imd

@@ -1,0 +1,15 @@
+// intrudermd: the command-line front end. Thin by design: all work lives in the library.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "intrudermd/app.hpp"
+
+int main(int argc, char** argv) {
+  try {
+    return imd::app_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "intrudermd: error: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs the Debian packages IntruderMD needs when run as root; otherwise prints the exact
+# apt-get line and fails, so that a user never builds against a half-installed toolchain.
+set -euo pipefail
+packages=(g++ cmake make libeigen3-dev libgsl-dev librandom123-dev libgtest-dev
+          libbenchmark-dev libtomlplusplus-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+if [ "$(id -u)" -eq 0 ]; then
+  echo "install_deps: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+else
+  echo "install_deps: missing Debian packages; run:" >&2
+  echo "  sudo apt-get install -y ${missing[*]}" >&2
+  exit 1
+fi
