@@ -38,10 +38,17 @@ if(NOT INTRUDERMD_GIT)
   set(INTRUDERMD_GIT "unknown")
 endif()
 
+# The default scene is embedded in the program, from the same file users read.
+set(DEFAULT_SCENE ${CMAKE_SOURCE_DIR}/data/scenes/default.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DEFAULT_SCENE})
+file(READ ${DEFAULT_SCENE} DEFAULT_SCENE_TEXT)
+configure_file(src/io/default_scene.inc.in ${CMAKE_BINARY_DIR}/generated/default_scene.inc @ONLY)
+
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(REMOVE_ITEM CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
 add_library(intrudermd_core STATIC ${CORE_SOURCES})
-target_include_directories(intrudermd_core PUBLIC include ${RANDOM123_INCLUDE_DIR})
+target_include_directories(intrudermd_core PUBLIC include ${RANDOM123_INCLUDE_DIR}
+                           PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(intrudermd_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen GSL::gsl
                       tomlplusplus::tomlplusplus)
 target_compile_definitions(intrudermd_core PUBLIC

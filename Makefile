@@ -28,7 +28,7 @@ validate: build
 	@cd $(BUILD) && OMP_NUM_THREADS=$(NTHREADS) ctest --output-on-failure -L validation
 
 run: build
-	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/intrudermd run
+	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/intrudermd run --out runs/default --force
 
 bench: build
 	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/bench/intrudermd_bench --benchmark_repetitions=5 \

@@ -9,9 +9,10 @@ namespace imd {
 // Random positions for n grains (and the intruder, if present) with no pair closer than
 // `min_distance` times its core distance: uniform random points, then an overlap-removal
 // relaxation (harmonic repulsion up to that distance, minimised by capped steepest descent).
-// It reaches any phi well below random close packing of the target diameters, and its result is
-// amorphous. Throws InputError if the relaxation cannot separate the particles.
-void place_random(System& sys, std::size_t n, std::uint32_t seed, double min_distance = 1.05);
+// Where that distance is beyond reach (phi near random close packing of it), the distance steps
+// down towards the core. The result is amorphous. Returns the distance factor reached (every
+// pair ends at least core + 0.9 (factor - 1) core apart); throws InputError if even 1.005 fails.
+double place_random(System& sys, std::size_t n, std::uint32_t seed, double min_distance = 1.05);
 
 // Every grain gets the same speed in a random direction, total grain momentum exactly zero
 // (directions come in opposite pairs, plus a 120-degree triple when n is odd). Intruder at rest.

@@ -2,82 +2,130 @@
 
 #include <omp.h>
 
-#include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <cstring>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "intrudermd/ensemble.hpp"
 #include "intrudermd/errors.hpp"
-#include "intrudermd/observables.hpp"
-#include "intrudermd/preparation.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/scene.hpp"
 
 namespace imd {
 
 namespace {
 
-// Built-in demo scene until scenes are read from files: a small box at phi = 0.30, k = 3.
-int run_builtin(int seeds) {
-  const double t_prep = 50.0, t_run = 20.0, t_steady = 10.0;
-  std::vector<double> vs;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int s = 0; s < seeds; ++s) {
-    System sys;
-    sys.box.L = {24.0, 12.0, 12.0};
-    sys.grain_law = ContactLaw{1.0, 1.1, 10.0, 0.0};
-    sys.intruder = Intruder::make(3.0, 1.0, 0);
-    sys.intruder_law = sys.grain_law.scaled(3.0);
-    const double phi = 0.30;
-    const std::size_t n = static_cast<std::size_t>(std::lround(
-        (phi * sys.box.volume() - M_PI / 6.0 * 27.0) / (M_PI / 6.0)));
-    const std::uint32_t seed = 1000u + static_cast<std::uint32_t>(s);
-    place_random(sys, n, seed);
-    assign_equal_speeds(sys, 1.0, seed);
-    StepParams p;
-    p.seed = seed;
-    p.xi = 0.0;
-    Simulation sim(std::move(sys), p);
-    sim.set_time_origin(-t_prep);
-    sim.advance(std::lround(t_prep / p.dt));
-    System& st = sim.system();
-    assign_maxwell_spins(st, grain_temperature(st).translational, seed);
-    st.grain_law.mu = st.intruder_law.mu = 0.1;
-    st.external_force = 10.0;
-    p.xi = 1.0;
-    sim.reconfigure(p);
-    const std::int64_t steps = std::lround(t_run / p.dt);
-    double sum = 0.0;
-    long count = 0;
-    for (std::int64_t k = 0; k < steps; k += 200) {
-      sim.advance(200);
-      if (sim.time() >= t_prep + t_run - t_steady - 1e-9 - t_prep) {
-        sum += intruder_relative_velocity(sim.system())[0];
-        ++count;
-      }
-    }
-    vs.push_back(sum / count);
-    std::fprintf(stderr, "seed %d: V_s = %.4f (N = %zu, T = %.3f)\n", s, vs.back(), n,
-                 grain_temperature(sim.system()).translational);
+constexpr const char* kUsage = R"(usage:
+  intrudermd run [SCENE.toml] [options]   run an ensemble of seeds (default: the built-in scene)
+  intrudermd scene [SCENE.toml] [--set section.key=value]...
+                                          print the resolved scene (every key, defaults filled in)
+  intrudermd keys                         print the table of scene keys (Markdown)
+  intrudermd --version
+
+run options:
+  --set section.key=value   override a scene key (repeatable), e.g. --set drive.force=50
+  --seeds N                 number of seeds (overrides seeds.count)
+  --threads T               OpenMP threads per seed (default: chosen from N and the cores)
+  --jobs J                  seeds run at a time (default: chosen likewise)
+  --out DIR                 output directory (default runs/<scene name>); must not exist
+  --force                   replace an existing output directory
+  --init FILE               start every seed from this extended-XYZ state (skips preparation)
+  --cache DIR|none          prepared t = 0 states (default runs/prepared)
+  --quiet                   no progress on stderr
+)";
+
+struct Args {
+  std::string command;
+  std::string scene_file;
+  std::vector<std::string> sets;
+  EnsembleOptions opt;
+  long seeds = 0;
+};
+
+long to_long(const std::string& flag, const std::string& v, long lo, long hi) {
+  char* end = nullptr;
+  const long x = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || x < lo || x > hi)
+    throw InputError(flag + " " + v + ": expected an integer in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+  return x;
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  a.opt.cache = "runs/prepared";
+  std::vector<std::string> v(argv + 1, argv + argc);
+  if (v.empty()) throw InputError(std::string("no command\n") + kUsage);
+  a.command = v[0];
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    const std::string& f = v[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= v.size()) throw InputError(f + " needs a value");
+      return v[++i];
+    };
+    if (f == "--set") a.sets.push_back(value());
+    else if (f == "--seeds") a.seeds = to_long(f, value(), 1, 100000);
+    else if (f == "--threads") a.opt.threads = static_cast<int>(to_long(f, value(), 1, 4096));
+    else if (f == "--jobs") a.opt.jobs = static_cast<int>(to_long(f, value(), 1, 4096));
+    else if (f == "--out") a.opt.out = value();
+    else if (f == "--init") a.opt.init = value();
+    else if (f == "--cache") a.opt.cache = value();
+    else if (f == "--force") a.opt.force = true;
+    else if (f == "--quiet") a.opt.quiet = true;
+    else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
+    else if (a.scene_file.empty()) a.scene_file = f;
+    else throw InputError("more than one scene file: " + a.scene_file + ", " + f);
   }
-  double m = 0, v = 0;
-  for (double x : vs) m += x;
-  m /= vs.size();
-  for (double x : vs) v += (x - m) * (x - m);
-  const double se = vs.size() > 1 ? std::sqrt(v / (vs.size() - 1) / vs.size()) : 0.0;
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("V_s = %.4f +- %.4f over %zu seeds (%.1f s)\n", m, se, vs.size(), wall);
-  return 0;
+  if (a.opt.cache == "none") a.opt.cache.clear();
+  return a;
+}
+
+Scene resolve(const Args& a) {
+  Scene s = a.scene_file.empty() ? default_scene() : load_scene(a.scene_file);
+  for (const auto& set : a.sets) apply_override(s, set);
+  if (a.seeds > 0) s.seeds = a.seeds;
+  validate(s);
+  return s;
 }
 
 }  // namespace
 
 int app_main(int argc, char** argv) {
-  const std::string cmd = argc > 1 ? argv[1] : "run";
-  if (cmd == "run") return run_builtin(argc > 2 ? std::atoi(argv[2]) : 4);
-  std::fprintf(stderr, "usage: intrudermd run [seeds]\n");
-  return 2;
+  if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::printf("%s", kUsage);
+    return 0;
+  }
+  if (argc > 1 && std::string(argv[1]) == "--version") {
+    std::printf("intrudermd %s (g++ %s, %s)\n", INTRUDERMD_GIT, __VERSION__, INTRUDERMD_CXX_FLAGS);
+    return 0;
+  }
+  const Args a = parse(argc, argv);
+  if (a.command == "keys") {
+    std::printf("%s", key_table_markdown().c_str());
+    return 0;
+  }
+  if (a.command == "scene") {
+    std::printf("%s", to_toml(resolve(a)).c_str());
+    return 0;
+  }
+  if (a.command == "run") {
+    const Scene s = resolve(a);
+    EnsembleOptions opt = a.opt;
+    if (opt.out.empty()) opt.out = "runs/" + s.name;
+    std::string cmd;
+    for (int i = 0; i < argc; ++i) cmd += (i ? " " : "") + std::string(argv[i]);
+    std::fprintf(stderr, "[intrudermd] scene %s: N = %zu grains, phi = %.4f (%s), k = %g, F = %g, %lld seeds -> %s\n",
+                 s.name.c_str(), s.grain_count(), s.actual_phi(),
+                 s.phi_given() ? "as given" : "from the grain count", s.k, s.force,
+                 static_cast<long long>(s.seeds), opt.out.c_str());
+    const EnsembleSummary r = run_ensemble(s, opt, cmd);
+    std::printf("V_s = %.5g +- %.2g (standard error over %zu seeds), T_s = %.4g +- %.2g, a2 = %.3g\n",
+                r.vs, r.vs_se, r.seeds, r.T_s, r.T_s_se, r.a2);
+    std::printf("wall %.1f s, %.3g ns per particle-step per core; outputs in %s/\n", r.wall,
+                r.ns_per_particle_step, opt.out.c_str());
+    return 0;
+  }
+  throw InputError("unknown command '" + a.command + "'\n" + kUsage);
 }
 
 }  // namespace imd

@@ -24,37 +24,21 @@ Vec3 random_unit(std::uint32_t seed, std::uint32_t id, RngPurpose purpose, std::
   return {s * std::cos(phi), s * std::sin(phi), cz};
 }
 
-}  // namespace
-
-void place_random(System& sys, std::size_t n, std::uint32_t seed, double min_distance) {
+// Overlap removal at distance factor * core: every pair closer than that is pushed apart by a
+// fraction of its overlap (Jacobi sweeps of a capped steepest descent on a harmonic repulsion).
+// The intruder stays put. Returns whether every overlap fell below a tenth of the margin.
+bool relax_overlaps(System& sys, double factor, int max_sweeps, double& worst) {
   Grains& g = sys.grains;
   const Box& box = sys.box;
-  g.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto u = uniform4(seed, g.id[i], RngPurpose::Placement, 0, 0);
-    g.x[i] = std::min(u[0] * box.L[0], std::nextafter(box.L[0], 0.0));
-    g.y[i] = std::min(u[1] * box.L[1], std::nextafter(box.L[1], 0.0));
-    g.z[i] = std::min(u[2] * box.L[2], std::nextafter(box.L[2], 0.0));
-  }
-  Intruder& in = sys.intruder;
-  if (in.present) {
-    in.id = static_cast<std::uint32_t>(n);
-    const auto u = uniform4(seed, in.id, RngPurpose::Placement, 0, 0);
-    for (int a = 0; a < 3; ++a) in.x[a] = std::min(u[a] * box.L[a], std::nextafter(box.L[a], 0.0));
-    in.v = in.w = in.f = in.t = Vec3{};
-    in.image = {0, 0, 0};
-  }
-
-  // Overlap removal: every pair closer than d is pushed apart by a fraction of its overlap
-  // (Jacobi sweeps of a capped steepest descent on a harmonic repulsion). The intruder stays put.
-  const double d = min_distance * sys.grain_law.core;
-  const double dI = min_distance * sys.intruder_law.core;
+  const Intruder& in = sys.intruder;
+  const std::size_t n = g.size();
+  const double d = factor * sys.grain_law.core;
+  const double dI = factor * sys.intruder_law.core;
   const double done = 0.1 * (d - sys.grain_law.core);  // stop once every overlap is below this
   CellGrid cells;
   cells.resize(box, d);
   Array sx(n), sy(n), sz(n);
-  const int max_sweeps = 20000;
-  double worst = 0.0;
+  worst = 0.0;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     cells.bin(g);
     worst = 0.0;
@@ -105,7 +89,7 @@ void place_random(System& sys, std::size_t n, std::uint32_t seed, double min_dis
       sy[i] = my * scale;
       sz[i] = mz * scale;
     }
-    if (worst < done) break;
+    if (worst < done) return true;
     for (std::size_t i = 0; i < n; ++i) {
       g.x[i] += sx[i];
       g.y[i] += sy[i];
@@ -115,14 +99,49 @@ void place_random(System& sys, std::size_t n, std::uint32_t seed, double min_dis
       box.wrap(g.z[i], 2);
     }
   }
-  const double gap = min_core_gap(sys);
-  if (!(worst < done) || !(gap > 0.0)) {
-    std::ostringstream msg;
-    msg << "random placement of " << n << " grains (phi = " << sys.core_volume_fraction()
-        << ") did not converge: worst overlap " << worst << " of the target distance " << d
-        << ", smallest core gap " << gap << "; lower phi or the placement distance";
-    throw InputError(msg.str());
+  return worst < done;
+}
+
+}  // namespace
+
+double place_random(System& sys, std::size_t n, std::uint32_t seed, double min_distance) {
+  Grains& g = sys.grains;
+  const Box& box = sys.box;
+  g.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto u = uniform4(seed, g.id[i], RngPurpose::Placement, 0, 0);
+    g.x[i] = std::min(u[0] * box.L[0], std::nextafter(box.L[0], 0.0));
+    g.y[i] = std::min(u[1] * box.L[1], std::nextafter(box.L[1], 0.0));
+    g.z[i] = std::min(u[2] * box.L[2], std::nextafter(box.L[2], 0.0));
   }
+  Intruder& in = sys.intruder;
+  if (in.present) {
+    in.id = static_cast<std::uint32_t>(n);
+    const auto u = uniform4(seed, in.id, RngPurpose::Placement, 0, 0);
+    for (int a = 0; a < 3; ++a) in.x[a] = std::min(u[a] * box.L[a], std::nextafter(box.L[a], 0.0));
+    in.v = in.w = in.f = in.t = Vec3{};
+    in.image = {0, 0, 0};
+  }
+
+  // The closest distance the relaxation can reach falls as phi nears random close packing of
+  // that diameter: try the asked distance, then step down towards the core.
+  double worst = 0.0;
+  double factor = min_distance;
+  for (;;) {
+    if (relax_overlaps(sys, factor, 4000, worst)) break;
+    const double next = 1.0 + 0.7 * (factor - 1.0);
+    if (next < 1.005) {
+      std::ostringstream msg;
+      msg << "random placement of " << n << " grains (phi = " << sys.core_volume_fraction()
+          << ") did not converge down to distance " << factor << " core: worst overlap " << worst
+          << "; lower phi";
+      throw InputError(msg.str());
+    }
+    factor = next;
+  }
+  const double gap = min_core_gap(sys);
+  if (!(gap > 0.0)) throw InputError("random placement left a core overlap (gap " + std::to_string(gap) + ")");
+  return factor;
 }
 
 void assign_equal_speeds(System& sys, double speed, std::uint32_t seed) {

@@ -1,0 +1,75 @@
+#pragma once
+// The paper's protocol for one seed of a scene: the prepared t = 0 state (placed at random,
+// equal speeds, elastic evolution from t = -duration to 0), then the production run with
+// Maxwellian spins, friction, noise and force switched on.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "intrudermd/scene.hpp"
+#include "intrudermd/system.hpp"
+
+namespace imd {
+
+// Seed of run `index` of an ensemble: a Philox hash of (base, index), so runs never share noise.
+std::uint32_t derive_seed(std::uint64_t base, std::size_t index);
+
+struct PreparationReport {
+  bool from_cache = false;
+  std::string key;          // the parameters the cached state is keyed by
+  double temperature = 0.0; // translational grain temperature at t = 0
+  double a2 = 0.0;          // Sonine coefficient at t = 0
+  double ks = 0.0;          // Kolmogorov-Smirnov distance of velocity components from N(0, T)
+  double msd = 0.0;         // grains' mean-square displacement over the elastic phase
+  bool fluid = true;        // msd above one core diameter squared
+  double phi = 0.0;
+  double wall = 0.0;
+};
+
+// Every parameter the prepared state depends on, canonically printed. Threads are part of it:
+// the elastic phase sums forces in a thread-count dependent order.
+std::string preparation_key(const Scene& s, std::uint32_t seed, int threads);
+
+// The t = 0 state of (scene, seed): read from `cache_dir` when a state with the same key exists,
+// otherwise computed and stored there (cache_dir empty: no cache).
+System prepare(const Scene& s, std::uint32_t seed, int threads, const std::string& cache_dir,
+               PreparationReport& report);
+
+// One row of a seed's time series.
+struct SeriesRow {
+  double t;
+  double vx, vy, vz;      // intruder velocity in the grains' centre-of-mass frame
+  double dy, dz;          // unwrapped transverse displacement of the intruder since t = 0
+  double T_trans, T_rot;  // grain temperatures (COM frame)
+  double energy;          // total energy
+  double residual;        // energy books: E - (E0 + W_F + Q_noise - D)
+};
+
+struct SeedResult {
+  std::size_t index = 0;
+  std::uint32_t seed = 0;
+  PreparationReport prep;
+  std::vector<SeriesRow> rows;
+  double vs = 0.0;        // time average of V_x over the steady window
+  double T_s = 0.0;       // time average of the grain temperature over the steady window
+  double a2 = 0.0;        // Sonine a2 averaged over the steady window's rows
+  double wall = 0.0;      // seconds for this seed (production only)
+  double particle_steps = 0.0;
+  std::int64_t builds = 0, dangerous = 0;
+};
+
+struct SeedOutput {
+  std::string dir;       // where per-seed files go
+  std::string cache;     // preparation cache ("" = none)
+  std::string init;      // start from this state file instead of the protocol
+  int threads = 1;
+  // Called after every row with the simulated time reached (for progress).
+  std::function<void(double)> progress;
+};
+
+// Runs one seed: writes seed_NNN.csv as it goes, snapshots, the final state and the velocity
+// field around the intruder; returns the steady-state averages.
+SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out);
+
+}  // namespace imd

@@ -1,0 +1,280 @@
+#include "intrudermd/ensemble.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "intrudermd/errors.hpp"
+#include "intrudermd/protocol.hpp"
+
+namespace fs = std::filesystem;
+
+namespace imd {
+
+namespace {
+
+struct MeanSe {
+  double mean = 0.0, se = 0.0;
+};
+
+MeanSe mean_se(const std::vector<double>& x) {
+  MeanSe m;
+  if (x.empty()) return m;
+  for (double v : x) m.mean += v;
+  m.mean /= x.size();
+  if (x.size() > 1) {
+    double s = 0.0;
+    for (double v : x) s += (v - m.mean) * (v - m.mean);
+    m.se = std::sqrt(s / (x.size() - 1) / x.size());
+  }
+  return m;
+}
+
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o;
+}
+
+void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& runs) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw InputError(path + ": cannot write");
+  std::fprintf(f,
+               "# mean and standard error over %zu seeds; V in the grains' COM frame; d_rms = "
+               "<dy^2 + dz^2>^(1/2) (unwrapped, since t = 0)\n"
+               "t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n",
+               runs.size());
+  std::size_t rows = runs.front().rows.size();
+  for (const auto& r : runs) rows = std::min(rows, r.rows.size());
+  for (std::size_t k = 0; k < rows; ++k) {
+    std::vector<double> v, d2, T;
+    for (const auto& r : runs) {
+      const SeriesRow& row = r.rows[k];
+      v.push_back(row.vx);
+      d2.push_back(row.dy * row.dy + row.dz * row.dz);
+      T.push_back(row.T_trans);
+    }
+    const MeanSe mv = mean_se(v), md = mean_se(d2), mT = mean_se(T);
+    const double drms = std::sqrt(md.mean);
+    const double drms_se = drms > 0.0 ? md.se / (2.0 * drms) : 0.0;  // delta method
+    std::fprintf(f, "%.6f,%.9g,%.4g,%.9g,%.4g,%.9g,%.4g,%zu\n", runs.front().rows[k].t, mv.mean,
+                 mv.se, drms, drms_se, mT.mean, mT.se, runs.size());
+  }
+  std::fclose(f);
+}
+
+// Progress line: seeds done, simulated time, particle-steps per second, ETA.
+class Progress {
+ public:
+  Progress(std::size_t seeds, double seed_time, double particles, bool quiet)
+      : seeds_(seeds), seed_time_(seed_time), particles_(particles), quiet_(quiet),
+        tty_(isatty(STDERR_FILENO)), t0_(std::chrono::steady_clock::now()), sim_(seeds, 0.0) {}
+  void update(std::size_t seed, double t) {
+    std::lock_guard<std::mutex> lock(m_);
+    sim_[seed] = std::max(0.0, t);
+    maybe_print(false);
+  }
+  void done(std::size_t seed) {
+    std::lock_guard<std::mutex> lock(m_);
+    sim_[seed] = seed_time_;
+    ++done_;
+    maybe_print(false);
+  }
+  void finish() {
+    std::lock_guard<std::mutex> lock(m_);
+    maybe_print(true);
+    if (tty_ && !quiet_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  void maybe_print(bool force) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (!force && since < (tty_ ? 0.5 : 30.0)) return;
+    last_ = now;
+    const double wall = std::chrono::duration<double>(now - t0_).count();
+    double simulated = 0.0;
+    for (double t : sim_) simulated += t;
+    const double fraction = simulated / (seed_time_ * seeds_);
+    const double rate = wall > 0 ? simulated / dt_ * particles_ / wall : 0.0;
+    const double eta = fraction > 0 ? wall * (1.0 - fraction) / fraction : 0.0;
+    std::fprintf(stderr, "%s[intrudermd] seeds %zu/%zu  t = %.1f/%.1f per seed  %.3g particle-steps/s  ETA %.0f s%s",
+                 tty_ ? "\r" : "", done_, seeds_, simulated / seeds_, seed_time_, rate, eta,
+                 tty_ ? "   " : "\n");
+    std::fflush(stderr);
+  }
+
+ public:
+  double dt_ = 1.0;
+
+ private:
+  std::size_t seeds_;
+  double seed_time_, particles_;
+  bool quiet_, tty_;
+  std::chrono::steady_clock::time_point t0_, last_{};
+  std::vector<double> sim_;
+  std::size_t done_ = 0;
+  std::mutex m_;
+};
+
+}  // namespace
+
+void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, int& threads, int& jobs) {
+  cores = std::max(1, cores);
+  if (threads <= 0 && jobs <= 0) {
+    // Small systems scale better as independent seeds than as threads of one seed.
+    if (particles < 20000 && seeds >= static_cast<std::size_t>(cores)) {
+      threads = 1;
+      jobs = cores;
+    } else {
+      threads = cores;
+      jobs = 1;
+    }
+  } else if (threads <= 0) {
+    threads = std::max(1, cores / jobs);
+  } else if (jobs <= 0) {
+    jobs = std::max(1, cores / threads);
+  }
+  jobs = static_cast<int>(std::min<std::size_t>(jobs, seeds));
+}
+
+EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::string& command_line) {
+  validate(s);
+  if (!opt.init.empty() && !fs::exists(opt.init)) throw InputError(opt.init + ": --init state file does not exist");
+  if (fs::exists(opt.out)) {
+    if (!opt.force) throw InputError(opt.out + ": output directory exists; choose another --out or pass --force");
+    fs::remove_all(opt.out);
+  }
+  fs::create_directories(opt.out);
+  {
+    std::FILE* probe = std::fopen((fs::path(opt.out) / "scene.toml").c_str(), "w");
+    if (!probe) throw InputError(opt.out + ": output directory is not writable");
+    const std::string text = to_toml(s);
+    std::fwrite(text.data(), 1, text.size(), probe);
+    std::fclose(probe);
+  }
+  const std::size_t seeds = static_cast<std::size_t>(s.seeds);
+  const std::size_t particles = s.grain_count() + (s.k > 0.0 ? 1 : 0);
+  choose_parallelism(particles, seeds, omp_get_num_procs(), opt.threads, opt.jobs);
+  std::ofstream(fs::path(opt.out) / "RUNNING") << command_line << "\n";
+
+  const auto t0 = std::chrono::steady_clock::now();
+  Progress progress(seeds, s.duration, static_cast<double>(particles), opt.quiet);
+  progress.dt_ = s.dt;
+  std::vector<SeedResult> results(seeds);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::string error;
+  std::mutex error_lock;
+  auto worker = [&]() {
+    while (!failed) {
+      const std::size_t i = next++;
+      if (i >= seeds) return;
+      try {
+        SeedOutput out;
+        out.dir = opt.out;
+        out.cache = opt.cache;
+        out.init = opt.init;
+        out.threads = opt.threads;
+        out.progress = [&progress, i](double t) { progress.update(i, t); };
+        results[i] = run_seed(s, i, out);
+        progress.done(i);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(error_lock);
+        if (!failed) error = "seed " + std::to_string(i) + ": " + e.what();
+        failed = true;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < opt.jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  progress.finish();
+  fs::remove(fs::path(opt.out) / "RUNNING");
+  if (failed) {
+    std::ofstream(fs::path(opt.out) / "FAILED") << error << "\n";
+    throw SimulationError(error + " (partial outputs kept in " + opt.out + ", marked FAILED)");
+  }
+
+  EnsembleSummary sum;
+  sum.seeds = seeds;
+  sum.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<double> vs, Ts, a2;
+  double psteps = 0.0, seed_wall = 0.0;
+  std::int64_t builds = 0, dangerous = 0;
+  for (const auto& r : results) {
+    vs.push_back(r.vs);
+    Ts.push_back(r.T_s);
+    a2.push_back(r.a2);
+    psteps += r.particle_steps;
+    seed_wall += r.wall * opt.threads;
+    builds += r.builds;
+    dangerous += r.dangerous;
+  }
+  const MeanSe mv = mean_se(vs), mT = mean_se(Ts), ma = mean_se(a2);
+  sum.vs = mv.mean, sum.vs_se = mv.se, sum.T_s = mT.mean, sum.T_s_se = mT.se, sum.a2 = ma.mean;
+  // Cost per particle-step per core (production phase only).
+  sum.ns_per_particle_step = psteps > 0 ? seed_wall / psteps * 1e9 : 0.0;
+
+  write_ensemble_csv((fs::path(opt.out) / "ensemble.csv").string(), results);
+
+  {
+    std::FILE* f = std::fopen((fs::path(opt.out) / "seeds.csv").c_str(), "w");
+    std::fprintf(f, "# per-seed steady-state averages over t >= %.6g; prep: t = 0 state\n"
+                    "index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_cached,wall_s,builds,dangerous\n",
+                 s.steady_start);
+    for (const auto& r : results)
+      std::fprintf(f, "%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%d,%.3f,%lld,%lld\n", r.index, r.seed,
+                   r.vs, r.T_s, r.a2, r.prep.temperature, r.prep.a2, r.prep.ks, r.prep.msd,
+                   r.prep.fluid ? 1 : 0, r.prep.from_cache ? 1 : 0, r.wall,
+                   static_cast<long long>(r.builds), static_cast<long long>(r.dangerous));
+    std::fclose(f);
+  }
+  bool all_fluid = true;
+  for (const auto& r : results) all_fluid = all_fluid && r.prep.fluid;
+  {
+    std::FILE* f = std::fopen((fs::path(opt.out) / "summary.json").c_str(), "w");
+    std::fprintf(f,
+                 "{\n  \"scene\": \"%s\",\n  \"grains\": %zu,\n  \"intruder_k\": %.6g,\n"
+                 "  \"phi_given\": %s,\n  \"phi\": %.6f,\n  \"phi_note\": \"%s\",\n"
+                 "  \"force\": %.9g,\n  \"seeds\": %zu,\n  \"steady_window\": [%.6g, %.6g],\n"
+                 "  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": %.9g,\n  \"T_s_se\": %.6g,\n"
+                 "  \"a2\": %.6g,\n  \"prepared_state\": \"%s\"\n}\n",
+                 json_escape(s.name).c_str(), s.grain_count(), s.k,
+                 s.phi_given() ? std::to_string(s.phi).c_str() : "null", s.actual_phi(),
+                 s.phi_given() ? "phi as given" : "phi that the given grain count really gives",
+                 s.force, seeds, s.steady_start, s.duration, sum.vs, sum.vs_se, sum.T_s, sum.T_s_se,
+                 sum.a2, all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)");
+    std::fclose(f);
+  }
+  {
+    std::FILE* f = std::fopen((fs::path(opt.out) / "run.json").c_str(), "w");
+    std::fprintf(f,
+                 "{\n  \"code\": \"IntruderMD\",\n  \"git\": \"%s\",\n  \"compiler\": \"g++ %s\",\n"
+                 "  \"flags\": \"%s\",\n  \"command\": \"%s\",\n  \"threads_per_seed\": %d,\n"
+                 "  \"jobs\": %d,\n  \"seeds\": %zu,\n  \"wall_s\": %.3f,\n"
+                 "  \"ns_per_particle_step_per_core\": %.4g,\n  \"neighbour_builds\": %lld,\n"
+                 "  \"dangerous_builds\": %lld\n}\n",
+                 INTRUDERMD_GIT, __VERSION__, INTRUDERMD_CXX_FLAGS, json_escape(command_line).c_str(),
+                 opt.threads, opt.jobs, seeds, sum.wall, sum.ns_per_particle_step,
+                 static_cast<long long>(builds), static_cast<long long>(dangerous));
+    std::fclose(f);
+  }
+  return sum;
+}
+
+}  // namespace imd
