@@ -7,6 +7,7 @@ foreach(src ${UNIT_TESTS})
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE intrudermd_core GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE INTRUDERMD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 
@@ -19,3 +20,7 @@ foreach(src ${VALIDATION_TESTS})
   target_link_libraries(${name} PRIVATE intrudermd_core GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation)
 endforeach()
+
+# The command line: bad input gets a one-line error naming file and key, and a non-zero exit.
+add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_errors.sh $<TARGET_FILE:intrudermd>)
+set_tests_properties(cli_errors PROPERTIES LABELS unit)

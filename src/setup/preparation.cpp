@@ -27,6 +27,8 @@ Vec3 random_unit(std::uint32_t seed, std::uint32_t id, RngPurpose purpose, std::
 // Overlap removal at distance factor * core: every pair closer than that is pushed apart by a
 // fraction of its overlap (Jacobi sweeps of a capped steepest descent on a harmonic repulsion).
 // The intruder stays put. Returns whether every overlap fell below a tenth of the margin.
+// Measured on phi = 0.465 (N = 76126, 2 threads): 30 s without momentum, 5 s at 0.8, 9 s at 0.95.
+constexpr double kMomentum = 0.8;
 bool relax_overlaps(System& sys, double factor, int max_sweeps, double& worst) {
   Grains& g = sys.grains;
   const Box& box = sys.box;
@@ -37,10 +39,21 @@ bool relax_overlaps(System& sys, double factor, int max_sweeps, double& worst) {
   const double done = 0.1 * (d - sys.grain_law.core);  // stop once every overlap is below this
   CellGrid cells;
   cells.resize(box, d);
-  Array sx(n), sy(n), sz(n);
+  Array sx(n, 0.0), sy(n, 0.0), sz(n, 0.0);
+  const double beta = kMomentum;
   worst = 0.0;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     cells.bin(g);
+    if (sweep % 50 == 0) {  // keep neighbours close in memory
+      g.permute(cells.order);
+      std::vector<std::uint32_t> order(cells.order.begin(), cells.order.end());
+      for (Array* a : {&sx, &sy, &sz}) {
+        Array t(n);
+        for (std::size_t k = 0; k < n; ++k) t[k] = (*a)[order[k]];
+        a->swap(t);
+      }
+      cells.bin(g);
+    }
     worst = 0.0;
 #pragma omp parallel for reduction(max : worst) schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
@@ -85,9 +98,10 @@ bool relax_overlaps(System& sys, double factor, int max_sweeps, double& worst) {
       const double m = std::sqrt(mx * mx + my * my + mz * mz);
       const double cap = 0.25 * d;
       const double scale = m > cap ? cap / m : 1.0;
-      sx[i] = mx * scale;
-      sy[i] = my * scale;
-      sz[i] = mz * scale;
+      // Heavy-ball momentum: the previous step carries on, which beats plain descent near jamming.
+      sx[i] = mx * scale + beta * sx[i];
+      sy[i] = my * scale + beta * sy[i];
+      sz[i] = mz * scale + beta * sz[i];
     }
     if (worst < done) return true;
     for (std::size_t i = 0; i < n; ++i) {
@@ -125,8 +139,12 @@ double place_random(System& sys, std::size_t n, std::uint32_t seed, double min_d
 
   // The closest distance the relaxation can reach falls as phi nears random close packing of
   // that diameter: try the asked distance, then step down towards the core.
+  // Start no higher than an effective fraction phi f^3 = 0.58, where the relaxation still
+  // converges in a few hundred sweeps (it slows sharply towards random close packing, 0.64).
   double worst = 0.0;
-  double factor = min_distance;
+  const double phi = sys.core_volume_fraction();
+  double factor = std::min(min_distance, std::cbrt(0.58 / phi));
+  factor = std::max(factor, 1.005);
   for (;;) {
     if (relax_overlaps(sys, factor, 4000, worst)) break;
     const double next = 1.0 + 0.7 * (factor - 1.0);

@@ -1,0 +1,167 @@
+// Ensembles end to end on a tiny scene: outputs, refusal to overwrite, the preparation cache
+// (reused bit for bit, keyed so a changed parameter never reuses a stale state), --init.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "intrudermd/ensemble.hpp"
+#include "intrudermd/errors.hpp"
+#include "intrudermd/protocol.hpp"
+
+using namespace imd;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch() {
+  const fs::path d = fs::temp_directory_path() / ("imd_ens_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+Scene tiny() {
+  Scene s = parse_scene(R"(
+[box]
+lengths = [12.0, 8.0, 8.0]
+[grains]
+phi = 0.2
+[intruder]
+k = 3.0
+[drive]
+force = 20.0
+n_kick = 50
+[preparation]
+duration = 0.5
+[run]
+duration = 0.5
+steady_start = 0.25
+[output]
+series_interval = 0.05
+[seeds]
+count = 2
+)", "tiny");
+  return s;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+EnsembleOptions options(const fs::path& out, const fs::path& cache) {
+  EnsembleOptions o;
+  o.out = out.string();
+  o.cache = cache.string();
+  o.threads = 1;
+  o.jobs = 2;
+  o.quiet = true;
+  return o;
+}
+
+}  // namespace
+
+TEST(Ensemble, WritesEveryOutputWithHeaders) {
+  const fs::path d = scratch() / "outputs";
+  fs::remove_all(d);
+  const EnsembleSummary r = run_ensemble(tiny(), options(d, ""), "test");
+  EXPECT_EQ(r.seeds, 2u);
+  for (const char* f : {"scene.toml", "run.json", "summary.json", "ensemble.csv", "seeds.csv",
+                        "seed_000.csv", "seed_001.csv", "seed_000_final.xyz", "seed_000_field.csv"})
+    EXPECT_TRUE(fs::exists(d / f)) << f;
+  EXPECT_FALSE(fs::exists(d / "RUNNING"));
+  EXPECT_NE(slurp(d / "ensemble.csv").find("t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds"), std::string::npos);
+  EXPECT_NE(slurp(d / "seed_000.csv").find("t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual"), std::string::npos);
+  const std::string summary = slurp(d / "summary.json");
+  EXPECT_NE(summary.find("\"V_s\""), std::string::npos);
+  EXPECT_NE(summary.find("\"phi_note\": \"phi as given\""), std::string::npos);
+  // 0.5 / 0.05 rows plus the t = 0 row, per seed
+  std::ifstream in(d / "seed_001.csv");
+  int lines = 0;
+  for (std::string l; std::getline(in, l);) lines += !l.empty() && l[0] != '#' && l[0] != 't';
+  EXPECT_EQ(lines, 11);
+  // The resolved scene reads back.
+  EXPECT_NO_THROW(load_scene((d / "scene.toml").string()));
+}
+
+TEST(Ensemble, RefusesAnExistingDirectoryUnlessForced) {
+  const fs::path d = scratch() / "exists";
+  fs::create_directories(d);
+  std::ofstream(d / "keep.txt") << "precious";
+  EXPECT_THROW(run_ensemble(tiny(), options(d, ""), "test"), InputError);
+  EXPECT_TRUE(fs::exists(d / "keep.txt"));
+  EnsembleOptions o = options(d, "");
+  o.force = true;
+  EXPECT_NO_THROW(run_ensemble(tiny(), o, "test"));
+}
+
+TEST(Ensemble, PreparedStatesAreReusedBitForBitAndKeyedByParameters) {
+  const fs::path cache = scratch() / "cache";
+  fs::remove_all(cache);
+  const fs::path a = scratch() / "first", b = scratch() / "second";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  run_ensemble(tiny(), options(a, cache), "test");
+  std::size_t files = 0;
+  for (auto& e : fs::directory_iterator(cache)) files += e.path().extension() == ".xyz";
+  EXPECT_EQ(files, 2u);  // one per seed
+  // Another force: the same t = 0 state, read from the cache, and the same trajectories as a
+  // fresh preparation would give.
+  Scene other = tiny();
+  other.force = 20.0;  // same force: outputs must be identical to the first run
+  run_ensemble(other, options(b, cache), "test");
+  EXPECT_EQ(slurp(a / "seed_000.csv"), slurp(b / "seed_000.csv"));
+  EXPECT_NE(slurp(b / "seeds.csv").find(",1,"), std::string::npos);  // prep_cached column
+  // A changed preparation parameter gets its own key and file.
+  Scene t = tiny();
+  const std::uint32_t seed = derive_seed(1, 0);
+  EXPECT_EQ(preparation_key(t, seed, 1), preparation_key(other, seed, 1));
+  t.initial_speed = 1.5;
+  EXPECT_NE(preparation_key(t, seed, 1), preparation_key(other, seed, 1));
+  Scene f = tiny();
+  f.force = 99.0;
+  f.mu = 0.3;
+  EXPECT_EQ(preparation_key(f, seed, 1), preparation_key(other, seed, 1));  // F, mu: not prep
+  EXPECT_NE(preparation_key(other, seed, 1), preparation_key(other, seed, 2));
+}
+
+TEST(Ensemble, InitFromAStateFile) {
+  const fs::path a = scratch() / "init_src", b = scratch() / "init_run";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  run_ensemble(tiny(), options(a, ""), "test");
+  EnsembleOptions o = options(b, "");
+  o.init = (a / "seed_000_final.xyz").string();
+  Scene s = tiny();
+  s.seeds = 1;
+  EXPECT_NO_THROW(run_ensemble(s, o, "test"));
+  EXPECT_TRUE(fs::exists(b / "seed_000.csv"));
+  EnsembleOptions bad = options(scratch() / "init_bad", "");
+  bad.init = (a / "nope.xyz").string();
+  EXPECT_THROW(run_ensemble(s, bad, "test"), InputError);
+}
+
+TEST(Ensemble, SeedsAreDistinctAndDeterministic) {
+  EXPECT_EQ(derive_seed(1, 0), derive_seed(1, 0));
+  EXPECT_NE(derive_seed(1, 0), derive_seed(1, 1));
+  EXPECT_NE(derive_seed(1, 0), derive_seed(2, 0));
+}
+
+TEST(Ensemble, ParallelismDefaults) {
+  int t = 0, j = 0;
+  choose_parallelism(2000, 25, 2, t, j);
+  EXPECT_EQ(t * j, 2);
+  EXPECT_EQ(j, 2);  // small systems: seeds side by side
+  t = j = 0;
+  choose_parallelism(56000, 25, 2, t, j);
+  EXPECT_EQ(t, 2);
+  EXPECT_EQ(j, 1);
+  t = 0, j = 4;
+  choose_parallelism(2000, 2, 8, t, j);
+  EXPECT_EQ(j, 2);  // never more jobs than seeds
+}
