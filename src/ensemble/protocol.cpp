@@ -184,8 +184,8 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   std::FILE* csv = std::fopen((stem + ".csv").c_str(), "w");
   if (!csv) throw InputError(stem + ".csv: cannot write");
   std::fprintf(csv,
-               "# seed %u of scene %s; velocities in the grains' centre-of-mass frame; units: R1, m, "
-               "time sqrt(m R1^2/V0)*sqrt(10)\n"
+               "# seed %u of scene %s; V = intruder velocity in the grains' centre-of-mass frame; "
+               "units: length R1, mass m, energy u = V0/10 (= kB T), time sqrt(m R1^2/u)\n"
                "t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual\n",
                r.seed, s.name.c_str());
 
