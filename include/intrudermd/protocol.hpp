@@ -23,6 +23,8 @@ struct PreparationReport {
   double ks = 0.0;          // Kolmogorov-Smirnov distance of velocity components from N(0, T)
   double msd = 0.0;         // grains' mean-square displacement over the elastic phase
   bool fluid = true;        // msd above one core diameter squared
+  double q6 = 0.0;          // global bond order (neighbours within 1.3 R1): amorphous ~0.02, fcc 0.57
+  double solid_fraction = 0.0;
   double phi = 0.0;
   double wall = 0.0;
 };

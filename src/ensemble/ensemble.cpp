@@ -235,12 +235,12 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   {
     std::FILE* f = std::fopen((fs::path(opt.out) / "seeds.csv").c_str(), "w");
     std::fprintf(f, "# per-seed steady-state averages over t >= %.6g; prep: t = 0 state\n"
-                    "index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_cached,wall_s,builds,dangerous\n",
+                    "index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_s,builds,dangerous\n",
                  s.steady_start);
     for (const auto& r : results)
-      std::fprintf(f, "%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%d,%.3f,%lld,%lld\n", r.index, r.seed,
+      std::fprintf(f, "%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld\n", r.index, r.seed,
                    r.vs, r.T_s, r.a2, r.prep.temperature, r.prep.a2, r.prep.ks, r.prep.msd,
-                   r.prep.fluid ? 1 : 0, r.prep.from_cache ? 1 : 0, r.wall,
+                   r.prep.fluid ? 1 : 0, r.prep.q6, r.prep.solid_fraction, r.prep.from_cache ? 1 : 0, r.wall,
                    static_cast<long long>(r.builds), static_cast<long long>(r.dangerous));
     std::fclose(f);
   }

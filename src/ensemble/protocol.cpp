@@ -14,6 +14,7 @@
 #include "intrudermd/rng.hpp"
 #include "intrudermd/simulation.hpp"
 #include "intrudermd/state_file.hpp"
+#include "intrudermd/structure.hpp"
 
 namespace imd {
 
@@ -84,6 +85,9 @@ StepParams step_params(const Scene& s, std::uint32_t seed, int threads, bool pro
 }
 
 void fill_report(PreparationReport& r, const System& sys) {
+  const BondOrder b = bond_order(sys, 1.3 * sys.grain_law.core);
+  r.q6 = b.q6;
+  r.solid_fraction = b.solid_fraction;
   r.temperature = grain_temperature(sys).translational;
   r.a2 = sonine_a2(sys);
   r.ks = ks_distance(sys, r.temperature);

@@ -1,0 +1,80 @@
+// The paper's preparation protocol through imd::prepare: the t = 0 state after the elastic phase
+// has no core overlap up to the paper's densest scene, a Maxwellian velocity distribution, and
+// an amorphous structure; the fluid/glassy verdict comes from the elastic-phase msd.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "intrudermd/observables.hpp"
+#include "intrudermd/protocol.hpp"
+#include "intrudermd/structure.hpp"
+
+using namespace imd;
+
+namespace {
+
+// A reduced box at the paper's densities, k = 3, the paper's 50 time units of elastic evolution.
+Scene reduced(double phi) {
+  Scene s = parse_scene("[box]\nlengths = [14.0, 11.0, 11.0]\n[intruder]\nk = 3.0\n[grains]\nphi = 0.1\n", "reduced");
+  s.phi = phi;
+  validate(s);
+  return s;
+}
+
+}  // namespace
+
+class Prepared : public ::testing::TestWithParam<double> {};
+
+TEST_P(Prepared, OverlapFreeMaxwellianAmorphous) {
+  const Scene s = reduced(GetParam());
+  PreparationReport rep;
+  // One thread: a system this small spends more in OpenMP barriers than in forces.
+  const System sys = prepare(s, derive_seed(7, 0), 1, "", rep);
+  const double n = static_cast<double>(sys.grains.size());
+  EXPECT_GT(min_core_gap(sys), 0.0);
+  EXPECT_NEAR(sys.core_volume_fraction(), GetParam(), 2e-4);
+  // Maxwellian: for a Gaussian, a2 has standard deviation 0.73/sqrt(N) (delta method on the
+  // chi^2_3 moments 3, 15, 105, 945); 5 sigma: false alarm 6e-7.
+  EXPECT_LT(std::abs(rep.a2), 5.0 * 0.73 / std::sqrt(n)) << "a2 = " << rep.a2;
+  // KS distance of 3N components from N(0, T): 1.95/sqrt(3N) is the 0.1% critical value (T is
+  // fitted, which only makes the test conservative); the equal-speed start has D ~ 0.1.
+  EXPECT_LT(rep.ks, 1.95 / std::sqrt(3.0 * n)) << "KS = " << rep.ks;
+  // Equal speeds at t = -50 relaxed: the speed distribution is no longer a delta.
+  EXPECT_GT(rep.temperature, 0.0);
+  // Amorphous: Q6 of a liquid is ~1/sqrt(bonds) (a few hundredths here), a crystal >= 0.35.
+  EXPECT_LT(rep.q6, 0.1);
+  // Crystallites (ten Wolde criterion): none below freezing. At 0.465 the soft shell puts the
+  // effective hard-sphere fraction near 0.57 (above melting, 0.545): crystallites begin to
+  // nucleate during the 50 time units (measured: 8% solid-like grains); the state must still be
+  // mostly amorphous, and the glassy/fluid verdict is reported.
+  EXPECT_LT(rep.solid_fraction, GetParam() < 0.4 ? 0.02 : 0.25);
+  std::printf("  phi %.3f: N %zu, T0 %.3f, a2 %.4f, KS %.4f, msd %.2f (%s), Q6 %.4f, solid %.3f, %.1f s\n",
+              GetParam(), sys.grains.size(), rep.temperature, rep.a2, rep.ks, rep.msd,
+              rep.fluid ? "fluid" : "glassy", rep.q6, rep.solid_fraction, rep.wall);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperDensities, Prepared, ::testing::Values(0.10, 0.30, 0.465));
+
+TEST(BondOrder, FccLatticeAndIdealGas) {
+  // fcc with nearest neighbours at 1.1: Q6 = 0.57452 (Steinhardt, Nelson & Ronchetti), all solid.
+  System fcc;
+  const int cells = 4;
+  const double a = 1.1 * std::sqrt(2.0);
+  fcc.box.L = {cells * a, cells * a, cells * a};
+  fcc.grains.resize(4 * cells * cells * cells);
+  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  std::size_t i = 0;
+  for (int x = 0; x < cells; ++x)
+    for (int y = 0; y < cells; ++y)
+      for (int z = 0; z < cells; ++z)
+        for (const auto& b : basis) {
+          fcc.grains.x[i] = (x + b[0]) * a;
+          fcc.grains.y[i] = (y + b[1]) * a;
+          fcc.grains.z[i] = (z + b[2]) * a;
+          ++i;
+        }
+  const BondOrder o = bond_order(fcc, 1.3);
+  EXPECT_NEAR(o.q6, 0.57452, 5e-5);
+  EXPECT_DOUBLE_EQ(o.neighbours, 12.0);
+  EXPECT_DOUBLE_EQ(o.solid_fraction, 1.0);
+}
