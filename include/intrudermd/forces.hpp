@@ -36,8 +36,9 @@ struct ForceBuffers {
   }
 };
 
-// Overwrites the forces and torques of grains and intruder (external force included) for the
-// current positions and velocities. Overlapping pairs are skipped and reported in the tally.
+// Overwrites the forces of grains and intruder (external force included) for the current
+// positions and velocities, and the torques when Friction (without friction the grain torques are
+// left as they were: nothing reads them). Overlapping pairs are skipped and reported in the tally.
 template <bool Friction>
 ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads);
 

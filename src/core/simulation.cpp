@@ -72,7 +72,8 @@ void Simulation::check_tally() const {
   std::ostringstream msg;
   msg.precision(6);
   msg << "core overlap at step " << step_ << " (t = " << time() << "): grain " << g.id[i]
-      << " and " << (with_intruder ? "the intruder" : "grain " + std::to_string(g.id[o.j]))
+      << " and " << (with_intruder ? "the intruder (id " + std::to_string(sys_.intruder.id) + ")"
+                                   : "grain " + std::to_string(g.id[o.j]))
       << " at distance " << o.r << " < core " << o.core << ", relative speed " << speed
       << " (closing " << approach << "); the time step " << p_.dt
       << " is too large for this impact";

@@ -158,7 +158,9 @@ bool NeighbourList::needs_rebuild(const System& sys, int threads) const {
     m2 = std::max(m2, part[t * pad]);
   }
   const double grain = std::sqrt(m2);
-  if (2.0 * grain > skin) return true;
+  // The intruder is checked before any early return, so a rebuild asked for by a grain cannot
+  // hide its non-finite position.
+  double intruder = 0.0;
   if (sys.intruder.present) {
     double d2 = 0.0;
     for (int a = 0; a < 3; ++a) {
@@ -166,9 +168,10 @@ bool NeighbourList::needs_rebuild(const System& sys, int threads) const {
       d2 += d * d;
     }
     if (!(d2 < 1e300)) throw SimulationError("the intruder has a non-finite position");
-    if (std::sqrt(d2) + grain > skin) return true;
+    intruder = std::sqrt(d2);
   }
-  return false;
+  if (2.0 * grain > skin) return true;
+  return sys.intruder.present && intruder + grain > skin;
 }
 
 }  // namespace imd

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "intrudermd/observables.hpp"
@@ -33,12 +34,16 @@ constexpr double kU = 0.5 * std::numeric_limits<double>::epsilon();  // unit rou
 
 bool verbose() { return std::getenv("IMD_TEST_VERBOSE") != nullptr; }
 
-StepParams params(double dt, double xi = 0.0, int n_kick = 200) {
+// A fixed thread count makes every run bit-reproducible (forces are summed in thread order).
+// One thread for the long convergence runs: thread counts are compared in
+// test_neighbour_forces, and on a shared, oversubscribed machine every OpenMP barrier of a
+// 2-thread step can cost a time slice (measured: 3.5 min instead of 6 s for this file).
+StepParams params(double dt, double xi = 0.0, int n_kick = 200, int threads = 1) {
   StepParams p;
   p.dt = dt;
   p.xi = xi;
   p.n_kick = n_kick;
-  p.threads = 2;  // fixed, so every run is bit-reproducible (forces are summed in thread order)
+  p.threads = threads;
   p.seed = 31;
   return p;
 }
@@ -117,7 +122,8 @@ EnergyTrace elastic_trace(const System& start, double dt, double t0, double t1) 
 }
 
 // Velocity Verlet's energy error is O(dt^2). Two measures of it over t = 2..5, at dt = 0.001,
-// 0.0005, 0.00025 (by t = 2 the three runs are different chaotic trajectories of the same fluid):
+// 0.0005, 0.00025 (after a transient, so the error is the steady one of a fluid, not of the
+// start):
 //  - fluctuation: the rms of the energy increments over intervals of 0.01 (300 of them). This is
 //    self-averaging: over 10 seeds the order per halving was 1.77..2.08 (first) and 1.89..2.26
 //    (second), the order over the factor 4 1.89..2.13 (mean 2.03, sd 0.07).
@@ -128,7 +134,7 @@ EnergyTrace elastic_trace(const System& start, double dt, double t0, double t1) 
 // Bounds: fluctuation, factor 4 in [1.7, 2.3] (> 4 sd, false-alarm rate < 1e-4 per new
 // trajectory) and each halving in [1.6, 2.4] (~3.5 sd); drift, factor 4 in [1.2, 2.8] (~2.7 sd,
 // ~1%). A first-order scheme (e.g. forces a half step stale) gives ~1 for both.
-// One seed (N = 1545) costs ~4 s CPU; the run is deterministic for a fixed build.
+// One seed (N = 1545) costs ~1.5 s on one thread; the run is deterministic for a fixed build.
 TEST(ElasticEnergy, ConservedToSecondOrderInDt) {
   const System start = elastic_fluid(0.3, {14, 14, 14}, 3.0, 9u);
   ASSERT_EQ(start.grains.size(), 1545u);
@@ -208,35 +214,41 @@ System isolated_cluster(std::uint32_t seed) {
 // The real error is a random walk, ~sqrt(S) below this. A torque with the wrong sign or factor,
 // or a force missing its reaction, changes P or L by ~mu |F_n| dt per contact per step: > 1e-6.
 TEST(FrictionCluster, MomentaConservedToRoundOff) {
-  Simulation sim(isolated_cluster(17u), params(0.0005));
-  ASSERT_TRUE(sim.features().friction);
-  ASSERT_FALSE(sim.features().noise);
-  const System& s = sim.system();
-  const std::size_t n = s.grains.size() + 1;
-  const Vec3 p0 = imd::total_momentum(s), l0 = imd::total_angular_momentum(s);
-  double scale_p = sum_abs_momentum(s), scale_l = sum_abs_angular(s);
-  double worst_p = 0.0, worst_l = 0.0;  // in units of the bound
-  const std::int64_t every = 100, steps = 4000;  // t = 2: the cluster collides and spreads
-  for (std::int64_t step = every; step <= steps; step += every) {
-    sim.advance(every);
-    scale_p = std::max(scale_p, sum_abs_momentum(s));
-    scale_l = std::max(scale_l, sum_abs_angular(s));
-    const double bound_p = (4.0 * step + 2.0 * n) * kU * scale_p;
-    const double bound_l = (6.0 * step + 2.0 * n) * kU * scale_l;
-    const Vec3 p = imd::total_momentum(s), l = imd::total_angular_momentum(s);
-    for (int a = 0; a < 3; ++a) {
-      ASSERT_LE(std::abs(p[a] - p0[a]), bound_p) << "momentum " << a << " at step " << step;
-      ASSERT_LE(std::abs(l[a] - l0[a]), bound_l) << "angular momentum " << a << " at step " << step;
-      worst_p = std::max(worst_p, std::abs(p[a] - p0[a]) / bound_p);
-      worst_l = std::max(worst_l, std::abs(l[a] - l0[a]) / bound_l);
+  // 1 thread to t = 2 (the cluster collides and spreads), and 2 threads to t = 0.5 (the busiest
+  // part), where the per-thread force slices and their reduction must cancel pairwise too.
+  for (const auto& [threads, steps] : {std::pair<int, std::int64_t>{1, 4000}, {2, 1000}}) {
+    SCOPED_TRACE(::testing::Message() << threads << " threads");
+    Simulation sim(isolated_cluster(17u), params(0.0005, 0.0, 200, threads));
+    ASSERT_TRUE(sim.features().friction);
+    ASSERT_FALSE(sim.features().noise);
+    const System& s = sim.system();
+    const std::size_t n = s.grains.size() + 1;
+    const Vec3 p0 = imd::total_momentum(s), l0 = imd::total_angular_momentum(s);
+    double scale_p = sum_abs_momentum(s), scale_l = sum_abs_angular(s);
+    double worst_p = 0.0, worst_l = 0.0;  // in units of the bound
+    const std::int64_t every = 100;
+    for (std::int64_t step = every; step <= steps; step += every) {
+      sim.advance(every);
+      scale_p = std::max(scale_p, sum_abs_momentum(s));
+      scale_l = std::max(scale_l, sum_abs_angular(s));
+      const double bound_p = (4.0 * step + 2.0 * n) * kU * scale_p;
+      const double bound_l = (6.0 * step + 2.0 * n) * kU * scale_l;
+      const Vec3 p = imd::total_momentum(s), l = imd::total_angular_momentum(s);
+      for (int a = 0; a < 3; ++a) {
+        ASSERT_LE(std::abs(p[a] - p0[a]), bound_p) << "momentum " << a << " at step " << step;
+        ASSERT_LE(std::abs(l[a] - l0[a]), bound_l) << "angular momentum " << a << " at step " << step;
+        worst_p = std::max(worst_p, std::abs(p[a] - p0[a]) / bound_p);
+        worst_l = std::max(worst_l, std::abs(l[a] - l0[a]) / bound_l);
+      }
     }
+    // The run must have exercised friction: a good share of the energy dissipated.
+    EXPECT_GT(sim.books().dissipated, 0.05 * sim.books().initial);
+    if (verbose())
+      std::printf("cluster N = %zu, %d threads, t = %.1f: |dP| <= %.2e of bound (scale %.3g), "
+                  "|dL| <= %.2e of bound (scale %.3g), dissipated %.4g of E0 = %.4g\n",
+                  n - 1, threads, steps * 0.0005, worst_p, scale_p, worst_l, scale_l,
+                  sim.books().dissipated, sim.books().initial);
   }
-  // The run must have exercised friction: a good share of the energy dissipated, spins changed.
-  EXPECT_GT(sim.books().dissipated, 0.05 * sim.books().initial);
-  if (verbose())
-    std::printf("cluster N = %zu: |dP| <= %.2e of bound (scale %.3g), |dL| <= %.2e of bound "
-                "(scale %.3g), dissipated %.4g of E0 = %.4g\n",
-                n - 1, worst_p, scale_p, worst_l, scale_l, sim.books().dissipated, sim.books().initial);
 }
 
 // max |E(t) + dissipated(t) - E(0)| over t in [0, t1].
@@ -256,7 +268,7 @@ double friction_residual(const System& start, double dt, double t1, double* diss
 // the pair power at those velocities, so the scheme is first order (MODEL.md): the residual
 // E + dissipated - E(0) should halve with dt. Unlike the elastic error it is systematic (the
 // friction lags the velocity by dt/2 at every contact), so one run measures it cleanly: over 8
-// seeds the orders were 1.05..1.11 and 1.02..1.04, bounds [0.8, 1.3] (a second-order residual
+// seeds the orders were 1.02..1.11 and 1.02..1.04, bounds [0.8, 1.3] (a second-order residual
 // would give ~2, a scheme that does not converge ~0). At dt = 0.0005 the residual was
 // (2.5..3.2)e-3 of the dissipated energy, bound 1e-2.
 TEST(FrictionCluster, EnergyBooksCloseToFirstOrder) {

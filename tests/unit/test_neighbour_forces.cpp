@@ -39,7 +39,6 @@ using imd::Vec3;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kSkin = 0.3;
 constexpr double kExternalForce = 0.7;  // nonzero, so a lost external force shows
-constexpr std::uint32_t kNoPartner = std::numeric_limits<std::uint32_t>::max();
 
 Vec3 separation(const Box& box, const Vec3& a, const Vec3& b) {
   return {box.min_image(a[0] - b[0], 0), box.min_image(a[1] - b[1], 1),
@@ -474,7 +473,8 @@ TEST_P(NeighbourForces, MatchBruteForceSum) {
     set_mu(base, friction ? 0.1 : 0.0);
     const Reference ref = brute_force(base);
     ASSERT_EQ(ref.overlaps, 0);
-    ASSERT_GT(ref.contacts, base.grains.size() / 2) << "scene is not dense";
+    // Placement at 1.05 gives ~0.5 contacts per grain at phi = 0.3, ~1.5 at 0.45.
+    ASSERT_GT(ref.contacts, base.grains.size() / 4) << "scene is not dense";
     for (const int threads : {1, 2})
       for (const int sort_every : {0, 1}) {
         SCOPED_TRACE(::testing::Message() << "friction " << friction << ", threads " << threads
@@ -726,6 +726,9 @@ TEST_P(RebuildCriterion, NonFinitePositionThrows) {
     System s = b.sys;
     s.intruder.x[1] = nan;
     EXPECT_THROW(nl.needs_rebuild(s, threads), imd::SimulationError) << "NaN intruder";
+    displace_grain(s, 0, {0.9 * kSkin, 0.0, 0.0});
+    EXPECT_THROW(nl.needs_rebuild(s, threads), imd::SimulationError)
+        << "NaN intruder hidden behind a grain that asks for a rebuild";
   }
 }
 
