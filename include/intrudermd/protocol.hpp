@@ -35,8 +35,9 @@ std::string preparation_key(const Scene& s, std::uint32_t seed, int threads);
 
 // The t = 0 state of (scene, seed): read from `cache_dir` when a state with the same key exists,
 // otherwise computed and stored there (cache_dir empty: no cache).
+// `progress`, if given, is called with the simulated time (negative during the elastic phase).
 System prepare(const Scene& s, std::uint32_t seed, int threads, const std::string& cache_dir,
-               PreparationReport& report);
+               PreparationReport& report, const std::function<void(double)>& progress = {});
 
 // One row of a seed's time series.
 struct SeriesRow {
@@ -66,7 +67,7 @@ struct SeedOutput {
   std::string cache;     // preparation cache ("" = none)
   std::string init;      // start from this state file instead of the protocol
   int threads = 1;
-  // Called after every row with the simulated time reached (for progress).
+  // Called with the simulated time reached, from -preparation.duration on (for progress).
   std::function<void(double)> progress;
 };
 

@@ -112,9 +112,8 @@ class Progress {
     const double fraction = simulated / (seed_time_ * seeds_);
     const double rate = wall > 0 ? simulated / dt_ * particles_ / wall : 0.0;
     const double eta = fraction > 0 ? wall * (1.0 - fraction) / fraction : 0.0;
-    std::fprintf(stderr, "%s[intrudermd] seeds %zu/%zu  t = %.1f/%.1f per seed  %.3g particle-steps/s  ETA %.0f s%s",
-                 tty_ ? "\r" : "", done_, seeds_, simulated / seeds_, seed_time_, rate, eta,
-                 tty_ ? "   " : "\n");
+    std::fprintf(stderr, "%s[intrudermd] seeds %zu/%zu done, %.0f%% of the simulated time, %.3g particle-steps/s, ETA %.0f s%s",
+                 tty_ ? "\r" : "", done_, seeds_, 100.0 * fraction, rate, eta, tty_ ? "   " : "\n");
     std::fflush(stderr);
   }
 
@@ -173,7 +172,9 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   std::ofstream(fs::path(opt.out) / "RUNNING") << command_line << "\n";
 
   const auto t0 = std::chrono::steady_clock::now();
-  Progress progress(seeds, s.duration, static_cast<double>(particles), opt.quiet);
+  // Progress counts the elastic phase too (simulated time from -preparation.duration).
+  const double offset = opt.init.empty() ? s.prep_duration : 0.0;
+  Progress progress(seeds, s.duration + offset, static_cast<double>(particles), opt.quiet);
   progress.dt_ = s.dt;
   std::vector<SeedResult> results(seeds);
   std::atomic<std::size_t> next{0};
@@ -190,7 +191,7 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
         out.cache = opt.cache;
         out.init = opt.init;
         out.threads = opt.threads;
-        out.progress = [&progress, i](double t) { progress.update(i, t); };
+        out.progress = [&progress, i, offset](double t) { progress.update(i, t + offset); };
         results[i] = run_seed(s, i, out);
         progress.done(i);
       } catch (const std::exception& e) {

@@ -113,7 +113,7 @@ std::string preparation_key(const Scene& s, std::uint32_t seed, int threads) {
 }
 
 System prepare(const Scene& s, std::uint32_t seed, int threads, const std::string& cache_dir,
-               PreparationReport& report) {
+               PreparationReport& report, const std::function<void(double)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   report.key = preparation_key(s, seed, threads);
   System sys = make_system(s);
@@ -144,7 +144,12 @@ System prepare(const Scene& s, std::uint32_t seed, int threads, const std::strin
   const Grains start = sys.grains;
   Simulation sim(std::move(sys), step_params(s, seed, threads, false));
   sim.set_time_origin(-s.prep_duration);
-  sim.advance(std::llround(s.prep_duration / s.dt));
+  const std::int64_t steps = std::llround(s.prep_duration / s.dt);
+  const std::int64_t chunk = std::max<std::int64_t>(1, std::llround(1.0 / s.dt));
+  for (std::int64_t done = 0; done < steps; done += chunk) {
+    sim.advance(std::min(chunk, steps - done));
+    if (progress) progress(sim.time());
+  }
   System out = sim.system();
   report.msd = grain_msd(out, start);
   report.fluid = report.msd > s.core * s.core;
@@ -165,7 +170,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   r.seed = derive_seed(static_cast<std::uint64_t>(s.base_seed), index);
   System sys;
   if (out.init.empty()) {
-    sys = prepare(s, r.seed, out.threads, out.cache, r.prep);
+    sys = prepare(s, r.seed, out.threads, out.cache, r.prep, out.progress);
   } else {
     sys = make_system(s);
     read_state(out.init, sys);
