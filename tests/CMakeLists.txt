@@ -1,14 +1,21 @@
 include(GoogleTest)
 
-# Unit tests: one executable per file, each test discovered by ctest.
+# Unit tests: one executable per file, each test discovered by ctest. The files in HEAVY run the
+# paper's full-size scenes or long elastic phases: too slow under sanitizers (label heavy, still
+# part of `make test`).
+set(HEAVY test_paper_scenes test_protocol)
 file(GLOB UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 foreach(src ${UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
+  set(labels unit)
+  if(name IN_LIST HEAVY)
+    set(labels heavy)
+  endif()
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE intrudermd_core GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE INTRUDERMD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${labels})
 endforeach()
 
 # Validations: long statistical checks, `make validate` (ctest -L validation).

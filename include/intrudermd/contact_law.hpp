@@ -41,7 +41,31 @@ struct ContactLaw {
     const double g = r - core;
     return 2.0 * v0 * (shell - core) * (shell - r) / (g * g * g);
   }
+  // Stiffness -d|F_n|/dr = 2 V0 (R2 - R1)(g + 3 (R2 - r)) / g^4, g = r - R1: what sets the
+  // collision's time scale near closest approach.
+  double stiffness(double r) const {
+    if (r >= shell) return 0.0;
+    const double g = r - core;
+    return 2.0 * v0 * (shell - core) * (g + 3.0 * (shell - r)) / (g * g * g * g);
+  }
 };
+
+// What the step guard needs from one contact: how fast the pair closes its gap to the core, and
+// how stiff the contact is.
+struct ContactRates {
+  double closing = 0.0;    // closing speed / (r - R1), 1/time (0 when separating)
+  double stiffness = 0.0;  // -d|F_n|/dr
+};
+
+// d = r_i - r_j, r = |d|, dv = v_i - v_j; core < r < shell.
+inline ContactRates contact_rates(const ContactLaw& c, double dx, double dy, double dz, double r,
+                                  double dvx, double dvy, double dvz) {
+  const double gap = r - c.core;
+  const double closing = -(dvx * dx + dvy * dy + dvz * dz) / (r * gap);
+  const double inv_gap2 = 1.0 / (gap * gap);
+  const double k = 2.0 * c.v0 * (c.shell - c.core) * (gap + 3.0 * (c.shell - r)) * inv_gap2 * inv_gap2;
+  return {closing > 0.0 ? closing : 0.0, k};
+}
 
 // What one pair contributes: the force on i (minus it on j), the torque on each of i and j (the
 // same vector) and the frictional power F_f . v_ij (<= 0).

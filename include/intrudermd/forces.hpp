@@ -21,6 +21,10 @@ struct Overlap {
 struct ForceTally {
   double dissipation = 0.0;  // sum over pairs of mu |F_n| |v_ij| (>= 0): power lost to friction
   std::uint64_t contacts = 0;
+  // For the step guard (only when asked for): the largest closing rate over contacts and the
+  // largest stiffness over reduced mass, grain-grain and intruder-grain pairs together.
+  double closing = 0.0;  // max (closing speed / core gap), 1/time
+  double omega2 = 0.0;   // max stiffness / reduced mass, 1/time^2
   Overlap overlap;
 };
 
@@ -39,11 +43,13 @@ struct ForceBuffers {
 // Overwrites the forces of grains and intruder (external force included) for the current
 // positions and velocities, and the torques when Friction (without friction the grain torques are
 // left as they were: nothing reads them). Overlapping pairs are skipped and reported in the tally.
-template <bool Friction>
+// With Guard, the tally also carries the contacts' closing rates and stiffnesses.
+template <bool Friction, bool Guard = false>
 ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads);
 
 // Runtime-dispatched form for tests and tools; the time loop calls the template directly.
-ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads);
+ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
+                          bool guard = false);
 
 // Total pair potential energy from the lists (pure: touches no forces).
 double potential_energy(const System& sys, const NeighbourList& nl, int threads);

@@ -6,9 +6,10 @@
 
 namespace imd {
 
-// v += f dt/2m (and w += tau dt/2I when Rotation) for grains and intruder.
+// v += f dt/2m (and w += tau dt/2I when Rotation) for grains and intruder. Returns the largest
+// grain speed squared after the kick (the step guard bounds closing speeds with it).
 template <bool Rotation>
-void half_kick(System& sys, double dt, int threads);
+double half_kick(System& sys, double dt, int threads);
 
 // x += v dt, wrapped into the box with image counts. Returns the intruder's x-displacement
 // (for the work done by the external force).

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "intrudermd/scene.hpp"
+#include "intrudermd/simulation.hpp"
 #include "intrudermd/system.hpp"
 
 namespace imd {
@@ -60,6 +61,7 @@ struct SeedResult {
   double wall = 0.0;      // seconds for this seed (production only)
   double particle_steps = 0.0;
   std::int64_t builds = 0, dangerous = 0;
+  GuardStats guard;
 };
 
 struct SeedOutput {

@@ -12,8 +12,26 @@
 
 namespace imd {
 
+// How the time step protects collisions (MODEL.md, "Traps": a fast impact goes wrong long before
+// a core is crossed).
+enum class Guard : int {
+  None = 0,   // fixed step; only a core crossing stops the run
+  Check = 1,  // fixed step; stops with a diagnosis when a contact is too fast or stiff for dt
+  Adapt = 2,  // sub-steps the base step where a contact needs it (noise kicks stay on schedule)
+};
+
 struct StepParams {
   double dt = 0.0005;
+  Guard guard = Guard::Adapt;
+  // A (sub)step h must satisfy h * closing_rate <= gap_fraction (no contact closes more than that
+  // fraction of its gap to the core), h * omega <= omega_dt (omega = sqrt(stiffness/m_red)), and
+  // no pair outside the shell may cross more than entry_fraction of the shell in one step.
+  // Defaults from a scan of head-on impacts (u = 15..200, k = 0, 3, 5, mu = 0.1, 32 entry
+  // phases): worst restitution error 0.63%, 9-175 sub-steps an impact; omega_dt = 0.5 gave 3%.
+  double gap_fraction = 0.25;
+  double omega_dt = 0.25;
+  double entry_fraction = 0.5;
+  int max_substeps = 4096;
   int n_kick = 200;      // steps between noise kicks
   double xi = 1.0;       // noise strength (0 = no noise)
   double skin = 0.3;
@@ -39,6 +57,15 @@ struct Features {
   bool friction = false;
   bool noise = false;
   bool intruder = false;
+  bool guard = false;  // guard rates computed in the force loop (Check or Adapt)
+};
+
+// What the guard did over a run.
+struct GuardStats {
+  std::int64_t substeps = 0;        // extra sub-steps taken beyond one per base step
+  std::int64_t guarded_steps = 0;   // base steps that were sub-stepped
+  int max_substeps = 1;             // most sub-steps in one base step
+  double max_rate_dt = 0.0;         // largest (rate x dt) seen: > 1 means the fixed step was unsafe
 };
 
 class Simulation {
@@ -66,17 +93,23 @@ class Simulation {
   void set_time_origin(double t0) { time_origin_ = t0; }
   int threads() const { return threads_; }
   const ForceTally& last_tally() const { return tally_; }
+  const GuardStats& guard_stats() const { return guard_stats_; }
+  // The guard's rate now (1/time): the step it allows is 1/rate.
+  double guard_rate() const;
 
   // Re-reads the features from the system (after switching friction, force or noise on) and
   // recomputes the forces, so that the next step starts consistently.
   void reconfigure(const StepParams& p);
 
  private:
-  template <bool Friction, bool Noise, bool HasIntruder>
+  template <bool Friction, bool Noise, bool HasIntruder, bool Guarded>
   void run(std::int64_t steps);
-  template <bool Friction>
+  template <bool Friction, bool HasIntruder, bool Guarded>
+  void substep(double h);
+  template <bool Friction, bool Guarded>
   void evaluate_forces();
-  void check_tally() const;
+  void check_tally(std::int64_t step) const;
+  void check_rate() const;
 
   System sys_;
   StepParams p_;
@@ -86,6 +119,8 @@ class Simulation {
   ForceTally tally_;
   EnergyBooks books_;
   PhaseTimers timers_;
+  GuardStats guard_stats_;
+  double vmax2_ = 0.0;  // largest grain speed squared after the last kick
   std::int64_t step_ = 0;
   double time_origin_ = 0.0;
   int threads_ = 1;

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -20,6 +21,7 @@ Features features_of(const System& sys, const StepParams& p) {
   f.intruder = sys.intruder.present;
   f.friction = sys.grain_law.mu > 0.0 || (f.intruder && sys.intruder_law.mu > 0.0);
   f.noise = p.xi > 0.0 && p.n_kick > 0;
+  f.guard = p.guard != Guard::None;
   return f;
 }
 
@@ -36,21 +38,54 @@ void Simulation::reconfigure(const StepParams& p) {
   nl_.sort_every = p.sort_every;
   nl_.build(sys_, threads_);
   if (features_.friction)
-    evaluate_forces<true>();
+    evaluate_forces<true, true>();
   else
-    evaluate_forces<false>();
-  check_tally();
+    evaluate_forces<false, true>();
+  check_tally(step_);
+  vmax2_ = 0.0;
+  for (std::size_t i = 0; i < sys_.grains.size(); ++i) {
+    const Grains& g = sys_.grains;
+    vmax2_ = std::max(vmax2_, g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
+  }
   books_ = EnergyBooks{};
   books_.initial = total_energy();
 }
 
-template <bool Friction>
+template <bool Friction, bool Guarded>
 void Simulation::evaluate_forces() {
   ScopedPhase timer(timers_, Phase::Force);
-  tally_ = compute_forces<Friction>(sys_, nl_, buf_, threads_);
+  tally_ = compute_forces<Friction, Guarded>(sys_, nl_, buf_, threads_);
 }
 
-void Simulation::check_tally() const {
+double Simulation::guard_rate() const {
+  // Contacts: their closing rate and stiffness. Pairs not yet in contact: their gap to the core
+  // is at least the shell's thickness, closed at no more than twice the fastest grain's speed
+  // (the intruder's speed plus it, for its pairs).
+  const double vmax = std::sqrt(vmax2_);
+  double enter = 2.0 * vmax / (sys_.grain_law.shell - sys_.grain_law.core);
+  if (sys_.intruder.present) {
+    const Vec3& v = sys_.intruder.v;
+    const double vi = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    enter = std::max(enter, (vi + vmax) / (sys_.intruder_law.shell - sys_.intruder_law.core));
+  }
+  return std::max({tally_.closing / p_.gap_fraction, enter / p_.entry_fraction,
+                   std::sqrt(tally_.omega2) / p_.omega_dt});
+}
+
+void Simulation::check_rate() const {
+  const double rate_dt = guard_rate() * p_.dt;
+  if (rate_dt <= 1.5) return;
+  std::ostringstream msg;
+  msg.precision(4);
+  msg << "at step " << step_ << " (t = " << time() << ") a contact is too fast or too stiff for the fixed time step "
+      << p_.dt << ": it needs dt <= " << p_.dt / rate_dt << " (closing rate " << tally_.closing
+      << ", contact frequency " << std::sqrt(tally_.omega2) << ", fastest grain "
+      << std::sqrt(vmax2_) << "); impacts this fast leave with wrong speeds without crossing a core. "
+      << "Use integration.guard = 2 (adaptive sub-steps) or a smaller dt";
+  throw SimulationError(msg.str());
+}
+
+void Simulation::check_tally(std::int64_t step) const {
   const Overlap& o = tally_.overlap;
   if (!o.found) return;
   const Grains& g = sys_.grains;
@@ -71,7 +106,7 @@ void Simulation::check_tally() const {
   const double approach = -(dv[0] * dx[0] + dv[1] * dx[1] + dv[2] * dx[2]) / o.r;
   std::ostringstream msg;
   msg.precision(6);
-  msg << "core overlap at step " << step_ << " (t = " << time() << "): grain " << g.id[i]
+  msg << "core overlap at step " << step << " (t = " << time_origin_ + step * p_.dt << "): grain " << g.id[i]
       << " and " << (with_intruder ? "the intruder (id " + std::to_string(sys_.intruder.id) + ")"
                                    : "grain " + std::to_string(g.id[o.j]))
       << " at distance " << o.r << " < core " << o.core << ", relative speed " << speed
@@ -80,31 +115,72 @@ void Simulation::check_tally() const {
   throw SimulationError(msg.str());
 }
 
-template <bool Friction, bool Noise, bool HasIntruder>
+template <bool Friction, bool HasIntruder, bool Guarded>
+void Simulation::substep(double h) {
+  double dx_intruder;
+  {
+    ScopedPhase timer(timers_, Phase::Integrate);
+    half_kick<Friction>(sys_, h, threads_);
+    dx_intruder = drift(sys_, h, threads_);
+  }
+  if constexpr (HasIntruder) books_.external_work += sys_.external_force * dx_intruder;
+  {
+    ScopedPhase timer(timers_, Phase::Neighbour);
+    if (nl_.needs_rebuild(sys_, threads_)) nl_.build(sys_, threads_);
+  }
+  evaluate_forces<Friction, Guarded>();
+  check_tally(step_ + 1);
+  if constexpr (Friction) books_.dissipated += tally_.dissipation * h;
+  {
+    ScopedPhase timer(timers_, Phase::Integrate);
+    vmax2_ = half_kick<Friction>(sys_, h, threads_);
+  }
+}
+
+template <bool Friction, bool Noise, bool HasIntruder, bool Guarded>
 void Simulation::run(std::int64_t steps) {
   const double dt = p_.dt;
-  const double F = HasIntruder ? sys_.external_force : 0.0;
   const double amplitude = Noise ? kick_amplitude(p_.xi, p_.n_kick * dt) : 0.0;
+  const bool adapt = p_.guard == Guard::Adapt;
   for (std::int64_t s = 0; s < steps; ++s) {
-    double dx_intruder;
-    {
-      ScopedPhase timer(timers_, Phase::Integrate);
-      half_kick<Friction>(sys_, dt, threads_);
-      dx_intruder = drift(sys_, dt, threads_);
+    if constexpr (Guarded) {
+      const double rate_dt = guard_rate() * dt;
+      guard_stats_.max_rate_dt = std::max(guard_stats_.max_rate_dt, rate_dt);
+      if (adapt && rate_dt > 1.0) {
+        // Sub-steps that land exactly on the end of the base step; each re-reads the rate.
+        double remaining = dt;
+        int taken = 0;
+        for (;;) {
+          const double n = std::ceil(remaining * guard_rate() * (1.0 - 1e-12));
+          if (n <= 1.0) {
+            substep<Friction, HasIntruder, Guarded>(remaining);
+            ++taken;
+            break;
+          }
+          if (taken + n > p_.max_substeps) {
+            std::ostringstream msg;
+            msg << "at step " << step_ << " (t = " << time() << ") the step guard needs more than "
+                << p_.max_substeps << " sub-steps (closing rate " << tally_.closing
+                << ", contact frequency " << std::sqrt(tally_.omega2)
+                << "): the run has left the regime this model can integrate";
+            throw SimulationError(msg.str());
+          }
+          const double h = remaining / n;
+          substep<Friction, HasIntruder, Guarded>(h);
+          remaining -= h;
+          ++taken;
+        }
+        guard_stats_.substeps += taken - 1;
+        ++guard_stats_.guarded_steps;
+        guard_stats_.max_substeps = std::max(guard_stats_.max_substeps, taken);
+      } else {
+        if (!adapt) check_rate();
+        substep<Friction, HasIntruder, Guarded>(dt);
+      }
+    } else {
+      substep<Friction, HasIntruder, Guarded>(dt);
     }
-    if constexpr (HasIntruder) books_.external_work += F * dx_intruder;
-    {
-      ScopedPhase timer(timers_, Phase::Neighbour);
-      if (nl_.needs_rebuild(sys_, threads_)) nl_.build(sys_, threads_);
-    }
-    evaluate_forces<Friction>();
     ++step_;
-    check_tally();
-    if constexpr (Friction) books_.dissipated += tally_.dissipation * dt;
-    {
-      ScopedPhase timer(timers_, Phase::Integrate);
-      half_kick<Friction>(sys_, dt, threads_);
-    }
     if constexpr (Noise) {
       if (step_ % p_.n_kick == 0) {
         ScopedPhase timer(timers_, Phase::Noise);
@@ -120,16 +196,24 @@ void Simulation::run(std::int64_t steps) {
 void Simulation::advance(std::int64_t steps) {
   // One dispatch per call: the time loop below carries only the scene's features.
   const Features f = features_;
-  const int key = (f.friction ? 4 : 0) | (f.noise ? 2 : 0) | (f.intruder ? 1 : 0);
+  const int key = (f.guard ? 8 : 0) | (f.friction ? 4 : 0) | (f.noise ? 2 : 0) | (f.intruder ? 1 : 0);
   switch (key) {
-    case 0: run<false, false, false>(steps); break;
-    case 1: run<false, false, true>(steps); break;
-    case 2: run<false, true, false>(steps); break;
-    case 3: run<false, true, true>(steps); break;
-    case 4: run<true, false, false>(steps); break;
-    case 5: run<true, false, true>(steps); break;
-    case 6: run<true, true, false>(steps); break;
-    default: run<true, true, true>(steps); break;
+    case 0: run<false, false, false, false>(steps); break;
+    case 1: run<false, false, true, false>(steps); break;
+    case 2: run<false, true, false, false>(steps); break;
+    case 3: run<false, true, true, false>(steps); break;
+    case 4: run<true, false, false, false>(steps); break;
+    case 5: run<true, false, true, false>(steps); break;
+    case 6: run<true, true, false, false>(steps); break;
+    case 7: run<true, true, true, false>(steps); break;
+    case 8: run<false, false, false, true>(steps); break;
+    case 9: run<false, false, true, true>(steps); break;
+    case 10: run<false, true, false, true>(steps); break;
+    case 11: run<false, true, true, true>(steps); break;
+    case 12: run<true, false, false, true>(steps); break;
+    case 13: run<true, false, true, true>(steps); break;
+    case 14: run<true, true, false, true>(steps); break;
+    default: run<true, true, true, true>(steps); break;
   }
 }
 

@@ -216,8 +216,14 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   sum.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<double> vs, Ts, a2;
   double psteps = 0.0, seed_wall = 0.0;
-  std::int64_t builds = 0, dangerous = 0;
+  std::int64_t builds = 0, dangerous = 0, substeps = 0, guarded = 0;
+  int max_sub = 1;
+  double max_rate_dt = 0.0;
   for (const auto& r : results) {
+    substeps += r.guard.substeps;
+    guarded += r.guard.guarded_steps;
+    max_sub = std::max(max_sub, r.guard.max_substeps);
+    max_rate_dt = std::max(max_rate_dt, r.guard.max_rate_dt);
     vs.push_back(r.vs);
     Ts.push_back(r.T_s);
     a2.push_back(r.a2);
@@ -269,10 +275,13 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
                  "  \"flags\": \"%s\",\n  \"command\": \"%s\",\n  \"threads_per_seed\": %d,\n"
                  "  \"jobs\": %d,\n  \"seeds\": %zu,\n  \"wall_s\": %.3f,\n"
                  "  \"ns_per_particle_step_per_core\": %.4g,\n  \"neighbour_builds\": %lld,\n"
-                 "  \"dangerous_builds\": %lld\n}\n",
+                 "  \"dangerous_builds\": %lld,\n  \"guard\": %lld,\n  \"guard_substeps\": %lld,\n"
+                 "  \"guarded_steps\": %lld,\n  \"guard_max_substeps\": %d,\n  \"guard_max_rate_dt\": %.4g\n}\n",
                  INTRUDERMD_GIT, __VERSION__, INTRUDERMD_CXX_FLAGS, json_escape(command_line).c_str(),
                  opt.threads, opt.jobs, seeds, sum.wall, sum.ns_per_particle_step,
-                 static_cast<long long>(builds), static_cast<long long>(dangerous));
+                 static_cast<long long>(builds), static_cast<long long>(dangerous),
+                 static_cast<long long>(s.guard), static_cast<long long>(substeps),
+                 static_cast<long long>(guarded), max_sub, max_rate_dt);
     std::fclose(f);
   }
   return sum;

@@ -77,6 +77,7 @@ StepParams step_params(const Scene& s, std::uint32_t seed, int threads, bool pro
   p.dt = s.dt;
   p.skin = s.skin;
   p.sort_every = static_cast<int>(s.sort_every);
+  p.guard = static_cast<Guard>(s.guard);
   p.n_kick = static_cast<int>(s.n_kick);
   p.xi = production ? s.xi : 0.0;
   p.seed = seed;
@@ -254,6 +255,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   std::fclose(csv);
   r.wall = seconds_since(t0);
   r.particle_steps = static_cast<double>(total) * (st.grains.size() + (st.intruder.present ? 1 : 0));
+  r.guard = sim.guard_stats();
   r.builds = sim.neighbours().builds;
   r.dangerous = sim.neighbours().dangerous;
   r.vs = n_steady ? vs_sum / n_steady : 0.0;

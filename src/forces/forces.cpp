@@ -26,7 +26,7 @@ inline void note_overlap(Overlap& o, std::uint32_t i, std::uint32_t j, double r2
 }
 
 // Pairs of one thread's rows of the half list, written into that thread's arrays.
-template <bool Friction>
+template <bool Friction, bool Guard>
 void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* __restrict fx,
                 double* __restrict fy, double* __restrict fz, double* __restrict tx,
                 double* __restrict ty, double* __restrict tz, ForceTally& tally) {
@@ -45,14 +45,13 @@ void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* 
   const double* __restrict wz = g.wz.data();
   const std::uint32_t* __restrict list = nl.list.data();
   double dissipation = 0.0;
+  double closing = 0.0, stiffness = 0.0;
   std::uint64_t contacts = 0;
   for (std::size_t i = rows.begin; i < rows.end; ++i) {
     const double xi = x[i], yi = y[i], zi = z[i];
     double vxi = 0, vyi = 0, vzi = 0, wxi = 0, wyi = 0, wzi = 0;
-    if constexpr (Friction) {
-      vxi = vx[i], vyi = vy[i], vzi = vz[i];
-      wxi = wx[i], wyi = wy[i], wzi = wz[i];
-    }
+    if constexpr (Friction || Guard) vxi = vx[i], vyi = vy[i], vzi = vz[i];
+    if constexpr (Friction) wxi = wx[i], wyi = wy[i], wzi = wz[i];
     double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
     for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
       const std::uint32_t j = list[k];
@@ -66,6 +65,12 @@ void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* 
         continue;
       }
       ++contacts;
+      if constexpr (Guard) {
+        const ContactRates q = contact_rates(law, dx, dy, dz, std::sqrt(r2), vxi - vx[j],
+                                             vyi - vy[j], vzi - vz[j]);
+        closing = q.closing > closing ? q.closing : closing;
+        stiffness = q.stiffness > stiffness ? q.stiffness : stiffness;
+      }
       PairContribution p;
       if constexpr (Friction)
         p = pair_contribution<true>(law, dx, dy, dz, r2, vxi - vx[j], vyi - vy[j], vzi - vz[j],
@@ -99,10 +104,15 @@ void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* 
   }
   tally.dissipation += dissipation;
   tally.contacts += contacts;
+  if constexpr (Guard) {
+    const double m_red = 0.5 * g.mass;
+    tally.closing = std::max(tally.closing, closing);
+    tally.omega2 = std::max(tally.omega2, stiffness / m_red);
+  }
 }
 
 // The intruder's pairs, after the grain forces are reduced (one particle: serial is cheapest).
-template <bool Friction>
+template <bool Friction, bool Guard>
 void intruder_pairs(System& sys, const NeighbourList& nl, ForceTally& tally) {
   Grains& g = sys.grains;
   Intruder& in = sys.intruder;
@@ -121,6 +131,13 @@ void intruder_pairs(System& sys, const NeighbourList& nl, ForceTally& tally) {
       continue;
     }
     ++tally.contacts;
+    if constexpr (Guard) {
+      const ContactRates q = contact_rates(law, dx, dy, dz, std::sqrt(r2), in.v[0] - g.vx[j],
+                                           in.v[1] - g.vy[j], in.v[2] - g.vz[j]);
+      const double m_red = in.mass * g.mass / (in.mass + g.mass);
+      tally.closing = std::max(tally.closing, q.closing);
+      tally.omega2 = std::max(tally.omega2, q.stiffness / m_red);
+    }
     const PairContribution p = pair_contribution<Friction>(
         law, dx, dy, dz, r2, in.v[0] - g.vx[j], in.v[1] - g.vy[j], in.v[2] - g.vz[j],
         in.w[0] + g.wx[j], in.w[1] + g.wy[j], in.w[2] + g.wz[j]);
@@ -146,7 +163,7 @@ void intruder_pairs(System& sys, const NeighbourList& nl, ForceTally& tally) {
 
 }  // namespace
 
-template <bool Friction>
+template <bool Friction, bool Guard>
 ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads) {
   Grains& g = sys.grains;
   const std::size_t n = g.size();
@@ -167,7 +184,7 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
     for (int c = 0; c < ncomp; ++c) std::memset(a[c], 0, n * sizeof(double));
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
-    grain_rows<Friction>(sys, nl, static_chunk(n, t, nt), a[0], a[1], a[2], a[3], a[4], a[5], tally);
+    grain_rows<Friction, Guard>(sys, nl, static_chunk(n, t, nt), a[0], a[1], a[2], a[3], a[4], a[5], tally);
 #pragma omp barrier
     // Parallel reduction: each thread sums its own chunk of particles across the slices, always
     // in thread order.
@@ -188,20 +205,28 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
     const ForceTally& u = buf.tally[t];
     total.dissipation += u.dissipation;
     total.contacts += u.contacts;
+    total.closing = std::max(total.closing, u.closing);
+    total.omega2 = std::max(total.omega2, u.omega2);
     if (u.overlap.found && (!total.overlap.found || u.overlap.r < total.overlap.r))
       total.overlap = u.overlap;
   }
-  if (sys.intruder.present) intruder_pairs<Friction>(sys, nl, total);
+  if (sys.intruder.present) intruder_pairs<Friction, Guard>(sys, nl, total);
   return total;
 }
 
-template ForceTally compute_forces<true>(System&, const NeighbourList&, ForceBuffers&, int);
-template ForceTally compute_forces<false>(System&, const NeighbourList&, ForceBuffers&, int);
+template ForceTally compute_forces<true, false>(System&, const NeighbourList&, ForceBuffers&, int);
+template ForceTally compute_forces<false, false>(System&, const NeighbourList&, ForceBuffers&, int);
+template ForceTally compute_forces<true, true>(System&, const NeighbourList&, ForceBuffers&, int);
+template ForceTally compute_forces<false, true>(System&, const NeighbourList&, ForceBuffers&, int);
 
-ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads) {
+ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
+                          bool guard) {
   const bool friction = sys.grain_law.mu > 0.0 || (sys.intruder.present && sys.intruder_law.mu > 0.0);
-  return friction ? compute_forces<true>(sys, nl, buf, threads)
-                  : compute_forces<false>(sys, nl, buf, threads);
+  if (guard)
+    return friction ? compute_forces<true, true>(sys, nl, buf, threads)
+                    : compute_forces<false, true>(sys, nl, buf, threads);
+  return friction ? compute_forces<true, false>(sys, nl, buf, threads)
+                  : compute_forces<false, false>(sys, nl, buf, threads);
 }
 
 double potential_energy(const System& sys, const NeighbourList& nl, int threads) {

@@ -5,16 +5,19 @@
 namespace imd {
 
 template <bool Rotation>
-void half_kick(System& sys, double dt, int threads) {
+double half_kick(System& sys, double dt, int threads) {
   Grains& g = sys.grains;
   const std::size_t n = g.size();
   const double a = 0.5 * dt / g.mass;
   const double b = 0.5 * dt / g.inertia;
-#pragma omp parallel for simd num_threads(threads) schedule(static)
+  double vmax2 = 0.0;
+#pragma omp parallel for simd num_threads(threads) schedule(static) reduction(max : vmax2)
   for (std::size_t i = 0; i < n; ++i) {
     g.vx[i] += a * g.fx[i];
     g.vy[i] += a * g.fy[i];
     g.vz[i] += a * g.fz[i];
+    const double v2 = g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i];
+    vmax2 = v2 > vmax2 ? v2 : vmax2;
     if constexpr (Rotation) {
       g.wx[i] += b * g.tx[i];
       g.wy[i] += b * g.ty[i];
@@ -28,10 +31,11 @@ void half_kick(System& sys, double dt, int threads) {
       if constexpr (Rotation) in.w[c] += 0.5 * dt / in.inertia * in.t[c];
     }
   }
+  return vmax2;
 }
 
-template void half_kick<true>(System&, double, int);
-template void half_kick<false>(System&, double, int);
+template double half_kick<true>(System&, double, int);
+template double half_kick<false>(System&, double, int);
 
 double drift(System& sys, double dt, int threads) {
   Grains& g = sys.grains;

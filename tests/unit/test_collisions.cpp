@@ -372,7 +372,10 @@ Thrown throw_at(double k, double u, double d0, int threads = 0) {
   a.x = {kCentre - 0.5 * d0, kCentre, kCentre};
   b.x = {kCentre + 0.5 * d0, kCentre, kCentre};
   a.v = {u, 0.0, 0.0};  // b at rest
-  Simulation sim(two_body(k, 0.0, a, b), quiet(kDt, threads));
+  // The last line of defence alone: the adaptive guard would sub-step this impact instead.
+  imd::StepParams params = quiet(kDt, threads);
+  params.guard = imd::Guard::None;
+  Simulation sim(two_body(k, 0.0, a, b), params);
   Thrown t;
   try {
     collide(sim, law, 2000);
@@ -408,11 +411,13 @@ void check_guard(double k, double u, double d0) {
   const ContactLaw law = k > 0.0 ? ContactLaw{}.scaled(k) : ContactLaw{};
   const Thrown t = throw_at(k, u, d0);
   ASSERT_TRUE(t.threw) << "no SimulationError for an impact at " << u;
-  EXPECT_EQ(t.step, crossing_step(d0, law.core, u));
+  // The throw comes inside the failing step: sim.step() counts the steps completed before it,
+  // the message names the failing step itself.
+  EXPECT_EQ(t.step + 1, crossing_step(d0, law.core, u));
   EXPECT_LT(t.distance, law.core);
   // The message describes the failing step's state (left in place for diagnosis); numbers are
   // printed to 6 significant digits, so they match to 1e-5 relative.
-  EXPECT_EQ(number_after(t.message, "step"), static_cast<double>(t.step)) << t.message;
+  EXPECT_EQ(number_after(t.message, "step"), static_cast<double>(t.step + 1)) << t.message;
   EXPECT_NEAR(number_after(t.message, "distance"), t.distance, 1e-5 * t.distance) << t.message;
   EXPECT_NEAR(number_after(t.message, "relative speed"), t.speed, 1e-5 * t.speed) << t.message;
   std::smatch m;

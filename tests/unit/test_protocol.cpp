@@ -3,6 +3,7 @@
 // an amorphous structure; the fluid/glassy verdict comes from the elastic-phase msd.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "intrudermd/observables.hpp"
@@ -41,8 +42,12 @@ TEST_P(Prepared, OverlapFreeMaxwellianAmorphous) {
   EXPECT_LT(rep.ks, 1.95 / std::sqrt(3.0 * n)) << "KS = " << rep.ks;
   // Equal speeds at t = -50 relaxed: the speed distribution is no longer a delta.
   EXPECT_GT(rep.temperature, 0.0);
-  // Amorphous: Q6 of a liquid is ~1/sqrt(bonds) (a few hundredths here), a crystal >= 0.35.
-  EXPECT_LT(rep.q6, 0.1);
+  // Amorphous: a crystal has Q6 >= 0.35 (sc) to 0.57 (fcc), a dense liquid a few hundredths
+  // (measured 0.03-0.06 here: its bonds are correlated, so above the 1/sqrt(N_b) of independent
+  // bonds); with few bonds (phi = 0.1) chance alone reaches 1.92/sqrt(N_b) with probability 1e-6.
+  const BondOrder b = bond_order(sys, 1.3);
+  EXPECT_DOUBLE_EQ(b.q6, rep.q6);
+  EXPECT_LT(rep.q6, std::max(0.1, 1.92 / std::sqrt(static_cast<double>(b.bonds))));
   // Crystallites (ten Wolde criterion): none below freezing. At 0.465 the soft shell puts the
   // effective hard-sphere fraction near 0.57 (above melting, 0.545): crystallites begin to
   // nucleate during the 50 time units (measured: 8% solid-like grains); the state must still be
