@@ -158,7 +158,11 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
     if (!opt.force) throw InputError(opt.out + ": output directory exists; choose another --out or pass --force");
     fs::remove_all(opt.out);
   }
-  fs::create_directories(opt.out);
+  try {
+    fs::create_directories(opt.out);
+  } catch (const fs::filesystem_error& e) {
+    throw InputError(opt.out + ": cannot create the output directory (" + e.code().message() + ")");
+  }
   {
     std::FILE* probe = std::fopen((fs::path(opt.out) / "scene.toml").c_str(), "w");
     if (!probe) throw InputError(opt.out + ": output directory is not writable");

@@ -28,6 +28,7 @@ expect "unknown option --sedes" "$bin" run --sedes 3
 expect "--seeds 0: expected an integer" "$bin" run --seeds 0
 mkdir existing
 expect "output directory exists" "$bin" run --out existing --set run.duration=0.01 --set run.steady_start=0
+expect "cannot create the output directory" "$bin" run --out /proc/imd_out --set run.duration=0.01 --set run.steady_start=0
 expect "unknown command" "$bin" walk
 for d in o1 o2 o3 o4 o5 o6; do
   if [ -e "$d" ]; then echo "FAIL: bad input left output directory $d"; fails=$((fails+1)); fi
