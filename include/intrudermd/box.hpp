@@ -19,6 +19,17 @@ struct Box {
     return d;
   }
 
+  // Half lengths precomputed for the hot loops (min_image above recomputes them every call).
+  struct Image {
+    double L[3], h[3];
+    double operator()(double d, int a) const {
+      if (d > h[a]) return d - L[a];
+      if (d < -h[a]) return d + L[a];
+      return d;
+    }
+  };
+  Image image() const { return {{L[0], L[1], L[2]}, {0.5 * L[0], 0.5 * L[1], 0.5 * L[2]}}; }
+
   // Wraps x into [0, L) and returns the number of box lengths crossed (for unwrapping).
   int wrap(double& x, int a) const {
     int n = 0;

@@ -31,7 +31,7 @@ void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* 
                 double* __restrict fy, double* __restrict fz, double* __restrict tx,
                 double* __restrict ty, double* __restrict tz, ForceTally& tally) {
   const Grains& g = sys.grains;
-  const Box& box = sys.box;
+  const Box::Image box = sys.box.image();
   const ContactLaw law = sys.grain_law;
   const double shell2 = law.shell2(), core2 = law.core2();
   const double* __restrict x = g.x.data();
@@ -55,9 +55,9 @@ void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* 
     double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
     for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
       const std::uint32_t j = list[k];
-      const double dx = box.min_image(xi - x[j], 0);
-      const double dy = box.min_image(yi - y[j], 1);
-      const double dz = box.min_image(zi - z[j], 2);
+      const double dx = box(xi - x[j], 0);
+      const double dy = box(yi - y[j], 1);
+      const double dz = box(zi - z[j], 2);
       const double r2 = dx * dx + dy * dy + dz * dz;
       if (r2 >= shell2) continue;
       if (r2 <= core2) [[unlikely]] {

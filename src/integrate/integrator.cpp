@@ -10,18 +10,30 @@ double half_kick(System& sys, double dt, int threads) {
   const std::size_t n = g.size();
   const double a = 0.5 * dt / g.mass;
   const double b = 0.5 * dt / g.inertia;
+  double* __restrict vx = g.vx.data();
+  double* __restrict vy = g.vy.data();
+  double* __restrict vz = g.vz.data();
+  double* __restrict wx = g.wx.data();
+  double* __restrict wy = g.wy.data();
+  double* __restrict wz = g.wz.data();
+  const double* __restrict fx = g.fx.data();
+  const double* __restrict fy = g.fy.data();
+  const double* __restrict fz = g.fz.data();
+  const double* __restrict tx = g.tx.data();
+  const double* __restrict ty = g.ty.data();
+  const double* __restrict tz = g.tz.data();
   double vmax2 = 0.0;
 #pragma omp parallel for simd num_threads(threads) schedule(static) reduction(max : vmax2)
   for (std::size_t i = 0; i < n; ++i) {
-    g.vx[i] += a * g.fx[i];
-    g.vy[i] += a * g.fy[i];
-    g.vz[i] += a * g.fz[i];
-    const double v2 = g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i];
+    vx[i] += a * fx[i];
+    vy[i] += a * fy[i];
+    vz[i] += a * fz[i];
+    const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
     vmax2 = v2 > vmax2 ? v2 : vmax2;
     if constexpr (Rotation) {
-      g.wx[i] += b * g.tx[i];
-      g.wy[i] += b * g.ty[i];
-      g.wz[i] += b * g.tz[i];
+      wx[i] += b * tx[i];
+      wy[i] += b * ty[i];
+      wz[i] += b * tz[i];
     }
   }
   Intruder& in = sys.intruder;

@@ -16,7 +16,7 @@ namespace {
 // Grain-grain half list: for each i, the j > i within range, from the stencil around i's cell.
 void build_half_list(const System& sys, NeighbourList& nl, double range, int threads) {
   const Grains& g = sys.grains;
-  const Box& box = sys.box;
+  const Box::Image box = sys.box.image();
   const CellGrid& cg = nl.cells;
   const std::size_t n = g.size();
   const double rc2 = range * range;
@@ -39,9 +39,9 @@ void build_half_list(const System& sys, NeighbourList& nl, double range, int thr
         for (std::uint32_t k = cg.start[cc]; k < cg.start[cc + 1]; ++k) {
           const std::uint32_t j = cg.order[k];
           if (j <= i) continue;
-          const double dx = box.min_image(xi - g.x[j], 0);
-          const double dy = box.min_image(yi - g.y[j], 1);
-          const double dz = box.min_image(zi - g.z[j], 2);
+          const double dx = box(xi - g.x[j], 0);
+          const double dy = box(yi - g.y[j], 1);
+          const double dz = box(zi - g.z[j], 2);
           if (dx * dx + dy * dy + dz * dz < rc2) out.push_back(j);
         }
       }
@@ -124,6 +124,7 @@ void NeighbourList::build(System& sys, int threads) {
 
 bool NeighbourList::needs_rebuild(const System& sys, int threads) const {
   const Grains& g = sys.grains;
+  const Box::Image box = sys.box.image();
   const std::size_t n = g.size();
   constexpr int pad = 8;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
@@ -135,9 +136,9 @@ bool NeighbourList::needs_rebuild(const System& sys, int threads) const {
     double m2 = 0.0;
     std::size_t first_bad = n;
     for (std::size_t i = r.begin; i < r.end; ++i) {
-      const double dx = sys.box.min_image(g.x[i] - x0[i], 0);
-      const double dy = sys.box.min_image(g.y[i] - y0[i], 1);
-      const double dz = sys.box.min_image(g.z[i] - z0[i], 2);
+      const double dx = box(g.x[i] - x0[i], 0);
+      const double dy = box(g.y[i] - y0[i], 1);
+      const double dz = box(g.z[i] - z0[i], 2);
       const double d2 = dx * dx + dy * dy + dz * dz;
       if (!(d2 < 1e300) && first_bad == n) first_bad = i;  // NaN or inf
       m2 = d2 > m2 ? d2 : m2;

@@ -1,0 +1,76 @@
+// The streaming kernels of the time step: imd::half_kick (with and without rotation),
+// imd::drift and the noise kick imd::apply_kick. Memory-bound loops over the grain arrays; their
+// cost per particle sets the floor under the whole step.
+#include "fixtures.hpp"
+#include "intrudermd/integrator.hpp"
+#include "intrudermd/noise.hpp"
+
+namespace imd::bench {
+
+namespace {
+
+System streaming_system(std::size_t n) {
+  System sys = full_model_system(n);
+  // Zero forces: repeated half kicks then leave the velocities alone (same arithmetic cost).
+  for (Array* a : {&sys.grains.fx, &sys.grains.fy, &sys.grains.fz, &sys.grains.tx, &sys.grains.ty,
+                   &sys.grains.tz})
+    std::fill(a->begin(), a->end(), 0.0);
+  sys.intruder.f = sys.intruder.t = Vec3{};
+  return sys;
+}
+
+template <bool Rotation>
+void half_kick_case(benchmark::State& state, std::size_t n, int threads) {
+  System sys = streaming_system(n);
+  const LoopClock clock;
+  for (auto _ : state) {
+    half_kick<Rotation>(sys, 0.0005, threads);
+    benchmark::ClobberMemory();
+  }
+  clock.report(state, "particle", static_cast<double>(n), threads);
+}
+
+void drift_case(benchmark::State& state, std::size_t n, int threads) {
+  System sys = streaming_system(n);
+  const LoopClock clock;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(drift(sys, 0.0005, threads));
+    benchmark::ClobberMemory();
+  }
+  clock.report(state, "particle", static_cast<double>(n), threads);
+}
+
+void kick_case(benchmark::State& state, std::size_t n, int threads) {
+  System sys = streaming_system(n);
+  const double amplitude = kick_amplitude(kXi, kNKick * 0.0005);
+  std::uint64_t k = 0;
+  const LoopClock clock;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(apply_kick(sys.grains, kSeed, ++k, amplitude, threads));
+    benchmark::ClobberMemory();
+  }
+  clock.report(state, "particle", static_cast<double>(n), threads);
+}
+
+void add(const std::string& name, void (*fn)(benchmark::State&, std::size_t, int), std::size_t n,
+         int t) {
+  benchmark::RegisterBenchmark(case_name(name, n, t).c_str(), fn, n, t)
+      ->MeasureProcessCPUTime()
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond)
+      ->MinTime(0.1);
+}
+
+}  // namespace
+
+void register_integrate_benchmarks() {
+  for (const std::size_t n : kGrainCounts)
+    for (const int t : kThreadCounts) {
+      add("half_kick/rotation", half_kick_case<true>, n, t);
+      add("half_kick/translation", half_kick_case<false>, n, t);
+      add("drift", drift_case, n, t);
+      add("noise_kick", kick_case, n, t);
+    }
+}
+
+}  // namespace imd::bench

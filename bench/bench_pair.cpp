@@ -1,0 +1,84 @@
+// The pair kernel: imd::compute_forces<Friction, Guard> on a fixed neighbour list (built once, skin
+// 0.3, storage sorted by cell), for the frictional kernel (forces + torques + dissipation) and
+// the frictionless one (forces only). Counters:
+//   ns_per_particle, ns_per_pair (pairs in the half list), ns_per_contact (pairs within the shell)
+//   pairs_per_particle (half list), contacts_per_particle (ForceTally::contacts / N).
+// "forces/friction_guard" adds the step guard's rates (compute_forces<true, true>).
+// "forces_unsorted" runs the same kernel with the grains stored in id order (spatially random),
+// which is what locality-sorting buys.
+#include "fixtures.hpp"
+#include "intrudermd/forces.hpp"
+
+namespace imd::bench {
+
+namespace {
+
+struct PairFixture {
+  System sys;
+  NeighbourList nl;
+};
+
+const PairFixture& pair_fixture(std::size_t n, bool sorted) {
+  static std::map<std::pair<std::size_t, bool>, std::unique_ptr<PairFixture>> cache;
+  auto& slot = cache[{n, sorted}];
+  if (!slot) {
+    slot = std::make_unique<PairFixture>();
+    slot->sys = sorted ? full_model_system(n) : unsorted(full_model_system(n));
+    slot->nl.skin = 0.3;
+    slot->nl.sort_every = sorted ? 1 : 0;
+    slot->nl.build(slot->sys, 2);
+  }
+  return *slot;
+}
+
+template <bool Friction, bool Guarded = false>
+void forces_case(benchmark::State& state, std::size_t n, int threads, bool sorted) {
+  const PairFixture& fx = pair_fixture(n, sorted);
+  System sys = fx.sys;  // the kernel writes forces: work on a private copy of the fixture
+  const NeighbourList& nl = fx.nl;
+  ForceBuffers buf;
+  ForceTally tally = compute_forces<Friction, Guarded>(sys, nl, buf, threads);  // warm the buffers
+  const LoopClock clock;
+  for (auto _ : state) {
+    tally = compute_forces<Friction, Guarded>(sys, nl, buf, threads);
+    benchmark::DoNotOptimize(tally);
+    benchmark::ClobberMemory();
+  }
+  const double pairs = static_cast<double>(nl.pair_count());
+  clock.report(state, "particle", static_cast<double>(n), threads);
+  state.counters["ns_per_pair"] = clock.ns_per(state, pairs);
+  state.counters["cpu_ns_per_pair"] =
+      1e9 * clock.cpu_seconds() / (static_cast<double>(state.iterations()) * pairs);
+  state.counters["ns_per_contact"] = clock.ns_per(state, static_cast<double>(tally.contacts));
+  state.counters["pairs_per_particle"] = pairs / n;
+  state.counters["contacts_per_particle"] = static_cast<double>(tally.contacts) / n;
+  state.counters["intruder_list"] = static_cast<double>(nl.intruder.size());
+  if (tally.overlap.found) state.SkipWithError("core overlap in the fixture");
+}
+
+void add(const std::string& name, void (*fn)(benchmark::State&, std::size_t, int, bool),
+         std::size_t n, int threads, bool sorted) {
+  benchmark::RegisterBenchmark(case_name(name, n, threads).c_str(), fn, n, threads, sorted)
+      ->MeasureProcessCPUTime()
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(0.3);
+}
+
+}  // namespace
+
+void register_pair_benchmarks() {
+  for (const std::size_t n : kGrainCounts)
+    for (const int t : kThreadCounts) {
+      add("forces/friction", forces_case<true>, n, t, true);
+      add("forces/frictionless", forces_case<false>, n, t, true);
+    }
+  // The step guard's extra work in the kernel (closing rates and stiffnesses), one thread.
+  for (const std::size_t n : kGrainCounts)
+    add("forces/friction_guard", forces_case<true, true>, n, 1, true);
+  // Locality: the frictional kernel on unsorted storage, middle density only.
+  for (const int t : kThreadCounts)
+    add("forces_unsorted/friction", forces_case<true>, kGrainCounts[1], t, false);
+}
+
+}  // namespace imd::bench

@@ -1,0 +1,102 @@
+// The whole time step: imd::Simulation::advance for
+//   full:    mu = 0.1, xi = 1, n_kick = 200, F = 100 on the intruder (Maxwellian spins drawn at
+//            the fluid's temperature, as at t = 0 of the protocol);
+//   elastic: mu = 0, xi = 0, F = 0 (the preparation stage).
+// One iteration is one kick period (200 steps). Every call (Google Benchmark's iteration-count
+// trials and each repetition) starts afresh from the same prepared t = 0 state, so repetitions
+// and thread counts time the same trajectory: the first t_run time units after t = 0 (friction
+// just switched on, the intruder accelerating), not the heated steady state. Counters:
+//   ns_per_particle_step (N = grains), builds_per_1000_steps, dangerous_builds,
+//   frac_force / frac_neighbour / frac_integrate / frac_noise (the engine's phase timers, as a
+//   fraction of the loop's wall time; the neighbour phase is needs_rebuild + build),
+//   extra_substeps_per_1000_steps (the step guard's sub-steps beyond one per base step),
+//   t_run (time since t = 0 at the end of the call).
+// "step/..." use the engine's default guard (Guard::Adapt); "step_unguarded" is Guard::None.
+// "step_skin" repeats the full model at one thread for other neighbour skins (default 0.3).
+#include "fixtures.hpp"
+#include "intrudermd/errors.hpp"
+#include "intrudermd/timers.hpp"
+
+namespace imd::bench {
+
+namespace {
+
+inline constexpr std::int64_t kStepsPerIteration = 200;
+
+void step_case(benchmark::State& state, std::size_t n, int threads, bool full, double skin,
+               Guard guard) {
+  StepParams p;
+  p.guard = guard;
+  p.skin = skin;
+  p.threads = threads;
+  p.seed = kSeed;
+  p.xi = full ? kXi : 0.0;
+  p.n_kick = kNKick;
+  Simulation sim(full ? full_model_system(n) : prepared(n).fluid, p);
+  const std::int64_t builds0 = sim.neighbours().builds;
+  const std::int64_t dangerous0 = sim.neighbours().dangerous;
+  const PhaseTimers timers0 = sim.timers();
+  const GuardStats guard0 = sim.guard_stats();
+  const LoopClock clock;
+  try {
+    for (auto _ : state) sim.advance(kStepsPerIteration);
+  } catch (const SimulationError& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const double wall = clock.wall_seconds();
+  const double steps = static_cast<double>(state.iterations() * kStepsPerIteration);
+  clock.report(state, "particle_step", kStepsPerIteration * static_cast<double>(n), threads);
+  state.counters["builds_per_1000_steps"] =
+      1000.0 * static_cast<double>(sim.neighbours().builds - builds0) / steps;
+  state.counters["dangerous_builds"] = static_cast<double>(sim.neighbours().dangerous - dangerous0);
+  const char* names[] = {"frac_force", "frac_neighbour", "frac_integrate", "frac_noise"};
+  for (int ph = 0; ph < 4; ++ph)
+    state.counters[names[ph]] = (sim.timers().seconds[ph] - timers0.seconds[ph]) / wall;
+  state.counters["extra_substeps_per_1000_steps"] =
+      1000.0 * static_cast<double>(sim.guard_stats().substeps - guard0.substeps) / steps;
+  state.counters["t_run"] = sim.time();
+  state.counters["T_grains"] = grain_temperature(sim.system()).translational;
+  state.counters["V_intruder"] = intruder_relative_velocity(sim.system())[0];
+  state.counters["pairs_per_particle"] =
+      static_cast<double>(sim.neighbours().pair_count()) / static_cast<double>(n);
+  state.counters["contacts_per_particle"] =
+      static_cast<double>(sim.last_tally().contacts) / static_cast<double>(n);
+}
+
+}  // namespace
+
+void register_step_benchmarks() {
+  for (const bool full : {true, false})
+    for (const std::size_t n : kGrainCounts)
+      for (const int t : kThreadCounts)
+        benchmark::RegisterBenchmark(case_name(full ? "step/full" : "step/elastic", n, t).c_str(),
+                                     step_case, n, t, full, 0.3, Guard::Adapt)
+            ->MeasureProcessCPUTime()
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond)
+            ->MinTime(0.5);
+  // What the step guard costs: the full model at one thread with Guard::None.
+  for (const std::size_t n : kGrainCounts)
+    benchmark::RegisterBenchmark(case_name("step_unguarded/full", n, 1).c_str(), step_case, n, 1,
+                                 true, 0.3, Guard::None)
+        ->MeasureProcessCPUTime()
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(0.5);
+  // The skin trades list length (force cost) against build frequency: the full model, one thread.
+  for (const std::size_t n : kGrainCounts)
+    for (const double skin : {0.15, 0.2, 0.4, 0.5}) {
+      char tag[32];
+      std::snprintf(tag, sizeof tag, "step_skin/full/skin:%.2f", skin);
+      benchmark::RegisterBenchmark(case_name(tag, n, 1).c_str(), step_case, n, 1, true, skin,
+                                   Guard::Adapt)
+          ->MeasureProcessCPUTime()
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(0.5)
+          ->Repetitions(3);
+    }
+}
+
+}  // namespace imd::bench
