@@ -6,7 +6,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
               -DINTRUDERMD_OPTFLAGS="$(OPTFLAGS)" -DINTRUDERMD_ARCHFLAGS="$(ARCHFLAGS)"
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps configure build test validate run bench asan tsan clean
+.PHONY: all deps configure build test validate run bench bench-lammps asan tsan clean
 
 all: build
 
@@ -35,17 +35,22 @@ bench: build
 	    --benchmark_report_aggregates_only=true --benchmark_out=$(BUILD)/bench.json \
 	    --benchmark_out_format=json
 
+# IntruderMD against LAMMPS on the same system (installs Debian's lammps and openmpi as root);
+# about 15 minutes on 2 cores, table in bench/RESULTS_lammps.md.
+bench-lammps: build
+	@INTRUDERMD=$(BUILD)/intrudermd bash bench/vs_lammps.sh
+
 # Sanitizer builds run the unit tests (OpenMP runtime noise is suppressed for tsan).
 asan: deps
 	@cmake -S . -B build-asan $(CMAKE_ARGS) -DCMAKE_BUILD_TYPE=Debug -DINTRUDERMD_SANITIZE=address,undefined > /dev/null
 	@cmake --build build-asan -j $(JOBS)
-	@cd build-asan && ctest --output-on-failure -LE "validation|nosan"
+	@cd build-asan && ctest --output-on-failure -LE "validation|heavy"
 
 tsan: deps
 	@cmake -S . -B build-tsan $(CMAKE_ARGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINTRUDERMD_SANITIZE=thread > /dev/null
 	@cmake --build build-tsan -j $(JOBS)
 	@cd build-tsan && TSAN_OPTIONS="suppressions=$(CURDIR)/tools/tsan.supp" OMP_NUM_THREADS=2 \
-	    ctest --output-on-failure -LE "validation|nosan"
+	    ctest --output-on-failure -LE "validation|heavy"
 
 clean:
 	rm -rf $(BUILD) build-asan build-tsan
