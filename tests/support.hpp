@@ -1,7 +1,16 @@
 #pragma once
 // Small builders shared by the tests.
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "intrudermd/preparation.hpp"
 #include "intrudermd/system.hpp"
@@ -34,6 +43,35 @@ inline System random_fluid(double phi, Vec3 L, double mu, std::uint32_t seed, do
   place_random(s, grains_for(phi, L, k), seed);
   assign_equal_speeds(s, speed, seed);
   return s;
+}
+
+// A random permutation of 0..n-1 from a fixed state (splitmix64 + Fisher-Yates), for shuffling
+// storage order.
+inline std::vector<std::uint32_t> random_permutation(std::size_t n, std::uint64_t state) {
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  auto next = [&]() {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  };
+  for (std::size_t i = n - 1; i > 0; --i) std::swap(order[i], order[next() % (i + 1)]);
+  return order;
+}
+
+// A scratch directory for this test process (under the system's temporary directory).
+inline std::filesystem::path scratch_dir(const std::string& tag) {
+  const auto d = std::filesystem::temp_directory_path() / ("imd_" + tag + "_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 }  // namespace imd::test

@@ -49,18 +49,7 @@ StepParams scene_params(int threads, int sort_every = 1) {
   return p;
 }
 
-std::vector<std::uint32_t> random_permutation(std::size_t n, std::uint64_t state) {
-  std::vector<std::uint32_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
-  auto next = [&]() {  // splitmix64
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  };
-  for (std::size_t i = n - 1; i > 0; --i) std::swap(order[i], order[next() % (i + 1)]);
-  return order;
-}
+using imd::test::random_permutation;
 
 // The state by particle id: for each grain x, y, z, vx, vy, vz, wx, wy, wz and image counts.
 struct Snapshot {

@@ -10,6 +10,7 @@
 
 #include "intrudermd/ensemble.hpp"
 #include "intrudermd/errors.hpp"
+#include "support.hpp"
 #include "intrudermd/protocol.hpp"
 
 using namespace imd;
@@ -17,11 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch() {
-  const fs::path d = fs::temp_directory_path() / ("imd_ens_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path scratch() { return test::scratch_dir("ens"); }
 
 Scene tiny() {
   Scene s = parse_scene(R"(
@@ -47,12 +44,7 @@ count = 2
   return s;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 EnsembleOptions options(const fs::path& out, const fs::path& cache) {
   EnsembleOptions o;

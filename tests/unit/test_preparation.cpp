@@ -36,18 +36,7 @@ constexpr double kUnit = 0.5 * std::numeric_limits<double>::epsilon();
 
 bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
-std::vector<std::uint32_t> random_permutation(std::size_t n, std::uint64_t state) {
-  std::vector<std::uint32_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
-  auto next = [&]() {  // splitmix64
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  };
-  for (std::size_t i = n - 1; i > 0; --i) std::swap(order[i], order[next() % (i + 1)]);
-  return order;
-}
+using imd::test::random_permutation;
 
 double min_image_distance(const imd::Box& box, const Vec3& a, const Vec3& b) {
   const double dx = box.min_image(a[0] - b[0], 0), dy = box.min_image(a[1] - b[1], 1),

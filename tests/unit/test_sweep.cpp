@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "intrudermd/errors.hpp"
+#include "support.hpp"
 #include "intrudermd/sweep.hpp"
 
 using namespace imd;
@@ -16,18 +17,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch() {
-  const fs::path d = fs::temp_directory_path() / ("imd_sweep_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path scratch() { return test::scratch_dir("sweep"); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 fs::path write_files(const fs::path& d, const std::string& vary) {
   std::ofstream(d / "tiny.toml") << R"(
