@@ -20,6 +20,8 @@ Vec3 total_momentum(const System& sys);
 // Orbital (about the origin, from unwrapped positions) plus spin angular momentum.
 Vec3 total_angular_momentum(const System& sys);
 Vec3 grain_com_velocity(const System& sys);
+// Centre of mass of the grains from unwrapped positions (continuous in time).
+Vec3 grain_com_position(const System& sys);
 // Intruder velocity in the grains' centre-of-mass frame.
 Vec3 intruder_relative_velocity(const System& sys);
 

@@ -186,6 +186,10 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   const auto t0 = std::chrono::steady_clock::now();
   Simulation sim(std::move(sys), step_params(s, r.seed, out.threads, true));
   const System& st = sim.system();
+  // Transverse displacement in the grains' centre-of-mass frame: the kicks make the grains' total
+  // momentum random-walk, and the whole packing (intruder with it) drifts sideways; measured in
+  // the lab frame that drift grows as t^(3/2) and swamps the intruder's own diffusion.
+  const Vec3 com0 = grain_com_position(st);
   const Vec3 start = st.intruder.present ? st.intruder.unwrapped(st.box.L) : Vec3{};
 
   char name[64];
@@ -194,7 +198,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   std::FILE* csv = std::fopen((stem + ".csv").c_str(), "w");
   if (!csv) throw InputError(stem + ".csv: cannot write");
   std::fprintf(csv,
-               "# seed %u of scene %s; V = intruder velocity in the grains' centre-of-mass frame; "
+               "# seed %u of scene %s; V, dy, dz: intruder velocity and displacement relative to the grains' centre of mass; "
                "units: length R1, mass m, energy u = V0/10 (= kB T), time sqrt(m R1^2/u)\n"
                "t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual\n",
                r.seed, s.name.c_str());
@@ -213,7 +217,9 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
       const Vec3 v = intruder_relative_velocity(y);
       const Vec3 p = y.intruder.unwrapped(y.box.L);
       row.vx = v[0], row.vy = v[1], row.vz = v[2];
-      row.dy = p[1] - start[1], row.dz = p[2] - start[2];
+      const Vec3 com = grain_com_position(y);
+      row.dy = (p[1] - start[1]) - (com[1] - com0[1]);
+      row.dz = (p[2] - start[2]) - (com[2] - com0[2]);
     }
     const GrainTemperature T = grain_temperature(y);
     row.T_trans = T.translational, row.T_rot = T.rotational;

@@ -7,9 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "intrudermd/analysis.hpp"
 #include "intrudermd/ensemble.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/scene.hpp"
+#include "intrudermd/sweep.hpp"
 
 namespace imd {
 
@@ -20,6 +22,13 @@ constexpr const char* kUsage = R"(usage:
   intrudermd scene [SCENE.toml] [--set section.key=value]...
                                           print the resolved scene (every key, defaults filled in)
   intrudermd keys                         print the table of scene keys (Markdown)
+  intrudermd sweep SWEEP.toml [--threads T] [--jobs J] [--cache DIR] [--out DIR] [--quiet]
+                                          run every incomplete point of a sweep as an ensemble
+  intrudermd analyze RUN_DIR... [--out FILE] [--phi-j X]
+                                          fit V_s(F) (exponents, crossover, mobility), steady-state
+                                          start and time-averaged V per run; Markdown on stdout,
+                                          JSON in FILE (default analysis.json); X: the fixed phi_J
+                                          of the 1/mu_m divergence fit (default 0.48)
   intrudermd --version
 
 run options:
@@ -80,6 +89,31 @@ Args parse(int argc, char** argv) {
   return a;
 }
 
+int analyze_command(const std::vector<std::string>& v) {
+  analysis::AnalyzeOptions o;
+  std::vector<std::string> dirs;
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    const std::string& f = v[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= v.size()) throw InputError(f + " needs a value");
+      return v[++i];
+    };
+    if (f == "--out") o.out = value();
+    else if (f == "--phi-j") {
+      const std::string x = value();
+      char* end = nullptr;
+      o.phi_J = std::strtod(x.c_str(), &end);
+      if (x.empty() || *end != '\0' || !(o.phi_J > 0.0 && o.phi_J < 1.0))
+        throw InputError("--phi-j " + x + ": expected a number in (0, 1)");
+    } else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
+    else dirs.push_back(f);
+  }
+  if (dirs.empty()) throw InputError(std::string("analyze: no run directories given\n") + kUsage);
+  analysis::analyze(dirs, o, stdout);
+  std::fprintf(stderr, "[intrudermd] analysis of %zu runs -> %s\n", dirs.size(), o.out.c_str());
+  return 0;
+}
+
 Scene resolve(const Args& a) {
   Scene s = a.scene_file.empty() ? default_scene() : load_scene(a.scene_file);
   for (const auto& set : a.sets) apply_override(s, set);
@@ -99,6 +133,8 @@ int app_main(int argc, char** argv) {
     std::printf("intrudermd %s (g++ %s, %s)\n", INTRUDERMD_GIT, __VERSION__, INTRUDERMD_CXX_FLAGS);
     return 0;
   }
+  if (argc > 1 && std::string(argv[1]) == "analyze")
+    return analyze_command(std::vector<std::string>(argv + 1, argv + argc));
   const Args a = parse(argc, argv);
   if (a.command == "keys") {
     std::printf("%s", key_table_markdown().c_str());
@@ -123,6 +159,22 @@ int app_main(int argc, char** argv) {
                 r.vs, r.vs_se, r.seeds, r.T_s, r.T_s_se, r.a2);
     std::printf("wall %.1f s, %.3g ns per particle-step per core; outputs in %s/\n", r.wall,
                 r.ns_per_particle_step, opt.out.c_str());
+    return 0;
+  }
+  if (a.command == "sweep") {
+    // The positional argument is the sweep file; --threads, --jobs, --cache, --out, --quiet apply.
+    if (a.scene_file.empty()) throw InputError(std::string("sweep: no sweep file given\n") + kUsage);
+    if (!a.sets.empty() || a.seeds > 0 || !a.opt.init.empty() || a.opt.force)
+      throw InputError("sweep: --set, --seeds, --init and --force belong in the sweep file ([set]) or to run");
+    const Sweep sw = load_sweep(a.scene_file);
+    SweepOptions o;
+    o.out = a.opt.out;
+    o.ensemble = a.opt;
+    std::string cmd;
+    for (int i = 0; i < argc; ++i) cmd += (i ? " " : "") + std::string(argv[i]);
+    const int ran = run_sweep(sw, o, cmd);
+    std::printf("sweep %s: %zu points, %d run now; outputs in %s/\n", sw.name.c_str(), sw.points.size(),
+                ran, (o.out.empty() ? "runs/" + sw.name : o.out).c_str());
     return 0;
   }
   throw InputError("unknown command '" + a.command + "'\n" + kUsage);

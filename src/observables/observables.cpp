@@ -93,6 +93,20 @@ Vec3 grain_com_velocity(const System& sys) {
   return v;
 }
 
+Vec3 grain_com_position(const System& sys) {
+  const Grains& g = sys.grains;
+  const auto& L = sys.box.L;
+  Vec3 c{};
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    c[0] += g.x[i] + g.ix[i] * L[0];
+    c[1] += g.y[i] + g.iy[i] * L[1];
+    c[2] += g.z[i] + g.iz[i] * L[2];
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(1, g.size()));
+  for (double& v : c) v /= n;
+  return c;
+}
+
 Vec3 intruder_relative_velocity(const System& sys) {
   const Vec3 c = grain_com_velocity(sys);
   const Vec3& v = sys.intruder.v;

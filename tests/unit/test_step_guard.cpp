@@ -108,7 +108,9 @@ TEST_P(FastImpact, CheckingGuardIsRightOrStops) {
   const double e = std::sqrt((1.0 - mu) / (1.0 + mu));
   for (int m = 0; m < 8; ++m) {
     const Impact c = head_on(k, mu, u, m / 8.0, Guard::Check);
-    if (!c.threw) EXPECT_NEAR(c.out_speed / (e * u), 1.0, 0.01) << "silent error at u " << u;
+    if (!c.threw) {
+      EXPECT_NEAR(c.out_speed / (e * u), 1.0, 0.01) << "silent error at u " << u;
+    }
   }
 }
 

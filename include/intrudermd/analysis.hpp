@@ -1,0 +1,209 @@
+#pragma once
+// Analysis of run outputs: fits with standard errors and confidence intervals (GSL), steady-state
+// detection with block-averaged errors, local exponents of d_rms(t), and the `analyze` command.
+//
+// Conventions. Every Estimate carries value, standard error and a two-sided confidence interval
+// at FitOptions::level (default 95%). Weighted fits take per-point standard errors `se`; with
+// absolute_sigma (the default) they are taken as the true errors (covariance (J^T W J)^-1, normal
+// quantiles); otherwise the covariance is scaled by chi2/dof and Student-t quantiles are used.
+// An empty `se` means unit weights and forces the scaled mode. Intervals of positive scale
+// parameters (F_cross, V_cross, C) are computed on their logarithm, so they stay positive.
+#include <cstddef>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace imd::analysis {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Estimate {
+  double value = kNaN, se = kNaN, lo = kNaN, hi = kNaN;
+  bool contains(double v) const { return lo <= v && v <= hi; }
+};
+
+struct FitQuality {
+  double chi2 = kNaN;
+  int dof = 0;
+  double p_value = kNaN;  // P(chi2_dof >= chi2); meaningful with absolute errors
+};
+
+struct FitOptions {
+  double level = 0.95;
+  bool absolute_sigma = true;
+};
+
+// --- straight line y = a + b x and weighted mean (closed forms) ----------------------------------
+struct LineFit {
+  bool ok = false;
+  Estimate intercept, slope;
+  FitQuality q;
+};
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& se,
+                 const FitOptions& o = {});
+// Weighted mean; q.p_value tests the hypothesis that all points share one value.
+struct MeanFit {
+  bool ok = false;
+  Estimate mean;
+  FitQuality q;
+};
+MeanFit weighted_mean(const std::vector<double>& y, const std::vector<double>& se, const FitOptions& o = {});
+
+// --- power law y = A x^beta (weighted nonlinear least squares; x > 0, y > 0 for the start) ----
+struct PowerLawFit {
+  bool ok = false;
+  Estimate A, beta;
+  FitQuality q;
+};
+PowerLawFit fit_power_law(const std::vector<double>& x, const std::vector<double>& y,
+                          const std::vector<double>& se, const FitOptions& o = {});
+
+// --- two-regime V_s(F): smooth crossover between two power laws --------------------------------
+//   V = Vc [ (F/Fc)^(-s a1) + (F/Fc)^(-s a2) ]^(-1/s),   a1 > a2,
+// V -> Vc (F/Fc)^a1 for F << Fc and Vc (F/Fc)^a2 for F >> Fc: the asymptotes meet at (Fc, Vc).
+// The sharpness s is fixed (default 2). With fix_exponents, a1, a2 are held at small_exp,
+// large_exp (1, 1/2: Stokes and the paper's F^(1/2)) and only Fc, Vc are fitted.
+double crossover_model(double F, double Fc, double Vc, double a1, double a2, double s);
+struct CrossoverOptions : FitOptions {
+  double sharpness = 2.0;
+  bool fix_exponents = false;
+  double small_exp = 1.0, large_exp = 0.5;
+};
+struct CrossoverFit {
+  bool ok = false;
+  Estimate small_exponent, large_exponent, F_cross, V_cross;
+  double sharpness = kNaN;
+  // The asymptotes V ~ c1 F^a1 (small F) and V ~ c2 F^a2 (large F), c = Vc Fc^(-a), errors by
+  // the delta method. With a1 = 1 (fixed), c1 = 1/a of V = F/a is the mobility seen by the
+  // crossover form; with a2 = 1/2, c2 = b of V = b F^(1/2).
+  Estimate small_prefactor, large_prefactor;
+  bool cross_in_range = false;    // Fc inside [min F, max F] of the data
+  FitQuality q;
+};
+CrossoverFit fit_crossover(const std::vector<double>& F, const std::vector<double>& V,
+                           const std::vector<double>& se, const CrossoverOptions& o = {});
+
+// --- mobility mu_m = dV/dF at F -> 0 ------------------------------------------------------------
+// The linear regime is the largest set of smallest-F points (F > 0, sorted) consistent with
+// V = mu F: the through-origin weighted fit has chi2 p-value >= alpha and, with 3 or more points,
+// the log-log slope's CI contains 1. mu is the weighted through-origin fit over that set.
+struct MobilityOptions : FitOptions {
+  double alpha = 0.05;
+  std::size_t min_points = 2;
+};
+struct MobilityFit {
+  bool found = false;  // false: no set of min_points smallest-F points is linear (e.g. creep)
+  Estimate mu;
+  std::size_t n_linear = 0;
+  double F_max_linear = kNaN;
+  Estimate slope;  // log-log exponent over the linear set (3 or more points)
+  FitQuality q;
+};
+MobilityFit fit_mobility(const std::vector<double>& F, const std::vector<double>& V,
+                         const std::vector<double>& se, const MobilityOptions& o = {});
+
+// --- divergence 1/mu_m = C (phi_J - phi)^(-gamma) ---------------------------------------------
+// phi_J free (a grid over phi_J > max phi for the start, then nonlinear least squares) or fixed.
+struct DivergenceFit {
+  bool ok = false;
+  bool phi_J_fixed = false;
+  Estimate C, gamma, phi_J;  // phi_J: se 0 and a point interval when fixed
+  FitQuality q;
+};
+DivergenceFit fit_divergence(const std::vector<double>& phi, const std::vector<double>& inv_mu,
+                             const std::vector<double>& se, std::optional<double> phi_J_fixed = {},
+                             const FitOptions& o = {});
+
+// --- block averaging (Flyvbjerg-Petersen) --------------------------------------------------------
+// Blocks are halved repeatedly; the block size chosen is the smallest B = 2^k with
+// B^3 > 2 n (se_k/se_0)^4 (Lee et al. 2011, as pyblock); under 16 points, the naive error.
+struct BlockAverage {
+  double mean = kNaN, se = kNaN;
+  double se_naive = kNaN;
+  std::size_t n = 0, block_size = 1;
+  std::size_t blocks = 0;  // blocks at the chosen level: intervals use Student t with blocks - 1 dof
+  double tau_int = kNaN;  // integrated autocorrelation time in samples: (se/se_naive)^2 / 2
+};
+BlockAverage block_average(const std::vector<double>& x);
+
+// --- steady state of a series V(t) ---------------------------------------------------------------
+// Two rules in turn. (1) MSER (White 1997): the truncation d <= n/2 minimising the marginal
+// standard error sum_{i>=d} (V_i - mean_d)^2 / (n - d)^2 (catches short transients sample by
+// sample). (2) From there, candidate starts: d itself, then every 1/candidates of the span (in its
+// first max_start_frac). At a candidate the rest of the series is tested Geweke-style: mean of its
+// first `first_frac` against the mean of its last `last_frac`, both with block-averaged errors,
+// z = difference / combined error, rescaled so that z_crit applies although the errors come from
+// few blocks (Student t with min(blocks) - 1 dof). t_s is the earliest candidate with |z| < z_crit there and at
+// the next passes - 1 candidates (a slow drift moves t_s later or gives found = false). The time average over
+// [t_s, end] has a block-averaged error (autocorrelation included), its interval a Student t
+// quantile with blocks - 1 dof. Needs 32 samples or more.
+struct SteadyOptions {
+  std::size_t candidates = 40;
+  double max_start_frac = 0.75;
+  double first_frac = 0.2, last_frac = 0.5;
+  double z_crit = 1.96;
+  std::size_t passes = 1;  // successive candidates that must pass
+  double level = 0.95;
+};
+struct SteadyState {
+  bool found = false;
+  double t_start = kNaN;
+  std::size_t i_start = 0;
+  double z = kNaN;        // Geweke z at t_start (t-rescaled, compare with z_crit)
+  double t_mser = kNaN;   // the MSER truncation (t_start >= t_mser)
+  std::size_t i_mser = 0;
+  Estimate mean;          // time average over [t_start, end], block-averaged error
+  BlockAverage block;
+};
+SteadyState detect_steady_state(const std::vector<double>& t, const std::vector<double>& V,
+                                const SteadyOptions& o = {});
+
+// --- local exponent of d_rms(t) ------------------------------------------------------------------
+// Log-spaced windows (windows_per_decade) over t > 0 with d > 0; in each window of at least
+// min_points, the least-squares slope of log d on log t, with its standard error. t is the
+// geometric centre of the points used.
+struct LocalExponent {
+  double t = kNaN, exponent = kNaN, se = kNaN;
+  std::size_t n = 0;
+};
+std::vector<LocalExponent> local_exponents(const std::vector<double>& t, const std::vector<double>& d,
+                                           double windows_per_decade = 4, std::size_t min_points = 3);
+// The late-time exponent (log-log slope over t >= t_from; default: the last decade, or the last
+// half of the points if they span less) and its class: "trapped" (< 0.15), "subdiffusive"
+// (< 0.35), "diffusive" (<= 0.65), "superdiffusive" (above); "undetermined" without data.
+struct Motion {
+  Estimate exponent;
+  std::string label = "undetermined";
+};
+std::string classify_exponent(double exponent);
+Motion classify_transverse(const std::vector<double>& t, const std::vector<double>& d,
+                           std::optional<double> t_from = {}, double level = 0.95);
+
+// --- run directories and the `analyze` command ---------------------------------------------------
+struct RunData {
+  std::string dir;
+  double force = kNaN, phi = kNaN, k = kNaN, V_s = kNaN, V_s_se = kNaN;
+  double steady_from = kNaN, steady_to = kNaN;
+  std::size_t seeds = 0;
+  std::vector<double> t, V, V_se, d, d_se;  // ensemble.csv
+};
+// Reads DIR/summary.json and DIR/ensemble.csv; InputError naming the file on anything missing.
+RunData read_run(const std::string& dir);
+
+struct AnalyzeOptions {
+  std::string out = "analysis.json";
+  double phi_J = 0.48;  // the fixed phi_J of the divergence fit (MODEL.md)
+};
+// Per run: steady-state start, time-averaged V, transverse-motion class and the local exponents
+// of d_rms (JSON: [t, exponent, se] per log window, 4 per decade). Per group of runs at the
+// same (phi, k) with 3 or more forces: the crossover fit (free exponents, and exponents fixed at
+// 1 and 1/2), the mobility. Per k with 2 or more such groups: V_cross (exponents fixed) as a
+// weighted mean with a constancy test, F_cross against phi as a weighted line (the paper: V_cross
+// independent of phi, F_cross linear in phi). With 3 or more groups of one k having a mobility:
+// the divergence fit (phi_J free and fixed). Markdown to `md`, JSON to o.out. Returns the JSON text.
+std::string analyze(const std::vector<std::string>& dirs, const AnalyzeOptions& o = {},
+                    std::FILE* md = stdout);
+
+}  // namespace imd::analysis

@@ -1,0 +1,480 @@
+// Weighted fits with standard errors and confidence intervals: power law, crossover, mobility,
+// divergence. Nonlinear least squares by GSL's trust-region driver (Levenberg-Marquardt).
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_multifit_nlinear.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numeric>
+
+#include "intrudermd/analysis.hpp"
+#include "intrudermd/errors.hpp"
+
+namespace imd::analysis {
+
+namespace {
+
+using Model = std::function<double(double x, const std::vector<double>& p)>;
+
+struct Nls {
+  bool ok = false;
+  std::vector<double> p;
+  std::vector<double> cov;  // row-major, unscaled (J^T W J)^-1
+  double chi2 = kNaN;
+  int dof = 0;
+};
+
+struct NlsData {
+  const Model* f;
+  const std::vector<double>* x;
+  const std::vector<double>* y;
+  const std::vector<double>* sig;
+  std::vector<double> p;
+};
+
+int residuals(const gsl_vector* p, void* data, gsl_vector* r) {
+  auto* d = static_cast<NlsData*>(data);
+  for (std::size_t j = 0; j < d->p.size(); ++j) d->p[j] = gsl_vector_get(p, j);
+  for (std::size_t i = 0; i < d->x->size(); ++i) {
+    double m = (*d->f)((*d->x)[i], d->p);
+    if (!std::isfinite(m)) m = 1e100;  // outside the model's domain: a large, finite residual
+    gsl_vector_set(r, i, (m - (*d->y)[i]) / (*d->sig)[i]);
+  }
+  return GSL_SUCCESS;
+}
+
+Nls nls(const Model& f, const std::vector<double>& x, const std::vector<double>& y,
+        const std::vector<double>& sig, const std::vector<double>& p0) {
+  Nls out;
+  const std::size_t n = x.size(), np = p0.size();
+  if (n < np) return out;
+  gsl_set_error_handler_off();
+  NlsData data{&f, &x, &y, &sig, p0};
+  gsl_multifit_nlinear_fdf fdf;
+  fdf.f = residuals;
+  fdf.df = nullptr;  // finite-difference Jacobian
+  fdf.fvv = nullptr;
+  fdf.n = n;
+  fdf.p = np;
+  fdf.params = &data;
+  gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
+  gsl_multifit_nlinear_workspace* w =
+      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, n, np);
+  gsl_vector_const_view v0 = gsl_vector_const_view_array(p0.data(), np);
+  gsl_multifit_nlinear_init(&v0.vector, &fdf, w);
+  int info = 0;
+  const int status = gsl_multifit_nlinear_driver(500, 1e-12, 1e-12, 1e-12, nullptr, nullptr, &info, w);
+  gsl_matrix* cov = gsl_matrix_alloc(np, np);
+  gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 0.0, cov);
+  const gsl_vector* r = gsl_multifit_nlinear_residual(w);
+  double chi2 = 0.0;
+  gsl_blas_ddot(r, r, &chi2);
+  out.p.resize(np);
+  out.cov.resize(np * np);
+  for (std::size_t j = 0; j < np; ++j) {
+    out.p[j] = gsl_vector_get(gsl_multifit_nlinear_position(w), j);
+    for (std::size_t k = 0; k < np; ++k) out.cov[j * np + k] = gsl_matrix_get(cov, j, k);
+  }
+  out.chi2 = chi2;
+  out.dof = static_cast<int>(n) - static_cast<int>(np);
+  // GSL_ENOPROG: no further reduction possible, as at a minimum reached within round-off.
+  out.ok = (status == GSL_SUCCESS || status == GSL_EMAXITER || status == GSL_ENOPROG) &&
+           std::isfinite(chi2) && chi2 < 1e150;
+  for (double c : out.cov) out.ok = out.ok && std::isfinite(c);
+  gsl_matrix_free(cov);
+  gsl_multifit_nlinear_free(w);
+  return out;
+}
+
+// Sigmas to use (unit if none given) and whether the covariance is to be scaled.
+std::vector<double> sigmas(const std::vector<double>& y, const std::vector<double>& se, bool& scaled,
+                           const FitOptions& o) {
+  scaled = !o.absolute_sigma || se.empty();
+  if (se.empty()) return std::vector<double>(y.size(), 1.0);
+  if (se.size() != y.size()) throw InputError("fit: se has " + std::to_string(se.size()) +
+                                              " entries for " + std::to_string(y.size()) + " points");
+  for (double s : se)
+    if (!(s > 0.0)) throw InputError("fit: standard errors must be positive");
+  return se;
+}
+
+double quantile(double level, int dof, bool scaled) {
+  const double p = 0.5 * (1.0 + level);
+  if (scaled && dof > 0) return gsl_cdf_tdist_Pinv(p, dof);
+  return gsl_cdf_ugaussian_Pinv(p);
+}
+
+FitQuality quality(double chi2, int dof) {
+  FitQuality q;
+  q.chi2 = chi2;
+  q.dof = dof;
+  q.p_value = dof > 0 ? gsl_cdf_chisq_Q(chi2, dof) : kNaN;
+  return q;
+}
+
+// The parameter j's estimate from an Nls result (covariance scaled by chi2/dof if asked).
+Estimate param(const Nls& r, std::size_t j, double z, bool scaled) {
+  const std::size_t np = r.p.size();
+  double var = r.cov[j * np + j];
+  if (scaled) var *= r.dof > 0 ? r.chi2 / r.dof : kNaN;
+  Estimate e;
+  e.value = r.p[j];
+  e.se = std::sqrt(var);
+  e.lo = e.value - z * e.se;
+  e.hi = e.value + z * e.se;
+  return e;
+}
+
+// exp of a log-parameter estimate: interval from the log, se by the delta method.
+Estimate exp_of(const Estimate& l) {
+  Estimate e;
+  e.value = std::exp(l.value);
+  e.se = e.value * l.se;
+  e.lo = std::exp(l.lo);
+  e.hi = std::exp(l.hi);
+  return e;
+}
+
+void check_sizes(const std::vector<double>& x, const std::vector<double>& y, const char* what) {
+  if (x.size() != y.size())
+    throw InputError(std::string(what) + ": " + std::to_string(x.size()) + " x values for " +
+                     std::to_string(y.size()) + " y values");
+}
+
+// Weighted straight line y = a + b x; returns {a, b, chi2}.
+struct Line {
+  double a = kNaN, b = kNaN, chi2 = kNaN, var_b = kNaN;
+};
+Line weighted_line(const std::vector<double>& x, const std::vector<double>& y,
+                   const std::vector<double>& w) {
+  double S = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    S += w[i];
+    Sx += w[i] * x[i];
+    Sy += w[i] * y[i];
+    Sxx += w[i] * x[i] * x[i];
+    Sxy += w[i] * x[i] * y[i];
+  }
+  Line l;
+  const double D = S * Sxx - Sx * Sx;
+  if (!(D > 0.0)) return l;
+  l.b = (S * Sxy - Sx * Sy) / D;
+  l.a = (Sy - l.b * Sx) / S;
+  l.var_b = S / D;
+  l.chi2 = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double r = y[i] - l.a - l.b * x[i];
+    l.chi2 += w[i] * r * r;
+  }
+  return l;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------------
+
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& se,
+                 const FitOptions& o) {
+  check_sizes(x, y, "line fit");
+  bool scaled = false;
+  const std::vector<double> sig = sigmas(y, se, scaled, o);
+  LineFit out;
+  if (x.size() < 2) return out;
+  std::vector<double> w;
+  for (double s : sig) w.push_back(1.0 / (s * s));
+  double S = 0, Sx = 0, Sxx = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) S += w[i], Sx += w[i] * x[i], Sxx += w[i] * x[i] * x[i];
+  const Line l = weighted_line(x, y, w);
+  if (!std::isfinite(l.b)) return out;
+  const int dof = static_cast<int>(x.size()) - 2;
+  const double D = S * Sxx - Sx * Sx;
+  const double c = scaled ? (dof > 0 ? l.chi2 / dof : kNaN) : 1.0;
+  const double z = quantile(o.level, dof, scaled);
+  const double sa = std::sqrt(Sxx / D * c), sb = std::sqrt(S / D * c);
+  out.intercept = Estimate{l.a, sa, l.a - z * sa, l.a + z * sa};
+  out.slope = Estimate{l.b, sb, l.b - z * sb, l.b + z * sb};
+  out.q = quality(l.chi2, dof);
+  out.ok = std::isfinite(sa) && std::isfinite(sb);
+  return out;
+}
+
+MeanFit weighted_mean(const std::vector<double>& y, const std::vector<double>& se, const FitOptions& o) {
+  bool scaled = false;
+  const std::vector<double> sig = sigmas(y, se, scaled, o);
+  MeanFit out;
+  if (y.empty()) return out;
+  double sw = 0, swy = 0;
+  for (std::size_t i = 0; i < y.size(); ++i) sw += 1.0 / (sig[i] * sig[i]), swy += y[i] / (sig[i] * sig[i]);
+  const double m = swy / sw;
+  double chi2 = 0;
+  for (std::size_t i = 0; i < y.size(); ++i) chi2 += (y[i] - m) * (y[i] - m) / (sig[i] * sig[i]);
+  const int dof = static_cast<int>(y.size()) - 1;
+  const double c = scaled ? (dof > 0 ? chi2 / dof : kNaN) : 1.0;
+  const double s = std::sqrt(c / sw), z = quantile(o.level, dof, scaled);
+  out.mean = Estimate{m, s, m - z * s, m + z * s};
+  out.q = quality(chi2, dof);
+  out.ok = std::isfinite(s);
+  return out;
+}
+
+PowerLawFit fit_power_law(const std::vector<double>& x, const std::vector<double>& y,
+                          const std::vector<double>& se, const FitOptions& o) {
+  check_sizes(x, y, "power-law fit");
+  bool scaled = false;
+  const std::vector<double> sig = sigmas(y, se, scaled, o);
+  PowerLawFit out;
+  // Start: weighted line through the logs of the positive points.
+  std::vector<double> lx, ly, lw;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (x[i] > 0.0 && y[i] > 0.0) {
+      lx.push_back(std::log(x[i]));
+      ly.push_back(std::log(y[i]));
+      const double s = sig[i] / y[i];
+      lw.push_back(1.0 / (s * s));
+    }
+  if (lx.size() < 2) return out;
+  const Line l = weighted_line(lx, ly, lw);
+  if (!std::isfinite(l.b)) return out;
+  const Model f = [](double xx, const std::vector<double>& p) { return p[0] * std::pow(xx, p[1]); };
+  const Nls r = nls(f, x, y, sig, {std::exp(l.a), l.b});
+  if (!r.ok) return out;
+  const double z = quantile(o.level, r.dof, scaled);
+  out.A = param(r, 0, z, scaled);
+  out.beta = param(r, 1, z, scaled);
+  out.q = quality(r.chi2, r.dof);
+  out.ok = std::isfinite(out.A.se) && std::isfinite(out.beta.se);
+  return out;
+}
+
+double crossover_model(double F, double Fc, double Vc, double a1, double a2, double s) {
+  const double u = std::log(F / Fc);
+  // log of (e^{-s a1 u} + e^{-s a2 u}), stable for large |u|
+  const double e1 = -s * a1 * u, e2 = -s * a2 * u;
+  const double m = std::max(e1, e2);
+  const double lse = m + std::log(std::exp(e1 - m) + std::exp(e2 - m));
+  return Vc * std::exp(-lse / s);
+}
+
+CrossoverFit fit_crossover(const std::vector<double>& F, const std::vector<double>& V,
+                           const std::vector<double>& se, const CrossoverOptions& o) {
+  check_sizes(F, V, "crossover fit");
+  bool scaled = false;
+  const std::vector<double> sig = sigmas(V, se, scaled, o);
+  CrossoverFit out;
+  out.sharpness = o.sharpness;
+  std::vector<double> x, y, s;
+  for (std::size_t i = 0; i < F.size(); ++i)
+    if (F[i] > 0.0) {
+      x.push_back(F[i]);
+      y.push_back(V[i]);
+      s.push_back(sig[i]);
+    }
+  const std::size_t np = o.fix_exponents ? 2 : 4;
+  if (x.size() < np + (o.fix_exponents ? 0 : 1)) return out;
+  const double sh = o.sharpness, a1f = o.small_exp, a2f = o.large_exp;
+  // Start: Fc on a grid over the data's range, exponents at their nominal values, Vc from the
+  // weighted mean of the log ratio; the best chi2 wins.
+  const double Fmin = *std::min_element(x.begin(), x.end()), Fmax = *std::max_element(x.begin(), x.end());
+  double best = INFINITY, lFc0 = 0.5 * (std::log(Fmin) + std::log(Fmax)), lVc0 = 0.0;
+  for (int g = 0; g <= 40; ++g) {
+    const double lFc = std::log(Fmin) - 1.0 + (std::log(Fmax) - std::log(Fmin) + 2.0) * g / 40.0;
+    double sw = 0, swr = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (!(y[i] > 0.0)) continue;
+      const double m = crossover_model(x[i], std::exp(lFc), 1.0, a1f, a2f, sh);
+      const double w = (y[i] / s[i]) * (y[i] / s[i]);
+      sw += w;
+      swr += w * std::log(y[i] / m);
+    }
+    if (!(sw > 0)) continue;
+    const double lVc = swr / sw;
+    double c2 = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double r = (crossover_model(x[i], std::exp(lFc), std::exp(lVc), a1f, a2f, sh) - y[i]) / s[i];
+      c2 += r * r;
+    }
+    if (c2 < best) best = c2, lFc0 = lFc, lVc0 = lVc;
+  }
+  Model f;
+  std::vector<double> p0;
+  if (o.fix_exponents) {
+    f = [=](double xx, const std::vector<double>& p) {
+      return crossover_model(xx, std::exp(p[0]), std::exp(p[1]), a1f, a2f, sh);
+    };
+    p0 = {lFc0, lVc0};
+  } else {
+    f = [=](double xx, const std::vector<double>& p) {
+      return crossover_model(xx, std::exp(p[0]), std::exp(p[1]), p[2], p[3], sh);
+    };
+    p0 = {lFc0, lVc0, a1f, a2f};
+  }
+  const Nls r = nls(f, x, y, s, p0);
+  if (!r.ok) return out;
+  const double z = quantile(o.level, r.dof, scaled);
+  out.F_cross = exp_of(param(r, 0, z, scaled));
+  out.V_cross = exp_of(param(r, 1, z, scaled));
+  if (o.fix_exponents) {
+    out.small_exponent = Estimate{a1f, 0.0, a1f, a1f};
+    out.large_exponent = Estimate{a2f, 0.0, a2f, a2f};
+  } else {
+    out.small_exponent = param(r, 2, z, scaled);
+    out.large_exponent = param(r, 3, z, scaled);
+  }
+  // Prefactors c = Vc Fc^(-a): ln c = p1 - a p0, error by the delta method over the covariance.
+  {
+    const std::size_t n = r.p.size();
+    const double cscale = scaled ? (r.dof > 0 ? r.chi2 / r.dof : kNaN) : 1.0;
+    auto prefactor = [&](std::size_t ia, double a) {
+      std::vector<double> gr(n, 0.0);
+      gr[0] = -a;
+      gr[1] = 1.0;
+      if (!o.fix_exponents) gr[ia] = -r.p[0];
+      double var = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) var += gr[i] * r.cov[i * n + j] * gr[j];
+      Estimate l;
+      l.value = r.p[1] - a * r.p[0];
+      l.se = std::sqrt(var * cscale);
+      l.lo = l.value - z * l.se;
+      l.hi = l.value + z * l.se;
+      return exp_of(l);
+    };
+    out.small_prefactor = prefactor(2, out.small_exponent.value);
+    out.large_prefactor = prefactor(3, out.large_exponent.value);
+  }
+  out.cross_in_range = out.F_cross.value >= Fmin && out.F_cross.value <= Fmax;
+  out.q = quality(r.chi2, r.dof);
+  out.ok = std::isfinite(out.F_cross.se) && std::isfinite(out.small_exponent.se) &&
+           std::isfinite(out.large_exponent.se);
+  return out;
+}
+
+MobilityFit fit_mobility(const std::vector<double>& F, const std::vector<double>& V,
+                         const std::vector<double>& se, const MobilityOptions& o) {
+  check_sizes(F, V, "mobility fit");
+  bool scaled = false;
+  const std::vector<double> sig = sigmas(V, se, scaled, o);
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < F.size(); ++i)
+    if (F[i] > 0.0) idx.push_back(i);
+  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return F[a] < F[b]; });
+  MobilityFit out;
+  const std::size_t mmin = std::max<std::size_t>(o.min_points, 1);
+  for (std::size_t m = idx.size(); m >= mmin && m > 0; --m) {
+    double sFF = 0, sFV = 0;
+    for (std::size_t j = 0; j < m; ++j) {
+      const std::size_t i = idx[j];
+      const double w = 1.0 / (sig[i] * sig[i]);
+      sFF += w * F[i] * F[i];
+      sFV += w * F[i] * V[i];
+    }
+    const double mu = sFV / sFF;
+    double chi2 = 0;
+    for (std::size_t j = 0; j < m; ++j) {
+      const std::size_t i = idx[j];
+      const double r = (V[i] - mu * F[i]) / sig[i];
+      chi2 += r * r;
+    }
+    const int dof = static_cast<int>(m) - 1;
+    const FitQuality q = quality(chi2, dof);
+    bool linear = scaled ? true : (dof == 0 || q.p_value >= o.alpha);
+    Estimate slope;
+    if (linear && m >= 3) {
+      std::vector<double> x, y, s;
+      for (std::size_t j = 0; j < m; ++j) {
+        x.push_back(F[idx[j]]);
+        y.push_back(V[idx[j]]);
+        s.push_back(sig[idx[j]]);
+      }
+      const PowerLawFit pl = fit_power_law(x, y, se.empty() ? std::vector<double>{} : s, o);
+      linear = pl.ok && pl.beta.contains(1.0);
+      slope = pl.beta;
+    }
+    if (!linear) continue;
+    out.found = true;
+    out.n_linear = m;
+    out.F_max_linear = F[idx[m - 1]];
+    out.slope = slope;
+    out.q = q;
+    double var = 1.0 / sFF;
+    if (scaled) var *= dof > 0 ? chi2 / dof : kNaN;
+    const double z = quantile(o.level, dof, scaled);
+    out.mu.value = mu;
+    out.mu.se = std::sqrt(var);
+    out.mu.lo = mu - z * out.mu.se;
+    out.mu.hi = mu + z * out.mu.se;
+    return out;
+  }
+  return out;
+}
+
+DivergenceFit fit_divergence(const std::vector<double>& phi, const std::vector<double>& inv_mu,
+                             const std::vector<double>& se, std::optional<double> phi_J_fixed,
+                             const FitOptions& o) {
+  check_sizes(phi, inv_mu, "divergence fit");
+  bool scaled = false;
+  const std::vector<double> sig = sigmas(inv_mu, se, scaled, o);
+  DivergenceFit out;
+  out.phi_J_fixed = phi_J_fixed.has_value();
+  std::vector<double> x, y, s;
+  for (std::size_t i = 0; i < phi.size(); ++i)
+    if (inv_mu[i] > 0.0) {
+      x.push_back(phi[i]);
+      y.push_back(inv_mu[i]);
+      s.push_back(sig[i]);
+    }
+  const std::size_t np = out.phi_J_fixed ? 2 : 3;
+  if (x.size() < np + 1) return out;
+  const double pmax = *std::max_element(x.begin(), x.end());
+  if (out.phi_J_fixed && !(*phi_J_fixed > pmax))
+    throw InputError("divergence fit: fixed phi_J " + std::to_string(*phi_J_fixed) +
+                     " is not above the largest phi " + std::to_string(pmax));
+  // Start: log(1/mu) = log C - gamma log(phi_J - phi), a weighted line for each phi_J on a grid.
+  auto line_at = [&](double pj) {
+    std::vector<double> lx, ly, lw;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      lx.push_back(std::log(pj - x[i]));
+      ly.push_back(std::log(y[i]));
+      const double r = s[i] / y[i];
+      lw.push_back(1.0 / (r * r));
+    }
+    return weighted_line(lx, ly, lw);
+  };
+  double pj0 = out.phi_J_fixed ? *phi_J_fixed : kNaN;
+  if (!out.phi_J_fixed) {
+    double best = INFINITY;
+    for (int g = 1; g <= 400; ++g) {
+      const double pj = pmax + 1.0 * std::pow(g / 400.0, 3.0);
+      const Line l = line_at(pj);
+      if (std::isfinite(l.chi2) && l.chi2 < best) best = l.chi2, pj0 = pj;
+    }
+  }
+  const Line l0 = line_at(pj0);
+  if (!std::isfinite(l0.b)) return out;
+  Nls r;
+  if (out.phi_J_fixed) {
+    const double pj = pj0;
+    r = nls([pj](double xx, const std::vector<double>& p) { return std::exp(p[0]) * std::pow(pj - xx, -p[1]); },
+            x, y, s, {l0.a, -l0.b});
+  } else {
+    r = nls([](double xx, const std::vector<double>& p) {
+              const double d = p[2] - xx;
+              return d > 0.0 ? std::exp(p[0]) * std::pow(d, -p[1]) : 1e100;
+            },
+            x, y, s, {l0.a, -l0.b, pj0});
+  }
+  if (!r.ok) return out;
+  const double z = quantile(o.level, r.dof, scaled);
+  out.C = exp_of(param(r, 0, z, scaled));
+  out.gamma = param(r, 1, z, scaled);
+  if (out.phi_J_fixed) out.phi_J = Estimate{pj0, 0.0, pj0, pj0};
+  else out.phi_J = param(r, 2, z, scaled);
+  out.q = quality(r.chi2, r.dof);
+  out.ok = std::isfinite(out.gamma.se) && std::isfinite(out.phi_J.se);
+  return out;
+}
+
+}  // namespace imd::analysis

@@ -1,0 +1,176 @@
+// `intrudermd analyze` on fake run directories written here: V_s(F) from a known crossover at
+// four phi (k = 5) with a known 1/mu_m divergence, V(t) with a known transient, d_rms ~ t^(1/2).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <unistd.h>
+
+#include "intrudermd/analysis.hpp"
+#include "intrudermd/app.hpp"
+#include "intrudermd/errors.hpp"
+
+using namespace imd::analysis;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kVc = 2.0, kC = 2.0, kGamma = 1.75, kPhiJ = 0.48, kTau = 5.0;
+
+double mobility(double phi) { return std::pow(kPhiJ - phi, kGamma) / kC; }
+
+fs::path scratch() {
+  const fs::path d = fs::temp_directory_path() / ("imd_analysis_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// One fake run directory in the formats of summary.json and ensemble.csv.
+std::string write_run(const fs::path& root, double phi, double F, std::mt19937_64& rng) {
+  const double Fc = kVc / mobility(phi);
+  const double Vs = crossover_model(F, Fc, kVc, 1.0, 0.5, 2.0);
+  const fs::path d = root / ("phi" + std::to_string(phi) + "_F" + std::to_string(F));
+  fs::create_directories(d);
+  {
+    std::ofstream f(d / "summary.json");
+    char b[1024];
+    std::snprintf(b, sizeof b,
+                  "{\n  \"scene\": \"fake\",\n  \"grains\": 1000,\n  \"intruder_k\": 5,\n  \"phi_given\": %s,\n"
+                  "  \"phi\": %.6f,\n  \"phi_note\": \"x\",\n  \"force\": %.9g,\n  \"seeds\": 25,\n"
+                  "  \"steady_window\": [100, 200],\n  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": 1,\n"
+                  "  \"T_s_se\": 0.01,\n  \"a2\": 0.01,\n  \"prepared_state\": \"fluid\"\n}\n",
+                  phi < 0.15 ? "null" : "0.2", phi, F, Vs, 0.01 * Vs);
+    f << b;
+  }
+  {
+    std::ofstream f(d / "ensemble.csv");
+    f << "# mean and standard error over 25 seeds\nt,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n";
+    std::normal_distribution<double> g(0.0, 1.0);
+    for (int i = 0; i <= 400; ++i) {
+      const double t = 0.5 * i;
+      const double V = Vs * (1.0 - std::exp(-t / kTau)) + 0.02 * Vs * g(rng);
+      char b[256];
+      std::snprintf(b, sizeof b, "%.6f,%.9g,%.4g,%.9g,%.4g,1,0.01,25\n", t, V, 0.02 * Vs, 0.3 * std::sqrt(t),
+                    0.01);
+      f << b;
+    }
+  }
+  return d.string();
+}
+
+// The number after the n-th occurrence of `key` in `text`.
+double number_after(const std::string& text, const std::string& key, int n = 0) {
+  std::size_t p = 0;
+  for (int i = 0; i <= n; ++i) {
+    p = text.find(key, i ? p + 1 : 0);
+    if (p == std::string::npos) return NAN;
+  }
+  return std::strtod(text.c_str() + p + key.size(), nullptr);
+}
+
+int count(const std::string& text, const std::string& key) {
+  int c = 0;
+  for (std::size_t p = text.find(key); p != std::string::npos; p = text.find(key, p + 1)) ++c;
+  return c;
+}
+
+}  // namespace
+
+TEST(AnalysisCli, FitsEachPhiAndTheDivergence) {
+  const fs::path root = scratch();
+  std::mt19937_64 rng(17);
+  std::vector<std::string> dirs;
+  const std::vector<double> phis{0.1, 0.2, 0.3, 0.4};
+  for (double phi : phis)
+    for (int i = 0; i < 25; ++i) dirs.push_back(write_run(root, phi, 0.01 * std::pow(1e6, i / 24.0), rng));
+  AnalyzeOptions o;
+  o.out = (root / "analysis.json").string();
+  std::FILE* md = std::tmpfile();
+  const std::string js = analyze(dirs, o, md);
+  std::rewind(md);
+  std::string table;
+  for (int c; (c = std::fgetc(md)) != EOF;) table += static_cast<char>(c);
+  std::fclose(md);
+  ASSERT_TRUE(fs::exists(o.out));
+  std::ifstream in(o.out);
+  const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(file, js);
+  EXPECT_NE(table.find("| phi | k | forces | a1 (small F)"), std::string::npos);
+  EXPECT_NE(table.find("1/mu_m = C (phi_J - phi)^(-gamma)"), std::string::npos);
+
+  // Per run: steady state after the transient, the time average, diffusive transverse motion.
+  EXPECT_EQ(count(js, "\"steady_found\": true"), 100);
+  EXPECT_EQ(count(js, "\"transverse\": \"diffusive\""), 100);
+  for (int r = 0; r < 100; ++r) {
+    const double ts = number_after(js, "\"t_steady\": ", r);
+    EXPECT_GT(ts, 2.0 * kTau);
+    EXPECT_LT(ts, 100.0);
+  }
+
+  // Per phi: exact data of the crossover form, so the free fit is exact.
+  EXPECT_EQ(count(js, "\"crossover_free\""), 4);
+  for (int g = 0; g < 4; ++g) {
+    const double phi = number_after(js, "{\"phi\": ", g);
+    EXPECT_NEAR(phi, phis[g], 1e-6);
+    EXPECT_NEAR(number_after(js, "\"small_exponent\": {\"value\": ", 2 * g), 1.0, 1e-4);
+    EXPECT_NEAR(number_after(js, "\"large_exponent\": {\"value\": ", 2 * g), 0.5, 1e-4);
+    EXPECT_NEAR(number_after(js, "\"V_cross\": {\"value\": ", 2 * g), kVc, 1e-3);
+    EXPECT_NEAR(number_after(js, "\"F_cross\": {\"value\": ", 2 * g), kVc / mobility(phis[g]),
+                1e-3 * kVc / mobility(phis[g]));
+    // The mobility from the linear regime: within a few per cent (the crossover form bends early).
+    const double mu = number_after(js, "\"mu\": {\"value\": ", g);
+    EXPECT_NEAR(mu / mobility(phis[g]), 1.0, 0.03) << "phi " << phis[g];
+  }
+
+  // V_cross is the same at every phi here: the weighted mean finds it.
+  EXPECT_EQ(count(js, "\"V_cross_mean\""), 1);
+  EXPECT_NEAR(number_after(js, "\"V_cross_mean\": {\"value\": "), kVc, 1e-3);
+
+  // The divergence: phi_J fixed at 0.48 and free (4 points, 1 dof).
+  EXPECT_EQ(count(js, "\"phi_J_fixed\": "), 2);
+  const std::size_t fixed = js.find("\"phi_J_fixed\": true");
+  ASSERT_NE(fixed, std::string::npos);
+  EXPECT_NEAR(number_after(js.substr(fixed), "\"gamma\": {\"value\": "), kGamma, 0.05);
+  const std::size_t free = js.find("\"phi_J_fixed\": false");
+  ASSERT_NE(free, std::string::npos);
+  EXPECT_NEAR(number_after(js.substr(free), "\"phi_J\": {\"value\": "), kPhiJ, 0.02);
+  fs::remove_all(root);
+}
+
+TEST(AnalysisCli, OneRunThroughTheCommandLine) {
+  const fs::path root = scratch();
+  std::mt19937_64 rng(3);
+  const std::string d = write_run(root, 0.3, 50.0, rng);
+  const std::string out = (root / "one.json").string();
+  std::vector<std::string> args{"intrudermd", "analyze", d, "--out", out};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  EXPECT_EQ(imd::app_main(static_cast<int>(argv.size()), argv.data()), 0);
+  ASSERT_TRUE(fs::exists(out));
+  std::ifstream in(out);
+  const std::string js((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(count(js, "\"steady_found\": true"), 1);
+  const RunData r = read_run(d);
+  EXPECT_EQ(r.t.size(), 401u);
+  EXPECT_EQ(r.seeds, 25u);
+  EXPECT_EQ(r.steady_from, 100.0);
+  EXPECT_NEAR(number_after(js, "\"V_time_average\": {\"value\": "), r.V_s, 0.01 * r.V_s);
+  EXPECT_EQ(count(js, "\"crossover_free\""), 0);  // one force: no V_s(F) fit
+
+  // Errors: a missing directory, no directory, an unknown option, a bad phi_J.
+  auto run = [](std::vector<std::string> a) {
+    std::vector<char*> v;
+    for (auto& s : a) v.push_back(s.data());
+    return imd::app_main(static_cast<int>(v.size()), v.data());
+  };
+  EXPECT_THROW(run({"intrudermd", "analyze", (root / "nothing").string()}), imd::InputError);
+  EXPECT_THROW(run({"intrudermd", "analyze"}), imd::InputError);
+  EXPECT_THROW(run({"intrudermd", "analyze", d, "--bogus"}), imd::InputError);
+  EXPECT_THROW(run({"intrudermd", "analyze", d, "--phi-j", "2"}), imd::InputError);
+  fs::remove_all(root);
+}
