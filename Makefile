@@ -36,7 +36,7 @@ bench: build
 	    --benchmark_out_format=json
 
 # IntruderMD against LAMMPS on the same system (installs Debian's lammps and openmpi as root);
-# about 15 minutes on 2 cores, table in bench/RESULTS_lammps.md.
+# 10-20 minutes on 2 cores (longer when the machine is busy), table in bench/RESULTS_lammps.md.
 bench-lammps: build
 	@INTRUDERMD=$(BUILD)/intrudermd bash bench/vs_lammps.sh
 

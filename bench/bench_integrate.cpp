@@ -1,5 +1,7 @@
 // The streaming kernels of the time step: imd::half_kick (with and without rotation),
-// imd::drift and the noise kick imd::apply_kick. Memory-bound loops over the grain arrays; their
+// imd::drift (alone, with the rebuild check fused in as the time loop runs it, and followed by
+// the separate check NeighbourList::needs_rebuild for comparison) and the noise kick
+// imd::apply_kick. Memory-bound loops over the grain arrays; their
 // cost per particle sets the floor under the whole step.
 #include "fixtures.hpp"
 #include "intrudermd/integrator.hpp"
@@ -40,6 +42,36 @@ void drift_case(benchmark::State& state, std::size_t n, int threads) {
   clock.report(state, "particle", static_cast<double>(n), threads);
 }
 
+// The drift the time loop runs: with the neighbour list's displacement check fused in, followed
+// by the rebuild criterion (the list is never rebuilt here: positions drift from the last build).
+void drift_measured_case(benchmark::State& state, std::size_t n, int threads) {
+  System sys = streaming_system(n);
+  NeighbourList nl;
+  nl.build(sys, threads);
+  const LoopClock clock;
+  for (auto _ : state) {
+    NeighbourList::Displacement moved;
+    benchmark::DoNotOptimize(drift(sys, 0.0005, threads, nl, moved));
+    benchmark::DoNotOptimize(nl.needs_rebuild(sys, moved));
+    benchmark::ClobberMemory();
+  }
+  clock.report(state, "particle", static_cast<double>(n), threads);
+}
+
+// The same work as before the fusion: drift, then needs_rebuild's own pass.
+void drift_then_check_case(benchmark::State& state, std::size_t n, int threads) {
+  System sys = streaming_system(n);
+  NeighbourList nl;
+  nl.build(sys, threads);
+  const LoopClock clock;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(drift(sys, 0.0005, threads));
+    benchmark::DoNotOptimize(nl.needs_rebuild(sys, threads));
+    benchmark::ClobberMemory();
+  }
+  clock.report(state, "particle", static_cast<double>(n), threads);
+}
+
 void kick_case(benchmark::State& state, std::size_t n, int threads) {
   System sys = streaming_system(n);
   const double amplitude = kick_amplitude(kXi, kNKick * 0.0005);
@@ -69,6 +101,8 @@ void register_integrate_benchmarks() {
       add("half_kick/rotation", half_kick_case<true>, n, t);
       add("half_kick/translation", half_kick_case<false>, n, t);
       add("drift", drift_case, n, t);
+      add("drift_measured", drift_measured_case, n, t);
+      add("drift_then_check", drift_then_check_case, n, t);
       add("noise_kick", kick_case, n, t);
     }
 }

@@ -17,8 +17,14 @@ struct CellGrid {
   std::vector<std::uint32_t> start;         // particles of cell c: order[start[c] .. start[c+1])
   std::vector<std::uint32_t> order;         // particle indices grouped by cell
   std::vector<std::uint32_t> cell_of;       // cell of each particle
+  bool sorted = false;  // order is the identity (storage grouped by cell): set by relabel_sorted()
   // The distinct cells within one cell of cell c (itself included): stencil[stencil_start[c] ..].
   std::vector<std::uint32_t> stencil_start, stencil;
+  // The same cells restricted to those >= c, merged into runs of consecutive cell indices
+  // [first, last): cell c's runs are upper[upper_start[c] ..], two words each. With storage
+  // sorted by cell a run is one contiguous range of particles, and every pair of neighbouring
+  // cells is met once, from its lower cell (the half list's j > i for free).
+  std::vector<std::uint32_t> upper_start, upper;
 
   // Sets the grid for a box and minimum cell edge (and the stencil table); cheap if unchanged.
   void resize(const Box& box, double min_size);
@@ -30,6 +36,9 @@ struct CellGrid {
   }
   // Counting sort of the grains into cells (stable: equal cells keep their storage order).
   void bin(const Grains& g);
+  // After the grains were permuted by `order` (Grains::permute): storage is now grouped by cell,
+  // so order becomes the identity and cell_of follows the permutation (what bin() would give).
+  void relabel_sorted();
 
   // Distinct cell offsets along axis a within `reach` cells, wrapped periodically: a box only a
   // few cells wide must not visit the same cell twice.

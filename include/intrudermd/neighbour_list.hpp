@@ -3,7 +3,9 @@
 // in storage order: Newton's third law in the force loop) and a separate list of the grains
 // near the intruder, found through a stencil of its own so that the intruder's large range never
 // inflates the grain cells. Rebuilt when the largest displacement since the last build could let
-// an unlisted pair come within range.
+// an unlisted pair come within range. On a build that re-sorts the storage each cell's grains are
+// one index range, and the half list is read off the cells at or above each grain's own
+// (CellGrid::upper); otherwise it goes through the cells' order and the full stencil.
 #include <cstdint>
 #include <vector>
 
@@ -33,11 +35,30 @@ struct NeighbourList {
   // Builds the lists; re-sorts the grain storage by cell when due, so indices may change.
   void build(System& sys, int threads);
 
-  // True when some pair could have come within range since the last build. Also reports the
-  // largest grain displacement, and throws SimulationError if a position is not finite.
+  // The grains' largest squared displacement since the last build and the first grain (storage
+  // index) whose displacement is not finite; drift() measures it on the way (integrator.hpp).
+  struct Displacement {
+    static constexpr std::size_t none = static_cast<std::size_t>(-1);
+    double max2 = 0.0;
+    std::size_t first_bad = none;
+  };
+
+  // True when some pair could have come within range since the last build. Throws
+  // SimulationError if a position is not finite (grain or intruder). The first form measures the
+  // displacements itself (a parallel pass); the second takes them from drift(). Either keeps
+  // the largest for the next build's count of dangerous builds.
   bool needs_rebuild(const System& sys, int threads) const;
+  bool needs_rebuild(const System& sys, const Displacement& d) const;
 
   std::size_t pair_count() const { return list.size(); }
+
+  std::vector<std::vector<std::uint32_t>> scratch;  // per-thread rows during a build
+
+ private:
+  // Largest squared grain displacement the last rebuild check saw (< 0: none since the build);
+  // build() takes it as the displacement of the positions it is given, so a caller that moves
+  // grains between a check and a build gets that check's value in the dangerous count.
+  mutable double checked_max2_ = -1.0;
 };
 
 }  // namespace imd

@@ -118,15 +118,16 @@ void Simulation::check_tally(std::int64_t step) const {
 template <bool Friction, bool HasIntruder, bool Guarded>
 void Simulation::substep(double h) {
   double dx_intruder;
+  NeighbourList::Displacement moved;
   {
     ScopedPhase timer(timers_, Phase::Integrate);
     half_kick<Friction>(sys_, h, threads_);
-    dx_intruder = drift(sys_, h, threads_);
+    dx_intruder = drift(sys_, h, threads_, nl_, moved);  // measures the rebuild criterion too
   }
   if constexpr (HasIntruder) books_.external_work += sys_.external_force * dx_intruder;
   {
     ScopedPhase timer(timers_, Phase::Neighbour);
-    if (nl_.needs_rebuild(sys_, threads_)) nl_.build(sys_, threads_);
+    if (nl_.needs_rebuild(sys_, moved)) nl_.build(sys_, threads_);
   }
   evaluate_forces<Friction, Guarded>();
   check_tally(step_ + 1);

@@ -15,6 +15,8 @@ void CellGrid::resize(const Box& box, double min_size) {
   start.assign(count() + 1, 0);
   stencil_start.assign(count() + 1, 0);
   stencil.clear();
+  upper_start.assign(count() + 1, 0);
+  upper.clear();
   for (int cz = 0; cz < n[2]; ++cz)
     for (int cy = 0; cy < n[1]; ++cy)
       for (int cx = 0; cx < n[0]; ++cx) {
@@ -22,12 +24,26 @@ void CellGrid::resize(const Box& box, double min_size) {
         for (int z : az)
           for (int y : ay)
             for (int x : ax) stencil.push_back(static_cast<std::uint32_t>(index(x, y, z)));
-        stencil_start[index(cx, cy, cz) + 1] = static_cast<std::uint32_t>(stencil.size());
+        const int c = index(cx, cy, cz);
+        stencil_start[c + 1] = static_cast<std::uint32_t>(stencil.size());
+        std::vector<std::uint32_t> up;
+        for (std::uint32_t s = stencil_start[c]; s < stencil_start[c + 1]; ++s)
+          if (stencil[s] >= static_cast<std::uint32_t>(c)) up.push_back(stencil[s]);
+        std::sort(up.begin(), up.end());
+        for (std::size_t k = 0; k < up.size();) {
+          std::size_t e = k + 1;
+          while (e < up.size() && up[e] == up[e - 1] + 1) ++e;
+          upper.push_back(up[k]);
+          upper.push_back(up[e - 1] + 1);
+          k = e;
+        }
+        upper_start[c + 1] = static_cast<std::uint32_t>(upper.size() / 2);
       }
 }
 
 void CellGrid::bin(const Grains& g) {
   const std::size_t np = g.size();
+  sorted = false;
   cell_of.resize(np);
   order.resize(np);
   std::fill(start.begin(), start.end(), 0u);
@@ -39,6 +55,14 @@ void CellGrid::bin(const Grains& g) {
   for (int c = 0; c < count(); ++c) start[c + 1] += start[c];
   std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
   for (std::size_t i = 0; i < np; ++i) order[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+void CellGrid::relabel_sorted() {
+  std::vector<std::uint32_t> cells(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) cells[k] = cell_of[order[k]];
+  cell_of.swap(cells);
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
+  sorted = true;
 }
 
 std::vector<int> CellGrid::axis_cells(int centre, int reach, int a) const {

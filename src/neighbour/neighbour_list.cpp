@@ -13,7 +13,79 @@ namespace imd {
 
 namespace {
 
-// Grain-grain half list: for each i, the j > i within range, from the stencil around i's cell.
+// Joins the threads' rows into one list: offset[i + 1] holds the row ends counted from the
+// thread's own start (set by the caller); called inside the parallel region by every thread.
+// base[u + 1] first receives thread u's count, then the running sum.
+void join_rows(NeighbourList& nl, const std::vector<std::uint32_t>& out, std::vector<std::size_t>& base,
+               Range r, std::size_t count, int t, int nt) {
+  base[t + 1] = count;
+#pragma omp barrier
+#pragma omp single
+  {
+    for (int u = 0; u < nt; ++u) base[u + 1] += base[u];
+    nl.list.resize(base[nt]);
+  }
+  for (std::size_t i = r.begin; i < r.end; ++i) nl.offset[i + 1] += static_cast<std::uint32_t>(base[t]);
+  std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(count),
+            nl.list.begin() + static_cast<std::ptrdiff_t>(base[t]));
+}
+
+// Grain-grain half list on storage sorted by cell: for each i, its own cell after i and the
+// runs of higher cells around it (CellGrid::upper), each a contiguous range of j > i.
+// Branch-free selection into a buffer sized for every candidate of the row.
+void build_half_list_sorted(const System& sys, NeighbourList& nl, double range, int threads) {
+  const Grains& g = sys.grains;
+  const Box::Image box = sys.box.image();
+  const CellGrid& cg = nl.cells;
+  const std::size_t n = g.size();
+  const double rc2 = range * range;
+  const double* __restrict x = g.x.data();
+  const double* __restrict y = g.y.data();
+  const double* __restrict z = g.z.data();
+  const std::uint32_t* __restrict start = cg.start.data();
+  const std::uint32_t* __restrict upper = cg.upper.data();
+  const double Lx = box.L[0], Ly = box.L[1], Lz = box.L[2];
+  const double hx = box.h[0], hy = box.h[1], hz = box.h[2];
+  nl.offset.assign(n + 1, 0);
+  auto& local = nl.scratch;
+  if (local.size() < static_cast<std::size_t>(threads)) local.resize(threads);
+  std::vector<std::size_t> base(threads + 1, 0);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+    const Range r = static_chunk(n, t, nt);
+    auto& out = local[t];
+    if (out.size() < (r.end - r.begin) * 8 + 1024) out.resize((r.end - r.begin) * 8 + 1024);
+    std::size_t count = 0;
+    for (std::size_t i = r.begin; i < r.end; ++i) {
+      const double xi = x[i], yi = y[i], zi = z[i];
+      const std::uint32_t c = cg.cell_of[i];
+      const std::uint32_t s0 = cg.upper_start[c], s1 = cg.upper_start[c + 1];
+      std::size_t candidates = 0;
+      for (std::uint32_t s = s0; s < s1; ++s) candidates += start[upper[2 * s + 1]] - start[upper[2 * s]];
+      if (out.size() < count + candidates) out.resize(2 * (count + candidates));
+      std::uint32_t* __restrict dst = out.data();
+      for (std::uint32_t s = s0; s < s1; ++s) {
+        const std::uint32_t b = std::max(start[upper[2 * s]], static_cast<std::uint32_t>(i + 1));
+        const std::uint32_t e = start[upper[2 * s + 1]];
+        for (std::uint32_t j = b; j < e; ++j) {
+          double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+          dx = dx > hx ? dx - Lx : (dx < -hx ? dx + Lx : dx);
+          dy = dy > hy ? dy - Ly : (dy < -hy ? dy + Ly : dy);
+          dz = dz > hz ? dz - Lz : (dz < -hz ? dz + Lz : dz);
+          dst[count] = j;
+          count += dx * dx + dy * dy + dz * dz < rc2 ? 1 : 0;
+        }
+      }
+      nl.offset[i + 1] = static_cast<std::uint32_t>(count);  // local count, fixed below
+    }
+    join_rows(nl, out, base, r, count, t, nt);
+  }
+}
+
+// Grain-grain half list through the cells' order (storage not sorted by cell): for each i, the
+// j > i within range, from the full stencil around i's cell.
 void build_half_list(const System& sys, NeighbourList& nl, double range, int threads) {
   const Grains& g = sys.grains;
   const Box::Image box = sys.box.image();
@@ -47,14 +119,7 @@ void build_half_list(const System& sys, NeighbourList& nl, double range, int thr
       }
       nl.offset[i + 1] = static_cast<std::uint32_t>(out.size());  // local count, fixed below
     }
-#pragma omp barrier
-#pragma omp single
-    {
-      for (int u = 0; u < nt; ++u) base[u + 1] = base[u] + local[u].size();
-      nl.list.resize(base[nt]);
-    }
-    for (std::size_t i = r.begin; i < r.end; ++i) nl.offset[i + 1] += static_cast<std::uint32_t>(base[t]);
-    std::copy(out.begin(), out.end(), nl.list.begin() + base[t]);
+    join_rows(nl, out, base, r, out.size(), t, nt);
   }
 }
 
@@ -94,25 +159,33 @@ void NeighbourList::build(System& sys, int threads) {
   cells.resize(sys.box, range);
 
   // A particle that moved more than the whole skin since the last build may have had pairs
-  // unlisted for a step: count it, the run's summary reports it.
-  if (builds > 0 && !x0.empty()) {
-    double m2 = 0.0;
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      const double dx = sys.box.min_image(g.x[i] - x0[i], 0);
-      const double dy = sys.box.min_image(g.y[i] - y0[i], 1);
-      const double dz = sys.box.min_image(g.z[i] - z0[i], 2);
-      m2 = std::max(m2, dx * dx + dy * dy + dz * dz);
+  // unlisted for a step: count it, the run's summary reports it. The largest displacement is the
+  // one the last rebuild check found for these positions; without one it is computed here.
+  if (builds > 0 && !x0.empty() && x0.size() == g.size()) {
+    double m2 = checked_max2_;
+    if (!(m2 >= 0.0)) {
+      m2 = 0.0;
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        const double dx = sys.box.min_image(g.x[i] - x0[i], 0);
+        const double dy = sys.box.min_image(g.y[i] - y0[i], 1);
+        const double dz = sys.box.min_image(g.z[i] - z0[i], 2);
+        m2 = std::max(m2, dx * dx + dy * dy + dz * dz);
+      }
     }
     if (m2 > skin * skin) ++dangerous;
   }
+  checked_max2_ = -1.0;
 
   cells.bin(g);
   if (sort_every > 0 && builds % sort_every == 0) {
     g.permute(cells.order);
-    cells.bin(g);
+    cells.relabel_sorted();
     ++sorts;
   }
-  build_half_list(sys, *this, range, threads);
+  if (cells.sorted)
+    build_half_list_sorted(sys, *this, range, threads);
+  else
+    build_half_list(sys, *this, range, threads);
   if (sys.intruder.present) build_intruder_list(sys, *this, sys.intruder_law.shell + skin);
 
   x0 = g.x;
@@ -146,27 +219,35 @@ bool NeighbourList::needs_rebuild(const System& sys, int threads) const {
     part[t * pad] = m2;
     bad[t * pad] = first_bad;
   }
-  double m2 = 0.0;
+  Displacement d;
   for (int t = 0; t < threads; ++t) {
-    if (bad[t * pad] < n) {
-      const std::size_t i = bad[t * pad];
-      std::ostringstream msg;
-      msg << "grain " << g.id[i] << " has a non-finite position (" << g.x[i] << ", " << g.y[i]
-          << ", " << g.z[i] << ") or velocity (" << g.vx[i] << ", " << g.vy[i] << ", " << g.vz[i]
-          << ")";
-      throw SimulationError(msg.str());
-    }
-    m2 = std::max(m2, part[t * pad]);
+    d.first_bad = std::min(d.first_bad, bad[t * pad]);
+    d.max2 = std::max(d.max2, part[t * pad]);
   }
-  const double grain = std::sqrt(m2);
+  if (d.first_bad == n) d.first_bad = Displacement::none;
+  return needs_rebuild(sys, d);
+}
+
+bool NeighbourList::needs_rebuild(const System& sys, const Displacement& d) const {
+  const Grains& g = sys.grains;
+  if (d.first_bad != Displacement::none) {
+    const std::size_t i = d.first_bad;
+    std::ostringstream msg;
+    msg << "grain " << g.id[i] << " has a non-finite position (" << g.x[i] << ", " << g.y[i]
+        << ", " << g.z[i] << ") or velocity (" << g.vx[i] << ", " << g.vy[i] << ", " << g.vz[i]
+        << ")";
+    throw SimulationError(msg.str());
+  }
+  checked_max2_ = d.max2;
+  const double grain = std::sqrt(d.max2);
   // The intruder is checked before any early return, so a rebuild asked for by a grain cannot
   // hide its non-finite position.
   double intruder = 0.0;
   if (sys.intruder.present) {
     double d2 = 0.0;
     for (int a = 0; a < 3; ++a) {
-      const double d = sys.box.min_image(sys.intruder.x[a] - intruder_x0[a], a);
-      d2 += d * d;
+      const double e = sys.box.min_image(sys.intruder.x[a] - intruder_x0[a], a);
+      d2 += e * e;
     }
     if (!(d2 < 1e300)) throw SimulationError("the intruder has a non-finite position");
     intruder = std::sqrt(d2);

@@ -533,7 +533,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Scene{{8, 8, 8}, 0.30, 3, false}, Scene{{8, 8, 8}, 0.45, 5, false},
                       Scene{{8, 8, 8}, 0.30, 5, true}, Scene{{8, 8, 8}, 0.45, 3, true},
                       Scene{{12, 7, 9}, 0.30, 5, false}, Scene{{12, 7, 9}, 0.45, 3, false},
-                      Scene{{12, 7, 9}, 0.45, 5, true}, Scene{{12, 7, 9}, 0.30, 3, true}),
+                      Scene{{12, 7, 9}, 0.45, 5, true}, Scene{{12, 7, 9}, 0.30, 3, true},
+                      // Three cells across y and z, where the half stencil's merged index
+                      // runs wrap around (too narrow for the hand-built face pairs).
+                      Scene{{9, 5, 5}, 0.30, 3, true}, Scene{{9, 5, 5}, 0.45, 3, true}),
     [](const ::testing::TestParamInfo<Scene>& info) { return info.param.name(); });
 
 // ---------------------------------------------------------------------------------------------
