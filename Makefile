@@ -46,11 +46,17 @@ asan: deps
 	@cmake --build build-asan -j $(JOBS)
 	@cd build-asan && ctest --output-on-failure -LE "validation|heavy"
 
+# ThreadSanitizer needs an OpenMP runtime it can see into: GCC's libgomp is not instrumented
+# (every barrier reads as a race), so tsan builds with clang and LLVM's libomp plus its Archer
+# tool (Debian clang-14, libomp-14-dev).
+ARCHER ?= /usr/lib/llvm-14/lib/libarcher.so
 tsan: deps
-	@cmake -S . -B build-tsan $(CMAKE_ARGS) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINTRUDERMD_SANITIZE=thread > /dev/null
+	@command -v clang++ > /dev/null && [ -f $(ARCHER) ] || { echo "make tsan needs clang++ and $(ARCHER): apt-get install -y clang-14 libomp-14-dev"; exit 1; }
+	@cmake -S . -B build-tsan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	    -DINTRUDERMD_SANITIZE=thread -DINTRUDERMD_ARCHFLAGS="$(ARCHFLAGS)" > /dev/null
 	@cmake --build build-tsan -j $(JOBS)
-	@cd build-tsan && TSAN_OPTIONS="suppressions=$(CURDIR)/tools/tsan.supp" OMP_NUM_THREADS=2 \
-	    ctest --output-on-failure -LE "validation|heavy"
+	@cd build-tsan && OMP_TOOL_LIBRARIES=$(ARCHER) TSAN_OPTIONS="ignore_noninstrumented_modules=1" \
+	    OMP_NUM_THREADS=2 ctest --output-on-failure -LE "validation|heavy"
 
 clean:
 	rm -rf $(BUILD) build-asan build-tsan
