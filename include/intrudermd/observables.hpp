@@ -12,9 +12,6 @@ struct KineticEnergy {
 };
 
 KineticEnergy kinetic_energy(const System& sys);
-// Total potential energy by a direct pass over the neighbour list's pairs is in Simulation;
-// this brute-force O(N^2) form is for tests and small systems.
-double potential_energy_bruteforce(const System& sys);
 
 Vec3 total_momentum(const System& sys);
 // Orbital (about the origin, from unwrapped positions) plus spin angular momentum.

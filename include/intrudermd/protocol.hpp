@@ -62,6 +62,7 @@ struct SeedResult {
   double particle_steps = 0.0;
   std::int64_t builds = 0, dangerous = 0;
   GuardStats guard;
+  PhaseTimers timers;     // wall seconds per phase of the production steps
 };
 
 struct SeedOutput {

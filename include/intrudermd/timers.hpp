@@ -7,10 +7,10 @@
 
 namespace imd {
 
-enum class Phase : int { Force, Neighbour, Integrate, Noise, Output, Count };
+enum class Phase : int { Force, Neighbour, Integrate, Noise, Count };
 
 inline constexpr std::array<std::string_view, static_cast<int>(Phase::Count)> kPhaseNames = {
-    "force", "neighbour", "integrate", "noise", "output"};
+    "force", "neighbour", "integrate", "noise"};
 
 struct PhaseTimers {
   std::array<double, static_cast<int>(Phase::Count)> seconds{};

@@ -223,7 +223,9 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   std::int64_t builds = 0, dangerous = 0, substeps = 0, guarded = 0;
   int max_sub = 1;
   double max_rate_dt = 0.0;
+  PhaseTimers phases;
   for (const auto& r : results) {
+    for (std::size_t ph = 0; ph < phases.seconds.size(); ++ph) phases.seconds[ph] += r.timers.seconds[ph];
     substeps += r.guard.substeps;
     guarded += r.guard.guarded_steps;
     max_sub = std::max(max_sub, r.guard.max_substeps);
@@ -280,12 +282,17 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
                  "  \"jobs\": %d,\n  \"seeds\": %zu,\n  \"wall_s\": %.3f,\n"
                  "  \"ns_per_particle_step_per_core\": %.4g,\n  \"neighbour_builds\": %lld,\n"
                  "  \"dangerous_builds\": %lld,\n  \"guard\": %lld,\n  \"guard_substeps\": %lld,\n"
-                 "  \"guarded_steps\": %lld,\n  \"guard_max_substeps\": %d,\n  \"guard_max_rate_dt\": %.4g\n}\n",
+                 "  \"guarded_steps\": %lld,\n  \"guard_max_substeps\": %d,\n  \"guard_max_rate_dt\": %.4g,\n",
                  INTRUDERMD_GIT, __VERSION__, INTRUDERMD_CXX_FLAGS, json_escape(command_line).c_str(),
                  opt.threads, opt.jobs, seeds, sum.wall, sum.ns_per_particle_step,
                  static_cast<long long>(builds), static_cast<long long>(dangerous),
                  static_cast<long long>(s.guard), static_cast<long long>(substeps),
                  static_cast<long long>(guarded), max_sub, max_rate_dt);
+    // Where the production steps spent their wall time, summed over seeds (phase timers).
+    std::fprintf(f, "  \"phase_seconds\": {");
+    for (std::size_t ph = 0; ph < phases.seconds.size(); ++ph)
+      std::fprintf(f, "%s\"%s\": %.4g", ph ? ", " : "", std::string(kPhaseNames[ph]).c_str(), phases.seconds[ph]);
+    std::fprintf(f, "}\n}\n");
     std::fclose(f);
   }
   return sum;

@@ -262,6 +262,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   r.wall = seconds_since(t0);
   r.particle_steps = static_cast<double>(total) * (st.grains.size() + (st.intruder.present ? 1 : 0));
   r.guard = sim.guard_stats();
+  r.timers = sim.timers();
   r.builds = sim.neighbours().builds;
   r.dangerous = sim.neighbours().dangerous;
   r.vs = n_steady ? vs_sum / n_steady : 0.0;

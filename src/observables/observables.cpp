@@ -28,26 +28,6 @@ KineticEnergy kinetic_energy(const System& sys) {
   return e;
 }
 
-double potential_energy_bruteforce(const System& sys) {
-  const Grains& g = sys.grains;
-  const Box& box = sys.box;
-  double e = 0.0;
-  auto dist = [&](double ax, double ay, double az, double bx, double by, double bz) {
-    const double dx = box.min_image(ax - bx, 0), dy = box.min_image(ay - by, 1),
-                 dz = box.min_image(az - bz, 2);
-    return std::sqrt(dx * dx + dy * dy + dz * dz);
-  };
-  for (std::size_t i = 0; i < g.size(); ++i)
-    for (std::size_t j = i + 1; j < g.size(); ++j)
-      e += sys.grain_law.potential(dist(g.x[i], g.y[i], g.z[i], g.x[j], g.y[j], g.z[j]));
-  if (sys.intruder.present) {
-    const Vec3& p = sys.intruder.x;
-    for (std::size_t j = 0; j < g.size(); ++j)
-      e += sys.intruder_law.potential(dist(p[0], p[1], p[2], g.x[j], g.y[j], g.z[j]));
-  }
-  return e;
-}
-
 Vec3 total_momentum(const System& sys) {
   const Grains& g = sys.grains;
   Vec3 p{};
