@@ -47,7 +47,7 @@ inline constexpr double kForce = 100.0;
 struct Prepared {
   System fluid;        // elastic fluid after kElasticSteps (mu = 0), storage sorted by cell
   double phi = 0.0;    // core volume fraction, intruder included
-  double place_distance = 0.0;  // distance factor place_random reached (asked: its default)
+  double place_distance = 0.0;  // distance factor place_random reached (asked: the scenes' 1.1)
   double place_seconds = 0.0;
   double equilibrate_seconds = 0.0;
   double temperature = 0.0;  // translational grain temperature after the elastic run
@@ -69,7 +69,10 @@ inline std::unique_ptr<Prepared> prepare_fresh(std::size_t n) {
   auto p = std::make_unique<Prepared>();
   System sys = empty_box(0.0);
   const auto t0 = clock::now();
-  p->place_distance = place_random(sys, n, kSeed);
+  // As the scenes place (preparation.placement_distance = 1.1): a closer start leaves pairs deep
+  // in the shell whose energy heats the fluid to T ~ 6 at phi = 0.465, and the step guard then
+  // sub-steps most steps: a benchmark of the start, not of a run.
+  p->place_distance = place_random(sys, n, kSeed, 1.1);
   const auto t1 = clock::now();
   assign_equal_speeds(sys, kStartSpeed, kSeed);
   StepParams sp;
