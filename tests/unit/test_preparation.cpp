@@ -13,7 +13,6 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
-#include <complex>
 #include <cstdint>
 #include <cstdio>
 #include <limits>
@@ -23,6 +22,7 @@
 #include "intrudermd/errors.hpp"
 #include "intrudermd/observables.hpp"
 #include "intrudermd/preparation.hpp"
+#include "intrudermd/structure.hpp"
 #include "support.hpp"
 
 namespace {
@@ -51,77 +51,16 @@ std::vector<Vec3> grain_positions(const System& s) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Steinhardt bond-orientational order with l = 6, neighbours within rc (brute force, O(N^2)).
-// Q6: global, from the average of Y_6m over all bonds (0.5745 for fcc, 0.511 bcc, 0.354 sc; for
-// N_b independent random bond directions Q6^2 N_b ~ chi^2_13 / 13, so ~1/sqrt(N_b)).
-// solid_fraction: ten Wolde-Ruiz-Montero-Frenkel criterion: a bond is solid-like if the
-// normalised q6(i).q6(j)* > 0.7, a particle solid-like with >= 7 such bonds. It sees crystallites
-// that a global Q6 averages away (a polycrystal).
-struct BondOrder {
-  double q6_global = 0.0;
-  double solid_fraction = 0.0;
-  double neighbours = 0.0;  // mean neighbour count
-  std::size_t bonds = 0;    // pairs within rc
-};
-
-BondOrder bond_order(const std::vector<Vec3>& p, const imd::Box& box, double rc) {
-  constexpr int l = 6;
-  const std::size_t n = p.size();
-  using C = std::complex<double>;
-  std::vector<std::array<C, l + 1>> q(n);  // m = 0..6; m < 0 follow from Y_l,-m = (-1)^m Y_lm*
-  std::vector<int> nb(n, 0);
-  std::vector<std::vector<std::uint32_t>> adj(n);
-  std::array<C, l + 1> total{};
-  std::size_t bonds = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const double dx = box.min_image(p[i][0] - p[j][0], 0), dy = box.min_image(p[i][1] - p[j][1], 1),
-                   dz = box.min_image(p[i][2] - p[j][2], 2);
-      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-      if (r >= rc) continue;
-      const double theta = std::acos(std::clamp(dz / r, -1.0, 1.0));
-      const double phi = std::atan2(dy, dx);
-      // The bond j -> i is the inversion of i -> j, and Y_6m(-n) = Y_6m(n) (l even): one value
-      // serves both ends.
-      for (int m = 0; m <= l; ++m) {
-        const C y = std::sph_legendre(l, m, theta) * std::polar(1.0, m * phi);
-        q[i][m] += y;
-        q[j][m] += y;
-        total[m] += 2.0 * y;
-      }
-      ++nb[i];
-      ++nb[j];
-      adj[i].push_back(static_cast<std::uint32_t>(j));
-      adj[j].push_back(static_cast<std::uint32_t>(i));
-      ++bonds;
-    }
-  auto norm2 = [](const std::array<C, l + 1>& a) {
-    double s = std::norm(a[0]);
-    for (int m = 1; m <= l; ++m) s += 2.0 * std::norm(a[m]);
-    return s;
-  };
-  auto dot = [](const std::array<C, l + 1>& a, const std::array<C, l + 1>& b) {
-    double s = (a[0] * std::conj(b[0])).real();
-    for (int m = 1; m <= l; ++m) s += 2.0 * (a[m] * std::conj(b[m])).real();
-    return s;
-  };
-  BondOrder out;
-  out.bonds = bonds;
-  if (bonds == 0) return out;
-  for (auto& t : total) t /= 2.0 * static_cast<double>(bonds);
-  out.q6_global = std::sqrt(4.0 * std::numbers::pi / (2 * l + 1) * norm2(total));
-  std::size_t solid = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    int links = 0;
-    for (const std::uint32_t j : adj[i]) {
-      const double d = dot(q[i], q[j]) / std::sqrt(norm2(q[i]) * norm2(q[j]));
-      links += d > 0.7;
-    }
-    solid += links >= 7;
-  }
-  out.solid_fraction = static_cast<double>(solid) / n;
-  out.neighbours = 2.0 * bonds / n;
-  return out;
+// Steinhardt bond-orientational order (imd::bond_order) of bare positions: global Q6 (0.5745 fcc,
+// 0.511 bcc, 0.354 sc; N_b independent bond directions give Q6^2 N_b ~ chi^2_13 / 13) and the ten
+// Wolde solid-like fraction, which sees crystallites a global Q6 averages away.
+imd::BondOrder bond_order(const std::vector<Vec3>& p, const imd::Box& box, double rc) {
+  System s;
+  s.box = box;
+  s.grains.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    s.grains.x[i] = p[i][0], s.grains.y[i] = p[i][1], s.grains.z[i] = p[i][2];
+  return imd::bond_order(s, rc);
 }
 
 // The bond-order measure itself, on known structures: an fcc crystal, the same crystal shaken
@@ -137,10 +76,10 @@ TEST(BondOrder, KnownValuesForCrystalAndGas) {
     for (int j = 0; j < cells; ++j)
       for (int k = 0; k < cells; ++k)
         for (const auto& b : basis) fcc.push_back({(i + b[0]) * a, (j + b[1]) * a, (k + b[2]) * a});
-  const BondOrder perfect = bond_order(fcc, box, 1.3);
+  const imd::BondOrder perfect = bond_order(fcc, box, 1.3);
   // 12 neighbours; Q6(fcc) = 0.57452 (Steinhardt, Nelson & Ronchetti 1983).
   EXPECT_NEAR(perfect.neighbours, 12.0, 1e-12);
-  EXPECT_NEAR(perfect.q6_global, 0.57452, 5e-5);
+  EXPECT_NEAR(perfect.q6, 0.57452, 5e-5);
   EXPECT_EQ(perfect.solid_fraction, 1.0);
 
   std::uint64_t state = 99;
@@ -153,18 +92,18 @@ TEST(BondOrder, KnownValuesForCrystalAndGas) {
   std::vector<Vec3> shaken = fcc;
   for (auto& r : shaken)
     for (int c = 0; c < 3; ++c) r[c] += 0.055 * (2.0 * uniform() - 1.0);
-  const BondOrder warm = bond_order(shaken, box, 1.3);
-  EXPECT_GT(warm.q6_global, 0.45);
+  const imd::BondOrder warm = bond_order(shaken, box, 1.3);
+  EXPECT_GT(warm.q6, 0.45);
   EXPECT_GT(warm.solid_fraction, 0.95);
 
   std::vector<Vec3> gas(fcc.size());
   for (auto& r : gas)
     for (int c = 0; c < 3; ++c) r[c] = uniform() * box.L[c];
-  const BondOrder ideal = bond_order(gas, box, 1.3);
+  const imd::BondOrder ideal = bond_order(gas, box, 1.3);
   // Independent bond directions: Q6^2 N_b ~ chi^2_13 / 13, exceeded with probability kAlpha at
   // this value (the ideal gas really has independent bonds, up to shared ends).
   const double q6_max = std::sqrt(gsl_cdf_chisq_Qinv(kAlpha, 13) / 13.0 / static_cast<double>(ideal.bonds));
-  EXPECT_LT(ideal.q6_global, q6_max);
+  EXPECT_LT(ideal.q6, q6_max);
   EXPECT_LT(ideal.solid_fraction, 0.01);
 }
 
@@ -301,11 +240,11 @@ TEST(PlaceRandom, IsAmorphous) {
   for (const Scene sc : {Scene{0.30, 3}, Scene{0.45, 3}, Scene{0.465, 5}}) {
     SCOPED_TRACE(testing::Message() << "phi " << sc.phi << ", k " << sc.k);
     const System s = placed(sc, 31);
-    const BondOrder b = bond_order(grain_positions(s), s.box, 1.3);
+    const imd::BondOrder b = bond_order(grain_positions(s), s.box, 1.3);
     std::printf("  phi %.3f: Q6 = %.4f over %zu bonds (1/sqrt(N_b) = %.4f), %.2f neighbours, solid-like %.4f\n",
-                sc.phi, b.q6_global, b.bonds, 1.0 / std::sqrt(static_cast<double>(b.bonds)), b.neighbours,
+                sc.phi, b.q6, b.bonds, 1.0 / std::sqrt(static_cast<double>(b.bonds)), b.neighbours,
                 b.solid_fraction);
-    EXPECT_LT(b.q6_global, 0.1);
+    EXPECT_LT(b.q6, 0.1);
     EXPECT_LT(b.solid_fraction, 0.05);
   }
 }

@@ -59,27 +59,3 @@ TEST_P(Prepared, OverlapFreeMaxwellianAmorphous) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperDensities, Prepared, ::testing::Values(0.10, 0.30, 0.465));
-
-TEST(BondOrder, FccLatticeAndIdealGas) {
-  // fcc with nearest neighbours at 1.1: Q6 = 0.57452 (Steinhardt, Nelson & Ronchetti), all solid.
-  System fcc;
-  const int cells = 4;
-  const double a = 1.1 * std::sqrt(2.0);
-  fcc.box.L = {cells * a, cells * a, cells * a};
-  fcc.grains.resize(4 * cells * cells * cells);
-  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
-  std::size_t i = 0;
-  for (int x = 0; x < cells; ++x)
-    for (int y = 0; y < cells; ++y)
-      for (int z = 0; z < cells; ++z)
-        for (const auto& b : basis) {
-          fcc.grains.x[i] = (x + b[0]) * a;
-          fcc.grains.y[i] = (y + b[1]) * a;
-          fcc.grains.z[i] = (z + b[2]) * a;
-          ++i;
-        }
-  const BondOrder o = bond_order(fcc, 1.3);
-  EXPECT_NEAR(o.q6, 0.57452, 5e-5);
-  EXPECT_DOUBLE_EQ(o.neighbours, 12.0);
-  EXPECT_DOUBLE_EQ(o.solid_fraction, 1.0);
-}
