@@ -39,9 +39,48 @@ Scene point_scene(const Sweep& sw, const SweepPoint& p);
 struct SweepOptions {
   std::string out;   // sweep directory (default runs/<name>)
   EnsembleOptions ensemble;  // per point (out is set per point)
+  double checkpoint_every = 0.0;  // wall seconds between a seed's checkpoints (0 = the default)
 };
 
-// Runs every incomplete point; returns the number of points run now.
+// The exit code of `sweep --merge` when some point still lacks seeds.
+inline constexpr int kExitIncomplete = 3;
+
+
+// The sweep's output directory (opt.out, default runs/<name>).
+std::string sweep_root(const Sweep& sw, const SweepOptions& opt);
+
+// One task = one seed of one point. Tasks are numbered point-major (all seeds of point 0, then
+// point 1, ...) in the order of the sweep file, so a job array index names the same (point, seed)
+// on every machine that reads the same file.
+struct SweepTask {
+  std::size_t index = 0;  // task number, 0-based
+  std::size_t point = 0;  // index into Sweep::points
+  std::size_t seed = 0;   // seed index within the point's ensemble
+};
+std::vector<SweepTask> sweep_tasks(const Sweep& sw);
+
+// A short hash of every point's resolved scene: an array script carries it, and a task refuses to
+// run when the sweep file has changed under a submitted array (its numbering would have moved).
+std::string sweep_fingerprint(const Sweep& sw);
+
+enum class TaskState { Pending, Partial, Done };
+const char* task_state_name(TaskState s);
+TaskState task_state(const Sweep& sw, const SweepOptions& opt, const SweepTask& t);
+
+// Runs task `index` (one seed) into its point's directory, resuming from the seed's checkpoint
+// when there is one; a task already done returns at once. Returns 0, or kExitInterrupted when a
+// stop signal made it checkpoint and stop.
+int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index,
+                   const std::string& command_line);
+
+// For every point whose seeds are all done, writes the ensemble outputs (ensemble.csv, seeds.csv,
+// summary.json, run.json) from the per-seed result files, then sweep.csv; returns the number of
+// complete points. The one code path that turns seeds into ensembles, locally and on Slurm.
+std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& command_line);
+
+// Runs every task not done yet, `opt.ensemble.jobs` at a time, then merges; returns the number of
+// tasks run now, or throws on the first failure. Stops (after checkpoints) on SIGTERM/SIGINT and
+// returns -1 then.
 int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& command_line);
 
 }  // namespace imd

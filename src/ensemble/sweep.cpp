@@ -1,13 +1,23 @@
 #include "intrudermd/sweep.hpp"
 
+#include <omp.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include <toml++/toml.h>
 
+#include "intrudermd/analysis.hpp"
+#include "intrudermd/checkpoint.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/protocol.hpp"
 
 namespace fs = std::filesystem;
 
@@ -126,41 +136,194 @@ Scene point_scene(const Sweep& sw, const SweepPoint& p) {
   return s;
 }
 
-int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& command_line) {
-  const fs::path root = opt.out.empty() ? fs::path("runs") / sw.name : fs::path(opt.out);
-  fs::create_directories(root);
-  int ran = 0;
-  std::size_t index = 0;
-  for (const SweepPoint& p : sw.points) {
-    ++index;
-    const fs::path dir = root / p.label;
-    if (fs::exists(dir / "summary.json")) {
-      std::fprintf(stderr, "[intrudermd] sweep %s: point %zu/%zu %s complete, skipped\n", sw.name.c_str(),
-                   index, sw.points.size(), p.label.c_str());
-      continue;
+std::string sweep_root(const Sweep& sw, const SweepOptions& opt) {
+  return opt.out.empty() ? (fs::path("runs") / sw.name).string() : opt.out;
+}
+
+std::vector<SweepTask> sweep_tasks(const Sweep& sw) {
+  std::vector<SweepTask> tasks;
+  for (std::size_t p = 0; p < sw.points.size(); ++p) {
+    const auto seeds = static_cast<std::size_t>(point_scene(sw, sw.points[p]).seeds);
+    for (std::size_t k = 0; k < seeds; ++k) tasks.push_back({tasks.size(), p, k});
+  }
+  return tasks;
+}
+
+std::string sweep_fingerprint(const Sweep& sw) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over every point's resolved scene
+  for (const SweepPoint& p : sw.points)
+    for (unsigned char c : p.label + "\n" + to_toml(point_scene(sw, p))) {
+      h ^= c;
+      h *= 1099511628211ull;
     }
-    // An interrupted point (no summary): its partial outputs are discarded and it reruns whole;
-    // the preparation cache keeps its t = 0 states.
-    if (fs::exists(dir)) fs::remove_all(dir);
-    std::fprintf(stderr, "[intrudermd] sweep %s: point %zu/%zu %s\n", sw.name.c_str(), index,
-                 sw.points.size(), p.label.c_str());
-    EnsembleOptions e = opt.ensemble;
-    e.out = dir.string();
-    e.force = false;
-    run_ensemble(point_scene(sw, p), e, command_line);
-    ++ran;
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+const char* task_state_name(TaskState s) {
+  switch (s) {
+    case TaskState::Pending: return "pending";
+    case TaskState::Partial: return "partial";
+    case TaskState::Done: return "done";
+  }
+  return "?";
+}
+
+TaskState task_state(const Sweep& sw, const SweepOptions& opt, const SweepTask& t) {
+  const fs::path dir = fs::path(sweep_root(sw, opt)) / sw.points[t.point].label;
+  // A point merged by an older IntruderMD has its summary but no per-seed result files.
+  if (fs::exists(dir / "summary.json") || fs::exists(seed_result_path(dir.string(), t.seed))) return TaskState::Done;
+  if (fs::exists(seed_checkpoint_path(dir.string(), t.seed))) return TaskState::Partial;
+  return TaskState::Pending;
+}
+
+namespace {
+
+// The point's scene next to its seeds (tasks of one point may race to write it: same bytes,
+// written to a private temporary and renamed).
+void write_point_scene(const fs::path& dir, const Scene& s) {
+  if (fs::exists(dir / "scene.toml")) return;
+  const fs::path tmp = dir / ("scene.toml.tmp" + std::to_string(::getpid()));
+  std::ofstream(tmp) << to_toml(s);
+  fs::rename(tmp, dir / "scene.toml");
+}
+
+}  // namespace
+
+int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index, const std::string& command_line) {
+  const std::vector<SweepTask> tasks = sweep_tasks(sw);
+  if (index >= tasks.size())
+    throw InputError("--task " + std::to_string(index) + ": " + sw.source + " has " + std::to_string(tasks.size()) +
+                     " tasks (0 to " + std::to_string(tasks.size() - 1) + ")");
+  const SweepTask& t = tasks[index];
+  const SweepPoint& p = sw.points[t.point];
+  if (task_state(sw, opt, t) == TaskState::Done) {
+    if (!opt.ensemble.quiet)
+      std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) already done\n", sw.name.c_str(), index,
+                   p.label.c_str(), t.seed);
+    return 0;
+  }
+  const Scene s = point_scene(sw, p);
+  const fs::path dir = fs::path(sweep_root(sw, opt)) / p.label;
+  fs::create_directories(dir);
+  write_point_scene(dir, s);
+  SeedOutput out;
+  out.dir = dir.string();
+  out.cache = opt.ensemble.cache;
+  out.threads = opt.ensemble.threads > 0 ? opt.ensemble.threads : 1;
+  out.checkpoint = opt.checkpoint;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const SeedResult r = run_seed(s, t.seed, out);
+    write_seed_result(out.dir, r);
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) stopped: %s\n", sw.name.c_str(), index,
+                 p.label.c_str(), t.seed, e.what());
+    return kExitInterrupted;
+  }
+  (void)command_line;
+  if (!opt.ensemble.quiet)
+    std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) done in %.1f s\n", sw.name.c_str(), index,
+                 p.label.c_str(), t.seed,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return 0;
+}
+
+std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& command_line) {
+  const fs::path root = sweep_root(sw, opt);
+  fs::create_directories(root);
+  const std::vector<SweepTask> tasks = sweep_tasks(sw);
+  std::size_t complete = 0;
+  std::vector<std::string> dirs;
+  for (std::size_t pi = 0; pi < sw.points.size(); ++pi) {
+    const SweepPoint& p = sw.points[pi];
+    const fs::path dir = root / p.label;
+    std::vector<std::string> files;
+    for (const SweepTask& t : tasks)
+      if (t.point == pi) files.push_back(seed_result_path(dir.string(), t.seed));
+    bool all = true;
+    for (const auto& f : files) all = all && fs::exists(f);
+    if (all) {
+      std::vector<SeedResult> results;
+      for (const auto& f : files) results.push_back(read_seed_result(f));
+      write_ensemble_outputs(point_scene(sw, p), results, dir.string(), command_line);
+    }
+    if (fs::exists(dir / "summary.json")) {
+      ++complete;
+      dirs.push_back(dir.string());
+    } else if (!opt.ensemble.quiet) {
+      std::size_t have = 0;
+      for (const auto& f : files) have += fs::exists(f);
+      std::fprintf(stderr, "[intrudermd] sweep %s: point %s has %zu of %zu seeds, not merged\n", sw.name.c_str(),
+                   p.label.c_str(), have, files.size());
+    }
   }
   // The index of points, for the analysis.
-  std::ofstream idx(root / "sweep.csv");
-  idx << "# sweep " << sw.name << " of " << sw.scene_file << "\npoint";
-  for (const auto& kv : sw.points.front().sets) idx << "," << kv.first;
-  idx << ",complete\n";
-  for (const SweepPoint& p : sw.points) {
-    idx << p.label;
-    for (const auto& kv : p.sets) idx << "," << kv.second;
-    idx << "," << (fs::exists(root / p.label / "summary.json") ? 1 : 0) << "\n";
+  {
+    std::ofstream idx(root / "sweep.csv");
+    idx << "# sweep " << sw.name << " of " << sw.scene_file << "\npoint";
+    for (const auto& kv : sw.points.front().sets) idx << "," << kv.first;
+    idx << ",complete\n";
+    for (const SweepPoint& p : sw.points) {
+      idx << p.label;
+      for (const auto& kv : p.sets) idx << "," << kv.second;
+      idx << "," << (fs::exists(root / p.label / "summary.json") ? 1 : 0) << "\n";
+    }
   }
-  return ran;
+  if (!dirs.empty()) {
+    analysis::AnalyzeOptions ao;
+    ao.out = (root / "analysis.json").string();
+    std::FILE* md = std::fopen((root / "analysis.md").c_str(), "w");
+    if (!md) throw InputError((root / "analysis.md").string() + ": cannot write");
+    try {
+      analysis::analyze(dirs, ao, md);
+    } catch (...) {
+      std::fclose(md);
+      throw;
+    }
+    std::fclose(md);
+  }
+  return complete;
+}
+
+int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& command_line) {
+  std::vector<std::size_t> todo;
+  for (const SweepTask& t : sweep_tasks(sw))
+    if (task_state(sw, opt, t) != TaskState::Done) todo.push_back(t.index);
+  int threads = opt.ensemble.threads, jobs = opt.ensemble.jobs;
+  if (!todo.empty()) {
+    const Scene first = point_scene(sw, sw.points.front());
+    choose_parallelism(first.grain_count() + 1, todo.size(), omp_get_num_procs(), threads, jobs);
+  }
+  SweepOptions o = opt;
+  o.ensemble.threads = threads;
+  std::fprintf(stderr, "[intrudermd] sweep %s: %zu of %zu tasks to run, %d at a time with %d threads each\n",
+               sw.name.c_str(), todo.size(), sweep_tasks(sw).size(), jobs, threads);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false}, stopped{false};
+  std::string error;
+  std::mutex error_lock;
+  auto worker = [&]() {
+    while (!failed && !stopped) {
+      const std::size_t i = next++;
+      if (i >= todo.size()) return;
+      try {
+        if (run_sweep_task(sw, o, todo[i], command_line) == kExitInterrupted) stopped = true;
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(error_lock);
+        if (!failed) error = "task " + std::to_string(todo[i]) + ": " + e.what();
+        failed = true;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs && j < static_cast<int>(todo.size()); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (failed) throw SimulationError(error);
+  if (stopped) return -1;
+  merge_sweep(sw, opt, command_line);
+  return static_cast<int>(todo.size());
 }
 
 }  // namespace imd

@@ -4,13 +4,16 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "intrudermd/analysis.hpp"
+#include "intrudermd/checkpoint.hpp"
 #include "intrudermd/ensemble.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/scene.hpp"
+#include "intrudermd/slurm.hpp"
 #include "intrudermd/sweep.hpp"
 
 namespace imd {
@@ -23,7 +26,17 @@ constexpr const char* kUsage = R"(usage:
                                           print the resolved scene (every key, defaults filled in)
   intrudermd keys                         print the table of scene keys (Markdown)
   intrudermd sweep SWEEP.toml [--threads T] [--jobs J] [--cache DIR] [--out DIR] [--quiet]
-                                          run every incomplete point of a sweep as an ensemble
+                                          run every seed of every point not done yet (J at a
+                                          time), then merge each point into its ensemble outputs
+  intrudermd sweep SWEEP.toml --list-tasks | --pending | --task I | --merge  [--out DIR ...]
+                                          the task list (one line per point and seed, with its
+                                          state), the pending tasks as an --array list, run task
+                                          I alone (resuming its checkpoint), merge complete points
+  intrudermd sweep SWEEP.toml --emit-slurm [--partition P] [--time T] [--cpus C]
+                   [--max-running M] [--binary PATH]
+                                          write a Slurm job array (one task per seed, requeued
+                                          after SIGTERM), a merge job and submit.sh into
+                                          <out>/slurm/
   intrudermd analyze RUN_DIR... [--out FILE] [--phi-j X]
                                           fit V_s(F) (exponents, crossover, mobility), steady-state
                                           start and time-averaged V per run; Markdown on stdout,
@@ -114,6 +127,109 @@ int analyze_command(const std::vector<std::string>& v) {
   return 0;
 }
 
+double to_seconds(const std::string& flag, const std::string& v) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(x > 0.0 && x < 1e9))
+    throw InputError(flag + " " + v + ": expected seconds, a number in (0, 1e9)");
+  return x;
+}
+
+// `sweep` and its modes: run locally (default), one task, the task list, merge, Slurm scripts.
+int sweep_command(const std::vector<std::string>& v, const std::string& cmd) {
+  enum class Mode { Run, Task, List, Pending, Merge, Slurm } mode = Mode::Run;
+  auto set_mode = [&mode](Mode m, const std::string& f) {
+    if (mode != Mode::Run && mode != m)
+      throw InputError("sweep: " + f + " cannot be combined with another of --task, --list-tasks, --pending, --merge, --emit-slurm");
+    mode = m;
+  };
+  SweepOptions o;
+  o.ensemble.cache = "runs/prepared";
+  SlurmOptions so;
+  std::string file, fingerprint;
+  std::size_t task = 0;
+  bool slurm_flag = false;
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    const std::string& f = v[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= v.size()) throw InputError(f + " needs a value");
+      return v[++i];
+    };
+    if (f == "--threads") o.ensemble.threads = static_cast<int>(to_long(f, value(), 1, 4096));
+    else if (f == "--jobs") o.ensemble.jobs = static_cast<int>(to_long(f, value(), 1, 4096));
+    else if (f == "--cache") o.ensemble.cache = value();
+    else if (f == "--out") o.out = value();
+    else if (f == "--quiet") o.ensemble.quiet = true;
+    else if (f == "--checkpoint-every") o.checkpoint_every = so.checkpoint_every = to_seconds(f, value());
+    else if (f == "--task") set_mode(Mode::Task, f), task = static_cast<std::size_t>(to_long(f, value(), 0, 100000000));
+    else if (f == "--fingerprint") fingerprint = value();
+    else if (f == "--list-tasks") set_mode(Mode::List, f);
+    else if (f == "--pending") set_mode(Mode::Pending, f);
+    else if (f == "--merge") set_mode(Mode::Merge, f);
+    else if (f == "--emit-slurm") set_mode(Mode::Slurm, f);
+    else if (f == "--partition") so.partition = value(), slurm_flag = true;
+    else if (f == "--time") so.time = value(), slurm_flag = true;
+    else if (f == "--cpus") so.cpus = static_cast<int>(to_long(f, value(), 1, 4096)), slurm_flag = true;
+    else if (f == "--max-running") so.max_running = static_cast<int>(to_long(f, value(), 1, 100000)), slurm_flag = true;
+    else if (f == "--binary") so.binary = value(), slurm_flag = true;
+    else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
+    else if (file.empty()) file = f;
+    else throw InputError("sweep: more than one sweep file: " + file + ", " + f);
+  }
+  if (file.empty()) throw InputError(std::string("sweep: no sweep file given\n") + kUsage);
+  if (slurm_flag && mode != Mode::Slurm) throw InputError("sweep: --partition, --time, --cpus, --max-running and --binary go with --emit-slurm");
+  if (o.ensemble.cache == "none") o.ensemble.cache.clear();
+  const Sweep sw = load_sweep(file);
+  if (!fingerprint.empty() && fingerprint != sweep_fingerprint(sw))
+    throw InputError(file + ": the sweep changed since its Slurm scripts were written (fingerprint " + fingerprint +
+                     ", now " + sweep_fingerprint(sw) + "); its task numbers may have moved: emit the scripts again");
+  const std::string root = sweep_root(sw, o);
+  switch (mode) {
+    case Mode::List:
+      std::printf("# task point seed label state (sweep %s, %s)\n", sw.name.c_str(), root.c_str());
+      for (const SweepTask& t : sweep_tasks(sw))
+        std::printf("%zu %zu %zu %s %s\n", t.index, t.point, t.seed, sw.points[t.point].label.c_str(),
+                    task_state_name(task_state(sw, o, t)));
+      return 0;
+    case Mode::Pending: {
+      std::vector<std::size_t> pending;
+      for (const SweepTask& t : sweep_tasks(sw))
+        if (task_state(sw, o, t) != TaskState::Done) pending.push_back(t.index);
+      std::printf("%s\n", array_ranges(pending).c_str());
+      return 0;
+    }
+    case Mode::Task:
+      install_stop_handlers();
+      return run_sweep_task(sw, o, task, cmd);
+    case Mode::Merge: {
+      const std::size_t n = merge_sweep(sw, o, cmd);
+      std::printf("sweep %s: %zu of %zu points complete and merged; analysis in %s/analysis.md\n", sw.name.c_str(), n,
+                  sw.points.size(), root.c_str());
+      return n == sw.points.size() ? 0 : kExitIncomplete;
+    }
+    case Mode::Slurm: {
+      if (so.binary.empty()) so.binary = std::filesystem::read_symlink("/proc/self/exe").string();
+      so.workdir = std::filesystem::current_path().string();
+      const std::string dir = write_slurm_scripts(sw, o, so);
+      std::printf("sweep %s: %zu tasks; Slurm scripts in %s/ (submit with: bash %s/submit.sh)\n", sw.name.c_str(),
+                  sweep_tasks(sw).size(), dir.c_str(), dir.c_str());
+      return 0;
+    }
+    case Mode::Run: {
+      install_stop_handlers();
+      const int ran = run_sweep(sw, o, cmd);
+      if (ran < 0) {
+        std::fprintf(stderr, "[intrudermd] sweep %s stopped by a signal; checkpoints written, rerun to resume\n", sw.name.c_str());
+        return kExitInterrupted;
+      }
+      std::printf("sweep %s: %zu points, %d tasks run now; outputs in %s/\n", sw.name.c_str(), sw.points.size(), ran,
+                  root.c_str());
+      return 0;
+    }
+  }
+  return 0;
+}
+
 Scene resolve(const Args& a) {
   Scene s = a.scene_file.empty() ? default_scene() : load_scene(a.scene_file);
   for (const auto& set : a.sets) apply_override(s, set);
@@ -135,6 +251,11 @@ int app_main(int argc, char** argv) {
   }
   if (argc > 1 && std::string(argv[1]) == "analyze")
     return analyze_command(std::vector<std::string>(argv + 1, argv + argc));
+  if (argc > 1 && std::string(argv[1]) == "sweep") {
+    std::string cmd;
+    for (int i = 0; i < argc; ++i) cmd += (i ? " " : "") + std::string(argv[i]);
+    return sweep_command(std::vector<std::string>(argv + 1, argv + argc), cmd);
+  }
   const Args a = parse(argc, argv);
   if (a.command == "keys") {
     std::printf("%s", key_table_markdown().c_str());
@@ -159,22 +280,6 @@ int app_main(int argc, char** argv) {
                 r.vs, r.vs_se, r.seeds, r.T_s, r.T_s_se, r.a2);
     std::printf("wall %.1f s, %.3g ns per particle-step per core; outputs in %s/\n", r.wall,
                 r.ns_per_particle_step, opt.out.c_str());
-    return 0;
-  }
-  if (a.command == "sweep") {
-    // The positional argument is the sweep file; --threads, --jobs, --cache, --out, --quiet apply.
-    if (a.scene_file.empty()) throw InputError(std::string("sweep: no sweep file given\n") + kUsage);
-    if (!a.sets.empty() || a.seeds > 0 || !a.opt.init.empty() || a.opt.force)
-      throw InputError("sweep: --set, --seeds, --init and --force belong in the sweep file ([set]) or to run");
-    const Sweep sw = load_sweep(a.scene_file);
-    SweepOptions o;
-    o.out = a.opt.out;
-    o.ensemble = a.opt;
-    std::string cmd;
-    for (int i = 0; i < argc; ++i) cmd += (i ? " " : "") + std::string(argv[i]);
-    const int ran = run_sweep(sw, o, cmd);
-    std::printf("sweep %s: %zu points, %d run now; outputs in %s/\n", sw.name.c_str(), sw.points.size(),
-                ran, (o.out.empty() ? "runs/" + sw.name : o.out).c_str());
     return 0;
   }
   throw InputError("unknown command '" + a.command + "'\n" + kUsage);

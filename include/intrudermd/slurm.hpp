@@ -1,0 +1,40 @@
+#pragma once
+// Slurm job arrays for a sweep: one array task per (point, seed), each running
+// `intrudermd sweep SWEEP --task I` with its own checkpoint and requeueing itself when a signal
+// stopped it, and a merge job that runs after the whole array succeeded.
+#include <string>
+
+#include "intrudermd/sweep.hpp"
+
+namespace imd {
+
+struct SlurmOptions {
+  std::string binary;        // absolute path of intrudermd as the compute nodes see it
+  std::string workdir;       // directory the jobs start in (the sweep file's paths are relative to it)
+  std::string partition;     // "" = the cluster's default
+  std::string time = "24:00:00";  // wall-time limit per array task (Slurm's [D-]HH:MM:SS)
+  int cpus = 1;              // CPUs per task = OpenMP threads of its seed
+  int max_running = 0;       // array throttle (%N); 0 = none
+  int signal_lead = 120;     // seconds before the time limit that the task gets SIGTERM
+  double checkpoint_every = 0.0;  // wall seconds between periodic checkpoints (0 = intrudermd's default)
+};
+
+// The files a submission needs, written into <sweep out>/slurm/.
+struct SlurmScripts {
+  std::string array;   // array.sbatch: one task per (point, seed)
+  std::string merge;   // merge.sbatch: the merge and the analysis
+  std::string submit;  // submit.sh: submits the pending tasks and the merge after them
+};
+
+SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const SlurmOptions& so);
+
+// Writes the three scripts into <sweep out>/slurm/ and returns that directory.
+std::string write_slurm_scripts(const Sweep& sw, const SweepOptions& opt, const SlurmOptions& so);
+
+// "0-3,7,9-11": the compact --array list of sorted task indices.
+std::string array_ranges(const std::vector<std::size_t>& tasks);
+
+// Checks a [D-]HH:MM:SS, MM:SS or minutes wall time; throws InputError naming the flag.
+void check_slurm_time(const std::string& flag, const std::string& t);
+
+}  // namespace imd

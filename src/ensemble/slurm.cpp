@@ -1,0 +1,167 @@
+#include "intrudermd/slurm.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "intrudermd/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace imd {
+
+namespace {
+
+// Single-quoted for bash: paths with spaces or $ survive.
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string absolute(const std::string& p) { return fs::absolute(p).lexically_normal().string(); }
+
+void write_file(const fs::path& p, const std::string& text, bool executable) {
+  std::ofstream f(p);
+  if (!f) throw InputError(p.string() + ": cannot write");
+  f << text;
+  f.close();
+  if (executable)
+    fs::permissions(p, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+                    fs::perm_options::add);
+}
+
+}  // namespace
+
+std::string array_ranges(const std::vector<std::size_t>& tasks) {
+  std::string out;
+  for (std::size_t i = 0; i < tasks.size();) {
+    std::size_t j = i;
+    while (j + 1 < tasks.size() && tasks[j + 1] == tasks[j] + 1) ++j;
+    out += (out.empty() ? "" : ",") + std::to_string(tasks[i]);
+    if (j > i) out += "-" + std::to_string(tasks[j]);
+    i = j + 1;
+  }
+  return out;
+}
+
+void check_slurm_time(const std::string& flag, const std::string& t) {
+  // sbatch --time forms: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S.
+  static const std::regex form(R"(^(\d+|\d+:\d{1,2}|\d+:\d{1,2}:\d{1,2}|\d+-\d+(:\d{1,2}){0,2})$)");
+  if (!std::regex_match(t, form))
+    throw InputError(flag + " " + t + ": expected a Slurm time limit (minutes, MM:SS, HH:MM:SS or D-HH[:MM[:SS]])");
+}
+
+SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const SlurmOptions& so) {
+  if (so.binary.empty()) throw InputError("--emit-slurm: the path of the intrudermd binary is unknown");
+  if (so.cpus < 1) throw InputError("--cpus must be at least 1");
+  check_slurm_time("--time", so.time);
+  const std::size_t tasks = sweep_tasks(sw).size();
+  const std::string bin = quote(absolute(so.binary));
+  const std::string workdir = absolute(so.workdir.empty() ? "." : so.workdir);
+  const std::string root = absolute(sweep_root(sw, opt));
+  const std::string logs = root + "/slurm/logs";
+  const std::string sweep_file = quote(absolute(sw.source));
+  std::string common = " " + sweep_file + " --out " + quote(root);
+  std::string task_args = common + " --fingerprint " + sweep_fingerprint(sw);
+  task_args += " --cache " + (opt.ensemble.cache.empty() ? std::string("none") : quote(absolute(opt.ensemble.cache)));
+  if (so.checkpoint_every > 0.0) {
+    std::ostringstream o;
+    o << so.checkpoint_every;
+    task_args += " --checkpoint-every " + o.str();
+  }
+  const std::string partition = so.partition.empty() ? "" : "#SBATCH --partition=" + so.partition + "\n";
+
+  SlurmScripts out;
+  std::ostringstream a;
+  a << "#!/bin/bash\n"
+    << "# IntruderMD sweep " << sw.name << ": one array task per (point, seed), " << tasks << " tasks.\n"
+    << "# Written by `intrudermd sweep --emit-slurm`; submit with submit.sh next to this file (it\n"
+    << "# submits only the tasks not done yet, then the merge after them).\n"
+    << "#SBATCH --job-name=imd-" << sw.name << "\n"
+    << "#SBATCH --array=0-" << (tasks ? tasks - 1 : 0) << (so.max_running > 0 ? "%" + std::to_string(so.max_running) : "") << "\n"
+    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --cpus-per-task=" << so.cpus << "\n"
+    << "#SBATCH --time=" << so.time << "\n"
+    << partition
+    << "#SBATCH --requeue\n"
+    << "#SBATCH --signal=TERM@" << so.signal_lead << "\n"
+    << "#SBATCH --open-mode=append\n"
+    << "#SBATCH --output=" << logs << "/task_%a.log\n"
+    << "#SBATCH --chdir=" << workdir << "\n"
+    << "\n"
+    << "# Slurm sends SIGTERM to the step (--signal above: before the time limit; scancel --signal=TERM;\n"
+    << "# preemption), intrudermd writes its checkpoint and exits 75. The batch shell traps TERM so that it\n"
+    << "# lives on to requeue the task, which then resumes from the checkpoint.\n"
+    << "trap 'echo \"[slurm] task $SLURM_ARRAY_TASK_ID: batch shell got SIGTERM\"' TERM\n"
+    << "export OMP_NUM_THREADS=" << so.cpus << "\n"
+    << "echo \"[slurm] task $SLURM_ARRAY_TASK_ID (job ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}, id $SLURM_JOB_ID)"
+       " start $((${SLURM_RESTART_COUNT:-0} + 1)) on $(hostname) at $(date -Is)\"\n"
+    << "# Slurm 22.05's srun does not inherit --cpus-per-task from the batch job: say it again.\n"
+    << "srun --ntasks=1 --cpus-per-task=" << so.cpus << " " << bin << " sweep" << task_args
+    << " --threads " << so.cpus << " --quiet --task \"$SLURM_ARRAY_TASK_ID\"\n"
+    << "rc=$?\n"
+    << "echo \"[slurm] task $SLURM_ARRAY_TASK_ID: intrudermd exited $rc at $(date -Is)\"\n"
+    << "if [ \"$rc\" -eq 75 ]; then\n"
+    << "  # Requeue this element only: the first element's SLURM_JOB_ID is the whole array's id.\n"
+    << "  if scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"; then\n"
+    << "    echo \"[slurm] task $SLURM_ARRAY_TASK_ID: checkpointed and requeued\"\n"
+    << "    exit 0\n"
+    << "  fi\n"
+    << "  echo \"[slurm] task $SLURM_ARRAY_TASK_ID: requeue refused; rerun submit.sh to resume it\"\n"
+    << "fi\n"
+    << "exit \"$rc\"\n";
+  out.array = a.str();
+
+  std::ostringstream m;
+  m << "#!/bin/bash\n"
+    << "# IntruderMD sweep " << sw.name << ": merges the per-seed results of every complete point into its\n"
+    << "# ensemble outputs and analyses the sweep (analysis.md, analysis.json in the sweep directory).\n"
+    << "#SBATCH --job-name=imd-" << sw.name << "-merge\n"
+    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --cpus-per-task=1\n"
+    << "#SBATCH --time=01:00:00\n"
+    << partition
+    << "#SBATCH --open-mode=append\n"
+    << "#SBATCH --output=" << logs << "/merge.log\n"
+    << "#SBATCH --chdir=" << workdir << "\n"
+    << "\n"
+    << "srun --ntasks=1 " << bin << " sweep" << common << " --merge\n";
+  out.merge = m.str();
+
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# Submits the tasks of sweep " << sw.name << " that are not done yet as one job array, and the merge\n"
+    << "# job after it (afterok: only when every task succeeded). Rerun it to resume a partially failed\n"
+    << "# sweep: finished seeds are skipped, interrupted ones resume from their checkpoints.\n"
+    << "set -euo pipefail\n"
+    << "here=$(cd \"$(dirname \"$0\")\" && pwd)\n"
+    << "cd " << quote(workdir) << "\n"
+    << "mkdir -p " << quote(logs) << "\n"
+    << "pending=$(" << bin << " sweep" << common << " --pending)\n"
+    << "dependency=\"\"\n"
+    << "if [ -n \"$pending\" ]; then\n"
+    << "  array=$(sbatch --parsable --array=\"$pending" << (so.max_running > 0 ? "%" + std::to_string(so.max_running) : "")
+    << "\" \"$@\" \"$here/array.sbatch\")\n"
+    << "  array=${array%%;*}\n"
+    << "  dependency=\"--dependency=afterok:$array --kill-on-invalid-dep=yes\"\n"
+    << "  echo \"array=$array tasks=$pending\"\n"
+    << "fi\n"
+    << "merge=$(sbatch --parsable $dependency \"$here/merge.sbatch\")\n"
+    << "echo \"merge=${merge%%;*}\"\n";
+  out.submit = s.str();
+  return out;
+}
+
+std::string write_slurm_scripts(const Sweep& sw, const SweepOptions& opt, const SlurmOptions& so) {
+  const SlurmScripts s = slurm_scripts(sw, opt, so);
+  const fs::path dir = fs::path(sweep_root(sw, opt)) / "slurm";
+  fs::create_directories(dir / "logs");
+  write_file(dir / "array.sbatch", s.array, true);
+  write_file(dir / "merge.sbatch", s.merge, true);
+  write_file(dir / "submit.sh", s.submit, true);
+  return dir.string();
+}
+
+}  // namespace imd
