@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "intrudermd/aligned.hpp"
+#include "intrudermd/checkpoint.hpp"
 #include "intrudermd/cell_grid.hpp"
 #include "intrudermd/system.hpp"
 
@@ -51,6 +52,10 @@ struct NeighbourList {
   bool needs_rebuild(const System& sys, const Displacement& d) const;
 
   std::size_t pair_count() const { return list.size(); }
+
+  // The list as last built, for checkpoints (the cells are rebuilt at the next build).
+  void save(ByteWriter& out) const;
+  void load(ByteReader& in);
 
   std::vector<std::vector<std::uint32_t>> scratch;  // per-thread rows during a build
 

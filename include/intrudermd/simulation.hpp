@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "intrudermd/checkpoint.hpp"
 #include "intrudermd/forces.hpp"
 #include "intrudermd/neighbour_list.hpp"
 #include "intrudermd/system.hpp"
@@ -60,6 +61,9 @@ struct Features {
   bool guard = false;  // guard rates computed in the force loop (Check or Adapt)
 };
 
+// The features a system and step parameters switch on (what advance() dispatches on).
+Features features_of(const System& sys, const StepParams& p);
+
 // What the guard did over a run.
 struct GuardStats {
   std::int64_t substeps = 0;        // extra sub-steps taken beyond one per base step
@@ -97,11 +101,18 @@ class Simulation {
   // The guard's rate now (1/time): the step it allows is 1/rate.
   double guard_rate() const;
 
+  // Checkpoints: the whole trajectory state (the system in its storage order, the neighbour list
+  // as last built, the forces of the last evaluation, the books and counters), so that a restored
+  // run continues bit-identically. restore() checks that `p` is what the state ran with.
+  void save(ByteWriter& out) const;
+  static Simulation restore(ByteReader& in, const StepParams& p);
+
   // Re-reads the features from the system (after switching friction, force or noise on) and
   // recomputes the forces, so that the next step starts consistently.
   void reconfigure(const StepParams& p);
 
  private:
+  Simulation() = default;
   template <bool Friction, bool Noise, bool HasIntruder, bool Guarded>
   void run(std::int64_t steps);
   template <bool Friction, bool HasIntruder, bool Guarded>

@@ -14,8 +14,6 @@
 
 namespace imd {
 
-namespace {
-
 Features features_of(const System& sys, const StepParams& p) {
   Features f;
   f.intruder = sys.intruder.present;
@@ -24,8 +22,6 @@ Features features_of(const System& sys, const StepParams& p) {
   f.guard = p.guard != Guard::None;
   return f;
 }
-
-}  // namespace
 
 Simulation::Simulation(System sys, const StepParams& p) : sys_(std::move(sys)) { reconfigure(p); }
 

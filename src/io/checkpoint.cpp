@@ -1,0 +1,138 @@
+#include "intrudermd/checkpoint.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace imd {
+
+namespace {
+
+constexpr char kMagic[8] = {'I', 'M', 'D', 'C', 'K', 'P', 'T', '\n'};
+constexpr std::uint32_t kVersion = 1;
+
+// FNV-1a over 64 bits: detects torn and corrupted files (not tampering).
+std::uint64_t checksum(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+void fsync_path(const std::string& path, int flags) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+std::atomic<int> g_stop{0};
+
+extern "C" void on_stop_signal(int sig) { g_stop.store(sig); }
+
+}  // namespace
+
+void ByteReader::fail(const std::string& why) const {
+  throw CheckpointError(source_ + ": unusable checkpoint (" + why + ")");
+}
+
+void write_checkpoint(const std::string& path, const std::string& kind, const std::string& payload) {
+  ByteWriter head;
+  head.put(kMagic);
+  head.put(kVersion);
+  head.put(kind);
+  head.put<std::uint64_t>(payload.size());
+  head.put(checksum(payload));
+  const std::string tmp = path + ".tmp";
+  {
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw std::runtime_error(path + ": cannot write the checkpoint");
+    const bool ok = std::fwrite(head.bytes().data(), 1, head.bytes().size(), f) == head.bytes().size() &&
+                    std::fwrite(payload.data(), 1, payload.size(), f) == payload.size() &&
+                    std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
+    std::fclose(f);
+    if (!ok) {
+      fs::remove(tmp);
+      throw std::runtime_error(path + ": writing the checkpoint failed (disk full?); the previous one is kept");
+    }
+  }
+  std::error_code ec;
+  if (fs::exists(path)) fs::rename(path, path + ".prev", ec);
+  fs::rename(tmp, path);
+  const fs::path dir = fs::path(path).parent_path();
+  fsync_path(dir.empty() ? "." : dir.string(), O_RDONLY | O_DIRECTORY);
+}
+
+ByteReader read_checkpoint(const std::string& path, const std::string& kind) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CheckpointError(path + ": cannot read the checkpoint");
+  std::ostringstream all;
+  all << in.rdbuf();
+  ByteReader r(all.str(), path);
+  char magic[8];
+  for (char& c : magic) c = r.get<char>();
+  if (std::memcmp(magic, kMagic, sizeof kMagic) != 0) r.fail("not an IntruderMD checkpoint");
+  const auto version = r.get<std::uint32_t>();
+  if (version != kVersion)
+    r.fail("format version " + std::to_string(version) + ", this build reads " + std::to_string(kVersion));
+  std::string got;
+  r.get(got);
+  if (got != kind) r.fail("a '" + got + "' checkpoint where a '" + kind + "' one was expected");
+  const auto size = r.get<std::uint64_t>();
+  const auto sum = r.get<std::uint64_t>();
+  const std::size_t left = r.remaining();
+  if (left < size) r.fail("truncated: " + std::to_string(left) + " of " + std::to_string(size) + " payload bytes");
+  if (left > size) r.fail("longer than its header says");
+  std::string payload = all.str().substr(all.str().size() - size);
+  if (checksum(payload) != sum) r.fail("checksum mismatch: corrupted");
+  return ByteReader(std::move(payload), path);
+}
+
+bool read_latest_checkpoint(const std::string& path, const std::string& kind, ByteReader& out,
+                            std::string& note) {
+  note.clear();
+  const std::string prev = path + ".prev";
+  const bool have = fs::exists(path), have_prev = fs::exists(prev);
+  if (!have && !have_prev) return false;
+  if (have) {
+    try {
+      out = read_checkpoint(path, kind);
+      return true;
+    } catch (const CheckpointError& e) {
+      if (!have_prev) throw;
+      note = std::string(e.what()) + "; using the previous one, " + prev;
+    }
+  }
+  out = read_checkpoint(prev, kind);
+  return true;
+}
+
+void remove_checkpoint(const std::string& path) {
+  std::error_code ec;
+  fs::remove(path, ec);
+  fs::remove(path + ".prev", ec);
+  fs::remove(path + ".tmp", ec);
+}
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+}
+
+bool stop_requested() { return g_stop.load(std::memory_order_relaxed) != 0; }
+int stop_signal() { return g_stop.load(); }
+void request_stop(int signal) { g_stop.store(signal); }
+
+}  // namespace imd

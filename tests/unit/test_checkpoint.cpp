@@ -1,0 +1,151 @@
+// Checkpoints: the file format refuses torn and corrupted files and falls back to the previous
+// one, and a Simulation restored from a checkpoint continues bit for bit as if never stopped
+// (friction, noise, intruder, guard; 1 and 2 threads; a stop between noise kicks and inside a
+// stretch of guard sub-steps).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "intrudermd/checkpoint.hpp"
+#include "intrudermd/preparation.hpp"
+#include "intrudermd/simulation.hpp"
+#include "support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using imd::ByteReader;
+using imd::ByteWriter;
+using imd::Simulation;
+using imd::StepParams;
+using imd::System;
+
+std::string bytes_of(const System& s) {
+  // The whole dynamical state, as bytes: equal strings mean bit-identical states.
+  ByteWriter w;
+  const imd::Grains& g = s.grains;
+  for (const imd::Array* a : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz})
+    w.put(*a);
+  w.put(g.ix), w.put(g.id), w.put(s.intruder);
+  return w.bytes();
+}
+
+System heated_scene(std::uint32_t seed) {
+  System s = imd::test::random_fluid(0.30, {12.0, 8.0, 8.0}, 0.1, seed, 3.0, 1.0);
+  imd::assign_maxwell_spins(s, 1.0, seed);
+  s.external_force = 400.0;  // fast enough that the guard sub-steps some impacts
+  return s;
+}
+
+StepParams params(int threads) {
+  StepParams p;
+  p.n_kick = 20;
+  p.seed = 11;
+  p.threads = threads;
+  return p;
+}
+
+TEST(CheckpointFile, RoundTripsAndRefusesDamage) {
+  const fs::path dir = imd::test::scratch_dir("ckfile");
+  const std::string path = (dir / "a.ckpt").string();
+  ByteWriter w;
+  w.put(3.25), w.put(std::string("hello")), w.put(std::vector<int>{1, 2, 3});
+  imd::write_checkpoint(path, "test", w.bytes());
+  ByteReader r = imd::read_checkpoint(path, "test");
+  EXPECT_EQ(r.get<double>(), 3.25);
+  std::string s;
+  r.get(s);
+  EXPECT_EQ(s, "hello");
+  std::vector<int> v;
+  r.get(v);
+  EXPECT_EQ(v, (std::vector<int>{1, 2, 3}));
+  EXPECT_TRUE(r.done());
+  EXPECT_THROW(imd::read_checkpoint(path, "seed"), imd::CheckpointError);  // wrong kind
+
+  // A second write keeps the first as .prev; then tear the newest: the reader falls back.
+  ByteWriter w2;
+  w2.put(7.5);
+  imd::write_checkpoint(path, "test", w2.bytes());
+  ASSERT_TRUE(fs::exists(path + ".prev"));
+  fs::resize_file(path, fs::file_size(path) - 3);
+  EXPECT_THROW(imd::read_checkpoint(path, "test"), imd::CheckpointError);
+  ByteReader latest;
+  std::string note;
+  ASSERT_TRUE(imd::read_latest_checkpoint(path, "test", latest, note));
+  EXPECT_EQ(latest.get<double>(), 3.25);
+  EXPECT_NE(note.find("truncated"), std::string::npos) << note;
+
+  // Flip one payload byte of the (good) previous file: the checksum catches it.
+  {
+    std::fstream f(path + ".prev", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(-2, std::ios::end);
+    f.put('\x5a');
+  }
+  EXPECT_THROW(imd::read_latest_checkpoint(path, "test", latest, note), imd::CheckpointError);
+  try {
+    imd::read_checkpoint(path + ".prev", "test");
+  } catch (const imd::CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a.ckpt.prev"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+void expect_restore_continues_bitwise(int threads, std::int64_t stop) {
+  const std::int64_t total = 3000;
+  Simulation ref(heated_scene(5), params(threads));
+  ref.advance(total);
+
+  Simulation first(heated_scene(5), params(threads));
+  first.advance(stop);
+  ByteWriter w;
+  first.save(w);
+  ByteReader r(w.bytes(), "memory");
+  Simulation second = Simulation::restore(r, params(threads));
+  EXPECT_TRUE(r.done());
+  second.advance(total - stop);
+
+  EXPECT_EQ(bytes_of(second.system()), bytes_of(ref.system())) << "stop at " << stop;
+  EXPECT_EQ(second.step(), ref.step());
+  EXPECT_EQ(std::memcmp(&second.books(), &ref.books(), sizeof(imd::EnergyBooks)), 0);
+  EXPECT_EQ(second.neighbours().builds, ref.neighbours().builds);
+  EXPECT_EQ(second.guard_stats().substeps, ref.guard_stats().substeps);
+  // The test means something only if the run met the features it claims to restore.
+  EXPECT_GT(ref.neighbours().builds, 3);
+}
+
+TEST(CheckpointSimulation, RestoreContinuesBitwiseOneThread) {
+  for (std::int64_t stop : {1, 137, 1410}) expect_restore_continues_bitwise(1, stop);  // 137, 1410: between kicks
+}
+
+TEST(CheckpointSimulation, RestoreContinuesBitwiseTwoThreads) { expect_restore_continues_bitwise(2, 777); }
+
+TEST(CheckpointSimulation, GuardSubstepsAreExercised) {
+  Simulation ref(heated_scene(5), params(1));
+  ref.advance(3000);
+  EXPECT_GT(ref.guard_stats().substeps, 0) << "raise the force: the restore tests should cross guarded steps";
+}
+
+TEST(CheckpointSimulation, RefusesOtherStepParameters) {
+  Simulation a(heated_scene(5), params(1));
+  a.advance(10);
+  ByteWriter w;
+  a.save(w);
+  StepParams other = params(1);
+  other.dt = 0.00025;
+  ByteReader r(w.bytes(), "memory");
+  try {
+    Simulation::restore(r, other);
+    FAIL() << "a checkpoint made with dt = 0.0005 restored with dt = 0.00025";
+  } catch (const imd::CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("dt"), std::string::npos) << e.what();
+  }
+  StepParams two = params(2);
+  ByteReader r2(w.bytes(), "memory");
+  EXPECT_THROW(Simulation::restore(r2, two), imd::CheckpointError);
+}
+
+}  // namespace
