@@ -2,7 +2,9 @@
 // An ensemble: N seeds of one scene, J at a time with T OpenMP threads each, with progress on
 // stderr and the outputs of MODEL.md's "What is measured" written to one directory.
 #include <string>
+#include <vector>
 
+#include "intrudermd/protocol.hpp"
 #include "intrudermd/scene.hpp"
 
 namespace imd {
@@ -15,6 +17,11 @@ struct EnsembleOptions {
   int jobs = 0;           // seeds at a time (0 = choose)
   bool force = false;     // overwrite an existing output directory
   bool quiet = false;
+  // Checkpoints per seed (SeedOutput): simulated-time and wall-time intervals (0: never); a stop
+  // request always checkpoints. resume: continue an existing output directory (same scene).
+  double checkpoint_every = 0.0;
+  double checkpoint_wall = 600.0;
+  bool resume = false;
 };
 
 struct EnsembleSummary {
@@ -29,6 +36,13 @@ struct EnsembleSummary {
 // Chooses threads and jobs for `seeds` runs of `particles` on `cores` cores when not given.
 void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, int& threads, int& jobs);
 
+// Runs the seeds into opt.out and writes the ensemble outputs. Throws Interrupted (after every
+// running seed wrote its checkpoint, the directory marked INTERRUPTED) on a stop request.
 EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::string& command_line);
+
+// The ensemble outputs (ensemble.csv, seeds.csv, summary.json, run.json) from the seeds' results,
+// in seed order: the same code whether the seeds ran here or were merged from result files.
+EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, const std::vector<SeedResult>& runs,
+                                       int threads, int jobs, double wall, const std::string& command_line);
 
 }  // namespace imd

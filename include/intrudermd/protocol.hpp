@@ -40,6 +40,8 @@ std::string preparation_key(const Scene& s, std::uint32_t seed, int threads);
 System prepare(const Scene& s, std::uint32_t seed, int threads, const std::string& cache_dir,
                PreparationReport& report, const std::function<void(double)>& progress = {});
 
+struct SeedCheckpointing;  // run_seed's checkpoints, for prepare()'s elastic phase (protocol.cpp)
+
 // One row of a seed's time series.
 struct SeriesRow {
   double t;
@@ -72,10 +74,31 @@ struct SeedOutput {
   int threads = 1;
   // Called with the simulated time reached, from -preparation.duration on (for progress).
   std::function<void(double)> progress;
+  // Checkpoints, <dir>/seed_NNN.ckpt: every `checkpoint_every` units of simulated time and every
+  // `checkpoint_wall` wall seconds (0: never), in the elastic phase as in the production run, and
+  // always when a stop is requested (SIGTERM, SIGINT: the seed then throws Interrupted).
+  // Checkpoints only read the state: a run with them is bit-identical to one without.
+  double checkpoint_every = 0.0;
+  double checkpoint_wall = 0.0;
+  // Continue from <dir>/seed_NNN.ckpt when it exists (else start afresh); a seed whose result
+  // file <dir>/seed_NNN.result exists is not run again, its result is read back.
+  bool resume = false;
+  // Tests: stop as on a signal after this many steps of the elastic phase or of the run (-1: no).
+  std::int64_t stop_after_prep_steps = -1;
+  std::int64_t stop_after_run_steps = -1;
+  // One-line messages (a resume: from where, what is redone; a refused checkpoint).
+  std::function<void(const std::string&)> log;
 };
 
 // Runs one seed: writes seed_NNN.csv as it goes, snapshots, the final state and the velocity
-// field around the intruder; returns the steady-state averages.
+// field around the intruder, then seed_NNN.result (the returned steady-state averages and series,
+// for a later merge); checkpoints as asked.
 SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out);
+
+// The per-seed result file: versioned and checksummed like a checkpoint, numbers bit-exact.
+void write_seed_result(const std::string& path, const SeedResult& r);
+SeedResult read_seed_result(const std::string& path);
+// <dir>/seed_NNN plus `suffix` (".csv", ".result", ".ckpt", ...).
+std::string seed_path(const std::string& dir, std::size_t index, const std::string& suffix);
 
 }  // namespace imd

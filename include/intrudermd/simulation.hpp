@@ -64,6 +64,10 @@ struct Features {
 // The features a system and step parameters switch on (what advance() dispatches on).
 Features features_of(const System& sys, const StepParams& p);
 
+// Grains as bytes (every per-particle array in storage order), for checkpoints.
+void save(ByteWriter& out, const Grains& g);
+void load(ByteReader& in, Grains& g);
+
 // What the guard did over a run.
 struct GuardStats {
   std::int64_t substeps = 0;        // extra sub-steps taken beyond one per base step

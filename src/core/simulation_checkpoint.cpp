@@ -10,9 +10,7 @@
 
 namespace imd {
 
-namespace {
-
-void save_grains(ByteWriter& out, const Grains& g) {
+void save(ByteWriter& out, const Grains& g) {
   for (const Array* a : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz,
                          &g.tx, &g.ty, &g.tz})
     out.put(*a);
@@ -20,7 +18,7 @@ void save_grains(ByteWriter& out, const Grains& g) {
   out.put(g.mass), out.put(g.inertia);
 }
 
-void load_grains(ByteReader& in, Grains& g) {
+void load(ByteReader& in, Grains& g) {
   for (Array* a : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz,
                    &g.tx, &g.ty, &g.tz})
     in.get(*a);
@@ -30,6 +28,8 @@ void load_grains(ByteReader& in, Grains& g) {
   for (std::size_t m : {g.y.size(), g.tz.size(), g.ix.size(), g.iz.size(), g.id.size()})
     if (m != n) in.fail("grain arrays of different lengths");
 }
+
+namespace {
 
 // The parameters that change the trajectory must be those the state ran with.
 void check_params(const ByteReader& in, const StepParams& saved, const StepParams& p, int threads) {
@@ -77,7 +77,7 @@ void Simulation::save(ByteWriter& out) const {
   out.put(p);
   out.put(sys_.box), out.put(sys_.intruder), out.put(sys_.grain_law), out.put(sys_.intruder_law);
   out.put(sys_.external_force);
-  save_grains(out, sys_.grains);
+  imd::save(out, sys_.grains);
   nl_.save(out);
   out.put(tally_), out.put(books_), out.put(timers_), out.put(guard_stats_);
   out.put(vmax2_), out.put(step_), out.put(time_origin_);
@@ -92,7 +92,7 @@ Simulation Simulation::restore(ByteReader& in, const StepParams& p) {
   sim.threads_ = threads;
   in.get(sim.sys_.box), in.get(sim.sys_.intruder), in.get(sim.sys_.grain_law), in.get(sim.sys_.intruder_law);
   in.get(sim.sys_.external_force);
-  load_grains(in, sim.sys_.grains);
+  imd::load(in, sim.sys_.grains);
   sim.nl_.load(in);
   in.get(sim.tally_), in.get(sim.books_), in.get(sim.timers_), in.get(sim.guard_stats_);
   in.get(sim.vmax2_), in.get(sim.step_), in.get(sim.time_origin_);

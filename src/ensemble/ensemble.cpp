@@ -11,9 +11,11 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 #include <vector>
 
+#include "intrudermd/checkpoint.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/protocol.hpp"
 
@@ -154,8 +156,17 @@ void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, int
 EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::string& command_line) {
   validate(s);
   if (!opt.init.empty() && !fs::exists(opt.init)) throw InputError(opt.init + ": --init state file does not exist");
-  if (fs::exists(opt.out)) {
-    if (!opt.force) throw InputError(opt.out + ": output directory exists; choose another --out or pass --force");
+  const fs::path scene_file = fs::path(opt.out) / "scene.toml";
+  const std::string scene_text = to_toml(s);
+  if (opt.resume && fs::exists(opt.out)) {
+    std::ifstream in(scene_file);
+    std::stringstream was;
+    was << in.rdbuf();
+    if (!in || was.str() != scene_text)
+      throw InputError(scene_file.string() + ": --resume needs the scene this directory was run with (it differs; "
+                       "compare with `intrudermd scene`), or a new --out");
+  } else if (fs::exists(opt.out)) {
+    if (!opt.force) throw InputError(opt.out + ": output directory exists; choose another --out, pass --force, or --resume");
     fs::remove_all(opt.out);
   }
   try {
@@ -164,12 +175,13 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
     throw InputError(opt.out + ": cannot create the output directory (" + e.code().message() + ")");
   }
   {
-    std::FILE* probe = std::fopen((fs::path(opt.out) / "scene.toml").c_str(), "w");
+    std::FILE* probe = std::fopen(scene_file.c_str(), "w");
     if (!probe) throw InputError(opt.out + ": output directory is not writable");
-    const std::string text = to_toml(s);
-    std::fwrite(text.data(), 1, text.size(), probe);
+    std::fwrite(scene_text.data(), 1, scene_text.size(), probe);
     std::fclose(probe);
   }
+  fs::remove(fs::path(opt.out) / "INTERRUPTED");
+  fs::remove(fs::path(opt.out) / "FAILED");
   const std::size_t seeds = static_cast<std::size_t>(s.seeds);
   const std::size_t particles = s.grain_count() + (s.k > 0.0 ? 1 : 0);
   choose_parallelism(particles, seeds, omp_get_num_procs(), opt.threads, opt.jobs);
@@ -182,11 +194,11 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   progress.dt_ = s.dt;
   std::vector<SeedResult> results(seeds);
   std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::string error;
+  std::atomic<bool> failed{false}, interrupted{false};
+  std::string error, stopped;
   std::mutex error_lock;
   auto worker = [&]() {
-    while (!failed) {
+    while (!failed && !interrupted) {
       const std::size_t i = next++;
       if (i >= seeds) return;
       try {
@@ -195,9 +207,20 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
         out.cache = opt.cache;
         out.init = opt.init;
         out.threads = opt.threads;
+        out.checkpoint_every = opt.checkpoint_every;
+        out.checkpoint_wall = opt.checkpoint_wall;
+        out.resume = opt.resume;
         out.progress = [&progress, i, offset](double t) { progress.update(i, t + offset); };
+        out.log = [&error_lock](const std::string& m) {
+          std::lock_guard<std::mutex> lock(error_lock);
+          std::fprintf(stderr, "[intrudermd] %s\n", m.c_str());
+        };
         results[i] = run_seed(s, i, out);
         progress.done(i);
+      } catch (const Interrupted& e) {
+        std::lock_guard<std::mutex> lock(error_lock);
+        stopped += std::string(stopped.empty() ? "" : "; ") + e.what();
+        interrupted = true;
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(error_lock);
         if (!failed) error = "seed " + std::to_string(i) + ": " + e.what();
@@ -214,10 +237,25 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
     std::ofstream(fs::path(opt.out) / "FAILED") << error << "\n";
     throw SimulationError(error + " (partial outputs kept in " + opt.out + ", marked FAILED)");
   }
+  if (interrupted) {
+    std::ofstream(fs::path(opt.out) / "INTERRUPTED") << stopped << "\n";
+    throw Interrupted(stopped + ". Continue with the same command plus --resume (outputs in " + opt.out + ")");
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return write_ensemble_outputs(s, opt.out, results, opt.threads, opt.jobs, wall, command_line);
+}
 
+EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, const std::vector<SeedResult>& results,
+                                       int threads, int jobs, double wall, const std::string& command_line) {
+  if (results.empty()) throw InputError(dir + ": no seed results to write the ensemble outputs from");
+  const std::size_t seeds = results.size();
+  EnsembleOptions opt;
+  opt.out = dir;
+  opt.threads = threads;
+  opt.jobs = jobs;
   EnsembleSummary sum;
   sum.seeds = seeds;
-  sum.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sum.wall = wall;
   std::vector<double> vs, Ts, a2;
   double psteps = 0.0, seed_wall = 0.0;
   std::int64_t builds = 0, dangerous = 0, substeps = 0, guarded = 0;

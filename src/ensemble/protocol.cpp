@@ -6,8 +6,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <fstream>
+#include <iterator>
+#include <optional>
 #include <sstream>
 
+#include "intrudermd/checkpoint.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/observables.hpp"
 #include "intrudermd/preparation.hpp"
@@ -113,102 +117,334 @@ std::string preparation_key(const Scene& s, std::uint32_t seed, int threads) {
   return o.str();
 }
 
-System prepare(const Scene& s, std::uint32_t seed, int threads, const std::string& cache_dir,
-               PreparationReport& report, const std::function<void(double)>& progress) {
-  const auto t0 = std::chrono::steady_clock::now();
-  report.key = preparation_key(s, seed, threads);
-  System sys = make_system(s);
-  sys.grain_law.mu = sys.intruder_law.mu = 0.0;  // the elastic phase
-  sys.external_force = 0.0;
-  std::string cached;
-  if (!cache_dir.empty()) {
-    char name[64];
-    std::snprintf(name, sizeof name, "prep-%016llx.xyz",
-                  static_cast<unsigned long long>(fnv1a(report.key)));
-    cached = (std::filesystem::path(cache_dir) / name).string();
-    if (std::filesystem::exists(cached)) {
-      const StateInfo info = read_state(cached, sys);
-      const auto it = info.find("prep_key");
-      if (it != info.end() && it->second == report.key) {
-        report.from_cache = true;
-        report.msd = std::stod(info.at("msd"));
-        report.fluid = info.at("fluid") == "T";
-        fill_report(report, sys);
-        report.wall = seconds_since(t0);
-        return sys;
-      }
-      // Same hash, other parameters: recompute and overwrite.
-    }
+// Checkpoints of one seed: when they are due (simulated and wall time), stop requests, and the
+// file. The payload starts with the phase and the run's fingerprint; the caller adds its state.
+struct SeedCheckpointing {
+  std::string path;
+  std::string fingerprint;  // scene, seed index and threads: a checkpoint of another run is refused
+  std::int64_t every_steps = 0;
+  double every_wall = 0.0;
+  std::int64_t stop_prep = -1, stop_run = -1;
+  std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+  std::int64_t last_step = 0;
+  std::size_t index = 0;
+
+  enum Phase : std::uint32_t { Prep = 1, Run = 2 };
+
+  // Steps to advance before the next poll from `step` of `phase` (bounded so that stop requests
+  // are answered within a short wall time).
+  std::int64_t until_poll(Phase phase, std::int64_t step, std::int64_t limit) const {
+    std::int64_t n = std::min<std::int64_t>(limit, kPoll);
+    const std::int64_t stop = phase == Prep ? stop_prep : stop_run;
+    if (stop > step) n = std::min(n, stop - step);
+    return std::max<std::int64_t>(1, n);
   }
-  place_random(sys, s.grain_count(), seed, s.placement_distance);
-  assign_equal_speeds(sys, s.initial_speed, seed);
-  const Grains start = sys.grains;
-  Simulation sim(std::move(sys), step_params(s, seed, threads, false));
-  sim.set_time_origin(-s.prep_duration);
+  bool stop_now(Phase phase, std::int64_t step) const {
+    return stop_requested() || step == (phase == Prep ? stop_prep : stop_run);
+  }
+  bool due(std::int64_t step) const {
+    if (every_steps > 0 && step - last_step >= every_steps) return true;
+    return every_wall > 0.0 && seconds_since(last) >= every_wall;
+  }
+  ByteWriter begin(Phase phase) const {
+    ByteWriter w;
+    w.put<std::uint32_t>(phase);
+    w.put(fingerprint);
+    return w;
+  }
+  void write(const ByteWriter& w, std::int64_t step) {
+    write_checkpoint(path, "seed", w.bytes());
+    last = std::chrono::steady_clock::now();
+    last_step = step;
+  }
+  [[noreturn]] void interrupted(double t) const {
+    const int sig = stop_signal();
+    throw Interrupted("seed " + std::to_string(index) + " stopped " +
+                      (sig ? "by signal " + std::to_string(sig) : std::string("as asked")) + " at t = " +
+                      std::to_string(t) + "; checkpoint " + path + " written");
+  }
+  static constexpr std::int64_t kPoll = 100;
+};
+
+namespace {
+
+void save_report(ByteWriter& w, const PreparationReport& r) {
+  w.put(r.from_cache), w.put(r.key), w.put(r.temperature), w.put(r.a2), w.put(r.ks), w.put(r.msd);
+  w.put(r.fluid), w.put(r.q6), w.put(r.solid_fraction), w.put(r.phi), w.put(r.wall);
+}
+
+void load_report(ByteReader& in, PreparationReport& r) {
+  in.get(r.from_cache), in.get(r.key), in.get(r.temperature), in.get(r.a2), in.get(r.ks), in.get(r.msd);
+  in.get(r.fluid), in.get(r.q6), in.get(r.solid_fraction), in.get(r.phi), in.get(r.wall);
+}
+
+std::string cache_file(const std::string& cache_dir, const std::string& key) {
+  if (cache_dir.empty()) return {};
+  char name[64];
+  std::snprintf(name, sizeof name, "prep-%016llx.xyz", static_cast<unsigned long long>(fnv1a(key)));
+  return (std::filesystem::path(cache_dir) / name).string();
+}
+
+// The elastic phase from `done` steps on, with checkpoints when `ck` is given; then the report
+// and the cache. `start` is the placed state (for the grains' msd over the phase).
+System finish_preparation(const Scene& s, Simulation& sim, const Grains& start, std::int64_t done,
+                          const std::string& cache_dir, PreparationReport& report,
+                          const std::function<void(double)>& progress, SeedCheckpointing* ck,
+                          std::chrono::steady_clock::time_point t0) {
   const std::int64_t steps = std::llround(s.prep_duration / s.dt);
-  const std::int64_t chunk = std::max<std::int64_t>(1, std::llround(1.0 / s.dt));
-  for (std::int64_t done = 0; done < steps; done += chunk) {
-    sim.advance(std::min(chunk, steps - done));
-    if (progress) progress(sim.time());
+  const std::int64_t per_progress = std::max<std::int64_t>(1, std::llround(1.0 / s.dt));
+  while (done < steps) {
+    std::int64_t n = std::min(per_progress - done % per_progress, steps - done);
+    if (ck) n = ck->until_poll(SeedCheckpointing::Prep, done, n);
+    sim.advance(n);
+    done += n;
+    if (progress && (done % per_progress == 0 || done == steps)) progress(sim.time());
+    if (!ck || done == steps) continue;
+    const bool stop = ck->stop_now(SeedCheckpointing::Prep, done);
+    if (stop || ck->due(done)) {
+      ByteWriter w = ck->begin(SeedCheckpointing::Prep);
+      w.put(done);
+      save_report(w, report);
+      save(w, start);
+      sim.save(w);
+      ck->write(w, done);
+      if (stop) ck->interrupted(sim.time());
+    }
   }
   System out = sim.system();
   report.msd = grain_msd(out, start);
   report.fluid = report.msd > s.core * s.core;
   fill_report(report, out);
+  const std::string cached = cache_file(cache_dir, report.key);
   if (!cached.empty()) {
     std::filesystem::create_directories(cache_dir);
     write_state(cached, out,
                 {{"prep_key", report.key}, {"Time", "0"}, {"msd", std::to_string(report.msd)},
                  {"fluid", report.fluid ? "T" : "F"}});
   }
-  report.wall = seconds_since(t0);
+  report.wall += seconds_since(t0);
   return out;
+}
+
+System prepare_seed(const Scene& s, std::uint32_t seed, int threads, const std::string& cache_dir,
+                    PreparationReport& report, const std::function<void(double)>& progress,
+                    SeedCheckpointing* ck) {
+  const auto t0 = std::chrono::steady_clock::now();
+  report.key = preparation_key(s, seed, threads);
+  System sys = make_system(s);
+  sys.grain_law.mu = sys.intruder_law.mu = 0.0;  // the elastic phase
+  sys.external_force = 0.0;
+  const std::string cached = cache_file(cache_dir, report.key);
+  if (!cached.empty() && std::filesystem::exists(cached)) {
+    const StateInfo info = read_state(cached, sys);
+    const auto it = info.find("prep_key");
+    if (it != info.end() && it->second == report.key) {
+      report.from_cache = true;
+      report.msd = std::stod(info.at("msd"));
+      report.fluid = info.at("fluid") == "T";
+      fill_report(report, sys);
+      report.wall = seconds_since(t0);
+      return sys;
+    }
+    // Same hash, other parameters: recompute and overwrite.
+  }
+  place_random(sys, s.grain_count(), seed, s.placement_distance);
+  assign_equal_speeds(sys, s.initial_speed, seed);
+  const Grains start = sys.grains;
+  Simulation sim(std::move(sys), step_params(s, seed, threads, false));
+  sim.set_time_origin(-s.prep_duration);
+  return finish_preparation(s, sim, start, 0, cache_dir, report, progress, ck, t0);
+}
+
+// Where a resumed run stands relative to what its CSV already holds: cuts the rows written after
+// the checkpoint (they are redone) and says how much simulated time that is.
+std::string rewind_series(const std::string& csv, std::uint64_t bytes, double t_checkpoint) {
+  const std::uint64_t size = std::filesystem::exists(csv) ? std::filesystem::file_size(csv) : 0;
+  if (size < bytes)
+    throw CheckpointError(csv + ": shorter (" + std::to_string(size) + " bytes) than its checkpoint says (" +
+                          std::to_string(bytes) + "): the series was truncated or replaced; rerun this seed");
+  std::string tail;
+  {
+    std::ifstream in(csv, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(bytes));
+    tail.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::filesystem::resize_file(csv, bytes);
+  std::size_t rows = 0;
+  double t_last = t_checkpoint;
+  std::size_t line = 0;
+  while (line < tail.size()) {
+    const std::size_t end = tail.find('\n', line);
+    if (end == std::string::npos) break;  // a torn last line: also cut
+    t_last = std::strtod(tail.c_str() + line, nullptr);
+    ++rows;
+    line = end + 1;
+  }
+  std::ostringstream o;
+  o << "resumed from its checkpoint at t = " << t_checkpoint << "; " << rows
+    << " series rows written after it (up to t = " << t_last << ", " << std::max(0.0, t_last - t_checkpoint)
+    << " time units) are redone";
+  return o.str();
+}
+
+// The production run's own state, beyond the Simulation, for checkpoints.
+struct RunState {
+  std::int64_t done = 0;
+  double vs_sum = 0.0, T_sum = 0.0, a2_sum = 0.0;
+  long n_steady = 0;
+  Vec3 com0{}, start{};
+  double wall_before = 0.0;  // production wall seconds of earlier sessions
+};
+
+}  // namespace
+
+System prepare(const Scene& s, std::uint32_t seed, int threads, const std::string& cache_dir,
+               PreparationReport& report, const std::function<void(double)>& progress) {
+  return prepare_seed(s, seed, threads, cache_dir, report, progress, nullptr);
+}
+
+std::string seed_path(const std::string& dir, std::size_t index, const std::string& suffix) {
+  char name[64];
+  std::snprintf(name, sizeof name, "seed_%03zu", index);
+  return (std::filesystem::path(dir) / name).string() + suffix;
+}
+
+void write_seed_result(const std::string& path, const SeedResult& r) {
+  ByteWriter w;
+  w.put<std::uint64_t>(r.index), w.put(r.seed);
+  save_report(w, r.prep);
+  w.put(r.rows);
+  w.put(r.vs), w.put(r.T_s), w.put(r.a2), w.put(r.wall), w.put(r.particle_steps);
+  w.put(r.builds), w.put(r.dangerous), w.put(r.guard), w.put(r.timers);
+  write_checkpoint(path, "seed-result", w.bytes());
+  std::filesystem::remove(path + ".prev");
+}
+
+SeedResult read_seed_result(const std::string& path) {
+  ByteReader in = read_checkpoint(path, "seed-result");
+  SeedResult r;
+  r.index = in.get<std::uint64_t>();
+  in.get(r.seed);
+  load_report(in, r.prep);
+  in.get(r.rows);
+  in.get(r.vs), in.get(r.T_s), in.get(r.a2), in.get(r.wall), in.get(r.particle_steps);
+  in.get(r.builds), in.get(r.dangerous), in.get(r.guard), in.get(r.timers);
+  if (!in.done()) in.fail("trailing bytes");
+  return r;
 }
 
 SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   SeedResult r;
   r.index = index;
   r.seed = derive_seed(static_cast<std::uint64_t>(s.base_seed), index);
+  const std::string result_file = seed_path(out.dir, index, ".result");
+  if (out.resume && std::filesystem::exists(result_file)) {
+    SeedResult done = read_seed_result(result_file);
+    if (done.index != index || done.seed != r.seed)
+      throw CheckpointError(result_file + ": the result of another seed (index " + std::to_string(done.index) + ")");
+    return done;
+  }
+  SeedCheckpointing ck;
+  ck.path = seed_path(out.dir, index, ".ckpt");
+  ck.index = index;
+  ck.fingerprint = to_toml(s) + "\nindex=" + std::to_string(index) + " threads=" + std::to_string(out.threads) +
+                   " init=" + out.init;
+  ck.every_steps = out.checkpoint_every > 0.0 ? std::max<std::int64_t>(1, std::llround(out.checkpoint_every / s.dt)) : 0;
+  ck.every_wall = out.checkpoint_wall;
+  ck.stop_prep = out.stop_after_prep_steps;
+  ck.stop_run = out.stop_after_run_steps;
+
+  ByteReader saved;
+  std::uint32_t phase = 0;
+  if (out.resume) {
+    std::string note;
+    if (read_latest_checkpoint(ck.path, "seed", saved, note)) {
+      if (!note.empty() && out.log) out.log("seed " + std::to_string(index) + ": " + note);
+      phase = saved.get<std::uint32_t>();
+      std::string fingerprint;
+      saved.get(fingerprint);
+      if (fingerprint != ck.fingerprint)
+        saved.fail("it belongs to another scene, seed or thread count; remove it or resume with the scene, "
+                   "--threads and --init it was made with");
+      if (phase != SeedCheckpointing::Prep && phase != SeedCheckpointing::Run) saved.fail("unknown phase");
+    }
+  }
+  // The run's time series starts afresh unless it resumes from a production checkpoint.
+  const std::string csv_path = seed_path(out.dir, index, ".csv");
+  const std::string stem = seed_path(out.dir, index, "");
+  std::optional<Simulation> resumed;
+  RunState st;
   System sys;
-  if (out.init.empty()) {
-    sys = prepare(s, r.seed, out.threads, out.cache, r.prep, out.progress);
+  if (phase == SeedCheckpointing::Prep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto done = saved.get<std::int64_t>();
+    load_report(saved, r.prep);
+    Grains start;
+    load(saved, start);
+    Simulation sim = Simulation::restore(saved, step_params(s, r.seed, out.threads, false));
+    if (out.log) {
+      std::string lost;
+      if (std::filesystem::exists(csv_path)) {
+        // A kill after this checkpoint: the production rows already written are redone.
+        std::ifstream in(csv_path);
+        std::string line, last;
+        while (std::getline(in, line))
+          if (!line.empty() && line[0] != '#' && line[0] != 't') last = line;
+        if (!last.empty()) lost = "; the production run had reached t = " + last.substr(0, last.find(',')) + " and is redone";
+      }
+      out.log("seed " + std::to_string(index) + ": resumed the elastic phase at t = " + std::to_string(sim.time()) + lost);
+    }
+    ck.last_step = done;
+    sys = finish_preparation(s, sim, start, done, out.cache, r.prep, out.progress, &ck, t0);
+  } else if (phase == SeedCheckpointing::Run) {
+    load_report(saved, r.prep);
+    saved.get(st);
+    saved.get(r.rows);
+    const auto csv_bytes = saved.get<std::uint64_t>();
+    resumed.emplace(Simulation::restore(saved, step_params(s, r.seed, out.threads, true)));
+    const std::string what = rewind_series(csv_path, csv_bytes, resumed->time());
+    if (out.log) out.log("seed " + std::to_string(index) + ": " + what);
+    ck.last_step = st.done;
+  } else if (out.init.empty()) {
+    sys = prepare_seed(s, r.seed, out.threads, out.cache, r.prep, out.progress, &ck);
   } else {
     sys = make_system(s);
     read_state(out.init, sys);
     fill_report(r.prep, sys);
   }
-  // t = 0: Maxwellian spins at the current translational temperature, then friction, noise and
-  // force on (MODEL.md, step 4).
-  sys.grain_law.mu = s.mu;
-  sys.intruder_law.mu = sys.intruder.present ? s.mu : 0.0;
-  sys.external_force = sys.intruder.present ? s.force : 0.0;
-  if (out.init.empty()) assign_maxwell_spins(sys, r.prep.temperature, r.seed);
   const auto t0 = std::chrono::steady_clock::now();
-  Simulation sim(std::move(sys), step_params(s, r.seed, out.threads, true));
-  const System& st = sim.system();
-  // Transverse displacement in the grains' centre-of-mass frame: the kicks make the grains' total
-  // momentum random-walk, and the whole packing (intruder with it) drifts sideways; measured in
-  // the lab frame that drift grows as t^(3/2) and swamps the intruder's own diffusion.
-  const Vec3 com0 = grain_com_position(st);
-  const Vec3 start = st.intruder.present ? st.intruder.unwrapped(st.box.L) : Vec3{};
+  if (!resumed) {
+    // t = 0: Maxwellian spins at the current translational temperature, then friction, noise and
+    // force on (MODEL.md, step 4).
+    sys.grain_law.mu = s.mu;
+    sys.intruder_law.mu = sys.intruder.present ? s.mu : 0.0;
+    sys.external_force = sys.intruder.present ? s.force : 0.0;
+    if (out.init.empty()) assign_maxwell_spins(sys, r.prep.temperature, r.seed);
+    resumed.emplace(std::move(sys), step_params(s, r.seed, out.threads, true));
+    // Transverse displacement in the grains' centre-of-mass frame: the kicks make the grains'
+    // total momentum random-walk, and the whole packing (intruder with it) drifts sideways;
+    // measured in the lab frame that drift grows as t^(3/2) and swamps the intruder's own diffusion.
+    const System& y = resumed->system();
+    st.com0 = grain_com_position(y);
+    st.start = y.intruder.present ? y.intruder.unwrapped(y.box.L) : Vec3{};
+  }
+  Simulation& sim = *resumed;
+  const System& cur = sim.system();
+  if (phase != SeedCheckpointing::Run) ck.last_step = 0;  // production steps count from here
 
-  char name[64];
-  std::snprintf(name, sizeof name, "seed_%03zu", index);
-  const std::string stem = (std::filesystem::path(out.dir) / name).string();
-  std::FILE* csv = std::fopen((stem + ".csv").c_str(), "w");
-  if (!csv) throw InputError(stem + ".csv: cannot write");
-  std::fprintf(csv,
-               "# seed %u of scene %s; V, dy, dz: intruder velocity and displacement relative to the grains' centre of mass; "
-               "units: length R1, mass m, energy u = V0/10 (= kB T), time sqrt(m R1^2/u)\n"
-               "t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual\n",
-               r.seed, s.name.c_str());
+  std::FILE* csv = std::fopen(csv_path.c_str(), phase == SeedCheckpointing::Run ? "a" : "w");
+  if (!csv) throw InputError(csv_path + ": cannot write");
+  if (phase != SeedCheckpointing::Run)
+    std::fprintf(csv,
+                 "# seed %u of scene %s; V, dy, dz: intruder velocity and displacement relative to the grains' centre of mass; "
+                 "units: length R1, mass m, energy u = V0/10 (= kB T), time sqrt(m R1^2/u)\n"
+                 "t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual\n",
+                 r.seed, s.name.c_str());
 
   const std::int64_t per_row = std::llround(s.series_interval / s.dt);
   const std::int64_t total = std::llround(s.duration / s.dt);
   const std::int64_t per_snap =
       s.snapshot_interval > 0.0 ? std::max<std::int64_t>(1, std::llround(s.snapshot_interval / s.dt)) : 0;
-  double vs_sum = 0.0, T_sum = 0.0, a2_sum = 0.0;
-  long n_steady = 0;
   auto record = [&]() {
     const System& y = sim.system();
     SeriesRow row{};
@@ -218,8 +454,8 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
       const Vec3 p = y.intruder.unwrapped(y.box.L);
       row.vx = v[0], row.vy = v[1], row.vz = v[2];
       const Vec3 com = grain_com_position(y);
-      row.dy = (p[1] - start[1]) - (com[1] - com0[1]);
-      row.dz = (p[2] - start[2]) - (com[2] - com0[2]);
+      row.dy = (p[1] - st.start[1]) - (com[1] - st.com0[1]);
+      row.dz = (p[2] - st.start[2]) - (com[2] - st.com0[2]);
     }
     const GrainTemperature T = grain_temperature(y);
     row.T_trans = T.translational, row.T_rot = T.rotational;
@@ -231,56 +467,83 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
                  row.vz, row.dy, row.dz, row.T_trans, row.T_rot, row.energy, row.residual);
     std::fflush(csv);
     if (row.t >= s.steady_start - 1e-9) {
-      vs_sum += row.vx;
-      T_sum += row.T_trans;
-      a2_sum += sonine_a2(y);
-      ++n_steady;
+      st.vs_sum += row.vx;
+      st.T_sum += row.T_trans;
+      st.a2_sum += sonine_a2(y);
+      ++st.n_steady;
     }
     r.rows.push_back(row);
   };
+  auto checkpoint = [&]() {
+    ByteWriter w = ck.begin(SeedCheckpointing::Run);
+    save_report(w, r.prep);
+    RunState now = st;
+    now.wall_before += seconds_since(t0);
+    w.put(now);
+    w.put(r.rows);
+    w.put<std::uint64_t>(static_cast<std::uint64_t>(std::ftell(csv)));
+    sim.save(w);
+    ck.write(w, st.done);
+  };
   try {
-    record();
-    for (std::int64_t done = 0; done < total;) {
-      const std::int64_t chunk = std::min(per_row, total - done);
-      sim.advance(chunk);
-      done += chunk;
-      record();
-      if (per_snap > 0 && done % per_snap == 0) {
-        char snap[96];
-        std::snprintf(snap, sizeof snap, "%s_t%010.3f.xyz", stem.c_str(), sim.time());
-        write_state(snap, sim.system(), {{"Time", std::to_string(sim.time())}, {"seed", std::to_string(r.seed)}});
+    if (phase != SeedCheckpointing::Run) record();
+    while (st.done < total) {
+      const std::int64_t to_row = per_row - st.done % per_row;
+      const std::int64_t n = ck.until_poll(SeedCheckpointing::Run, st.done, std::min(to_row, total - st.done));
+      sim.advance(n);
+      st.done += n;
+      const bool row_due = st.done % per_row == 0 || st.done == total;
+      if (row_due) {
+        record();
+        if (per_snap > 0 && st.done % per_snap == 0) {
+          char snap[96];
+          std::snprintf(snap, sizeof snap, "%s_t%010.3f.xyz", stem.c_str(), sim.time());
+          write_state(snap, sim.system(), {{"Time", std::to_string(sim.time())}, {"seed", std::to_string(r.seed)}});
+        }
+        if (out.progress) out.progress(sim.time());
       }
-      if (out.progress) out.progress(sim.time());
+      if (st.done == total) break;
+      const bool stop = ck.stop_now(SeedCheckpointing::Run, st.done);
+      if (stop || ck.due(st.done)) {
+        checkpoint();
+        if (stop) {
+          std::fclose(csv);
+          csv = nullptr;
+          ck.interrupted(sim.time());
+        }
+      }
     }
+  } catch (const Interrupted&) {
+    throw;
   } catch (...) {
-    std::fclose(csv);
+    if (csv) std::fclose(csv);
     // Keep what the failing run reached, for diagnosis.
     write_state(stem + "_failed.xyz", sim.system(), {{"Time", std::to_string(sim.time())}});
     throw;
   }
   std::fclose(csv);
-  r.wall = seconds_since(t0);
-  r.particle_steps = static_cast<double>(total) * (st.grains.size() + (st.intruder.present ? 1 : 0));
+  r.wall = st.wall_before + seconds_since(t0);
+  r.particle_steps = static_cast<double>(total) * (cur.grains.size() + (cur.intruder.present ? 1 : 0));
   r.guard = sim.guard_stats();
   r.timers = sim.timers();
   r.builds = sim.neighbours().builds;
   r.dangerous = sim.neighbours().dangerous;
-  r.vs = n_steady ? vs_sum / n_steady : 0.0;
-  r.T_s = n_steady ? T_sum / n_steady : 0.0;
-  r.a2 = n_steady ? a2_sum / n_steady : 0.0;
+  r.vs = st.n_steady ? st.vs_sum / st.n_steady : 0.0;
+  r.T_s = st.n_steady ? st.T_sum / st.n_steady : 0.0;
+  r.a2 = st.n_steady ? st.a2_sum / st.n_steady : 0.0;
 
   write_state(stem + "_final.xyz", sim.system(), {{"Time", std::to_string(sim.time())}, {"seed", std::to_string(r.seed)}});
   // The velocity field around the intruder (the paper's Fig. 1), lab frame.
-  if (st.intruder.present && s.field_radius > 0.0) {
+  if (cur.intruder.present && s.field_radius > 0.0) {
     std::FILE* f = std::fopen((stem + "_field.csv").c_str(), "w");
     if (f) {
       std::fprintf(f, "# grains within %.3g of the intruder at t = %.3f, lab frame; aligned: angle with +x < 0.2 pi\n"
                       "id,rx,ry,rz,vx,vy,vz,aligned\n", s.field_radius, sim.time());
-      const Grains& g = st.grains;
+      const Grains& g = cur.grains;
       for (std::size_t i = 0; i < g.size(); ++i) {
-        const double rx = st.box.min_image(g.x[i] - st.intruder.x[0], 0);
-        const double ry = st.box.min_image(g.y[i] - st.intruder.x[1], 1);
-        const double rz = st.box.min_image(g.z[i] - st.intruder.x[2], 2);
+        const double rx = cur.box.min_image(g.x[i] - cur.intruder.x[0], 0);
+        const double ry = cur.box.min_image(g.y[i] - cur.intruder.x[1], 1);
+        const double rz = cur.box.min_image(g.z[i] - cur.intruder.x[2], 2);
         if (rx * rx + ry * ry + rz * rz > s.field_radius * s.field_radius) continue;
         const double v = std::sqrt(g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
         const bool aligned = v > 0.0 && g.vx[i] / v > std::cos(0.2 * std::numbers::pi);
@@ -290,6 +553,8 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
       std::fclose(f);
     }
   }
+  write_seed_result(result_file, r);
+  remove_checkpoint(ck.path);
   return r;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "intrudermd/analysis.hpp"
+#include "intrudermd/checkpoint.hpp"
 #include "intrudermd/ensemble.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/scene.hpp"
@@ -41,7 +42,22 @@ run options:
   --init FILE               start every seed from this extended-XYZ state (skips preparation)
   --cache DIR|none          prepared t = 0 states (default runs/prepared)
   --quiet                   no progress on stderr
+  --resume                  continue the run in --out: finished seeds are kept, the others go on
+                            from their checkpoints (same scene and --threads), the rest start
+  --checkpoint-every T      checkpoint each seed every T units of simulated time (default: off)
+  --checkpoint-wall S       checkpoint each seed every S wall seconds (default 600; 0: off)
+
+On SIGTERM or SIGINT every running seed writes its checkpoint and intrudermd exits with code 75;
+rerun the same command with --resume to continue. Checkpoints never change the trajectory.
 )";
+
+double to_double(const std::string& flag, const std::string& v, double lo, double hi) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(x >= lo && x <= hi))
+    throw InputError(flag + " " + v + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return x;
+}
 
 struct Args {
   std::string command;
@@ -81,6 +97,9 @@ Args parse(int argc, char** argv) {
     else if (f == "--cache") a.opt.cache = value();
     else if (f == "--force") a.opt.force = true;
     else if (f == "--quiet") a.opt.quiet = true;
+    else if (f == "--resume") a.opt.resume = true;
+    else if (f == "--checkpoint-every") a.opt.checkpoint_every = to_double(f, value(), 0.0, 1e12);
+    else if (f == "--checkpoint-wall") a.opt.checkpoint_wall = to_double(f, value(), 0.0, 1e12);
     else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
     else if (a.scene_file.empty()) a.scene_file = f;
     else throw InputError("more than one scene file: " + a.scene_file + ", " + f);
@@ -146,6 +165,8 @@ int app_main(int argc, char** argv) {
   }
   if (a.command == "run") {
     const Scene s = resolve(a);
+    if (a.opt.resume && a.opt.force) throw InputError("--resume and --force contradict each other: keep or replace --out?");
+    install_stop_handlers();
     EnsembleOptions opt = a.opt;
     if (opt.out.empty()) opt.out = "runs/" + s.name;
     std::string cmd;
@@ -167,6 +188,7 @@ int app_main(int argc, char** argv) {
     if (!a.sets.empty() || a.seeds > 0 || !a.opt.init.empty() || a.opt.force)
       throw InputError("sweep: --set, --seeds, --init and --force belong in the sweep file ([set]) or to run");
     const Sweep sw = load_sweep(a.scene_file);
+    install_stop_handlers();
     SweepOptions o;
     o.out = a.opt.out;
     o.ensemble = a.opt;
