@@ -16,7 +16,10 @@ struct SlurmOptions {
   int cpus = 1;              // CPUs per task = OpenMP threads of its seed
   int max_running = 0;       // array throttle (%N); 0 = none
   int signal_lead = 120;     // seconds before the time limit that the task gets SIGTERM
-  double checkpoint_every = 0.0;  // wall seconds between periodic checkpoints (0 = intrudermd's default)
+  // Passed to the tasks: checkpoint every this much simulated time / wall time (< 0: intrudermd's
+  // defaults, which are off and 600 s).
+  double checkpoint_every = -1.0;
+  double checkpoint_wall = -1.0;
 };
 
 // The files a submission needs, written into <sweep out>/slurm/.

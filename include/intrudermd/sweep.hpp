@@ -38,8 +38,7 @@ Scene point_scene(const Sweep& sw, const SweepPoint& p);
 
 struct SweepOptions {
   std::string out;   // sweep directory (default runs/<name>)
-  EnsembleOptions ensemble;  // per point (out is set per point)
-  double checkpoint_every = 0.0;  // wall seconds between a seed's checkpoints (0 = the default)
+  EnsembleOptions ensemble;  // threads, jobs, cache, checkpoint intervals of the seeds
 };
 
 // The exit code of `sweep --merge` when some point still lacks seeds.
@@ -70,8 +69,7 @@ TaskState task_state(const Sweep& sw, const SweepOptions& opt, const SweepTask& 
 // Runs task `index` (one seed) into its point's directory, resuming from the seed's checkpoint
 // when there is one; a task already done returns at once. Returns 0, or kExitInterrupted when a
 // stop signal made it checkpoint and stop.
-int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index,
-                   const std::string& command_line);
+int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index);
 
 // For every point whose seeds are all done, writes the ensemble outputs (ensemble.csv, seeds.csv,
 // summary.json, run.json) from the per-seed result files, then sweep.csv; returns the number of

@@ -63,14 +63,17 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
   const std::string root = absolute(sweep_root(sw, opt));
   const std::string logs = root + "/slurm/logs";
   const std::string sweep_file = quote(absolute(sw.source));
-  std::string common = " " + sweep_file + " --out " + quote(root);
-  std::string task_args = common + " --fingerprint " + sweep_fingerprint(sw);
+  const std::string common = " " + sweep_file + " --out " + quote(root) + " --fingerprint " + sweep_fingerprint(sw);
+  std::string task_args = common;
   task_args += " --cache " + (opt.ensemble.cache.empty() ? std::string("none") : quote(absolute(opt.ensemble.cache)));
-  if (so.checkpoint_every > 0.0) {
+  auto number = [](double x) {
     std::ostringstream o;
-    o << so.checkpoint_every;
-    task_args += " --checkpoint-every " + o.str();
-  }
+    o.precision(17);
+    o << x;
+    return o.str();
+  };
+  if (so.checkpoint_every >= 0.0) task_args += " --checkpoint-every " + number(so.checkpoint_every);
+  if (so.checkpoint_wall >= 0.0) task_args += " --checkpoint-wall " + number(so.checkpoint_wall);
   const std::string partition = so.partition.empty() ? "" : "#SBATCH --partition=" + so.partition + "\n";
 
   SlurmScripts out;
@@ -127,7 +130,8 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
     << "#SBATCH --output=" << logs << "/merge.log\n"
     << "#SBATCH --chdir=" << workdir << "\n"
     << "\n"
-    << "srun --ntasks=1 " << bin << " sweep" << common << " --merge\n";
+    << "# --threads: what the tasks ran with, for run.json's cost per particle-step per core.\n"
+    << "srun --ntasks=1 " << bin << " sweep" << common << " --threads " << so.cpus << " --merge\n";
   out.merge = m.str();
 
   std::ostringstream s;

@@ -173,8 +173,8 @@ const char* task_state_name(TaskState s) {
 TaskState task_state(const Sweep& sw, const SweepOptions& opt, const SweepTask& t) {
   const fs::path dir = fs::path(sweep_root(sw, opt)) / sw.points[t.point].label;
   // A point merged by an older IntruderMD has its summary but no per-seed result files.
-  if (fs::exists(dir / "summary.json") || fs::exists(seed_result_path(dir.string(), t.seed))) return TaskState::Done;
-  if (fs::exists(seed_checkpoint_path(dir.string(), t.seed))) return TaskState::Partial;
+  if (fs::exists(dir / "summary.json") || fs::exists(seed_path(dir.string(), t.seed, ".result"))) return TaskState::Done;
+  if (fs::exists(seed_path(dir.string(), t.seed, ".ckpt"))) return TaskState::Partial;
   return TaskState::Pending;
 }
 
@@ -191,7 +191,7 @@ void write_point_scene(const fs::path& dir, const Scene& s) {
 
 }  // namespace
 
-int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index, const std::string& command_line) {
+int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) {
   const std::vector<SweepTask> tasks = sweep_tasks(sw);
   if (index >= tasks.size())
     throw InputError("--task " + std::to_string(index) + ": " + sw.source + " has " + std::to_string(tasks.size()) +
@@ -212,17 +212,18 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index, 
   out.dir = dir.string();
   out.cache = opt.ensemble.cache;
   out.threads = opt.ensemble.threads > 0 ? opt.ensemble.threads : 1;
-  out.checkpoint = opt.checkpoint;
+  out.checkpoint_every = opt.ensemble.checkpoint_every;
+  out.checkpoint_wall = opt.ensemble.checkpoint_wall;
+  out.resume = true;  // a task always continues what an earlier attempt left
+  out.log = [](const std::string& m) { std::fprintf(stderr, "[intrudermd] %s\n", m.c_str()); };
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    const SeedResult r = run_seed(s, t.seed, out);
-    write_seed_result(out.dir, r);
+    run_seed(s, t.seed, out);  // writes seed_NNN.result, which the merge reads
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) stopped: %s\n", sw.name.c_str(), index,
                  p.label.c_str(), t.seed, e.what());
     return kExitInterrupted;
   }
-  (void)command_line;
   if (!opt.ensemble.quiet)
     std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) done in %.1f s\n", sw.name.c_str(), index,
                  p.label.c_str(), t.seed,
@@ -241,13 +242,19 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
     const fs::path dir = root / p.label;
     std::vector<std::string> files;
     for (const SweepTask& t : tasks)
-      if (t.point == pi) files.push_back(seed_result_path(dir.string(), t.seed));
+      if (t.point == pi) files.push_back(seed_path(dir.string(), t.seed, ".result"));
     bool all = true;
     for (const auto& f : files) all = all && fs::exists(f);
     if (all) {
       std::vector<SeedResult> results;
-      for (const auto& f : files) results.push_back(read_seed_result(f));
-      write_ensemble_outputs(point_scene(sw, p), results, dir.string(), command_line);
+      double wall = 0.0;
+      for (const auto& f : files) {
+        results.push_back(read_seed_result(f));
+        wall += results.back().wall;
+      }
+      // The seeds ran apart: run.json's wall_s is their sum (seed-seconds), not one elapsed time.
+      write_ensemble_outputs(point_scene(sw, p), dir.string(), results, std::max(1, opt.ensemble.threads),
+                             opt.ensemble.jobs, wall, command_line);
     }
     if (fs::exists(dir / "summary.json")) {
       ++complete;
@@ -309,7 +316,7 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& comma
       const std::size_t i = next++;
       if (i >= todo.size()) return;
       try {
-        if (run_sweep_task(sw, o, todo[i], command_line) == kExitInterrupted) stopped = true;
+        if (run_sweep_task(sw, o, todo[i]) == kExitInterrupted) stopped = true;
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(error_lock);
         if (!failed) error = "task " + std::to_string(todo[i]) + ": " + e.what();

@@ -54,7 +54,22 @@ run options:
   --init FILE               start every seed from this extended-XYZ state (skips preparation)
   --cache DIR|none          prepared t = 0 states (default runs/prepared)
   --quiet                   no progress on stderr
+  --resume                  continue the run in --out: finished seeds are kept, the others go on
+                            from their checkpoints (same scene and --threads), the rest start
+  --checkpoint-every T      checkpoint each seed every T units of simulated time (default: off)
+  --checkpoint-wall S       checkpoint each seed every S wall seconds (default 600; 0: off)
+
+On SIGTERM or SIGINT every running seed writes its checkpoint and intrudermd exits with code 75;
+rerun the same command with --resume to continue. Checkpoints never change the trajectory.
 )";
+
+double to_double(const std::string& flag, const std::string& v, double lo, double hi) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(x >= lo && x <= hi))
+    throw InputError(flag + " " + v + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return x;
+}
 
 struct Args {
   std::string command;
@@ -94,6 +109,9 @@ Args parse(int argc, char** argv) {
     else if (f == "--cache") a.opt.cache = value();
     else if (f == "--force") a.opt.force = true;
     else if (f == "--quiet") a.opt.quiet = true;
+    else if (f == "--resume") a.opt.resume = true;
+    else if (f == "--checkpoint-every") a.opt.checkpoint_every = to_double(f, value(), 0.0, 1e12);
+    else if (f == "--checkpoint-wall") a.opt.checkpoint_wall = to_double(f, value(), 0.0, 1e12);
     else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
     else if (a.scene_file.empty()) a.scene_file = f;
     else throw InputError("more than one scene file: " + a.scene_file + ", " + f);
@@ -127,14 +145,6 @@ int analyze_command(const std::vector<std::string>& v) {
   return 0;
 }
 
-double to_seconds(const std::string& flag, const std::string& v) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(x > 0.0 && x < 1e9))
-    throw InputError(flag + " " + v + ": expected seconds, a number in (0, 1e9)");
-  return x;
-}
-
 // `sweep` and its modes: run locally (default), one task, the task list, merge, Slurm scripts.
 int sweep_command(const std::vector<std::string>& v, const std::string& cmd) {
   enum class Mode { Run, Task, List, Pending, Merge, Slurm } mode = Mode::Run;
@@ -160,7 +170,8 @@ int sweep_command(const std::vector<std::string>& v, const std::string& cmd) {
     else if (f == "--cache") o.ensemble.cache = value();
     else if (f == "--out") o.out = value();
     else if (f == "--quiet") o.ensemble.quiet = true;
-    else if (f == "--checkpoint-every") o.checkpoint_every = so.checkpoint_every = to_seconds(f, value());
+    else if (f == "--checkpoint-every") o.ensemble.checkpoint_every = so.checkpoint_every = to_double(f, value(), 0.0, 1e12);
+    else if (f == "--checkpoint-wall") o.ensemble.checkpoint_wall = so.checkpoint_wall = to_double(f, value(), 0.0, 1e12);
     else if (f == "--task") set_mode(Mode::Task, f), task = static_cast<std::size_t>(to_long(f, value(), 0, 100000000));
     else if (f == "--fingerprint") fingerprint = value();
     else if (f == "--list-tasks") set_mode(Mode::List, f);
@@ -200,7 +211,7 @@ int sweep_command(const std::vector<std::string>& v, const std::string& cmd) {
     }
     case Mode::Task:
       install_stop_handlers();
-      return run_sweep_task(sw, o, task, cmd);
+      return run_sweep_task(sw, o, task);
     case Mode::Merge: {
       const std::size_t n = merge_sweep(sw, o, cmd);
       std::printf("sweep %s: %zu of %zu points complete and merged; analysis in %s/analysis.md\n", sw.name.c_str(), n,
@@ -267,6 +278,8 @@ int app_main(int argc, char** argv) {
   }
   if (a.command == "run") {
     const Scene s = resolve(a);
+    if (a.opt.resume && a.opt.force) throw InputError("--resume and --force contradict each other: keep or replace --out?");
+    install_stop_handlers();
     EnsembleOptions opt = a.opt;
     if (opt.out.empty()) opt.out = "runs/" + s.name;
     std::string cmd;
