@@ -305,7 +305,8 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& comma
   }
   SweepOptions o = opt;
   o.ensemble.threads = threads;
-  std::fprintf(stderr, "[intrudermd] sweep %s: %zu of %zu tasks to run, %d at a time with %d threads each\n",
+  if (!opt.ensemble.quiet)
+    std::fprintf(stderr, "[intrudermd] sweep %s: %zu of %zu tasks to run, %d at a time with %d threads each\n",
                sw.name.c_str(), todo.size(), sweep_tasks(sw).size(), jobs, threads);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false}, stopped{false};

@@ -1,5 +1,5 @@
-// Sweeps end to end on a tiny scene: every point runs, complete points are skipped, an
-// interrupted point reruns and gives what an uninterrupted sweep gives, typos fail up front.
+// Sweeps end to end on a tiny scene: every point runs, complete seeds are skipped, an
+// interrupted seed reruns and gives what an uninterrupted sweep gives, typos fail up front.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -63,7 +63,7 @@ TEST(Sweep, RunsEveryPointSkipsCompleteOnesAndResumes) {
   ASSERT_EQ(sw.points.size(), 2u);
   EXPECT_EQ(sw.points[0].label, "drive.force=5.0");
   const fs::path out = d / "out", cache = d / "cache";
-  EXPECT_EQ(run_sweep(sw, options(out, cache), "test"), 2);
+  EXPECT_EQ(run_sweep(sw, options(out, cache), "test"), 4);  // tasks: 2 points x 2 seeds
   const std::string first = slurp(out / "drive.force=50.0" / "seed_001.csv");
   EXPECT_NE(slurp(out / "sweep.csv").find("drive.force=50.0,50.0,1"), std::string::npos);
   // The two forces share their prepared states: one file per seed in the cache, not per point.
@@ -72,11 +72,14 @@ TEST(Sweep, RunsEveryPointSkipsCompleteOnesAndResumes) {
   EXPECT_EQ(files, 2u);
   // Nothing to do the second time.
   EXPECT_EQ(run_sweep(sw, options(out, cache), "test"), 0);
-  // Interrupt the second point (as a kill would leave it: no summary, a partial series) and resume.
+  // Kill one seed of the second point before it finished (as kill -9 without a checkpoint would
+  // leave it: no result file, no summary, a partial series) and resume: that seed alone reruns.
   fs::remove(out / "drive.force=50.0" / "summary.json");
+  fs::remove(out / "drive.force=50.0" / "seed_001.result");
   std::ofstream(out / "drive.force=50.0" / "seed_001.csv", std::ios::app) << "garbage\n";
   EXPECT_EQ(run_sweep(sw, options(out, cache), "test"), 1);
   EXPECT_EQ(slurp(out / "drive.force=50.0" / "seed_001.csv"), first);
+  EXPECT_TRUE(fs::exists(out / "drive.force=50.0" / "summary.json"));
 }
 
 TEST(Sweep, CartesianProductAndUpFrontChecks) {

@@ -1,0 +1,235 @@
+// The layer above one seed: a sweep's task numbering, single tasks (run, interrupted, resumed), the
+// merge from per-seed result files against the in-process ensemble, and the Slurm scripts.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "intrudermd/checkpoint.hpp"
+#include "intrudermd/errors.hpp"
+#include "intrudermd/slurm.hpp"
+#include "intrudermd/sweep.hpp"
+#include "support.hpp"
+
+using namespace imd;
+namespace fs = std::filesystem;
+
+namespace {
+
+using test::slurp;
+
+// Two forces x (2 or 3 seeds): small enough for seconds, long enough for several series rows.
+fs::path write_files(const fs::path& d, const std::string& vary) {
+  fs::remove_all(d);
+  fs::create_directories(d);
+  std::ofstream(d / "tiny.toml") << R"(
+[box]
+lengths = [12.0, 8.0, 8.0]
+[grains]
+phi = 0.2
+[intruder]
+k = 3.0
+[drive]
+n_kick = 50
+[preparation]
+duration = 0.3
+[run]
+duration = 0.4
+steady_start = 0.1
+[output]
+series_interval = 0.05
+[seeds]
+count = 2
+)";
+  std::ofstream(d / "sweep.toml") << "name = \"tiny\"\nscene = \"tiny.toml\"\n[vary]\n" << vary;
+  return d / "sweep.toml";
+}
+
+SweepOptions options(const fs::path& out) {
+  SweepOptions o;
+  o.out = out.string();
+  o.ensemble.cache = "";  // every seed prepares its own state: no dependence on the run order
+  o.ensemble.threads = 1;
+  o.ensemble.jobs = 1;
+  o.ensemble.quiet = true;
+  return o;
+}
+
+// seeds.csv without its wall_s column (the only field that depends on how the seeds were run).
+std::string without_wall(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, out;
+  int wall = -1;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') {
+      out += line + "\n";
+      continue;
+    }
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (wall < 0)
+      for (std::size_t i = 0; i < cells.size(); ++i)
+        if (cells[i] == "wall_s") wall = static_cast<int>(i);
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (static_cast<int>(i) != wall) out += cells[i] + ",";
+    out += "\n";
+  }
+  EXPECT_GE(wall, 0) << "seeds.csv has no wall_s column";
+  return out;
+}
+
+}  // namespace
+
+TEST(SweepTasks, NumberedPointMajorWithEachPointsSeedCount) {
+  const fs::path d = test::scratch_dir("tasks") / "numbering";
+  const Sweep sw = load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n\"seeds.count\" = [2, 3]\n").string());
+  ASSERT_EQ(sw.points.size(), 4u);  // (5, 2), (5, 3), (50, 2), (50, 3)
+  const std::vector<SweepTask> t = sweep_tasks(sw);
+  ASSERT_EQ(t.size(), 2u + 3u + 2u + 3u);
+  const std::size_t point[] = {0, 0, 1, 1, 1, 2, 2, 3, 3, 3};
+  const std::size_t seed[] = {0, 1, 0, 1, 2, 0, 1, 0, 1, 2};
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_EQ(t[i].index, i);
+    EXPECT_EQ(t[i].point, point[i]) << "task " << i;
+    EXPECT_EQ(t[i].seed, seed[i]) << "task " << i;
+  }
+  // Out of range: the error names the task count.
+  try {
+    run_sweep_task(sw, options(d / "out"), 10);
+    FAIL() << "task 10 of 10 ran";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("has 10 tasks (0 to 9)"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(d / "out" / "drive.force=50.0_seeds.count=3"));
+}
+
+TEST(SweepTasks, FingerprintFollowsTheResolvedScenes) {
+  const fs::path d = test::scratch_dir("tasks") / "fingerprint";
+  const std::string a = sweep_fingerprint(load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n").string()));
+  EXPECT_EQ(a.size(), 16u);
+  EXPECT_EQ(a, sweep_fingerprint(load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n").string())));
+  EXPECT_NE(a, sweep_fingerprint(load_sweep(write_files(d, "\"drive.force\" = [5.0, 60.0]\n").string())));
+  EXPECT_NE(a, sweep_fingerprint(load_sweep(write_files(d, "\"drive.force\" = [50.0, 5.0]\n").string())));
+}
+
+TEST(SweepTasks, ArrayRangesAndTimeLimits) {
+  EXPECT_EQ(array_ranges({}), "");
+  EXPECT_EQ(array_ranges({4}), "4");
+  EXPECT_EQ(array_ranges({0, 1, 2, 5, 7, 8, 10}), "0-2,5,7-8,10");
+  for (const char* ok : {"30", "30:00", "12:00:00", "2-00", "2-12:30", "1-00:00:00"})
+    EXPECT_NO_THROW(check_slurm_time("--time", ok)) << ok;
+  for (const char* bad : {"", "2h", "1:2:3:4", "-1", "12:00:00x", "1-"})
+    EXPECT_THROW(check_slurm_time("--time", bad), InputError) << bad;
+}
+
+// Tasks run one by one in a scrambled order, one of them stopped as by SIGTERM and resumed, then
+// merged: the ensemble outputs equal those of the in-process ensemble of the same points.
+TEST(SweepTasks, MergeOfTasksEqualsTheInProcessEnsemble) {
+  const fs::path d = test::scratch_dir("tasks") / "merge";
+  const Sweep sw = load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n").string());
+  const SweepOptions o = options(d / "tasks");
+  ASSERT_EQ(sweep_tasks(sw).size(), 4u);
+  // Nothing to merge yet: no point is complete, merge says so and writes no summary.
+  EXPECT_EQ(merge_sweep(sw, o, "test"), 0u);
+  for (std::size_t i : {3u, 0u}) EXPECT_EQ(run_sweep_task(sw, o, i), 0);
+  EXPECT_EQ(merge_sweep(sw, o, "test"), 0u);  // each point has one of its two seeds
+  EXPECT_FALSE(fs::exists(d / "tasks" / sw.points[0].label / "summary.json"));
+
+  // Task 2 is asked to stop before its first step: it checkpoints, reports 75 and is partial.
+  request_stop(SIGTERM);
+  const int rc = run_sweep_task(sw, o, 2);
+  request_stop(0);
+  EXPECT_EQ(rc, kExitInterrupted);
+  EXPECT_EQ(task_state(sw, o, sweep_tasks(sw)[2]), TaskState::Partial);
+  EXPECT_EQ(run_sweep_task(sw, o, 2), 0);
+  EXPECT_EQ(task_state(sw, o, sweep_tasks(sw)[2]), TaskState::Done);
+  EXPECT_EQ(run_sweep_task(sw, o, 1), 0);
+  EXPECT_EQ(run_sweep_task(sw, o, 1), 0);  // done: returns at once
+  EXPECT_EQ(merge_sweep(sw, o, "test"), 2u);
+  EXPECT_TRUE(fs::exists(d / "tasks" / "analysis.md"));
+  EXPECT_NE(slurp(d / "tasks" / "sweep.csv").find("drive.force=50.0,50.0,1"), std::string::npos);
+
+  for (const SweepPoint& p : sw.points) {
+    const fs::path a = d / "ensemble" / p.label, b = d / "tasks" / p.label;
+    EnsembleOptions e = o.ensemble;
+    e.out = a.string();
+    run_ensemble(point_scene(sw, p), e, "test");
+    for (const char* f : {"ensemble.csv", "summary.json", "scene.toml", "seed_000.csv", "seed_001.csv",
+                          "seed_000_final.xyz", "seed_001_final.xyz"}) {
+      const std::string x = slurp(a / f);
+      EXPECT_FALSE(x.empty()) << a / f;
+      EXPECT_EQ(x, slurp(b / f)) << p.label << "/" << f;
+    }
+    EXPECT_EQ(without_wall(slurp(a / "seeds.csv")), without_wall(slurp(b / "seeds.csv"))) << p.label;
+  }
+  // Merging again changes nothing but run.json.
+  const std::string before = slurp(d / "tasks" / sw.points[1].label / "ensemble.csv");
+  EXPECT_EQ(merge_sweep(sw, o, "test"), 2u);
+  EXPECT_EQ(slurp(d / "tasks" / sw.points[1].label / "ensemble.csv"), before);
+}
+
+TEST(SweepTasks, LocalRunnerStopsOnASignalAndResumes) {
+  const fs::path d = test::scratch_dir("tasks") / "local";
+  const Sweep sw = load_sweep(write_files(d, "\"drive.force\" = [5.0]\n").string());
+  SweepOptions o = options(d / "out");
+  o.ensemble.jobs = 2;
+  request_stop(SIGINT);
+  EXPECT_EQ(run_sweep(sw, o, "test"), -1);
+  request_stop(0);
+  EXPECT_FALSE(fs::exists(d / "out" / sw.points[0].label / "summary.json"));
+  EXPECT_EQ(run_sweep(sw, o, "test"), 2);
+  EXPECT_TRUE(fs::exists(d / "out" / sw.points[0].label / "summary.json"));
+  EXPECT_EQ(run_sweep(sw, o, "test"), 0);
+}
+
+TEST(SweepTasks, SlurmScriptsRunEveryTaskRequeueOnExit75AndMergeAfterOk) {
+  const fs::path d = test::scratch_dir("tasks") / "slurm";
+  const Sweep sw = load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n").string());
+  SweepOptions o = options(d / "out dir");  // a space: the scripts must quote paths
+  o.ensemble.cache = (d / "cache").string();
+  SlurmOptions so;
+  so.binary = "/opt/imd/bin/intrudermd";
+  so.workdir = d.string();
+  so.partition = "long";
+  so.time = "2-00:00:00";
+  so.cpus = 4;
+  so.max_running = 50;
+  so.checkpoint_wall = 900;
+  const SlurmScripts s = slurm_scripts(sw, o, so);
+  auto has = [](const std::string& text, const std::string& what) {
+    EXPECT_NE(text.find(what), std::string::npos) << "missing: " << what << "\n" << text;
+  };
+  has(s.array, "#SBATCH --array=0-3%50\n");
+  has(s.array, "#SBATCH --cpus-per-task=4\n");
+  has(s.array, "#SBATCH --time=2-00:00:00\n");
+  has(s.array, "#SBATCH --partition=long\n");
+  has(s.array, "#SBATCH --requeue\n");
+  has(s.array, "#SBATCH --signal=TERM@120\n");
+  has(s.array, "#SBATCH --open-mode=append\n");
+  has(s.array, "export OMP_NUM_THREADS=4\n");
+  has(s.array, "srun --ntasks=1 --cpus-per-task=4 '/opt/imd/bin/intrudermd' sweep '" + (d / "sweep.toml").string() +
+                   "' --out '" + (d / "out dir").string() + "' --fingerprint " + sweep_fingerprint(sw) + " --cache '" +
+                   (d / "cache").string() + "' --checkpoint-wall 900 --threads 4 --quiet --task \"$SLURM_ARRAY_TASK_ID\"");
+  has(s.array, "trap '");
+  has(s.array, "if [ \"$rc\" -eq 75 ]; then");
+  has(s.array, "scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"");
+  has(s.merge, "--threads 4 --merge\n");
+  has(s.merge, "#SBATCH --partition=long\n");
+  has(s.submit, " --pending)\n");
+  has(s.submit, "--array=\"$pending%50\"");
+  has(s.submit, "--dependency=afterok:$array --kill-on-invalid-dep=yes");
+  // Bash accepts all three, and the files written are the strings returned.
+  const std::string dir = write_slurm_scripts(sw, o, so);
+  for (const char* f : {"array.sbatch", "merge.sbatch", "submit.sh"}) {
+    const std::string cmd = "bash -n '" + (fs::path(dir) / f).string() + "'";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  EXPECT_EQ(slurp(fs::path(dir) / "array.sbatch"), s.array);
+  EXPECT_TRUE(fs::is_directory(fs::path(dir) / "logs"));
+  so.time = "48h";
+  EXPECT_THROW(slurm_scripts(sw, o, so), InputError);
+}
