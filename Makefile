@@ -6,7 +6,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
               -DINTRUDERMD_OPTFLAGS="$(OPTFLAGS)" -DINTRUDERMD_ARCHFLAGS="$(ARCHFLAGS)"
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps configure build test validate run bench bench-lammps asan tsan clean
+.PHONY: all deps configure build test validate run bench bench-lammps asan tsan clean slurm-test
 
 all: build
 
@@ -26,6 +26,12 @@ test: build
 # Long physics validations (statistical tests over long runs).
 validate: build
 	@cd $(BUILD) && OMP_NUM_THREADS=$(NTHREADS) ctest --output-on-failure -L validation
+
+# Job arrays on a real Slurm: starts a one-node cluster here (root; Debian slurm-wlm and munge),
+# runs a 2 x 2 sweep through it with one task stopped by SIGTERM and requeued, and compares the
+# merge with a local run; a few minutes, log in $(BUILD)/slurm-test.log. Not part of `make test`.
+slurm-test: build
+	@bash tools/slurm/slurm_test.sh $(BUILD)/intrudermd $(CURDIR)/$(BUILD)/slurm-test.log
 
 run: build
 	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/intrudermd run --out runs/default --force
