@@ -1,10 +1,13 @@
 #include "intrudermd/state_file.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "intrudermd/errors.hpp"
@@ -50,8 +53,22 @@ std::map<std::string, std::string> parse_header(const std::string& line) {
 
 }  // namespace
 
+// A temporary name of this writer alone: the tasks of one seed at different forces (a job array
+// runs them at once, on one node or several sharing a file system) write the same prepared state
+// into the shared cache, and with one common temporary name they truncate each other's file and
+// one rename finds nothing to rename.
+namespace {
+std::string private_temporary(const std::string& path) {
+  char host[256] = "host";
+  ::gethostname(host, sizeof host - 1);
+  std::ostringstream o;
+  o << path << ".tmp." << host << "." << ::getpid() << "." << std::this_thread::get_id();
+  return o.str();
+}
+}  // namespace
+
 void write_state(const std::string& path, const System& sys, const StateInfo& info) {
-  const std::string tmp = path + ".tmp";
+  const std::string tmp = private_temporary(path);
   {
     std::FILE* f = std::fopen(tmp.c_str(), "w");
     if (!f) throw InputError(path + ": cannot write the state file");
@@ -74,6 +91,7 @@ void write_state(const std::string& path, const System& sys, const StateInfo& in
     }
     if (std::fflush(f) != 0 || std::ferror(f)) {
       std::fclose(f);
+      std::remove(tmp.c_str());
       throw InputError(path + ": write failed (disk full?)");
     }
     std::fclose(f);

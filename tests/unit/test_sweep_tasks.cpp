@@ -2,15 +2,18 @@
 // merge from per-seed result files against the in-process ensemble, and the Slurm scripts.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "intrudermd/checkpoint.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/slurm.hpp"
+#include "intrudermd/state_file.hpp"
 #include "intrudermd/sweep.hpp"
 #include "support.hpp"
 
@@ -232,4 +235,34 @@ TEST(SweepTasks, SlurmScriptsRunEveryTaskRequeueOnExit75AndMergeAfterOk) {
   EXPECT_TRUE(fs::is_directory(fs::path(dir) / "logs"));
   so.time = "48h";
   EXPECT_THROW(slurm_scripts(sw, o, so), InputError);
+}
+
+// Tasks of one seed at different forces (a job array runs them at once) write the same prepared
+// state into the shared cache: concurrent writers of one state file must not collide.
+TEST(SweepTasks, ConcurrentWritersOfOneStateFileDoNotCollide) {
+  const fs::path d = test::scratch_dir("tasks") / "race";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const System sys = test::random_fluid(0.2, {8.0, 8.0, 8.0}, 0.0, 7);
+  const std::string path = (d / "prep.xyz").string();
+  std::atomic<int> errors{0};
+  auto writer = [&]() {
+    for (int i = 0; i < 200; ++i) {
+      try {
+        write_state(path, sys, {{"Time", "0"}});
+      } catch (const std::exception&) {
+        ++errors;
+      }
+    }
+  };
+  std::thread a(writer), b(writer);
+  a.join();
+  b.join();
+  EXPECT_EQ(errors.load(), 0);
+  System back = sys;
+  ASSERT_NO_THROW(read_state(path, back));
+  EXPECT_EQ(back.grains.x, sys.grains.x);
+  std::size_t left = 0;
+  for (auto& e : fs::directory_iterator(d)) left += e.path().filename() != "prep.xyz";
+  EXPECT_EQ(left, 0u) << "temporary files left behind";
 }
