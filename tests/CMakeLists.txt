@@ -31,3 +31,8 @@ endforeach()
 # The command line: bad input gets a one-line error naming file and key, and a non-zero exit.
 add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_errors.sh $<TARGET_FILE:intrudermd>)
 set_tests_properties(cli_errors PROPERTIES LABELS unit)
+
+# Real signals: SIGTERM exits 75 with checkpoints, kill -9 loses at most the work since the last
+# one, and resumed outputs equal an uninterrupted run's.
+add_test(NAME cli_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_restart.sh $<TARGET_FILE:intrudermd>)
+set_tests_properties(cli_restart PROPERTIES LABELS cli)

@@ -11,6 +11,8 @@
 
 #include "intrudermd/checkpoint.hpp"
 #include "intrudermd/preparation.hpp"
+#include "intrudermd/protocol.hpp"
+#include "intrudermd/scene.hpp"
 #include "intrudermd/simulation.hpp"
 #include "support.hpp"
 
@@ -146,6 +148,122 @@ TEST(CheckpointSimulation, RefusesOtherStepParameters) {
   StepParams two = params(2);
   ByteReader r2(w.bytes(), "memory");
   EXPECT_THROW(Simulation::restore(r2, two), imd::CheckpointError);
+}
+
+// One seed of a small scene through the whole protocol (elastic phase and production run).
+imd::Scene small_scene() {
+  imd::Scene s = imd::default_scene();
+  for (const char* set : {"box.lengths=[10.0,8.0,8.0]", "preparation.duration=2.0", "run.duration=4.0",
+                          "run.steady_start=1.0", "drive.force=50.0", "output.series_interval=0.25"})
+    imd::apply_override(s, set);
+  return s;
+}
+
+imd::SeedOutput seed_output(const fs::path& dir) {
+  imd::SeedOutput o;
+  o.dir = dir.string();
+  o.threads = 1;
+  o.resume = true;
+  return o;
+}
+
+// The files a finished seed leaves, as bytes (the result file holds wall times: compared by field).
+std::string outputs(const fs::path& dir) {
+  std::string all;
+  for (const char* f : {"seed_000.csv", "seed_000_final.xyz", "seed_000_field.csv"})
+    all += std::string(f) + ":" + imd::test::slurp(dir / f);
+  return all;
+}
+
+void expect_same_result(const imd::SeedResult& a, const imd::SeedResult& b) {
+  EXPECT_EQ(a.vs, b.vs);
+  EXPECT_EQ(a.T_s, b.T_s);
+  EXPECT_EQ(a.a2, b.a2);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  EXPECT_EQ(std::memcmp(a.rows.data(), b.rows.data(), a.rows.size() * sizeof(imd::SeriesRow)), 0);
+  EXPECT_EQ(a.builds, b.builds);
+  EXPECT_EQ(a.prep.temperature, b.prep.temperature);
+  EXPECT_EQ(a.prep.msd, b.prep.msd);
+}
+
+class SeedRestart : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root = imd::test::scratch_dir("seedrestart");
+    fs::create_directories(root / "ref");
+    ref = imd::run_seed(scene, 0, seed_output(root / "ref"));
+  }
+  void TearDown() override { fs::remove_all(root); }
+  imd::Scene scene = small_scene();
+  fs::path root;
+  imd::SeedResult ref;
+};
+
+TEST_F(SeedRestart, StopsInThePreparationAndBetweenKicksResumeBitwise) {
+  const fs::path dir = root / "stopped";
+  fs::create_directories(dir);
+  imd::SeedOutput o = seed_output(dir);
+  o.stop_after_prep_steps = 1234;
+  EXPECT_THROW(imd::run_seed(scene, 0, o), imd::Interrupted);
+  ASSERT_TRUE(fs::exists(dir / "seed_000.ckpt"));
+  o.stop_after_prep_steps = -1;
+  o.stop_after_run_steps = 2345;  // n_kick = 200: between two kicks, and between series rows
+  EXPECT_THROW(imd::run_seed(scene, 0, o), imd::Interrupted);
+  o.stop_after_run_steps = 5001;
+  EXPECT_THROW(imd::run_seed(scene, 0, o), imd::Interrupted);
+  o.stop_after_run_steps = -1;
+  std::vector<std::string> said;
+  o.log = [&](const std::string& m) { said.push_back(m); };
+  const imd::SeedResult r = imd::run_seed(scene, 0, o);
+  expect_same_result(r, ref);
+  EXPECT_EQ(outputs(dir), outputs(root / "ref"));
+  EXPECT_FALSE(fs::exists(dir / "seed_000.ckpt")) << "a finished seed removes its checkpoints";
+  ASSERT_EQ(said.size(), 1u);
+  EXPECT_NE(said[0].find("resumed from its checkpoint at t = 2.5"), std::string::npos) << said[0];
+
+  // Finished: a further resume reads the result back instead of running again.
+  const imd::SeedResult again = imd::run_seed(scene, 0, o);
+  expect_same_result(again, ref);
+}
+
+TEST_F(SeedRestart, AfterACrashTheSeriesIsCutBackToTheCheckpointAndATornFileIsRefused) {
+  const fs::path dir = root / "crashed";
+  fs::create_directories(dir);
+  imd::SeedOutput o = seed_output(dir);
+  o.checkpoint_every = 1.0;        // every 2000 steps
+  o.stop_after_run_steps = 5100;   // newest checkpoint at 5100, the one before at 4000
+  EXPECT_THROW(imd::run_seed(scene, 0, o), imd::Interrupted);
+  ASSERT_TRUE(fs::exists(dir / "seed_000.ckpt.prev"));
+  // A crash while writing the newest checkpoint: it is torn; rows up to t = 2.5 are in the series.
+  fs::resize_file(dir / "seed_000.ckpt", fs::file_size(dir / "seed_000.ckpt") / 2);
+  o.stop_after_run_steps = -1;
+  o.checkpoint_every = 0.0;
+  std::vector<std::string> said;
+  o.log = [&](const std::string& m) { said.push_back(m); };
+  const imd::SeedResult r = imd::run_seed(scene, 0, o);
+  expect_same_result(r, ref);
+  EXPECT_EQ(outputs(dir), outputs(root / "ref")) << "rows lost or duplicated by the restart";
+  ASSERT_EQ(said.size(), 2u);
+  EXPECT_NE(said[0].find("truncated"), std::string::npos) << said[0];
+  EXPECT_NE(said[1].find("at t = 2;"), std::string::npos) << said[1];
+  EXPECT_NE(said[1].find("2 series rows"), std::string::npos) << said[1];  // t = 2.25 and 2.5 redone
+}
+
+TEST_F(SeedRestart, ACheckpointOfAnotherSceneIsRefused) {
+  const fs::path dir = root / "other";
+  fs::create_directories(dir);
+  imd::SeedOutput o = seed_output(dir);
+  o.stop_after_run_steps = 100;
+  EXPECT_THROW(imd::run_seed(scene, 0, o), imd::Interrupted);
+  imd::Scene other = scene;
+  imd::apply_override(other, "drive.force=60.0");
+  o.stop_after_run_steps = -1;
+  try {
+    imd::run_seed(other, 0, o);
+    FAIL() << "resumed a F = 50 checkpoint as F = 60";
+  } catch (const imd::CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("another scene"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
