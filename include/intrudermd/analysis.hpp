@@ -8,6 +8,7 @@
 // quantiles); otherwise the covariance is scaled by chi2/dof and Student-t quantiles are used.
 // An empty `se` means unit weights and forces the scaled mode. Intervals of positive scale
 // parameters (F_cross, V_cross, C) are computed on their logarithm, so they stay positive.
+#include <array>
 #include <cstddef>
 #include <cstdio>
 #include <limits>
@@ -181,25 +182,84 @@ std::string classify_exponent(double exponent);
 Motion classify_transverse(const std::vector<double>& t, const std::vector<double>& d,
                            std::optional<double> t_from = {}, double level = 0.95);
 
+// --- the grains' velocity distribution ------------------------------------------------------------
+// From states (lab-frame grain velocities, one vector per state): in each state the velocities are
+// taken in the grains' COM frame and each component scaled by the state's sqrt(<u^2>/3), so every
+// state contributes unit-variance components c. a2 = 3<u^4>/(5<u^2>^2) - 1 per state (MODEL.md);
+// the estimate is the mean over states with the standard error between them (Student t interval;
+// one state: se from the Gaussian sampling error sqrt(8/(3N)) of a2 at N grains). ks_D is the
+// Kolmogorov-Smirnov distance of the pooled c from N(0,1), ks_p its asymptotic p-value (the
+// variance is estimated from the data, so p is conservative). The histogram (bins of `bin_width`
+// over [-c_max, c_max]) has Poisson errors.
+using Velocities = std::vector<std::array<double, 3>>;
+struct VelocityDistribution {
+  bool ok = false;
+  std::size_t states = 0, samples = 0;  // samples: pooled components
+  Estimate a2;
+  double ks_D = kNaN, ks_p = kNaN;
+  std::vector<double> c, density, density_se;  // bin centres, normalised histogram, its errors
+};
+VelocityDistribution velocity_distribution(const std::vector<Velocities>& states, double bin_width = 0.25,
+                                           double c_max = 5.0, double level = 0.95);
+// Grain velocities (species G) of an extended-XYZ state file; InputError naming the file.
+Velocities read_grain_velocities(const std::string& path);
+// Asymptotic Kolmogorov survival function Q(lambda) with Stephens' small-n correction.
+double kolmogorov_p(double D, std::size_t n);
+
 // --- run directories and the `analyze` command ---------------------------------------------------
 struct RunData {
   std::string dir;
   double force = kNaN, phi = kNaN, k = kNaN, V_s = kNaN, V_s_se = kNaN;
+  double T_s = kNaN, T_s_se = kNaN, a2 = kNaN;  // summary.json (steady window)
+  double xi = kNaN, mu = kNaN;                   // scene.toml, when present
   double steady_from = kNaN, steady_to = kNaN;
   std::size_t seeds = 0;
   std::vector<double> t, V, V_se, d, d_se;  // ensemble.csv
+  std::vector<std::string> final_states, fields;  // seed_NNN_final.xyz, seed_NNN_field.csv (sorted)
 };
 // Reads DIR/summary.json and DIR/ensemble.csv; InputError naming the file on anything missing.
 RunData read_run(const std::string& dir);
+// Run directories from arguments that are run directories (summary.json) or sweep directories
+// (one run directory per point, taken in name order); InputError when an argument is neither.
+std::vector<std::string> expand_run_dirs(const std::vector<std::string>& args);
+
+// --- groups of runs, the fits the analysis and the figures share ---------------------------------
+// V_s(F) at one (phi, k, xi), intruder present (k > 0), runs sorted by force: the crossover fits
+// need 3 or more forces (ok = false otherwise), the mobility 2 or more.
+struct ForceGroup {
+  double phi = kNaN, k = kNaN, xi = kNaN;
+  std::vector<const RunData*> runs;
+  CrossoverFit free, fixed;  // exponents free; fixed at 1 and 1/2
+  MobilityFit mobility;
+};
+std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs);
+// T_s(xi) at one (phi, k, F) with 3 or more distinct xi, runs sorted by xi: T_s = A xi^beta with
+// the seeds' errors taken as true (fit) and with the scatter about the line setting the scale
+// (fit_scaled: robust to a model that is not exactly a power law).
+struct TemperatureGroup {
+  double phi = kNaN, k = kNaN, force = kNaN;
+  std::vector<const RunData*> runs;
+  PowerLawFit fit, fit_scaled;
+};
+std::vector<TemperatureGroup> temperature_groups(const std::vector<RunData>& runs);
+// 1/mu_m(phi) per k from the force groups that have a mobility (3 or more phi): the divergence
+// fit with phi_J fixed (when above every phi) and free (4 or more phi).
+struct DivergenceSet {
+  double k = kNaN;
+  std::vector<double> phi, inv_mu, inv_mu_se;
+  DivergenceFit free, fixed;
+};
+std::vector<DivergenceSet> divergence_sets(const std::vector<ForceGroup>& groups, double phi_J);
 
 struct AnalyzeOptions {
   std::string out = "analysis.json";
   double phi_J = 0.48;  // the fixed phi_J of the divergence fit (MODEL.md)
 };
+// Arguments: run or sweep directories (expand_run_dirs).
 // Per run: steady-state start, time-averaged V, transverse-motion class and the local exponents
-// of d_rms (JSON: [t, exponent, se] per log window, 4 per decade). Per group of runs at the
-// same (phi, k) with 3 or more forces: the crossover fit (free exponents, and exponents fixed at
-// 1 and 1/2), the mobility. Per k with 2 or more such groups: V_cross (exponents fixed) as a
+// of d_rms (JSON: [t, exponent, se] per log window, 4 per decade), the velocity distribution of
+// the final states (a2, KS distance). Per force group (above): the crossover fits and the mobility.
+// Per temperature group: the T_s(xi) exponent (the paper: 4/3). Per k with 2 or more such groups: V_cross (exponents fixed) as a
 // weighted mean with a constancy test, F_cross against phi as a weighted line (the paper: V_cross
 // independent of phi, F_cross linear in phi). With 3 or more groups of one k having a mobility:
 // the divergence fit (phi_J free and fixed). Markdown to `md`, JSON to o.out. Returns the JSON text.

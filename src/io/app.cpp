@@ -10,6 +10,7 @@
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/ensemble.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/figures.hpp"
 #include "intrudermd/scene.hpp"
 #include "intrudermd/sweep.hpp"
 
@@ -24,11 +25,16 @@ constexpr const char* kUsage = R"(usage:
   intrudermd keys                         print the table of scene keys (Markdown)
   intrudermd sweep SWEEP.toml [--threads T] [--jobs J] [--cache DIR] [--out DIR] [--quiet]
                                           run every incomplete point of a sweep as an ensemble
-  intrudermd analyze RUN_DIR... [--out FILE] [--phi-j X]
+  intrudermd analyze RUN_OR_SWEEP_DIR... [--out FILE] [--phi-j X]
                                           fit V_s(F) (exponents, crossover, mobility), steady-state
                                           start and time-averaged V per run; Markdown on stdout,
                                           JSON in FILE (default analysis.json); X: the fixed phi_J
                                           of the 1/mu_m divergence fit (default 0.48)
+  intrudermd figures RUN_OR_SWEEP_DIR... [--out FIGDIR] [--phi-j X] [--no-render]
+                                          the paper's figures: a data table (.dat) and a gnuplot
+                                          script (.gp) per figure in FIGDIR (default figures),
+                                          rendered to PNG when gnuplot is installed
+                                          (tools/install_deps.sh figures)
   intrudermd --version
 
 run options:
@@ -110,8 +116,52 @@ int analyze_command(const std::vector<std::string>& v) {
   }
   if (dirs.empty()) throw InputError(std::string("analyze: no run directories given\n") + kUsage);
   analysis::analyze(dirs, o, stdout);
-  std::fprintf(stderr, "[intrudermd] analysis of %zu runs -> %s\n", dirs.size(), o.out.c_str());
+  std::fprintf(stderr, "[intrudermd] analysis of %zu runs -> %s\n", analysis::expand_run_dirs(dirs).size(),
+               o.out.c_str());
   return 0;
+}
+
+int figures_command(const std::vector<std::string>& v) {
+  analysis::FiguresOptions o;
+  std::vector<std::string> dirs;
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    const std::string& f = v[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= v.size()) throw InputError(f + " needs a value");
+      return v[++i];
+    };
+    if (f == "--out") o.out = value();
+    else if (f == "--no-render") o.render = false;
+    else if (f == "--phi-j") {
+      const std::string x = value();
+      char* end = nullptr;
+      o.phi_J = std::strtod(x.c_str(), &end);
+      if (x.empty() || *end != '\0' || !(o.phi_J > 0.0 && o.phi_J < 1.0))
+        throw InputError("--phi-j " + x + ": expected a number in (0, 1)");
+    } else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
+    else dirs.push_back(f);
+  }
+  if (dirs.empty()) throw InputError(std::string("figures: no run directories given\n") + kUsage);
+  const analysis::FiguresResult r = analysis::make_figures(dirs, o);
+  int failed = 0;
+  for (const auto& f : r.figures) {
+    std::printf("%-28s %s  %s\n", f.name.c_str(),
+                r.gnuplot_found ? (f.rendered ? "png " : "FAILED") : "gp  ", f.caption.c_str());
+    if (r.gnuplot_found && !f.rendered) {
+      ++failed;
+      std::fprintf(stderr, "[intrudermd] %s: gnuplot failed:\n%s\n", f.name.c_str(), f.error.c_str());
+    }
+  }
+  if (!o.render)
+    std::fprintf(stderr, "[intrudermd] %zu figures: tables and scripts in %s/ (not rendered: --no-render)\n",
+                 r.figures.size(), o.out.c_str());
+  else if (!r.gnuplot_found)
+    std::fprintf(stderr, "[intrudermd] gnuplot (with pngcairo) not found: %zu figures written as tables and "
+                 "scripts only, in %s/. Install it with `tools/install_deps.sh figures` (Debian gnuplot-nox), "
+                 "then rerun, or run `cd %s && gnuplot *.gp`.\n", r.figures.size(), o.out.c_str(), o.out.c_str());
+  else
+    std::fprintf(stderr, "[intrudermd] %zu figures in %s/, %d failed\n", r.figures.size(), o.out.c_str(), failed);
+  return failed ? 1 : 0;
 }
 
 Scene resolve(const Args& a) {
@@ -135,6 +185,8 @@ int app_main(int argc, char** argv) {
   }
   if (argc > 1 && std::string(argv[1]) == "analyze")
     return analyze_command(std::vector<std::string>(argv + 1, argv + argc));
+  if (argc > 1 && std::string(argv[1]) == "figures")
+    return figures_command(std::vector<std::string>(argv + 1, argv + argc));
   const Args a = parse(argc, argv);
   if (a.command == "keys") {
     std::printf("%s", key_table_markdown().c_str());

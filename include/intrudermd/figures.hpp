@@ -1,0 +1,43 @@
+#pragma once
+// The paper's figures from run outputs: for every figure a plain data table (.dat, whitespace
+// columns, gnuplot `index` blocks) and a gnuplot script (.gp, pngcairo) in one directory, then
+// gnuplot run on each script when it is installed. The tables are the figures' numbers, so a
+// figure can be redrawn with any tool; the fits drawn are the ones `analyze` reports.
+#include <string>
+#include <vector>
+
+namespace imd::analysis {
+
+struct FiguresOptions {
+  std::string out = "figures";
+  bool render = true;            // run gnuplot when found
+  std::string gnuplot = "gnuplot";
+  double phi_J = 0.48;           // the fixed phi_J of Fig. 4
+};
+
+struct Figure {
+  std::string name;                 // e.g. fig3_phi0.1 (the .gp and .png share it)
+  std::string caption;              // one line: what is drawn
+  std::vector<std::string> tables;  // data files written, relative to out
+  bool rendered = false;            // a non-empty PNG was produced
+  std::string error;                // gnuplot's complaint when rendering failed
+};
+
+struct FiguresResult {
+  std::vector<Figure> figures;
+  bool gnuplot_found = false;
+};
+
+// Arguments: run or sweep directories (expand_run_dirs). Writes into o.out (created).
+// Figures: fig1 (grains within the field radius, aligned ones highlighted) per (phi, k) for the
+// forces nearest the paper's 10 and 600; fig2 V(t) per (phi, k); fig3 V_s(F) per phi, every k,
+// with the crossover fits and their asymptotes; fig4 1/mu_m(phi) per k with the divergence fits;
+// fig5 d_rms(t) and its local exponent per (phi, k) (the paper's forces 50, 100, 400, 1500, 2500
+// when all present); ts_xi T_s(xi) per temperature group with the fit and xi^(4/3); the grains'
+// velocity distribution against the Gaussian. A figure whose data are absent is not written.
+FiguresResult make_figures(const std::vector<std::string>& args, const FiguresOptions& o = {});
+
+// Whether `gnuplot` runs here and has the pngcairo terminal.
+bool gnuplot_available(const std::string& gnuplot = "gnuplot");
+
+}  // namespace imd::analysis

@@ -1,0 +1,455 @@
+// `intrudermd figures`: tables and gnuplot scripts for the paper's figures, rendered to PNG when
+// gnuplot is installed.
+#include "intrudermd/figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "intrudermd/analysis.hpp"
+#include "intrudermd/errors.hpp"
+
+namespace imd::analysis {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "NaN";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+// Short labels for file names and keys: 0.1, 0.465, 2500 (phi to 3 digits: 0.09999 is 0.1).
+std::string tag(double v, int digits = 4) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+std::string phi_tag(double phi) { return tag(phi, 3); }
+
+constexpr const char* kHeader =
+    "set terminal pngcairo size 1000,700 enhanced font ',12'\n"
+    "set encoding utf8\n"
+    "set key top left box opaque\n"
+    "set grid back lc rgb '#dddddd'\n";
+
+// Colours by curve index, distinguishable in print.
+const char* colour(std::size_t i) {
+  static const char* c[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
+                            "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#000000"};
+  return c[i % (sizeof c / sizeof *c)];
+}
+
+class Writer {
+ public:
+  explicit Writer(const FiguresOptions& o) : o_(o) { fs::create_directories(o.out); }
+
+  void table(Figure& f, const std::string& file, const std::string& text) {
+    write(file, text);
+    f.tables.push_back(file);
+  }
+  void script(Figure& f, const std::string& text) {
+    write(f.name + ".gp", std::string(kHeader) + "set output '" + f.name + ".png'\n" + text);
+    figures.push_back(f);
+  }
+  std::vector<Figure> figures;
+
+ private:
+  void write(const std::string& file, const std::string& text) {
+    const fs::path p = fs::path(o_.out) / file;
+    std::ofstream out(p);
+    out << text;
+    if (!out) throw InputError(p.string() + ": cannot write");
+  }
+  const FiguresOptions& o_;
+};
+
+// --- Fig. 1: the velocity field around the intruder --------------------------------------------
+struct FieldRow {
+  double rx, ry, ux, uy;
+  bool aligned;
+};
+std::vector<FieldRow> read_field(const std::string& path, std::size_t& aligned, std::size_t& total) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read");
+  std::vector<FieldRow> out;
+  std::string line;
+  bool header = false;
+  std::size_t lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      if (line.rfind("id,rx,ry,rz,vx,vy,vz,aligned", 0) != 0)
+        throw InputError(path + ":" + std::to_string(lineno) + ": expected the header id,rx,ry,rz,vx,vy,vz,aligned");
+      header = true;
+      continue;
+    }
+    double v[8];
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6],
+                    &v[7]) != 8)
+      throw InputError(path + ":" + std::to_string(lineno) + ": expected 8 numbers");
+    const double s = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
+    // Unit velocity (the paper normalises lengths to one), then projected on x-y.
+    out.push_back({v[1], v[2], s > 0 ? v[4] / s : 0.0, s > 0 ? v[5] / s : 0.0, v[7] > 0.5});
+    aligned += v[7] > 0.5;
+    ++total;
+  }
+  return out;
+}
+
+void fig1(Writer& w, const std::vector<ForceGroup>& groups) {
+  for (const auto& g : groups) {
+    std::vector<const RunData*> with;
+    for (auto* r : g.runs)
+      if (!r->fields.empty()) with.push_back(r);
+    if (with.empty()) continue;
+    // The paper's panels: F = 10 and F = 600 (nearest on a log scale).
+    std::vector<const RunData*> pick;
+    for (double target : {10.0, 600.0}) {
+      const RunData* best = *std::min_element(with.begin(), with.end(), [&](auto* a, auto* b) {
+        return std::abs(std::log(a->force / target)) < std::abs(std::log(b->force / target));
+      });
+      if (std::find(pick.begin(), pick.end(), best) == pick.end()) pick.push_back(best);
+    }
+    Figure f;
+    f.name = "fig1_phi" + phi_tag(g.phi) + "_k" + tag(g.k);
+    f.caption = "Fig. 1: unit grain velocities within the field radius, x-y projection, aligned (< 0.2 pi of +x) in red";
+    std::ostringstream gp;
+    gp << "set multiplot layout 1," << pick.size() << "\nset size ratio -1\nset xlabel 'x - x_{int} (R_1)'\n"
+       << "set ylabel 'y - y_{int} (R_1)'\nset xrange [-8.5:8.5]\nset yrange [-8.5:8.5]\nunset key\n";
+    for (auto* r : pick) {
+      // One seed's snapshot is drawn, as in the paper; the aligned count is over every seed.
+      std::size_t aligned = 0, total = 0;
+      std::vector<FieldRow> rows;
+      for (std::size_t s = 0; s < r->fields.size(); ++s) {
+        auto rs = read_field(r->fields[s], aligned, total);
+        if (s == 0) rows = std::move(rs);
+      }
+      std::ostringstream t;
+      t << "# " << r->dir << "/" << fs::path(r->fields[0]).filename().string()
+        << ": relative position x y, unit velocity projected ux uy, aligned (1: within 0.2 pi of +x)\n"
+        << "# aligned over all " << r->fields.size() << " seeds: " << aligned << " of " << total << "\n";
+      for (const auto& row : rows)
+        t << num(row.rx) << ' ' << num(row.ry) << ' ' << num(row.ux) << ' ' << num(row.uy) << ' ' << row.aligned << '\n';
+      const std::string file = f.name + "_F" + tag(r->force) + ".dat";
+      w.table(f, file, t.str());
+      char title[256];
+      std::snprintf(title, sizeof title, "phi = %.3g, k = %g, F = %g: %zu of %zu aligned (%.1f%%, %zu seeds)", g.phi, g.k,
+                    r->force, aligned, total, total ? 100.0 * aligned / total : 0.0, r->fields.size());
+      gp << "set title '" << title << "' font ',10'\nset object 1 circle at 0,0 size " << num(g.k / 2)
+         << " fc rgb '#444444' fs solid 0.4 noborder\nset object 2 circle at 0,0 size 7.5 fs empty border lc rgb '#888888' dt 2\n"
+         << "plot '" << file << "' u 1:2:($5 < 0.5 ? 0.8*$3 : 1/0):(0.8*$4) w vectors head size 0.25,20 lc rgb '#bbbbbb', \\\n"
+         << "     '' u 1:2:($5 > 0.5 ? 0.8*$3 : 1/0):(0.8*$4) w vectors head size 0.25,20 lw 2 lc rgb '#d62728'\n";
+    }
+    gp << "unset multiplot\n";
+    w.script(f, gp.str());
+  }
+}
+
+// --- Fig. 2: V(t) -----------------------------------------------------------------------------
+void fig2(Writer& w, const std::vector<ForceGroup>& groups) {
+  for (const auto& g : groups) {
+    Figure f;
+    f.name = "fig2_phi" + phi_tag(g.phi) + "_k" + tag(g.k);
+    f.caption = "Fig. 2: V(t) averaged over seeds (band: standard error), one curve per F";
+    std::ostringstream t, gp;
+    t << "# V(t) in the grains' COM frame, mean and standard error over seeds; one block per force\n";
+    gp << "set title 'phi = " << phi_tag(g.phi) << ", k = " << tag(g.k)
+       << ": intruder velocity V(t) (mean over seeds)'\nset xlabel 't  (units of (m R_1^2/u)^{1/2})'\n"
+       << "set ylabel 'V(t)  (R_1 per unit time)'\nset key outside right top\nplot ";
+    for (std::size_t i = 0; i < g.runs.size(); ++i) {
+      const RunData& r = *g.runs[i];
+      t << "# F = " << num(r.force) << " (" << r.seeds << " seeds)\n# t V V_se\n";
+      for (std::size_t j = 0; j < r.t.size(); ++j)
+        t << num(r.t[j]) << ' ' << num(r.V[j]) << ' ' << num(r.V_se[j]) << '\n';
+      t << "\n\n";
+      const std::string file = f.name + ".dat";
+      gp << (i ? ", \\\n     " : "") << "'" << file << "' index " << i
+         << " u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '" << colour(i)
+         << "' notitle, '' index " << i << " u 1:2 w l lw 1.5 lc rgb '" << colour(i) << "' t 'F = " << tag(r.force) << "'";
+    }
+    gp << '\n';
+    w.table(f, f.name + ".dat", t.str());
+    w.script(f, gp.str());
+  }
+}
+
+// --- Fig. 3: V_s(F), log-log, with the fits -----------------------------------------------------
+std::string crossover_expr(const CrossoverFit& c) {
+  // V = Vc [(F/Fc)^(-s a1) + (F/Fc)^(-s a2)]^(-1/s)
+  const std::string Fc = num(c.F_cross.value), Vc = num(c.V_cross.value), s = num(c.sharpness),
+                    a1 = num(c.small_exponent.value), a2 = num(c.large_exponent.value);
+  return Vc + "*((x/" + Fc + ")**(-" + s + "*" + a1 + ") + (x/" + Fc + ")**(-" + s + "*" + a2 + "))**(-1.0/" + s + ")";
+}
+
+void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
+  std::map<long, std::vector<const ForceGroup*>> byphi;
+  for (const auto& g : groups)
+    if (g.runs.size() >= 3) byphi[std::lround(g.phi * 1e4)].push_back(&g);
+  for (const auto& [key, gs] : byphi) {
+    Figure f;
+    f.name = "fig3_phi" + phi_tag(gs.front()->phi);
+    f.caption = "Fig. 3: V_s(F) log-log (error bars: s.e. over seeds), crossover fit (solid), asymptotes F and F^{1/2} (dashed), crossover (open square)";
+    std::ostringstream t, gp;
+    t << "# V_s against F, mean and standard error over seeds; one block per intruder size k\n";
+    gp << "set title 'phi = " << phi_tag(gs.front()->phi) << ": steady intruder velocity'\nset logscale xy\nset format x '10^{%T}'\n"
+       << "set format y '10^{%T}'\nset xlabel 'F  (u / R_1)'\nset ylabel 'V_s  (R_1 per unit time)'\nset key bottom right\nplot ";
+    std::size_t idx = 0;
+    std::string fits;
+    for (const ForceGroup* g : gs) {
+      t << "# k = " << num(g->k) << "\n# F V_s V_s_se seeds\n";
+      for (auto* r : g->runs) t << num(r->force) << ' ' << num(r->V_s) << ' ' << num(r->V_s_se) << ' ' << r->seeds << '\n';
+      t << "\n\n";
+      const char* c = colour(idx);
+      gp << (idx ? ", \\\n     " : "") << "'" << f.name << ".dat' index " << idx << " u 1:2:3 w yerrorbars pt 7 ps 1.2 lc rgb '"
+         << c << "' t 'k = " << tag(g->k) << "'";
+      char label[256];
+      if (g->free.ok) {
+        std::snprintf(label, sizeof label, "fit: a_1 = %.2f(%.0f), a_2 = %.2f(%.0f)", g->free.small_exponent.value,
+                      100 * g->free.small_exponent.se, g->free.large_exponent.value, 100 * g->free.large_exponent.se);
+        fits += ", \\\n     " + crossover_expr(g->free) + " w l lw 2 lc rgb '" + c + "' t '" + label + "'";
+      }
+      if (g->fixed.ok) {
+        const CrossoverFit& x = g->fixed;
+        fits += ", \\\n     " + num(x.small_prefactor.value) + "*x w l dt 2 lc rgb '" + c + "' t 'V = c_1 F', " +
+                num(x.large_prefactor.value) + "*x**0.5 w l dt 4 lc rgb '" + c + "' t 'V = c_2 F^{1/2}'";
+        std::ostringstream cp;
+        cp << "# crossover (exponents fixed at 1 and 1/2), k = " << num(g->k) << ": F_cross V_cross F_se V_se\n"
+           << num(x.F_cross.value) << ' ' << num(x.V_cross.value) << ' ' << num(x.F_cross.se) << ' ' << num(x.V_cross.se)
+           << '\n';
+        const std::string cf = f.name + "_cross_k" + tag(g->k) + ".dat";
+        w.table(f, cf, cp.str());
+        std::snprintf(label, sizeof label, "F_{cross} = %.3g, V_{cross} = %.3g", x.F_cross.value, x.V_cross.value);
+        fits += ", \\\n     '" + cf + "' u 1:2 w p pt 4 ps 2.5 lw 2 lc rgb '" + c + "' t '" + label + "'";
+      }
+      ++idx;
+    }
+    gp << fits << '\n';
+    w.table(f, f.name + ".dat", t.str());
+    w.script(f, gp.str());
+  }
+}
+
+// --- Fig. 4: 1/mu_m(phi) -------------------------------------------------------------------------
+void fig4(Writer& w, const std::vector<ForceGroup>& groups, double phi_J) {
+  for (const DivergenceSet& d : divergence_sets(groups, phi_J)) {
+    Figure f;
+    f.name = "fig4_k" + tag(d.k);
+    f.caption = "Fig. 4: inverse mobility against phi with C (phi_J - phi)^(-gamma), phi_J free and fixed";
+    std::ostringstream t, gp;
+    t << "# 1/mu_m from the linear regime of V_s(F), k = " << num(d.k) << "\n# phi inv_mu inv_mu_se\n";
+    for (std::size_t i = 0; i < d.phi.size(); ++i)
+      t << num(d.phi[i]) << ' ' << num(d.inv_mu[i]) << ' ' << num(d.inv_mu_se[i]) << '\n';
+    const std::string file = f.name + ".dat";
+    w.table(f, file, t.str());
+    auto curve = [](const DivergenceFit& x, const std::string& var) {
+      return num(x.C.value) + "*(" + num(x.phi_J.value) + " - " + var + ")**(-" + num(x.gamma.value) + ")";
+    };
+    gp << "set multiplot layout 1,2\nset logscale y\nset xlabel '{/Symbol f}'\nset ylabel '1/{/Symbol m}_m  (F per V)'\n"
+       << "set title '(a) k = " << tag(d.k) << "'\nset xrange [0:*]\nset samples 400\nplot '" << file
+       << "' u 1:2:3 w yerrorbars pt 7 lc rgb '#1f77b4' t 'measured'";
+    char label[256];
+    if (d.free.ok) {
+      std::snprintf(label, sizeof label, "{/Symbol f}_J = %.3f(%.0f), {/Symbol g} = %.2f(%.0f) free", d.free.phi_J.value,
+                    1000 * d.free.phi_J.se, d.free.gamma.value, 100 * d.free.gamma.se);
+      gp << ", \\\n     (x < " << num(d.free.phi_J.value) << " ? " << curve(d.free, "x") << " : 1/0) w l lw 2 lc rgb '#d62728' t '"
+         << label << "'";
+    }
+    if (d.fixed.ok) {
+      std::snprintf(label, sizeof label, "{/Symbol f}_J = %.2f fixed, {/Symbol g} = %.2f(%.0f)", d.fixed.phi_J.value,
+                    d.fixed.gamma.value, 100 * d.fixed.gamma.se);
+      gp << ", \\\n     (x < " << num(phi_J) << " ? " << curve(d.fixed, "x") << " : 1/0) w l lw 2 dt 2 lc rgb '#2ca02c' t '"
+         << label << "'";
+    }
+    gp << "\nset title '(b) against {/Symbol f}_J - {/Symbol f}, {/Symbol f}_J = " << tag(phi_J)
+       << "'\nset logscale xy\nset xrange [*:*]\nset xlabel '" << tag(phi_J) << " - {/Symbol f}'\nplot '" << file << "' u ("
+       << num(phi_J) << "-$1):2:3 w yerrorbars pt 7 lc rgb '#1f77b4' t 'measured'";
+    if (d.fixed.ok)
+      gp << ", \\\n     " << num(d.fixed.C.value) << "*x**(-" << num(d.fixed.gamma.value) << ") w l lw 2 dt 2 lc rgb '#2ca02c' t 'fit, {/Symbol g} = "
+         << tag(d.fixed.gamma.value) << "', \\\n     " << num(d.fixed.C.value) << "*x**(-1.75) w l lc rgb '#7f7f7f' t 'the paper: {/Symbol g} = 1.75'";
+    gp << "\nunset multiplot\n";
+    w.script(f, gp.str());
+  }
+}
+
+// --- Fig. 5: d_rms(t) and its local exponent -------------------------------------------------------
+void fig5(Writer& w, const std::vector<ForceGroup>& groups) {
+  const std::vector<double> paper{50, 100, 400, 1500, 2500};
+  for (const auto& g : groups) {
+    std::vector<const RunData*> runs;
+    for (double F : paper)
+      for (auto* r : g.runs)
+        if (std::abs(r->force - F) < 1e-9 * F) runs.push_back(r);
+    if (runs.size() != paper.size()) runs = g.runs;
+    Figure f;
+    f.name = "fig5_phi" + phi_tag(g.phi) + "_k" + tag(g.k);
+    f.caption = "Fig. 5: transverse d_rms(t) log-log with t^{1/2}, and its local exponent";
+    std::ostringstream t, e, gp;
+    t << "# d_rms(t) = <dy^2 + dz^2>^(1/2) relative to the grains' COM, over seeds; one block per force\n";
+    e << "# local exponent d ln d_rms / d ln t (4 windows per decade); one block per force\n";
+    double t_ref = kNaN, d_ref = kNaN;
+    gp << "set multiplot layout 1,2\nset title '(a) phi = " << phi_tag(g.phi) << ", k = " << tag(g.k)
+       << "'\nset logscale xy\nset format x '10^{%T}'\nset format y '10^{%T}'\nset xlabel 't'\nset ylabel 'd_{rms}  (R_1)'\nset key bottom right font ',10'\nplot ";
+    std::string eplot = "set title '(b) local exponent'\nunset logscale\nset logscale x\nset format y '%g'\nset ylabel 'd ln d_{rms} / d ln t'\n"
+                        "set yrange [-0.2:1.6]\nset key top right font ',9'\nplot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive 1/2', 0.15 w l dt 3 lc rgb '#7f7f7f' t 'trapped < 0.15', 0.35 w l dt 2 lc rgb '#7f7f7f' t 'subdiffusive < 0.35'";
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const RunData& r = *runs[i];
+      t << "# F = " << num(r.force) << "\n# t d_rms d_rms_se\n";
+      for (std::size_t j = 0; j < r.t.size(); ++j)
+        if (r.t[j] > 0 && r.d[j] > 0) t << num(r.t[j]) << ' ' << num(r.d[j]) << ' ' << num(r.d_se[j]) << '\n';
+      t << "\n\n";
+      e << "# F = " << num(r.force) << "\n# t exponent se\n";
+      for (const auto& le : local_exponents(r.t, r.d)) e << num(le.t) << ' ' << num(le.exponent) << ' ' << num(le.se) << '\n';
+      e << "\n\n";
+      if (!r.t.empty() && r.d.back() > 0 && !std::isfinite(t_ref)) t_ref = r.t.back(), d_ref = r.d.back();
+      const Motion m = classify_transverse(r.t, r.d);
+      char label[160];
+      std::snprintf(label, sizeof label, "F = %g (%s)", r.force, m.label.c_str());
+      gp << (i ? ", \\\n     " : "") << "'" << f.name << ".dat' index " << i << " u 1:2 w l lw 1.5 lc rgb '" << colour(i)
+         << "' t '" << label << "'";
+      eplot += ", \\\n     '" + f.name + "_exponent.dat' index " + std::to_string(i) + " u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '" +
+               colour(i) + "' t 'F = " + tag(r.force) + "'";
+    }
+    if (std::isfinite(t_ref)) gp << ", \\\n     " << num(d_ref / std::sqrt(t_ref)) << "*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'";
+    gp << '\n' << eplot << "\nunset multiplot\n";
+    w.table(f, f.name + ".dat", t.str());
+    w.table(f, f.name + "_exponent.dat", e.str());
+    w.script(f, gp.str());
+  }
+}
+
+// --- T_s(xi) --------------------------------------------------------------------------------------
+void fig_ts(Writer& w, const std::vector<TemperatureGroup>& tgs) {
+  for (const auto& g : tgs) {
+    Figure f;
+    f.name = "ts_xi_phi" + phi_tag(g.phi) + (g.k > 0 ? "_k" + tag(g.k) : "");
+    f.caption = "T_s(xi) log-log: the fitted power law and the paper's xi^{4/3}";
+    std::ostringstream t, gp;
+    t << "# steady grain temperature against the noise strength (mean, s.e. over seeds)\n# xi T_s T_s_se\n";
+    for (auto* r : g.runs) t << num(r->xi) << ' ' << num(r->T_s) << ' ' << num(r->T_s_se) << '\n';
+    w.table(f, f.name + ".dat", t.str());
+    gp << "set title 'phi = " << phi_tag(g.phi) << (g.k > 0 ? ", k = " + tag(g.k) : std::string(", no intruder"))
+       << ": heated grain temperature'\nset logscale xy\nset xlabel '{/Symbol x}'\nset ylabel 'T_s  (u / k_B)'\n"
+       << "set xrange [" << num(g.runs.front()->xi / 1.5) << ":" << num(g.runs.back()->xi * 1.5) << "]\nplot '" << f.name
+       << ".dat' u 1:2:3 w yerrorbars pt 7 ps 1.3 lc rgb '#1f77b4' t 'measured'";
+    if (g.fit.ok) {
+      char label[200];
+      std::snprintf(label, sizeof label, "fit: {/Symbol b} = %.3f +- %.3f (scatter-scaled +- %.3f)", g.fit.beta.value,
+                    g.fit.beta.se, g.fit_scaled.beta.se);
+      gp << ", \\\n     " << num(g.fit.A.value) << "*x**" << num(g.fit.beta.value) << " w l lw 2 lc rgb '#d62728' t '" << label
+         << "', \\\n     " << num(g.fit.A.value) << "*x**(4.0/3) w l dt 2 lw 2 lc rgb '#000000' t 'the paper: {/Symbol x}^{4/3} (through the fit at {/Symbol x} = 1)'";
+    }
+    gp << '\n';
+    w.script(f, gp.str());
+  }
+}
+
+// --- the velocity distribution ----------------------------------------------------------------------
+void fig_velocity(Writer& w, const std::vector<RunData>& runs, const std::vector<TemperatureGroup>& tgs,
+                  const std::vector<ForceGroup>& groups) {
+  std::vector<const RunData*> pick;
+  for (const auto& g : tgs)
+    for (auto* r : g.runs)
+      if (!r->final_states.empty()) pick.push_back(r);
+  if (pick.empty())
+    for (const auto& g : groups)
+      for (auto* r : g.runs)
+        if (!r->final_states.empty()) {
+          pick.push_back(r);  // the smallest force of each group disturbs the grains least
+          break;
+        }
+  if (pick.empty())
+    for (const auto& r : runs)
+      if (!r.final_states.empty()) pick.push_back(&r);
+  if (pick.empty()) return;
+  Figure f;
+  f.name = "velocity_distribution";
+  f.caption = "grain velocity components c = u_a / (T/m)^{1/2} (final states, COM frame) against the Gaussian, and the ratio";
+  std::ostringstream t, gp;
+  t << "# pooled velocity components of the final states, scaled to unit variance per state; one block per run\n";
+  std::string a = "plot exp(-x*x/2)/sqrt(2*pi) w l lw 2 lc rgb '#000000' t 'Gaussian'";
+  std::string b = "plot 0 w l lw 2 lc rgb '#000000' notitle";
+  for (std::size_t i = 0; i < pick.size(); ++i) {
+    const RunData& r = *pick[i];
+    std::vector<Velocities> states;
+    for (const auto& s : r.final_states) states.push_back(read_grain_velocities(s));
+    const VelocityDistribution vd = velocity_distribution(states);
+    t << "# " << r.dir << ": phi " << num(r.phi) << ", k " << num(r.k) << ", F " << num(r.force) << ", xi " << num(r.xi)
+      << ", " << vd.states << " states, a2 = " << num(vd.a2.value) << " +- " << num(vd.a2.se) << ", KS D = " << num(vd.ks_D)
+      << "\n# c density density_se\n";
+    for (std::size_t j = 0; j < vd.c.size(); ++j)
+      if (vd.density[j] > 0) t << num(vd.c[j]) << ' ' << num(vd.density[j]) << ' ' << num(vd.density_se[j]) << '\n';
+    t << "\n\n";
+    char label[200];
+    if (r.k > 0)
+      std::snprintf(label, sizeof label, "phi %.3g, k %g, F %g: a_2 = %.3f +- %.3f", r.phi, r.k, r.force, vd.a2.value, vd.a2.se);
+    else
+      std::snprintf(label, sizeof label, "phi %.3g, xi %g: a_2 = %.3f +- %.3f", r.phi, r.xi, vd.a2.value, vd.a2.se);
+    const std::string blk = "'" + f.name + ".dat' index " + std::to_string(i);
+    a += ", \\\n     " + blk + " u 1:2:3 w yerrorbars pt 7 ps 0.6 lc rgb '" + colour(i) + "' t '" + label + "'";
+    b += ", \\\n     " + blk + " u 1:($2/g($1) - 1):($3/g($1)) w yerrorbars pt 7 ps 0.6 lc rgb '" + colour(i) + "' notitle";
+  }
+  gp << "g(x) = exp(-x*x/2)/sqrt(2*pi)\nset multiplot layout 1,2\nset title '(a) velocity distribution'\nset logscale y\n"
+     << "set format y '10^{%T}'\nset xlabel 'c = u_a / (T/m)^{1/2}'\nset ylabel 'P(c)'\nset key bottom center font ',9'\n"
+     << "set xrange [-5:5]\n" << a << "\nset title '(b) relative deviation from the Gaussian'\nunset logscale y\nset format y '%g'\n"
+     << "set ylabel 'P(c) / Gaussian - 1'\nset xrange [-4:4]\nset yrange [-0.5:0.5]\n" << b << "\nunset multiplot\n";
+  w.table(f, f.name + ".dat", t.str());
+  w.script(f, gp.str());
+}
+
+}  // namespace
+
+bool gnuplot_available(const std::string& gnuplot) {
+  const std::string cmd = gnuplot + " -e \"set terminal pngcairo\" > /dev/null 2>&1";
+  return std::system(cmd.c_str()) == 0;
+}
+
+FiguresResult make_figures(const std::vector<std::string>& args, const FiguresOptions& o) {
+  std::vector<RunData> runs;
+  for (const auto& d : expand_run_dirs(args)) runs.push_back(read_run(d));
+  const std::vector<ForceGroup> groups = force_groups(runs);
+  const std::vector<TemperatureGroup> tgs = temperature_groups(runs);
+  Writer w(o);
+  fig1(w, groups);
+  fig2(w, groups);
+  fig3(w, groups);
+  fig4(w, groups, o.phi_J);
+  fig5(w, groups);
+  fig_ts(w, tgs);
+  fig_velocity(w, runs, tgs, groups);
+
+  FiguresResult res;
+  res.figures = w.figures;
+  res.gnuplot_found = o.render && gnuplot_available(o.gnuplot);
+  if (!res.gnuplot_found) return res;
+  for (Figure& f : res.figures) {
+    const fs::path png = fs::path(o.out) / (f.name + ".png");
+    const fs::path log = fs::path(o.out) / (f.name + ".log");
+    fs::remove(png);
+    // Scripts name their tables relative to the figure directory.
+    const std::string cmd = "cd '" + o.out + "' && " + o.gnuplot + " '" + f.name + ".gp' > '" + f.name + ".log' 2>&1";
+    const int rc = std::system(cmd.c_str());
+    f.rendered = rc == 0 && fs::exists(png) && fs::file_size(png) > 0;
+    if (!f.rendered) {
+      std::ifstream in(log);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      f.error = ss.str().empty() ? "gnuplot exit status " + std::to_string(rc) : ss.str();
+    } else if (fs::exists(log) && fs::file_size(log) == 0) {
+      fs::remove(log);
+    }
+  }
+  return res;
+}
+
+}  // namespace imd::analysis

@@ -1,0 +1,91 @@
+// Runs gathered into the sets the paper fits: V_s(F) at fixed (phi, k, xi), T_s(xi) at fixed
+// (phi, k, F), and 1/mu_m(phi) per k.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "intrudermd/analysis.hpp"
+
+namespace imd::analysis {
+
+namespace {
+
+// Keys round to well below the spacing of any sweep's values, so 0.465 and 0.4650001 are one group.
+long key_of(double v, double scale) { return std::isfinite(v) ? std::lround(v * scale) : -1; }
+
+}  // namespace
+
+std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs) {
+  std::map<std::tuple<long, long, long>, ForceGroup> by;
+  for (const auto& r : runs) {
+    if (!(r.k > 0.0)) continue;  // no intruder: nothing is pulled
+    ForceGroup& g = by[{key_of(r.phi, 1e4), key_of(r.k, 1e3), key_of(r.xi, 1e4)}];
+    g.phi = r.phi, g.k = r.k, g.xi = r.xi;
+    g.runs.push_back(&r);
+  }
+  std::vector<ForceGroup> out;
+  for (auto& [key, g] : by) {
+    std::sort(g.runs.begin(), g.runs.end(), [](auto* a, auto* b) { return a->force < b->force; });
+    std::vector<double> F, V, S;
+    for (auto* r : g.runs) F.push_back(r->force), V.push_back(r->V_s), S.push_back(r->V_s_se);
+    if (g.runs.size() >= 3) {
+      g.free = fit_crossover(F, V, S);
+      CrossoverOptions fx;
+      fx.fix_exponents = true;
+      g.fixed = fit_crossover(F, V, S, fx);
+    }
+    if (g.runs.size() >= 2) g.mobility = fit_mobility(F, V, S);
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+std::vector<TemperatureGroup> temperature_groups(const std::vector<RunData>& runs) {
+  std::map<std::tuple<long, long, long>, TemperatureGroup> by;
+  for (const auto& r : runs) {
+    if (!(r.xi > 0.0) || !(r.T_s > 0.0)) continue;
+    TemperatureGroup& g = by[{key_of(r.phi, 1e4), key_of(r.k, 1e3), key_of(r.force, 1e6)}];
+    g.phi = r.phi, g.k = r.k, g.force = r.force;
+    g.runs.push_back(&r);
+  }
+  std::vector<TemperatureGroup> out;
+  for (auto& [key, g] : by) {
+    std::sort(g.runs.begin(), g.runs.end(), [](auto* a, auto* b) { return a->xi < b->xi; });
+    std::vector<double> xi, T, S;
+    for (auto* r : g.runs) xi.push_back(r->xi), T.push_back(r->T_s), S.push_back(r->T_s_se);
+    std::vector<double> distinct = xi;
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    if (distinct.size() < 3) continue;
+    g.fit = fit_power_law(xi, T, S);
+    FitOptions scaled;
+    scaled.absolute_sigma = false;
+    g.fit_scaled = fit_power_law(xi, T, S, scaled);
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+std::vector<DivergenceSet> divergence_sets(const std::vector<ForceGroup>& groups, double phi_J) {
+  std::map<long, DivergenceSet> by;
+  for (const auto& g : groups) {
+    if (!g.mobility.found || !(g.mobility.mu.value > 0.0)) continue;
+    DivergenceSet& d = by[key_of(g.k, 1e3)];
+    d.k = g.k;
+    const double mu = g.mobility.mu.value;
+    d.phi.push_back(g.phi);
+    d.inv_mu.push_back(1.0 / mu);
+    d.inv_mu_se.push_back(g.mobility.mu.se / (mu * mu));  // delta method
+  }
+  std::vector<DivergenceSet> out;
+  for (auto& [key, d] : by) {
+    if (d.phi.size() < 3) continue;
+    const double pmax = *std::max_element(d.phi.begin(), d.phi.end());
+    if (phi_J > pmax) d.fixed = fit_divergence(d.phi, d.inv_mu, d.inv_mu_se, phi_J);
+    if (d.phi.size() >= 4) d.free = fit_divergence(d.phi, d.inv_mu, d.inv_mu_se);
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+}  // namespace imd::analysis

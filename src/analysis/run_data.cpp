@@ -1,0 +1,171 @@
+// Reading run directories (summary.json, ensemble.csv, scene.toml and the per-seed files) and
+// turning sweep directories into their points.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "intrudermd/analysis.hpp"
+#include "intrudermd/errors.hpp"
+#include "intrudermd/scene.hpp"
+
+namespace imd::analysis {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw InputError(p.string() + ": cannot read (not a run directory?)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A number (or null -> NaN) or an array of numbers for "key" in a flat JSON object.
+std::vector<double> json_numbers(const std::string& text, const std::string& key, const std::string& file,
+                                 bool required) {
+  const std::string k = "\"" + key + "\"";
+  const std::size_t p = text.find(k);
+  if (p == std::string::npos) {
+    if (required) throw InputError(file + ": no key \"" + key + "\"");
+    return {};
+  }
+  std::size_t i = text.find(':', p + k.size());
+  if (i == std::string::npos) throw InputError(file + ": key \"" + key + "\" has no value");
+  ++i;
+  while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+  std::vector<double> out;
+  auto one = [&](std::size_t& j) {
+    while (j < text.size() && std::isspace(static_cast<unsigned char>(text[j]))) ++j;
+    if (text.compare(j, 4, "null") == 0) {
+      j += 4;
+      out.push_back(kNaN);
+      return;
+    }
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str() + j, &end);
+    if (end == text.c_str() + j) throw InputError(file + ": key \"" + key + "\" is not a number");
+    out.push_back(v);
+    j = static_cast<std::size_t>(end - text.c_str());
+  };
+  if (i < text.size() && text[i] == '[') {
+    ++i;
+    while (true) {
+      one(i);
+      while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+      if (i < text.size() && text[i] == ',') ++i;
+      else break;
+    }
+  } else {
+    one(i);
+  }
+  return out;
+}
+
+double optional_number(const std::string& text, const std::string& key, const std::string& file) {
+  const auto v = json_numbers(text, key, file, false);
+  return v.empty() ? kNaN : v[0];
+}
+
+// seed_NNN<suffix> files of a run directory, in seed order.
+std::vector<std::string> seed_files(const fs::path& dir, const std::string& suffix) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("seed_", 0) == 0 && n.size() > suffix.size() &&
+        n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0)
+      out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+RunData read_run(const std::string& dir) {
+  RunData r;
+  r.dir = dir;
+  const fs::path sp = fs::path(dir) / "summary.json";
+  const std::string s = slurp(sp);
+  const std::string sf = sp.string();
+  r.force = json_numbers(s, "force", sf, true).at(0);
+  r.phi = json_numbers(s, "phi", sf, true).at(0);
+  r.V_s = json_numbers(s, "V_s", sf, true).at(0);
+  r.V_s_se = json_numbers(s, "V_s_se", sf, true).at(0);
+  r.T_s = optional_number(s, "T_s", sf);
+  r.T_s_se = optional_number(s, "T_s_se", sf);
+  r.a2 = optional_number(s, "a2", sf);
+  r.k = optional_number(s, "intruder_k", sf);
+  const double seeds = optional_number(s, "seeds", sf);
+  r.seeds = std::isfinite(seeds) ? static_cast<std::size_t>(seeds) : 0;
+  const auto w = json_numbers(s, "steady_window", sf, false);
+  if (w.size() == 2) r.steady_from = w[0], r.steady_to = w[1];
+  // xi and mu are not in the summary; the resolved scene written with every run has them.
+  const fs::path scene = fs::path(dir) / "scene.toml";
+  if (fs::exists(scene)) {
+    const Scene sc = load_scene(scene.string());
+    r.xi = sc.xi;
+    r.mu = sc.mu;
+  }
+
+  const fs::path ep = fs::path(dir) / "ensemble.csv";
+  std::istringstream in(slurp(ep));
+  std::string line;
+  std::vector<std::string> cols;
+  std::size_t lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) f.push_back(c);
+    if (cols.empty()) {
+      cols = f;
+      continue;
+    }
+    if (f.size() != cols.size())
+      throw InputError(ep.string() + ":" + std::to_string(lineno) + ": " + std::to_string(f.size()) +
+                       " fields, header has " + std::to_string(cols.size()));
+    auto get = [&](const char* name, std::vector<double>& dst) {
+      const auto it = std::find(cols.begin(), cols.end(), name);
+      if (it == cols.end()) throw InputError(ep.string() + ": no column " + name);
+      dst.push_back(std::strtod(f[static_cast<std::size_t>(it - cols.begin())].c_str(), nullptr));
+    };
+    get("t", r.t);
+    get("V_mean", r.V);
+    get("V_se", r.V_se);
+    get("d_rms", r.d);
+    get("d_rms_se", r.d_se);
+  }
+  if (cols.empty()) throw InputError(ep.string() + ": no header");
+  r.final_states = seed_files(dir, "_final.xyz");
+  r.fields = seed_files(dir, "_field.csv");
+  return r;
+}
+
+std::vector<std::string> expand_run_dirs(const std::vector<std::string>& args) {
+  std::vector<std::string> out;
+  for (const auto& a : args) {
+    const fs::path p(a);
+    if (fs::exists(p / "summary.json")) {
+      out.push_back(a);
+      continue;
+    }
+    if (!fs::is_directory(p)) throw InputError(a + ": no such directory");
+    std::vector<std::string> points;
+    for (const auto& e : fs::directory_iterator(p))
+      if (e.is_directory() && fs::exists(e.path() / "summary.json")) points.push_back(e.path().string());
+    if (points.empty())
+      throw InputError(a + ": neither a run directory (no summary.json) nor a sweep directory (no point with one)");
+    std::sort(points.begin(), points.end());
+    out.insert(out.end(), points.begin(), points.end());
+  }
+  return out;
+}
+
+}  // namespace imd::analysis

@@ -1,0 +1,349 @@
+// The analyses the figures add (T_s(xi) groups, the velocity distribution against the Gaussian)
+// on synthetic data with known answers, and `intrudermd figures` end to end: on fake run
+// directories covering every figure, and on a tiny real sweep.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "intrudermd/analysis.hpp"
+#include "intrudermd/errors.hpp"
+#include "intrudermd/figures.hpp"
+#include "intrudermd/scene.hpp"
+#include "intrudermd/state_file.hpp"
+#include "intrudermd/sweep.hpp"
+#include "support.hpp"
+
+using namespace imd;
+using namespace imd::analysis;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Unit-variance components from a known distribution, with a common drift the COM frame removes.
+std::vector<Velocities> states(std::size_t n_states, std::size_t grains, bool gaussian, std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-std::sqrt(3.0), std::sqrt(3.0));
+  std::vector<Velocities> out(n_states);
+  for (auto& s : out) {
+    const std::array<double, 3> drift{2.0, -1.0, 0.5};
+    for (std::size_t i = 0; i < grains; ++i) {
+      std::array<double, 3> v{};
+      for (int a = 0; a < 3; ++a) v[a] = drift[a] + 1.7 * (gaussian ? g(rng) : u(rng));
+      s.push_back(v);
+    }
+  }
+  return out;
+}
+
+double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+}  // namespace
+
+TEST(VelocityDistribution, GaussianHasA2ZeroWithinItsIntervalAndPassesKS) {
+  std::mt19937_64 rng(5);
+  int covered = 0, ks_reject = 0;
+  const int trials = 100;
+  for (int t = 0; t < trials; ++t) {
+    const VelocityDistribution d = velocity_distribution(states(8, 1500, true, rng));
+    ASSERT_TRUE(d.ok);
+    EXPECT_EQ(d.states, 8u);
+    EXPECT_EQ(d.samples, 8u * 1500u * 3u);
+    covered += d.a2.contains(0.0);
+    ks_reject += d.ks_p < 0.05;
+  }
+  // 95% intervals: 95 of 100 expected; binomial 3-sigma band [88, 100].
+  EXPECT_GE(covered, 88);
+  // The variance is estimated per state, so the KS test is conservative: few false rejections.
+  EXPECT_LE(ks_reject, 10);
+}
+
+TEST(VelocityDistribution, UniformComponentsGiveTheirKnownA2AndFailKS) {
+  // Components uniform with unit variance: <u^2> = 3, <u^4> = 3 (9/5) + 6 = 11.4,
+  // a2 = 3 (11.4) / (5 (9)) - 1 = -0.24.
+  std::mt19937_64 rng(6);
+  int covered = 0;
+  double D_exact = 0.0;  // KS distance of the standardised uniform from N(0,1)
+  for (int i = 0; i <= 20000; ++i) {
+    const double x = -3.0 + 6.0 * i / 20000.0;
+    const double Fu = std::clamp((x + std::sqrt(3.0)) / (2.0 * std::sqrt(3.0)), 0.0, 1.0);
+    D_exact = std::max(D_exact, std::abs(Fu - normal_cdf(x)));
+  }
+  for (int t = 0; t < 50; ++t) {
+    const VelocityDistribution d = velocity_distribution(states(8, 1500, false, rng));
+    covered += d.a2.contains(-0.24);
+    EXPECT_LT(d.ks_p, 1e-6);
+    EXPECT_NEAR(d.ks_D, D_exact, 0.01);
+  }
+  EXPECT_GE(covered, 42);  // 47.5 expected, 3 sigma below is 42.4
+}
+
+TEST(VelocityDistribution, HistogramIsANormalisedDensityAndOneStateHasAnError) {
+  std::mt19937_64 rng(7);
+  const VelocityDistribution d = velocity_distribution(states(1, 40000, true, rng), 0.25, 5.0);
+  ASSERT_EQ(d.c.size(), 40u);
+  double sum = 0.0;
+  for (double p : d.density) sum += p * 0.25;
+  EXPECT_NEAR(sum, 1.0, 1e-4);  // beyond |c| = 5: 6e-7 of a Gaussian
+  // The central bins against the Gaussian density, within 4 of their Poisson errors.
+  for (std::size_t b = 18; b < 22; ++b) {
+    const double lo = d.c[b] - 0.125, hi = d.c[b] + 0.125;
+    const double expect = (normal_cdf(hi) - normal_cdf(lo)) / 0.25;
+    EXPECT_NEAR(d.density[b], expect, 4.0 * d.density_se[b]) << "bin " << b;
+  }
+  // One state: the Gaussian sampling error of a2, sqrt(8 / (3 N)).
+  EXPECT_NEAR(d.a2.se, std::sqrt(8.0 / (3.0 * 40000.0)), 1e-12);
+  EXPECT_TRUE(d.a2.contains(0.0));
+}
+
+TEST(VelocityDistribution, KolmogorovTailAtTheFivePercentPoint) {
+  // lambda = 1.3581 is the 5% point of the Kolmogorov distribution; 1.6276 the 1% point.
+  const std::size_t n = 1000000;
+  EXPECT_NEAR(kolmogorov_p(1.3581 / std::sqrt(double(n)), n), 0.05, 5e-4);
+  EXPECT_NEAR(kolmogorov_p(1.6276 / std::sqrt(double(n)), n), 0.01, 2e-4);
+  EXPECT_EQ(kolmogorov_p(0.0, n), 1.0);
+}
+
+TEST(VelocityDistribution, ReadsTheGrainVelocitiesOfAStateFile) {
+  const fs::path d = test::scratch_dir("figures_state");
+  System s = test::random_fluid(0.2, {10.0, 9.0, 8.0}, 0.1, 3, 3.0);
+  s.intruder.v = {7.0, 8.0, 9.0};
+  write_state((d / "s.xyz").string(), s, {{"Time", "0"}});
+  const Velocities v = read_grain_velocities((d / "s.xyz").string());
+  ASSERT_EQ(v.size(), s.grains.size());
+  // The file is written in id order; compare as multisets through the sums.
+  double sx = 0, sy = 0, sz = 0, tx = 0, ty = 0, tz = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    sx += v[i][0], sy += v[i][1], sz += v[i][2];
+    tx += s.grains.vx[i], ty += s.grains.vy[i], tz += s.grains.vz[i];
+  }
+  EXPECT_NEAR(sx, tx, 1e-9);
+  EXPECT_NEAR(sy, ty, 1e-9);
+  EXPECT_NEAR(sz, tz, 1e-9);
+  EXPECT_THROW(read_grain_velocities((d / "missing.xyz").string()), InputError);
+}
+
+TEST(TemperatureGroups, RecoverTheExponentWithinItsInterval) {
+  // T_s = A xi^(4/3) with 1% Gaussian errors, xi = 0.25 ... 4: the fit's 95% interval covers.
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int covered = 0, covered_scaled = 0;
+  const int trials = 200;
+  for (int t = 0; t < trials; ++t) {
+    std::vector<RunData> runs;
+    for (double xi : {0.25, 0.5, 1.0, 2.0, 4.0}) {
+      RunData r;
+      r.phi = 0.3, r.k = 0.0, r.force = 0.0, r.xi = xi;
+      const double T = 0.7 * std::pow(xi, 4.0 / 3.0);
+      r.T_s = T * (1.0 + 0.01 * g(rng));
+      r.T_s_se = 0.01 * T;
+      runs.push_back(r);
+    }
+    const auto tg = temperature_groups(runs);
+    ASSERT_EQ(tg.size(), 1u);
+    ASSERT_TRUE(tg[0].fit.ok);
+    covered += tg[0].fit.beta.contains(4.0 / 3.0);
+    covered_scaled += tg[0].fit_scaled.beta.contains(4.0 / 3.0);
+    EXPECT_NEAR(tg[0].fit.beta.value, 4.0 / 3.0, 5.0 * tg[0].fit.beta.se);
+  }
+  // 190 of 200 expected; 3 sigma (9.2) below.
+  EXPECT_GE(covered, 180);
+  EXPECT_GE(covered_scaled, 180);
+}
+
+TEST(TemperatureGroups, GroupBySceneAndNeedThreeNoiseStrengths) {
+  std::vector<RunData> runs;
+  for (double F : {0.0, 5.0})
+    for (double xi : {0.5, 1.0, 2.0}) {
+      RunData r;
+      r.phi = 0.3, r.k = 3.0, r.force = F, r.xi = xi, r.T_s = xi, r.T_s_se = 0.01;
+      runs.push_back(r);
+    }
+  RunData two = runs[0];
+  two.phi = 0.1;
+  runs.push_back(two);
+  two.xi = 2.0;
+  runs.push_back(two);  // phi = 0.1 has two xi only: no group
+  const auto tg = temperature_groups(runs);
+  ASSERT_EQ(tg.size(), 2u);
+  EXPECT_EQ(tg[0].force, 0.0);
+  EXPECT_EQ(tg[1].force, 5.0);
+  EXPECT_NEAR(tg[0].fit.beta.value, 1.0, 1e-6);
+}
+
+namespace {
+
+// A fake run directory with every file the figures read.
+struct Fake {
+  double phi, k, F, xi, Vs, Ts;
+};
+
+void write_fake(const fs::path& d, const Fake& f, std::mt19937_64& rng, bool with_states) {
+  fs::create_directories(d);
+  Scene s = default_scene();
+  s.k = f.k, s.force = f.F, s.xi = f.xi, s.phi = 0.3;
+  std::ofstream(d / "scene.toml") << to_toml(s);
+  char b[1024];
+  std::snprintf(b, sizeof b,
+                "{\n  \"scene\": \"fake\",\n  \"intruder_k\": %g,\n  \"phi\": %.6f,\n  \"force\": %.9g,\n  \"seeds\": 8,\n"
+                "  \"steady_window\": [50, 100],\n  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": %.9g,\n  \"T_s_se\": %.6g,\n"
+                "  \"a2\": 0.01\n}\n",
+                f.k, f.phi, f.F, f.Vs, 0.01 * f.Vs, f.Ts, 0.01 * f.Ts);
+  std::ofstream(d / "summary.json") << b;
+  std::ofstream e(d / "ensemble.csv");
+  e << "# fake\nt,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n";
+  for (int i = 0; i <= 200; ++i) {
+    const double t = 0.5 * i;
+    e << t << ',' << f.Vs * (1 - std::exp(-t / 3)) << ',' << 0.02 * f.Vs << ',' << 0.3 * std::sqrt(t) << ",0.01,1,0.01,8\n";
+  }
+  if (!with_states) return;
+  std::ofstream fld(d / "seed_000_field.csv");
+  fld << "# fake field\nid,rx,ry,rz,vx,vy,vz,aligned\n";
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  for (int i = 0; i < 50; ++i) {
+    const double vx = u(rng), vy = u(rng), vz = u(rng);
+    const double ang = std::acos(vx / std::sqrt(vx * vx + vy * vy + vz * vz));
+    fld << i << ',' << u(rng) << ',' << u(rng) << ',' << u(rng) << ',' << vx << ',' << vy << ',' << vz << ','
+        << (ang < 0.2 * M_PI) << '\n';
+  }
+  System sys = test::random_fluid(0.2, {10.0, 9.0, 8.0}, 0.1, 3, 0.0, 1.0);
+  write_state((d / "seed_000_final.xyz").string(), sys, {{"Time", "100"}});
+}
+
+fs::path fake_sweep(const std::string& tag) {
+  const fs::path root = test::scratch_dir(tag);
+  fs::remove_all(root);
+  std::mt19937_64 rng(3);
+  const double Vc = 2.0, C = 2.0, gamma = 1.75, phiJ = 0.48;
+  int n = 0;
+  for (double phi : {0.1, 0.2, 0.3, 0.4}) {
+    const double mu = std::pow(phiJ - phi, gamma) / C;
+    for (int i = 0; i < 9; ++i) {
+      const double F = 0.01 * std::pow(1e6, i / 8.0);
+      const double V = crossover_model(F, Vc / mu, Vc, 1.0, 0.5, 2.0);
+      write_fake(root / "pulled" / ("p" + std::to_string(n++)), {phi, 5.0, F, 1.0, V, 1.0}, rng, i == 4);
+    }
+  }
+  for (double xi : {0.25, 0.5, 1.0, 2.0})
+    write_fake(root / "heated" / ("x" + std::to_string(xi)), {0.3, 0.0, 0.0, xi, 0.0, 0.7 * std::pow(xi, 4.0 / 3.0)}, rng,
+               true);
+  return root;
+}
+
+std::vector<std::string> names(const FiguresResult& r) {
+  std::vector<std::string> out;
+  for (const auto& f : r.figures) out.push_back(f.name);
+  return out;
+}
+
+bool has(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+
+}  // namespace
+
+TEST(Figures, EveryFigureFromFakeRunsWithTablesScriptsAndPngs) {
+  const fs::path root = fake_sweep("figures_fake");
+  FiguresOptions o;
+  o.out = (root / "figs").string();
+  const FiguresResult r = make_figures({(root / "pulled").string(), (root / "heated").string()}, o);
+  const auto n = names(r);
+  for (const char* want : {"fig1_phi0.1_k5", "fig2_phi0.1_k5", "fig3_phi0.1", "fig3_phi0.4", "fig4_k5",
+                           "fig5_phi0.4_k5", "ts_xi_phi0.3", "velocity_distribution"})
+    EXPECT_TRUE(has(n, want)) << want;
+  for (const auto& f : r.figures) {
+    EXPECT_TRUE(fs::exists(fs::path(o.out) / (f.name + ".gp"))) << f.name;
+    EXPECT_FALSE(f.tables.empty()) << f.name;
+    for (const auto& t : f.tables) EXPECT_GT(fs::file_size(fs::path(o.out) / t), 0u) << t;
+  }
+  // Fig. 4's table is 1/mu_m of the linear regime: close to C (phi_J - phi)^(-gamma).
+  std::ifstream t4(fs::path(o.out) / "fig4_k5.dat");
+  std::string line;
+  int rows = 0;
+  while (std::getline(t4, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    double phi, inv, se;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf %lf", &phi, &inv, &se), 3);
+    EXPECT_NEAR(inv / (2.0 * std::pow(0.48 - phi, -1.75)), 1.0, 0.03) << "phi " << phi;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);
+  // The T_s script draws the fitted exponent (exact data: 4/3) and the paper's line.
+  const std::string ts = test::slurp(fs::path(o.out) / "ts_xi_phi0.3.gp");
+  EXPECT_NE(ts.find("x**1.33333333"), std::string::npos);
+  EXPECT_NE(ts.find("x**(4.0/3)"), std::string::npos);
+  if (!gnuplot_available()) {
+    EXPECT_FALSE(r.gnuplot_found);
+    GTEST_SKIP() << "gnuplot with pngcairo not installed (tools/install_deps.sh figures): tables and scripts checked only";
+  }
+  ASSERT_TRUE(r.gnuplot_found);
+  for (const auto& f : r.figures) {
+    EXPECT_TRUE(f.rendered) << f.name << ": " << f.error;
+    const fs::path png = fs::path(o.out) / (f.name + ".png");
+    ASSERT_TRUE(fs::exists(png)) << png;
+    EXPECT_GT(fs::file_size(png), 1000u) << png;
+  }
+}
+
+TEST(Figures, WithoutGnuplotTablesAndScriptsOnly) {
+  const fs::path root = fake_sweep("figures_nognuplot");
+  FiguresOptions o;
+  o.out = (root / "figs").string();
+  o.gnuplot = (root / "no-such-gnuplot").string();
+  const FiguresResult r = make_figures({(root / "pulled").string()}, o);
+  EXPECT_FALSE(r.gnuplot_found);
+  EXPECT_FALSE(r.figures.empty());
+  for (const auto& f : r.figures) {
+    EXPECT_FALSE(f.rendered);
+    EXPECT_TRUE(fs::exists(fs::path(o.out) / (f.name + ".gp")));
+    EXPECT_FALSE(fs::exists(fs::path(o.out) / (f.name + ".png")));
+  }
+  EXPECT_THROW(make_figures({(root / "nothing-here").string()}, o), InputError);
+}
+
+TEST(Figures, TinySweepEndToEnd) {
+  const fs::path d = test::scratch_dir("figures_sweep");
+  fs::remove_all(d);
+  fs::create_directories(d);
+  std::ofstream(d / "tiny.toml") << R"(
+[box]
+lengths = [12.0, 8.0, 8.0]
+[grains]
+phi = 0.2
+[intruder]
+k = 3.0
+[preparation]
+duration = 0.3
+[run]
+duration = 2.0
+steady_start = 1.0
+[output]
+series_interval = 0.05
+[seeds]
+count = 2
+)";
+  std::ofstream(d / "sweep.toml") << "name = \"tiny\"\nscene = \"tiny.toml\"\n[set]\n\"drive.n_kick\" = 50\n[vary]\n"
+                                  << "\"drive.force\" = [2.0, 20.0, 200.0]\n";
+  SweepOptions so;
+  so.out = (d / "out").string();
+  so.ensemble.cache = (d / "cache").string();
+  so.ensemble.threads = 1;
+  so.ensemble.jobs = 2;
+  so.ensemble.quiet = true;
+  ASSERT_EQ(run_sweep(load_sweep((d / "sweep.toml").string()), so, "test"), 3);
+  FiguresOptions o;
+  o.out = (d / "figs").string();
+  const FiguresResult r = make_figures({so.out}, o);
+  const auto n = names(r);
+  for (const char* want : {"fig1_phi0.2_k3", "fig2_phi0.2_k3", "fig3_phi0.2", "fig5_phi0.2_k3", "velocity_distribution"})
+    EXPECT_TRUE(has(n, want)) << want;
+  // Fig. 2's table has a block per force with every row of the ensemble series.
+  const std::string t2 = test::slurp(fs::path(o.out) / "fig2_phi0.2_k3.dat");
+  EXPECT_NE(t2.find("# F = 20 (2 seeds)"), std::string::npos);
+  if (r.gnuplot_found)
+    for (const auto& f : r.figures) {
+      EXPECT_TRUE(f.rendered) << f.name << ": " << f.error;
+      EXPECT_GT(fs::file_size(fs::path(o.out) / (f.name + ".png")), 1000u);
+    }
+}
