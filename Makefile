@@ -6,7 +6,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
               -DINTRUDERMD_OPTFLAGS="$(OPTFLAGS)" -DINTRUDERMD_ARCHFLAGS="$(ARCHFLAGS)"
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps configure build test validate run bench bench-lammps asan tsan clean
+.PHONY: all deps configure build test validate run figures results bench bench-lammps asan tsan clean
 
 all: build
 
@@ -29,6 +29,20 @@ validate: build
 
 run: build
 	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/intrudermd run --out runs/default --force
+
+# The paper's figures from the sweeps in RUNS (tables, gnuplot scripts, PNGs when gnuplot is
+# installed: tools/install_deps.sh figures, attempted here, not needed by `make test`).
+RUNS   ?= runs/sweeps
+FIGDIR ?= figures
+figures: build
+	@bash tools/install_deps.sh figures || echo "make figures: no gnuplot; tables and scripts only"
+	@$(BUILD)/intrudermd figures $(filter-out $(RUNS)/prepared,$(wildcard $(RUNS)/*)) --out $(FIGDIR)
+
+# Copy the small result files of the sweeps in RUNS into data/results/ and regenerate the
+# analysis and figures there (data/results/REPORT.md reads them).
+results: build
+	@bash tools/install_deps.sh figures || echo "make results: no gnuplot; tables and scripts only"
+	@bash tools/collect_results.sh $(BUILD)/intrudermd $(RUNS) data/results
 
 bench: build
 	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/bench/intrudermd_bench --benchmark_repetitions=5 \

@@ -1,9 +1,19 @@
 #!/usr/bin/env bash
 # Installs the Debian packages IntruderMD needs when run as root; otherwise prints the exact
 # apt-get line and fails, so that a user never builds against a half-installed toolchain.
+# Usage: tools/install_deps.sh [GROUP...]
+#   (no group)  the build and test toolchain (what `make test` needs)
+#   figures     gnuplot with the pngcairo terminal, for `intrudermd figures` / `make figures`
+#               (optional: without it the figures command writes tables and scripts only)
 set -euo pipefail
 packages=(g++ cmake make libeigen3-dev libgsl-dev librandom123-dev libgtest-dev
           libbenchmark-dev libtomlplusplus-dev)
+for group in "$@"; do
+  case "$group" in
+    figures) packages=(gnuplot-nox) ;;
+    *) echo "install_deps: unknown group '$group' (known: figures)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

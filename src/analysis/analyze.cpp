@@ -102,6 +102,7 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
   bool first_group = true;
   bool header = false;
   for (const ForceGroup& g : groups) {
+    if (g.runs.size() < 2) continue;  // one force: nothing to fit
     const CrossoverFit& free = g.free;
     const CrossoverFit& fixed = g.fixed;
     const MobilityFit& mob = g.mobility;

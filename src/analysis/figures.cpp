@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <set>
+#include <numbers>
 #include <sstream>
 
 #include "intrudermd/analysis.hpp"
@@ -74,13 +74,29 @@ class Writer {
 };
 
 // --- Fig. 1: the velocity field around the intruder --------------------------------------------
+// The field files hold lab-frame velocities, and the lab frame drifts (total momentum F t): at
+// t = 100 and F = 10 the drift is about half the thermal speed, at F = 1000 it dwarfs it, so in
+// the lab frame every grain looks aligned with +x. The grains' COM velocity of the same instant
+// comes from the seed's final state (same t) and is subtracted when that file exists.
 struct FieldRow {
   double rx, ry, ux, uy;
   bool aligned;
 };
-std::vector<FieldRow> read_field(const std::string& path, std::size_t& aligned, std::size_t& total) {
+struct FieldCount {
+  std::size_t aligned = 0, total = 0, aligned_lab = 0;
+  std::size_t seeds_com = 0;  // seeds whose velocities were taken in the COM frame
+};
+std::vector<FieldRow> read_field(const std::string& path, FieldCount& n) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot read");
+  std::array<double, 3> com{0.0, 0.0, 0.0};
+  const std::string stem = path.substr(0, path.size() - std::string("_field.csv").size());
+  if (fs::exists(stem + "_final.xyz")) {
+    const Velocities v = read_grain_velocities(stem + "_final.xyz");
+    for (const auto& u : v)
+      for (int a = 0; a < 3; ++a) com[a] += u[a] / static_cast<double>(v.size());
+    ++n.seeds_com;
+  }
   std::vector<FieldRow> out;
   std::string line;
   bool header = false;
@@ -98,11 +114,14 @@ std::vector<FieldRow> read_field(const std::string& path, std::size_t& aligned, 
     if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6],
                     &v[7]) != 8)
       throw InputError(path + ":" + std::to_string(lineno) + ": expected 8 numbers");
-    const double s = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
+    const double ux = v[4] - com[0], uy = v[5] - com[1], uz = v[6] - com[2];
+    const double s = std::sqrt(ux * ux + uy * uy + uz * uz);
+    const bool aligned = s > 0.0 && std::acos(std::clamp(ux / s, -1.0, 1.0)) < 0.2 * std::numbers::pi;
     // Unit velocity (the paper normalises lengths to one), then projected on x-y.
-    out.push_back({v[1], v[2], s > 0 ? v[4] / s : 0.0, s > 0 ? v[5] / s : 0.0, v[7] > 0.5});
-    aligned += v[7] > 0.5;
-    ++total;
+    out.push_back({v[1], v[2], s > 0 ? ux / s : 0.0, s > 0 ? uy / s : 0.0, aligned});
+    n.aligned += aligned;
+    n.aligned_lab += v[7] > 0.5;
+    ++n.total;
   }
   return out;
 }
@@ -123,30 +142,34 @@ void fig1(Writer& w, const std::vector<ForceGroup>& groups) {
     }
     Figure f;
     f.name = "fig1_phi" + phi_tag(g.phi) + "_k" + tag(g.k);
-    f.caption = "Fig. 1: unit grain velocities within the field radius, x-y projection, aligned (< 0.2 pi of +x) in red";
+    f.caption = "Fig. 1: unit grain velocities (COM frame) within the field radius, x-y projection, aligned (< 0.2 pi of +x) in red";
     std::ostringstream gp;
     gp << "set multiplot layout 1," << pick.size() << "\nset size ratio -1\nset xlabel 'x - x_{int} (R_1)'\n"
        << "set ylabel 'y - y_{int} (R_1)'\nset xrange [-8.5:8.5]\nset yrange [-8.5:8.5]\nunset key\n";
     for (auto* r : pick) {
       // One seed's snapshot is drawn, as in the paper; the aligned count is over every seed.
-      std::size_t aligned = 0, total = 0;
+      FieldCount n;
       std::vector<FieldRow> rows;
       for (std::size_t s = 0; s < r->fields.size(); ++s) {
-        auto rs = read_field(r->fields[s], aligned, total);
+        auto rs = read_field(r->fields[s], n);
         if (s == 0) rows = std::move(rs);
       }
+      const bool com = n.seeds_com == r->fields.size();
       std::ostringstream t;
       t << "# " << r->dir << "/" << fs::path(r->fields[0]).filename().string()
         << ": relative position x y, unit velocity projected ux uy, aligned (1: within 0.2 pi of +x)\n"
-        << "# aligned over all " << r->fields.size() << " seeds: " << aligned << " of " << total << "\n";
+        << "# velocities in the " << (com ? "grains' COM frame (COM from the final states)" : "LAB frame (final states missing)")
+        << "\n# aligned over all " << r->fields.size() << " seeds: " << n.aligned << " of " << n.total
+        << "; in the lab frame: " << n.aligned_lab << "\n";
       for (const auto& row : rows)
         t << num(row.rx) << ' ' << num(row.ry) << ' ' << num(row.ux) << ' ' << num(row.uy) << ' ' << row.aligned << '\n';
       const std::string file = f.name + "_F" + tag(r->force) + ".dat";
       w.table(f, file, t.str());
       char title[256];
-      std::snprintf(title, sizeof title, "phi = %.3g, k = %g, F = %g: %zu of %zu aligned (%.1f%%, %zu seeds)", g.phi, g.k,
-                    r->force, aligned, total, total ? 100.0 * aligned / total : 0.0, r->fields.size());
-      gp << "set title '" << title << "' font ',10'\nset object 1 circle at 0,0 size " << num(g.k / 2)
+      std::snprintf(title, sizeof title, "phi = %.3g, k = %g, F = %g, %s: %zu of %zu aligned (%.1f%%, %zu seeds)", g.phi,
+                    g.k, r->force, com ? "COM frame" : "LAB frame", n.aligned, n.total,
+                    n.total ? 100.0 * n.aligned / n.total : 0.0, r->fields.size());
+      gp << "set title '" << title << "' font ',9'\nset object 1 circle at 0,0 size " << num(g.k / 2)
          << " fc rgb '#444444' fs solid 0.4 noborder\nset object 2 circle at 0,0 size 7.5 fs empty border lc rgb '#888888' dt 2\n"
          << "plot '" << file << "' u 1:2:($5 < 0.5 ? 0.8*$3 : 1/0):(0.8*$4) w vectors head size 0.25,20 lc rgb '#bbbbbb', \\\n"
          << "     '' u 1:2:($5 > 0.5 ? 0.8*$3 : 1/0):(0.8*$4) w vectors head size 0.25,20 lw 2 lc rgb '#d62728'\n";
@@ -402,7 +425,7 @@ void fig_velocity(Writer& w, const std::vector<RunData>& runs, const std::vector
   gp << "g(x) = exp(-x*x/2)/sqrt(2*pi)\nset multiplot layout 1,2\nset title '(a) velocity distribution'\nset logscale y\n"
      << "set format y '10^{%T}'\nset xlabel 'c = u_a / (T/m)^{1/2}'\nset ylabel 'P(c)'\nset key bottom center font ',9'\n"
      << "set xrange [-5:5]\n" << a << "\nset title '(b) relative deviation from the Gaussian'\nunset logscale y\nset format y '%g'\n"
-     << "set ylabel 'P(c) / Gaussian - 1'\nset xrange [-4:4]\nset yrange [-0.5:0.5]\n" << b << "\nunset multiplot\n";
+     << "unset key\nset ylabel 'P(c) / Gaussian - 1'\nset xrange [-4:4]\nset yrange [-0.5:0.5]\n" << b << "\nunset multiplot\n";
   w.table(f, f.name + ".dat", t.str());
   w.script(f, gp.str());
 }

@@ -347,3 +347,39 @@ count = 2
       EXPECT_GT(fs::file_size(fs::path(o.out) / (f.name + ".png")), 1000u);
     }
 }
+
+TEST(Figures, FieldIsDrawnInTheGrainsComFrame) {
+  // Every grain drifts at +50 along x in the lab (as the pulled system's COM does at large F t):
+  // in the lab frame all are "aligned", in the COM frame the isotropic share (1 - cos 0.2 pi)/2.
+  const fs::path root = test::scratch_dir("figures_com");
+  fs::remove_all(root);
+  std::mt19937_64 rng(9);
+  const fs::path run = root / "run";
+  write_fake(run, {0.2, 3.0, 10.0, 1.0, 1.0, 1.0}, rng, false);
+  write_fake(root / "run2", {0.2, 3.0, 20.0, 1.0, 2.0, 1.0}, rng, false);
+  write_fake(root / "run3", {0.2, 3.0, 40.0, 1.0, 3.0, 1.0}, rng, false);
+  System sys = test::random_fluid(0.2, {14.0, 14.0, 14.0}, 0.1, 4, 0.0, 1.0);
+  for (std::size_t i = 0; i < sys.grains.size(); ++i) sys.grains.vx[i] += 50.0;
+  write_state((run / "seed_000_final.xyz").string(), sys, {{"Time", "100"}});
+  std::ofstream fld(run / "seed_000_field.csv");
+  fld << "# lab frame\nid,rx,ry,rz,vx,vy,vz,aligned\n";
+  for (std::size_t i = 0; i < sys.grains.size(); ++i)
+    fld << i << ",0,0,0," << sys.grains.vx[i] << ',' << sys.grains.vy[i] << ',' << sys.grains.vz[i] << ",1\n";
+  fld.close();
+  FiguresOptions o;
+  o.out = (root / "figs").string();
+  o.render = false;
+  make_figures({run.string(), (root / "run2").string(), (root / "run3").string()}, o);
+  const std::string t = test::slurp(fs::path(o.out) / "fig1_phi0.2_k3_F10.dat");
+  EXPECT_NE(t.find("grains' COM frame"), std::string::npos);
+  std::size_t aligned = 0, total = 0, lab = 0;
+  const std::size_t p = t.find("# aligned over all 1 seeds: ");
+  ASSERT_NE(p, std::string::npos);
+  ASSERT_EQ(std::sscanf(t.c_str() + p, "# aligned over all 1 seeds: %zu of %zu; in the lab frame: %zu", &aligned, &total,
+                        &lab),
+            3);
+  EXPECT_EQ(total, sys.grains.size());
+  EXPECT_EQ(lab, total);
+  const double share = (1.0 - std::cos(0.2 * M_PI)) / 2.0, n = static_cast<double>(total);
+  EXPECT_NEAR(aligned / n, share, 4.0 * std::sqrt(share * (1 - share) / n));
+}

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Copies the small result files of the sweeps into data/results/ (to be committed) and regenerates
+# the analysis and the figures there.
+# Usage: tools/collect_results.sh [BINARY] [RUNS_ROOT] [RESULTS]
+#   BINARY     intrudermd (default build/intrudermd)
+#   RUNS_ROOT  where the sweeps ran (default runs/sweeps; one directory per sweep)
+#   RESULTS    destination (default data/results)
+# Per sweep: RESULTS/<sweep>/<point>/{summary.json,ensemble.csv,seeds.csv,run.json,scene.toml,
+# seed_NNN_field.csv} for every complete point (summary.json present), and sweep.csv when the
+# sweep has finished. Not copied: the per-seed series and the extended-XYZ states (megabytes).
+# Then, over every sweep together (Fig. 3 puts k = 3 and 5 side by side, Fig. 4 has its own
+# sweep): RESULTS/analysis.md + analysis.json and RESULTS/figures/ (tables, scripts, PNGs). The
+# analysis and the velocity-distribution figure read the final states, so they run on RUNS_ROOT,
+# not on the copies.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=${1:-build/intrudermd}
+root=${2:-runs/sweeps}
+dest=${3:-data/results}
+[ -x "$bin" ] || { echo "collect_results: $bin not found (make build)" >&2; exit 2; }
+sweeps=()
+for s in "$root"/*/; do
+  s=${s%/}
+  name=$(basename "$s")
+  [ "$name" = prepared ] && continue
+  points=0
+  for p in "$s"/*/; do
+    p=${p%/}
+    [ -f "$p/summary.json" ] || continue
+    out="$dest/$name/$(basename "$p")"
+    mkdir -p "$out"
+    for f in summary.json ensemble.csv seeds.csv run.json scene.toml; do cp "$p/$f" "$out/"; done
+    cp "$p"/seed_*_field.csv "$out/" 2>/dev/null || true
+    points=$((points + 1))
+  done
+  [ -f "$s/sweep.csv" ] && cp "$s/sweep.csv" "$dest/$name/"
+  if [ $points -gt 0 ]; then
+    sweeps+=("$s")
+    echo "collect_results: $name: $points complete points$([ -f "$s/sweep.csv" ] || echo ' (sweep still running)')"
+  fi
+done
+[ ${#sweeps[@]} -gt 0 ] || { echo "collect_results: no complete point under $root" >&2; exit 1; }
+"$bin" analyze "${sweeps[@]}" --out "$dest/analysis.json" > "$dest/analysis.md"
+rm -rf "$dest/figures"
+"$bin" figures "${sweeps[@]}" --out "$dest/figures"
+# The tables name the run directories they came from; the logs of a successful gnuplot are empty.
+rm -f "$dest"/figures/*.log
+echo "collect_results: analysis in $dest/analysis.md, figures in $dest/figures/"
