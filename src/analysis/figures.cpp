@@ -74,10 +74,11 @@ class Writer {
 };
 
 // --- Fig. 1: the velocity field around the intruder --------------------------------------------
-// The field files hold lab-frame velocities, and the lab frame drifts (total momentum F t): at
-// t = 100 and F = 10 the drift is about half the thermal speed, at F = 1000 it dwarfs it, so in
-// the lab frame every grain looks aligned with +x. The grains' COM velocity of the same instant
-// comes from the seed's final state (same t) and is subtracted when that file exists.
+// Field files hold velocities in the grains' COM frame (their first line says so). Older ones
+// hold lab-frame velocities, and the lab frame drifts (total momentum F t): at t = 100 and F = 10
+// the drift is about half the thermal speed, at F = 1000 it dwarfs it, so in the lab frame every
+// grain looks aligned with +x. For those the grains' COM velocity of the same instant comes from
+// the seed's final state (same t) and is subtracted when that file exists.
 struct FieldRow {
   double rx, ry, ux, uy;
   bool aligned;
@@ -91,7 +92,12 @@ std::vector<FieldRow> read_field(const std::string& path, FieldCount& n) {
   if (!in) throw InputError(path + ": cannot read");
   std::array<double, 3> com{0.0, 0.0, 0.0};
   const std::string stem = path.substr(0, path.size() - std::string("_field.csv").size());
-  if (fs::exists(stem + "_final.xyz")) {
+  std::string first;
+  std::getline(in, first);
+  in.seekg(0);
+  if (first.find("centre-of-mass frame") != std::string::npos) {
+    ++n.seeds_com;  // written in the COM frame already (since session 2)
+  } else if (fs::exists(stem + "_final.xyz")) {
     const Velocities v = read_grain_velocities(stem + "_final.xyz");
     for (const auto& u : v)
       for (int a = 0; a < 3; ++a) com[a] += u[a] / static_cast<double>(v.size());

@@ -533,22 +533,26 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   r.a2 = st.n_steady ? st.a2_sum / st.n_steady : 0.0;
 
   write_state(stem + "_final.xyz", sim.system(), {{"Time", std::to_string(sim.time())}, {"seed", std::to_string(r.seed)}});
-  // The velocity field around the intruder (the paper's Fig. 1), lab frame.
+  // The velocity field around the intruder (the paper's Fig. 1) in the grains' centre-of-mass
+  // frame: the lab frame drifts with the momentum F t the force has fed in, which at large F
+  // exceeds the thermal speed and would make every grain look aligned with +x.
   if (cur.intruder.present && s.field_radius > 0.0) {
     std::FILE* f = std::fopen((stem + "_field.csv").c_str(), "w");
     if (f) {
-      std::fprintf(f, "# grains within %.3g of the intruder at t = %.3f, lab frame; aligned: angle with +x < 0.2 pi\n"
-                      "id,rx,ry,rz,vx,vy,vz,aligned\n", s.field_radius, sim.time());
+      const Vec3 c = grain_com_velocity(cur);
+      std::fprintf(f, "# grains within %.3g of the intruder at t = %.3f; velocities in the grains' centre-of-mass frame "
+                      "(lab COM velocity %.9g %.9g %.9g subtracted); aligned: angle with +x < 0.2 pi\n"
+                      "id,rx,ry,rz,vx,vy,vz,aligned\n", s.field_radius, sim.time(), c[0], c[1], c[2]);
       const Grains& g = cur.grains;
       for (std::size_t i = 0; i < g.size(); ++i) {
         const double rx = cur.box.min_image(g.x[i] - cur.intruder.x[0], 0);
         const double ry = cur.box.min_image(g.y[i] - cur.intruder.x[1], 1);
         const double rz = cur.box.min_image(g.z[i] - cur.intruder.x[2], 2);
         if (rx * rx + ry * ry + rz * rz > s.field_radius * s.field_radius) continue;
-        const double v = std::sqrt(g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
-        const bool aligned = v > 0.0 && g.vx[i] / v > std::cos(0.2 * std::numbers::pi);
-        std::fprintf(f, "%u,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n", g.id[i], rx, ry, rz, g.vx[i], g.vy[i],
-                     g.vz[i], aligned ? 1 : 0);
+        const double ux = g.vx[i] - c[0], uy = g.vy[i] - c[1], uz = g.vz[i] - c[2];
+        const double v = std::sqrt(ux * ux + uy * uy + uz * uz);
+        const bool aligned = v > 0.0 && ux / v > std::cos(0.2 * std::numbers::pi);
+        std::fprintf(f, "%u,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n", g.id[i], rx, ry, rz, ux, uy, uz, aligned ? 1 : 0);
       }
       std::fclose(f);
     }

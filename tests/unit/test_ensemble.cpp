@@ -12,6 +12,11 @@
 #include "intrudermd/errors.hpp"
 #include "support.hpp"
 #include "intrudermd/protocol.hpp"
+#include "intrudermd/observables.hpp"
+#include "intrudermd/state_file.hpp"
+#include "intrudermd/scene.hpp"
+#include <cmath>
+#include <numbers>
 
 using namespace imd;
 namespace fs = std::filesystem;
@@ -156,4 +161,40 @@ TEST(Ensemble, ParallelismDefaults) {
   t = 0, j = 4;
   choose_parallelism(2000, 2, 8, t, j);
   EXPECT_EQ(j, 2);  // never more jobs than seeds
+}
+
+// Fig. 1's field: velocities in the grains' COM frame (the lab frame drifts with F t), so the
+// file's velocities are the final state's minus the grains' mean velocity, grain by grain.
+TEST(Ensemble, FieldAroundTheIntruderIsInTheGrainsComFrame) {
+  const fs::path d = scratch() / "field";
+  fs::remove_all(d);
+  Scene s = tiny();
+  s.force = 400.0;  // enough momentum fed in that the lab frame's drift is plain
+  run_ensemble(s, options(d, ""), "test");
+  System sys = make_system(s);
+  read_state((d / "seed_000_final.xyz").string(), sys);
+  const Vec3 c = grain_com_velocity(sys);
+  ASSERT_GT(std::abs(c[0]), 0.1) << "the test needs a drifting lab frame";
+  std::vector<std::size_t> at(sys.grains.size());
+  for (std::size_t i = 0; i < sys.grains.size(); ++i) at[sys.grains.id[i]] = i;
+  std::ifstream in(d / "seed_000_field.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_NE(line.find("centre-of-mass frame"), std::string::npos) << line;
+  std::getline(in, line);  // column names
+  int rows = 0;
+  while (std::getline(in, line)) {
+    unsigned id;
+    double rx, ry, rz, vx, vy, vz;
+    int aligned;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%u,%lf,%lf,%lf,%lf,%lf,%lf,%d", &id, &rx, &ry, &rz, &vx, &vy, &vz, &aligned), 8);
+    const std::size_t i = at[id];
+    EXPECT_NEAR(vx, sys.grains.vx[i] - c[0], 1e-5 * (1 + std::abs(vx)));
+    EXPECT_NEAR(vy, sys.grains.vy[i] - c[1], 1e-5 * (1 + std::abs(vy)));
+    EXPECT_NEAR(vz, sys.grains.vz[i] - c[2], 1e-5 * (1 + std::abs(vz)));
+    const double speed = std::sqrt(vx * vx + vy * vy + vz * vz);
+    EXPECT_EQ(aligned, vx / speed > std::cos(0.2 * std::numbers::pi) ? 1 : 0);
+    ++rows;
+  }
+  EXPECT_GT(rows, 10);
 }
