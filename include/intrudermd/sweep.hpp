@@ -77,8 +77,8 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index);
 std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& command_line);
 
 // Runs every task not done yet, `opt.ensemble.jobs` at a time, then merges; returns the number of
-// tasks run now, or throws on the first failure. Stops (after checkpoints) on SIGTERM/SIGINT and
-// returns -1 then.
+// points with a seed run now, or throws on the first failure. Stops (after checkpoints) on
+// SIGTERM/SIGINT and returns -1 then.
 int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& command_line);
 
 }  // namespace imd

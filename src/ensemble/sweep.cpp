@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -331,7 +332,10 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& comma
   if (failed) throw SimulationError(error);
   if (stopped) return -1;
   merge_sweep(sw, opt, command_line);
-  return static_cast<int>(todo.size());
+  std::vector<bool> touched(sw.points.size(), false);
+  const std::vector<SweepTask> tasks = sweep_tasks(sw);
+  for (std::size_t i : todo) touched[tasks[i].point] = true;
+  return static_cast<int>(std::count(touched.begin(), touched.end(), true));
 }
 
 }  // namespace imd

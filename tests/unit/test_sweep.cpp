@@ -63,7 +63,7 @@ TEST(Sweep, RunsEveryPointSkipsCompleteOnesAndResumes) {
   ASSERT_EQ(sw.points.size(), 2u);
   EXPECT_EQ(sw.points[0].label, "drive.force=5.0");
   const fs::path out = d / "out", cache = d / "cache";
-  EXPECT_EQ(run_sweep(sw, options(out, cache), "test"), 4);  // tasks: 2 points x 2 seeds
+  EXPECT_EQ(run_sweep(sw, options(out, cache), "test"), 2);
   const std::string first = slurp(out / "drive.force=50.0" / "seed_001.csv");
   EXPECT_NE(slurp(out / "sweep.csv").find("drive.force=50.0,50.0,1"), std::string::npos);
   // The two forces share their prepared states: one file per seed in the cache, not per point.

@@ -184,7 +184,7 @@ TEST(SweepTasks, LocalRunnerStopsOnASignalAndResumes) {
   EXPECT_EQ(run_sweep(sw, o, "test"), -1);
   request_stop(0);
   EXPECT_FALSE(fs::exists(d / "out" / sw.points[0].label / "summary.json"));
-  EXPECT_EQ(run_sweep(sw, o, "test"), 2);
+  EXPECT_EQ(run_sweep(sw, o, "test"), 1);  // the one point
   EXPECT_TRUE(fs::exists(d / "out" / sw.points[0].label / "summary.json"));
   EXPECT_EQ(run_sweep(sw, o, "test"), 0);
 }
