@@ -223,6 +223,7 @@ TEST(SweepTasks, SlurmScriptsRunEveryTaskRequeueOnExit75AndMergeAfterOk) {
   has(s.merge, "--threads 4 --merge\n");
   has(s.merge, "#SBATCH --partition=long\n");
   has(s.submit, " --pending)\n");
+  has(s.submit, "squeue -h --me -n 'imd-tiny,imd-tiny-merge'");
   has(s.submit, "--array=\"$pending%50\"");
   has(s.submit, "--dependency=afterok:$array --kill-on-invalid-dep=yes");
   // Bash accepts all three, and the files written are the strings returned.

@@ -2,7 +2,8 @@
 # `make slurm-test`: a small sweep (2 forces x 2 seeds, tiny boxes, ~20 s a task) through a real
 # one-node Slurm (tools/slurm/local_cluster.sh): submitted as a job array, one task stopped with
 # `scancel --signal=TERM` mid-run, which must checkpoint, requeue itself and resume; then the merge
-# job, and its outputs compared byte for byte with the same sweep run locally.
+# job, and its outputs compared byte for byte with the same sweep run locally. Part 2 kills a task
+# with SIGKILL, resubmits the sweep and checks that it resumes from its last periodic checkpoint.
 #   tools/slurm/slurm_test.sh BUILD/intrudermd [LOG]
 # Needs root (the cluster's daemons) and a few minutes. Not part of `make test`.
 set -uo pipefail
@@ -109,15 +110,70 @@ check "merge merged both points" grep -q "2 of 2 points complete and merged" slu
 check "no checkpoint left behind" bash -c "! ls slurm/*/*.ckpt > /dev/null 2>&1"
 
 # Byte for byte against the local run (seeds.csv without its wall-time column).
-for p in drive.force=10.0 drive.force=40.0; do
-  for f in ensemble.csv summary.json scene.toml seed_000.csv seed_001.csv seed_000_final.xyz seed_001_final.xyz \
-           seed_000_field.csv seed_001_field.csv; do
-    check "$p/$f identical" cmp "local/$p/$f" "slurm/$p/$f"
+nowall() { awk -F, 'BEGIN{OFS=","} /^#/ {print; next} {for (i = 1; i <= NF; i++) if ($i == "wall_s") w = i; $w = ""; print}' "$1"; }
+compare() {  # compare DIR: every merged output of DIR against local/
+  local d=$1 p f
+  for p in drive.force=10.0 drive.force=40.0; do
+    for f in ensemble.csv summary.json scene.toml seed_000.csv seed_001.csv seed_000_final.xyz seed_001_final.xyz \
+             seed_000_field.csv seed_001_field.csv; do
+      check "$d: $p/$f identical" cmp "local/$p/$f" "$d/$p/$f"
+    done
+    check "$d: $p/seeds.csv identical but for wall_s" cmp <(nowall "local/$p/seeds.csv") <(nowall "$d/$p/seeds.csv")
   done
-  nowall() { awk -F, 'BEGIN{OFS=","} /^#/ {print; next} {for (i = 1; i <= NF; i++) if ($i == "wall_s") w = i; $w = ""; print}' "$1"; }
-  check "$p/seeds.csv identical but for wall_s" cmp <(nowall "local/$p/seeds.csv") <(nowall "slurm/$p/seeds.csv")
+  check "$d: analysis.md identical but for the directory names" cmp <(sed 's|local/||g' local/analysis.md) <(sed "s|$work/$d/||g" "$d/analysis.md")
+}
+compare slurm
+
+wait_for() {  # wait_for JOB: until it has left the queue (at most 10 min)
+  for _ in $(seq 600); do
+    [ -z "$(squeue -h -j "$1" 2> /dev/null)" ] && return 0
+    sleep 1
+  done
+  return 1
+}
+
+# Part 2, a failure and its recovery: task 2 of a second submission is killed with SIGKILL (as a
+# node failure or the OOM killer would): no checkpoint at the kill, the task fails, the merge job
+# is cancelled. Running submit.sh again resubmits task 2 alone, which resumes from its last
+# periodic checkpoint (every 5 s of wall time here), redoes the rows written after it, and the
+# merge then gives the same bytes again.
+stamp "part 2: SIGKILL and resubmission"
+"$bin" sweep sweep.toml --out slurm2 --cache none --emit-slurm --cpus 1 --time 00:30:00 --checkpoint-wall 5 > /dev/null || exit 1
+sub=$(bash slurm2/slurm/submit.sh) || { echo "FAIL: submit"; echo "$sub"; exit 1; }
+echo "$sub"
+array2=$(sed -n 's/^array=\([0-9]*\).*/\1/p' <<< "$sub")
+merge2=$(sed -n 's/^merge=\([0-9]*\).*/\1/p' <<< "$sub")
+csv=slurm2/drive.force=40.0/seed_000.csv
+for _ in $(seq 300); do
+  rows=$( [ -f "$csv" ] && grep -c '^[0-9]' "$csv" || echo 0)
+  [ "$rows" -ge 200 ] && [ -f slurm2/drive.force=40.0/seed_000.ckpt ] && break
+  sleep 0.5
 done
-check "analysis.md identical but for the directory names" cmp <(sed 's|local/||g' local/analysis.md) <(sed "s|$work/slurm/||g" slurm/analysis.md)
-stamp "task 1 was stopped after $killed_rows of 501 rows; $fails checks failed"
+stamp "task 2 has $rows rows and a checkpoint; scancel --signal=KILL ${array2}_2.0"
+scancel --signal=KILL "${array2}_2.0"
+wait_for "$merge2"
+check "submit.sh refuses while tasks of the sweep are still queued or running" bash -c "! bash slurm2/slurm/submit.sh"
+wait_for "$array2"
+"$bin" sweep sweep.toml --out slurm2 --list-tasks
+check "task 2 failed on the SIGKILL" grep -q "intrudermd exited 137" slurm2/slurm/logs/task_2.log
+check "task 2 is partial (a checkpoint, no result)" bash -c "'$bin' sweep sweep.toml --out slurm2 --list-tasks | grep -q '^2 1 0 drive.force=40.0 partial$'"
+check "the merge job was cancelled, not run" bash -c "[ ! -s slurm2/slurm/logs/merge.log ] && [ ! -f slurm2/drive.force=40.0/summary.json ]"
+check "--pending lists task 2 alone" bash -c "[ \"\$('$bin' sweep sweep.toml --out slurm2 --pending)\" = 2 ]"
+sub=$(bash slurm2/slurm/submit.sh) || { echo "FAIL: resubmit"; echo "$sub"; exit 1; }
+echo "$sub"
+check "submit.sh resubmitted task 2 alone" grep -q "tasks=2$" <<< "$sub"
+merge3=$(sed -n 's/^merge=\([0-9]*\).*/\1/p' <<< "$sub")
+wait_for "$merge3"
+echo "--- task 2 log"
+cat slurm2/slurm/logs/task_2.log
+echo "--- merge log"
+cat slurm2/slurm/logs/merge.log
+echo "---"
+check "task 2 resumed from its periodic checkpoint" grep -q "seed 0: resumed from its checkpoint" slurm2/slurm/logs/task_2.log
+check "task 2 finished on its second submission" bash -c "grep -c 'intrudermd exited 0' slurm2/slurm/logs/task_2.log | grep -q '^1$'"
+check "merge merged both points" grep -q "2 of 2 points complete and merged" slurm2/slurm/logs/merge.log
+compare slurm2
+
+stamp "task 1 was stopped after $killed_rows of 501 rows, task 2 (part 2) killed after $rows; $fails checks failed"
 echo "log: $log"
 [ $fails -eq 0 ]
