@@ -30,7 +30,16 @@ mkdir existing
 expect "output directory exists" "$bin" run --out existing --set run.duration=0.01 --set run.steady_start=0
 expect "cannot create the output directory" "$bin" run --out /proc/imd_out --set run.duration=0.01 --set run.steady_start=0
 expect "unknown command" "$bin" walk
-for d in o1 o2 o3 o4 o5 o6; do
+# Sweeps: the task layer and the Slurm scripts.
+printf '[box]\nlengths = [12.0, 8.0, 8.0]\n[grains]\nphi = 0.2\n[seeds]\ncount = 2\n' > small.toml
+printf 'scene = "small.toml"\n[vary]\n"drive.force" = [1.0, 2.0]\n' > sw.toml
+expect "sw.toml has 4 tasks (0 to 3)" "$bin" sweep sw.toml --task 4 --out o7
+expect "--time 2h: expected a Slurm time limit" "$bin" sweep sw.toml --emit-slurm --time 2h --out o8
+expect "go with --emit-slurm" "$bin" sweep sw.toml --partition long --out o9
+expect "cannot be combined" "$bin" sweep sw.toml --merge --task 0 --out o10
+expect "the sweep changed since its Slurm scripts were written" "$bin" sweep sw.toml --task 0 --fingerprint 0123456789abcdef --out o11
+expect "sweep: no sweep file given" "$bin" sweep --list-tasks
+for d in o1 o2 o3 o4 o5 o6 o7 o8 o9 o10 o11; do
   if [ -e "$d" ]; then echo "FAIL: bad input left output directory $d"; fails=$((fails+1)); fi
 done
 echo "cli: $passes passed, $fails failed"

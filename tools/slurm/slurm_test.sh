@@ -143,6 +143,7 @@ sub=$(bash slurm2/slurm/submit.sh) || { echo "FAIL: submit"; echo "$sub"; exit 1
 echo "$sub"
 array2=$(sed -n 's/^array=\([0-9]*\).*/\1/p' <<< "$sub")
 merge2=$(sed -n 's/^merge=\([0-9]*\).*/\1/p' <<< "$sub")
+check "submit.sh refuses while tasks of the sweep are queued or running" bash -c "! bash slurm2/slurm/submit.sh"
 csv=slurm2/drive.force=40.0/seed_000.csv
 for _ in $(seq 300); do
   rows=$( [ -f "$csv" ] && grep -c '^[0-9]' "$csv" || echo 0)
@@ -152,7 +153,6 @@ done
 stamp "task 2 has $rows rows and a checkpoint; scancel --signal=KILL ${array2}_2.0"
 scancel --signal=KILL "${array2}_2.0"
 wait_for "$merge2"
-check "submit.sh refuses while tasks of the sweep are still queued or running" bash -c "! bash slurm2/slurm/submit.sh"
 wait_for "$array2"
 "$bin" sweep sweep.toml --out slurm2 --list-tasks
 check "task 2 failed on the SIGKILL" grep -q "intrudermd exited 137" slurm2/slurm/logs/task_2.log
