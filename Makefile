@@ -6,7 +6,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
               -DINTRUDERMD_OPTFLAGS="$(OPTFLAGS)" -DINTRUDERMD_ARCHFLAGS="$(ARCHFLAGS)"
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps configure build test validate run bench bench-lammps asan tsan clean
+.PHONY: all deps configure build test validate run bench bench-lammps accuracy stability asan tsan clean
 
 all: build
 
@@ -39,6 +39,17 @@ bench: build
 # 10-20 minutes on 2 cores (longer when the machine is busy), table in bench/RESULTS_lammps.md.
 bench-lammps: build
 	@INTRUDERMD=$(BUILD)/intrudermd bash bench/vs_lammps.sh
+
+# Accuracy against cost (issue 5): dt x skin grid, about 30 minutes on 2 cores; results, table and
+# plot in data/accuracy/ (gnuplot-nox is installed here, not by `make deps`: only the plot needs it).
+accuracy: build
+	@command -v gnuplot > /dev/null || { [ "$$(id -u)" -eq 0 ] && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq gnuplot-nox; } \
+	    || { echo "make accuracy: the plot needs gnuplot: apt-get install -y gnuplot-nox"; exit 1; }
+	@python3 tools/accuracy_grid.py --bin $(BUILD)/intrudermd --out data/accuracy --work runs/accuracy
+
+# Where the fixed step dt = 0.0005 breaks (issue 5): table in data/stability/.
+stability: build
+	@bash tools/stability_scan.sh $(BUILD)/intrudermd data/stability
 
 # Sanitizer builds run the unit tests (OpenMP runtime noise is suppressed for tsan).
 asan: deps

@@ -67,10 +67,11 @@ inline ContactRates contact_rates(const ContactLaw& c, double dx, double dy, dou
   return {closing > 0.0 ? closing : 0.0, k};
 }
 
-// What one pair contributes: the force on i (minus it on j), the torque on each of i and j (the
-// same vector) and the frictional power F_f . v_ij (<= 0).
+// What one pair contributes: the force on i (minus it on j), its frictional part, the torque on
+// each of i and j (the same vector) and the frictional power F_f . v_ij (<= 0).
 struct PairContribution {
   double fx, fy, fz;
+  double ffx, ffy, ffz;
   double tx, ty, tz;
   double power;
 };
@@ -99,6 +100,7 @@ inline PairContribution pair_contribution(const ContactLaw& c, double dx, double
     const double u2 = ux * ux + uy * uy + uz * uz;
     const double scale = u2 > 0.0 ? -c.mu * fmag / std::sqrt(u2) : 0.0;
     const double ffx = scale * ux, ffy = scale * uy, ffz = scale * uz;
+    p.ffx = ffx, p.ffy = ffy, p.ffz = ffz;
     p.fx += ffx;
     p.fy += ffy;
     p.fz += ffz;

@@ -28,21 +28,27 @@ struct ForceTally {
   Overlap overlap;
 };
 
-// Per-thread force and torque slices for threads 1..T-1 (thread 0 writes the particle arrays).
+// Per-thread force and torque slices for threads 1..T-1 (thread 0 writes the particle arrays),
+// and the frictional part of the force per particle: the energy books charge friction with the
+// exact work of its two half kicks (integrator.hpp, half_kick_booked), which needs it apart from
+// the total (the torque is friction only already).
 struct ForceBuffers {
   int threads = 1;
   std::size_t stride = 0;  // padded slice length
-  Array f;                 // [thread-1][component 0..5][particle]
+  Array f;                 // [thread-1][component 0..8][particle]: force, torque, friction force
   std::vector<ForceTally> tally;  // one per thread
+  Array ffx, ffy, ffz;     // frictional force on each grain (written only with friction)
+  Vec3 intruder_ff{};      // and on the intruder
+  static constexpr int components = 9;
   void resize(int threads, std::size_t n);
   double* slice(int thread, int component) {
-    return f.data() + (static_cast<std::size_t>(thread - 1) * 6 + component) * stride;
+    return f.data() + (static_cast<std::size_t>(thread - 1) * components + component) * stride;
   }
 };
 
 // Overwrites the forces of grains and intruder (external force included) for the current
-// positions and velocities, and the torques when Friction (without friction the grain torques are
-// left as they were: nothing reads them). Overlapping pairs are skipped and reported in the tally.
+// positions and velocities, and the torques and the frictional forces (buf.ffx...) when Friction
+// (without friction both are left as they were: nothing reads them). Overlapping pairs are skipped and reported in the tally.
 // With Guard, the tally also carries the contacts' closing rates and stiffnesses.
 template <bool Friction, bool Guard = false>
 ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads);

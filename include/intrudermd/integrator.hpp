@@ -2,6 +2,7 @@
 // Velocity Verlet for positions, velocities and angular velocities. Forces are evaluated after
 // the drift, while v and w still hold their half-step values, so the friction sees
 // v + F dt/2m and w + tau dt/2I (as LAMMPS's fix nve/sphere does).
+#include "intrudermd/forces.hpp"
 #include "intrudermd/neighbour_list.hpp"
 #include "intrudermd/system.hpp"
 
@@ -11,6 +12,19 @@ namespace imd {
 // grain speed squared after the kick (the step guard bounds closing speeds with it).
 template <bool Rotation>
 double half_kick(System& sys, double dt, int threads);
+
+// The half kick of a frictional step, booking on the way friction's exact share of the kinetic
+// energy it changes. A kick u -> u + F h/2m changes m u^2/2 by F . (u + F h/4m) h/2; friction's
+// part of it is F_f . (u + F h/4m) h/2, plus tau . (w + tau h/4I) h/2 for the spins (torques are
+// friction only). The two half kicks that apply one force evaluation thus charge friction exactly
+// what it did, whatever happens between them (a noise kick, a sub-step boundary), and the books'
+// residual keeps only the conservative forces' integrator error (O(dt^2)). Without this, the
+// half-step power mu |F_n| |v_ij| over-counts wherever the slip chatters (session-01 notes).
+struct BookedKick {
+  double vmax2 = 0.0;          // as half_kick returns
+  double friction_work = 0.0;  // work done by friction during this half kick (<= 0 in the mean)
+};
+BookedKick half_kick_booked(System& sys, const ForceBuffers& buf, double dt, int threads);
 
 // x += v dt, wrapped into the box with image counts. Returns the intruder's x-displacement
 // (for the work done by the external force).

@@ -41,8 +41,8 @@ struct StepParams {
 };
 
 // Energy books: E(t) - E(0) = work by F + noise input - frictional dissipation, up to the
-// integrator's error. `dissipated` integrates the pairs' mu |F_n| |v_ij| at the half-step
-// velocities the forces see.
+// conservative forces' integrator error. `dissipated` is minus the exact work friction does in
+// the half kicks (integrator.hpp, half_kick_booked).
 struct EnergyBooks {
   double initial = 0.0;
   double external_work = 0.0;

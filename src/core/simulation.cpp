@@ -121,7 +121,8 @@ void Simulation::substep(double h) {
   NeighbourList::Displacement moved;
   {
     ScopedPhase timer(timers_, Phase::Integrate);
-    half_kick<Friction>(sys_, h, threads_);
+    if constexpr (Friction) books_.dissipated -= half_kick_booked(sys_, buf_, h, threads_).friction_work;
+    else half_kick<false>(sys_, h, threads_);
     dx_intruder = drift(sys_, h, threads_, nl_, moved);  // measures the rebuild criterion too
   }
   if constexpr (HasIntruder) books_.external_work += sys_.external_force * dx_intruder;
@@ -131,10 +132,15 @@ void Simulation::substep(double h) {
   }
   evaluate_forces<Friction, Guarded>();
   check_tally(step_ + 1);
-  if constexpr (Friction) books_.dissipated += tally_.dissipation * h;
   {
     ScopedPhase timer(timers_, Phase::Integrate);
-    vmax2_ = half_kick<Friction>(sys_, h, threads_);
+    if constexpr (Friction) {
+      const BookedKick k = half_kick_booked(sys_, buf_, h, threads_);
+      books_.dissipated -= k.friction_work;
+      vmax2_ = k.vmax2;
+    } else {
+      vmax2_ = half_kick<false>(sys_, h, threads_);
+    }
   }
 }
 

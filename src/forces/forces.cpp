@@ -13,8 +13,13 @@ namespace imd {
 void ForceBuffers::resize(int nthreads, std::size_t n) {
   threads = nthreads;
   stride = padded(n);
-  const std::size_t want = static_cast<std::size_t>(std::max(0, nthreads - 1)) * 6 * stride;
+  const std::size_t want = static_cast<std::size_t>(std::max(0, nthreads - 1)) * components * stride;
   if (f.size() != want) f.assign(want, 0.0);
+  if (ffx.size() != n) {
+    ffx.assign(n, 0.0);
+    ffy.assign(n, 0.0);
+    ffz.assign(n, 0.0);
+  }
   tally.resize(nthreads);
 }
 
@@ -29,7 +34,8 @@ inline void note_overlap(Overlap& o, std::uint32_t i, std::uint32_t j, double r2
 template <bool Friction, bool Guard>
 void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* __restrict fx,
                 double* __restrict fy, double* __restrict fz, double* __restrict tx,
-                double* __restrict ty, double* __restrict tz, ForceTally& tally) {
+                double* __restrict ty, double* __restrict tz, double* __restrict ffx,
+                double* __restrict ffy, double* __restrict ffz, ForceTally& tally) {
   const Grains& g = sys.grains;
   const Box::Image box = sys.box.image();
   const ContactLaw law = sys.grain_law;
@@ -52,7 +58,7 @@ void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* 
     double vxi = 0, vyi = 0, vzi = 0, wxi = 0, wyi = 0, wzi = 0;
     if constexpr (Friction || Guard) vxi = vx[i], vyi = vy[i], vzi = vz[i];
     if constexpr (Friction) wxi = wx[i], wyi = wy[i], wzi = wz[i];
-    double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+    double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0, ffxi = 0, ffyi = 0, ffzi = 0;
     for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
       const std::uint32_t j = list[k];
       const double dx = box(xi - x[j], 0);
@@ -90,6 +96,12 @@ void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* 
         tx[j] += p.tx;
         ty[j] += p.ty;
         tz[j] += p.tz;
+        ffxi += p.ffx;
+        ffyi += p.ffy;
+        ffzi += p.ffz;
+        ffx[j] -= p.ffx;
+        ffy[j] -= p.ffy;
+        ffz[j] -= p.ffz;
         dissipation -= p.power;
       }
     }
@@ -100,6 +112,9 @@ void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* 
       tx[i] += txi;
       ty[i] += tyi;
       tz[i] += tzi;
+      ffx[i] += ffxi;
+      ffy[i] += ffyi;
+      ffz[i] += ffzi;
     }
   }
   tally.dissipation += dissipation;
@@ -113,13 +128,13 @@ void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* 
 
 // The intruder's pairs, after the grain forces are reduced (one particle: serial is cheapest).
 template <bool Friction, bool Guard>
-void intruder_pairs(System& sys, const NeighbourList& nl, ForceTally& tally) {
+void intruder_pairs(System& sys, const NeighbourList& nl, ForceBuffers& buf, ForceTally& tally) {
   Grains& g = sys.grains;
   Intruder& in = sys.intruder;
   const Box& box = sys.box;
   const ContactLaw law = sys.intruder_law;
   const double shell2 = law.shell2(), core2 = law.core2();
-  Vec3 f{}, t{};
+  Vec3 f{}, t{}, ff{};
   for (const std::uint32_t j : nl.intruder) {
     const double dx = box.min_image(in.x[0] - g.x[j], 0);
     const double dy = box.min_image(in.x[1] - g.y[j], 1);
@@ -154,11 +169,18 @@ void intruder_pairs(System& sys, const NeighbourList& nl, ForceTally& tally) {
       g.tx[j] += p.tx;
       g.ty[j] += p.ty;
       g.tz[j] += p.tz;
+      ff[0] += p.ffx;
+      ff[1] += p.ffy;
+      ff[2] += p.ffz;
+      buf.ffx[j] -= p.ffx;
+      buf.ffy[j] -= p.ffy;
+      buf.ffz[j] -= p.ffz;
       tally.dissipation -= p.power;
     }
   }
   in.f = {f[0] + sys.external_force, f[1], f[2]};
   in.t = t;
+  if constexpr (Friction) buf.intruder_ff = ff;
 }
 
 }  // namespace
@@ -168,31 +190,33 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
   Grains& g = sys.grains;
   const std::size_t n = g.size();
   buf.resize(threads, n);
-  constexpr int ncomp = Friction ? 6 : 3;
+  constexpr int ncomp = Friction ? ForceBuffers::components : 3;
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
-    double* a[6];
+    double* a[ForceBuffers::components];
+    double* own[ForceBuffers::components] = {g.fx.data(),  g.fy.data(),  g.fz.data(),
+                                              g.tx.data(),  g.ty.data(),  g.tz.data(),
+                                              buf.ffx.data(), buf.ffy.data(), buf.ffz.data()};
     if (t == 0) {
-      double* own[6] = {g.fx.data(), g.fy.data(), g.fz.data(), g.tx.data(), g.ty.data(), g.tz.data()};
-      std::copy(own, own + 6, a);
+      std::copy(own, own + ForceBuffers::components, a);
     } else {
-      for (int c = 0; c < 6; ++c) a[c] = buf.slice(t, c);
+      for (int c = 0; c < ForceBuffers::components; ++c) a[c] = buf.slice(t, c);
     }
     // Each thread clears its own arrays: thread 0 the particle arrays, the others their slices.
     for (int c = 0; c < ncomp; ++c) std::memset(a[c], 0, n * sizeof(double));
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
-    grain_rows<Friction, Guard>(sys, nl, static_chunk(n, t, nt), a[0], a[1], a[2], a[3], a[4], a[5], tally);
+    grain_rows<Friction, Guard>(sys, nl, static_chunk(n, t, nt), a[0], a[1], a[2], a[3], a[4], a[5],
+                                a[6], a[7], a[8], tally);
 #pragma omp barrier
     // Parallel reduction: each thread sums its own chunk of particles across the slices, always
     // in thread order.
     if (nt > 1) {
       const Range r = static_chunk(n, t, nt);
       for (int c = 0; c < ncomp; ++c) {
-        double* dst = c == 0 ? g.fx.data() : c == 1 ? g.fy.data() : c == 2 ? g.fz.data()
-                    : c == 3 ? g.tx.data() : c == 4 ? g.ty.data() : g.tz.data();
+        double* dst = own[c];
         for (int u = 1; u < nt; ++u) {
           const double* src = buf.slice(u, c);
           for (std::size_t i = r.begin; i < r.end; ++i) dst[i] += src[i];
@@ -210,7 +234,7 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
     if (u.overlap.found && (!total.overlap.found || u.overlap.r < total.overlap.r))
       total.overlap = u.overlap;
   }
-  if (sys.intruder.present) intruder_pairs<Friction, Guard>(sys, nl, total);
+  if (sys.intruder.present) intruder_pairs<Friction, Guard>(sys, nl, buf, total);
   return total;
 }
 

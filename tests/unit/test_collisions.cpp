@@ -327,10 +327,13 @@ Oblique run_oblique(double k, double dt, int threads) {
   return out;
 }
 
-// E(t) - E(0) = -dissipated up to the integrator's error, which is first order in dt with
-// friction (MODEL.md, Traps). So the residual must shrink by about 2 per halving of dt; a book
-// that is off by anything independent of dt (a missing pair type, a wrong factor) would stall
-// it. 1.6 leaves room for the O(dt^2) part seen at these steps (ratios 2.0 to 2.8).
+// E(t) - E(0) = -dissipated up to the conservative forces' Verlet error: friction is booked with
+// the exact work of its half kicks. Measured (dt = 0.0005 / 2 / 4 / 8 / 16): residual over
+// dissipated 4.0e-4, 3.9e-5, 1.4e-5, -1.1e-6, -3.7e-6 (k = 0) and 1.1e-5, -5e-7, -6.9e-6, -2.4e-6,
+// -6.4e-7 (k = 3): second order down to a floor of a few 1e-6 (the force's kink at R2 and the
+// slip's sign flips during the roll-off make the small-dt values irregular). Bounds: 1e-3 of the
+// dissipation at dt, 3e-5 at dt/4. A book off by a missing pair type or a wrong factor is off by
+// O(1) of the dissipation; the old half-step power book was first order (2e-3 .. 1e-2 at dt).
 TEST(ObliqueCollision, ConservesMomentaAndBalancesEnergy) {
   for (double k : {0.0, 3.0}) {
     // One thread (see quiet()); the threaded loop is run once below.
@@ -346,13 +349,10 @@ TEST(ObliqueCollision, ConservesMomentaAndBalancesEnergy) {
       EXPECT_EQ(threaded.dissipated, r1.dissipated);
     }
     EXPECT_GT(r1.dissipated, 0.01 * r1.initial_energy);  // friction did real work
-    EXPECT_LE(std::fabs(r2.residual), std::fabs(r1.residual) / 1.6)
-        << r1.residual << " " << r2.residual;
-    EXPECT_LE(std::fabs(r3.residual), std::fabs(r2.residual) / 1.6)
-        << r2.residual << " " << r3.residual;
-    // The books converge to the same dissipation (first order: differences halve too).
-    EXPECT_LE(std::fabs(r3.dissipated - r2.dissipated),
-              std::fabs(r2.dissipated - r1.dissipated) / 1.6);
+    EXPECT_LT(std::fabs(r1.residual), 1e-3 * r1.dissipated) << r1.residual;
+    EXPECT_LT(std::fabs(r3.residual), 3e-5 * r3.dissipated) << r3.residual;
+    // The dissipation itself (a property of the trajectory, first order in dt) converges.
+    EXPECT_LT(std::fabs(r3.dissipated - r1.dissipated), 1e-3 * r1.dissipated);
   }
 }
 

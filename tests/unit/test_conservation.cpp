@@ -264,14 +264,16 @@ double friction_residual(const System& start, double dt, double t1, double* diss
   return worst;
 }
 
-// With friction the forces see the half-step velocities v + F dt/2m, and the books integrate
-// the pair power at those velocities, so the scheme is first order (MODEL.md): the residual
-// E + dissipated - E(0) should halve with dt. Unlike the elastic error it is systematic (the
-// friction lags the velocity by dt/2 at every contact), so one run measures it cleanly: over 8
-// seeds the orders were 1.02..1.11 and 1.02..1.04, bounds [0.8, 1.3] (a second-order residual
-// would give ~2, a scheme that does not converge ~0). At dt = 0.0005 the residual was
-// (2.5..3.2)e-3 of the dissipated energy, bound 1e-2.
-TEST(FrictionCluster, EnergyBooksCloseToFirstOrder) {
+// With friction the forces see the half-step velocities v + F dt/2m, so the trajectory is only
+// first order in dt (MODEL.md), but the books charge friction with the exact work of the half
+// kicks that apply it (half_kick_booked): the residual E + dissipated - E(0) is then the
+// conservative forces' Verlet error alone, second order. Over 5 seeds the orders (mean of the
+// two factor-2 steps) were 1.74..2.58, each step 1.35..3.2 (the max of a small cluster's
+// residual fluctuates, as in the elastic test); bounds: mean in [1.5, 3.0], each >= 1.2. The old
+// book (the pairs' half-step power mu |F_n| |v_ij|) gave 1.02..1.11 here and fails them. At
+// dt = 0.0005 the residual was (0.3..0.9)e-4 of the dissipated energy (old book: 2.5e-3), bound
+// 5e-4.
+TEST(FrictionCluster, EnergyBooksCloseToSecondOrder) {
   const System start = isolated_cluster(17u);
   const double dts[3] = {0.001, 0.0005, 0.00025};
   double res[3], diss[3];
@@ -283,11 +285,11 @@ TEST(FrictionCluster, EnergyBooksCloseToFirstOrder) {
                   res[k], diss[k]);
     std::printf("  orders %.3f %.3f\n", o1, o2);
   }
-  EXPECT_GE(o1, 0.8);
-  EXPECT_LE(o1, 1.3);
-  EXPECT_GE(o2, 0.8);
-  EXPECT_LE(o2, 1.3);
-  EXPECT_LT(res[1], 1e-2 * diss[1]);
+  EXPECT_GE(0.5 * (o1 + o2), 1.5);
+  EXPECT_LE(0.5 * (o1 + o2), 3.0);
+  EXPECT_GE(o1, 1.2);
+  EXPECT_GE(o2, 1.2);
+  EXPECT_LT(res[1], 5e-4 * diss[1]);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -360,13 +362,13 @@ TEST(ExternalForce, MomentumGrowsAsFtAndBooksClose) {
 // ---------------------------------------------------------------------------------------------
 // Noise, friction and force together: every book.
 
-// E(t) - E(0) = external work + noise input - dissipated, up to the friction scheme's first-order
-// error; the kicks themselves are booked exactly (their energy change is computed from the kick).
+// E(t) - E(0) = external work + noise input - dissipated, up to the conservative forces' Verlet
+// error (second order: friction is booked exactly, including across a kick between its two half
+// kicks); the kicks themselves are booked exactly (their energy change is computed from the kick).
 // Kicks at dt_k = n_kick dt = 0.1 for every dt (n_kick = 100, 200, 400: the paper's 200 at its
 // dt), so the three runs get the same kicks at the same times (the draw is keyed by kick index)
-// and the residual's order is clean. Over 8 seeds (t = 0..1, 10 kicks, N = 546): orders
-// 1.09..1.13 and 1.05..1.07, bounds [0.8, 1.3] as for the cluster; max |residual| at dt = 0.0005
-// <= 3.6e-3 of the noise input, bound 1e-2. A kick booked without its cross term v.dv or its
+// and the residual's order is clean (t = 0..1, 10 kicks, N = 546). With the old half-step
+// friction book the orders were 1.05..1.13 over 8 seeds and the residual 3.6e-3 of the input. A kick booked without its cross term v.dv or its
 // dv^2/2 term, or a missing rotational part, is off by ~0.1..1 per grain per kick: > 50 here.
 TEST(NoisyFriction, AllBooksClose) {
   System start = elastic_fluid(0.3, {10, 10, 10}, 3.0, 6u);
@@ -398,11 +400,13 @@ TEST(NoisyFriction, AllBooksClose) {
   }
   EXPECT_GT(noise[1], 0.0);
   EXPECT_GT(diss[1], 0.0);
-  EXPECT_GE(o1, 0.8);
-  EXPECT_LE(o1, 1.3);
-  EXPECT_GE(o2, 0.8);
-  EXPECT_LE(o2, 1.3);
-  EXPECT_LT(res[1], 1e-2 * noise[1]);
+  // Exact friction books: second order (5 seeds: 1.90..2.14); the old half-step book gave ~1.
+  // At dt = 0.0005 the residual was (0.96..1.24)e-4 of the noise input (bound 5e-4).
+  EXPECT_GE(o1, 1.6);
+  EXPECT_LE(o1, 2.5);
+  EXPECT_GE(o2, 1.6);
+  EXPECT_LE(o2, 2.5);
+  EXPECT_LT(res[1], 5e-4 * noise[1]);
 }
 
 }  // namespace

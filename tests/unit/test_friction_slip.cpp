@@ -95,19 +95,19 @@ TEST(FrictionSlip, StopsAsPredictedThenChattersWithoutInjectingEnergy) {
               worst, rate * dt);
   // No spurious sticking at a finite slip and no runaway: the slip stays within a few impulses.
   EXPECT_LT(worst, 4.0 * rate * dt);
-  // During chatter the true energy changes by exactly the work of F: nothing injected, nothing
-  // dissipated, as for a rolling contact. The books, which integrate the half-step power
-  // -mu F_n |v_ij|, still count a dissipation of the chatter's size (measured: about twice
-  // mu F_n <slip> t), so their residual drifts by that amount: a bias of the books, not of the
-  // dynamics.
+  // During chatter the true energy changes by the work of F and, to within 1e-6 of it, nothing
+  // else: no energy injected. The books charge friction with the exact work of its half kicks,
+  // which is tiny here (measured 1.4e-3 of mu F_n <slip> t); the old book, the half-step power
+  // -mu F_n |v_ij|, counted about twice mu F_n <slip> t that the dynamics never took.
   const double res1 = sim.books().residual(sim.total_energy());
   const double chatter_diss = sim.books().dissipated - diss0;
   const double work = sim.books().external_work - work0;
   std::printf("  chatter window: dissipated %.3g (mu F_n <slip> t = %.3g), residual change %.3g, work %.3g\n",
               chatter_diss, mu * Fn * mean * samples * dt, res1 - res0, work);
   EXPECT_GE(chatter_diss, 0.0);
-  EXPECT_LT(chatter_diss, 2.0 * mu * Fn * mean * samples * dt);
+  EXPECT_LT(chatter_diss, 0.01 * mu * Fn * mean * samples * dt);
   const double true_change_minus_work = (res1 - res0) - chatter_diss;  // Delta E - W
   EXPECT_LT(std::abs(true_change_minus_work), 1e-6 * work);
-  EXPECT_LT(std::abs(true_change_minus_work), 0.1 * chatter_diss);
+  // The books follow the true energy: the residual moves by far less than what was dissipated.
+  EXPECT_LT(std::abs(res1 - res0), 0.01 * chatter_diss);
 }

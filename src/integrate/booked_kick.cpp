@@ -1,0 +1,58 @@
+#include <omp.h>
+
+#include "intrudermd/integrator.hpp"
+
+namespace imd {
+
+BookedKick half_kick_booked(System& sys, const ForceBuffers& buf, double dt, int threads) {
+  Grains& g = sys.grains;
+  const std::size_t n = g.size();
+  const double a = 0.5 * dt / g.mass;
+  const double b = 0.5 * dt / g.inertia;
+  double* __restrict vx = g.vx.data();
+  double* __restrict vy = g.vy.data();
+  double* __restrict vz = g.vz.data();
+  double* __restrict wx = g.wx.data();
+  double* __restrict wy = g.wy.data();
+  double* __restrict wz = g.wz.data();
+  const double* __restrict fx = g.fx.data();
+  const double* __restrict fy = g.fy.data();
+  const double* __restrict fz = g.fz.data();
+  const double* __restrict tx = g.tx.data();
+  const double* __restrict ty = g.ty.data();
+  const double* __restrict tz = g.tz.data();
+  const double* __restrict ffx = buf.ffx.data();
+  const double* __restrict ffy = buf.ffy.data();
+  const double* __restrict ffz = buf.ffz.data();
+  double vmax2 = 0.0, power = 0.0;
+#pragma omp parallel for simd num_threads(threads) schedule(static) reduction(max : vmax2) \
+    reduction(+ : power)
+  for (std::size_t i = 0; i < n; ++i) {
+    // Mid-point velocities of the kick: old + half the change.
+    const double dvx = a * fx[i], dvy = a * fy[i], dvz = a * fz[i];
+    const double dwx = b * tx[i], dwy = b * ty[i], dwz = b * tz[i];
+    power += ffx[i] * (vx[i] + 0.5 * dvx) + ffy[i] * (vy[i] + 0.5 * dvy) + ffz[i] * (vz[i] + 0.5 * dvz) +
+             tx[i] * (wx[i] + 0.5 * dwx) + ty[i] * (wy[i] + 0.5 * dwy) + tz[i] * (wz[i] + 0.5 * dwz);
+    vx[i] += dvx;
+    vy[i] += dvy;
+    vz[i] += dvz;
+    wx[i] += dwx;
+    wy[i] += dwy;
+    wz[i] += dwz;
+    const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
+    vmax2 = v2 > vmax2 ? v2 : vmax2;
+  }
+  Intruder& in = sys.intruder;
+  if (in.present) {
+    for (int c = 0; c < 3; ++c) {
+      const double dv = 0.5 * dt / in.mass * in.f[c];
+      const double dw = 0.5 * dt / in.inertia * in.t[c];
+      power += buf.intruder_ff[c] * (in.v[c] + 0.5 * dv) + in.t[c] * (in.w[c] + 0.5 * dw);
+      in.v[c] += dv;
+      in.w[c] += dw;
+    }
+  }
+  return {vmax2, 0.5 * dt * power};
+}
+
+}  // namespace imd
