@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "intrudermd/books_check.hpp"
 #include "intrudermd/scene.hpp"
 #include "intrudermd/simulation.hpp"
 #include "intrudermd/system.hpp"
@@ -62,6 +63,7 @@ struct SeedResult {
   double particle_steps = 0.0;
   std::int64_t builds = 0, dangerous = 0;
   GuardStats guard;
+  BooksRecord books;      // the energy books' worst and final residual
   PhaseTimers timers;     // wall seconds per phase of the production steps
 };
 

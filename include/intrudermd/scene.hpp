@@ -30,6 +30,7 @@ struct Scene {
   double dt = 0.0005, skin = 0.3;
   std::int64_t sort_every = 1;
   std::int64_t guard = 2;  // 0 none, 1 check, 2 adaptive sub-steps (imd::Guard)
+  double books_tolerance = 2e-3;  // c of books_check.hpp (0: no check)
   // [preparation]
   double prep_duration = 50.0, initial_speed = 1.0, placement_distance = 1.1;
   // [run]

@@ -221,6 +221,7 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   std::vector<double> vs, Ts, a2;
   double psteps = 0.0, seed_wall = 0.0;
   std::int64_t builds = 0, dangerous = 0, substeps = 0, guarded = 0;
+  double books_max = 0.0, books_ratio = 0.0, books_final_max = 0.0;
   int max_sub = 1;
   double max_rate_dt = 0.0;
   PhaseTimers phases;
@@ -230,6 +231,9 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
     guarded += r.guard.guarded_steps;
     max_sub = std::max(max_sub, r.guard.max_substeps);
     max_rate_dt = std::max(max_rate_dt, r.guard.max_rate_dt);
+    books_max = std::max(books_max, r.books.max_abs_residual);
+    books_ratio = std::max(books_ratio, r.books.max_ratio);
+    books_final_max = std::max(books_final_max, std::abs(r.books.final_residual));
     vs.push_back(r.vs);
     Ts.push_back(r.T_s);
     a2.push_back(r.a2);
@@ -248,13 +252,15 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   {
     std::FILE* f = std::fopen((fs::path(opt.out) / "seeds.csv").c_str(), "w");
     std::fprintf(f, "# per-seed steady-state averages over t >= %.6g; prep: t = 0 state\n"
-                    "index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_s,builds,dangerous\n",
+                    "index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_s,builds,dangerous,"
+                    "books_residual,books_residual_max,books_scale,books_ratio_max\n",
                  s.steady_start);
     for (const auto& r : results)
-      std::fprintf(f, "%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld\n", r.index, r.seed,
+      std::fprintf(f, "%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld,%.6g,%.6g,%.6g,%.4g\n", r.index, r.seed,
                    r.vs, r.T_s, r.a2, r.prep.temperature, r.prep.a2, r.prep.ks, r.prep.msd,
                    r.prep.fluid ? 1 : 0, r.prep.q6, r.prep.solid_fraction, r.prep.from_cache ? 1 : 0, r.wall,
-                   static_cast<long long>(r.builds), static_cast<long long>(r.dangerous));
+                   static_cast<long long>(r.builds), static_cast<long long>(r.dangerous),
+                   r.books.final_residual, r.books.max_abs_residual, r.books.final_scale, r.books.max_ratio);
     std::fclose(f);
   }
   bool all_fluid = true;
@@ -266,12 +272,15 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
                  "  \"phi_given\": %s,\n  \"phi\": %.6f,\n  \"phi_note\": \"%s\",\n"
                  "  \"force\": %.9g,\n  \"seeds\": %zu,\n  \"steady_window\": [%.6g, %.6g],\n"
                  "  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": %.9g,\n  \"T_s_se\": %.6g,\n"
-                 "  \"a2\": %.6g,\n  \"prepared_state\": \"%s\"\n}\n",
+                 "  \"a2\": %.6g,\n  \"prepared_state\": \"%s\",\n"
+                 "  \"energy_residual_max\": %.6g,\n  \"energy_residual_final_max\": %.6g,\n"
+                 "  \"energy_residual_ratio_max\": %.4g,\n  \"energy_books_tolerance\": %.4g\n}\n",
                  json_escape(s.name).c_str(), s.grain_count(), s.k,
                  s.phi_given() ? std::to_string(s.phi).c_str() : "null", s.actual_phi(),
                  s.phi_given() ? "phi as given" : "phi that the given grain count really gives",
                  s.force, seeds, s.steady_start, s.duration, sum.vs, sum.vs_se, sum.T_s, sum.T_s_se,
-                 sum.a2, all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)");
+                 sum.a2, all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)",
+                 books_max, books_final_max, books_ratio, s.books_tolerance);
     std::fclose(f);
   }
   {
@@ -282,12 +291,15 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
                  "  \"jobs\": %d,\n  \"seeds\": %zu,\n  \"wall_s\": %.3f,\n"
                  "  \"ns_per_particle_step_per_core\": %.4g,\n  \"neighbour_builds\": %lld,\n"
                  "  \"dangerous_builds\": %lld,\n  \"guard\": %lld,\n  \"guard_substeps\": %lld,\n"
-                 "  \"guarded_steps\": %lld,\n  \"guard_max_substeps\": %d,\n  \"guard_max_rate_dt\": %.4g,\n",
+                 "  \"guarded_steps\": %lld,\n  \"guard_max_substeps\": %d,\n  \"guard_max_rate_dt\": %.4g,\n"
+                 "  \"energy_residual_max\": %.6g,\n  \"energy_residual_ratio_max\": %.4g,\n"
+                 "  \"energy_books_tolerance\": %.4g,\n",
                  INTRUDERMD_GIT, __VERSION__, INTRUDERMD_CXX_FLAGS, json_escape(command_line).c_str(),
                  opt.threads, opt.jobs, seeds, sum.wall, sum.ns_per_particle_step,
                  static_cast<long long>(builds), static_cast<long long>(dangerous),
                  static_cast<long long>(s.guard), static_cast<long long>(substeps),
-                 static_cast<long long>(guarded), max_sub, max_rate_dt);
+                 static_cast<long long>(guarded), max_sub, max_rate_dt, books_max, books_ratio,
+                 s.books_tolerance);
     // Where the production steps spent their wall time, summed over seeds (phase timers).
     std::fprintf(f, "  \"phase_seconds\": {");
     for (std::size_t ph = 0; ph < phases.seconds.size(); ++ph)

@@ -227,9 +227,12 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
     row.residual = sim.books().residual(row.energy);
     if (!std::isfinite(row.energy))
       throw SimulationError("seed " + std::to_string(index) + ": total energy is not finite at t = " + std::to_string(row.t));
+    const BooksCheck books = check_books(sim, row.energy, s.books_tolerance);
+    r.books.add(books);
     std::fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g,%.6g\n", row.t, row.vx, row.vy,
                  row.vz, row.dy, row.dz, row.T_trans, row.T_rot, row.energy, row.residual);
     std::fflush(csv);
+    enforce_books(sim, books, "seed " + std::to_string(index));
     if (row.t >= s.steady_start - 1e-9) {
       vs_sum += row.vx;
       T_sum += row.T_trans;
