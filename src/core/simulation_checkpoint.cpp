@@ -79,6 +79,8 @@ void Simulation::save(ByteWriter& out) const {
   out.put(sys_.external_force);
   imd::save(out, sys_.grains);
   nl_.save(out);
+  // The frictional forces of the last evaluation: the next half kick books their work.
+  out.put(buf_.ffx), out.put(buf_.ffy), out.put(buf_.ffz), out.put(buf_.intruder_ff);
   out.put(tally_), out.put(books_), out.put(timers_), out.put(guard_stats_);
   out.put(vmax2_), out.put(step_), out.put(time_origin_);
 }
@@ -94,12 +96,13 @@ Simulation Simulation::restore(ByteReader& in, const StepParams& p) {
   in.get(sim.sys_.external_force);
   imd::load(in, sim.sys_.grains);
   sim.nl_.load(in);
+  sim.buf_.resize(threads, sim.sys_.grains.size());
+  in.get(sim.buf_.ffx), in.get(sim.buf_.ffy), in.get(sim.buf_.ffz), in.get(sim.buf_.intruder_ff);
   in.get(sim.tally_), in.get(sim.books_), in.get(sim.timers_), in.get(sim.guard_stats_);
   in.get(sim.vmax2_), in.get(sim.step_), in.get(sim.time_origin_);
   if (sim.nl_.offset.size() != sim.sys_.grains.size() + 1 || sim.nl_.x0.size() != sim.sys_.grains.size())
     in.fail("neighbour list does not match the grains");
   sim.features_ = features_of(sim.sys_, sim.p_);
-  sim.buf_.resize(threads, sim.sys_.grains.size());
   return sim;
 }
 

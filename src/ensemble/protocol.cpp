@@ -315,7 +315,7 @@ void write_seed_result(const std::string& path, const SeedResult& r) {
   save_report(w, r.prep);
   w.put(r.rows);
   w.put(r.vs), w.put(r.T_s), w.put(r.a2), w.put(r.wall), w.put(r.particle_steps);
-  w.put(r.builds), w.put(r.dangerous), w.put(r.guard), w.put(r.timers);
+  w.put(r.builds), w.put(r.dangerous), w.put(r.guard), w.put(r.timers), w.put(r.books);
   write_checkpoint(path, "seed-result", w.bytes());
   std::filesystem::remove(path + ".prev");
 }
@@ -328,7 +328,7 @@ SeedResult read_seed_result(const std::string& path) {
   load_report(in, r.prep);
   in.get(r.rows);
   in.get(r.vs), in.get(r.T_s), in.get(r.a2), in.get(r.wall), in.get(r.particle_steps);
-  in.get(r.builds), in.get(r.dangerous), in.get(r.guard), in.get(r.timers);
+  in.get(r.builds), in.get(r.dangerous), in.get(r.guard), in.get(r.timers), in.get(r.books);
   if (!in.done()) in.fail("trailing bytes");
   return r;
 }
@@ -400,6 +400,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
     load_report(saved, r.prep);
     saved.get(st);
     saved.get(r.rows);
+    saved.get(r.books);
     const auto csv_bytes = saved.get<std::uint64_t>();
     resumed.emplace(Simulation::restore(saved, step_params(s, r.seed, out.threads, true)));
     const std::string what = rewind_series(csv_path, csv_bytes, resumed->time());
@@ -484,6 +485,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
     now.wall_before += seconds_since(t0);
     w.put(now);
     w.put(r.rows);
+    w.put(r.books);
     w.put<std::uint64_t>(static_cast<std::uint64_t>(std::ftell(csv)));
     sim.save(w);
     ck.write(w, st.done);
