@@ -23,6 +23,10 @@ struct NeighbourList {
   std::vector<std::uint32_t> offset;      // neighbours of i: list[offset[i] .. offset[i+1])
   std::vector<std::uint32_t> list;
   std::vector<std::uint32_t> intruder;    // grains within the intruder's range + skin
+  // For the static chunk t of reach.size() threads: one past the highest j its rows list (every
+  // j > i, so a thread's pairs touch only [chunk begin, reach[t])). The force loop clears and
+  // reduces only that range of each thread's slices.
+  std::vector<std::uint32_t> reach;
   CellGrid cells;
 
   // Positions at the last build, for the displacement criterion.

@@ -204,24 +204,40 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
     } else {
       for (int c = 0; c < ForceBuffers::components; ++c) a[c] = buf.slice(t, c);
     }
-    // Each thread clears its own arrays: thread 0 the particle arrays, the others their slices.
-    for (int c = 0; c < ncomp; ++c) std::memset(a[c], 0, n * sizeof(double));
+    // Thread t's pairs touch [its first row, reach[t]) only (j > i), so each thread clears just
+    // that range: thread 0 of the particle arrays, the others of their slices. What thread 0
+    // never touched is not cleared but overwritten by the reduction.
+    const Range mine = static_chunk(n, t, nt);
+    const bool known = nl.reach.size() == static_cast<std::size_t>(nt);
+    auto touched = [&](int u) -> Range {
+      const Range c = static_chunk(n, u, nt);
+      return {c.begin, known ? std::min<std::size_t>(n, nl.reach[u]) : n};
+    };
+    const Range own_range = touched(t);
+    const std::size_t clear_from = t == 0 ? 0 : own_range.begin;
+    for (int c = 0; c < ncomp; ++c)
+      std::memset(a[c] + clear_from, 0, (own_range.end - clear_from) * sizeof(double));
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
-    grain_rows<Friction, Guard>(sys, nl, static_chunk(n, t, nt), a[0], a[1], a[2], a[3], a[4], a[5],
-                                a[6], a[7], a[8], tally);
+    grain_rows<Friction, Guard>(sys, nl, mine, a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], tally);
 #pragma omp barrier
-    // Parallel reduction: each thread sums its own chunk of particles across the slices, always
-    // in thread order.
+    // Parallel reduction: each thread sums its own chunk of particles across the slices that
+    // reach into it, always in thread order. Equal to summing whole cleared slices: the skipped
+    // terms are zeros.
     if (nt > 1) {
-      const Range r = static_chunk(n, t, nt);
+      const std::size_t own0 = touched(0).end;  // thread 0 wrote the particle arrays below this
       for (int c = 0; c < ncomp; ++c) {
         double* dst = own[c];
+        for (std::size_t i = std::max(mine.begin, own0); i < mine.end; ++i) dst[i] = 0.0;
         for (int u = 1; u < nt; ++u) {
+          const Range w = touched(u);
           const double* src = buf.slice(u, c);
-          for (std::size_t i = r.begin; i < r.end; ++i) dst[i] += src[i];
+          const std::size_t b = std::max(mine.begin, w.begin), e = std::min(mine.end, w.end);
+          for (std::size_t i = b; i < e; ++i) dst[i] += src[i];
         }
       }
+    } else if (own_range.end < n) {
+      for (int c = 0; c < ncomp; ++c) std::memset(a[c] + own_range.end, 0, (n - own_range.end) * sizeof(double));
     }
   }
   ForceTally total;

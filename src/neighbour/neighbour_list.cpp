@@ -16,15 +16,20 @@ namespace {
 // Joins the threads' rows into one list: offset[i + 1] holds the row ends counted from the
 // thread's own start (set by the caller); called inside the parallel region by every thread.
 // base[u + 1] first receives thread u's count, then the running sum.
+// Also records how far past its own rows each thread's pairs reach (NeighbourList::reach).
 void join_rows(NeighbourList& nl, const std::vector<std::uint32_t>& out, std::vector<std::size_t>& base,
                Range r, std::size_t count, int t, int nt) {
   base[t + 1] = count;
+  std::uint32_t reach = static_cast<std::uint32_t>(r.end);
+  for (std::size_t k = 0; k < count; ++k) reach = std::max(reach, out[k] + 1);
 #pragma omp barrier
 #pragma omp single
   {
     for (int u = 0; u < nt; ++u) base[u + 1] += base[u];
     nl.list.resize(base[nt]);
+    nl.reach.assign(nt, 0);
   }
+  nl.reach[t] = reach;
   for (std::size_t i = r.begin; i < r.end; ++i) nl.offset[i + 1] += static_cast<std::uint32_t>(base[t]);
   std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(count),
             nl.list.begin() + static_cast<std::ptrdiff_t>(base[t]));
