@@ -181,11 +181,26 @@ TaskState task_state(const Sweep& sw, const SweepOptions& opt, const SweepTask& 
 
 namespace {
 
-// The point's scene next to its seeds (tasks of one point may race to write it: same bytes,
-// written to a private temporary and renamed).
+// The point's scene next to its seeds. The seeds already in a point's directory belong to the
+// scene written there: a sweep file edited since (same label, other values) must not mix them.
+void check_point_scene(const fs::path& dir, const Scene& s) {
+  const fs::path file = dir / "scene.toml";
+  if (!fs::exists(file)) return;
+  std::ifstream in(file);
+  std::stringstream was;
+  was << in.rdbuf();
+  if (was.str() != to_toml(s))
+    throw InputError(file.string() + ": this point was run with another scene than the sweep file now gives (compare "
+                     "with `intrudermd scene`); restore the sweep file or choose another --out");
+}
+
+// Tasks of one point may race to write it (threads of the local runner, array tasks on other
+// nodes): the same bytes, each through a temporary of its own, renamed.
 void write_point_scene(const fs::path& dir, const Scene& s) {
   if (fs::exists(dir / "scene.toml")) return;
-  const fs::path tmp = dir / ("scene.toml.tmp" + std::to_string(::getpid()));
+  std::ostringstream name;
+  name << "scene.toml.tmp." << ::getpid() << "." << std::this_thread::get_id();
+  const fs::path tmp = dir / name.str();
   std::ofstream(tmp) << to_toml(s);
   fs::rename(tmp, dir / "scene.toml");
 }
@@ -199,14 +214,15 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) 
                      " tasks (0 to " + std::to_string(tasks.size() - 1) + ")");
   const SweepTask& t = tasks[index];
   const SweepPoint& p = sw.points[t.point];
+  const Scene s = point_scene(sw, p);
+  const fs::path dir = fs::path(sweep_root(sw, opt)) / p.label;
+  check_point_scene(dir, s);
   if (task_state(sw, opt, t) == TaskState::Done) {
     if (!opt.ensemble.quiet)
       std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) already done\n", sw.name.c_str(), index,
                    p.label.c_str(), t.seed);
     return 0;
   }
-  const Scene s = point_scene(sw, p);
-  const fs::path dir = fs::path(sweep_root(sw, opt)) / p.label;
   fs::create_directories(dir);
   write_point_scene(dir, s);
   SeedOutput out;
@@ -247,6 +263,7 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
     bool all = true;
     for (const auto& f : files) all = all && fs::exists(f);
     if (all) {
+      check_point_scene(dir, point_scene(sw, p));
       std::vector<SeedResult> results;
       double wall = 0.0;
       for (const auto& f : files) {

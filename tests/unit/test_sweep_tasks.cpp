@@ -267,3 +267,27 @@ TEST(SweepTasks, ConcurrentWritersOfOneStateFileDoNotCollide) {
   for (auto& e : fs::directory_iterator(d)) left += e.path().filename() != "prep.xyz";
   EXPECT_EQ(left, 0u) << "temporary files left behind";
 }
+
+// A sweep file edited after some seeds ran (same labels, other values) must not mix the old seeds
+// with the new scene: tasks and the merge refuse, naming the point's scene file.
+TEST(SweepTasks, RefusesSeedsOfAnotherScene) {
+  const fs::path d = test::scratch_dir("tasks") / "edited";
+  const fs::path file = write_files(d, "\"drive.force\" = [5.0]\n");
+  const SweepOptions o = options(d / "out");
+  const Sweep before = load_sweep(file.string());
+  EXPECT_EQ(run_sweep_task(before, o, 0), 0);
+  EXPECT_EQ(run_sweep_task(before, o, 1), 0);
+  std::ofstream(file) << "name = \"tiny\"\nscene = \"tiny.toml\"\n[set]\n\"drive.xi\" = 2.0\n[vary]\n\"drive.force\" = [5.0]\n";
+  const Sweep after = load_sweep(file.string());
+  ASSERT_EQ(after.points[0].label, before.points[0].label);
+  for (std::size_t task : {0u, 1u}) {
+    try {
+      run_sweep_task(after, o, task);
+      FAIL() << "task " << task << " ran against seeds of another scene";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("scene.toml: this point was run with another scene"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(merge_sweep(after, o, "test"), InputError);
+  EXPECT_EQ(merge_sweep(before, o, "test"), 1u);
+}
