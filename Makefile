@@ -49,7 +49,7 @@ accuracy: build
 
 # Where the fixed step dt = 0.0005 breaks (issue 5): table in data/stability/.
 stability: build
-	@bash tools/stability_scan.sh $(BUILD)/intrudermd data/stability
+	@python3 tools/stability_scan.py --bin $(BUILD)/intrudermd --out data/stability --work runs/stability
 
 # Sanitizer builds run the unit tests (OpenMP runtime noise is suppressed for tsan).
 asan: deps
