@@ -164,9 +164,25 @@ def main():
     ap.add_argument("--work", default="runs/accuracy")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--nice", type=int, default=10)
+    ap.add_argument("--replot", action="store_true",
+                    help="only rewrite grid.md, stat_error.md and the plot from the CSVs in --out")
     ap.add_argument("--scale", type=float, default=1.0,
                     help="multiply every duration (a smoke test of the script: --scale 0.05)")
     a = ap.parse_args()
+    if a.replot:
+        def typed(r):
+            out = {}
+            for k, v in r.items():
+                try:
+                    out[k] = int(v) if k in ("pareto", "particles", "seeds", "particles_reduced") else float(v)
+                except ValueError:
+                    out[k] = v
+            return out
+        grid = [typed(r) for r in read_csv(os.path.join(a.out, "grid.csv"))]
+        stat = [typed(r) for r in read_csv(os.path.join(a.out, "stat_error.csv"))]
+        write_markdown(a.out, grid, stat)
+        plot(a.out)
+        return
     if a.scale != 1.0:
         for f in list(FAMILIES.values()) + [STAT]:
             for key in ("duration", "steady", "prep"):
@@ -339,13 +355,15 @@ def write_markdown(out, grid, stat):
         fh.write("error: |energy drift| per particle per unit time (elastic); |T_s - T_s(dt->0)| / T_s(dt->0); "
                  "|<V_s(dt) - V_s(ref)>| / V_s(ref) over paired seeds (ref dt = %g). error_se: its standard error "
                  "over seeds (statistical part). cost: wall s per seed per unit time (one core), ns per particle-step. "
-                 "P: on the Pareto front of its measure.\n\n" % REF_DT)
-        fh.write("| measure | dt | skin | error | error s.e. | signed | s / time | ns / particle-step | N | load | P | notes |\n")
-        fh.write("|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+                 "P: on the Pareto front of its measure. R: the error is resolved (error > 2 s.e.); where it is not, "
+                 "the error is below the statistical resolution of this grid and the front among such points is noise.\n\n" % REF_DT)
+        fh.write("| measure | dt | skin | error | error s.e. | signed | s / time | ns / particle-step | N | load | P | R | notes |\n")
+        fh.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for g in grid:
             fh.write(f"| {g['measure']} | {g['dt']:g} | {g['skin']:g} | {g['error']:.3g} | {g['error_se']:.2g} | "
                      f"{g['systematic']:.3g} | {g['wall_per_time']:.3g} | {g['ns_per_particle_step']:.3g} | "
-                     f"{g['particles']} | {g['load']:.2f} | {'*' if g['pareto'] else ''} | {g['extra']} |\n")
+                     f"{g['particles']} | {g['load']:.2f} | {'*' if g['pareto'] else ''} | "
+                     f"{'yes' if g['error'] > 2 * g['error_se'] else 'no'} | {g['extra']} |\n")
     with open(os.path.join(out, "stat_error.md"), "w") as fh:
         fh.write("# Statistical error of V_s against seeds x averaging time (dt = %g, skin %g)\n\n" % (STAT["dt"], STAT["skin"]))
         fh.write("K = T var(V over a window T), from block means of each seed's V(t) (plateau over blocks of 5-20) and "
@@ -368,18 +386,19 @@ def plot(out):
     for m in measures:
         with open(os.path.join(out, f"plot_{m}.dat"), "w") as fh:
             for g in sorted((g for g in grid if g["measure"] == m), key=lambda g: float(g["wall_per_time"])):
-                fh.write(f"{g['wall_per_time']} {max(float(g['error']), 1e-12)} {g['dt']} {g['skin']} {g['pareto']}\n")
+                fh.write(f"{g['wall_per_time']} {max(float(g['error']), 1e-12)} {g['dt']} {g['skin']} {g['pareto']} "
+                         f"{g['error_se']}\n")
     cols = 3
     rows = (len(measures) + cols - 1) // cols
     gp = [f"set terminal pngcairo size {420 * cols},{340 * rows} font ',9'",
           f"set output '{os.path.join(out, 'accuracy.png')}'",
-          f"set multiplot layout {rows},{cols} title 'IntruderMD: error against cost (dt x skin grid; filled = Pareto front; label dt/skin)'",
+          f"set multiplot layout {rows},{cols} title 'IntruderMD: error against cost (dt x skin grid; red = Pareto front; bars = statistical error; label dt/skin)'",
           "set logscale xy", "set xlabel 'wall s per seed per unit time (1 core)'", "set ylabel 'error'",
           "set key off", "set format y '%.0e'"]
     for m in measures:
         d = os.path.join(out, f"plot_{m}.dat")
         gp += [f"set title '{m.replace('_', ' ')}'",
-               f"plot '{d}' u 1:2 w p pt 6 ps 1 lc rgb 'gray50', "
+               f"plot '{d}' u 1:2:(($2-$6)>$2/50?($2-$6):$2/50):($2+$6) w yerrorbars pt 6 ps 1 lc rgb 'gray50', "
                f"'< awk \"\\$5==1\" {d}' u 1:2 w lp pt 7 ps 1.2 lc rgb 'red', "
                f"'{d}' u 1:2:(sprintf('%g/%g',$3,$4)) w labels font ',6' offset 0,0.7"]
     gp.append("unset multiplot")
