@@ -1,6 +1,9 @@
 #include <omp.h>
 
+#include <vector>
+
 #include "intrudermd/integrator.hpp"
+#include "intrudermd/parallel.hpp"
 
 namespace imd {
 
@@ -24,23 +27,38 @@ BookedKick half_kick_booked(System& sys, const ForceBuffers& buf, double dt, int
   const double* __restrict ffx = buf.ffx.data();
   const double* __restrict ffy = buf.ffy.data();
   const double* __restrict ffz = buf.ffz.data();
-  double vmax2 = 0.0, power = 0.0;
-#pragma omp parallel for simd num_threads(threads) schedule(static) reduction(max : vmax2) \
-    reduction(+ : power)
-  for (std::size_t i = 0; i < n; ++i) {
-    // Mid-point velocities of the kick: old + half the change.
-    const double dvx = a * fx[i], dvy = a * fy[i], dvz = a * fz[i];
-    const double dwx = b * tx[i], dwy = b * ty[i], dwz = b * tz[i];
-    power += ffx[i] * (vx[i] + 0.5 * dvx) + ffy[i] * (vy[i] + 0.5 * dvy) + ffz[i] * (vz[i] + 0.5 * dvz) +
-             tx[i] * (wx[i] + 0.5 * dwx) + ty[i] * (wy[i] + 0.5 * dwy) + tz[i] * (wz[i] + 0.5 * dwz);
-    vx[i] += dvx;
-    vy[i] += dvy;
-    vz[i] += dvz;
-    wx[i] += dwx;
-    wy[i] += dwy;
-    wz[i] += dwz;
-    const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
-    vmax2 = v2 > vmax2 ? v2 : vmax2;
+  // The work is summed per thread over a static chunk and combined in thread order (an OpenMP
+  // reduction may combine in any order, and the books must be bit-identical on a rerun).
+  constexpr int pad = 8;
+  std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const Range r = static_chunk(n, t, omp_get_num_threads());
+    double p = 0.0, m = 0.0;
+#pragma omp simd reduction(+ : p) reduction(max : m)
+    for (std::size_t i = r.begin; i < r.end; ++i) {
+      // Mid-point velocities of the kick: old + half the change.
+      const double dvx = a * fx[i], dvy = a * fy[i], dvz = a * fz[i];
+      const double dwx = b * tx[i], dwy = b * ty[i], dwz = b * tz[i];
+      p += ffx[i] * (vx[i] + 0.5 * dvx) + ffy[i] * (vy[i] + 0.5 * dvy) + ffz[i] * (vz[i] + 0.5 * dvz) +
+           tx[i] * (wx[i] + 0.5 * dwx) + ty[i] * (wy[i] + 0.5 * dwy) + tz[i] * (wz[i] + 0.5 * dwz);
+      vx[i] += dvx;
+      vy[i] += dvy;
+      vz[i] += dvz;
+      wx[i] += dwx;
+      wy[i] += dwy;
+      wz[i] += dwz;
+      const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
+      m = v2 > m ? v2 : m;
+    }
+    part[t * pad] = p;
+    part[t * pad + 1] = m;
+  }
+  double power = 0.0, vmax2 = 0.0;
+  for (int t = 0; t < threads; ++t) {
+    power += part[t * pad];
+    vmax2 = part[t * pad + 1] > vmax2 ? part[t * pad + 1] : vmax2;
   }
   Intruder& in = sys.intruder;
   if (in.present) {
