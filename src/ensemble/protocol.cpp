@@ -178,6 +178,14 @@ void load_report(ByteReader& in, PreparationReport& r) {
   in.get(r.fluid), in.get(r.q6), in.get(r.solid_fraction), in.get(r.phi), in.get(r.wall);
 }
 
+// 17 significant digits: a value read back from the cache is the one computed (seeds.csv must
+// not depend on whether a seed prepared its state or found it cached).
+std::string exact(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+
 std::string cache_file(const std::string& cache_dir, const std::string& key) {
   if (cache_dir.empty()) return {};
   char name[64];
@@ -219,7 +227,7 @@ System finish_preparation(const Scene& s, Simulation& sim, const Grains& start, 
   if (!cached.empty()) {
     std::filesystem::create_directories(cache_dir);
     write_state(cached, out,
-                {{"prep_key", report.key}, {"Time", "0"}, {"msd", std::to_string(report.msd)},
+                {{"prep_key", report.key}, {"Time", "0"}, {"msd", exact(report.msd)},
                  {"fluid", report.fluid ? "T" : "F"}});
   }
   report.wall += seconds_since(t0);

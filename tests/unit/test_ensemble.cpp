@@ -114,6 +114,28 @@ TEST(Ensemble, PreparedStatesAreReusedBitForBitAndKeyedByParameters) {
   run_ensemble(other, options(b, cache), "test");
   EXPECT_EQ(slurp(a / "seed_000.csv"), slurp(b / "seed_000.csv"));
   EXPECT_NE(slurp(b / "seeds.csv").find(",1,"), std::string::npos);  // prep_cached column
+  // Everything of the t = 0 state's report (columns up to prep_solid) is the same whether the
+  // state was computed or read back: the cache stores its numbers with 17 digits.
+  auto report_columns = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::string all, line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::size_t cut = 0;
+      for (int c = 0; c < 12 && cut != std::string::npos; ++c) cut = line.find(',', cut + 1);
+      all += line.substr(0, cut) + "\n";
+    }
+    return all;
+  };
+  EXPECT_EQ(report_columns(a / "seeds.csv"), report_columns(b / "seeds.csv"));
+  PreparationReport computed, cached;
+  const fs::path c2 = scratch() / "cache2";
+  fs::remove_all(c2);
+  prepare(tiny(), 7, 1, c2.string(), computed);
+  prepare(tiny(), 7, 1, c2.string(), cached);
+  ASSERT_TRUE(cached.from_cache);
+  EXPECT_EQ(computed.msd, cached.msd);  // bit for bit
+  EXPECT_EQ(computed.temperature, cached.temperature);
   // A changed preparation parameter gets its own key and file.
   Scene t = tiny();
   const std::uint32_t seed = derive_seed(1, 0);
