@@ -350,6 +350,7 @@ TEST(ObliqueCollision, ConservesMomentaAndBalancesEnergy) {
     }
     EXPECT_GT(r1.dissipated, 0.01 * r1.initial_energy);  // friction did real work
     EXPECT_LT(std::fabs(r1.residual), 1e-3 * r1.dissipated) << r1.residual;
+    EXPECT_LT(std::fabs(r2.residual), 2.5e-4 * r2.dissipated) << r2.residual;  // the dt bound / 2^2
     EXPECT_LT(std::fabs(r3.residual), 3e-5 * r3.dissipated) << r3.residual;
     // The dissipation itself (a property of the trajectory, first order in dt) converges.
     EXPECT_LT(std::fabs(r3.dissipated - r1.dissipated), 1e-3 * r1.dissipated);

@@ -11,6 +11,6 @@ set xlabel 'F  (u / R_1)'
 set ylabel 'V_s  (R_1 per unit time)'
 set key bottom right
 plot 'fig3_phi0.1.dat' index 0 u 1:2:3 w yerrorbars pt 7 ps 1.2 lc rgb '#1f77b4' t 'k = 3', \
-     3.766467211*((x/27.38267238)**(-2*1.134536705) + (x/27.38267238)**(-2*0.5237616333))**(-1.0/2) w l lw 2 lc rgb '#1f77b4' t 'fit: a_1 = 1.13(3), a_2 = 0.52(1)', \
-     0.1255679543*x w l dt 2 lc rgb '#1f77b4' t 'V = c_1 F', 0.7923505011*x**0.5 w l dt 4 lc rgb '#1f77b4' t 'V = c_2 F^{1/2}', \
-     'fig3_phi0.1_cross_k3.dat' u 1:2 w p pt 4 ps 2.5 lw 2 lc rgb '#1f77b4' t 'F_{cross} = 39.8, V_{cross} = 5'
+     4.095087198*((x/30.45220371)**(-2*1.109773009) + (x/30.45220371)**(-2*0.514392381))**(-1.0/2) w l lw 2 lc rgb '#1f77b4' t 'fit: a_1 = 1.11(3), a_2 = 0.51(0)', \
+     0.1251231107*x w l dt 2 lc rgb '#1f77b4' t 'V = c_1 F', 0.7933936973*x**0.5 w l dt 4 lc rgb '#1f77b4' t 'V = c_2 F^{1/2}', \
+     'fig3_phi0.1_cross_k3.dat' u 1:2 w p pt 4 ps 2.5 lw 2 lc rgb '#1f77b4' t 'F_{cross} = 40.2, V_{cross} = 5.03'
