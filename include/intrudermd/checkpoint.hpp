@@ -93,6 +93,9 @@ class ByteReader {
   std::size_t pos_ = 0;
 };
 
+// FNV-1a over 64 bits: detects torn and corrupted files (not tampering); also names cache files.
+std::uint64_t fnv1a(const std::string& s);
+
 // Writes `payload` as a checkpoint of `kind` (e.g. "seed") atomically; the file it replaces
 // becomes `<path>.prev`.
 void write_checkpoint(const std::string& path, const std::string& kind, const std::string& payload);

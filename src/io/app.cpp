@@ -126,6 +126,14 @@ Args parse(int argc, char** argv) {
   return a;
 }
 
+// The fixed phi_J of the divergence fit (analyze, figures).
+double phi_j(const std::string& x) {
+  char* end = nullptr;
+  const double v = std::strtod(x.c_str(), &end);
+  if (x.empty() || *end != '\0' || !(v > 0.0 && v < 1.0)) throw InputError("--phi-j " + x + ": expected a number in (0, 1)");
+  return v;
+}
+
 int analyze_command(const std::vector<std::string>& v) {
   analysis::AnalyzeOptions o;
   std::vector<std::string> dirs;
@@ -136,13 +144,7 @@ int analyze_command(const std::vector<std::string>& v) {
       return v[++i];
     };
     if (f == "--out") o.out = value();
-    else if (f == "--phi-j") {
-      const std::string x = value();
-      char* end = nullptr;
-      o.phi_J = std::strtod(x.c_str(), &end);
-      if (x.empty() || *end != '\0' || !(o.phi_J > 0.0 && o.phi_J < 1.0))
-        throw InputError("--phi-j " + x + ": expected a number in (0, 1)");
-    } else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
+    else if (f == "--phi-j") o.phi_J = phi_j(value()); else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
     else dirs.push_back(f);
   }
   if (dirs.empty()) throw InputError(std::string("analyze: no run directories given\n") + kUsage);
@@ -163,13 +165,7 @@ int figures_command(const std::vector<std::string>& v) {
     };
     if (f == "--out") o.out = value();
     else if (f == "--no-render") o.render = false;
-    else if (f == "--phi-j") {
-      const std::string x = value();
-      char* end = nullptr;
-      o.phi_J = std::strtod(x.c_str(), &end);
-      if (x.empty() || *end != '\0' || !(o.phi_J > 0.0 && o.phi_J < 1.0))
-        throw InputError("--phi-j " + x + ": expected a number in (0, 1)");
-    } else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
+    else if (f == "--phi-j") o.phi_J = phi_j(value()); else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
     else dirs.push_back(f);
   }
   if (dirs.empty()) throw InputError(std::string("figures: no run directories given\n") + kUsage);

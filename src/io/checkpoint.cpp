@@ -18,15 +18,6 @@ namespace {
 constexpr char kMagic[8] = {'I', 'M', 'D', 'C', 'K', 'P', 'T', '\n'};
 constexpr std::uint32_t kVersion = 1;
 
-// FNV-1a over 64 bits: detects torn and corrupted files (not tampering).
-std::uint64_t checksum(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 void fsync_path(const std::string& path, int flags) {
   const int fd = ::open(path.c_str(), flags);
@@ -41,6 +32,15 @@ extern "C" void on_stop_signal(int sig) { g_stop.store(sig); }
 
 }  // namespace
 
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
 void ByteReader::fail(const std::string& why) const {
   throw CheckpointError(source_ + ": unusable checkpoint (" + why + ")");
 }
@@ -51,7 +51,7 @@ void write_checkpoint(const std::string& path, const std::string& kind, const st
   head.put(kVersion);
   head.put(kind);
   head.put<std::uint64_t>(payload.size());
-  head.put(checksum(payload));
+  head.put(fnv1a(payload));
   const std::string tmp = path + ".tmp";
   {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
@@ -93,7 +93,7 @@ ByteReader read_checkpoint(const std::string& path, const std::string& kind) {
   if (left < size) r.fail("truncated: " + std::to_string(left) + " of " + std::to_string(size) + " payload bytes");
   if (left > size) r.fail("longer than its header says");
   std::string payload = all.str().substr(all.str().size() - size);
-  if (checksum(payload) != sum) r.fail("checksum mismatch: corrupted");
+  if (fnv1a(payload) != sum) r.fail("checksum mismatch: corrupted");
   return ByteReader(std::move(payload), path);
 }
 
