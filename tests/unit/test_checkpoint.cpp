@@ -31,7 +31,10 @@ std::string bytes_of(const System& s) {
   const imd::Grains& g = s.grains;
   for (const imd::Array* a : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz})
     w.put(*a);
-  w.put(g.ix), w.put(g.id), w.put(s.intruder);
+  w.put(g.ix), w.put(g.id);
+  // Field by field: the struct's padding bytes are not part of the state.
+  const imd::Intruder& in = s.intruder;
+  w.put(in.x), w.put(in.v), w.put(in.w), w.put(in.f), w.put(in.t), w.put(in.image);
   return w.bytes();
 }
 
