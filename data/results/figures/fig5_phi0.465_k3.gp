@@ -1,0 +1,31 @@
+set terminal pngcairo size 1000,700 enhanced font ',12'
+set encoding utf8
+set key top left box opaque
+set grid back lc rgb '#dddddd'
+set output 'fig5_phi0.465_k3.png'
+set multiplot layout 1,2
+set title '(a) phi = 0.465, k = 3'
+set logscale xy
+set format x '10^{%T}'
+set format y '10^{%T}'
+set xlabel 't'
+set ylabel 'd_{rms}  (R_1)'
+set key bottom right font ',10'
+plot 'fig5_phi0.465_k3.dat' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 1 (trapped)', \
+     'fig5_phi0.465_k3.dat' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 3 (trapped)', \
+     'fig5_phi0.465_k3.dat' index 2 u 1:2 w l lw 1.5 lc rgb '#2ca02c' t 'F = 10 (subdiffusive)', \
+     'fig5_phi0.465_k3.dat' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 30 (diffusive)', \
+     0.0158466823*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'
+set title '(b) local exponent'
+unset logscale
+set logscale x
+set format y '%g'
+set ylabel 'd ln d_{rms} / d ln t'
+set yrange [-0.2:1.6]
+set key top right font ',9'
+plot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive 1/2', 0.15 w l dt 3 lc rgb '#7f7f7f' t 'trapped < 0.15', 0.35 w l dt 2 lc rgb '#7f7f7f' t 'subdiffusive < 0.35', \
+     'fig5_phi0.465_k3_exponent.dat' index 0 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#1f77b4' t 'F = 1', \
+     'fig5_phi0.465_k3_exponent.dat' index 1 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#d62728' t 'F = 3', \
+     'fig5_phi0.465_k3_exponent.dat' index 2 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#2ca02c' t 'F = 10', \
+     'fig5_phi0.465_k3_exponent.dat' index 3 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#9467bd' t 'F = 30'
+unset multiplot
