@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -65,6 +66,17 @@ inline std::filesystem::path scratch_dir(const std::string& tag) {
   const auto d = std::filesystem::temp_directory_path() / ("imd_" + tag + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(d);
   return d;
+}
+
+// The tiny scene the sweep, task and figure tests run: seconds per sweep, several series rows.
+// `extra` is appended as more TOML (e.g. a [drive] table).
+inline std::string tiny_scene_toml(double run_duration, double steady_start, const std::string& extra = "") {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(4);  // TOML floats need their decimal point
+  o << "[box]\nlengths = [12.0, 8.0, 8.0]\n[grains]\nphi = 0.2\n[intruder]\nk = 3.0\n"
+    << "[preparation]\nduration = 0.3\n[run]\nduration = " << run_duration << "\nsteady_start = " << steady_start
+    << "\n[output]\nseries_interval = 0.05\n[seeds]\ncount = 2\n" << extra;
+  return o.str();
 }
 
 inline std::string slurp(const std::filesystem::path& p) {

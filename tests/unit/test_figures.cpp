@@ -306,23 +306,7 @@ TEST(Figures, TinySweepEndToEnd) {
   const fs::path d = test::scratch_dir("figures_sweep");
   fs::remove_all(d);
   fs::create_directories(d);
-  std::ofstream(d / "tiny.toml") << R"(
-[box]
-lengths = [12.0, 8.0, 8.0]
-[grains]
-phi = 0.2
-[intruder]
-k = 3.0
-[preparation]
-duration = 0.3
-[run]
-duration = 2.0
-steady_start = 1.0
-[output]
-series_interval = 0.05
-[seeds]
-count = 2
-)";
+  std::ofstream(d / "tiny.toml") << test::tiny_scene_toml(2.0, 1.0);
   std::ofstream(d / "sweep.toml") << "name = \"tiny\"\nscene = \"tiny.toml\"\n[set]\n\"drive.n_kick\" = 50\n[vary]\n"
                                   << "\"drive.force\" = [2.0, 20.0, 200.0]\n";
   SweepOptions so;

@@ -22,23 +22,7 @@ fs::path scratch() { return test::scratch_dir("sweep"); }
 using test::slurp;
 
 fs::path write_files(const fs::path& d, const std::string& vary) {
-  std::ofstream(d / "tiny.toml") << R"(
-[box]
-lengths = [12.0, 8.0, 8.0]
-[grains]
-phi = 0.2
-[intruder]
-k = 3.0
-[preparation]
-duration = 0.3
-[run]
-duration = 0.3
-steady_start = 0.1
-[output]
-series_interval = 0.05
-[seeds]
-count = 2
-)";
+  std::ofstream(d / "tiny.toml") << test::tiny_scene_toml(0.3, 0.1);
   std::ofstream(d / "sweep.toml") << "name = \"tiny\"\nscene = \"tiny.toml\"\n[set]\n\"drive.n_kick\" = 50\n[vary]\n" << vary;
   return d / "sweep.toml";
 }
