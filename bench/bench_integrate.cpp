@@ -1,4 +1,5 @@
-// The streaming kernels of the time step: imd::half_kick (with and without rotation),
+// The streaming kernels of the time step: imd::half_kick_booked and imd::half_kick (with and
+// without friction),
 // imd::drift (alone, with the rebuild check fused in as the time loop runs it, and followed by
 // the separate check NeighbourList::needs_rebuild for comparison) and the noise kick
 // imd::apply_kick. Memory-bound loops over the grain arrays; their
@@ -21,12 +22,18 @@ System streaming_system(std::size_t n) {
   return sys;
 }
 
-template <bool Rotation>
+// The frictional kick (spins, and friction's work booked) or the frictionless one.
+template <bool Friction>
 void half_kick_case(benchmark::State& state, std::size_t n, int threads) {
   System sys = streaming_system(n);
+  ForceBuffers buf;
+  buf.resize(threads, n);
   const LoopClock clock;
   for (auto _ : state) {
-    half_kick<Rotation>(sys, 0.0005, threads);
+    if constexpr (Friction)
+      benchmark::DoNotOptimize(half_kick_booked(sys, buf, 0.0005, threads));
+    else
+      benchmark::DoNotOptimize(half_kick(sys, 0.0005, threads));
     benchmark::ClobberMemory();
   }
   clock.report(state, "particle", static_cast<double>(n), threads);
@@ -98,7 +105,7 @@ void add(const std::string& name, void (*fn)(benchmark::State&, std::size_t, int
 void register_integrate_benchmarks() {
   for (const std::size_t n : kGrainCounts)
     for (const int t : kThreadCounts) {
-      add("half_kick/rotation", half_kick_case<true>, n, t);
+      add("half_kick/friction", half_kick_case<true>, n, t);
       add("half_kick/translation", half_kick_case<false>, n, t);
       add("drift", drift_case, n, t);
       add("drift_measured", drift_measured_case, n, t);

@@ -8,9 +8,8 @@
 
 namespace imd {
 
-// v += f dt/2m (and w += tau dt/2I when Rotation) for grains and intruder. Returns the largest
-// grain speed squared after the kick (the step guard bounds closing speeds with it).
-template <bool Rotation>
+// v += f dt/2m for grains and intruder, the kick of a frictionless step (no torques). Returns
+// the largest grain speed squared after the kick (the step guard bounds closing speeds with it).
 double half_kick(System& sys, double dt, int threads);
 
 // The half kick of a frictional step, booking on the way friction's exact share of the kinetic

@@ -118,7 +118,7 @@ void Simulation::substep(double h) {
   {
     ScopedPhase timer(timers_, Phase::Integrate);
     if constexpr (Friction) books_.dissipated -= half_kick_booked(sys_, buf_, h, threads_).friction_work;
-    else half_kick<false>(sys_, h, threads_);
+    else half_kick(sys_, h, threads_);
     dx_intruder = drift(sys_, h, threads_, nl_, moved);  // measures the rebuild criterion too
   }
   if constexpr (HasIntruder) books_.external_work += sys_.external_force * dx_intruder;
@@ -135,7 +135,7 @@ void Simulation::substep(double h) {
       books_.dissipated -= k.friction_work;
       vmax2_ = k.vmax2;
     } else {
-      vmax2_ = half_kick<false>(sys_, h, threads_);
+      vmax2_ = half_kick(sys_, h, threads_);
     }
   }
 }

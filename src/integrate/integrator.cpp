@@ -8,24 +8,18 @@
 
 namespace imd {
 
-template <bool Rotation>
+// The frictionless kick: no torques, so the spins are left alone (the frictional kick, with
+// spins and books, is half_kick_booked in booked_kick.cpp).
 double half_kick(System& sys, double dt, int threads) {
   Grains& g = sys.grains;
   const std::size_t n = g.size();
   const double a = 0.5 * dt / g.mass;
-  const double b = 0.5 * dt / g.inertia;
   double* __restrict vx = g.vx.data();
   double* __restrict vy = g.vy.data();
   double* __restrict vz = g.vz.data();
-  double* __restrict wx = g.wx.data();
-  double* __restrict wy = g.wy.data();
-  double* __restrict wz = g.wz.data();
   const double* __restrict fx = g.fx.data();
   const double* __restrict fy = g.fy.data();
   const double* __restrict fz = g.fz.data();
-  const double* __restrict tx = g.tx.data();
-  const double* __restrict ty = g.ty.data();
-  const double* __restrict tz = g.tz.data();
   double vmax2 = 0.0;
 #pragma omp parallel for simd num_threads(threads) schedule(static) reduction(max : vmax2)
   for (std::size_t i = 0; i < n; ++i) {
@@ -34,24 +28,12 @@ double half_kick(System& sys, double dt, int threads) {
     vz[i] += a * fz[i];
     const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
     vmax2 = v2 > vmax2 ? v2 : vmax2;
-    if constexpr (Rotation) {
-      wx[i] += b * tx[i];
-      wy[i] += b * ty[i];
-      wz[i] += b * tz[i];
-    }
   }
   Intruder& in = sys.intruder;
-  if (in.present) {
-    for (int c = 0; c < 3; ++c) {
-      in.v[c] += 0.5 * dt / in.mass * in.f[c];
-      if constexpr (Rotation) in.w[c] += 0.5 * dt / in.inertia * in.t[c];
-    }
-  }
+  if (in.present)
+    for (int c = 0; c < 3; ++c) in.v[c] += 0.5 * dt / in.mass * in.f[c];
   return vmax2;
 }
-
-template double half_kick<true>(System&, double, int);
-template double half_kick<false>(System&, double, int);
 
 namespace {
 

@@ -144,7 +144,8 @@ int analyze_command(const std::vector<std::string>& v) {
       return v[++i];
     };
     if (f == "--out") o.out = value();
-    else if (f == "--phi-j") o.phi_J = phi_j(value()); else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
+    else if (f == "--phi-j") o.phi_J = phi_j(value());
+    else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
     else dirs.push_back(f);
   }
   if (dirs.empty()) throw InputError(std::string("analyze: no run directories given\n") + kUsage);
@@ -165,7 +166,8 @@ int figures_command(const std::vector<std::string>& v) {
     };
     if (f == "--out") o.out = value();
     else if (f == "--no-render") o.render = false;
-    else if (f == "--phi-j") o.phi_J = phi_j(value()); else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
+    else if (f == "--phi-j") o.phi_J = phi_j(value());
+    else if (!f.empty() && f[0] == '-') throw InputError("unknown option " + f + "\n" + kUsage);
     else dirs.push_back(f);
   }
   if (dirs.empty()) throw InputError(std::string("figures: no run directories given\n") + kUsage);
