@@ -50,44 +50,35 @@ struct ContactLaw {
   }
 };
 
-// What the step guard needs from one contact: how fast the pair closes its gap to the core, and
-// how stiff the contact is.
-struct ContactRates {
-  double closing = 0.0;    // closing speed / (r - R1), 1/time (0 when separating)
-  double stiffness = 0.0;  // -d|F_n|/dr
-};
-
-// d = r_i - r_j, r = |d|, dv = v_i - v_j; core < r < shell.
-inline ContactRates contact_rates(const ContactLaw& c, double dx, double dy, double dz, double r,
-                                  double dvx, double dvy, double dvz) {
-  const double gap = r - c.core;
-  const double closing = -(dvx * dx + dvy * dy + dvz * dz) / (r * gap);
-  const double inv_gap2 = 1.0 / (gap * gap);
-  const double k = 2.0 * c.v0 * (c.shell - c.core) * (gap + 3.0 * (c.shell - r)) * inv_gap2 * inv_gap2;
-  return {closing > 0.0 ? closing : 0.0, k};
-}
-
 // What one pair contributes: the force on i (minus it on j), its frictional part, the torque on
-// each of i and j (the same vector) and the frictional power F_f . v_ij (<= 0).
+// each of i and j (the same vector) and the frictional power F_f . v_ij (<= 0); with Rates, also
+// what the step guard needs: how fast the pair closes its gap to the core, and how stiff the
+// contact is, from the same reciprocals.
 struct PairContribution {
   double fx, fy, fz;
   double ffx, ffy, ffz;
   double tx, ty, tz;
   double power;
+  double closing;    // with Rates: closing speed / (r - R1), 1/time (0 when separating)
+  double stiffness;  // with Rates: -d|F_n|/dr
 };
 
 // d = r_i - r_j (minimum image) with core2 < r2 < shell2; dv = v_i - v_j; W = w_i + w_j.
-template <bool Friction>
+// (One division for the three reciprocals, 1/(r g |v_ij|) then products, was measured no faster,
+// 0.94-1.07x of this form in the forces benchmark: the loop waits on its gathers, not on the
+// divider.)
+template <bool Friction, bool Rates = false>
 inline PairContribution pair_contribution(const ContactLaw& c, double dx, double dy, double dz,
                                           double r2, double dvx, double dvy, double dvz,
                                           double Wx, double Wy, double Wz) {
   PairContribution p{};
   const double r = std::sqrt(r2);
-  const double inv_r = 1.0 / r;
   const double gap = r - c.core;
-  const double inv_gap = 1.0 / gap;
   const double s = c.shell - r;
-  const double fmag = 2.0 * c.v0 * (c.shell - c.core) * s * inv_gap * inv_gap * inv_gap;
+  const double inv_r = 1.0 / r;
+  const double inv_gap = 1.0 / gap;
+  const double a = 2.0 * c.v0 * (c.shell - c.core);
+  const double fmag = a * s * inv_gap * inv_gap * inv_gap;
   const double fn = fmag * inv_r;
   p.fx = fn * dx;
   p.fy = fn * dy;
@@ -109,6 +100,13 @@ inline PairContribution pair_contribution(const ContactLaw& c, double dx, double
     p.ty = -0.5 * (dz * ffx - dx * ffz);
     p.tz = -0.5 * (dx * ffy - dy * ffx);
     p.power = scale * u2;  // F_f . v_ij = -mu |F_n| |v_ij|
+  }
+  if constexpr (Rates) {
+    // -d|F_n|/dr = a (g + 3 s) / g^4 (ContactLaw::stiffness).
+    const double closing = -(dvx * dx + dvy * dy + dvz * dz) * inv_r * inv_gap;
+    p.closing = closing > 0.0 ? closing : 0.0;
+    const double inv_gap2 = inv_gap * inv_gap;
+    p.stiffness = a * (gap + 3.0 * s) * inv_gap2 * inv_gap2;
   }
   return p;
 }

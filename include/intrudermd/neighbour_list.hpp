@@ -12,6 +12,7 @@
 #include "intrudermd/aligned.hpp"
 #include "intrudermd/checkpoint.hpp"
 #include "intrudermd/cell_grid.hpp"
+#include "intrudermd/parallel.hpp"
 #include "intrudermd/system.hpp"
 
 namespace imd {
@@ -22,6 +23,8 @@ struct NeighbourList {
 
   std::vector<std::uint32_t> offset;      // neighbours of i: list[offset[i] .. offset[i+1])
   std::vector<std::uint32_t> list;
+  std::vector<std::uint32_t> owner;       // the row of each entry (i of pair k): lets the force
+                                          // loop run over pairs flat, without a loop per row
   std::vector<std::uint32_t> intruder;    // grains within the intruder's range + skin
   // For the static chunk t of reach.size() threads: one past the highest j its rows list (every
   // j > i, so a thread's pairs touch only [chunk begin, reach[t])). The force loop clears and
@@ -62,6 +65,9 @@ struct NeighbourList {
   void load(ByteReader& in);
 
   std::vector<std::vector<std::uint32_t>> scratch;  // per-thread rows during a build
+
+  // Sets owner for the given rows from offset (after a build's join, and after a load).
+  void fill_owner(Range rows);
 
  private:
   // Largest squared grain displacement the last rebuild check saw (< 0: none since the build);

@@ -30,12 +30,132 @@ inline void note_overlap(Overlap& o, std::uint32_t i, std::uint32_t j, double r2
   if (!o.found || r < o.r) o = Overlap{true, i, j, r, core};
 }
 
-// Pairs of one thread's rows of the half list, written into that thread's arrays.
+// The grain-grain loop runs over a thread's listed pairs flat (NeighbourList::owner gives each
+// pair's row), in blocks, in three passes, because only a fraction of the listed pairs are in
+// contact (4% / 10% / 32% at phi = 0.10 / 0.30 / 0.465 with skin 0.3), and rows are short (1-6
+// pairs): a loop per row mispredicts its exit about once a row, and a contact test inside the
+// force arithmetic is a branch the predictor cannot learn, which also keeps the arithmetic scalar.
+//   1. separations: the block's listed pairs, then the contacts picked without a branch;
+//   2. contact arithmetic: one loop over the picked contacts, no data-dependent branch, vectorised
+//      (gathers for both grains' velocities and spins);
+//   3. accumulate: +F on i, -F on j, contact by contact in list order.
+// The additions happen in list order whatever the block size, so results depend on the thread
+// count (each thread sums into its own slice) but not on anything else.
+struct ContactBlock {
+  static constexpr std::size_t capacity = 512;  // listed pairs per block: ~60 kB, L1/L2-resident
+  alignas(64) double dx[capacity], dy[capacity], dz[capacity], r2[capacity];
+  alignas(64) std::uint32_t pick[capacity];  // block positions of the contacts, in list order
+  alignas(64) double out[ForceBuffers::components][capacity];  // per contact: F, tau, F_f on i
+};
+
+struct Sinks {
+  double* __restrict fx;
+  double* __restrict fy;
+  double* __restrict fz;
+  double* __restrict tx;
+  double* __restrict ty;
+  double* __restrict tz;
+  double* __restrict ffx;
+  double* __restrict ffy;
+  double* __restrict ffz;
+};
+
+// Pass 2: the contact law over the picked contacts. The reductions are in an order of the
+// compiler's (vector lanes): the dissipation is a diagnostic (the energy books use the
+// per-particle frictional forces), and max is exact in any order.
 template <bool Friction, bool Guard>
-void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* __restrict fx,
-                double* __restrict fy, double* __restrict fz, double* __restrict tx,
-                double* __restrict ty, double* __restrict tz, double* __restrict ffx,
-                double* __restrict ffy, double* __restrict ffz, ForceTally& tally) {
+std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBlock& b,
+                               const std::uint32_t* __restrict owner,
+                               const std::uint32_t* __restrict list, std::size_t n,
+                               double& dissipation, double& closing, double& stiffness) {
+  const double* __restrict vx = g.vx.data();
+  const double* __restrict vy = g.vy.data();
+  const double* __restrict vz = g.vz.data();
+  const double* __restrict wx = g.wx.data();
+  const double* __restrict wy = g.wy.data();
+  const double* __restrict wz = g.wz.data();
+  const std::uint32_t* __restrict pick = b.pick;
+  const double* __restrict dxs = b.dx;
+  const double* __restrict dys = b.dy;
+  const double* __restrict dzs = b.dz;
+  const double* __restrict r2s = b.r2;
+  double* __restrict o0 = b.out[0];
+  double* __restrict o1 = b.out[1];
+  double* __restrict o2 = b.out[2];
+  double* __restrict o3 = b.out[3];
+  double* __restrict o4 = b.out[4];
+  double* __restrict o5 = b.out[5];
+  double* __restrict o6 = b.out[6];
+  double* __restrict o7 = b.out[7];
+  double* __restrict o8 = b.out[8];
+  double lost = 0.0, cl = closing, st = stiffness;
+#pragma omp simd reduction(+ : lost) reduction(max : cl, st)
+  for (std::size_t c = 0; c < n; ++c) {
+    const std::uint32_t q = pick[c];
+    const std::uint32_t i = owner[q], j = list[q];
+    const double dx = dxs[q], dy = dys[q], dz = dzs[q];
+    double dvx = 0, dvy = 0, dvz = 0, Wx = 0, Wy = 0, Wz = 0;
+    if constexpr (Friction || Guard) dvx = vx[i] - vx[j], dvy = vy[i] - vy[j], dvz = vz[i] - vz[j];
+    if constexpr (Friction) Wx = wx[i] + wx[j], Wy = wy[i] + wy[j], Wz = wz[i] + wz[j];
+    const PairContribution p =
+        pair_contribution<Friction, Guard>(law, dx, dy, dz, r2s[q], dvx, dvy, dvz, Wx, Wy, Wz);
+    o0[c] = p.fx;
+    o1[c] = p.fy;
+    o2[c] = p.fz;
+    if constexpr (Friction) {
+      o3[c] = p.tx;
+      o4[c] = p.ty;
+      o5[c] = p.tz;
+      o6[c] = p.ffx;
+      o7[c] = p.ffy;
+      o8[c] = p.ffz;
+      lost -= p.power;
+    }
+    if constexpr (Guard) {
+      cl = p.closing > cl ? p.closing : cl;
+      st = p.stiffness > st ? p.stiffness : st;
+    }
+  }
+  dissipation += lost;
+  closing = cl;
+  stiffness = st;
+  return n;
+}
+
+// Pass 3: +F (and tau, F_f) on i, -F (and +tau, -F_f) on j, in list order.
+template <bool Friction>
+void accumulate(const ContactBlock& b, const std::uint32_t* owner, const std::uint32_t* list,
+                std::size_t n, const Sinks& s) {
+  for (std::size_t c = 0; c < n; ++c) {
+    const std::uint32_t q = b.pick[c];
+    const std::uint32_t i = owner[q], j = list[q];
+    s.fx[i] += b.out[0][c];
+    s.fy[i] += b.out[1][c];
+    s.fz[i] += b.out[2][c];
+    s.fx[j] -= b.out[0][c];
+    s.fy[j] -= b.out[1][c];
+    s.fz[j] -= b.out[2][c];
+    if constexpr (Friction) {
+      s.tx[i] += b.out[3][c];
+      s.ty[i] += b.out[4][c];
+      s.tz[i] += b.out[5][c];
+      s.tx[j] += b.out[3][c];
+      s.ty[j] += b.out[4][c];
+      s.tz[j] += b.out[5][c];
+      s.ffx[i] += b.out[6][c];
+      s.ffy[i] += b.out[7][c];
+      s.ffz[i] += b.out[8][c];
+      s.ffx[j] -= b.out[6][c];
+      s.ffy[j] -= b.out[7][c];
+      s.ffz[j] -= b.out[8][c];
+    }
+  }
+}
+
+// One thread's rows of the half list, written into that thread's arrays.
+template <bool Friction, bool Guard>
+void grain_rows(const System& sys, const NeighbourList& nl, Range rows, const Sinks& sinks,
+                ForceTally& tally) {
   const Grains& g = sys.grains;
   const Box::Image box = sys.box.image();
   const ContactLaw law = sys.grain_law;
@@ -43,79 +163,45 @@ void grain_rows(const System& sys, const NeighbourList& nl, Range rows, double* 
   const double* __restrict x = g.x.data();
   const double* __restrict y = g.y.data();
   const double* __restrict z = g.z.data();
-  const double* __restrict vx = g.vx.data();
-  const double* __restrict vy = g.vy.data();
-  const double* __restrict vz = g.vz.data();
-  const double* __restrict wx = g.wx.data();
-  const double* __restrict wy = g.wy.data();
-  const double* __restrict wz = g.wz.data();
-  const std::uint32_t* __restrict list = nl.list.data();
-  double dissipation = 0.0;
-  double closing = 0.0, stiffness = 0.0;
+  double dissipation = 0.0, closing = 0.0, stiffness = 0.0;
   std::uint64_t contacts = 0;
-  for (std::size_t i = rows.begin; i < rows.end; ++i) {
-    const double xi = x[i], yi = y[i], zi = z[i];
-    double vxi = 0, vyi = 0, vzi = 0, wxi = 0, wyi = 0, wzi = 0;
-    if constexpr (Friction || Guard) vxi = vx[i], vyi = vy[i], vzi = vz[i];
-    if constexpr (Friction) wxi = wx[i], wyi = wy[i], wzi = wz[i];
-    double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0, ffxi = 0, ffyi = 0, ffzi = 0;
-    for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
-      const std::uint32_t j = list[k];
-      const double dx = box(xi - x[j], 0);
-      const double dy = box(yi - y[j], 1);
-      const double dz = box(zi - z[j], 2);
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      if (r2 >= shell2) continue;
-      if (r2 <= core2) [[unlikely]] {
-        note_overlap(tally.overlap, static_cast<std::uint32_t>(i), j, r2, law.core);
-        continue;
-      }
-      ++contacts;
-      if constexpr (Guard) {
-        const ContactRates q = contact_rates(law, dx, dy, dz, std::sqrt(r2), vxi - vx[j],
-                                             vyi - vy[j], vzi - vz[j]);
-        closing = q.closing > closing ? q.closing : closing;
-        stiffness = q.stiffness > stiffness ? q.stiffness : stiffness;
-      }
-      PairContribution p;
-      if constexpr (Friction)
-        p = pair_contribution<true>(law, dx, dy, dz, r2, vxi - vx[j], vyi - vy[j], vzi - vz[j],
-                                    wxi + wx[j], wyi + wy[j], wzi + wz[j]);
-      else
-        p = pair_contribution<false>(law, dx, dy, dz, r2, 0, 0, 0, 0, 0, 0);
-      fxi += p.fx;
-      fyi += p.fy;
-      fzi += p.fz;
-      fx[j] -= p.fx;
-      fy[j] -= p.fy;
-      fz[j] -= p.fz;
-      if constexpr (Friction) {
-        txi += p.tx;
-        tyi += p.ty;
-        tzi += p.tz;
-        tx[j] += p.tx;
-        ty[j] += p.ty;
-        tz[j] += p.tz;
-        ffxi += p.ffx;
-        ffyi += p.ffy;
-        ffzi += p.ffz;
-        ffx[j] -= p.ffx;
-        ffy[j] -= p.ffy;
-        ffz[j] -= p.ffz;
-        dissipation -= p.power;
-      }
+  ContactBlock b;  // on the thread's stack, reused block after block
+  const std::size_t k_end = nl.offset[rows.end];
+  for (std::size_t k0 = nl.offset[rows.begin]; k0 < k_end; k0 += ContactBlock::capacity) {
+    const std::size_t m = std::min(ContactBlock::capacity, k_end - k0);
+    const std::uint32_t* __restrict owner = nl.owner.data() + k0;
+    const std::uint32_t* __restrict list = nl.list.data() + k0;
+    double* __restrict bdx = b.dx;
+    double* __restrict bdy = b.dy;
+    double* __restrict bdz = b.dz;
+    double* __restrict br2 = b.r2;
+    // Scalar on purpose: `omp simd` here (gathers of x, y, z) measured 0.95-1.0x this loop.
+    for (std::size_t c = 0; c < m; ++c) {
+      const std::uint32_t i = owner[c], j = list[c];
+      const double dx = box(x[i] - x[j], 0);
+      const double dy = box(y[i] - y[j], 1);
+      const double dz = box(z[i] - z[j], 2);
+      bdx[c] = dx;
+      bdy[c] = dy;
+      bdz[c] = dz;
+      br2[c] = dx * dx + dy * dy + dz * dz;
     }
-    fx[i] += fxi;
-    fy[i] += fyi;
-    fz[i] += fzi;
-    if constexpr (Friction) {
-      tx[i] += txi;
-      ty[i] += tyi;
-      tz[i] += tzi;
-      ffx[i] += ffxi;
-      ffy[i] += ffyi;
-      ffz[i] += ffzi;
+    // Every position is written, only a contact advances n: no branch on r2.
+    std::size_t n = 0;
+    bool overlap = false;
+    for (std::size_t c = 0; c < m; ++c) {
+      const double r2 = br2[c];
+      b.pick[n] = static_cast<std::uint32_t>(c);
+      n += static_cast<std::size_t>((r2 < shell2) & (r2 > core2));
+      overlap |= r2 <= core2;
     }
+    if (overlap) [[unlikely]] {
+      for (std::size_t c = 0; c < m; ++c)
+        if (br2[c] <= core2) note_overlap(tally.overlap, owner[c], list[c], br2[c], law.core);
+    }
+    contacts += contact_arithmetic<Friction, Guard>(g, law, b, owner, list, n, dissipation,
+                                                    closing, stiffness);
+    accumulate<Friction>(b, owner, list, n, sinks);
   }
   tally.dissipation += dissipation;
   tally.contacts += contacts;
@@ -146,16 +232,14 @@ void intruder_pairs(System& sys, const NeighbourList& nl, ForceBuffers& buf, For
       continue;
     }
     ++tally.contacts;
-    if constexpr (Guard) {
-      const ContactRates q = contact_rates(law, dx, dy, dz, std::sqrt(r2), in.v[0] - g.vx[j],
-                                           in.v[1] - g.vy[j], in.v[2] - g.vz[j]);
-      const double m_red = in.mass * g.mass / (in.mass + g.mass);
-      tally.closing = std::max(tally.closing, q.closing);
-      tally.omega2 = std::max(tally.omega2, q.stiffness / m_red);
-    }
-    const PairContribution p = pair_contribution<Friction>(
+    const PairContribution p = pair_contribution<Friction, Guard>(
         law, dx, dy, dz, r2, in.v[0] - g.vx[j], in.v[1] - g.vy[j], in.v[2] - g.vz[j],
         in.w[0] + g.wx[j], in.w[1] + g.wy[j], in.w[2] + g.wz[j]);
+    if constexpr (Guard) {
+      const double m_red = in.mass * g.mass / (in.mass + g.mass);
+      tally.closing = std::max(tally.closing, p.closing);
+      tally.omega2 = std::max(tally.omega2, p.stiffness / m_red);
+    }
     f[0] += p.fx;
     f[1] += p.fy;
     f[2] += p.fz;
@@ -219,7 +303,7 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
       std::memset(a[c] + clear_from, 0, (own_range.end - clear_from) * sizeof(double));
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
-    grain_rows<Friction, Guard>(sys, nl, mine, a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], tally);
+    grain_rows<Friction, Guard>(sys, nl, mine, Sinks{a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8]}, tally);
 #pragma omp barrier
     // Parallel reduction: each thread sums its own chunk of particles across the slices that
     // reach into it, always in thread order. Equal to summing whole cleared slices: the skipped

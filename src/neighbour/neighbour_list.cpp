@@ -27,12 +27,14 @@ void join_rows(NeighbourList& nl, const std::vector<std::uint32_t>& out, std::ve
   {
     for (int u = 0; u < nt; ++u) base[u + 1] += base[u];
     nl.list.resize(base[nt]);
+    nl.owner.resize(base[nt]);
     nl.reach.assign(nt, 0);
   }
   nl.reach[t] = reach;
   for (std::size_t i = r.begin; i < r.end; ++i) nl.offset[i + 1] += static_cast<std::uint32_t>(base[t]);
   std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(count),
             nl.list.begin() + static_cast<std::ptrdiff_t>(base[t]));
+  nl.fill_owner(r);
 }
 
 // Grain-grain half list on storage sorted by cell: for each i, its own cell after i and the
@@ -157,6 +159,11 @@ void build_intruder_list(const System& sys, NeighbourList& nl, double range) {
 }
 
 }  // namespace
+
+void NeighbourList::fill_owner(Range rows) {
+  for (std::size_t i = rows.begin; i < rows.end; ++i)
+    std::fill(owner.begin() + offset[i], owner.begin() + offset[i + 1], static_cast<std::uint32_t>(i));
+}
 
 void NeighbourList::build(System& sys, int threads) {
   Grains& g = sys.grains;

@@ -277,6 +277,47 @@ TEST(PairContribution, ZeroRelativeVelocityGivesNoFriction) {
   EXPECT_LT(tiny.fy, 0.0);
 }
 
+// The step guard's rates from pair_contribution<., true>: the stiffness is -d|F_n|/dr (central
+// differences of ContactLaw::normal_force, which the test above ties to the potential), the
+// closing rate is the closing speed over the gap to the core, zero when the pair separates; and
+// asking for the rates changes nothing else.
+TEST(PairContribution, RatesAreTheStiffnessAndTheClosingRate) {
+  for (double k : {0.0, 3.0}) {
+    const ContactLaw c = k > 0.0 ? paper_law().scaled(k) : paper_law();
+    const double width = c.shell - c.core;
+    for (double frac : {0.03, 0.2, 0.5, 0.8, 0.97}) {
+      const double r = c.core + frac * width;
+      const V n = scale(1.0 / norm({0.3, -0.5, 0.8}), {0.3, -0.5, 0.8});
+      const V d = scale(r, n);
+      for (double approach : {-2.0, 0.7}) {  // dv . n < 0: closing
+        const V dv = add(scale(approach, n), {0.4, 0.1, -0.2});
+        const V W{0.3, -1.2, 0.5};
+        const auto p = imd::pair_contribution<true, true>(c, d[0], d[1], d[2], dot(d, d), dv[0],
+                                                          dv[1], dv[2], W[0], W[1], W[2]);
+        const double h = 1e-5 * (r - c.core);
+        const double numeric = -(c.normal_force(r + h) - c.normal_force(r - h)) / (2.0 * h);
+        // Truncation ~ (h/g)^2 times the stiffness, with factors from the 1/g^4 (20 h^2/g^2 is
+        // generous); round-off eps |F_n| / h.
+        const double g = r - c.core;
+        const double tol = 20.0 * (h / g) * (h / g) * numeric + 4.0 * kEps * c.normal_force(r) / h;
+        EXPECT_NEAR(p.stiffness, numeric, tol) << "k=" << k << " r=" << r;
+        // The kernel takes r from sqrt(|d|^2), off by ~2 eps r, and the gap g = r - R1 then by
+        // 2 eps r / g relatively: 1/g^4 makes that 8 eps r / g; 32 eps for the operations.
+        const double rel = (8.0 * r / g + 32.0) * kEps;
+        EXPECT_NEAR(p.stiffness, c.stiffness(r), rel * c.stiffness(r));
+        const double closing_speed = -dot(dv, n);
+        const double want = closing_speed > 0.0 ? closing_speed / g : 0.0;
+        EXPECT_NEAR(p.closing, want, rel * (std::fabs(want) + norm(dv) / g)) << approach;
+        if (closing_speed <= 0.0) EXPECT_EQ(p.closing, 0.0);
+        const PairContribution q = contribution(c, d, dv, W);
+        EXPECT_EQ(p.fx, q.fx);
+        EXPECT_EQ(p.ty, q.ty);
+        EXPECT_EQ(p.power, q.power);
+      }
+    }
+  }
+}
+
 // ---------------------------------------------------------------- the pair loop applies it
 
 // compute_forces must put +F on i, -F on j and the same torque on both (grain pair and intruder

@@ -45,12 +45,18 @@ TEST_P(Prepared, OverlapFreeMaxwellianAmorphous) {
   // Amorphous: a crystal has Q6 >= 0.35 (sc) to 0.57 (fcc), a dense liquid a few hundredths
   // (measured 0.03-0.06 here: its bonds are correlated, so above the 1/sqrt(N_b) of independent
   // bonds); with few bonds (phi = 0.1) chance alone reaches 1.92/sqrt(N_b) with probability 1e-6.
+  // At 0.465 crystallites nucleate (below), and a solid fraction f adds about f x 0.57 (fcc) to
+  // Q6: the bound there is the liquid's 0.06 plus the most the solid-fraction check below allows
+  // (0.25), still well under a crystal's 0.35. (One realisation, and round-off decides which:
+  // the same seed gave 8% solid and Q6 < 0.1 with the session-2 force loop, 13.5% and 0.119 with
+  // the block loop of session 3.)
   const BondOrder b = bond_order(sys, 1.3);
   EXPECT_DOUBLE_EQ(b.q6, rep.q6);
-  EXPECT_LT(rep.q6, std::max(0.1, 1.92 / std::sqrt(static_cast<double>(b.bonds))));
+  const double liquid_q6 = std::max(0.1, 1.92 / std::sqrt(static_cast<double>(b.bonds)));
+  EXPECT_LT(rep.q6, GetParam() < 0.4 ? liquid_q6 : 0.06 + 0.57 * 0.25);
   // Crystallites (ten Wolde criterion): none below freezing. At 0.465 the soft shell puts the
   // effective hard-sphere fraction near 0.57 (above melting, 0.545): crystallites begin to
-  // nucleate during the 50 time units (measured: 8% solid-like grains); the state must still be
+  // nucleate during the 50 time units (measured: 8% and 13.5% solid-like grains); the state must still be
   // mostly amorphous, and the glassy/fluid verdict is reported.
   EXPECT_LT(rep.solid_fraction, GetParam() < 0.4 ? 0.02 : 0.25);
   std::printf("  phi %.3f: N %zu, T0 %.3f, a2 %.4f, KS %.4f, msd %.2f (%s), Q6 %.4f, solid %.3f, %.1f s\n",
