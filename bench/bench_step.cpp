@@ -10,11 +10,13 @@
 //   frac_force / frac_neighbour / frac_integrate / frac_noise (the engine's phase timers, as a
 //   fraction of the loop's wall time; the neighbour phase is needs_rebuild + build),
 //   extra_substeps_per_1000_steps (the step guard's sub-steps beyond one per base step),
-//   t_run (time since t = 0 at the end of the call).
+//   t_run (time since t = 0 at the end of the call), bytes_per_particle (Simulation::heap_bytes / N:
+//   particle arrays, neighbour list and cells, force buffers).
 // "step/..." use the engine's default guard (Guard::Adapt); "step_unguarded" is Guard::None.
 // "step_skin" repeats the full model at one thread for other neighbour skins (default 0.3).
 #include "fixtures.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/memory.hpp"
 #include "intrudermd/timers.hpp"
 
 namespace imd::bench {
@@ -62,6 +64,7 @@ void step_case(benchmark::State& state, std::size_t n, int threads, bool full, d
       static_cast<double>(sim.neighbours().pair_count()) / static_cast<double>(n);
   state.counters["contacts_per_particle"] =
       static_cast<double>(sim.last_tally().contacts) / static_cast<double>(n);
+  state.counters["bytes_per_particle"] = static_cast<double>(sim.heap_bytes()) / static_cast<double>(n);
 }
 
 }  // namespace

@@ -102,6 +102,8 @@ class Simulation {
   int threads() const { return threads_; }
   const ForceTally& last_tally() const { return tally_; }
   const GuardStats& guard_stats() const { return guard_stats_; }
+  // Heap bytes of the particle arrays, the neighbour list and the force buffers (memory.hpp).
+  std::size_t heap_bytes() const;
   // The guard's rate now (1/time): the step it allows is 1/rate.
   double guard_rate() const;
 
