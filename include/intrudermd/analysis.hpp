@@ -105,6 +105,43 @@ struct MobilityFit {
 MobilityFit fit_mobility(const std::vector<double>& F, const std::vector<double>& V,
                          const std::vector<double>& se, const MobilityOptions& o = {});
 
+// --- creep: a critical force in V_s(F) -----------------------------------------------------------
+// Below a critical force F_c the intruder is held (V_s = 0), above it moves. Terms, with z = 2:
+//   stuck:  |V_s| <= z se (consistent with zero at the precision of the data; a creep slower than
+//           z se is not excluded, so "stuck" is a statement about the error bar, not V_s = 0);
+//   moving: V_s > z se.
+// The moving run is the longest set of largest forces that are all moving; F_moving is its
+// smallest force (NaN if the largest force is not moving: F_c lies above the data). F_stuck is
+// the largest stuck force below F_moving. The bracket is F_stuck < F_c <= F_moving. Points below
+// F_moving that are moving, or significantly negative, do not move the bracket; they are counted
+// in `outliers` (with z = 2 one stuck point in 22 is an outlier by chance; more say the curve is
+// noisy or not monotone). A stuck point that noise lifts above z se just below F_c starts the
+// moving run early (F_moving too small by one force): the bracket is as good as the error bars.
+// linear: V = mu F through the origin over every point F <= F_moving, its chi2 p-value. A small
+// p says the jump from the stuck points to F_moving is not a small mobility seen through noise.
+// creep: some force below the moving run is stuck, and either nothing moves or the linear law is
+// rejected (p < alpha). A Stokes curve whose smallest force is lost in the noise is not creep.
+// The fit V = A (F - F_c)^beta (F > F_c) over the moving run, 3 or more points: weighted least
+// squares in (F_c, beta, ln A), F_c unconstrained below min(moving F); Wald intervals (normal
+// quantiles with absolute errors), A's on its logarithm.
+double creep_model(double F, double F_c, double A, double beta);
+struct CriticalOptions : FitOptions {
+  double z = 2.0;
+  double alpha = 0.05;
+};
+struct CriticalForce {
+  bool creep = false;
+  double F_stuck = kNaN, F_moving = kNaN;
+  std::size_t stuck = 0, moving = 0, outliers = 0;  // moving: points in the moving run
+  FitQuality linear;
+  bool fit_ok = false;
+  Estimate F_c, beta, A;
+  bool F_c_in_bracket = false;  // the fitted F_c in [F_stuck, F_moving]
+  FitQuality q;
+};
+CriticalForce fit_critical_force(const std::vector<double>& F, const std::vector<double>& V,
+                                 const std::vector<double>& se, const CriticalOptions& o = {});
+
 // --- divergence 1/mu_m = C (phi_J - phi)^(-gamma) ---------------------------------------------
 // phi_J free (a grid over phi_J > max phi for the start, then nonlinear least squares) or fixed.
 struct DivergenceFit {
@@ -181,6 +218,39 @@ struct Motion {
 std::string classify_exponent(double exponent);
 Motion classify_transverse(const std::vector<double>& t, const std::vector<double>& d,
                            std::optional<double> t_from = {}, double level = 0.95);
+// The start of that default late window, over sorted positive times.
+double late_window_start(const std::vector<double>& t_positive);
+
+// --- the late-time exponent of d_rms with errors from the seeds (bootstrap) ---------------------
+// The regression error of classify_transverse treats the points of one seed-averaged curve as
+// independent, but a random walk's d_rms(t) at t and t + dt share almost all of their past: that
+// error is far too small. Here the seeds, which are independent, are resampled instead.
+// r2[s][i] = dy^2 + dz^2 of seed s at t[i]. Each resample draws as many seeds as there are, with
+// replacement (mt19937_64 seeded with rng_seed, so the output is deterministic), forms
+// d_rms = <r2>^(1/2) over the drawn seeds and fits the log-log slope over one late window (that
+// of classify_transverse, chosen once on the full ensemble; t_from overrides it).
+// percentile: value = median of the resampled exponents, se = their standard deviation, [lo, hi]
+// the (1-level)/2 and (1+level)/2 percentiles. With n seeds it is known to undercover: its width
+// is that of a normal interval on a variance biased low by (n-1)/n (about 89% at 95% for n = 8).
+// expanded: the expanded percentile interval (Hesterberg 2015, "What teachers should know about
+// the bootstrap", sec. 5.2): the tail levels moved to Phi(-sqrt(n/(n-1)) t_{n-1,(1+level)/2}), so
+// that for a mean it matches the Student t interval. It needs enough resamples in the tails
+// (8 seeds at 95%: 0.6% each side, the default 4000 resamples put ~23 there).
+struct BootstrapOptions {
+  std::size_t resamples = 4000;
+  unsigned long long rng_seed = 20261212;
+  double level = 0.95;
+};
+struct BootstrapExponent {
+  bool ok = false;  // 2 or more seeds and 3 or more late points
+  std::size_t seeds = 0, resamples = 0, points = 0;  // points: late times in the fit
+  double t_from = kNaN;
+  double full = kNaN;  // the exponent of the full ensemble's d_rms (= classify_transverse's)
+  Estimate percentile, expanded;
+  std::string label = "undetermined";  // classify_exponent of the median
+};
+BootstrapExponent bootstrap_late_exponent(const std::vector<double>& t, const std::vector<std::vector<double>>& r2,
+                                          std::optional<double> t_from = {}, const BootstrapOptions& o = {});
 
 // --- the grains' velocity distribution ------------------------------------------------------------
 // From states (lab-frame grain velocities, one vector per state): in each state the velocities are
@@ -215,9 +285,12 @@ struct RunData {
   double steady_from = kNaN, steady_to = kNaN;
   std::size_t seeds = 0;
   std::vector<double> t, V, V_se, d, d_se;  // ensemble.csv
+  // dy^2 + dz^2 per seed (seed_NNN.csv, in seed order) at the rows of t; empty without seed files.
+  std::vector<std::vector<double>> seed_r2;
   std::vector<std::string> final_states, fields;  // seed_NNN_final.xyz, seed_NNN_field.csv (sorted)
 };
-// Reads DIR/summary.json and DIR/ensemble.csv; InputError naming the file on anything missing.
+// Reads DIR/summary.json and DIR/ensemble.csv (and the seed_NNN.csv present, whose times must be
+// those of ensemble.csv); InputError naming the file on anything missing or inconsistent.
 RunData read_run(const std::string& dir);
 // Run directories from arguments that are run directories (summary.json) or sweep directories
 // (one run directory per point, taken in name order); InputError when an argument is neither.
@@ -231,6 +304,7 @@ struct ForceGroup {
   std::vector<const RunData*> runs;
   CrossoverFit free, fixed;  // exponents free; fixed at 1 and 1/2
   MobilityFit mobility;
+  CriticalForce critical;  // 2 or more forces
 };
 std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs);
 // T_s(xi) at one (phi, k, F) with 3 or more distinct xi, runs sorted by xi: T_s = A xi^beta with

@@ -36,6 +36,26 @@ std::string md_est(const Estimate& e) {
   return b;
 }
 
+std::string json_bootstrap(const BootstrapExponent& b) {
+  return "{\"ok\": " + std::string(b.ok ? "true" : "false") + ", \"seeds\": " + std::to_string(b.seeds) +
+         ", \"resamples\": " + std::to_string(b.resamples) + ", \"points\": " + std::to_string(b.points) +
+         ", \"t_from\": " + fmt(b.t_from) + ", \"all_seeds\": " + fmt(b.full) + ", \"percentile\": " +
+         json_est(b.percentile) + ", \"half_in_percentile\": " + (b.ok && b.percentile.contains(0.5) ? "true" : "false") +
+         ", \"expanded\": " + json_est(b.expanded) + ", \"half_in_expanded\": " +
+         (b.ok && b.expanded.contains(0.5) ? "true" : "false") + ", \"class\": \"" + b.label + "\"}";
+}
+
+std::string json_critical(const CriticalForce& c) {
+  return "{\"creep\": " + std::string(c.creep ? "true" : "false") + ", \"F_stuck\": " + fmt(c.F_stuck) +
+         ", \"F_moving\": " + fmt(c.F_moving) + ", \"stuck\": " + std::to_string(c.stuck) + ", \"moving\": " +
+         std::to_string(c.moving) + ", \"outliers\": " + std::to_string(c.outliers) + ", \"linear_chi2\": " +
+         fmt(c.linear.chi2) + ", \"linear_dof\": " + std::to_string(c.linear.dof) + ", \"linear_p\": " +
+         fmt(c.linear.p_value) + ", \"fit_ok\": " + (c.fit_ok ? "true" : "false") + ", \"F_c\": " + json_est(c.F_c) +
+         ", \"beta\": " + json_est(c.beta) + ", \"A\": " + json_est(c.A) + ", \"F_c_in_bracket\": " +
+         (c.F_c_in_bracket ? "true" : "false") + ", \"chi2\": " + fmt(c.q.chi2) + ", \"dof\": " +
+         std::to_string(c.q.dof) + "}";
+}
+
 std::string json_string(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
@@ -55,10 +75,20 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
   std::string js = "{\n  \"runs\": [\n";
   std::fprintf(md, "## Runs\n\n| run | phi | k | F | V_s (summary) | t_s (detected) | <V> over [t_s, end] | tau_int | d_rms exponent (late) | transverse |\n|---|---|---|---|---|---|---|---|---|---|\n");
   std::string vmd;  // the velocity-distribution table, printed after the runs
+  std::string bmd;  // the bootstrap d_rms exponents, likewise
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunData& r = runs[i];
     const SteadyState ss = detect_steady_state(r.t, r.V);
     const Motion mo = classify_transverse(r.t, r.d);
+    const BootstrapExponent bx = bootstrap_late_exponent(r.t, r.seed_r2);
+    if (bx.ok) {
+      char b[768];
+      std::snprintf(b, sizeof b, "| %s | %.4g | %.3g | %.6g | %zu | %.3g | %s | %.4g | %.4g [%.4g, %.4g] | %s | [%.4g, %.4g] | %s | %s |\n",
+                    r.dir.c_str(), r.phi, r.k, r.force, bx.seeds, bx.t_from, md_est(mo.exponent).c_str(), bx.full,
+                    bx.percentile.value, bx.percentile.lo, bx.percentile.hi, bx.percentile.contains(0.5) ? "yes" : "no",
+                    bx.expanded.lo, bx.expanded.hi, bx.expanded.contains(0.5) ? "yes" : "no", bx.label.c_str());
+      bmd += b;
+    }
     std::string le = "[";
     for (const auto& e : local_exponents(r.t, r.d))
       le += std::string(le.size() > 1 ? ", " : "") + "[" + fmt(e.t) + ", " + fmt(e.exponent) + ", " + fmt(e.se) + "]";
@@ -82,11 +112,18 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
           ", \"steady_found\": " + (ss.found ? "true" : "false") + ", \"t_steady\": " + fmt(ss.t_start) + ", \"t_mser\": " + fmt(ss.t_mser) +
           ", \"V_time_average\": " + json_est(ss.mean) + ", \"block_size\": " + fmt(double(ss.block.block_size)) +
           ", \"tau_int_samples\": " + fmt(ss.block.tau_int) + ", \"d_rms_exponent\": " + json_est(mo.exponent) +
-          ", \"transverse\": " + json_string(mo.label) +
+          ", \"transverse\": " + json_string(mo.label) + ", \"d_rms_bootstrap\": " + json_bootstrap(bx) +
           ", \"d_rms_local_exponents\": " + le + ", \"velocity\": {\"states\": " + std::to_string(vd.states) +
           ", \"a2_final\": " + json_est(vd.a2) + ", \"a2_steady\": " + fmt(r.a2) + ", \"ks_D\": " + fmt(vd.ks_D) +
           ", \"ks_p\": " + fmt(vd.ks_p) + "}}" + (i + 1 < runs.size() ? "," : "") + "\n";
   }
+  if (!bmd.empty())
+    std::fprintf(md, "\n## Late-time d_rms exponent, bootstrap over seeds (%zu resamples; the regression error along one "
+                     "curve ignores that its points are correlated)\n\n"
+                     "| run | phi | k | F | seeds | from t | regression (naive) | all seeds | bootstrap median [95%% percentile] | "
+                     "1/2 inside | expanded 95%% (small-n corrected) | 1/2 inside | class (median) |\n"
+                     "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n%s",
+                 BootstrapOptions{}.resamples, bmd.c_str());
   if (!vmd.empty())
     std::fprintf(md, "\n## Grain velocity distribution (final states, COM frame; Gaussian: a2 = 0)\n\n"
                      "| run | xi | states | a2 (final states) | a2 (steady window, summary) | KS distance from N(0,1) | KS p |\n"
@@ -101,6 +138,7 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
   std::vector<Cross> crosses;
   bool first_group = true;
   bool header = false;
+  std::string cmd;  // the creep table, printed after the V_s(F) table
   for (const ForceGroup& g : groups) {
     if (g.runs.size() < 2) continue;  // one force: nothing to fit
     const CrossoverFit& free = g.free;
@@ -135,10 +173,27 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
           ",\n     \"crossover_fixed_exponents\": " + jcross(fixed) + ",\n     \"mobility\": {\"found\": " +
           (mob.found ? "true" : "false") + ", \"mu\": " + json_est(mob.mu) + ", \"n_linear\": " +
           std::to_string(mob.n_linear) + ", \"F_max_linear\": " + fmt(mob.F_max_linear) + ", \"slope\": " +
-          json_est(mob.slope) + "}}";
+          json_est(mob.slope) + "},\n     \"critical\": " + json_critical(g.critical) + "}";
     first_group = false;
     if (fixed.ok) crosses.push_back({phi, k, fixed.F_cross, fixed.V_cross});
+    if (g.critical.creep) {
+      const CriticalForce& c = g.critical;
+      char b[1024];
+      std::snprintf(b, sizeof b, "| %.4g | %.3g | %zu | %zu / %zu / %zu | %s | %s | %s/%d, p = %s | %s | %s | %s | %s |\n",
+                    phi, k, g.runs.size(), c.stuck, c.moving, c.outliers, fmt(c.F_stuck, 5).c_str(),
+                    std::isfinite(c.F_moving) ? fmt(c.F_moving, 5).c_str() : "above the data",
+                    fmt(c.linear.chi2, 3).c_str(), c.linear.dof, fmt(c.linear.p_value, 2).c_str(),
+                    c.fit_ok ? md_est(c.F_c).c_str() : (c.moving < 3 ? "needs 3 moving points" : "fit failed"),
+                    c.fit_ok ? md_est(c.beta).c_str() : "-", c.fit_ok ? md_est(c.A).c_str() : "-",
+                    c.fit_ok ? (fmt(c.q.chi2, 3) + "/" + std::to_string(c.q.dof)).c_str() : "-");
+      cmd += b;
+    }
   }
+  if (!cmd.empty())
+    std::fprintf(md, "\n## Creep: critical force (stuck: |V_s| <= 2 se; moving: V_s > 2 se; F_stuck < F_c <= F_moving)\n\n"
+                     "| phi | k | forces | stuck / moving run / outliers | F_stuck | F_moving | V = mu F up to F_moving: chi2/dof | "
+                     "F_c (V = A (F - F_c)^beta) | beta | A | chi2/dof |\n|---|---|---|---|---|---|---|---|---|---|---|\n%s",
+                 cmd.c_str());
   js += "\n  ],\n  \"crossover_vs_phi\": [\n";
 
   // The paper: V_cross independent of phi, F_cross linear in phi (exponents fixed at 1 and 1/2).

@@ -35,7 +35,10 @@ std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs) {
       fx.fix_exponents = true;
       g.fixed = fit_crossover(F, V, S, fx);
     }
-    if (g.runs.size() >= 2) g.mobility = fit_mobility(F, V, S);
+    if (g.runs.size() >= 2) {
+      g.mobility = fit_mobility(F, V, S);
+      g.critical = fit_critical_force(F, V, S);
+    }
     out.push_back(std::move(g));
   }
   return out;

@@ -84,6 +84,52 @@ std::vector<std::string> seed_files(const fs::path& dir, const std::string& suff
   return out;
 }
 
+// Columns of a CSV file with a header line (lines starting with # skipped), as numbers.
+std::vector<std::vector<double>> csv_columns(const fs::path& p, const std::vector<std::string>& names) {
+  std::istringstream in(slurp(p));
+  std::string line;
+  std::vector<std::size_t> at;
+  std::vector<std::vector<double>> out(names.size());
+  std::size_t lineno = 0, ncols = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) f.push_back(c);
+    if (at.empty()) {
+      for (const auto& name : names) {
+        const auto it = std::find(f.begin(), f.end(), name);
+        if (it == f.end()) throw InputError(p.string() + ": no column " + name);
+        at.push_back(static_cast<std::size_t>(it - f.begin()));
+      }
+      ncols = f.size();
+      continue;
+    }
+    if (f.size() != ncols)
+      throw InputError(p.string() + ":" + std::to_string(lineno) + ": " + std::to_string(f.size()) +
+                       " fields, header has " + std::to_string(ncols));
+    for (std::size_t k = 0; k < at.size(); ++k) out[k].push_back(std::strtod(f[at[k]].c_str(), nullptr));
+  }
+  if (at.empty()) throw InputError(p.string() + ": no header");
+  return out;
+}
+
+// seed_NNN.csv (the per-seed series), in seed order.
+std::vector<std::string> seed_series(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n.size() <= 9 || n.rfind("seed_", 0) != 0 || n.compare(n.size() - 4, 4, ".csv") != 0) continue;
+    const std::string mid = n.substr(5, n.size() - 9);
+    if (std::all_of(mid.begin(), mid.end(), [](unsigned char c) { return std::isdigit(c); }))
+      out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace
 
 RunData read_run(const std::string& dir) {
@@ -143,6 +189,21 @@ RunData read_run(const std::string& dir) {
     get("d_rms_se", r.d_se);
   }
   if (cols.empty()) throw InputError(ep.string() + ": no header");
+  // The ensemble keeps the rows every seed has; a seed file must have them, at the same times.
+  for (const auto& sf : seed_series(dir)) {
+    const auto c = csv_columns(sf, {"t", "dy", "dz"});
+    if (c[0].size() < r.t.size())
+      throw InputError(sf + ": " + std::to_string(c[0].size()) + " rows, ensemble.csv has " +
+                       std::to_string(r.t.size()));
+    std::vector<double> r2(r.t.size());
+    for (std::size_t i = 0; i < r.t.size(); ++i) {
+      if (std::fabs(c[0][i] - r.t[i]) > 1e-6 * std::max(1.0, std::fabs(r.t[i])))
+        throw InputError(sf + ": row " + std::to_string(i + 1) + " has t = " + std::to_string(c[0][i]) +
+                         ", ensemble.csv has t = " + std::to_string(r.t[i]));
+      r2[i] = c[1][i] * c[1][i] + c[2][i] * c[2][i];
+    }
+    r.seed_r2.push_back(std::move(r2));
+  }
   r.final_states = seed_files(dir, "_final.xyz");
   r.fields = seed_files(dir, "_field.csv");
   return r;

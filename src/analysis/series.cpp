@@ -6,8 +6,12 @@
 
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/errors.hpp"
+#include "least_squares.hpp"
 
 namespace imd::analysis {
+
+using detail::ols_slope;
+using detail::Slope;
 
 BlockAverage block_average(const std::vector<double>& x) {
   BlockAverage b;
@@ -140,33 +144,6 @@ SteadyState detect_steady_state(const std::vector<double>& t, const std::vector<
   return out;
 }
 
-namespace {
-struct Slope {
-  double b = kNaN, se = kNaN;
-};
-Slope ols_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  const std::size_t n = x.size();
-  Slope s;
-  if (n < 2) return s;
-  double mx = 0, my = 0;
-  for (std::size_t i = 0; i < n; ++i) mx += x[i], my += y[i];
-  mx /= n;
-  my /= n;
-  double sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < n; ++i) sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
-  if (!(sxx > 0)) return s;
-  s.b = sxy / sxx;
-  if (n > 2) {
-    double rss = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double r = y[i] - my - s.b * (x[i] - mx);
-      rss += r * r;
-    }
-    s.se = std::sqrt(rss / (n - 2) / sxx);
-  }
-  return s;
-}
-}  // namespace
 
 std::vector<LocalExponent> local_exponents(const std::vector<double>& t, const std::vector<double>& d,
                                            double windows_per_decade, std::size_t min_points) {
@@ -203,6 +180,12 @@ std::string classify_exponent(double e) {
   return "superdiffusive";
 }
 
+double late_window_start(const std::vector<double>& t_positive) {
+  if (t_positive.empty()) return kNaN;
+  if (t_positive.back() / t_positive.front() >= 10.0) return t_positive.back() / 10.0;
+  return t_positive[t_positive.size() / 2];
+}
+
 Motion classify_transverse(const std::vector<double>& t, const std::vector<double>& d,
                            std::optional<double> t_from, double level) {
   if (t.size() != d.size()) throw InputError("transverse class: t and d differ in length");
@@ -211,10 +194,7 @@ Motion classify_transverse(const std::vector<double>& t, const std::vector<doubl
   for (std::size_t i = 0; i < t.size(); ++i)
     if (t[i] > 0.0 && d[i] > 0.0) pt.push_back(t[i]), pd.push_back(d[i]);
   if (pt.size() < 3) return m;
-  double from = 0.0;
-  if (t_from) from = *t_from;
-  else if (pt.back() / pt.front() >= 10.0) from = pt.back() / 10.0;
-  else from = pt[pt.size() / 2];
+  const double from = t_from ? *t_from : late_window_start(pt);
   std::vector<double> x, y;
   for (std::size_t i = 0; i < pt.size(); ++i)
     if (pt[i] >= from) x.push_back(std::log(pt[i])), y.push_back(std::log(pd[i]));

@@ -174,3 +174,90 @@ TEST(AnalysisCli, OneRunThroughTheCommandLine) {
   EXPECT_THROW(run({"intrudermd", "analyze", d, "--phi-j", "2"}), imd::InputError);
   fs::remove_all(root);
 }
+
+namespace {
+
+// A fake run at phi = 0.465 whose V_s(F) has a threshold at F = 40, with `seeds` per-seed series
+// (seed_NNN.csv: random-walk dy, dz) and the ensemble.csv they give.
+std::string write_creep_run(const fs::path& root, double F, int seeds, std::mt19937_64& rng) {
+  const double Vs = creep_model(F, 40.0, 0.02, 0.6), se = 0.002 + 0.03 * Vs;
+  const fs::path d = root / ("F" + std::to_string(F));
+  fs::create_directories(d);
+  {
+    std::ofstream f(d / "summary.json");
+    char b[512];
+    std::snprintf(b, sizeof b,
+                  "{\n  \"intruder_k\": 3,\n  \"phi\": 0.465,\n  \"force\": %.9g,\n  \"seeds\": %d,\n"
+                  "  \"steady_window\": [50, 100],\n  \"V_s\": %.9g,\n  \"V_s_se\": %.6g\n}\n",
+                  F, seeds, Vs, se);
+    f << b;
+  }
+  std::normal_distribution<double> g(0.0, 1.0);
+  constexpr int rows = 201;
+  std::vector<double> r2sum(rows, 0.0);
+  for (int s = 0; s < seeds; ++s) {
+    char name[32];
+    std::snprintf(name, sizeof name, "seed_%03d.csv", s);
+    std::ofstream f(d / name);
+    f << "# fake seed\nt,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual\n";
+    double y = 0, z = 0;
+    for (int i = 0; i < rows; ++i) {
+      if (i > 0) y += 0.3 * g(rng), z += 0.3 * g(rng);
+      r2sum[i] += y * y + z * z;
+      char b[256];
+      std::snprintf(b, sizeof b, "%.6f,%.9g,0,0,%.9g,%.9g,1,1,0,0\n", 0.5 * i, Vs, y, z);
+      f << b;
+    }
+  }
+  std::ofstream f(d / "ensemble.csv");
+  f << "t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n";
+  for (int i = 0; i < rows; ++i) {
+    char b[256];
+    std::snprintf(b, sizeof b, "%.6f,%.9g,%.4g,%.9g,0.01,1,0.01,%d\n", 0.5 * i, Vs, se, std::sqrt(r2sum[i] / seeds),
+                  seeds);
+    f << b;
+  }
+  return d.string();
+}
+
+}  // namespace
+
+TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
+  const fs::path root = scratch();
+  std::mt19937_64 rng(465);
+  std::vector<std::string> dirs;
+  for (double F : {1.0, 3.0, 10.0, 30.0, 50.0, 100.0, 300.0, 1000.0}) dirs.push_back(write_creep_run(root, F, 6, rng));
+  AnalyzeOptions o;
+  o.out = (root / "analysis.json").string();
+  std::FILE* md = std::tmpfile();
+  const std::string js = analyze(dirs, o, md);
+  std::rewind(md);
+  std::string table;
+  for (int c; (c = std::fgetc(md)) != EOF;) table += static_cast<char>(c);
+  std::fclose(md);
+  EXPECT_NE(table.find("## Creep: critical force"), std::string::npos);
+  EXPECT_NE(table.find("## Late-time d_rms exponent, bootstrap over seeds"), std::string::npos);
+  // Exact creep data: stuck up to 30, moving from 50, and the fit finds F_c = 40.
+  EXPECT_EQ(count(js, "\"creep\": true"), 1);
+  EXPECT_EQ(number_after(js, "\"F_stuck\": "), 30.0);
+  EXPECT_EQ(number_after(js, "\"F_moving\": "), 50.0);
+  EXPECT_NEAR(number_after(js, "\"F_c\": {\"value\": "), 40.0, 1e-3);
+  EXPECT_NEAR(number_after(js, "\"beta\": {\"value\": "), 0.6, 1e-5);
+  // Every run has its bootstrap over its 6 seeds, and the full-ensemble exponent is the regression's.
+  EXPECT_EQ(count(js, "\"d_rms_bootstrap\": {\"ok\": true, \"seeds\": 6"), 8);
+  for (int r = 0; r < 8; ++r)
+    EXPECT_NEAR(number_after(js, "\"all_seeds\": ", r), number_after(js, "\"d_rms_exponent\": {\"value\": ", r), 1e-6);
+
+  // A seed file off the ensemble's time grid is an error naming the file.
+  {
+    std::ofstream f(fs::path(dirs[0]) / "seed_099.csv");
+    f << "t,dy,dz\n0,0,0\n0.7,1,1\n";
+  }
+  try {
+    read_run(dirs[0]);
+    ADD_FAILURE() << "no error for a short seed file";
+  } catch (const imd::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("seed_099.csv"), std::string::npos) << e.what();
+  }
+  fs::remove_all(root);
+}

@@ -1,0 +1,51 @@
+#pragma once
+// Internal to src/analysis: the weighted nonlinear least squares (GSL trust region) and the small
+// pieces every fit shares, so that each fit (fits.cpp, critical.cpp) only states its model and its
+// start.
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "intrudermd/analysis.hpp"
+
+namespace imd::analysis::detail {
+
+using Model = std::function<double(double x, const std::vector<double>& p)>;
+
+struct Nls {
+  bool ok = false;
+  std::vector<double> p;
+  std::vector<double> cov;  // row-major, unscaled (J^T W J)^-1
+  double chi2 = kNaN;
+  int dof = 0;
+};
+// Minimises sum ((f(x_i; p) - y_i) / sig_i)^2 from p0 (finite-difference Jacobian). A model value
+// that is not finite counts as a large finite residual, so a model may refuse a parameter region.
+Nls nls(const Model& f, const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sig,
+        const std::vector<double>& p0);
+
+// Sigmas to use (unit if none given) and whether the covariance is to be scaled by chi2/dof.
+std::vector<double> sigmas(const std::vector<double>& y, const std::vector<double>& se, bool& scaled,
+                           const FitOptions& o);
+// Two-sided quantile at `level`: Student t with dof when scaled, normal otherwise.
+double quantile(double level, int dof, bool scaled);
+FitQuality quality(double chi2, int dof);
+// The parameter j's estimate from an Nls result (covariance scaled by chi2/dof if asked).
+Estimate param(const Nls& r, std::size_t j, double z, bool scaled);
+// exp of a log-parameter estimate: interval from the log, se by the delta method.
+Estimate exp_of(const Estimate& l);
+void check_sizes(const std::vector<double>& x, const std::vector<double>& y, const char* what);
+
+// Weighted straight line y = a + b x (weights w = 1/sigma^2).
+struct Line {
+  double a = kNaN, b = kNaN, chi2 = kNaN, var_b = kNaN;
+};
+Line weighted_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& w);
+
+// Unweighted least-squares slope of y on x; its standard error is NaN below 3 points.
+struct Slope {
+  double b = kNaN, se = kNaN;
+};
+Slope ols_slope(const std::vector<double>& x, const std::vector<double>& y);
+
+}  // namespace imd::analysis::detail
