@@ -316,7 +316,9 @@ struct TemperatureGroup {
   PowerLawFit fit, fit_scaled;
 };
 std::vector<TemperatureGroup> temperature_groups(const std::vector<RunData>& runs);
-// 1/mu_m(phi) per k from the force groups that have a mobility (3 or more phi): the divergence
+// 1/mu_m(phi) per k from the force groups that have a mobility and are not in creep (a threshold
+// leaves fit_mobility a "linear regime" of stuck points whose mu is noise about zero; its
+// inverse would swamp the fit) (3 or more phi): the divergence
 // fit with phi_J fixed (when above every phi) and free (4 or more phi).
 struct DivergenceSet {
   double k = kNaN;

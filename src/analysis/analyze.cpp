@@ -156,7 +156,7 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
                  md_est(free.F_cross).c_str(), free.ok && !free.cross_in_range ? " (outside the data)" : "",
                  md_est(free.V_cross).c_str(), fmt(free.q.chi2, 3).c_str(), free.q.dof,
                  md_est(fixed.F_cross).c_str(), md_est(fixed.V_cross).c_str(),
-                 mob.found ? md_est(mob.mu).c_str() : "no linear regime",
+                 g.critical.creep ? "creep (no Stokes regime; below)" : mob.found ? md_est(mob.mu).c_str() : "no linear regime",
                  mob.found ? (std::to_string(mob.n_linear) + " (F <= " + fmt(mob.F_max_linear, 4) + ")").c_str() : "0",
                  md_est(fixed.small_prefactor).c_str());
     auto jcross = [&](const CrossoverFit& c) {

@@ -72,7 +72,7 @@ std::vector<TemperatureGroup> temperature_groups(const std::vector<RunData>& run
 std::vector<DivergenceSet> divergence_sets(const std::vector<ForceGroup>& groups, double phi_J) {
   std::map<long, DivergenceSet> by;
   for (const auto& g : groups) {
-    if (!g.mobility.found || !(g.mobility.mu.value > 0.0)) continue;
+    if (!g.mobility.found || !(g.mobility.mu.value > 0.0) || g.critical.creep) continue;
     DivergenceSet& d = by[key_of(g.k, 1e3)];
     d.k = g.k;
     const double mu = g.mobility.mu.value;

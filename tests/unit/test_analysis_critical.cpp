@@ -138,3 +138,23 @@ TEST(AnalysisCritical, NoisySweepsRecoverFcAndBetaWithinTheirIntervals) {
   // the noise lifts V(30) = 0 above 2 se (2.3%): it starts the moving run at 30.
   EXPECT_GE(bracket, 0.95 * trials);
 }
+
+// A group in creep gives no point to 1/mu_m(phi): its "linear regime" is stuck points, mu ~ 0.
+TEST(AnalysisCritical, CreepGroupsStayOutOfTheDivergence) {
+  std::vector<ForceGroup> groups(4);
+  const double phis[4] = {0.1, 0.2, 0.3, 0.45};
+  for (int i = 0; i < 4; ++i) {
+    groups[i].phi = phis[i];
+    groups[i].k = 5;
+    groups[i].mobility.found = true;
+    groups[i].mobility.mu = Estimate{std::pow(0.48 - phis[i], 1.75), 0.01, 0, 1};
+  }
+  groups[3].mobility.mu = Estimate{1e-6, 1e-3, -2e-3, 2e-3};
+  groups[3].critical.creep = true;
+  const auto sets = divergence_sets(groups, 0.48);
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0].phi.size(), 3u);
+  EXPECT_EQ(sets[0].phi.back(), 0.3);
+  groups[3].critical.creep = false;
+  EXPECT_EQ(divergence_sets(groups, 0.48)[0].phi.size(), 4u);
+}
