@@ -153,7 +153,9 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
     }
     std::fprintf(md, "| %.4g | %.3g | %zu | %s | %s | %s%s | %s | %s/%d | %s | %s | %s | %s | %s |\n", phi, k, g.runs.size(),
                  md_est(free.small_exponent).c_str(), md_est(free.large_exponent).c_str(),
-                 md_est(free.F_cross).c_str(), free.ok && !free.cross_in_range ? " (outside the data)" : "",
+                 md_est(free.F_cross).c_str(),
+                 g.critical.creep ? " (creep: the crossover form does not apply)"
+                 : free.ok && !free.cross_in_range ? " (outside the data)" : "",
                  md_est(free.V_cross).c_str(), fmt(free.q.chi2, 3).c_str(), free.q.dof,
                  md_est(fixed.F_cross).c_str(), md_est(fixed.V_cross).c_str(),
                  g.critical.creep ? "creep (no Stokes regime; below)" : mob.found ? md_est(mob.mu).c_str() : "no linear regime",
@@ -169,13 +171,16 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
     };
     js += std::string(first_group ? "" : ",\n") + "    {\"phi\": " + fmt(phi) + ", \"k\": " + fmt(k) +
           ", \"xi\": " + fmt(g.xi) + ", \"forces\": " + std::to_string(g.runs.size()) +
+          ", \"crossover_applies\": " + (g.critical.creep ? "false" : "true") +
           ",\n     \"crossover_free\": " + jcross(free) +
           ",\n     \"crossover_fixed_exponents\": " + jcross(fixed) + ",\n     \"mobility\": {\"found\": " +
           (mob.found ? "true" : "false") + ", \"mu\": " + json_est(mob.mu) + ", \"n_linear\": " +
           std::to_string(mob.n_linear) + ", \"F_max_linear\": " + fmt(mob.F_max_linear) + ", \"slope\": " +
           json_est(mob.slope) + "},\n     \"critical\": " + json_critical(g.critical) + "}";
     first_group = false;
-    if (fixed.ok) crosses.push_back({phi, k, fixed.F_cross, fixed.V_cross});
+    // The crossover form has V ~ F at small F: a curve with a threshold is not of that form, and
+    // its fitted F_cross, V_cross (any size, any error) must not enter the comparison across phi.
+    if (fixed.ok && !g.critical.creep) crosses.push_back({phi, k, fixed.F_cross, fixed.V_cross});
     if (g.critical.creep) {
       const CriticalForce& c = g.critical;
       char b[1024];

@@ -187,7 +187,7 @@ std::string write_creep_run(const fs::path& root, double F, int seeds, std::mt19
     std::ofstream f(d / "summary.json");
     char b[512];
     std::snprintf(b, sizeof b,
-                  "{\n  \"intruder_k\": 3,\n  \"phi\": 0.465,\n  \"force\": %.9g,\n  \"seeds\": %d,\n"
+                  "{\n  \"intruder_k\": 5,\n  \"phi\": 0.465,\n  \"force\": %.9g,\n  \"seeds\": %d,\n"
                   "  \"steady_window\": [50, 100],\n  \"V_s\": %.9g,\n  \"V_s_se\": %.6g\n}\n",
                   F, seeds, Vs, se);
     f << b;
@@ -227,6 +227,9 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
   std::mt19937_64 rng(465);
   std::vector<std::string> dirs;
   for (double F : {1.0, 3.0, 10.0, 30.0, 50.0, 100.0, 300.0, 1000.0}) dirs.push_back(write_creep_run(root, F, 6, rng));
+  // Two phi with the crossover form (same k = 5), so that the comparison across phi runs.
+  for (double phi : {0.1, 0.2})
+    for (int i = 0; i < 8; ++i) dirs.push_back(write_run(root, phi, 0.1 * std::pow(1e5, i / 7.0), rng));
   AnalyzeOptions o;
   o.out = (root / "analysis.json").string();
   std::FILE* md = std::tmpfile();
@@ -239,12 +242,19 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
   EXPECT_NE(table.find("## Late-time d_rms exponent, bootstrap over seeds"), std::string::npos);
   // Exact creep data: stuck up to 30, moving from 50, and the fit finds F_c = 40.
   EXPECT_EQ(count(js, "\"creep\": true"), 1);
-  EXPECT_EQ(number_after(js, "\"F_stuck\": "), 30.0);
-  EXPECT_EQ(number_after(js, "\"F_moving\": "), 50.0);
-  EXPECT_NEAR(number_after(js, "\"F_c\": {\"value\": "), 40.0, 1e-3);
-  EXPECT_NEAR(number_after(js, "\"beta\": {\"value\": "), 0.6, 1e-5);
-  // Every run has its bootstrap over its 6 seeds, and the full-ensemble exponent is the regression's.
+  const std::string cr = js.substr(js.find("\"creep\": true"));
+  EXPECT_EQ(number_after(cr, "\"F_stuck\": "), 30.0);
+  EXPECT_EQ(number_after(cr, "\"F_moving\": "), 50.0);
+  EXPECT_NEAR(number_after(cr, "\"F_c\": {\"value\": "), 40.0, 1e-3);
+  EXPECT_NEAR(number_after(cr, "\"beta\": {\"value\": "), 0.6, 1e-5);
+  // The creep group is kept out of V_cross and F_cross against phi: two phi there, not three.
+  EXPECT_EQ(count(js, "\"crossover_applies\": false"), 1);
+  EXPECT_EQ(number_after(js, "\"phis\": "), 2.0);
+  EXPECT_NE(table.find("creep: the crossover form does not apply"), std::string::npos);
+  // Every creep run has its bootstrap over its 6 seeds (the others have no seed files), and the
+  // full-ensemble exponent is the regression's.
   EXPECT_EQ(count(js, "\"d_rms_bootstrap\": {\"ok\": true, \"seeds\": 6"), 8);
+  EXPECT_EQ(count(js, "\"d_rms_bootstrap\": {\"ok\": false, \"seeds\": 0"), 16);
   for (int r = 0; r < 8; ++r)
     EXPECT_NEAR(number_after(js, "\"all_seeds\": ", r), number_after(js, "\"d_rms_exponent\": {\"value\": ", r), 1e-6);
 
