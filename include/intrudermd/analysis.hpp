@@ -122,7 +122,8 @@ MobilityFit fit_mobility(const std::vector<double>& F, const std::vector<double>
 // creep: some force below the moving run is stuck, and either nothing moves or the linear law is
 // rejected (p < alpha). A Stokes curve whose smallest force is lost in the noise is not creep.
 // The fit V = A (F - F_c)^beta (F > F_c) over the moving run, 3 or more points: weighted least
-// squares in (F_c, beta, ln A), F_c unconstrained below min(moving F); Wald intervals (normal
+// squares in (F_c, beta, ln A), F_c free (a moving point at or below it is predicted 0, so the
+// data keep it below the moving run), started from a grid below min(moving F); Wald intervals (normal
 // quantiles with absolute errors), A's on its logarithm.
 double creep_model(double F, double F_c, double A, double beta);
 struct CriticalOptions : FitOptions {
