@@ -256,5 +256,6 @@ void register_pair_benchmarks();
 void register_neighbour_benchmarks();
 void register_integrate_benchmarks();
 void register_step_benchmarks();
+void register_machine_benchmarks();
 
 }  // namespace imd::bench

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   imd::bench::register_neighbour_benchmarks();
   imd::bench::register_integrate_benchmarks();
   imd::bench::register_step_benchmarks();
+  imd::bench::register_machine_benchmarks();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::AddCustomContext("intrudermd_git", INTRUDERMD_GIT);

@@ -248,6 +248,33 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) 
   return 0;
 }
 
+namespace {
+
+// Merges point pi when every one of its seeds has its result file; true when it did.
+bool merge_point(const Sweep& sw, const SweepOptions& opt, const std::vector<SweepTask>& tasks, std::size_t pi,
+                 const std::string& command_line) {
+  const SweepPoint& p = sw.points[pi];
+  const fs::path dir = fs::path(sweep_root(sw, opt)) / p.label;
+  std::vector<std::string> files;
+  for (const SweepTask& t : tasks)
+    if (t.point == pi) files.push_back(seed_path(dir.string(), t.seed, ".result"));
+  for (const auto& f : files)
+    if (!fs::exists(f)) return false;
+  check_point_scene(dir, point_scene(sw, p));
+  std::vector<SeedResult> results;
+  double wall = 0.0;
+  for (const auto& f : files) {
+    results.push_back(read_seed_result(f));
+    wall += results.back().wall;
+  }
+  // The seeds ran apart: run.json's wall_s is their sum (seed-seconds), not one elapsed time.
+  write_ensemble_outputs(point_scene(sw, p), dir.string(), results, std::max(1, opt.ensemble.threads),
+                         opt.ensemble.jobs, wall, command_line);
+  return true;
+}
+
+}  // namespace
+
 std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& command_line) {
   const fs::path root = sweep_root(sw, opt);
   fs::create_directories(root);
@@ -257,31 +284,16 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
   for (std::size_t pi = 0; pi < sw.points.size(); ++pi) {
     const SweepPoint& p = sw.points[pi];
     const fs::path dir = root / p.label;
-    std::vector<std::string> files;
-    for (const SweepTask& t : tasks)
-      if (t.point == pi) files.push_back(seed_path(dir.string(), t.seed, ".result"));
-    bool all = true;
-    for (const auto& f : files) all = all && fs::exists(f);
-    if (all) {
-      check_point_scene(dir, point_scene(sw, p));
-      std::vector<SeedResult> results;
-      double wall = 0.0;
-      for (const auto& f : files) {
-        results.push_back(read_seed_result(f));
-        wall += results.back().wall;
-      }
-      // The seeds ran apart: run.json's wall_s is their sum (seed-seconds), not one elapsed time.
-      write_ensemble_outputs(point_scene(sw, p), dir.string(), results, std::max(1, opt.ensemble.threads),
-                             opt.ensemble.jobs, wall, command_line);
-    }
+    merge_point(sw, opt, tasks, pi, command_line);
     if (fs::exists(dir / "summary.json")) {
       ++complete;
       dirs.push_back(dir.string());
     } else if (!opt.ensemble.quiet) {
-      std::size_t have = 0;
-      for (const auto& f : files) have += fs::exists(f);
+      std::size_t have = 0, want = 0;
+      for (const SweepTask& t : tasks)
+        if (t.point == pi) ++want, have += fs::exists(seed_path(dir.string(), t.seed, ".result"));
       std::fprintf(stderr, "[intrudermd] sweep %s: point %s has %zu of %zu seeds, not merged\n", sw.name.c_str(),
-                   p.label.c_str(), have, files.size());
+                   p.label.c_str(), have, want);
     }
   }
   // The index of points, for the analysis.
@@ -329,13 +341,21 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& comma
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false}, stopped{false};
   std::string error;
-  std::mutex error_lock;
+  std::mutex error_lock, merge_lock;
+  const std::vector<SweepTask> all_tasks = sweep_tasks(sw);
   auto worker = [&]() {
     while (!failed && !stopped) {
       const std::size_t i = next++;
       if (i >= todo.size()) return;
       try {
-        if (run_sweep_task(sw, o, todo[i]) == kExitInterrupted) stopped = true;
+        if (run_sweep_task(sw, o, todo[i]) == kExitInterrupted) {
+          stopped = true;
+        } else {
+          // A point is merged as soon as its last seed is done, so that a long sweep's finished
+          // points can be analysed (and survive a kill) before the whole sweep ends.
+          std::lock_guard<std::mutex> lock(merge_lock);
+          merge_point(sw, o, all_tasks, all_tasks[todo[i]].point, command_line);
+        }
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(error_lock);
         if (!failed) error = "task " + std::to_string(todo[i]) + ": " + e.what();

@@ -66,6 +66,23 @@ TEST(Sweep, RunsEveryPointSkipsCompleteOnesAndResumes) {
   EXPECT_TRUE(fs::exists(out / "drive.force=50.0" / "summary.json"));
 }
 
+// A point is merged as soon as its seeds are done, not when the whole sweep ends: a sweep that
+// fails on its second point (here a stale scene.toml there, refused) leaves the first analysable.
+TEST(Sweep, MergesEachPointWhenItsSeedsAreDone) {
+  const fs::path d = scratch() / "per_point";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const Sweep sw = load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n").string());
+  const fs::path out = d / "out";
+  fs::create_directories(out / "drive.force=50.0");
+  std::ofstream(out / "drive.force=50.0" / "scene.toml") << "# another scene\n";
+  SweepOptions o = options(out, d / "cache");
+  o.ensemble.jobs = 1;  // point 0's seeds first, then point 1's
+  EXPECT_THROW(run_sweep(sw, o, "test"), SimulationError);
+  EXPECT_TRUE(fs::exists(out / "drive.force=5.0" / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "drive.force=50.0" / "summary.json"));
+}
+
 TEST(Sweep, CartesianProductAndUpFrontChecks) {
   const fs::path d = scratch() / "checks";
   fs::remove_all(d);
