@@ -52,19 +52,7 @@ CriticalForce fit_critical_force(const std::vector<double>& F, const std::vector
   }
 
   {
-    double sFF = 0, sFV = 0;
-    for (std::size_t j = 0; j <= first_moving; ++j) {
-      const std::size_t i = idx[j];
-      const double w = 1.0 / (sig[i] * sig[i]);
-      sFF += w * F[i] * F[i];
-      sFV += w * F[i] * V[i];
-    }
-    const double mu = sFV / sFF;
-    double chi2 = 0;
-    for (std::size_t j = 0; j <= first_moving; ++j) {
-      const std::size_t i = idx[j];
-      chi2 += std::pow((V[i] - mu * F[i]) / sig[i], 2);
-    }
+    const double chi2 = origin_line(F, V, sig, idx, first_moving + 1).chi2;
     out.linear = quality(chi2, static_cast<int>(first_moving));
   }
   out.creep = out.linear.p_value < o.alpha;

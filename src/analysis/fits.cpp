@@ -203,20 +203,8 @@ MobilityFit fit_mobility(const std::vector<double>& F, const std::vector<double>
   MobilityFit out;
   const std::size_t mmin = std::max<std::size_t>(o.min_points, 1);
   for (std::size_t m = idx.size(); m >= mmin && m > 0; --m) {
-    double sFF = 0, sFV = 0;
-    for (std::size_t j = 0; j < m; ++j) {
-      const std::size_t i = idx[j];
-      const double w = 1.0 / (sig[i] * sig[i]);
-      sFF += w * F[i] * F[i];
-      sFV += w * F[i] * V[i];
-    }
-    const double mu = sFV / sFF;
-    double chi2 = 0;
-    for (std::size_t j = 0; j < m; ++j) {
-      const std::size_t i = idx[j];
-      const double r = (V[i] - mu * F[i]) / sig[i];
-      chi2 += r * r;
-    }
+    const OriginLine line = origin_line(F, V, sig, idx, m);
+    const double mu = line.mu, chi2 = line.chi2;
     const int dof = static_cast<int>(m) - 1;
     const FitQuality q = quality(chi2, dof);
     bool linear = scaled ? true : (dof == 0 || q.p_value >= o.alpha);
@@ -238,7 +226,7 @@ MobilityFit fit_mobility(const std::vector<double>& F, const std::vector<double>
     out.F_max_linear = F[idx[m - 1]];
     out.slope = slope;
     out.q = q;
-    double var = 1.0 / sFF;
+    double var = line.var_mu;
     if (scaled) var *= dof > 0 ? chi2 / dof : kNaN;
     const double z = quantile(o.level, dof, scaled);
     out.mu.value = mu;

@@ -155,6 +155,27 @@ Line weighted_line(const std::vector<double>& x, const std::vector<double>& y,
   return l;
 }
 
+OriginLine origin_line(const std::vector<double>& F, const std::vector<double>& V, const std::vector<double>& sig,
+                       const std::vector<std::size_t>& idx, std::size_t m) {
+  double sFF = 0, sFV = 0;
+  for (std::size_t j = 0; j < m; ++j) {
+    const std::size_t i = idx[j];
+    const double w = 1.0 / (sig[i] * sig[i]);
+    sFF += w * F[i] * F[i];
+    sFV += w * F[i] * V[i];
+  }
+  OriginLine out;
+  out.mu = sFV / sFF;
+  out.var_mu = 1.0 / sFF;
+  out.chi2 = 0.0;
+  for (std::size_t j = 0; j < m; ++j) {
+    const std::size_t i = idx[j];
+    const double r = (V[i] - out.mu * F[i]) / sig[i];
+    out.chi2 += r * r;
+  }
+  return out;
+}
+
 Slope ols_slope(const std::vector<double>& x, const std::vector<double>& y) {
   const std::size_t n = x.size();
   Slope s;

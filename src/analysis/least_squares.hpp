@@ -42,6 +42,14 @@ struct Line {
 };
 Line weighted_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& w);
 
+// Weighted line through the origin, V = mu F, over the points idx[0 .. m) (sigmas sig): the
+// mobility's linear regime and the creep test's "is it Stokes after all" both ask this.
+struct OriginLine {
+  double mu = kNaN, chi2 = kNaN, var_mu = kNaN;  // var_mu = 1 / sum w F^2 (unscaled)
+};
+OriginLine origin_line(const std::vector<double>& F, const std::vector<double>& V, const std::vector<double>& sig,
+                       const std::vector<std::size_t>& idx, std::size_t m);
+
 // Unweighted least-squares slope of y on x; its standard error is NaN below 3 points.
 struct Slope {
   double b = kNaN, se = kNaN;

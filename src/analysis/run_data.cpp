@@ -84,6 +84,15 @@ std::vector<std::string> seed_files(const fs::path& dir, const std::string& suff
   return out;
 }
 
+// The comma-separated fields of one CSV line.
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ls(line);
+  std::string c;
+  while (std::getline(ls, c, ',')) f.push_back(c);
+  return f;
+}
+
 // Columns of a CSV file with a header line (lines starting with # skipped), as numbers.
 std::vector<std::vector<double>> csv_columns(const fs::path& p, const std::vector<std::string>& names) {
   std::istringstream in(slurp(p));
@@ -94,10 +103,7 @@ std::vector<std::vector<double>> csv_columns(const fs::path& p, const std::vecto
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    std::string c;
-    while (std::getline(ls, c, ',')) f.push_back(c);
+    const std::vector<std::string> f = split_fields(line);
     if (at.empty()) {
       for (const auto& name : names) {
         const auto it = std::find(f.begin(), f.end(), name);
@@ -166,10 +172,7 @@ RunData read_run(const std::string& dir) {
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    std::string c;
-    while (std::getline(ls, c, ',')) f.push_back(c);
+    const std::vector<std::string> f = split_fields(line);
     if (cols.empty()) {
       cols = f;
       continue;
