@@ -42,7 +42,7 @@ inline void note_overlap(Overlap& o, std::uint32_t i, std::uint32_t j, double r2
 // The additions happen in list order whatever the block size, so results depend on the thread
 // count (each thread sums into its own slice) but not on anything else.
 struct ContactBlock {
-  static constexpr std::size_t capacity = 512;  // listed pairs per block: ~60 kB, L1/L2-resident
+  static constexpr std::size_t capacity = 512;  // listed pairs per block: 55 kB, L1/L2-resident
   alignas(64) double dx[capacity], dy[capacity], dz[capacity], r2[capacity];
   alignas(64) std::uint32_t pick[capacity];  // block positions of the contacts, in list order
   alignas(64) double out[ForceBuffers::components][capacity];  // per contact: F, tau, F_f on i
