@@ -228,7 +228,7 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
   for (const auto& [key, gs] : byphi) {
     Figure f;
     f.name = "fig3_phi" + phi_tag(gs.front()->phi);
-    f.caption = "Fig. 3: V_s(F) log-log (error bars: s.e. over seeds), crossover fit (solid), asymptotes F and F^{1/2} (dashed), crossover (open square)";
+    f.caption = "Fig. 3: V_s(F) log-log (error bars: s.e. over seeds), crossover fit (solid), asymptotes F and F^{1/2} (dashed), crossover (open square); for a creeping group the fit V = A (F - F_c)^beta instead";
     std::ostringstream t, gp;
     t << "# V_s against F, mean and standard error over seeds; one block per intruder size k\n";
     gp << "set title 'phi = " << phi_tag(gs.front()->phi) << ": steady intruder velocity'\nset logscale xy\nset format x '10^{%T}'\n"
@@ -243,6 +243,19 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
       gp << (idx ? ", \\\n     " : "") << "'" << f.name << ".dat' index " << idx << " u 1:2:3 w yerrorbars pt 7 ps 1.2 lc rgb '"
          << c << "' t 'k = " << tag(g->k) << "'";
       char label[256];
+      if (g->critical.creep) {
+        // A creeping group has no crossover (its fitted one extrapolates to absurd forces): draw
+        // the threshold law V = A (F - F_c)^beta above F_c instead.
+        const CriticalForce& cr = g->critical;
+        if (cr.fit_ok) {
+          std::snprintf(label, sizeof label, "creep fit: F_c = %.3g(%.2g), beta = %.2f(%.0f)", cr.F_c.value, cr.F_c.se,
+                        cr.beta.value, 100 * cr.beta.se);
+          fits += ", \\\n     (x > " + num(cr.F_c.value) + " ? " + num(cr.A.value) + "*(x - " + num(cr.F_c.value) +
+                  ")**" + num(cr.beta.value) + " : 1/0) w l lw 2 lc rgb '" + c + "' t '" + label + "'";
+        }
+        ++idx;
+        continue;
+      }
       if (g->free.ok) {
         std::snprintf(label, sizeof label, "fit: a_1 = %.2f(%.0f), a_2 = %.2f(%.0f)", g->free.small_exponent.value,
                       100 * g->free.small_exponent.se, g->free.large_exponent.value, 100 * g->free.large_exponent.se);

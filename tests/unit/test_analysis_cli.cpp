@@ -13,6 +13,8 @@
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/app.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/figures.hpp"
+#include "support.hpp"
 
 using namespace imd::analysis;
 namespace fs = std::filesystem;
@@ -258,6 +260,16 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
   for (int r = 0; r < 8; ++r)
     EXPECT_NEAR(number_after(js, "\"all_seeds\": ", r), number_after(js, "\"d_rms_exponent\": {\"value\": ", r), 1e-6);
 
+  // Fig. 3 of a creeping group draws the threshold law, not a crossover at absurd forces.
+  {
+    FiguresOptions fo;
+    fo.out = (root / "figs").string();
+    fo.render = false;  // scripts and tables only
+    make_figures(std::vector<std::string>(dirs.begin(), dirs.begin() + 8), fo);
+    const std::string gp = imd::test::slurp(root / "figs" / "fig3_phi0.465.gp");
+    EXPECT_NE(gp.find("creep fit: F_c = 40"), std::string::npos) << gp;
+    EXPECT_EQ(gp.find("F_{cross}"), std::string::npos) << gp;
+  }
   // A seed file off the ensemble's time grid is an error naming the file.
   {
     std::ofstream f(fs::path(dirs[0]) / "seed_099.csv");
