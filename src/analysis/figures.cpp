@@ -335,7 +335,7 @@ void fig5(Writer& w, const std::vector<ForceGroup>& groups) {
     if (runs.size() != paper.size()) runs = g.runs;
     Figure f;
     f.name = "fig5_phi" + phi_tag(g.phi) + "_k" + tag(g.k);
-    f.caption = "Fig. 5: transverse d_rms(t) log-log with t^{1/2}, and its local exponent";
+    f.caption = "Fig. 5: transverse d_rms(t) log-log with t^{1/2} (legend: late-time exponent, bootstrap median and 95% interval over seeds), and its local exponent";
     std::ostringstream t, e, gp;
     t << "# d_rms(t) = <dy^2 + dz^2>^(1/2) relative to the grains' COM, over seeds; one block per force\n";
     e << "# local exponent d ln d_rms / d ln t (4 windows per decade); one block per force\n";
@@ -354,9 +354,16 @@ void fig5(Writer& w, const std::vector<ForceGroup>& groups) {
       for (const auto& le : local_exponents(r.t, r.d)) e << num(le.t) << ' ' << num(le.exponent) << ' ' << num(le.se) << '\n';
       e << "\n\n";
       if (!r.t.empty() && r.d.back() > 0 && !std::isfinite(t_ref)) t_ref = r.t.back(), d_ref = r.d.back();
-      const Motion m = classify_transverse(r.t, r.d);
+      // The legend carries the late-time exponent with its error from the seeds (bootstrap,
+      // expanded 95% interval) when the per-seed series are there; the regression's own error
+      // along one curve is far too small to print.
+      const BootstrapExponent bx = bootstrap_late_exponent(r.t, r.seed_r2);
       char label[160];
-      std::snprintf(label, sizeof label, "F = %g (%s)", r.force, m.label.c_str());
+      if (bx.ok)
+        std::snprintf(label, sizeof label, "F = %g: %.2f [%.2f, %.2f] (%s)", r.force, bx.percentile.value, bx.expanded.lo,
+                      bx.expanded.hi, bx.label.c_str());
+      else
+        std::snprintf(label, sizeof label, "F = %g (%s)", r.force, classify_transverse(r.t, r.d).label.c_str());
       gp << (i ? ", \\\n     " : "") << "'" << f.name << ".dat' index " << i << " u 1:2 w l lw 1.5 lc rgb '" << colour(i)
          << "' t '" << label << "'";
       eplot += ", \\\n     '" + f.name + "_exponent.dat' index " + std::to_string(i) + " u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '" +

@@ -269,6 +269,16 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
     const std::string gp = imd::test::slurp(root / "figs" / "fig3_phi0.465.gp");
     EXPECT_NE(gp.find("creep fit: F_c = 40"), std::string::npos) << gp;
     EXPECT_EQ(gp.find("F_{cross}"), std::string::npos) << gp;
+    // Fig. 5's legend gives each force's bootstrap exponent with its interval, as analysis.json.
+    const std::string g5 = imd::test::slurp(root / "figs" / "fig5_phi0.465_k5.gp");
+    const std::size_t at = js.find("\"d_rms_bootstrap\": {\"ok\": true");
+    ASSERT_NE(at, std::string::npos);
+    const std::string b = js.substr(at);
+    char want[64];
+    const double median = number_after(b, "\"percentile\": {\"value\": ");
+    const double lo = number_after(b.substr(b.find("\"expanded\"")), "\"ci\": [");
+    std::snprintf(want, sizeof want, "%.2f [%.2f, ", median, lo);
+    EXPECT_NE(g5.find(want), std::string::npos) << want << "\n" << g5;
   }
   // A seed file off the ensemble's time grid is an error naming the file.
   {
