@@ -3,6 +3,7 @@
 // dynamics amplifies to O(1) within thousands of steps: the list is saved as it was built.
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -67,7 +68,7 @@ void NeighbourList::save(ByteWriter& out) const {
 void NeighbourList::load(ByteReader& in) {
   in.get(skin), in.get(sort_every);
   in.get(offset), in.get(list), in.get(intruder), in.get(reach);
-  if (offset.empty() || offset.back() != list.size())
+  if (offset.empty() || offset.back() != list.size() || !std::is_sorted(offset.begin(), offset.end()))
     throw CheckpointError("the neighbour list's row offsets do not match its length");
   owner.resize(list.size());
   fill_owner({0, offset.size() - 1});
