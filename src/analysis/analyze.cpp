@@ -188,7 +188,8 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
                     phi, k, g.runs.size(), c.stuck, c.moving, c.outliers, fmt(c.F_stuck, 5).c_str(),
                     std::isfinite(c.F_moving) ? fmt(c.F_moving, 5).c_str() : "above the data",
                     fmt(c.linear.chi2, 3).c_str(), c.linear.dof, fmt(c.linear.p_value, 2).c_str(),
-                    c.fit_ok ? md_est(c.F_c).c_str() : (c.moving < 3 ? "needs 3 moving points" : "fit failed"),
+                    c.fit_ok ? (md_est(c.F_c) + (c.F_c_in_bracket ? "" : " (outside the bracket: the law does not fit these forces)")).c_str()
+                             : (c.moving < 3 ? "needs 3 moving points" : "fit failed"),
                     c.fit_ok ? md_est(c.beta).c_str() : "-", c.fit_ok ? md_est(c.A).c_str() : "-",
                     c.fit_ok ? (fmt(c.q.chi2, 3) + "/" + std::to_string(c.q.dof)).c_str() : "-");
       cmd += b;

@@ -247,7 +247,7 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
         // A creeping group has no crossover (its fitted one extrapolates to absurd forces): draw
         // the threshold law V = A (F - F_c)^beta above F_c instead.
         const CriticalForce& cr = g->critical;
-        if (cr.fit_ok) {
+        if (cr.fit_ok && cr.F_c_in_bracket) {  // a fit that puts F_c where points move is no fit
           std::snprintf(label, sizeof label, "creep fit: F_c = %.3g(%.2g), beta = %.2f(%.0f)", cr.F_c.value, cr.F_c.se,
                         cr.beta.value, 100 * cr.beta.se);
           fits += ", \\\n     (x > " + num(cr.F_c.value) + " ? " + num(cr.A.value) + "*(x - " + num(cr.F_c.value) +

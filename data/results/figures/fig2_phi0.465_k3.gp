@@ -14,4 +14,7 @@ plot 'fig2_phi0.465_k3.dat' index 0 u 1:($2-$3):($2+$3) w filledcurves fs transp
      'fig2_phi0.465_k3.dat' index 4 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#ff7f0e' notitle, '' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 50', \
      'fig2_phi0.465_k3.dat' index 5 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#17becf' notitle, '' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 100', \
      'fig2_phi0.465_k3.dat' index 6 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#8c564b' notitle, '' index 6 u 1:2 w l lw 1.5 lc rgb '#8c564b' t 'F = 300', \
-     'fig2_phi0.465_k3.dat' index 7 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#e377c2' notitle, '' index 7 u 1:2 w l lw 1.5 lc rgb '#e377c2' t 'F = 400'
+     'fig2_phi0.465_k3.dat' index 7 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#e377c2' notitle, '' index 7 u 1:2 w l lw 1.5 lc rgb '#e377c2' t 'F = 400', \
+     'fig2_phi0.465_k3.dat' index 8 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#7f7f7f' notitle, '' index 8 u 1:2 w l lw 1.5 lc rgb '#7f7f7f' t 'F = 1000', \
+     'fig2_phi0.465_k3.dat' index 9 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#bcbd22' notitle, '' index 9 u 1:2 w l lw 1.5 lc rgb '#bcbd22' t 'F = 1500', \
+     'fig2_phi0.465_k3.dat' index 10 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#000000' notitle, '' index 10 u 1:2 w l lw 1.5 lc rgb '#000000' t 'F = 2500'

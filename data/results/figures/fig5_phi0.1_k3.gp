@@ -11,14 +11,14 @@ set format y '10^{%T}'
 set xlabel 't'
 set ylabel 'd_{rms}  (R_1)'
 set key bottom right font ',10'
-plot 'fig5_phi0.1_k3.dat' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 1 (superdiffusive)', \
-     'fig5_phi0.1_k3.dat' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 3 (superdiffusive)', \
-     'fig5_phi0.1_k3.dat' index 2 u 1:2 w l lw 1.5 lc rgb '#2ca02c' t 'F = 10 (diffusive)', \
-     'fig5_phi0.1_k3.dat' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 30 (superdiffusive)', \
-     'fig5_phi0.1_k3.dat' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 100 (diffusive)', \
-     'fig5_phi0.1_k3.dat' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 300 (diffusive)', \
-     'fig5_phi0.1_k3.dat' index 6 u 1:2 w l lw 1.5 lc rgb '#8c564b' t 'F = 1000 (subdiffusive)', \
-     'fig5_phi0.1_k3.dat' index 7 u 1:2 w l lw 1.5 lc rgb '#e377c2' t 'F = 2500 (diffusive)', \
+plot 'fig5_phi0.1_k3.dat' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 1: 0.78 [0.45, 1.04] (superdiffusive)', \
+     'fig5_phi0.1_k3.dat' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 3: 0.69 [0.46, 0.90] (superdiffusive)', \
+     'fig5_phi0.1_k3.dat' index 2 u 1:2 w l lw 1.5 lc rgb '#2ca02c' t 'F = 10: 0.58 [0.19, 0.80] (diffusive)', \
+     'fig5_phi0.1_k3.dat' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 30: 0.69 [0.37, 1.01] (superdiffusive)', \
+     'fig5_phi0.1_k3.dat' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 100: 0.57 [0.44, 0.75] (diffusive)', \
+     'fig5_phi0.1_k3.dat' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 300: 0.65 [0.47, 0.81] (diffusive)', \
+     'fig5_phi0.1_k3.dat' index 6 u 1:2 w l lw 1.5 lc rgb '#8c564b' t 'F = 1000: 0.26 [-0.17, 0.48] (subdiffusive)', \
+     'fig5_phi0.1_k3.dat' index 7 u 1:2 w l lw 1.5 lc rgb '#e377c2' t 'F = 2500: 0.45 [0.26, 0.71] (diffusive)', \
      1.69551202*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'
 set title '(b) local exponent'
 unset logscale

@@ -11,15 +11,12 @@ set format y '10^{%T}'
 set xlabel 't'
 set ylabel 'd_{rms}  (R_1)'
 set key bottom right font ',10'
-plot 'fig5_phi0.465_k3.dat' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 1 (trapped)', \
-     'fig5_phi0.465_k3.dat' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 3 (trapped)', \
-     'fig5_phi0.465_k3.dat' index 2 u 1:2 w l lw 1.5 lc rgb '#2ca02c' t 'F = 10 (subdiffusive)', \
-     'fig5_phi0.465_k3.dat' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 30 (diffusive)', \
-     'fig5_phi0.465_k3.dat' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 50 (diffusive)', \
-     'fig5_phi0.465_k3.dat' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 100 (diffusive)', \
-     'fig5_phi0.465_k3.dat' index 6 u 1:2 w l lw 1.5 lc rgb '#8c564b' t 'F = 300 (diffusive)', \
-     'fig5_phi0.465_k3.dat' index 7 u 1:2 w l lw 1.5 lc rgb '#e377c2' t 'F = 400 (diffusive)', \
-     0.0158466823*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'
+plot 'fig5_phi0.465_k3.dat' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 50: 0.54 [0.41, 0.74] (diffusive)', \
+     'fig5_phi0.465_k3.dat' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 100: 0.47 [0.32, 0.88] (diffusive)', \
+     'fig5_phi0.465_k3.dat' index 2 u 1:2 w l lw 1.5 lc rgb '#2ca02c' t 'F = 400: 0.36 [0.08, 0.62] (diffusive)', \
+     'fig5_phi0.465_k3.dat' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 1500: 0.49 [0.30, 0.59] (diffusive)', \
+     'fig5_phi0.465_k3.dat' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 2500: 0.56 [0.37, 0.76] (diffusive)', \
+     0.0409062309*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'
 set title '(b) local exponent'
 unset logscale
 set logscale x
@@ -28,12 +25,9 @@ set ylabel 'd ln d_{rms} / d ln t'
 set yrange [-0.2:1.6]
 set key top right font ',9'
 plot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive 1/2', 0.15 w l dt 3 lc rgb '#7f7f7f' t 'trapped < 0.15', 0.35 w l dt 2 lc rgb '#7f7f7f' t 'subdiffusive < 0.35', \
-     'fig5_phi0.465_k3_exponent.dat' index 0 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#1f77b4' t 'F = 1', \
-     'fig5_phi0.465_k3_exponent.dat' index 1 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#d62728' t 'F = 3', \
-     'fig5_phi0.465_k3_exponent.dat' index 2 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#2ca02c' t 'F = 10', \
-     'fig5_phi0.465_k3_exponent.dat' index 3 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#9467bd' t 'F = 30', \
-     'fig5_phi0.465_k3_exponent.dat' index 4 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#ff7f0e' t 'F = 50', \
-     'fig5_phi0.465_k3_exponent.dat' index 5 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#17becf' t 'F = 100', \
-     'fig5_phi0.465_k3_exponent.dat' index 6 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#8c564b' t 'F = 300', \
-     'fig5_phi0.465_k3_exponent.dat' index 7 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#e377c2' t 'F = 400'
+     'fig5_phi0.465_k3_exponent.dat' index 0 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#1f77b4' t 'F = 50', \
+     'fig5_phi0.465_k3_exponent.dat' index 1 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#d62728' t 'F = 100', \
+     'fig5_phi0.465_k3_exponent.dat' index 2 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#2ca02c' t 'F = 400', \
+     'fig5_phi0.465_k3_exponent.dat' index 3 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#9467bd' t 'F = 1500', \
+     'fig5_phi0.465_k3_exponent.dat' index 4 u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '#ff7f0e' t 'F = 2500'
 unset multiplot
