@@ -69,7 +69,7 @@ void NeighbourList::load(ByteReader& in) {
   in.get(skin), in.get(sort_every);
   in.get(offset), in.get(list), in.get(intruder), in.get(reach);
   if (offset.empty() || offset.back() != list.size() || !std::is_sorted(offset.begin(), offset.end()))
-    throw CheckpointError("the neighbour list's row offsets do not match its length");
+    in.fail("the neighbour list's row offsets do not match its length");
   owner.resize(list.size());
   fill_owner({0, offset.size() - 1});
   in.get(x0), in.get(y0), in.get(z0), in.get(intruder_x0);

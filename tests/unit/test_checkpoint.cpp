@@ -122,6 +122,25 @@ void expect_restore_continues_bitwise(int threads, std::int64_t stop) {
   EXPECT_GT(ref.neighbours().builds, 3);
 }
 
+// A neighbour list whose row offsets cannot index its entries (the owners are derived from them
+// on load) is refused with the checkpoint named, not read out of bounds.
+TEST(CheckpointFile, RefusesNeighbourListWithBadOffsets) {
+  imd::NeighbourList nl;
+  nl.offset = {0, 5, 3};  // decreasing, though it ends at the list's length
+  nl.list = {1, 2, 2};
+  ByteWriter w;
+  nl.save(w);
+  ByteReader r(w.bytes(), "ck_bad_offsets.bin");
+  imd::NeighbourList back;
+  try {
+    back.load(r);
+    ADD_FAILURE() << "bad offsets were accepted";
+  } catch (const imd::CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("ck_bad_offsets.bin"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("row offsets"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CheckpointSimulation, RestoreContinuesBitwiseOneThread) {
   for (std::int64_t stop : {1, 137, 1410}) expect_restore_continues_bitwise(1, stop);  // 137, 1410: between kicks
 }
