@@ -5,6 +5,7 @@
 #   BINARY   intrudermd to use (default build/intrudermd)
 #   OUT_ROOT where sweep directories go (default runs/sweeps); one directory per sweep name
 #   JOBS     seeds run at a time, one thread each (default: the machine's cores)
+# SWEEPS="name ..." in the environment runs only those sweeps, in that order.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-build/intrudermd}
@@ -12,7 +13,9 @@ root=${2:-runs/sweeps}
 jobs=${3:-$(nproc)}
 export OMP_WAIT_POLICY=passive
 order=(fig3_phi010_k3 fig3_phi030_k3 fig3_phi045_k3 ts_xi fig4_mobility_k5
+       wake_phi030_k3_L120 wake_phi010_k3_L120 wake_phi030_k3_L60
        fig3_phi010_k5 fig3_phi030_k5 fig3_phi045_k5)
+if [[ -n ${SWEEPS:-} ]]; then read -r -a order <<< "$SWEEPS"; fi
 mkdir -p "$root"
 for name in "${order[@]}"; do
   sweep=data/sweeps/${name}_reduced.toml
