@@ -278,9 +278,19 @@ Velocities read_grain_velocities(const std::string& path);
 double kolmogorov_p(double D, std::size_t n);
 
 // --- run directories and the `analyze` command ---------------------------------------------------
+// Box edges Lx, Ly, Lz (x along the force). The box is part of what a run measures, not only of
+// how: in a box too short for a fast intruder it runs into its own periodic wake, so runs in
+// different boxes never share a fit.
+using Box = std::array<double, 3>;
+inline constexpr Box kNoBox{kNaN, kNaN, kNaN};
+// "30 x 15 x 15" for tables and titles; "L30x15x15" for file names.
+std::string box_text(const Box& b);
+std::string box_tag(const Box& b);
+
 struct RunData {
   std::string dir;
   double force = kNaN, phi = kNaN, k = kNaN, V_s = kNaN, V_s_se = kNaN;
+  Box box = kNoBox;                              // scene.toml [box] lengths (or summary.json "box")
   double T_s = kNaN, T_s_se = kNaN, a2 = kNaN;  // summary.json (steady window)
   double xi = kNaN, mu = kNaN;                   // scene.toml, when present
   double steady_from = kNaN, steady_to = kNaN;
@@ -291,42 +301,69 @@ struct RunData {
   std::vector<std::string> final_states, fields;  // seed_NNN_final.xyz, seed_NNN_field.csv (sorted)
 };
 // Reads DIR/summary.json and DIR/ensemble.csv (and the seed_NNN.csv present, whose times must be
-// those of ensemble.csv); InputError naming the file on anything missing or inconsistent.
+// those of ensemble.csv); InputError naming the file on anything missing or inconsistent. The box
+// comes from DIR/scene.toml, else from summary.json's "box"; a run with neither is an error.
 RunData read_run(const std::string& dir);
 // Run directories from arguments that are run directories (summary.json) or sweep directories
 // (one run directory per point, taken in name order); InputError when an argument is neither.
 std::vector<std::string> expand_run_dirs(const std::vector<std::string>& args);
 
 // --- groups of runs, the fits the analysis and the figures share ---------------------------------
-// V_s(F) at one (phi, k, xi), intruder present (k > 0), runs sorted by force: the crossover fits
-// need 3 or more forces (ok = false otherwise), the mobility 2 or more.
+// V_s(F) at one (phi, k, xi, box), intruder present (k > 0), runs sorted by force: the crossover
+// fits need 3 or more forces (ok = false otherwise), the mobility 2 or more.
 struct ForceGroup {
   double phi = kNaN, k = kNaN, xi = kNaN;
+  Box box = kNoBox;
   std::vector<const RunData*> runs;
   CrossoverFit free, fixed;  // exponents free; fixed at 1 and 1/2
   MobilityFit mobility;
   CriticalForce critical;  // 2 or more forces
 };
 std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs);
-// T_s(xi) at one (phi, k, F) with 3 or more distinct xi, runs sorted by xi: T_s = A xi^beta with
-// the seeds' errors taken as true (fit) and with the scatter about the line setting the scale
+// T_s(xi) at one (phi, k, F, box) with 3 or more distinct xi, runs sorted by xi: T_s = A xi^beta
+// with the seeds' errors taken as true (fit) and with the scatter about the line setting the scale
 // (fit_scaled: robust to a model that is not exactly a power law).
 struct TemperatureGroup {
   double phi = kNaN, k = kNaN, force = kNaN;
+  Box box = kNoBox;
   std::vector<const RunData*> runs;
   PowerLawFit fit, fit_scaled;
 };
 std::vector<TemperatureGroup> temperature_groups(const std::vector<RunData>& runs);
-// 1/mu_m(phi) per k from the force groups that have a mobility and are not in creep (a threshold
+// 1/mu_m(phi) per (k, box) from the force groups that have a mobility and are not in creep (a threshold
 // leaves fit_mobility a "linear regime" of stuck points whose mu is noise about zero; its
 // inverse would swamp the fit) (3 or more phi): the divergence
 // fit with phi_J fixed (when above every phi) and free (4 or more phi).
 struct DivergenceSet {
   double k = kNaN;
+  Box box = kNoBox;
   std::vector<double> phi, inv_mu, inv_mu_se;
   DivergenceFit free, fixed;
 };
 std::vector<DivergenceSet> divergence_sets(const std::vector<ForceGroup>& groups, double phi_J);
+
+// V_s(F) against the box length: force groups that differ only in Lx (same phi, k, xi, Ly, Lz),
+// two or more lengths. Per length (ascending) its group's points, and the local exponent
+// s = d ln V_s / d ln F between each pair of consecutive forces of that group,
+//   s = ln(V2/V1) / ln(F2/F1),  se(s) = [(se1/V1)^2 + (se2/V2)^2]^(1/2) / ln(F2/F1)
+// (first order, the two V_s independent; NaN unless both V_s > 0). `forces` lists the forces
+// present in two or more lengths. Families sorted by (phi, k, xi, Ly, Lz).
+struct LocalSlope {
+  double F_lo = kNaN, F_hi = kNaN;
+  Estimate slope;  // interval: normal quantile at `level`
+};
+struct BoxLength {
+  double Lx = kNaN;
+  const ForceGroup* group = nullptr;
+  std::vector<LocalSlope> slopes;
+};
+struct BoxFamily {
+  double phi = kNaN, k = kNaN, xi = kNaN, Ly = kNaN, Lz = kNaN;
+  std::vector<BoxLength> lengths;
+  std::vector<double> forces;
+};
+LocalSlope local_slope(double F1, double V1, double se1, double F2, double V2, double se2, double level = 0.95);
+std::vector<BoxFamily> box_families(const std::vector<ForceGroup>& groups, double level = 0.95);
 
 struct AnalyzeOptions {
   std::string out = "analysis.json";

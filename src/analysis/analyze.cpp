@@ -56,6 +56,8 @@ std::string json_critical(const CriticalForce& c) {
          std::to_string(c.q.dof) + "}";
 }
 
+std::string json_box(const Box& b) { return "[" + fmt(b[0]) + ", " + fmt(b[1]) + ", " + fmt(b[2]) + "]"; }
+
 std::string json_string(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
@@ -63,6 +65,107 @@ std::string json_string(const std::string& s) {
     o += c;
   }
   return o + "\"";
+}
+
+// The runs of a length at force F (the first, if a box was swept twice), or null.
+const RunData* at_force(const BoxLength& l, double F) {
+  for (auto* r : l.group->runs)
+    if (std::fabs(r->force - F) <= 1e-9 * std::max(std::fabs(F), std::fabs(r->force))) return r;
+  return nullptr;
+}
+
+const LocalSlope* slope_over(const BoxLength& l, double F_lo, double F_hi) {
+  for (const auto& s : l.slopes)
+    if (s.F_lo == F_lo && s.F_hi == F_hi) return &s;
+  return nullptr;
+}
+
+// V_s(F) side by side per box length (box_families): Markdown to md, JSON returned.
+std::string box_length_section(const std::vector<BoxFamily>& families, std::FILE* md) {
+  if (!families.empty())
+    std::fprintf(md, "\n## V_s(F) against the box length Lx (same phi, k, xi and cross-section; a box too short for a fast "
+                     "intruder puts it in its own periodic wake)\n");
+  std::string js;
+  for (const BoxFamily& f : families) {
+    std::string lens, head, rule;
+    for (const auto& l : f.lengths) {
+      lens += std::string(lens.empty() ? "" : ", ") + fmt(l.Lx, 4);
+      head += " V_s (Lx = " + fmt(l.Lx, 4) + ") |";
+      rule += "---|";
+    }
+    std::fprintf(md, "\n### phi = %.4g, k = %.3g, xi = %s, cross-section %s x %s: Lx = %s\n\n", f.phi, f.k,
+                 std::isfinite(f.xi) ? fmt(f.xi, 3).c_str() : "unknown", fmt(f.Ly, 4).c_str(), fmt(f.Lz, 4).c_str(),
+                 lens.c_str());
+    if (f.forces.empty()) {
+      std::fprintf(md, "(no force in two or more boxes)\n");
+    } else {
+      std::fprintf(md, "| F |%s longest - shortest (in combined se) |\n|---|%s---|\n", head.c_str(), rule.c_str());
+      for (double F : f.forces) {
+        std::string row = "| " + fmt(F, 6) + " |";
+        const RunData *shortest = nullptr, *longest = nullptr;
+        for (const auto& l : f.lengths) {
+          const RunData* r = at_force(l, F);
+          if (!r) {
+            row += " - |";
+            continue;
+          }
+          char b[96];
+          std::snprintf(b, sizeof b, " %.5g +- %.2g |", r->V_s, r->V_s_se);
+          row += b;
+          if (!shortest) shortest = r;
+          longest = r;
+        }
+        const double z = (longest->V_s - shortest->V_s) / std::hypot(longest->V_s_se, shortest->V_s_se);
+        std::fprintf(md, "%s %s |\n", row.c_str(), fmt(z, 3).c_str());
+      }
+    }
+    // Intervals of consecutive forces that two or more lengths share, in force order.
+    std::vector<std::pair<double, double>> spans;
+    for (const auto& l : f.lengths)
+      for (const auto& sl : l.slopes) spans.push_back({sl.F_lo, sl.F_hi});
+    std::sort(spans.begin(), spans.end());
+    std::vector<std::pair<double, double>> shared;
+    for (std::size_t i = 0; i < spans.size();) {
+      std::size_t j = i;
+      while (j < spans.size() && spans[j] == spans[i]) ++j;
+      if (j - i >= 2) shared.push_back(spans[i]);
+      i = j;
+    }
+    if (!shared.empty()) {
+      std::string sh;
+      for (const auto& l : f.lengths) sh += " slope (Lx = " + fmt(l.Lx, 4) + ") |";
+      std::fprintf(md, "\nLocal exponent d ln V_s / d ln F between consecutive forces (error propagated from the two "
+                       "V_s, taken as independent; 95%% interval):\n\n| F |%s\n|---|%s\n", sh.c_str(), rule.c_str());
+      for (const auto& [lo, hi] : shared) {
+        std::string row = "| " + fmt(lo, 6) + " -> " + fmt(hi, 6) + " |";
+        for (const auto& l : f.lengths) {
+          const LocalSlope* sl = slope_over(l, lo, hi);
+          row += " " + (sl ? md_est(sl->slope) : std::string("-")) + " |";
+        }
+        std::fprintf(md, "%s\n", row.c_str());
+      }
+    }
+    js += std::string(js.empty() ? "" : ",\n") + "    {\"phi\": " + fmt(f.phi) + ", \"k\": " + fmt(f.k) + ", \"xi\": " +
+          fmt(f.xi) + ", \"cross_section\": [" + fmt(f.Ly) + ", " + fmt(f.Lz) + "], \"forces_in_two_or_more\": [";
+    for (std::size_t i = 0; i < f.forces.size(); ++i) js += (i ? ", " : "") + fmt(f.forces[i], 9);
+    js += "],\n     \"lengths\": [";
+    for (std::size_t li = 0; li < f.lengths.size(); ++li) {
+      const BoxLength& l = f.lengths[li];
+      js += std::string(li ? ",\n       " : "") + "{\"Lx\": " + fmt(l.Lx) + ", \"points\": [";
+      for (std::size_t i = 0; i < l.group->runs.size(); ++i) {
+        const RunData& r = *l.group->runs[i];
+        js += std::string(i ? ", " : "") + "{\"force\": " + fmt(r.force, 9) + ", \"V_s\": " + fmt(r.V_s, 9) +
+              ", \"V_s_se\": " + fmt(r.V_s_se) + "}";
+      }
+      js += "], \"local_slopes\": [";
+      for (std::size_t i = 0; i < l.slopes.size(); ++i)
+        js += std::string(i ? ", " : "") + "{\"F_lo\": " + fmt(l.slopes[i].F_lo, 9) + ", \"F_hi\": " +
+              fmt(l.slopes[i].F_hi, 9) + ", \"slope\": " + json_est(l.slopes[i].slope) + "}";
+      js += "]}";
+    }
+    js += "]}";
+  }
+  return js;
 }
 
 }  // namespace
@@ -107,7 +210,8 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
       vmd += b;
     }
     js += "    {\"dir\": " + json_string(r.dir) + ", \"phi\": " + fmt(r.phi) + ", \"k\": " + fmt(r.k) +
-          ", \"force\": " + fmt(r.force, 9) + ", \"xi\": " + fmt(r.xi) + ", \"V_s\": " + fmt(r.V_s, 9) +
+          ", \"box\": " + json_box(r.box) + ", \"force\": " + fmt(r.force, 9) + ", \"xi\": " + fmt(r.xi) +
+          ", \"V_s\": " + fmt(r.V_s, 9) +
           ", \"V_s_se\": " + fmt(r.V_s_se) + ", \"T_s\": " + fmt(r.T_s, 9) + ", \"T_s_se\": " + fmt(r.T_s_se) +
           ", \"steady_found\": " + (ss.found ? "true" : "false") + ", \"t_steady\": " + fmt(ss.t_start) + ", \"t_mser\": " + fmt(ss.t_mser) +
           ", \"V_time_average\": " + json_est(ss.mean) + ", \"block_size\": " + fmt(double(ss.block.block_size)) +
@@ -133,6 +237,7 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
   const std::vector<ForceGroup> groups = force_groups(runs);
   struct Cross {
     double phi, k;
+    Box box;
     Estimate F, V;
   };
   std::vector<Cross> crosses;
@@ -146,12 +251,13 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
     const MobilityFit& mob = g.mobility;
     const double phi = g.phi, k = g.k;
     if (!header) {
-      std::fprintf(md, "\n## V_s(F) per (phi, k)  (crossover V = Vc[(F/Fc)^(-2a1) + (F/Fc)^(-2a2)]^(-1/2); 95%% CI)\n\n"
-                       "| phi | k | forces | a1 (small F) | a2 (large F) | F_cross | V_cross | chi2/dof | F_cross (a1=1, a2=1/2) | V_cross (a1=1, a2=1/2) | mu_m (linear regime) | linear points | mu_m = Vc/Fc (a1=1, a2=1/2) |\n"
-                       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      std::fprintf(md, "\n## V_s(F) per (phi, k, box)  (crossover V = Vc[(F/Fc)^(-2a1) + (F/Fc)^(-2a2)]^(-1/2); 95%% CI)\n\n"
+                       "| phi | k | box | forces | a1 (small F) | a2 (large F) | F_cross | V_cross | chi2/dof | F_cross (a1=1, a2=1/2) | V_cross (a1=1, a2=1/2) | mu_m (linear regime) | linear points | mu_m = Vc/Fc (a1=1, a2=1/2) |\n"
+                       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
       header = true;
     }
-    std::fprintf(md, "| %.4g | %.3g | %zu | %s | %s | %s%s | %s | %s/%d | %s | %s | %s | %s | %s |\n", phi, k, g.runs.size(),
+    std::fprintf(md, "| %.4g | %.3g | %s | %zu | %s | %s | %s%s | %s | %s/%d | %s | %s | %s | %s | %s |\n", phi, k,
+                 box_text(g.box).c_str(), g.runs.size(),
                  md_est(free.small_exponent).c_str(), md_est(free.large_exponent).c_str(),
                  md_est(free.F_cross).c_str(),
                  g.critical.creep ? " (creep: the crossover form does not apply)"
@@ -170,7 +276,7 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
              ", \"dof\": " + std::to_string(c.q.dof) + ", \"p_value\": " + fmt(c.q.p_value) + "}";
     };
     js += std::string(first_group ? "" : ",\n") + "    {\"phi\": " + fmt(phi) + ", \"k\": " + fmt(k) +
-          ", \"xi\": " + fmt(g.xi) + ", \"forces\": " + std::to_string(g.runs.size()) +
+          ", \"xi\": " + fmt(g.xi) + ", \"box\": " + json_box(g.box) + ", \"forces\": " + std::to_string(g.runs.size()) +
           ", \"crossover_applies\": " + (g.critical.creep ? "false" : "true") +
           ",\n     \"crossover_free\": " + jcross(free) +
           ",\n     \"crossover_fixed_exponents\": " + jcross(fixed) + ",\n     \"mobility\": {\"found\": " +
@@ -180,12 +286,12 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
     first_group = false;
     // The crossover form has V ~ F at small F: a curve with a threshold is not of that form, and
     // its fitted F_cross, V_cross (any size, any error) must not enter the comparison across phi.
-    if (fixed.ok && !g.critical.creep) crosses.push_back({phi, k, fixed.F_cross, fixed.V_cross});
+    if (fixed.ok && !g.critical.creep) crosses.push_back({phi, k, g.box, fixed.F_cross, fixed.V_cross});
     if (g.critical.creep) {
       const CriticalForce& c = g.critical;
       char b[1024];
-      std::snprintf(b, sizeof b, "| %.4g | %.3g | %zu | %zu / %zu / %zu | %s | %s | %s/%d, p = %s | %s | %s | %s | %s |\n",
-                    phi, k, g.runs.size(), c.stuck, c.moving, c.outliers, fmt(c.F_stuck, 5).c_str(),
+      std::snprintf(b, sizeof b, "| %.4g | %.3g | %s | %zu | %zu / %zu / %zu | %s | %s | %s/%d, p = %s | %s | %s | %s | %s |\n",
+                    phi, k, box_text(g.box).c_str(), g.runs.size(), c.stuck, c.moving, c.outliers, fmt(c.F_stuck, 5).c_str(),
                     std::isfinite(c.F_moving) ? fmt(c.F_moving, 5).c_str() : "above the data",
                     fmt(c.linear.chi2, 3).c_str(), c.linear.dof, fmt(c.linear.p_value, 2).c_str(),
                     c.fit_ok ? (md_est(c.F_c) + (c.F_c_in_bracket ? "" : " (outside the bracket: the law does not fit these forces)")).c_str()
@@ -197,14 +303,17 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
   }
   if (!cmd.empty())
     std::fprintf(md, "\n## Creep: critical force (stuck: |V_s| <= 2 se; moving: V_s > 2 se; F_stuck < F_c <= F_moving)\n\n"
-                     "| phi | k | forces | stuck / moving run / outliers | F_stuck | F_moving | V = mu F up to F_moving: chi2/dof | "
-                     "F_c (V = A (F - F_c)^beta) | beta | A | chi2/dof |\n|---|---|---|---|---|---|---|---|---|---|---|\n%s",
+                     "| phi | k | box | forces | stuck / moving run / outliers | F_stuck | F_moving | V = mu F up to F_moving: chi2/dof | "
+                     "F_c (V = A (F - F_c)^beta) | beta | A | chi2/dof |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n%s",
                  cmd.c_str());
+  js += "\n  ],\n  \"box_lengths\": [\n" + box_length_section(box_families(groups), md);
   js += "\n  ],\n  \"crossover_vs_phi\": [\n";
 
   // The paper: V_cross independent of phi, F_cross linear in phi (exponents fixed at 1 and 1/2).
-  std::map<long, std::vector<Cross>> cbyk;
-  for (const auto& c : crosses) cbyk[std::isfinite(c.k) ? std::lround(c.k * 1e3) : -1].push_back(c);
+  // Per (k, box): a group in a box too short for its forces has another crossover (the wake).
+  auto key = [](double v) { return std::isfinite(v) ? std::lround(v * 1e3) : -1L; };
+  std::map<std::array<long, 4>, std::vector<Cross>> cbyk;
+  for (const auto& c : crosses) cbyk[{key(c.k), key(c.box[0]), key(c.box[1]), key(c.box[2])}].push_back(c);
   bool first_c = true, cheader = false;
   for (auto& [kk, cs] : cbyk) {
     if (cs.size() < 2) continue;
@@ -214,13 +323,14 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
     const MeanFit vm = weighted_mean(V, Vs);
     const LineFit fl = fit_line(p, F, Fs);
     if (!cheader) {
-      std::fprintf(md, "\n## Crossover against phi (exponents fixed at 1 and 1/2)\n\n| k | phis | V_cross (weighted mean) | p(V_cross constant) | dF_cross/dphi | F_cross at phi = 0 | p(line) |\n|---|---|---|---|---|---|---|\n");
+      std::fprintf(md, "\n## Crossover against phi (exponents fixed at 1 and 1/2)\n\n| k | box | phis | V_cross (weighted mean) | p(V_cross constant) | dF_cross/dphi | F_cross at phi = 0 | p(line) |\n|---|---|---|---|---|---|---|---|\n");
       cheader = true;
     }
-    std::fprintf(md, "| %.3g | %zu | %s | %s | %s | %s | %s |\n", cs.front().k, cs.size(), md_est(vm.mean).c_str(),
+    std::fprintf(md, "| %.3g | %s | %zu | %s | %s | %s | %s | %s |\n", cs.front().k, box_text(cs.front().box).c_str(), cs.size(), md_est(vm.mean).c_str(),
                  fmt(vm.q.p_value, 3).c_str(), md_est(fl.slope).c_str(), md_est(fl.intercept).c_str(),
                  fmt(fl.q.p_value, 3).c_str());
-    js += std::string(first_c ? "" : ",\n") + "    {\"k\": " + fmt(cs.front().k) + ", \"phis\": " +
+    js += std::string(first_c ? "" : ",\n") + "    {\"k\": " + fmt(cs.front().k) + ", \"box\": " +
+          json_box(cs.front().box) + ", \"phis\": " +
           std::to_string(cs.size()) + ", \"V_cross_mean\": " + json_est(vm.mean) + ", \"V_cross_chi2\": " +
           fmt(vm.q.chi2) + ", \"V_cross_p_constant\": " + fmt(vm.q.p_value) + ", \"F_cross_slope\": " +
           json_est(fl.slope) + ", \"F_cross_intercept\": " + json_est(fl.intercept) + ", \"F_cross_line_p\": " +
@@ -234,14 +344,15 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
   bool dheader = false;
   for (const DivergenceSet& ds : divergence_sets(groups, o.phi_J)) {
     if (!dheader) {
-      std::fprintf(md, "\n## 1/mu_m = C (phi_J - phi)^(-gamma)\n\n| k | points | phi_J | gamma | C | chi2/dof |\n|---|---|---|---|---|---|\n");
+      std::fprintf(md, "\n## 1/mu_m = C (phi_J - phi)^(-gamma)\n\n| k | box | points | phi_J | gamma | C | chi2/dof |\n|---|---|---|---|---|---|---|\n");
       dheader = true;
     }
     for (const DivergenceFit* d : {&ds.free, &ds.fixed}) {
       if (!d->ok) continue;
-      std::fprintf(md, "| %.3g | %zu | %s | %s | %s | %s/%d |\n", ds.k, ds.phi.size(), md_est(d->phi_J).c_str(),
+      std::fprintf(md, "| %.3g | %s | %zu | %s | %s | %s | %s/%d |\n", ds.k, box_text(ds.box).c_str(), ds.phi.size(), md_est(d->phi_J).c_str(),
                    md_est(d->gamma).c_str(), md_est(d->C).c_str(), fmt(d->q.chi2, 3).c_str(), d->q.dof);
-      js += std::string(first_div ? "" : ",\n") + "    {\"k\": " + fmt(ds.k) + ", \"points\": " +
+      js += std::string(first_div ? "" : ",\n") + "    {\"k\": " + fmt(ds.k) + ", \"box\": " + json_box(ds.box) +
+            ", \"points\": " +
             std::to_string(ds.phi.size()) + ", \"phi_J_fixed\": " + (d->phi_J_fixed ? "true" : "false") +
             ", \"phi_J\": " + json_est(d->phi_J) + ", \"gamma\": " + json_est(d->gamma) + ", \"C\": " +
             json_est(d->C) + ", \"chi2\": " + fmt(d->q.chi2) + ", \"dof\": " + std::to_string(d->q.dof) + "}";
@@ -255,17 +366,18 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
   bool theader = false;
   for (const TemperatureGroup& tg : temperature_groups(runs)) {
     if (!theader) {
-      std::fprintf(md, "\n## T_s = A xi^beta (the paper: beta = 4/3)\n\n| phi | k | F | xi values | beta (seed errors) | beta (scaled by the scatter) | A | chi2/dof | p | 4/3 in the CI |\n|---|---|---|---|---|---|---|---|---|---|\n");
+      std::fprintf(md, "\n## T_s = A xi^beta (the paper: beta = 4/3)\n\n| phi | k | F | box | xi values | beta (seed errors) | beta (scaled by the scatter) | A | chi2/dof | p | 4/3 in the CI |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
       theader = true;
     }
     const bool in43 = tg.fit.ok && tg.fit.beta.contains(4.0 / 3.0);
     const bool in43s = tg.fit_scaled.ok && tg.fit_scaled.beta.contains(4.0 / 3.0);
-    std::fprintf(md, "| %.4g | %.3g | %.4g | %zu | %s | %s | %s | %s/%d | %s | %s / %s |\n", tg.phi, tg.k, tg.force,
+    std::fprintf(md, "| %.4g | %.3g | %.4g | %s | %zu | %s | %s | %s | %s/%d | %s | %s / %s |\n", tg.phi, tg.k, tg.force,
+                 box_text(tg.box).c_str(),
                  tg.runs.size(), md_est(tg.fit.beta).c_str(), md_est(tg.fit_scaled.beta).c_str(),
                  md_est(tg.fit.A).c_str(), fmt(tg.fit.q.chi2, 3).c_str(), tg.fit.q.dof, fmt(tg.fit.q.p_value, 3).c_str(),
                  in43 ? "yes" : "no", in43s ? "yes" : "no");
     js += std::string(first_t ? "" : ",\n") + "    {\"phi\": " + fmt(tg.phi) + ", \"k\": " + fmt(tg.k) +
-          ", \"force\": " + fmt(tg.force) + ", \"points\": " + std::to_string(tg.runs.size()) +
+          ", \"force\": " + fmt(tg.force) + ", \"box\": " + json_box(tg.box) + ", \"points\": " + std::to_string(tg.runs.size()) +
           ", \"ok\": " + (tg.fit.ok ? "true" : "false") + ", \"beta\": " + json_est(tg.fit.beta) + ", \"A\": " +
           json_est(tg.fit.A) + ", \"chi2\": " + fmt(tg.fit.q.chi2) + ", \"dof\": " + std::to_string(tg.fit.q.dof) +
           ", \"p_value\": " + fmt(tg.fit.q.p_value) + ", \"beta_scaled\": " + json_est(tg.fit_scaled.beta) +

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 
 #include "intrudermd/analysis.hpp"
@@ -35,6 +36,26 @@ std::string tag(double v, int digits = 4) {
   return b;
 }
 std::string phi_tag(double phi) { return tag(phi, 3); }
+
+// File names from base names, the box appended only where one base name has runs in two or more
+// boxes: an analysis of one box keeps the names REPORT.md links to.
+std::vector<std::string> file_names(const std::vector<std::pair<std::string, Box>>& items) {
+  std::map<std::string, std::set<std::string>> boxes;
+  for (const auto& [base, box] : items) boxes[base].insert(box_tag(box));
+  std::vector<std::string> out;
+  for (const auto& [base, box] : items) out.push_back(boxes[base].size() > 1 ? base + "_" + box_tag(box) : base);
+  return out;
+}
+
+// Per force group: "fig<n>_phi<phi>_k<k>", with the box where needed.
+std::vector<std::string> group_names(const std::string& fig, const std::vector<ForceGroup>& groups) {
+  std::vector<std::pair<std::string, Box>> items;
+  for (const auto& g : groups) items.push_back({fig + "_phi" + phi_tag(g.phi) + "_k" + tag(g.k), g.box});
+  return file_names(items);
+}
+
+// ", box 30 x 15 x 15" for titles.
+std::string box_title(const Box& b) { return ", box " + box_text(b); }
 
 constexpr const char* kHeader =
     "set terminal pngcairo size 1000,700 enhanced font ',12'\n"
@@ -133,7 +154,9 @@ std::vector<FieldRow> read_field(const std::string& path, FieldCount& n) {
 }
 
 void fig1(Writer& w, const std::vector<ForceGroup>& groups) {
-  for (const auto& g : groups) {
+  const std::vector<std::string> names = group_names("fig1", groups);
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+    const ForceGroup& g = groups[gi];
     std::vector<const RunData*> with;
     for (auto* r : g.runs)
       if (!r->fields.empty()) with.push_back(r);
@@ -147,7 +170,7 @@ void fig1(Writer& w, const std::vector<ForceGroup>& groups) {
       if (std::find(pick.begin(), pick.end(), best) == pick.end()) pick.push_back(best);
     }
     Figure f;
-    f.name = "fig1_phi" + phi_tag(g.phi) + "_k" + tag(g.k);
+    f.name = names[gi];
     f.caption = "Fig. 1: unit grain velocities (COM frame) within the field radius, x-y projection, aligned (< 0.2 pi of +x) in red";
     std::ostringstream gp;
     gp << "set multiplot layout 1," << pick.size() << "\nset size ratio -1\nset xlabel 'x - x_{int} (R_1)'\n"
@@ -172,8 +195,8 @@ void fig1(Writer& w, const std::vector<ForceGroup>& groups) {
       const std::string file = f.name + "_F" + tag(r->force) + ".dat";
       w.table(f, file, t.str());
       char title[256];
-      std::snprintf(title, sizeof title, "phi = %.3g, k = %g, F = %g, %s: %zu of %zu aligned (%.1f%%, %zu seeds)", g.phi,
-                    g.k, r->force, com ? "COM frame" : "LAB frame", n.aligned, n.total,
+      std::snprintf(title, sizeof title, "phi = %.3g, k = %g%s, F = %g, %s: %zu of %zu aligned (%.1f%%, %zu seeds)", g.phi,
+                    g.k, box_title(g.box).c_str(), r->force, com ? "COM frame" : "LAB frame", n.aligned, n.total,
                     n.total ? 100.0 * n.aligned / n.total : 0.0, r->fields.size());
       gp << "set title '" << title << "' font ',9'\nset object 1 circle at 0,0 size " << num(g.k / 2)
          << " fc rgb '#444444' fs solid 0.4 noborder\nset object 2 circle at 0,0 size 7.5 fs empty border lc rgb '#888888' dt 2\n"
@@ -187,13 +210,15 @@ void fig1(Writer& w, const std::vector<ForceGroup>& groups) {
 
 // --- Fig. 2: V(t) -----------------------------------------------------------------------------
 void fig2(Writer& w, const std::vector<ForceGroup>& groups) {
-  for (const auto& g : groups) {
+  const std::vector<std::string> names = group_names("fig2", groups);
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+    const ForceGroup& g = groups[gi];
     Figure f;
-    f.name = "fig2_phi" + phi_tag(g.phi) + "_k" + tag(g.k);
+    f.name = names[gi];
     f.caption = "Fig. 2: V(t) averaged over seeds (band: standard error), one curve per F";
     std::ostringstream t, gp;
     t << "# V(t) in the grains' COM frame, mean and standard error over seeds; one block per force\n";
-    gp << "set title 'phi = " << phi_tag(g.phi) << ", k = " << tag(g.k)
+    gp << "set title 'phi = " << phi_tag(g.phi) << ", k = " << tag(g.k) << box_title(g.box)
        << ": intruder velocity V(t) (mean over seeds)'\nset xlabel 't  (units of (m R_1^2/u)^{1/2})'\n"
        << "set ylabel 'V(t)  (R_1 per unit time)'\nset key outside right top\nplot ";
     for (std::size_t i = 0; i < g.runs.size(); ++i) {
@@ -222,16 +247,21 @@ std::string crossover_expr(const CrossoverFit& c) {
 }
 
 void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
-  std::map<long, std::vector<const ForceGroup*>> byphi;
+  // One figure per (phi, box), the intruder sizes side by side.
+  std::map<std::pair<long, std::string>, std::vector<const ForceGroup*>> byphi;
   for (const auto& g : groups)
-    if (g.runs.size() >= 3) byphi[std::lround(g.phi * 1e4)].push_back(&g);
+    if (g.runs.size() >= 3) byphi[{std::lround(g.phi * 1e4), box_tag(g.box)}].push_back(&g);
+  std::vector<std::pair<std::string, Box>> items;
+  for (const auto& [key, gs] : byphi) items.push_back({"fig3_phi" + phi_tag(gs.front()->phi), gs.front()->box});
+  const std::vector<std::string> names = file_names(items);
+  std::size_t fi = 0;
   for (const auto& [key, gs] : byphi) {
     Figure f;
-    f.name = "fig3_phi" + phi_tag(gs.front()->phi);
+    f.name = names[fi++];
     f.caption = "Fig. 3: V_s(F) log-log (error bars: s.e. over seeds), crossover fit (solid), asymptotes F and F^{1/2} (dashed), crossover (open square); for a creeping group the fit V = A (F - F_c)^beta instead";
     std::ostringstream t, gp;
     t << "# V_s against F, mean and standard error over seeds; one block per intruder size k\n";
-    gp << "set title 'phi = " << phi_tag(gs.front()->phi) << ": steady intruder velocity'\nset logscale xy\nset format x '10^{%T}'\n"
+    gp << "set title 'phi = " << phi_tag(gs.front()->phi) << box_title(gs.front()->box) << ": steady intruder velocity'\nset logscale xy\nset format x '10^{%T}'\n"
        << "set format y '10^{%T}'\nset xlabel 'F  (u / R_1)'\nset ylabel 'V_s  (R_1 per unit time)'\nset key bottom right\nplot ";
     std::size_t idx = 0;
     std::string fits;
@@ -284,9 +314,14 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
 
 // --- Fig. 4: 1/mu_m(phi) -------------------------------------------------------------------------
 void fig4(Writer& w, const std::vector<ForceGroup>& groups, double phi_J) {
-  for (const DivergenceSet& d : divergence_sets(groups, phi_J)) {
+  const std::vector<DivergenceSet> sets = divergence_sets(groups, phi_J);
+  std::vector<std::pair<std::string, Box>> items;
+  for (const auto& d : sets) items.push_back({"fig4_k" + tag(d.k), d.box});
+  const std::vector<std::string> names = file_names(items);
+  for (std::size_t di = 0; di < sets.size(); ++di) {
+    const DivergenceSet& d = sets[di];
     Figure f;
-    f.name = "fig4_k" + tag(d.k);
+    f.name = names[di];
     f.caption = "Fig. 4: inverse mobility against phi with C (phi_J - phi)^(-gamma), phi_J free and fixed";
     std::ostringstream t, gp;
     t << "# 1/mu_m from the linear regime of V_s(F), k = " << num(d.k) << "\n# phi inv_mu inv_mu_se\n";
@@ -298,7 +333,7 @@ void fig4(Writer& w, const std::vector<ForceGroup>& groups, double phi_J) {
       return num(x.C.value) + "*(" + num(x.phi_J.value) + " - " + var + ")**(-" + num(x.gamma.value) + ")";
     };
     gp << "set multiplot layout 1,2\nset logscale y\nset xlabel '{/Symbol f}'\nset ylabel '1/{/Symbol m}_m  (F per V)'\n"
-       << "set title '(a) k = " << tag(d.k) << "'\nset xrange [0:*]\nset samples 400\nplot '" << file
+       << "set title '(a) k = " << tag(d.k) << box_title(d.box) << "'\nset xrange [0:*]\nset samples 400\nplot '" << file
        << "' u 1:2:3 w yerrorbars pt 7 lc rgb '#1f77b4' t 'measured'";
     char label[256];
     if (d.free.ok) {
@@ -327,20 +362,27 @@ void fig4(Writer& w, const std::vector<ForceGroup>& groups, double phi_J) {
 // --- Fig. 5: d_rms(t) and its local exponent -------------------------------------------------------
 void fig5(Writer& w, const std::vector<ForceGroup>& groups) {
   const std::vector<double> paper{50, 100, 400, 1500, 2500};
-  for (const auto& g : groups) {
+  const std::vector<std::string> names = group_names("fig5", groups);
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+    const ForceGroup& g = groups[gi];
     std::vector<const RunData*> runs;
     for (double F : paper)
       for (auto* r : g.runs)
         if (std::abs(r->force - F) < 1e-9 * F) runs.push_back(r);
     if (runs.size() != paper.size()) runs = g.runs;
     Figure f;
-    f.name = "fig5_phi" + phi_tag(g.phi) + "_k" + tag(g.k);
-    f.caption = "Fig. 5: transverse d_rms(t) log-log with t^{1/2} (legend: late-time exponent, bootstrap median and 95% interval over seeds), and its local exponent";
-    std::ostringstream t, e, gp;
+    f.name = names[gi];
+    f.caption = "Fig. 5: transverse d_rms(t) log-log with t^{1/2} (legend: late-time exponent, bootstrap median and 95% interval over seeds), and its local exponent with the late-time bootstrap median and expanded 95% interval (boxes)";
+    std::ostringstream t, e, late, gp;
     t << "# d_rms(t) = <dy^2 + dz^2>^(1/2) relative to the grains' COM, over seeds; one block per force\n";
-    e << "# local exponent d ln d_rms / d ln t (4 windows per decade); one block per force\n";
+    e << "# local exponent d ln d_rms / d ln t (4 windows per decade) of the seed-averaged curve; one block per force.\n"
+      << "# se is the regression's along one curve, whose points are correlated: far too small, not drawn\n";
+    late << "# late-time exponent of d_rms over [t_from, t_to], bootstrap over seeds (" << BootstrapOptions{}.resamples
+         << " resamples): median, 95% percentile and expanded (small-n corrected) 95% intervals; one row per force\n"
+         << "# F t_from t_to seeds all_seeds median percentile_lo percentile_hi expanded_lo expanded_hi\n";
+    std::size_t late_rows = 0;
     double t_ref = kNaN, d_ref = kNaN;
-    gp << "set multiplot layout 1,2\nset title '(a) phi = " << phi_tag(g.phi) << ", k = " << tag(g.k)
+    gp << "set multiplot layout 1,2\nset title '(a) phi = " << phi_tag(g.phi) << ", k = " << tag(g.k) << box_title(g.box)
        << "'\nset logscale xy\nset format x '10^{%T}'\nset format y '10^{%T}'\nset xlabel 't'\nset ylabel 'd_{rms}  (R_1)'\nset key bottom right font ',10'\nplot ";
     std::string eplot = "set title '(b) local exponent'\nunset logscale\nset logscale x\nset format y '%g'\nset ylabel 'd ln d_{rms} / d ln t'\n"
                         "set yrange [-0.2:1.6]\nset key top right font ',9'\nplot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive 1/2', 0.15 w l dt 3 lc rgb '#7f7f7f' t 'trapped < 0.15', 0.35 w l dt 2 lc rgb '#7f7f7f' t 'subdiffusive < 0.35'";
@@ -366,29 +408,45 @@ void fig5(Writer& w, const std::vector<ForceGroup>& groups) {
         std::snprintf(label, sizeof label, "F = %g (%s)", r.force, classify_transverse(r.t, r.d).label.c_str());
       gp << (i ? ", \\\n     " : "") << "'" << f.name << ".dat' index " << i << " u 1:2 w l lw 1.5 lc rgb '" << colour(i)
          << "' t '" << label << "'";
-      eplot += ", \\\n     '" + f.name + "_exponent.dat' index " + std::to_string(i) + " u 1:2:3 w yerrorlines pt 7 ps 0.7 lc rgb '" +
+      eplot += ", \\\n     '" + f.name + "_exponent.dat' index " + std::to_string(i) + " u 1:2 w lp pt 7 ps 0.7 lc rgb '" +
                colour(i) + "' t 'F = " + tag(r.force) + "'";
+      if (bx.ok) {
+        // The late window as a box: the expanded interval's height, the median as its centre line.
+        late << num(r.force) << ' ' << num(bx.t_from) << ' ' << num(r.t.back()) << ' ' << bx.seeds << ' ' << num(bx.full)
+             << ' ' << num(bx.percentile.value) << ' ' << num(bx.percentile.lo) << ' ' << num(bx.percentile.hi) << ' '
+             << num(bx.expanded.lo) << ' ' << num(bx.expanded.hi) << '\n';
+        const std::string row = "every ::" + std::to_string(late_rows) + "::" + std::to_string(late_rows);
+        eplot += ", \\\n     '" + f.name + "_late.dat' " + row + " u (sqrt($2*$3)):6:2:3:9:10 w boxxyerror fs transparent solid 0.15 " +
+                 "border lc rgb '" + colour(i) + "' " + (late_rows ? "notitle" : "t 'late: bootstrap median, expanded 95%'") +
+                 ", \\\n     '' " + row + " u 2:6:($3-$2):(0) w vectors nohead lw 3 lc rgb '" + colour(i) + "' notitle";
+        ++late_rows;
+      }
     }
     if (std::isfinite(t_ref)) gp << ", \\\n     " << num(d_ref / std::sqrt(t_ref)) << "*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'";
     gp << '\n' << eplot << "\nunset multiplot\n";
     w.table(f, f.name + ".dat", t.str());
     w.table(f, f.name + "_exponent.dat", e.str());
+    if (late_rows) w.table(f, f.name + "_late.dat", late.str());
     w.script(f, gp.str());
   }
 }
 
 // --- T_s(xi) --------------------------------------------------------------------------------------
 void fig_ts(Writer& w, const std::vector<TemperatureGroup>& tgs) {
-  for (const auto& g : tgs) {
+  std::vector<std::pair<std::string, Box>> items;
+  for (const auto& g : tgs) items.push_back({"ts_xi_phi" + phi_tag(g.phi) + (g.k > 0 ? "_k" + tag(g.k) : ""), g.box});
+  const std::vector<std::string> names = file_names(items);
+  for (std::size_t ti = 0; ti < tgs.size(); ++ti) {
+    const TemperatureGroup& g = tgs[ti];
     Figure f;
-    f.name = "ts_xi_phi" + phi_tag(g.phi) + (g.k > 0 ? "_k" + tag(g.k) : "");
+    f.name = names[ti];
     f.caption = "T_s(xi) log-log: the fitted power law and the paper's xi^{4/3}";
     std::ostringstream t, gp;
     t << "# steady grain temperature against the noise strength (mean, s.e. over seeds)\n# xi T_s T_s_se\n";
     for (auto* r : g.runs) t << num(r->xi) << ' ' << num(r->T_s) << ' ' << num(r->T_s_se) << '\n';
     w.table(f, f.name + ".dat", t.str());
     gp << "set title 'phi = " << phi_tag(g.phi) << (g.k > 0 ? ", k = " + tag(g.k) : std::string(", no intruder"))
-       << ": heated grain temperature'\nset logscale xy\nset xlabel '{/Symbol x}'\nset ylabel 'T_s  (u / k_B)'\n"
+       << box_title(g.box) << ": heated grain temperature'\nset logscale xy\nset xlabel '{/Symbol x}'\nset ylabel 'T_s  (u / k_B)'\n"
        << "set xrange [" << num(g.runs.front()->xi / 1.5) << ":" << num(g.runs.back()->xi * 1.5) << "]\nplot '" << f.name
        << ".dat' u 1:2:3 w yerrorbars pt 7 ps 1.3 lc rgb '#1f77b4' t 'measured'";
     if (g.fit.ok) {

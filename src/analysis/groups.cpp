@@ -1,7 +1,8 @@
-// Runs gathered into the sets the paper fits: V_s(F) at fixed (phi, k, xi), T_s(xi) at fixed
-// (phi, k, F), and 1/mu_m(phi) per k.
+// Runs gathered into the sets the paper fits: V_s(F) at fixed (phi, k, xi, box), T_s(xi) at fixed
+// (phi, k, F, box), and 1/mu_m(phi) per (k, box).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <tuple>
 
@@ -14,14 +15,33 @@ namespace {
 // Keys round to well below the spacing of any sweep's values, so 0.465 and 0.4650001 are one group.
 long key_of(double v, double scale) { return std::isfinite(v) ? std::lround(v * scale) : -1; }
 
+using BoxKey = std::tuple<long, long, long>;
+BoxKey box_key(const Box& b) { return {key_of(b[0], 1e3), key_of(b[1], 1e3), key_of(b[2], 1e3)}; }
+
+std::string edge(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
 }  // namespace
 
+std::string box_text(const Box& b) {
+  if (!std::isfinite(b[0])) return "box unknown";
+  return edge(b[0]) + " x " + edge(b[1]) + " x " + edge(b[2]);
+}
+
+std::string box_tag(const Box& b) {
+  if (!std::isfinite(b[0])) return "Lunknown";
+  return "L" + edge(b[0]) + "x" + edge(b[1]) + "x" + edge(b[2]);
+}
+
 std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs) {
-  std::map<std::tuple<long, long, long>, ForceGroup> by;
+  std::map<std::tuple<long, long, long, BoxKey>, ForceGroup> by;
   for (const auto& r : runs) {
     if (!(r.k > 0.0)) continue;  // no intruder: nothing is pulled
-    ForceGroup& g = by[{key_of(r.phi, 1e4), key_of(r.k, 1e3), key_of(r.xi, 1e4)}];
-    g.phi = r.phi, g.k = r.k, g.xi = r.xi;
+    ForceGroup& g = by[{key_of(r.phi, 1e4), key_of(r.k, 1e3), key_of(r.xi, 1e4), box_key(r.box)}];
+    g.phi = r.phi, g.k = r.k, g.xi = r.xi, g.box = r.box;
     g.runs.push_back(&r);
   }
   std::vector<ForceGroup> out;
@@ -45,11 +65,11 @@ std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs) {
 }
 
 std::vector<TemperatureGroup> temperature_groups(const std::vector<RunData>& runs) {
-  std::map<std::tuple<long, long, long>, TemperatureGroup> by;
+  std::map<std::tuple<long, long, long, BoxKey>, TemperatureGroup> by;
   for (const auto& r : runs) {
     if (!(r.xi > 0.0) || !(r.T_s > 0.0)) continue;
-    TemperatureGroup& g = by[{key_of(r.phi, 1e4), key_of(r.k, 1e3), key_of(r.force, 1e6)}];
-    g.phi = r.phi, g.k = r.k, g.force = r.force;
+    TemperatureGroup& g = by[{key_of(r.phi, 1e4), key_of(r.k, 1e3), key_of(r.force, 1e6), box_key(r.box)}];
+    g.phi = r.phi, g.k = r.k, g.force = r.force, g.box = r.box;
     g.runs.push_back(&r);
   }
   std::vector<TemperatureGroup> out;
@@ -70,11 +90,11 @@ std::vector<TemperatureGroup> temperature_groups(const std::vector<RunData>& run
 }
 
 std::vector<DivergenceSet> divergence_sets(const std::vector<ForceGroup>& groups, double phi_J) {
-  std::map<long, DivergenceSet> by;
+  std::map<std::tuple<long, BoxKey>, DivergenceSet> by;
   for (const auto& g : groups) {
     if (!g.mobility.found || !(g.mobility.mu.value > 0.0) || g.critical.creep) continue;
-    DivergenceSet& d = by[key_of(g.k, 1e3)];
-    d.k = g.k;
+    DivergenceSet& d = by[{key_of(g.k, 1e3), box_key(g.box)}];
+    d.k = g.k, d.box = g.box;
     const double mu = g.mobility.mu.value;
     d.phi.push_back(g.phi);
     d.inv_mu.push_back(1.0 / mu);

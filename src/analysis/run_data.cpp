@@ -156,12 +156,22 @@ RunData read_run(const std::string& dir) {
   r.seeds = std::isfinite(seeds) ? static_cast<std::size_t>(seeds) : 0;
   const auto w = json_numbers(s, "steady_window", sf, false);
   if (w.size() == 2) r.steady_from = w[0], r.steady_to = w[1];
-  // xi and mu are not in the summary; the resolved scene written with every run has them.
+  // xi, mu and the box are in the resolved scene written with every run; summary.json carries
+  // the box too (since session 4), for a run directory copied without its scene.
   const fs::path scene = fs::path(dir) / "scene.toml";
   if (fs::exists(scene)) {
     const Scene sc = load_scene(scene.string());
     r.xi = sc.xi;
     r.mu = sc.mu;
+    r.box = sc.box;
+  } else {
+    const auto b = json_numbers(s, "box", sf, false);
+    if (b.empty())
+      throw InputError(sf + ": no \"box\" key and no " + scene.string() +
+                       ": the box edges are needed to keep runs in different boxes apart");
+    if (b.size() != 3 || !std::all_of(b.begin(), b.end(), [](double v) { return v > 0.0; }))
+      throw InputError(sf + ": key \"box\" must be three positive edges [Lx, Ly, Lz]");
+    r.box = {b[0], b[1], b[2]};
   }
 
   const fs::path ep = fs::path(dir) / "ensemble.csv";

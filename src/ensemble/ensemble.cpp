@@ -308,7 +308,7 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
     std::fprintf(f,
                  "{\n  \"scene\": \"%s\",\n  \"grains\": %zu,\n  \"intruder_k\": %.6g,\n"
                  "  \"phi_given\": %s,\n  \"phi\": %.6f,\n  \"phi_note\": \"%s\",\n"
-                 "  \"force\": %.9g,\n  \"seeds\": %zu,\n  \"steady_window\": [%.6g, %.6g],\n"
+                 "  \"box\": [%.9g, %.9g, %.9g],\n  \"force\": %.9g,\n  \"seeds\": %zu,\n  \"steady_window\": [%.6g, %.6g],\n"
                  "  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": %.9g,\n  \"T_s_se\": %.6g,\n"
                  "  \"a2\": %.6g,\n  \"prepared_state\": \"%s\",\n"
                  "  \"energy_residual_max\": %.6g,\n  \"energy_residual_final_max\": %.6g,\n"
@@ -316,7 +316,7 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
                  json_escape(s.name).c_str(), s.grain_count(), s.k,
                  s.phi_given() ? std::to_string(s.phi).c_str() : "null", s.actual_phi(),
                  s.phi_given() ? "phi as given" : "phi that the given grain count really gives",
-                 s.force, seeds, s.steady_start, s.duration, sum.vs, sum.vs_se, sum.T_s, sum.T_s_se,
+                 s.box[0], s.box[1], s.box[2], s.force, seeds, s.steady_start, s.duration, sum.vs, sum.vs_se, sum.T_s, sum.T_s_se,
                  sum.a2, all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)",
                  books_max, books_final_max, books_ratio, s.books_tolerance);
     std::fclose(f);

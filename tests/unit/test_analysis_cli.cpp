@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include <unistd.h>
 
@@ -32,21 +33,23 @@ fs::path scratch() {
   return d;
 }
 
-// One fake run directory in the formats of summary.json and ensemble.csv.
-std::string write_run(const fs::path& root, double phi, double F, std::mt19937_64& rng) {
-  const double Fc = kVc / mobility(phi);
+// One fake run directory in the formats of summary.json and ensemble.csv, in a box of length Lx
+// (cross-section 15 x 15) whose crossover force is Fc_scale times that of the 30-long box.
+std::string write_run(const fs::path& root, double phi, double F, std::mt19937_64& rng, double Lx = 30.0,
+                      double Fc_scale = 1.0) {
+  const double Fc = Fc_scale * kVc / mobility(phi);
   const double Vs = crossover_model(F, Fc, kVc, 1.0, 0.5, 2.0);
-  const fs::path d = root / ("phi" + std::to_string(phi) + "_F" + std::to_string(F));
+  const fs::path d = root / ("L" + std::to_string(Lx) + "_phi" + std::to_string(phi) + "_F" + std::to_string(F));
   fs::create_directories(d);
   {
     std::ofstream f(d / "summary.json");
     char b[1024];
     std::snprintf(b, sizeof b,
                   "{\n  \"scene\": \"fake\",\n  \"grains\": 1000,\n  \"intruder_k\": 5,\n  \"phi_given\": %s,\n"
-                  "  \"phi\": %.6f,\n  \"phi_note\": \"x\",\n  \"force\": %.9g,\n  \"seeds\": 25,\n"
+                  "  \"phi\": %.6f,\n  \"phi_note\": \"x\",\n  \"box\": [%g, 15, 15],\n  \"force\": %.9g,\n  \"seeds\": 25,\n"
                   "  \"steady_window\": [100, 200],\n  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": 1,\n"
                   "  \"T_s_se\": 0.01,\n  \"a2\": 0.01,\n  \"prepared_state\": \"fluid\"\n}\n",
-                  phi < 0.15 ? "null" : "0.2", phi, F, Vs, 0.01 * Vs);
+                  phi < 0.15 ? "null" : "0.2", phi, Lx, F, Vs, 0.01 * Vs);
     f << b;
   }
   {
@@ -102,7 +105,7 @@ TEST(AnalysisCli, FitsEachPhiAndTheDivergence) {
   std::ifstream in(o.out);
   const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(file, js);
-  EXPECT_NE(table.find("| phi | k | forces | a1 (small F)"), std::string::npos);
+  EXPECT_NE(table.find("| phi | k | box | forces | a1 (small F)"), std::string::npos);
   EXPECT_NE(table.find("1/mu_m = C (phi_J - phi)^(-gamma)"), std::string::npos);
 
   // Per run: steady state after the transient, the time average, diffusive transverse motion.
@@ -179,17 +182,19 @@ TEST(AnalysisCli, OneRunThroughTheCommandLine) {
 
 namespace {
 
-// A fake run at phi = 0.465 whose V_s(F) has a threshold at F = 40, with `seeds` per-seed series
+// A fake run at phi = 0.465 whose V_s(F) has a threshold at F = F_c (V = 0.02 (F - F_c)^0.6
+// above it, and V = 0 at F <= held_below whatever the law says), with `seeds` per-seed series
 // (seed_NNN.csv: random-walk dy, dz) and the ensemble.csv they give.
-std::string write_creep_run(const fs::path& root, double F, int seeds, std::mt19937_64& rng) {
-  const double Vs = creep_model(F, 40.0, 0.02, 0.6), se = 0.002 + 0.03 * Vs;
-  const fs::path d = root / ("F" + std::to_string(F));
+std::string write_creep_run(const fs::path& root, double F, int seeds, std::mt19937_64& rng, double F_c = 40.0,
+                            double held_below = 0.0) {
+  const double Vs = F <= held_below ? 0.0 : creep_model(F, F_c, 0.02, 0.6), se = 0.002 + 0.03 * Vs;
+  const fs::path d = root / ("Fc" + std::to_string(F_c) + "_F" + std::to_string(F));
   fs::create_directories(d);
   {
     std::ofstream f(d / "summary.json");
     char b[512];
     std::snprintf(b, sizeof b,
-                  "{\n  \"intruder_k\": 5,\n  \"phi\": 0.465,\n  \"force\": %.9g,\n  \"seeds\": %d,\n"
+                  "{\n  \"intruder_k\": 5,\n  \"phi\": 0.465,\n  \"box\": [30, 15, 15],\n  \"force\": %.9g,\n  \"seeds\": %d,\n"
                   "  \"steady_window\": [50, 100],\n  \"V_s\": %.9g,\n  \"V_s_se\": %.6g\n}\n",
                   F, seeds, Vs, se);
     f << b;
@@ -279,6 +284,40 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
     const double lo = number_after(b.substr(b.find("\"expanded\"")), "\"ci\": [");
     std::snprintf(want, sizeof want, "%.2f [%.2f, ", median, lo);
     EXPECT_NE(g5.find(want), std::string::npos) << want << "\n" << g5;
+    // The exponent panel draws the late-time bootstrap, not the regression: its table holds, per
+    // force (the 8 creep runs, in force order as in analysis.json), analysis.json's median and
+    // intervals, and the script draws it.
+    EXPECT_NE(g5.find("fig5_phi0.465_k5_late.dat"), std::string::npos) << g5;
+    EXPECT_EQ(g5.find("w yerrorlines"), std::string::npos) << g5;
+    std::istringstream late(imd::test::slurp(root / "figs" / "fig5_phi0.465_k5_late.dat"));
+    int row = 0;
+    for (std::string line; std::getline(late, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      double v[10];
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4],
+                            &v[5], &v[6], &v[7], &v[8], &v[9]), 10) << line;
+      const std::size_t rb = js.find("\"d_rms_bootstrap\": {\"ok\": true");
+      std::size_t at_r = rb;
+      for (int k = 0; k < row; ++k) at_r = js.find("\"d_rms_bootstrap\": {\"ok\": true", at_r + 1);
+      ASSERT_NE(at_r, std::string::npos) << row;
+      const std::string jb = js.substr(at_r);
+      const std::string jr = js.substr(js.rfind("{\"dir\": ", at_r));
+      const std::string ex = jb.substr(jb.find("\"expanded\""));
+      const std::string pc = jb.substr(jb.find("\"percentile\""));
+      auto near = [](double a, double b) { return std::fabs(a - b) <= 1e-5 * std::max(1.0, std::fabs(b)); };
+      EXPECT_TRUE(near(v[0], number_after(jr, "\"force\": "))) << line;
+      EXPECT_TRUE(near(v[1], number_after(jb, "\"t_from\": "))) << line;
+      EXPECT_EQ(v[3], 6.0);
+      EXPECT_TRUE(near(v[4], number_after(jb, "\"all_seeds\": "))) << line;
+      EXPECT_TRUE(near(v[5], number_after(pc, "{\"value\": "))) << line;
+      EXPECT_TRUE(near(v[6], number_after(pc, "\"ci\": ["))) << line;
+      EXPECT_TRUE(near(v[8], number_after(ex, "\"ci\": ["))) << line;
+      EXPECT_TRUE(near(v[9], number_after(ex.substr(ex.find("\"ci\": [") + 8), ", "))) << line;
+      EXPECT_LT(v[8], v[5]);
+      EXPECT_GT(v[9], v[5]);
+      ++row;
+    }
+    EXPECT_EQ(row, 8);
   }
   // A seed file off the ensemble's time grid is an error naming the file.
   {
@@ -291,5 +330,117 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
   } catch (const imd::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("seed_099.csv"), std::string::npos) << e.what();
   }
+  fs::remove_all(root);
+}
+
+TEST(AnalysisCli, CreepFitOutsideItsBracketIsLabelled) {
+  // Held (V = 0) up to F = 30, and above it a creep law whose threshold is F_c = 5: the fit over
+  // the moving forces finds F_c = 5, below the largest stuck force. A law that puts F_c where the
+  // intruder is seen held does not describe these forces, and the report must say so.
+  const fs::path root = scratch();
+  std::mt19937_64 rng(5);
+  std::vector<std::string> dirs;
+  for (double F : {1.0, 3.0, 10.0, 30.0, 50.0, 100.0, 300.0, 1000.0})
+    dirs.push_back(write_creep_run(root, F, 2, rng, 5.0, 30.0));
+  AnalyzeOptions o;
+  o.out = (root / "analysis.json").string();
+  std::FILE* md = std::tmpfile();
+  const std::string js = analyze(dirs, o, md);
+  std::rewind(md);
+  std::string table;
+  for (int c; (c = std::fgetc(md)) != EOF;) table += static_cast<char>(c);
+  std::fclose(md);
+  const std::string cr = js.substr(js.find("\"critical\": "));
+  EXPECT_NE(cr.find("\"creep\": true"), std::string::npos) << cr;
+  EXPECT_EQ(number_after(cr, "\"F_stuck\": "), 30.0);
+  EXPECT_EQ(number_after(cr, "\"F_moving\": "), 50.0);
+  EXPECT_NEAR(number_after(cr, "\"F_c\": {\"value\": "), 5.0, 1e-3);
+  EXPECT_NE(cr.find("\"F_c_in_bracket\": false"), std::string::npos) << cr;
+  const std::size_t row = table.find("\n| 0.465 | 5 | 30 x 15 x 15 | 8 | 4 / 4 / 0 | 30 | 50 |");
+  ASSERT_NE(row, std::string::npos) << table;
+  const std::string line = table.substr(row + 1, table.find('\n', row + 1) - row - 1);
+  EXPECT_NE(line.find("(outside the bracket: the law does not fit these forces)"), std::string::npos) << line;
+
+  // The same law with its threshold inside the bracket (F_c = 40) carries no such label.
+  const fs::path inside = root / "inside";
+  std::vector<std::string> in_dirs;
+  for (double F : {1.0, 3.0, 10.0, 30.0, 50.0, 100.0, 300.0, 1000.0}) in_dirs.push_back(write_creep_run(inside, F, 2, rng));
+  o.out = (root / "inside.json").string();
+  md = std::tmpfile();
+  const std::string js_in = analyze(in_dirs, o, md);
+  std::rewind(md);
+  std::string table_in;
+  for (int c; (c = std::fgetc(md)) != EOF;) table_in += static_cast<char>(c);
+  std::fclose(md);
+  EXPECT_NE(js_in.find("\"F_c_in_bracket\": true"), std::string::npos);
+  EXPECT_NE(table_in.find("## Creep: critical force"), std::string::npos);
+  EXPECT_EQ(table_in.find("outside the bracket"), std::string::npos) << table_in;
+  fs::remove_all(root);
+}
+
+TEST(AnalysisCli, BoxLengthsKeptApartInTheReportAndTheFigures) {
+  // phi = 0.3, k = 5 in a 30-long box and a 120-long one whose crossover force is 3x larger (as
+  // if the wake had moved it), 8 forces each; phi = 0.1 in the 30-long box only.
+  const fs::path root = scratch();
+  std::mt19937_64 rng(120);
+  std::vector<std::string> dirs;
+  std::vector<double> forces;
+  for (int i = 0; i < 8; ++i) forces.push_back(0.1 * std::pow(1e5, i / 7.0));
+  for (double F : forces) dirs.push_back(write_run(root, 0.3, F, rng, 30.0));
+  for (double F : forces) dirs.push_back(write_run(root, 0.3, F, rng, 120.0, 3.0));
+  for (double F : forces) dirs.push_back(write_run(root, 0.1, F, rng, 30.0));
+  AnalyzeOptions o;
+  o.out = (root / "analysis.json").string();
+  std::FILE* md = std::tmpfile();
+  const std::string js = analyze(dirs, o, md);
+  std::rewind(md);
+  std::string table;
+  for (int c; (c = std::fgetc(md)) != EOF;) table += static_cast<char>(c);
+  std::fclose(md);
+
+  // Three groups, each with its own exact crossover.
+  EXPECT_EQ(count(js, "\"crossover_free\""), 3);
+  EXPECT_EQ(count(js, "\"box\": [120, 15, 15], \"forces\": 8"), 1);
+  EXPECT_EQ(count(js, "\"box\": [30, 15, 15], \"forces\": 8"), 2);
+  const std::string g120 = js.substr(js.find("\"box\": [120, 15, 15], \"forces\""));
+  EXPECT_NEAR(number_after(g120, "\"F_cross\": {\"value\": "), 3.0 * kVc / mobility(0.3), 1e-3 * 3.0 * kVc / mobility(0.3));
+  EXPECT_NE(table.find("| 0.3 | 5 | 120 x 15 x 15 | 8 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| 0.3 | 5 | 30 x 15 x 15 | 8 |"), std::string::npos) << table;
+  // V_cross against phi: the 30-long box has two phi, the 120-long one a single phi (no row).
+  EXPECT_EQ(count(js, "\"V_cross_mean\""), 1);
+  EXPECT_NE(js.find("{\"k\": 5, \"box\": [30, 15, 15], \"phis\": 2"), std::string::npos);
+
+  // The box-length comparison: phi = 0.3 only, two lengths, every force in both.
+  EXPECT_NE(table.find("## V_s(F) against the box length Lx"), std::string::npos) << table;
+  EXPECT_NE(table.find("### phi = 0.3, k = 5, xi = unknown, cross-section 15 x 15: Lx = 30, 120"), std::string::npos) << table;
+  EXPECT_EQ(count(js, "\"cross_section\": [15, 15]"), 1);
+  const std::string bl = js.substr(js.find("\"box_lengths\""));
+  EXPECT_EQ(count(bl.substr(0, bl.find("\"crossover_vs_phi\"")), "\"Lx\": "), 2);
+  // Its local exponents are those of the runs written: between the two largest forces of the
+  // 120-long box, ln(V2/V1)/ln(F2/F1) of the crossover form.
+  const double Fc = 3.0 * kVc / mobility(0.3);
+  const double V1 = crossover_model(forces[6], Fc, kVc, 1.0, 0.5, 2.0), V2 = crossover_model(forces[7], Fc, kVc, 1.0, 0.5, 2.0);
+  const std::string l120 = bl.substr(bl.find("{\"Lx\": 120"));
+  EXPECT_NEAR(number_after(l120, "\"slope\": {\"value\": ", 6), std::log(V2 / V1) / std::log(forces[7] / forces[6]), 1e-6);
+  EXPECT_NEAR(number_after(l120, "\"slope\": {\"value\": ", 6) , 0.5, 0.1);
+  for (double F : forces) {
+    char want[64];
+    std::snprintf(want, sizeof want, "\n| %.6g | ", F);
+    EXPECT_NE(table.find(want), std::string::npos) << want;
+  }
+
+  // Figures: where one phi has two boxes the names carry the box; elsewhere they stay.
+  FiguresOptions fo;
+  fo.out = (root / "figs").string();
+  fo.render = false;
+  const FiguresResult fr = make_figures(dirs, fo);
+  std::vector<std::string> names;
+  for (const auto& f : fr.figures) names.push_back(f.name);
+  for (const char* want : {"fig3_phi0.3_L30x15x15", "fig3_phi0.3_L120x15x15", "fig2_phi0.3_k5_L120x15x15",
+                           "fig5_phi0.3_k5_L30x15x15", "fig3_phi0.1", "fig2_phi0.1_k5"})
+    EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
+  EXPECT_EQ(std::find(names.begin(), names.end(), "fig3_phi0.3"), names.end());
+  const std::string gp = imd::test::slurp(root / "figs" / "fig3_phi0.3_L120x15x15.gp");
+  EXPECT_NE(gp.find("phi = 0.3, box 120 x 15 x 15"), std::string::npos) << gp;
   fs::remove_all(root);
 }

@@ -77,6 +77,10 @@ TEST(Ensemble, WritesEveryOutputWithHeaders) {
   const std::string summary = slurp(d / "summary.json");
   EXPECT_NE(summary.find("\"V_s\""), std::string::npos);
   EXPECT_NE(summary.find("\"phi_note\": \"phi as given\""), std::string::npos);
+  // The box, so that the analysis keeps runs in different boxes apart without the scene.
+  char box[96];
+  std::snprintf(box, sizeof box, "\"box\": [%.9g, %.9g, %.9g]", tiny().box[0], tiny().box[1], tiny().box[2]);
+  EXPECT_NE(summary.find(box), std::string::npos) << summary;
   // 0.5 / 0.05 rows plus the t = 0 row, per seed
   std::ifstream in(d / "seed_001.csv");
   int lines = 0;
