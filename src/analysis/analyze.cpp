@@ -116,7 +116,7 @@ std::string box_length_section(const std::vector<BoxFamily>& families, std::FILE
           longest = r;
         }
         const double z = (longest->V_s - shortest->V_s) / std::hypot(longest->V_s_se, shortest->V_s_se);
-        std::fprintf(md, "%s %s |\n", row.c_str(), fmt(z, 3).c_str());
+        std::fprintf(md, "%s %s |\n", row.c_str(), std::isfinite(z) ? fmt(z, 3).c_str() : "-");
       }
     }
     // Intervals of consecutive forces that two or more lengths share, in force order.
@@ -140,7 +140,11 @@ std::string box_length_section(const std::vector<BoxFamily>& families, std::FILE
         std::string row = "| " + fmt(lo, 6) + " -> " + fmt(hi, 6) + " |";
         for (const auto& l : f.lengths) {
           const LocalSlope* sl = slope_over(l, lo, hi);
-          row += " " + (sl ? md_est(sl->slope) : std::string("-")) + " |";
+          // Not md_est: a zero error (one seed) is a missing error here, not a fixed value.
+          char b[128] = "-";
+          if (sl && std::isfinite(sl->slope.value))
+            std::snprintf(b, sizeof b, "%.3f +- %.2g [%.3f, %.3f]", sl->slope.value, sl->slope.se, sl->slope.lo, sl->slope.hi);
+          row += std::string(" ") + b + " |";
         }
         std::fprintf(md, "%s\n", row.c_str());
       }

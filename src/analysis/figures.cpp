@@ -379,12 +379,13 @@ void fig5(Writer& w, const std::vector<ForceGroup>& groups) {
       << "# se is the regression's along one curve, whose points are correlated: far too small, not drawn\n";
     late << "# late-time exponent of d_rms over [t_from, t_to], bootstrap over seeds (" << BootstrapOptions{}.resamples
          << " resamples): median, 95% percentile and expanded (small-n corrected) 95% intervals; one row per force\n"
-         << "# F t_from t_to seeds all_seeds median percentile_lo percentile_hi expanded_lo expanded_hi\n";
+         << "# F t_from t_to seeds all_seeds median percentile_lo percentile_hi expanded_lo expanded_hi t_plot\n"
+         << "# (t_plot: where the bar is drawn, the forces spread over the late window so that their bars do not overlap)\n";
     std::size_t late_rows = 0;
     double t_ref = kNaN, d_ref = kNaN;
     gp << "set multiplot layout 1,2\nset title '(a) phi = " << phi_tag(g.phi) << ", k = " << tag(g.k) << box_title(g.box)
        << "'\nset logscale xy\nset format x '10^{%T}'\nset format y '10^{%T}'\nset xlabel 't'\nset ylabel 'd_{rms}  (R_1)'\nset key bottom right font ',10'\nplot ";
-    std::string eplot = "set title '(b) local exponent'\nunset logscale\nset logscale x\nset format y '%g'\nset ylabel 'd ln d_{rms} / d ln t'\n"
+    std::string eplot = "set title '(b) local exponent (lines: the seed-averaged curve; bars: late-time bootstrap over seeds)' font ',10'\nunset logscale\nset logscale x\nset format y '%g'\nset ylabel 'd ln d_{rms} / d ln t'\n"
                         "set yrange [-0.2:1.6]\nset key top right font ',9'\nplot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive 1/2', 0.15 w l dt 3 lc rgb '#7f7f7f' t 'trapped < 0.15', 0.35 w l dt 2 lc rgb '#7f7f7f' t 'subdiffusive < 0.35'";
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const RunData& r = *runs[i];
@@ -411,14 +412,15 @@ void fig5(Writer& w, const std::vector<ForceGroup>& groups) {
       eplot += ", \\\n     '" + f.name + "_exponent.dat' index " + std::to_string(i) + " u 1:2 w lp pt 7 ps 0.7 lc rgb '" +
                colour(i) + "' t 'F = " + tag(r.force) + "'";
       if (bx.ok) {
-        // The late window as a box: the expanded interval's height, the median as its centre line.
+        // One bar per force inside the late window (log-spaced by force index): the median and
+        // the expanded interval, the error from the seeds, not from the one averaged curve.
+        const double t_plot = bx.t_from * std::pow(r.t.back() / bx.t_from, (i + 0.5) / static_cast<double>(runs.size()));
         late << num(r.force) << ' ' << num(bx.t_from) << ' ' << num(r.t.back()) << ' ' << bx.seeds << ' ' << num(bx.full)
              << ' ' << num(bx.percentile.value) << ' ' << num(bx.percentile.lo) << ' ' << num(bx.percentile.hi) << ' '
-             << num(bx.expanded.lo) << ' ' << num(bx.expanded.hi) << '\n';
+             << num(bx.expanded.lo) << ' ' << num(bx.expanded.hi) << ' ' << num(t_plot) << '\n';
         const std::string row = "every ::" + std::to_string(late_rows) + "::" + std::to_string(late_rows);
-        eplot += ", \\\n     '" + f.name + "_late.dat' " + row + " u (sqrt($2*$3)):6:2:3:9:10 w boxxyerror fs transparent solid 0.15 " +
-                 "border lc rgb '" + colour(i) + "' " + (late_rows ? "notitle" : "t 'late: bootstrap median, expanded 95%'") +
-                 ", \\\n     '' " + row + " u 2:6:($3-$2):(0) w vectors nohead lw 3 lc rgb '" + colour(i) + "' notitle";
+        eplot += ", \\\n     '" + f.name + "_late.dat' " + row + " u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '" +
+                 colour(i) + "' " + (late_rows ? "notitle" : "t 'late t >= " + tag(bx.t_from) + ": bootstrap median, expanded 95%'");
         ++late_rows;
       }
     }

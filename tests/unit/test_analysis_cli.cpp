@@ -289,13 +289,14 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
     // intervals, and the script draws it.
     EXPECT_NE(g5.find("fig5_phi0.465_k5_late.dat"), std::string::npos) << g5;
     EXPECT_EQ(g5.find("w yerrorlines"), std::string::npos) << g5;
+    EXPECT_NE(g5.find("fig5_phi0.465_k5_late.dat' every ::7::7 u 11:6:9:10 w yerrorbars"), std::string::npos) << g5;
     std::istringstream late(imd::test::slurp(root / "figs" / "fig5_phi0.465_k5_late.dat"));
     int row = 0;
     for (std::string line; std::getline(late, line);) {
       if (line.empty() || line[0] == '#') continue;
-      double v[10];
-      ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4],
-                            &v[5], &v[6], &v[7], &v[8], &v[9]), 10) << line;
+      double v[11];
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4],
+                            &v[5], &v[6], &v[7], &v[8], &v[9], &v[10]), 11) << line;
       const std::size_t rb = js.find("\"d_rms_bootstrap\": {\"ok\": true");
       std::size_t at_r = rb;
       for (int k = 0; k < row; ++k) at_r = js.find("\"d_rms_bootstrap\": {\"ok\": true", at_r + 1);
@@ -313,6 +314,8 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
       EXPECT_TRUE(near(v[6], number_after(pc, "\"ci\": ["))) << line;
       EXPECT_TRUE(near(v[8], number_after(ex, "\"ci\": ["))) << line;
       EXPECT_TRUE(near(v[9], number_after(ex.substr(ex.find("\"ci\": [") + 8), ", "))) << line;
+      EXPECT_GE(v[10], v[1]);  // the bar sits inside the late window
+      EXPECT_LE(v[10], v[2]);
       EXPECT_LT(v[8], v[5]);
       EXPECT_GT(v[9], v[5]);
       ++row;
