@@ -67,7 +67,7 @@ std::string json_string(const std::string& s) {
   return o + "\"";
 }
 
-// The runs of a length at force F (the first, if a box was swept twice), or null.
+// The run of a length at force F (the first, if its box was swept twice), or null.
 const RunData* at_force(const BoxLength& l, double F) {
   for (auto* r : l.group->runs)
     if (std::fabs(r->force - F) <= 1e-9 * std::max(std::fabs(F), std::fabs(r->force))) return r;
