@@ -11,7 +11,19 @@
 
 namespace imd {
 
+// How the cells are numbered, and so the storage order a sort leaves: rows (x fastest, then y,
+// then z) or the Morton (Z-order) curve, which keeps the 27 cells of a stencil closer in memory.
+enum class CellOrder { Rows, Morton };
+// The order of the neighbour list's cells. Morton was measured against rows (session 4, whole
+// steps, A/B in one run): 0.97-1.03x at N = 12007 and 55960, and no gain beyond the noise at
+// N = 1e6, so rows stay: the storage order at N <= 1e5 fits the caches either way.
+inline constexpr CellOrder kNeighbourCellOrder = CellOrder::Rows;
+
 struct CellGrid {
+  CellGrid() = default;
+  explicit CellGrid(CellOrder c) : curve(c) {}
+
+  CellOrder curve = CellOrder::Rows;
   std::array<int, 3> n{1, 1, 1};            // cells along each axis
   std::array<double, 3> inv_size{1, 1, 1};  // inverse cell edges
   std::vector<std::uint32_t> start;         // particles of cell c: order[start[c] .. start[c+1])
@@ -25,11 +37,13 @@ struct CellGrid {
   // sorted by cell a run is one contiguous range of particles, and every pair of neighbouring
   // cells is met once, from its lower cell (the half list's j > i for free).
   std::vector<std::uint32_t> upper_start, upper;
+  std::vector<std::uint32_t> number;  // cell numbers by (cz, cy, cx) row position
 
   // Sets the grid for a box and minimum cell edge (and the stencil table); cheap if unchanged.
   void resize(const Box& box, double min_size);
   int count() const { return n[0] * n[1] * n[2]; }
-  int index(int cx, int cy, int cz) const { return (cz * n[1] + cy) * n[0] + cx; }
+  // The number of the cell at (cx, cy, cz) on the curve.
+  int index(int cx, int cy, int cz) const { return static_cast<int>(number[(cz * n[1] + cy) * n[0] + cx]); }
   int coordinate(double x, int a) const {
     int c = static_cast<int>(x * inv_size[a]);
     return c >= n[a] ? n[a] - 1 : (c < 0 ? 0 : c);
@@ -43,6 +57,9 @@ struct CellGrid {
   // Distinct cell offsets along axis a within `reach` cells, wrapped periodically: a box only a
   // few cells wide must not visit the same cell twice.
   std::vector<int> axis_cells(int centre, int reach, int a) const;
+
+ private:
+  CellOrder numbered_ = CellOrder::Rows;  // the curve `number` and the stencils were made for
 };
 
 }  // namespace imd

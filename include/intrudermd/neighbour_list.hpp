@@ -30,7 +30,7 @@ struct NeighbourList {
   // j > i, so a thread's pairs touch only [chunk begin, reach[t])). The force loop clears and
   // reduces only that range of each thread's slices.
   std::vector<std::uint32_t> reach;
-  CellGrid cells;
+  CellGrid cells{kNeighbourCellOrder};
 
   // Positions at the last build, for the displacement criterion.
   Array x0, y0, z0;

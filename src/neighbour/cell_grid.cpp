@@ -5,40 +5,76 @@
 
 namespace imd {
 
+namespace {
+
+// Bits of c spread to every third place (c < 2^21).
+std::uint64_t spread3(std::uint64_t c) {
+  std::uint64_t r = 0;
+  for (int b = 0; b < 21; ++b) r |= ((c >> b) & 1u) << (3 * b);
+  return r;
+}
+
+// Cell numbers along the curve for an n[0] x n[1] x n[2] grid, by row position.
+std::vector<std::uint32_t> number_cells(const std::array<int, 3>& n, CellOrder curve) {
+  const std::size_t count = static_cast<std::size_t>(n[0]) * n[1] * n[2];
+  std::vector<std::uint32_t> number(count);
+  if (curve == CellOrder::Rows) {
+    for (std::size_t c = 0; c < count; ++c) number[c] = static_cast<std::uint32_t>(c);
+    return number;
+  }
+  // Morton codes of a grid that is not a power of two on each side leave gaps: rank them.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> code(count);
+  for (int cz = 0; cz < n[2]; ++cz)
+    for (int cy = 0; cy < n[1]; ++cy)
+      for (int cx = 0; cx < n[0]; ++cx) {
+        const auto row = static_cast<std::uint32_t>((cz * n[1] + cy) * n[0] + cx);
+        code[row] = {spread3(cx) | spread3(cy) << 1 | spread3(cz) << 2, row};
+      }
+  std::sort(code.begin(), code.end());
+  for (std::size_t k = 0; k < count; ++k) number[code[k].second] = static_cast<std::uint32_t>(k);
+  return number;
+}
+
+}  // namespace
+
 void CellGrid::resize(const Box& box, double min_size) {
   std::array<int, 3> want{};
   for (int a = 0; a < 3; ++a) want[a] = std::max(1, static_cast<int>(std::floor(box.L[a] / min_size)));
-  const bool same = want == n && !stencil_start.empty();
+  const bool same = want == n && curve == numbered_ && !stencil_start.empty();
   for (int a = 0; a < 3; ++a) inv_size[a] = want[a] / box.L[a];
   if (same) return;
   n = want;
+  numbered_ = curve;
+  number = number_cells(n, curve);
   start.assign(count() + 1, 0);
   stencil_start.assign(count() + 1, 0);
   stencil.clear();
   upper_start.assign(count() + 1, 0);
   upper.clear();
+  // Cells in their own numbering, so that each one's stencil is one range of the table.
+  std::vector<std::array<int, 3>> at(count());
   for (int cz = 0; cz < n[2]; ++cz)
     for (int cy = 0; cy < n[1]; ++cy)
-      for (int cx = 0; cx < n[0]; ++cx) {
-        const auto ax = axis_cells(cx, 1, 0), ay = axis_cells(cy, 1, 1), az = axis_cells(cz, 1, 2);
-        for (int z : az)
-          for (int y : ay)
-            for (int x : ax) stencil.push_back(static_cast<std::uint32_t>(index(x, y, z)));
-        const int c = index(cx, cy, cz);
-        stencil_start[c + 1] = static_cast<std::uint32_t>(stencil.size());
-        std::vector<std::uint32_t> up;
-        for (std::uint32_t s = stencil_start[c]; s < stencil_start[c + 1]; ++s)
-          if (stencil[s] >= static_cast<std::uint32_t>(c)) up.push_back(stencil[s]);
-        std::sort(up.begin(), up.end());
-        for (std::size_t k = 0; k < up.size();) {
-          std::size_t e = k + 1;
-          while (e < up.size() && up[e] == up[e - 1] + 1) ++e;
-          upper.push_back(up[k]);
-          upper.push_back(up[e - 1] + 1);
-          k = e;
-        }
-        upper_start[c + 1] = static_cast<std::uint32_t>(upper.size() / 2);
-      }
+      for (int cx = 0; cx < n[0]; ++cx) at[index(cx, cy, cz)] = {cx, cy, cz};
+  for (int c = 0; c < count(); ++c) {
+    const auto ax = axis_cells(at[c][0], 1, 0), ay = axis_cells(at[c][1], 1, 1), az = axis_cells(at[c][2], 1, 2);
+    for (int z : az)
+      for (int y : ay)
+        for (int x : ax) stencil.push_back(static_cast<std::uint32_t>(index(x, y, z)));
+    stencil_start[c + 1] = static_cast<std::uint32_t>(stencil.size());
+    std::vector<std::uint32_t> up;
+    for (std::uint32_t s = stencil_start[c]; s < stencil_start[c + 1]; ++s)
+      if (stencil[s] >= static_cast<std::uint32_t>(c)) up.push_back(stencil[s]);
+    std::sort(up.begin(), up.end());
+    for (std::size_t k = 0; k < up.size();) {
+      std::size_t e = k + 1;
+      while (e < up.size() && up[e] == up[e - 1] + 1) ++e;
+      upper.push_back(up[k]);
+      upper.push_back(up[e - 1] + 1);
+      k = e;
+    }
+    upper_start[c + 1] = static_cast<std::uint32_t>(upper.size() / 2);
+  }
 }
 
 void CellGrid::bin(const Grains& g) {

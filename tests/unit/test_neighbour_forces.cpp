@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -19,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "intrudermd/cell_grid.hpp"
 #include "intrudermd/contact_law.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/forces.hpp"
@@ -506,11 +508,14 @@ TEST_P(NeighbourForces, MatchBruteForceSum) {
 TEST_P(NeighbourForces, ListsHoldExactlyThePairsInRange) {
   const Scene sc = GetParam();
   Built b = make_scene(sc, 777u);
+  for (const imd::CellOrder curve : {imd::CellOrder::Rows, imd::CellOrder::Morton})
   for (const int threads : {1, 2})
     for (const int sort_every : {0, 1}) {
-      SCOPED_TRACE(::testing::Message() << "threads " << threads << ", sort_every " << sort_every);
+      SCOPED_TRACE(::testing::Message() << "threads " << threads << ", sort_every " << sort_every
+                                        << ", Morton " << (curve == imd::CellOrder::Morton));
       System s = b.sys;
       NeighbourList nl;
+      nl.cells.curve = curve;
       nl.skin = kSkin;
       nl.sort_every = sort_every;
       nl.build(s, threads);
@@ -526,6 +531,58 @@ TEST_P(NeighbourForces, ListsHoldExactlyThePairsInRange) {
         EXPECT_EQ(nl.cells.n[a], std::max(1, static_cast<int>(std::floor(sc.L[a] / (1.1 + kSkin)))))
             << "axis " << a;
     }
+}
+
+// Either numbering of the cells is a permutation whose stencils hold the 27 cells around each
+// cell (fewer where the grid is under three wide), and whose upper runs hold exactly the stencil
+// cells at or above it, each once.
+TEST(CellGrid, NumberingsGiveTheSameStencils) {
+  for (const std::array<double, 3> L : {std::array<double, 3>{22.4, 9.8, 12.6}, std::array<double, 3>{9.0, 4.2, 4.2}}) {
+    imd::Box box;
+    box.L = L;
+    std::map<std::array<int, 3>, std::set<std::array<int, 3>>> stencil_of[2];
+    for (const imd::CellOrder curve : {imd::CellOrder::Rows, imd::CellOrder::Morton}) {
+      const int o = curve == imd::CellOrder::Morton;
+      imd::CellGrid cg(curve);
+      cg.resize(box, 1.4);
+      const int count = cg.count();
+      std::vector<std::array<int, 3>> at(count, {-1, -1, -1});
+      for (int z = 0; z < cg.n[2]; ++z)
+        for (int y = 0; y < cg.n[1]; ++y)
+          for (int x = 0; x < cg.n[0]; ++x) {
+            const int c = cg.index(x, y, z);
+            ASSERT_GE(c, 0);
+            ASSERT_LT(c, count);
+            EXPECT_EQ(at[c][0], -1) << "cell number " << c << " given twice";
+            at[c] = {x, y, z};
+          }
+      for (int c = 0; c < count; ++c) {
+        std::set<std::array<int, 3>> cells;
+        std::set<std::uint32_t> listed, above;
+        for (std::uint32_t s = cg.stencil_start[c]; s < cg.stencil_start[c + 1]; ++s) {
+          cells.insert(at[cg.stencil[s]]);
+          EXPECT_TRUE(listed.insert(cg.stencil[s]).second) << "a cell twice in a stencil";
+          if (cg.stencil[s] >= static_cast<std::uint32_t>(c)) above.insert(cg.stencil[s]);
+        }
+        std::set<std::array<int, 3>> want;
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const std::array<int, 3> d{dx, dy, dz};
+              std::array<int, 3> q{};
+              for (int a = 0; a < 3; ++a) q[a] = ((at[c][a] + d[a]) % cg.n[a] + cg.n[a]) % cg.n[a];
+              want.insert(q);
+            }
+        EXPECT_EQ(cells, want) << "cell " << c;
+        std::multiset<std::uint32_t> runs;
+        for (std::uint32_t u = cg.upper_start[c]; u < cg.upper_start[c + 1]; ++u)
+          for (std::uint32_t k = cg.upper[2 * u]; k < cg.upper[2 * u + 1]; ++k) runs.insert(k);
+        EXPECT_EQ(runs, std::multiset<std::uint32_t>(above.begin(), above.end())) << "cell " << c;
+        stencil_of[o][at[c]] = cells;
+      }
+    }
+    EXPECT_EQ(stencil_of[0], stencil_of[1]);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
