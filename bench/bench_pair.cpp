@@ -6,8 +6,12 @@
 // "forces/friction_guard" adds the step guard's rates (compute_forces<true, true>).
 // "forces_unsorted" runs the same kernel with the grains stored in id order (spatially random),
 // which is what locality-sorting buys.
+// "forces_full" is the alternative to per-thread accumulators (full_list.hpp): a full list, each
+// pair computed from both sides, each thread writing only its own rows, no slices or reduction
+// (ns_per_pair counts the half list's pairs, as above, so the columns compare).
 #include "fixtures.hpp"
 #include "intrudermd/forces.hpp"
+#include "intrudermd/full_list.hpp"
 
 namespace imd::bench {
 
@@ -56,6 +60,28 @@ void forces_case(benchmark::State& state, std::size_t n, int threads, bool sorte
   if (tally.overlap.found) state.SkipWithError("core overlap in the fixture");
 }
 
+template <bool Friction>
+void forces_full_case(benchmark::State& state, std::size_t n, int threads, bool sorted) {
+  const PairFixture& fx = pair_fixture(n, sorted);
+  System sys = fx.sys;
+  const NeighbourList& nl = fx.nl;
+  const FullList full = mirror(nl, sys.grains.size());
+  ForceBuffers buf;
+  ForceTally tally = compute_forces_full<Friction>(sys, nl, full, buf, threads);
+  const LoopClock clock;
+  for (auto _ : state) {
+    tally = compute_forces_full<Friction>(sys, nl, full, buf, threads);
+    benchmark::DoNotOptimize(tally);
+    benchmark::ClobberMemory();
+  }
+  const double pairs = static_cast<double>(nl.pair_count());
+  clock.report(state, "particle", static_cast<double>(n), threads);
+  state.counters["ns_per_pair"] = clock.ns_per(state, pairs);
+  state.counters["ns_per_contact"] = clock.ns_per(state, static_cast<double>(tally.contacts));
+  state.counters["contacts_per_particle"] = static_cast<double>(tally.contacts) / n;
+  if (tally.overlap.found) state.SkipWithError("core overlap in the fixture");
+}
+
 void add(const std::string& name, void (*fn)(benchmark::State&, std::size_t, int, bool),
          std::size_t n, int threads, bool sorted) {
   benchmark::RegisterBenchmark(case_name(name, n, threads).c_str(), fn, n, threads, sorted)
@@ -79,6 +105,12 @@ void register_pair_benchmarks() {
   // Locality: the frictional kernel on unsorted storage, middle density only.
   for (const int t : kThreadCounts)
     add("forces_unsorted/friction", forces_case<true>, kGrainCounts[1], t, false);
+  // The alternative to per-thread accumulators.
+  for (const std::size_t n : kGrainCounts)
+    for (const int t : kThreadCounts) {
+      add("forces_full/friction", forces_full_case<true>, n, t, true);
+      add("forces_full/frictionless", forces_full_case<false>, n, t, true);
+    }
 }
 
 }  // namespace imd::bench

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 
+#include "intrudermd/full_list.hpp"
 #include "intrudermd/parallel.hpp"
 
 namespace imd {
@@ -122,8 +123,9 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
   return n;
 }
 
-// Pass 3: +F (and tau, F_f) on i, -F (and +tau, -F_f) on j, in list order.
-template <bool Friction>
+// Pass 3: +F (and tau, F_f) on i, and with Newton (a half list) -F (and +tau, -F_f) on j, in
+// list order.
+template <bool Friction, bool Newton>
 void accumulate(const ContactBlock& b, const std::uint32_t* owner, const std::uint32_t* list,
                 std::size_t n, const Sinks& s) {
   for (std::size_t c = 0; c < n; ++c) {
@@ -132,29 +134,41 @@ void accumulate(const ContactBlock& b, const std::uint32_t* owner, const std::ui
     s.fx[i] += b.out[0][c];
     s.fy[i] += b.out[1][c];
     s.fz[i] += b.out[2][c];
-    s.fx[j] -= b.out[0][c];
-    s.fy[j] -= b.out[1][c];
-    s.fz[j] -= b.out[2][c];
+    if constexpr (Newton) {
+      s.fx[j] -= b.out[0][c];
+      s.fy[j] -= b.out[1][c];
+      s.fz[j] -= b.out[2][c];
+    }
     if constexpr (Friction) {
       s.tx[i] += b.out[3][c];
       s.ty[i] += b.out[4][c];
       s.tz[i] += b.out[5][c];
-      s.tx[j] += b.out[3][c];
-      s.ty[j] += b.out[4][c];
-      s.tz[j] += b.out[5][c];
       s.ffx[i] += b.out[6][c];
       s.ffy[i] += b.out[7][c];
       s.ffz[i] += b.out[8][c];
-      s.ffx[j] -= b.out[6][c];
-      s.ffy[j] -= b.out[7][c];
-      s.ffz[j] -= b.out[8][c];
+      if constexpr (Newton) {
+        s.tx[j] += b.out[3][c];
+        s.ty[j] += b.out[4][c];
+        s.tz[j] += b.out[5][c];
+        s.ffx[j] -= b.out[6][c];
+        s.ffy[j] -= b.out[7][c];
+        s.ffz[j] -= b.out[8][c];
+      }
     }
   }
 }
 
-// One thread's rows of the half list, written into that thread's arrays.
-template <bool Friction, bool Guard>
-void grain_rows(const System& sys, const NeighbourList& nl, Range rows, const Sinks& sinks,
+// The rows a force loop walks: the half list's or a full list's.
+struct Rows {
+  const std::uint32_t* offset;
+  const std::uint32_t* owner;
+  const std::uint32_t* list;
+};
+
+// One thread's rows, written into that thread's arrays (Newton: a half list, both grains of a
+// pair; otherwise a full list, row grains only).
+template <bool Friction, bool Guard, bool Newton = true>
+void grain_rows(const System& sys, const Rows& nl, Range rows, const Sinks& sinks,
                 ForceTally& tally) {
   const Grains& g = sys.grains;
   const Box::Image box = sys.box.image();
@@ -169,8 +183,8 @@ void grain_rows(const System& sys, const NeighbourList& nl, Range rows, const Si
   const std::size_t k_end = nl.offset[rows.end];
   for (std::size_t k0 = nl.offset[rows.begin]; k0 < k_end; k0 += ContactBlock::capacity) {
     const std::size_t m = std::min(ContactBlock::capacity, k_end - k0);
-    const std::uint32_t* __restrict owner = nl.owner.data() + k0;
-    const std::uint32_t* __restrict list = nl.list.data() + k0;
+    const std::uint32_t* __restrict owner = nl.owner + k0;
+    const std::uint32_t* __restrict list = nl.list + k0;
     double* __restrict bdx = b.dx;
     double* __restrict bdy = b.dy;
     double* __restrict bdz = b.dz;
@@ -201,7 +215,7 @@ void grain_rows(const System& sys, const NeighbourList& nl, Range rows, const Si
     }
     contacts += contact_arithmetic<Friction, Guard>(g, law, b, owner, list, n, dissipation,
                                                     closing, stiffness);
-    accumulate<Friction>(b, owner, list, n, sinks);
+    accumulate<Friction, Newton>(b, owner, list, n, sinks);
   }
   tally.dissipation += dissipation;
   tally.contacts += contacts;
@@ -267,6 +281,21 @@ void intruder_pairs(System& sys, const NeighbourList& nl, ForceBuffers& buf, For
   if constexpr (Friction) buf.intruder_ff = ff;
 }
 
+// The threads' tallies in thread order.
+ForceTally combined(const std::vector<ForceTally>& tallies, int threads) {
+  ForceTally total;
+  for (int t = 0; t < threads; ++t) {
+    const ForceTally& u = tallies[t];
+    total.dissipation += u.dissipation;
+    total.contacts += u.contacts;
+    total.closing = std::max(total.closing, u.closing);
+    total.omega2 = std::max(total.omega2, u.omega2);
+    if (u.overlap.found && (!total.overlap.found || u.overlap.r < total.overlap.r))
+      total.overlap = u.overlap;
+  }
+  return total;
+}
+
 }  // namespace
 
 template <bool Friction, bool Guard>
@@ -303,7 +332,8 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
       std::memset(a[c] + clear_from, 0, (own_range.end - clear_from) * sizeof(double));
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
-    grain_rows<Friction, Guard>(sys, nl, mine, Sinks{a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8]}, tally);
+    grain_rows<Friction, Guard>(sys, Rows{nl.offset.data(), nl.owner.data(), nl.list.data()}, mine,
+                                Sinks{a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8]}, tally);
 #pragma omp barrier
     // Parallel reduction: each thread sums its own chunk of particles across the slices that
     // reach into it, always in thread order. Equal to summing whole cleared slices: the skipped
@@ -324,17 +354,36 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
       for (int c = 0; c < ncomp; ++c) std::memset(a[c] + own_range.end, 0, (n - own_range.end) * sizeof(double));
     }
   }
-  ForceTally total;
-  for (int t = 0; t < threads; ++t) {
-    const ForceTally& u = buf.tally[t];
-    total.dissipation += u.dissipation;
-    total.contacts += u.contacts;
-    total.closing = std::max(total.closing, u.closing);
-    total.omega2 = std::max(total.omega2, u.omega2);
-    if (u.overlap.found && (!total.overlap.found || u.overlap.r < total.overlap.r))
-      total.overlap = u.overlap;
-  }
+  ForceTally total = combined(buf.tally, threads);
   if (sys.intruder.present) intruder_pairs<Friction, Guard>(sys, nl, buf, total);
+  return total;
+}
+
+template <bool Friction, bool Guard>
+ForceTally compute_forces_full(System& sys, const NeighbourList& half, const FullList& full,
+                               ForceBuffers& buf, int threads) {
+  Grains& g = sys.grains;
+  const std::size_t n = g.size();
+  buf.resize(threads, n);
+  constexpr int ncomp = Friction ? ForceBuffers::components : 3;
+  double* own[ForceBuffers::components] = {g.fx.data(),  g.fy.data(),  g.fz.data(),
+                                            g.tx.data(),  g.ty.data(),  g.tz.data(),
+                                            buf.ffx.data(), buf.ffy.data(), buf.ffz.data()};
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const Range mine = static_chunk(n, t, omp_get_num_threads());
+    for (int c = 0; c < ncomp; ++c) std::memset(own[c] + mine.begin, 0, (mine.end - mine.begin) * sizeof(double));
+    ForceTally& tally = buf.tally[t];
+    tally = ForceTally{};
+    grain_rows<Friction, Guard, false>(sys, Rows{full.offset.data(), full.owner.data(), full.list.data()},
+                                       mine, Sinks{own[0], own[1], own[2], own[3], own[4], own[5],
+                                                   own[6], own[7], own[8]}, tally);
+  }
+  ForceTally total = combined(buf.tally, threads);
+  total.dissipation *= 0.5;  // a full list meets every pair twice
+  total.contacts /= 2;
+  if (sys.intruder.present) intruder_pairs<Friction, Guard>(sys, half, buf, total);
   return total;
 }
 
@@ -342,6 +391,10 @@ template ForceTally compute_forces<true, false>(System&, const NeighbourList&, F
 template ForceTally compute_forces<false, false>(System&, const NeighbourList&, ForceBuffers&, int);
 template ForceTally compute_forces<true, true>(System&, const NeighbourList&, ForceBuffers&, int);
 template ForceTally compute_forces<false, true>(System&, const NeighbourList&, ForceBuffers&, int);
+template ForceTally compute_forces_full<true, false>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);
+template ForceTally compute_forces_full<false, false>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);
+template ForceTally compute_forces_full<true, true>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);
+template ForceTally compute_forces_full<false, true>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);
 
 ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
                           bool guard) {

@@ -24,6 +24,7 @@
 #include "intrudermd/contact_law.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/forces.hpp"
+#include "intrudermd/full_list.hpp"
 #include "intrudermd/neighbour_list.hpp"
 #include "intrudermd/observables.hpp"
 #include "intrudermd/preparation.hpp"
@@ -500,6 +501,64 @@ TEST_P(NeighbourForces, MatchBruteForceSum) {
                     component_tolerance(static_cast<int>(ref.contacts), ref.potential,
                                         ref.sigma_potential));
       }
+  }
+}
+
+// The full-list alternative (full_list.hpp): every half pair in both rows; forces equal to the
+// direct sum; the same force bits at one and two threads (nothing is reduced); the tally as the
+// half list's.
+TEST_P(NeighbourForces, FullListMatchesBruteForceAtAnyThreadCount) {
+  const Scene sc = GetParam();
+  Built b = make_scene(sc, 5151u + static_cast<std::uint32_t>(sc.phi * 100 + sc.k));
+  for (const bool friction : {false, true}) {
+    SCOPED_TRACE(friction ? "friction" : "no friction");
+    System base = b.sys;
+    set_mu(base, friction ? 0.1 : 0.0);
+    const Reference ref = brute_force(base);
+    ASSERT_EQ(ref.overlaps, 0);
+    NeighbourList nl;
+    nl.skin = kSkin;
+    nl.build(base, 1);
+    const imd::FullList full = imd::mirror(nl, base.grains.size());
+    ASSERT_EQ(full.list.size(), 2 * nl.pair_count());
+    std::set<std::pair<std::uint32_t, std::uint32_t>> half_pairs, full_pairs;
+    for (std::size_t i = 0; i < base.grains.size(); ++i) {
+      for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k)
+        half_pairs.emplace(static_cast<std::uint32_t>(i), nl.list[k]);
+      for (std::uint32_t k = full.offset[i]; k < full.offset[i + 1]; ++k) {
+        EXPECT_EQ(full.owner[k], i);
+        full_pairs.emplace(static_cast<std::uint32_t>(i), full.list[k]);
+      }
+    }
+    for (const auto& [i, j] : half_pairs) {
+      EXPECT_TRUE(full_pairs.count({i, j})) << i << "-" << j;
+      EXPECT_TRUE(full_pairs.count({j, i})) << j << "-" << i;
+    }
+    EXPECT_EQ(full_pairs.size(), 2 * half_pairs.size());
+
+    imd::ForceBuffers half_buf;
+    System h = base;
+    const imd::ForceTally half_tally = imd::compute_forces(h, nl, half_buf, 1);
+    System one = base, two = base;
+    poison_forces(one, friction);
+    poison_forces(two, friction);
+    imd::ForceBuffers buf1, buf2;
+    const imd::ForceTally t1 = friction ? imd::compute_forces_full<true>(one, nl, full, buf1, 1)
+                                        : imd::compute_forces_full<false>(one, nl, full, buf1, 1);
+    const imd::ForceTally t2 = friction ? imd::compute_forces_full<true>(two, nl, full, buf2, 2)
+                                        : imd::compute_forces_full<false>(two, nl, full, buf2, 2);
+    expect_forces_match(one, ref, t1, friction);
+    EXPECT_EQ(t1.contacts, half_tally.contacts);
+    EXPECT_NEAR(t1.dissipation, half_tally.dissipation, 1e-12 * (1.0 + std::abs(half_tally.dissipation)));
+    EXPECT_EQ(one.grains.fx, two.grains.fx);
+    EXPECT_EQ(one.grains.fy, two.grains.fy);
+    EXPECT_EQ(one.grains.fz, two.grains.fz);
+    if (friction) {
+      EXPECT_EQ(one.grains.tx, two.grains.tx);
+      EXPECT_EQ(buf1.ffx, buf2.ffx);
+    }
+    // The dissipation is a diagnostic summed per thread: equal to round-off only.
+    EXPECT_NEAR(t1.dissipation, t2.dissipation, 1e-12 * (1.0 + std::abs(t1.dissipation)));
   }
 }
 

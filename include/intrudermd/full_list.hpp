@@ -1,0 +1,32 @@
+#pragma once
+// The alternative to per-thread accumulators that issue 4 asks to measure: a full neighbour list
+// (every pair in both grains' rows) and a force loop in which each thread writes only the rows it
+// owns. Each pair's force is computed twice and nothing is reduced, so the forces are the same bit
+// for bit at any thread count. Measured against the half list in bench/bench_forces.cpp
+// ("forces_full"); the time loop uses the half list (bench/RESULTS.md says why).
+#include <cstdint>
+#include <vector>
+
+#include "intrudermd/forces.hpp"
+#include "intrudermd/neighbour_list.hpp"
+#include "intrudermd/system.hpp"
+
+namespace imd {
+
+struct FullList {
+  std::vector<std::uint32_t> offset;  // row i: list[offset[i] .. offset[i+1])
+  std::vector<std::uint32_t> list;
+  std::vector<std::uint32_t> owner;   // the row of each entry, as NeighbourList::owner
+};
+
+// Both directions of the half list's pairs: row i holds its partners j < i in increasing j, then
+// its own half row in the half list's order (deterministic, the same at any thread count).
+FullList mirror(const NeighbourList& half, std::size_t grains);
+
+// compute_forces over a full list: the same forces, torques, frictional forces and tally
+// (dissipation counted once per pair), without slices or reduction.
+template <bool Friction, bool Guard = false>
+ForceTally compute_forces_full(System& sys, const NeighbourList& half, const FullList& full,
+                               ForceBuffers& buf, int threads);
+
+}  // namespace imd
