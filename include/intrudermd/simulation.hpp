@@ -121,12 +121,21 @@ class Simulation {
   Simulation() = default;
   template <bool Friction, bool Noise, bool HasIntruder, bool Guarded>
   void run(std::int64_t steps);
+  // A step in parts: the opening half kick (unless `kicked`: done by close_and_open), drift,
+  // lists and forces; the closing half kick; or the closing kick joined with the next step's
+  // opening one (false when the guard then asks for sub-steps, which takes the opening back).
+  template <bool Friction, bool HasIntruder, bool Guarded>
+  void open_step(double h, bool kicked);
+  template <bool Friction>
+  void close_step(double h);
+  template <bool Friction, bool Guarded>
+  bool close_and_open(double h, double& rate_dt);
   template <bool Friction, bool HasIntruder, bool Guarded>
   void substep(double h);
   template <bool Friction, bool Guarded>
   void evaluate_forces();
   void check_tally(std::int64_t step) const;
-  void check_rate() const;
+  void check_rate(double rate_dt) const;  // rate_dt = guard_rate() dt
 
   System sys_;
   StepParams p_;

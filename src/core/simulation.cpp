@@ -68,8 +68,7 @@ double Simulation::guard_rate() const {
                    std::sqrt(tally_.omega2) / p_.omega_dt});
 }
 
-void Simulation::check_rate() const {
-  const double rate_dt = guard_rate() * p_.dt;
+void Simulation::check_rate(double rate_dt) const {
   if (rate_dt <= 1.5) return;
   std::ostringstream msg;
   msg.precision(4);
@@ -112,13 +111,15 @@ void Simulation::check_tally(std::int64_t step) const {
 }
 
 template <bool Friction, bool HasIntruder, bool Guarded>
-void Simulation::substep(double h) {
+void Simulation::open_step(double h, bool kicked) {
   double dx_intruder;
   NeighbourList::Displacement moved;
   {
     ScopedPhase timer(timers_, Phase::Integrate);
-    if constexpr (Friction) books_.dissipated -= half_kick_booked(sys_, buf_, h, threads_).friction_work;
-    else half_kick(sys_, h, threads_);
+    if (!kicked) {
+      if constexpr (Friction) books_.dissipated -= half_kick_booked(sys_, buf_, h, threads_).friction_work;
+      else half_kick(sys_, h, threads_);
+    }
     dx_intruder = drift(sys_, h, threads_, nl_, moved);  // measures the rebuild criterion too
   }
   if constexpr (HasIntruder) books_.external_work += sys_.external_force * dx_intruder;
@@ -128,16 +129,48 @@ void Simulation::substep(double h) {
   }
   evaluate_forces<Friction, Guarded>();
   check_tally(step_ + 1);
-  {
-    ScopedPhase timer(timers_, Phase::Integrate);
-    if constexpr (Friction) {
-      const BookedKick k = half_kick_booked(sys_, buf_, h, threads_);
-      books_.dissipated -= k.friction_work;
-      vmax2_ = k.vmax2;
-    } else {
-      vmax2_ = half_kick(sys_, h, threads_);
+}
+
+template <bool Friction>
+void Simulation::close_step(double h) {
+  ScopedPhase timer(timers_, Phase::Integrate);
+  if constexpr (Friction) {
+    const BookedKick k = half_kick_booked(sys_, buf_, h, threads_);
+    books_.dissipated -= k.friction_work;
+    vmax2_ = k.vmax2;
+  } else {
+    vmax2_ = half_kick(sys_, h, threads_);
+  }
+}
+
+template <bool Friction, bool Guarded>
+bool Simulation::close_and_open(double h, double& rate_dt) {
+  ScopedPhase timer(timers_, Phase::Integrate);
+  const ForceBuffers* buf = Friction ? &buf_ : nullptr;
+  const JoinedKick k = joined_kicks(sys_, buf, h, h, threads_);
+  double close = k.power_close, open = k.power_open;
+  intruder_half_kick(sys_, buf, h, close);
+  if constexpr (Friction) books_.dissipated -= 0.5 * h * close;
+  vmax2_ = k.vmax2;
+  // The velocities are those at the end of the step here (the intruder's too), as the guard reads
+  // them after a plain closing kick. A next step to be sub-stepped (or stopped, guard 1) starts
+  // from them: the grains' opening kick is taken back.
+  if constexpr (Guarded) {
+    rate_dt = guard_rate() * p_.dt;
+    if (rate_dt > (p_.guard == Guard::Adapt ? 1.0 : 1.5)) {
+      unkick_grains(sys_, Friction, h, threads_);
+      return false;
     }
   }
+  intruder_half_kick(sys_, buf, h, open);
+  if constexpr (Friction) books_.dissipated -= 0.5 * h * open;
+  return true;
+}
+
+template <bool Friction, bool HasIntruder, bool Guarded>
+void Simulation::substep(double h) {
+  open_step<Friction, HasIntruder, Guarded>(h, false);
+  close_step<Friction>(h);
 }
 
 template <bool Friction, bool Noise, bool HasIntruder, bool Guarded>
@@ -145,11 +178,20 @@ void Simulation::run(std::int64_t steps) {
   const double dt = p_.dt;
   const double amplitude = Noise ? kick_amplitude(p_.xi, p_.n_kick * dt) : 0.0;
   const bool adapt = p_.guard == Guard::Adapt;
+  // Between two plain steps the closing half kick of one and the opening one of the next are one
+  // pass (close_and_open); `opened` says the coming step's opening kick is done. A step is closed
+  // on its own before a noise kick, at the end of this call (so velocities are synchronised
+  // whenever anything outside reads them) and before sub-steps. The guard's rate for the next step
+  // is read at each close, with the velocities at the step's end.
+  bool opened = false;
+  double rate_dt = Guarded ? guard_rate() * dt : 0.0;
   for (std::int64_t s = 0; s < steps; ++s) {
+    const bool join = s + 1 < steps && !(Noise && (step_ + 1) % p_.n_kick == 0);
+    bool plain = true;
     if constexpr (Guarded) {
-      const double rate_dt = guard_rate() * dt;
       guard_stats_.max_rate_dt = std::max(guard_stats_.max_rate_dt, rate_dt);
       if (adapt && rate_dt > 1.0) {
+        plain = false;
         // Sub-steps that land exactly on the end of the base step; each re-reads the rate.
         double remaining = dt;
         int taken = 0;
@@ -176,12 +218,20 @@ void Simulation::run(std::int64_t steps) {
         guard_stats_.substeps += taken - 1;
         ++guard_stats_.guarded_steps;
         guard_stats_.max_substeps = std::max(guard_stats_.max_substeps, taken);
-      } else {
-        if (!adapt) check_rate();
-        substep<Friction, HasIntruder, Guarded>(dt);
+        rate_dt = guard_rate() * dt;
+      } else if (!adapt) {
+        check_rate(rate_dt);
       }
-    } else {
-      substep<Friction, HasIntruder, Guarded>(dt);
+    }
+    if (plain) {
+      open_step<Friction, HasIntruder, Guarded>(dt, opened);
+      if (join) {
+        opened = close_and_open<Friction, Guarded>(dt, rate_dt);
+      } else {
+        close_step<Friction>(dt);
+        opened = false;
+        if constexpr (Guarded) rate_dt = guard_rate() * dt;
+      }
     }
     ++step_;
     if constexpr (Noise) {

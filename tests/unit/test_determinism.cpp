@@ -147,6 +147,46 @@ void expect_bit_identical_reruns(int threads) {
 TEST(Determinism, BitIdenticalRerunsOneThread) { expect_bit_identical_reruns(1); }
 TEST(Determinism, BitIdenticalRerunsTwoThreads) { expect_bit_identical_reruns(2); }
 
+// Inside one advance() call the closing half kick of a step and the opening one of the next are
+// one pass (Simulation::close_and_open); stepping one step per call never joins them. Both give
+// the same bits, books included, with and without friction.
+TEST(Determinism, JoinedHalfKicksGiveTheBitsOfSeparateOnes) {
+  for (const double mu : {0.1, 0.0}) {
+    SCOPED_TRACE(mu > 0 ? "friction" : "frictionless");
+    System start = imd::test::random_fluid(0.30, {12.0, 8.0, 8.0}, mu, 9, 3.0, 1.0);
+    if (mu > 0) imd::assign_maxwell_spins(start, 1.0, 9);
+    start.external_force = 20.0;
+    Simulation joined(start, scene_params(2));
+    Simulation apart(start, scene_params(2));
+    joined.advance(600);
+    for (int s = 0; s < 600; ++s) apart.advance(1);
+    EXPECT_EQ(bit_differences(snapshot(joined), snapshot(apart)), 0u);
+    if (mu > 0) EXPECT_GT(joined.books().dissipated, 0.0);
+  }
+}
+
+// Where the guard finds, after a joined kick, that the next step needs sub-steps, the opening
+// kick is taken back (to round-off): the trajectory is the separate kicks' to round-off, and the
+// books still close.
+TEST(Determinism, JoinedHalfKicksTakenBackBeforeSubSteps) {
+  System start = imd::test::random_fluid(0.45, {16.0, 11.0, 11.0}, 0.1, 11, 3.0, 1.5);
+  start.external_force = 5000.0;
+  StepParams p;
+  p.threads = 1;
+  Simulation joined(start, p);
+  Simulation apart(start, p);
+  joined.advance(300);
+  for (int s = 0; s < 300; ++s) apart.advance(1);
+  ASSERT_GT(joined.guard_stats().guarded_steps, 20) << "the scene must switch between plain and sub-stepped steps";
+  ASSERT_LT(joined.guard_stats().guarded_steps, 280);
+  EXPECT_EQ(joined.guard_stats().guarded_steps, apart.guard_stats().guarded_steps);
+  EXPECT_LT(max_relative_difference(snapshot(joined), snapshot(apart), start.box), 1e-9);
+  const double work = joined.books().external_work;
+  EXPECT_LT(std::abs(joined.books().residual(joined.total_energy())), 1e-2 * work);
+  EXPECT_NEAR(joined.books().residual(joined.total_energy()), apart.books().residual(apart.total_energy()),
+              1e-9 * work);
+}
+
 // 1 versus 2 threads: the force sums associate differently, so the trajectories differ by
 // round-off that the chaotic dynamics then amplifies exponentially (printed below: ~1e-16 after
 // one step, a few 1e-15 after 50, then an e-fold every ~200 steps until it saturates near
