@@ -3,7 +3,7 @@ set encoding utf8
 set key top left box opaque
 set grid back lc rgb '#dddddd'
 set output 'fig2_phi0.465_k3.png'
-set title 'phi = 0.465, k = 3: intruder velocity V(t) (mean over seeds)'
+set title 'phi = 0.465, k = 3, box 30 x 15 x 15: intruder velocity V(t) (mean over seeds)'
 set xlabel 't  (units of (m R_1^2/u)^{1/2})'
 set ylabel 'V(t)  (R_1 per unit time)'
 set key outside right top

@@ -3,7 +3,7 @@ set encoding utf8
 set key top left box opaque
 set grid back lc rgb '#dddddd'
 set output 'fig3_phi0.465.png'
-set title 'phi = 0.465: steady intruder velocity'
+set title 'phi = 0.465, box 30 x 15 x 15: steady intruder velocity'
 set logscale xy
 set format x '10^{%T}'
 set format y '10^{%T}'

@@ -3,7 +3,7 @@ set encoding utf8
 set key top left box opaque
 set grid back lc rgb '#dddddd'
 set output 'ts_xi_phi0.3.png'
-set title 'phi = 0.3, no intruder: heated grain temperature'
+set title 'phi = 0.3, no intruder, box 20 x 20 x 20: heated grain temperature'
 set logscale xy
 set xlabel '{/Symbol x}'
 set ylabel 'T_s  (u / k_B)'

@@ -1,0 +1,20 @@
+set terminal pngcairo size 1000,700 enhanced font ',12'
+set encoding utf8
+set key top left box opaque
+set grid back lc rgb '#dddddd'
+set output 'fig3_phi0.1_L30x15x15.png'
+set title 'phi = 0.1, box 30 x 15 x 15: steady intruder velocity'
+set logscale xy
+set format x '10^{%T}'
+set format y '10^{%T}'
+set xlabel 'F  (u / R_1)'
+set ylabel 'V_s  (R_1 per unit time)'
+set key bottom right
+plot 'fig3_phi0.1_L30x15x15.dat' index 0 u 1:2:3 w yerrorbars pt 7 ps 1.2 lc rgb '#1f77b4' t 'k = 3', \
+     'fig3_phi0.1_L30x15x15.dat' index 1 u 1:2:3 w yerrorbars pt 7 ps 1.2 lc rgb '#d62728' t 'k = 5', \
+     4.095087198*((x/30.45220371)**(-2*1.109773009) + (x/30.45220371)**(-2*0.514392381))**(-1.0/2) w l lw 2 lc rgb '#1f77b4' t 'fit: a_1 = 1.11(3), a_2 = 0.51(0)', \
+     0.1251231107*x w l dt 2 lc rgb '#1f77b4' t 'V = c_1 F', 0.7933936973*x**0.5 w l dt 4 lc rgb '#1f77b4' t 'V = c_2 F^{1/2}', \
+     'fig3_phi0.1_L30x15x15_cross_k3.dat' u 1:2 w p pt 4 ps 2.5 lw 2 lc rgb '#1f77b4' t 'F_{cross} = 40.2, V_{cross} = 5.03', \
+     3.679497541*((x/56.51321451)**(-2*1.112745656) + (x/56.51321451)**(-2*0.5179806918))**(-1.0/2) w l lw 2 lc rgb '#d62728' t 'fit: a_1 = 1.11(19), a_2 = 0.52(11)', \
+     0.06173872071*x w l dt 2 lc rgb '#d62728' t 'V = c_1 F', 0.5253579681*x**0.5 w l dt 4 lc rgb '#d62728' t 'V = c_2 F^{1/2}', \
+     'fig3_phi0.1_L30x15x15_cross_k5.dat' u 1:2 w p pt 4 ps 2.5 lw 2 lc rgb '#d62728' t 'F_{cross} = 72.4, V_{cross} = 4.47'
