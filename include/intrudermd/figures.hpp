@@ -31,7 +31,8 @@ struct FiguresResult {
 // Arguments: run or sweep directories (expand_run_dirs). Writes into o.out (created).
 // Figures: fig1 (grains within the field radius, aligned ones highlighted) per (phi, k) for the
 // forces nearest the paper's 10 and 600; fig2 V(t) per (phi, k); fig3 V_s(F) per phi, every k,
-// with the crossover fits and their asymptotes; fig4 1/mu_m(phi) per k with the divergence fits;
+// with the crossover fits and their asymptotes; fig3_boxes V_s(F) and its local slope per box length
+// Lx for each box family (box_families: same phi, k, xi and cross-section, two or more Lx); fig4 1/mu_m(phi) per k with the divergence fits;
 // fig5 d_rms(t) and its local exponent per (phi, k) (the paper's forces 50, 100, 400, 1500, 2500
 // when all present); ts_xi T_s(xi) per temperature group with the fit and xi^(4/3); the grains'
 // velocity distribution against the Gaussian. A figure whose data are absent is not written.

@@ -312,6 +312,88 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
   }
 }
 
+// --- Fig. 3 against the box length: V_s(F) and its local slope, one series per Lx ---------------
+// A box too short along the force lets a fast intruder run into its own periodic wake; the steep
+// large-F branch then belongs to the box, not to the fluid. Side by side, the lengths show where
+// V_s(F) stops depending on Lx and which exponent (1/2 or 1) the longest box gives.
+void fig3_boxes(Writer& w, const std::vector<ForceGroup>& groups) {
+  const std::vector<BoxFamily> fams = box_families(groups);
+  // Families differ in phi, k, xi or the cross-section; the name carries phi and k, and the rest
+  // only where two families would otherwise share a name.
+  std::vector<std::string> names;
+  std::map<std::string, int> uses;
+  for (const auto& fam : fams) {
+    names.push_back("fig3_boxes_phi" + phi_tag(fam.phi) + "_k" + tag(fam.k));
+    ++uses[names.back()];
+  }
+  for (std::size_t i = 0; i < fams.size(); ++i)
+    if (uses[names[i]] > 1) names[i] += "_xi" + tag(fams[i].xi) + "_" + tag(fams[i].Ly) + "x" + tag(fams[i].Lz);
+  for (std::size_t fi = 0; fi < fams.size(); ++fi) {
+    const BoxFamily& fam = fams[fi];
+    Figure f;
+    f.name = names[fi];
+    f.caption = "Fig. 3 against the box length Lx (same phi, k, xi, cross-section): V_s(F) log-log with F^{1/2}, and the local slope d ln V_s / d ln F between consecutive forces with 1 and 1/2 (error bars: s.e.)";
+    const std::string vfile = f.name + ".dat", sfile = f.name + "_slope.dat";
+    std::ostringstream t, s, gp;
+    t << "# V_s against F per box length Lx, mean and standard error over seeds; one block per Lx (ascending)\n"
+      << "# phi " << num(fam.phi) << ", k " << num(fam.k) << ", xi " << num(fam.xi) << ", cross-section "
+      << num(fam.Ly) << " x " << num(fam.Lz) << "\n";
+    s << "# local slope s = ln(V2/V1) / ln(F2/F1) between consecutive forces of one box, at F_mid = (F1 F2)^(1/2);\n"
+      << "# se = [(se1/V1)^2 + (se2/V2)^2]^(1/2) / ln(F2/F1), [lo, hi] its normal 95% interval; one block per Lx\n";
+    // The F^(1/2) reference goes through the longest box's largest force with V_s > 0: the point
+    // least disturbed by the wake, where the paper's large-F law would hold if anywhere.
+    double F_ref = kNaN, V_ref = kNaN, L_ref = kNaN;
+    for (auto l = fam.lengths.rbegin(); l != fam.lengths.rend() && !std::isfinite(F_ref); ++l)
+      for (auto r = l->group->runs.rbegin(); r != l->group->runs.rend(); ++r)
+        if ((*r)->V_s > 0.0 && (*r)->force > 0.0) {
+          F_ref = (*r)->force, V_ref = (*r)->V_s, L_ref = l->Lx;
+          break;
+        }
+    const std::size_t n = fam.lengths.size();
+    gp << "set multiplot layout 1,2\nset title '(a) phi = " << phi_tag(fam.phi) << ", k = " << tag(fam.k) << ", cross-section "
+       << tag(fam.Ly) << " x " << tag(fam.Lz) << ": V_s(F) against L_x' font ',10'\nset logscale xy\nset format x '10^{%T}'\n"
+       << "set format y '10^{%T}'\nset xlabel 'F  (u / R_1)'\nset ylabel 'V_s  (R_1 per unit time)'\nset key bottom right font ',10'\nplot ";
+    std::string splot = "set title '(b) local slope between consecutive forces' font ',10'\nunset logscale\nset logscale x\n"
+                        "set format y '%g'\nset xlabel 'F_{mid} = (F_1 F_2)^{1/2}'\nset ylabel 'd ln V_s / d ln F'\n"
+                        "set key top right font ',10'\nplot 1 w l lw 2 dt 2 lc rgb '#000000' t 'V ~ F (1)', "
+                        "0.5 w l lw 2 dt 4 lc rgb '#000000' t 'V ~ F^{1/2} (1/2)'";
+    for (std::size_t li = 0; li < n; ++li) {
+      const BoxLength& l = fam.lengths[li];
+      t << "# Lx = " << num(l.Lx) << " (box " << box_text(l.group->box) << ")\n# F V_s V_s_se seeds\n";
+      for (auto* r : l.group->runs) t << num(r->force) << ' ' << num(r->V_s) << ' ' << num(r->V_s_se) << ' ' << r->seeds << '\n';
+      t << "\n\n";
+      s << "# Lx = " << num(l.Lx) << "\n# F_mid slope slope_se F_lo F_hi slope_lo slope_hi\n";
+      for (const auto& ls : l.slopes) {
+        if (!std::isfinite(ls.slope.value)) {
+          // A gnuplot block must keep its rows numbers; a missing slope is a comment, not a NaN row.
+          s << "# " << num(ls.F_lo) << " -> " << num(ls.F_hi) << ": no slope (a V_s <= 0 or one force twice)\n";
+          continue;
+        }
+        s << num(std::sqrt(ls.F_lo * ls.F_hi)) << ' ' << num(ls.slope.value) << ' ' << num(ls.slope.se) << ' '
+          << num(ls.F_lo) << ' ' << num(ls.F_hi) << ' ' << num(ls.slope.lo) << ' ' << num(ls.slope.hi) << '\n';
+      }
+      s << "\n\n";
+      // The lengths share forces: a small log-spaced offset keeps their error bars apart (the
+      // tables hold the true forces).
+      const std::string shift = num(std::pow(1.04, static_cast<double>(li) - 0.5 * static_cast<double>(n - 1)));
+      const std::string c = colour(li), label = "L_x = " + tag(l.Lx);
+      gp << (li ? ", \\\n     " : "") << "'" << vfile << "' index " << li << " u ($1*" << shift
+         << "):2:3 w yerrorbars pt 7 ps 1.2 lc rgb '" << c << "' t '" << label << "', '' index " << li << " u ($1*" << shift
+         << "):2 w l lw 1 lc rgb '" << c << "' notitle";
+      splot += ", \\\n     '" + sfile + "' index " + std::to_string(li) + " u ($1*" + shift + "):2:3 w yerrorbars pt 7 ps 1.2 lc rgb '" +
+               c + "' t '" + label + "', '' index " + std::to_string(li) + " u ($1*" + shift + "):2 w l lw 1 lc rgb '" + c +
+               "' notitle";
+    }
+    if (std::isfinite(F_ref))
+      gp << ", \\\n     " << num(V_ref / std::sqrt(F_ref)) << "*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 'F^{1/2} (through L_x = "
+         << tag(L_ref) << ", F = " << tag(F_ref) << ")'";
+    gp << '\n' << splot << "\nunset multiplot\n";
+    w.table(f, vfile, t.str());
+    w.table(f, sfile, s.str());
+    w.script(f, gp.str());
+  }
+}
+
 // --- Fig. 4: 1/mu_m(phi) -------------------------------------------------------------------------
 void fig4(Writer& w, const std::vector<ForceGroup>& groups, double phi_J) {
   const std::vector<DivergenceSet> sets = divergence_sets(groups, phi_J);
@@ -532,6 +614,7 @@ FiguresResult make_figures(const std::vector<std::string>& args, const FiguresOp
   fig1(w, groups);
   fig2(w, groups);
   fig3(w, groups);
+  fig3_boxes(w, groups);
   fig4(w, groups, o.phi_J);
   fig5(w, groups);
   fig_ts(w, tgs);

@@ -3,11 +3,13 @@
 // directories covering every figure, and on a tiny real sweep.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/errors.hpp"
@@ -179,12 +181,14 @@ namespace {
 // A fake run directory with every file the figures read.
 struct Fake {
   double phi, k, F, xi, Vs, Ts;
+  analysis::Box box = analysis::kNoBox;  // the default scene's box unless given
 };
 
 void write_fake(const fs::path& d, const Fake& f, std::mt19937_64& rng, bool with_states) {
   fs::create_directories(d);
   Scene s = default_scene();
   s.k = f.k, s.force = f.F, s.xi = f.xi, s.phi = 0.3;
+  if (std::isfinite(f.box[0])) s.box = f.box;
   std::ofstream(d / "scene.toml") << to_toml(s);
   char b[1024];
   std::snprintf(b, sizeof b,
@@ -239,6 +243,12 @@ std::vector<std::string> names(const FiguresResult& r) {
   return out;
 }
 
+std::string tag_of(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
 bool has(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
 
 }  // namespace
@@ -252,6 +262,7 @@ TEST(Figures, EveryFigureFromFakeRunsWithTablesScriptsAndPngs) {
   for (const char* want : {"fig1_phi0.1_k5", "fig2_phi0.1_k5", "fig3_phi0.1", "fig3_phi0.4", "fig4_k5",
                            "fig5_phi0.4_k5", "ts_xi_phi0.3", "velocity_distribution"})
     EXPECT_TRUE(has(n, want)) << want;
+  for (const auto& name : n) EXPECT_NE(name.rfind("fig3_boxes", 0), 0u) << "one box only, yet " << name;
   for (const auto& f : r.figures) {
     EXPECT_TRUE(fs::exists(fs::path(o.out) / (f.name + ".gp"))) << f.name;
     EXPECT_FALSE(f.tables.empty()) << f.name;
@@ -366,4 +377,105 @@ TEST(Figures, FieldIsDrawnInTheGrainsComFrame) {
   EXPECT_EQ(lab, total);
   const double share = (1.0 - std::cos(0.2 * M_PI)) / 2.0, n = static_cast<double>(total);
   EXPECT_NEAR(aligned / n, share, 4.0 * std::sqrt(share * (1 - share) / n));
+}
+
+namespace {
+
+// The numeric rows of a table, split into its gnuplot index blocks (two blank lines apart).
+std::vector<std::vector<std::vector<double>>> blocks(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::vector<double>>> out(1);
+  std::string line;
+  int blank = 0;
+  while (std::getline(in, line)) {
+    if (line.empty()) {
+      if (++blank == 2 && !out.back().empty()) out.emplace_back();
+      continue;
+    }
+    blank = 0;
+    if (line[0] == '#') continue;
+    std::istringstream ss(line);
+    std::vector<double> row;
+    for (double v; ss >> v;) row.push_back(v);
+    out.back().push_back(row);
+  }
+  if (out.back().empty()) out.pop_back();
+  return out;
+}
+
+}  // namespace
+
+TEST(Figures, BoxLengthsSideBySideWithTheSyntheticValuesAndSlopes) {
+  // phi 0.3, k 3, cross-section 15 x 15: V_s = 0.8 F^0.9 in a 30-long box, 1.5 F^0.5 in a
+  // 120-long one, 1% errors. The table must give back these V_s, and the slopes 0.9 and 0.5 with
+  // se = 2^(1/2) 0.01 / ln(F2/F1) at the geometric-mean forces.
+  const fs::path root = test::scratch_dir("figures_boxes");
+  fs::remove_all(root);
+  std::mt19937_64 rng(13);
+  const std::vector<double> forces{10, 30, 100, 300, 1000};
+  struct Law { double Lx, A, b; };
+  const Law laws[] = {{120.0, 1.5, 0.5}, {30.0, 0.8, 0.9}};  // written long box first: the figure sorts by Lx
+  std::vector<std::string> dirs, short_only;
+  for (const Law& law : laws)
+    for (double F : forces) {
+      const fs::path d = root / ("L" + tag_of(law.Lx)) / ("F" + tag_of(F));
+      write_fake(d, {0.3, 3.0, F, 1.0, law.A * std::pow(F, law.b), 1.0, {law.Lx, 15.0, 15.0}}, rng, false);
+      dirs.push_back(d.string());
+      if (law.Lx == 30.0) short_only.push_back(d.string());
+    }
+  FiguresOptions o;
+  o.out = (root / "figs").string();
+  const FiguresResult r = make_figures(dirs, o);
+  const auto n = names(r);
+  ASSERT_TRUE(has(n, "fig3_boxes_phi0.3_k3"));
+  const Figure& f = *std::find_if(r.figures.begin(), r.figures.end(), [](auto& x) { return x.name == "fig3_boxes_phi0.3_k3"; });
+  EXPECT_EQ(f.tables, (std::vector<std::string>{"fig3_boxes_phi0.3_k3.dat", "fig3_boxes_phi0.3_k3_slope.dat"}));
+
+  const auto v = blocks(fs::path(o.out) / "fig3_boxes_phi0.3_k3.dat");
+  const auto sl = blocks(fs::path(o.out) / "fig3_boxes_phi0.3_k3_slope.dat");
+  ASSERT_EQ(v.size(), 2u);
+  ASSERT_EQ(sl.size(), 2u);
+  for (std::size_t li = 0; li < 2; ++li) {
+    const Law& law = laws[1 - li];  // ascending Lx: 30, then 120
+    ASSERT_EQ(v[li].size(), forces.size()) << law.Lx;
+    for (std::size_t i = 0; i < forces.size(); ++i) {
+      const auto& row = v[li][i];
+      ASSERT_EQ(row.size(), 4u);
+      const double V = law.A * std::pow(forces[i], law.b);
+      EXPECT_EQ(row[0], forces[i]);
+      EXPECT_NEAR(row[1] / V, 1.0, 1e-8) << law.Lx << " F " << forces[i];
+      EXPECT_NEAR(row[2] / (0.01 * V), 1.0, 1e-5);
+      EXPECT_EQ(row[3], 8.0);  // the fake summary's seeds
+    }
+    ASSERT_EQ(sl[li].size(), forces.size() - 1) << law.Lx;
+    for (std::size_t i = 0; i + 1 < forces.size(); ++i) {
+      const auto& row = sl[li][i];
+      ASSERT_EQ(row.size(), 7u);
+      const double lf = std::log(forces[i + 1] / forces[i]);
+      EXPECT_NEAR(row[0], std::sqrt(forces[i] * forces[i + 1]), 1e-7 * row[0]);
+      EXPECT_NEAR(row[1], law.b, 1e-7) << law.Lx << " " << forces[i];
+      EXPECT_NEAR(row[2], std::sqrt(2.0) * 0.01 / lf, 1e-5 * row[2]);  // V_s_se is written to 6 digits
+      EXPECT_EQ(row[3], forces[i]);
+      EXPECT_EQ(row[4], forces[i + 1]);
+      EXPECT_NEAR(row[6] - row[5], 2 * 1.959963985 * row[2], 1e-7);
+    }
+  }
+  // The script draws both lengths in both panels, the F^(1/2) line through the longest box's last
+  // point (1.5 F^0.5: prefactor 1.5), and the paper's exponents.
+  const std::string gp = test::slurp(fs::path(o.out) / "fig3_boxes_phi0.3_k3.gp");
+  for (const char* want : {"L_x = 30", "L_x = 120", "1.5*x**0.5", "plot 1 w l", "0.5 w l", "cross-section 15 x 15",
+                           "phi = 0.3, k = 3", "_slope.dat' index 1"})
+    EXPECT_NE(gp.find(want), std::string::npos) << want;
+  if (r.gnuplot_found) {
+    EXPECT_TRUE(f.rendered) << f.error;
+    EXPECT_GT(fs::file_size(fs::path(o.out) / (f.name + ".png")), 1000u);
+  }
+
+  // One box only: Fig. 3 is drawn, the comparison is not.
+  o.out = (root / "figs_one").string();
+  o.render = false;
+  const auto one = names(make_figures(short_only, o));
+  EXPECT_TRUE(has(one, "fig3_phi0.3"));
+  for (const auto& name : one) EXPECT_NE(name.rfind("fig3_boxes", 0), 0u) << name;
+  EXPECT_FALSE(fs::exists(fs::path(o.out) / "fig3_boxes_phi0.3_k3.dat"));
 }
