@@ -355,8 +355,8 @@ void fig3_boxes(Writer& w, const std::vector<ForceGroup>& groups) {
        << "set format y '10^{%T}'\nset xlabel 'F  (u / R_1)'\nset ylabel 'V_s  (R_1 per unit time)'\nset key bottom right font ',10'\nplot ";
     std::string splot = "set title '(b) local slope between consecutive forces' font ',10'\nunset logscale\nset logscale x\n"
                         "set format y '%g'\nset xlabel 'F_{mid} = (F_1 F_2)^{1/2}'\nset ylabel 'd ln V_s / d ln F'\n"
-                        "set key top right font ',10'\nplot 1 w l lw 2 dt 2 lc rgb '#000000' t 'V ~ F (1)', "
-                        "0.5 w l lw 2 dt 4 lc rgb '#000000' t 'V ~ F^{1/2} (1/2)'";
+                        "set key top right font ',10'\nplot 1 w l lw 2 dt 2 lc rgb '#000000' t 'slope 1 (V = c_1 F)', "
+                        "0.5 w l lw 2 dt 4 lc rgb '#000000' t 'slope 1/2 (V = c_2 F^{1/2})'";
     for (std::size_t li = 0; li < n; ++li) {
       const BoxLength& l = fam.lengths[li];
       t << "# Lx = " << num(l.Lx) << " (box " << box_text(l.group->box) << ")\n# F V_s V_s_se seeds\n";
