@@ -84,6 +84,17 @@ int count(const std::string& text, const std::string& key) {
   return c;
 }
 
+// analyze() with its markdown report captured: the JSON in `js`, the report returned.
+std::string analyze_report(const std::vector<std::string>& dirs, const AnalyzeOptions& o, std::string& js) {
+  std::FILE* md = std::tmpfile();
+  js = analyze(dirs, o, md);
+  std::rewind(md);
+  std::string table;
+  for (int c; (c = std::fgetc(md)) != EOF;) table += static_cast<char>(c);
+  std::fclose(md);
+  return table;
+}
+
 }  // namespace
 
 TEST(AnalysisCli, FitsEachPhiAndTheDivergence) {
@@ -95,12 +106,8 @@ TEST(AnalysisCli, FitsEachPhiAndTheDivergence) {
     for (int i = 0; i < 25; ++i) dirs.push_back(write_run(root, phi, 0.01 * std::pow(1e6, i / 24.0), rng));
   AnalyzeOptions o;
   o.out = (root / "analysis.json").string();
-  std::FILE* md = std::tmpfile();
-  const std::string js = analyze(dirs, o, md);
-  std::rewind(md);
-  std::string table;
-  for (int c; (c = std::fgetc(md)) != EOF;) table += static_cast<char>(c);
-  std::fclose(md);
+  std::string js;
+  const std::string table = analyze_report(dirs, o, js);
   ASSERT_TRUE(fs::exists(o.out));
   std::ifstream in(o.out);
   const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -239,12 +246,8 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
     for (int i = 0; i < 8; ++i) dirs.push_back(write_run(root, phi, 0.1 * std::pow(1e5, i / 7.0), rng));
   AnalyzeOptions o;
   o.out = (root / "analysis.json").string();
-  std::FILE* md = std::tmpfile();
-  const std::string js = analyze(dirs, o, md);
-  std::rewind(md);
-  std::string table;
-  for (int c; (c = std::fgetc(md)) != EOF;) table += static_cast<char>(c);
-  std::fclose(md);
+  std::string js;
+  const std::string table = analyze_report(dirs, o, js);
   EXPECT_NE(table.find("## Creep: critical force"), std::string::npos);
   EXPECT_NE(table.find("## Late-time d_rms exponent, bootstrap over seeds"), std::string::npos);
   // Exact creep data: stuck up to 30, moving from 50, and the fit finds F_c = 40.
@@ -347,12 +350,8 @@ TEST(AnalysisCli, CreepFitOutsideItsBracketIsLabelled) {
     dirs.push_back(write_creep_run(root, F, 2, rng, 5.0, 30.0));
   AnalyzeOptions o;
   o.out = (root / "analysis.json").string();
-  std::FILE* md = std::tmpfile();
-  const std::string js = analyze(dirs, o, md);
-  std::rewind(md);
-  std::string table;
-  for (int c; (c = std::fgetc(md)) != EOF;) table += static_cast<char>(c);
-  std::fclose(md);
+  std::string js;
+  const std::string table = analyze_report(dirs, o, js);
   const std::string cr = js.substr(js.find("\"critical\": "));
   EXPECT_NE(cr.find("\"creep\": true"), std::string::npos) << cr;
   EXPECT_EQ(number_after(cr, "\"F_stuck\": "), 30.0);
@@ -369,12 +368,8 @@ TEST(AnalysisCli, CreepFitOutsideItsBracketIsLabelled) {
   std::vector<std::string> in_dirs;
   for (double F : {1.0, 3.0, 10.0, 30.0, 50.0, 100.0, 300.0, 1000.0}) in_dirs.push_back(write_creep_run(inside, F, 2, rng));
   o.out = (root / "inside.json").string();
-  md = std::tmpfile();
-  const std::string js_in = analyze(in_dirs, o, md);
-  std::rewind(md);
-  std::string table_in;
-  for (int c; (c = std::fgetc(md)) != EOF;) table_in += static_cast<char>(c);
-  std::fclose(md);
+  std::string js_in;
+  const std::string table_in = analyze_report(in_dirs, o, js_in);
   EXPECT_NE(js_in.find("\"F_c_in_bracket\": true"), std::string::npos);
   EXPECT_NE(table_in.find("## Creep: critical force"), std::string::npos);
   EXPECT_EQ(table_in.find("outside the bracket"), std::string::npos) << table_in;
@@ -394,12 +389,8 @@ TEST(AnalysisCli, BoxLengthsKeptApartInTheReportAndTheFigures) {
   for (double F : forces) dirs.push_back(write_run(root, 0.1, F, rng, 30.0));
   AnalyzeOptions o;
   o.out = (root / "analysis.json").string();
-  std::FILE* md = std::tmpfile();
-  const std::string js = analyze(dirs, o, md);
-  std::rewind(md);
-  std::string table;
-  for (int c; (c = std::fgetc(md)) != EOF;) table += static_cast<char>(c);
-  std::fclose(md);
+  std::string js;
+  const std::string table = analyze_report(dirs, o, js);
 
   // Three groups, each with its own exact crossover.
   EXPECT_EQ(count(js, "\"crossover_free\""), 3);
