@@ -12,4 +12,5 @@ plot 'fig2_phi0.1_k5.dat' index 0 u 1:($2-$3):($2+$3) w filledcurves fs transpar
      'fig2_phi0.1_k5.dat' index 2 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#2ca02c' notitle, '' index 2 u 1:2 w l lw 1.5 lc rgb '#2ca02c' t 'F = 5', \
      'fig2_phi0.1_k5.dat' index 3 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#9467bd' notitle, '' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 10', \
      'fig2_phi0.1_k5.dat' index 4 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#ff7f0e' notitle, '' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 100', \
-     'fig2_phi0.1_k5.dat' index 5 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#17becf' notitle, '' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 1000'
+     'fig2_phi0.1_k5.dat' index 5 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#17becf' notitle, '' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 1000', \
+     'fig2_phi0.1_k5.dat' index 6 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#8c564b' notitle, '' index 6 u 1:2 w l lw 1.5 lc rgb '#8c564b' t 'F = 2500'

@@ -7,5 +7,10 @@ set title 'phi = 0.3, k = 5, box 30 x 15 x 15: intruder velocity V(t) (mean over
 set xlabel 't  (units of (m R_1^2/u)^{1/2})'
 set ylabel 'V(t)  (R_1 per unit time)'
 set key outside right top
-plot 'fig2_phi0.3_k5.dat' index 0 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#1f77b4' notitle, '' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 2', \
-     'fig2_phi0.3_k5.dat' index 1 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#d62728' notitle, '' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 5'
+plot 'fig2_phi0.3_k5.dat' index 0 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#1f77b4' notitle, '' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 1', \
+     'fig2_phi0.3_k5.dat' index 1 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#d62728' notitle, '' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 2', \
+     'fig2_phi0.3_k5.dat' index 2 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#2ca02c' notitle, '' index 2 u 1:2 w l lw 1.5 lc rgb '#2ca02c' t 'F = 5', \
+     'fig2_phi0.3_k5.dat' index 3 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#9467bd' notitle, '' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 10', \
+     'fig2_phi0.3_k5.dat' index 4 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#ff7f0e' notitle, '' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 100', \
+     'fig2_phi0.3_k5.dat' index 5 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#17becf' notitle, '' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 1000', \
+     'fig2_phi0.3_k5.dat' index 6 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#8c564b' notitle, '' index 6 u 1:2 w l lw 1.5 lc rgb '#8c564b' t 'F = 2500'

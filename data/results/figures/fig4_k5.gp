@@ -11,13 +11,13 @@ set title '(a) k = 5, box 30 x 15 x 15'
 set xrange [0:*]
 set samples 400
 plot 'fig4_k5.dat' u 1:2:3 w yerrorbars pt 7 lc rgb '#1f77b4' t 'measured', \
-     (x < 0.4205609292 ? 6.422573586*(0.4205609292 - x)**(-1.017292522) : 1/0) w l lw 2 lc rgb '#d62728' t '{/Symbol f}_J = 0.421(8), {/Symbol g} = 1.02(10) free', \
-     (x < 0.48 ? 5.141718804*(0.48 - x)**(-1.408490417) : 1/0) w l lw 2 dt 2 lc rgb '#2ca02c' t '{/Symbol f}_J = 0.48 fixed, {/Symbol g} = 1.41(9)'
+     (x < 0.4250659148 ? 6.016666069*(0.4250659148 - x)**(-1.089201645) : 1/0) w l lw 2 lc rgb '#d62728' t '{/Symbol f}_J = 0.425(10), {/Symbol g} = 1.09(10) free', \
+     (x < 0.48 ? 4.951735838*(0.48 - x)**(-1.448169122) : 1/0) w l lw 2 dt 2 lc rgb '#2ca02c' t '{/Symbol f}_J = 0.48 fixed, {/Symbol g} = 1.45(8)'
 set title '(b) against {/Symbol f}_J - {/Symbol f}, {/Symbol f}_J = 0.48'
 set logscale xy
 set xrange [*:*]
 set xlabel '0.48 - {/Symbol f}'
 plot 'fig4_k5.dat' u (0.48-$1):2:3 w yerrorbars pt 7 lc rgb '#1f77b4' t 'measured', \
-     5.141718804*x**(-1.408490417) w l lw 2 dt 2 lc rgb '#2ca02c' t 'fit, {/Symbol g} = 1.408', \
-     5.141718804*x**(-1.75) w l lc rgb '#7f7f7f' t 'the paper: {/Symbol g} = 1.75'
+     4.951735838*x**(-1.448169122) w l lw 2 dt 2 lc rgb '#2ca02c' t 'fit, {/Symbol g} = 1.448', \
+     4.951735838*x**(-1.75) w l lc rgb '#7f7f7f' t 'the paper: {/Symbol g} = 1.75'
 unset multiplot

@@ -17,6 +17,7 @@ plot 'fig5_phi0.1_k5.dat' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 1: 0.
      'fig5_phi0.1_k5.dat' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 10: 0.58 [0.40, 0.75] (diffusive)', \
      'fig5_phi0.1_k5.dat' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 100: 0.77 [0.53, 1.04] (superdiffusive)', \
      'fig5_phi0.1_k5.dat' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 1000: 0.61 [0.23, 0.83] (diffusive)', \
+     'fig5_phi0.1_k5.dat' index 6 u 1:2 w l lw 1.5 lc rgb '#8c564b' t 'F = 2500: 0.65 [0.44, 0.85] (superdiffusive)', \
      1.00994125*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'
 set title '(b) local exponent (lines: the seed-averaged curve; bars: late-time bootstrap over seeds)' font ',10'
 unset logscale
@@ -37,5 +38,7 @@ plot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive 1/2', 0.15 w l dt 3 lc rgb '#7f7
      'fig5_phi0.1_k5_exponent.dat' index 4 u 1:2 w lp pt 7 ps 0.7 lc rgb '#ff7f0e' t 'F = 100', \
      'fig5_phi0.1_k5_late.dat' every ::4::4 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#ff7f0e' notitle, \
      'fig5_phi0.1_k5_exponent.dat' index 5 u 1:2 w lp pt 7 ps 0.7 lc rgb '#17becf' t 'F = 1000', \
-     'fig5_phi0.1_k5_late.dat' every ::5::5 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#17becf' notitle
+     'fig5_phi0.1_k5_late.dat' every ::5::5 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#17becf' notitle, \
+     'fig5_phi0.1_k5_exponent.dat' index 6 u 1:2 w lp pt 7 ps 0.7 lc rgb '#8c564b' t 'F = 2500', \
+     'fig5_phi0.1_k5_late.dat' every ::6::6 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#8c564b' notitle
 unset multiplot

@@ -11,9 +11,14 @@ set format y '10^{%T}'
 set xlabel 't'
 set ylabel 'd_{rms}  (R_1)'
 set key bottom right font ',10'
-plot 'fig5_phi0.3_k5.dat' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 2: 0.74 [0.51, 0.84] (superdiffusive)', \
-     'fig5_phi0.3_k5.dat' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 5: 0.80 [0.45, 1.07] (superdiffusive)', \
-     0.562039342*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'
+plot 'fig5_phi0.3_k5.dat' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 1: 0.68 [0.55, 0.83] (superdiffusive)', \
+     'fig5_phi0.3_k5.dat' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 2: 0.74 [0.51, 0.84] (superdiffusive)', \
+     'fig5_phi0.3_k5.dat' index 2 u 1:2 w l lw 1.5 lc rgb '#2ca02c' t 'F = 5: 0.80 [0.45, 1.07] (superdiffusive)', \
+     'fig5_phi0.3_k5.dat' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 10: 0.62 [0.33, 0.88] (diffusive)', \
+     'fig5_phi0.3_k5.dat' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 100: 0.50 [0.16, 0.85] (diffusive)', \
+     'fig5_phi0.3_k5.dat' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 1000: 0.69 [0.56, 0.88] (superdiffusive)', \
+     'fig5_phi0.3_k5.dat' index 6 u 1:2 w l lw 1.5 lc rgb '#8c564b' t 'F = 2500: 0.60 [0.35, 0.98] (diffusive)', \
+     0.405934626*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'
 set title '(b) local exponent (lines: the seed-averaged curve; bars: late-time bootstrap over seeds)' font ',10'
 unset logscale
 set logscale x
@@ -22,8 +27,18 @@ set ylabel 'd ln d_{rms} / d ln t'
 set yrange [-0.2:1.6]
 set key top right font ',9'
 plot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive 1/2', 0.15 w l dt 3 lc rgb '#7f7f7f' t 'trapped < 0.15', 0.35 w l dt 2 lc rgb '#7f7f7f' t 'subdiffusive < 0.35', \
-     'fig5_phi0.3_k5_exponent.dat' index 0 u 1:2 w lp pt 7 ps 0.7 lc rgb '#1f77b4' t 'F = 2', \
+     'fig5_phi0.3_k5_exponent.dat' index 0 u 1:2 w lp pt 7 ps 0.7 lc rgb '#1f77b4' t 'F = 1', \
      'fig5_phi0.3_k5_late.dat' every ::0::0 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#1f77b4' t 'late t >= 10: bootstrap median, expanded 95%', \
-     'fig5_phi0.3_k5_exponent.dat' index 1 u 1:2 w lp pt 7 ps 0.7 lc rgb '#d62728' t 'F = 5', \
-     'fig5_phi0.3_k5_late.dat' every ::1::1 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#d62728' notitle
+     'fig5_phi0.3_k5_exponent.dat' index 1 u 1:2 w lp pt 7 ps 0.7 lc rgb '#d62728' t 'F = 2', \
+     'fig5_phi0.3_k5_late.dat' every ::1::1 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#d62728' notitle, \
+     'fig5_phi0.3_k5_exponent.dat' index 2 u 1:2 w lp pt 7 ps 0.7 lc rgb '#2ca02c' t 'F = 5', \
+     'fig5_phi0.3_k5_late.dat' every ::2::2 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#2ca02c' notitle, \
+     'fig5_phi0.3_k5_exponent.dat' index 3 u 1:2 w lp pt 7 ps 0.7 lc rgb '#9467bd' t 'F = 10', \
+     'fig5_phi0.3_k5_late.dat' every ::3::3 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#9467bd' notitle, \
+     'fig5_phi0.3_k5_exponent.dat' index 4 u 1:2 w lp pt 7 ps 0.7 lc rgb '#ff7f0e' t 'F = 100', \
+     'fig5_phi0.3_k5_late.dat' every ::4::4 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#ff7f0e' notitle, \
+     'fig5_phi0.3_k5_exponent.dat' index 5 u 1:2 w lp pt 7 ps 0.7 lc rgb '#17becf' t 'F = 1000', \
+     'fig5_phi0.3_k5_late.dat' every ::5::5 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#17becf' notitle, \
+     'fig5_phi0.3_k5_exponent.dat' index 6 u 1:2 w lp pt 7 ps 0.7 lc rgb '#8c564b' t 'F = 2500', \
+     'fig5_phi0.3_k5_late.dat' every ::6::6 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#8c564b' notitle
 unset multiplot
