@@ -15,8 +15,8 @@ namespace imd {
 // then z) or the Morton (Z-order) curve, which keeps the 27 cells of a stencil closer in memory.
 enum class CellOrder { Rows, Morton };
 // The order of the neighbour list's cells. Morton was measured against rows (session 4, whole
-// steps, A/B in one run): 0.97-1.03x at N = 12007 and 55960, and no gain beyond the noise at
-// N = 1e6, so rows stay: the storage order at N <= 1e5 fits the caches either way.
+// steps, A/B in one run): 0.97-1.03x at N = 12007 and 55960, equal at 3e5 and 8% slower at 1e6
+// (bench/RESULTS.md), so rows stay.
 inline constexpr CellOrder kNeighbourCellOrder = CellOrder::Rows;
 
 struct CellGrid {
