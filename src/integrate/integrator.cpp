@@ -8,33 +8,6 @@
 
 namespace imd {
 
-// The frictionless kick: no torques, so the spins are left alone (the frictional kick, with
-// spins and books, is half_kick_booked in booked_kick.cpp).
-double half_kick(System& sys, double dt, int threads) {
-  Grains& g = sys.grains;
-  const std::size_t n = g.size();
-  const double a = 0.5 * dt / g.mass;
-  double* __restrict vx = g.vx.data();
-  double* __restrict vy = g.vy.data();
-  double* __restrict vz = g.vz.data();
-  const double* __restrict fx = g.fx.data();
-  const double* __restrict fy = g.fy.data();
-  const double* __restrict fz = g.fz.data();
-  double vmax2 = 0.0;
-#pragma omp parallel for simd num_threads(threads) schedule(static) reduction(max : vmax2)
-  for (std::size_t i = 0; i < n; ++i) {
-    vx[i] += a * fx[i];
-    vy[i] += a * fy[i];
-    vz[i] += a * fz[i];
-    const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
-    vmax2 = v2 > vmax2 ? v2 : vmax2;
-  }
-  Intruder& in = sys.intruder;
-  if (in.present)
-    for (int c = 0; c < 3; ++c) in.v[c] += 0.5 * dt / in.mass * in.f[c];
-  return vmax2;
-}
-
 namespace {
 
 // Intruder drift; returns its x-displacement.

@@ -1,0 +1,141 @@
+#include <omp.h>
+
+#include <vector>
+
+#include "intrudermd/integrator.hpp"
+#include "intrudermd/parallel.hpp"
+
+namespace imd {
+
+namespace {
+
+// The grains' half kicks, one pass: the closing kick v += F h_close/2m (with Booked the spins too,
+// and friction's power F_f . (u + F h/4m) + tau . (w + tau h/4I) summed), the largest speed
+// squared after it, and with Join the opening kick of the next step on the same values. The sums
+// are per thread over a static chunk and combined in thread order (an OpenMP reduction may
+// combine in any order, and the books must be bit-identical on a rerun).
+template <bool Booked, bool Join>
+JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, double h_open, int threads) {
+  const std::size_t n = g.size();
+  const double ac = 0.5 * h_close / g.mass, ao = 0.5 * h_open / g.mass;
+  const double bc = 0.5 * h_close / g.inertia, bo = 0.5 * h_open / g.inertia;
+  double* __restrict vx = g.vx.data();
+  double* __restrict vy = g.vy.data();
+  double* __restrict vz = g.vz.data();
+  double* __restrict wx = g.wx.data();
+  double* __restrict wy = g.wy.data();
+  double* __restrict wz = g.wz.data();
+  const double* __restrict fx = g.fx.data();
+  const double* __restrict fy = g.fy.data();
+  const double* __restrict fz = g.fz.data();
+  const double* __restrict tx = g.tx.data();
+  const double* __restrict ty = g.ty.data();
+  const double* __restrict tz = g.tz.data();
+  const double* __restrict ffx = Booked ? buf->ffx.data() : nullptr;
+  const double* __restrict ffy = Booked ? buf->ffy.data() : nullptr;
+  const double* __restrict ffz = Booked ? buf->ffz.data() : nullptr;
+  constexpr int pad = 8;
+  std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const Range r = static_chunk(n, t, omp_get_num_threads());
+    double pc = 0.0, po = 0.0, m = 0.0;
+#pragma omp simd reduction(+ : pc, po) reduction(max : m)
+    for (std::size_t i = r.begin; i < r.end; ++i) {
+      // Each kick is the same statements (a change, then its addition), so that a joined pair
+      // rounds as two separate kicks do: the compiler contracts a product into an addition
+      // only where the product has no other use, the same way in both.
+      double ux = vx[i], uy = vy[i], uz = vz[i];
+      const double dvx = ac * fx[i], dvy = ac * fy[i], dvz = ac * fz[i];
+      double sx = 0.0, sy = 0.0, sz = 0.0;
+      if constexpr (Booked) {
+        sx = wx[i], sy = wy[i], sz = wz[i];
+        const double dwx = bc * tx[i], dwy = bc * ty[i], dwz = bc * tz[i];
+        // Mid-point velocities of the kick: old + half the change.
+        pc += ffx[i] * (ux + 0.5 * dvx) + ffy[i] * (uy + 0.5 * dvy) + ffz[i] * (uz + 0.5 * dvz) +
+              tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
+        sx += dwx, sy += dwy, sz += dwz;
+      }
+      ux += dvx, uy += dvy, uz += dvz;
+      const double v2 = ux * ux + uy * uy + uz * uz;
+      m = v2 > m ? v2 : m;
+      if constexpr (Join) {
+        const double ex = ao * fx[i], ey = ao * fy[i], ez = ao * fz[i];
+        if constexpr (Booked) {
+          const double dwx = bo * tx[i], dwy = bo * ty[i], dwz = bo * tz[i];
+          po += ffx[i] * (ux + 0.5 * ex) + ffy[i] * (uy + 0.5 * ey) + ffz[i] * (uz + 0.5 * ez) +
+                tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
+          sx += dwx, sy += dwy, sz += dwz;
+        }
+        ux += ex, uy += ey, uz += ez;
+      }
+      vx[i] = ux, vy[i] = uy, vz[i] = uz;
+      if constexpr (Booked) wx[i] = sx, wy[i] = sy, wz[i] = sz;
+    }
+    part[t * pad] = pc;
+    part[t * pad + 1] = po;
+    part[t * pad + 2] = m;
+  }
+  JoinedKick k;
+  for (int t = 0; t < threads; ++t) {
+    k.power_close += part[t * pad];
+    k.power_open += part[t * pad + 1];
+    k.vmax2 = part[t * pad + 2] > k.vmax2 ? part[t * pad + 2] : k.vmax2;
+  }
+  return k;
+}
+
+}  // namespace
+
+double half_kick(System& sys, double dt, int threads) {
+  const JoinedKick k = grain_kicks<false, false>(sys.grains, nullptr, dt, 0.0, threads);
+  double unused = 0.0;
+  intruder_half_kick(sys, nullptr, dt, unused);
+  return k.vmax2;
+}
+
+BookedKick half_kick_booked(System& sys, const ForceBuffers& buf, double dt, int threads) {
+  const JoinedKick k = grain_kicks<true, false>(sys.grains, &buf, dt, 0.0, threads);
+  double power = k.power_close;
+  intruder_half_kick(sys, &buf, dt, power);
+  return {k.vmax2, 0.5 * dt * power};
+}
+
+JoinedKick joined_kicks(System& sys, const ForceBuffers* buf, double h_close, double h_open, int threads) {
+  return buf ? grain_kicks<true, true>(sys.grains, buf, h_close, h_open, threads)
+             : grain_kicks<false, true>(sys.grains, nullptr, h_close, h_open, threads);
+}
+
+void intruder_half_kick(System& sys, const ForceBuffers* buf, double dt, double& power) {
+  Intruder& in = sys.intruder;
+  if (!in.present) return;
+  for (int c = 0; c < 3; ++c) {
+    const double dv = 0.5 * dt / in.mass * in.f[c];
+    if (buf) {
+      const double dw = 0.5 * dt / in.inertia * in.t[c];
+      power += buf->intruder_ff[c] * (in.v[c] + 0.5 * dv) + in.t[c] * (in.w[c] + 0.5 * dw);
+      in.w[c] += dw;
+    }
+    in.v[c] += dv;
+  }
+}
+
+void unkick_grains(System& sys, bool spins, double h, int threads) {
+  Grains& g = sys.grains;
+  const std::size_t n = g.size();
+  const double a = 0.5 * h / g.mass, b = 0.5 * h / g.inertia;
+#pragma omp parallel for simd num_threads(threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    g.vx[i] -= a * g.fx[i];
+    g.vy[i] -= a * g.fy[i];
+    g.vz[i] -= a * g.fz[i];
+    if (spins) {
+      g.wx[i] -= b * g.tx[i];
+      g.wy[i] -= b * g.ty[i];
+      g.wz[i] -= b * g.tz[i];
+    }
+  }
+}
+
+}  // namespace imd
