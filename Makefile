@@ -6,7 +6,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
               -DINTRUDERMD_OPTFLAGS="$(OPTFLAGS)" -DINTRUDERMD_ARCHFLAGS="$(ARCHFLAGS)"
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps configure build test validate run figures results bench bench-lammps accuracy stability asan tsan clean slurm-test
+.PHONY: all deps configure build test validate run figures results results-quick bench bench-lammps accuracy stability asan tsan clean slurm-test
 
 all: build
 
@@ -44,11 +44,16 @@ figures: build
 	@bash tools/install_deps.sh figures || echo "make figures: no gnuplot; tables and scripts only"
 	@$(BUILD)/intrudermd figures $(filter-out $(RUNS)/prepared,$(wildcard $(RUNS)/*)) --out $(FIGDIR)
 
-# Copy the small result files of the sweeps in RUNS into data/results/ and regenerate the
-# analysis and figures there (data/results/REPORT.md reads them).
+# Copy the small result files of the sweeps in RUNS into RESULTS and regenerate the analysis and
+# figures there (data/results/REPORT.md reads them). results-quick does the same for the two-hour
+# set (SET=quick tools/run_reduced_sweeps.sh: runs/quick -> data/results/quick).
+RESULTS ?= data/results
 results: build
 	@bash tools/install_deps.sh figures || echo "make results: no gnuplot; tables and scripts only"
-	@bash tools/collect_results.sh $(BUILD)/intrudermd $(RUNS) data/results
+	@bash tools/collect_results.sh $(BUILD)/intrudermd $(RUNS) $(RESULTS)
+
+results-quick:
+	@$(MAKE) --no-print-directory results RUNS=runs/quick RESULTS=data/results/quick
 
 bench: build
 	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/bench/intrudermd_bench --benchmark_repetitions=5 \

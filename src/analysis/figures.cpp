@@ -278,10 +278,14 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
         // the threshold law V = A (F - F_c)^beta above F_c instead.
         const CriticalForce& cr = g->critical;
         if (cr.fit_ok && cr.F_c_in_bracket) {  // a fit that puts F_c where points move is no fit
-          std::snprintf(label, sizeof label, "creep fit: F_c = %.3g(%.2g), beta = %.2f(%.0f)", cr.F_c.value, cr.F_c.se,
-                        cr.beta.value, 100 * cr.beta.se);
+          // A law the data reject (few points, tiny errors) is still drawn, dashed and labelled so,
+          // for the eye to see where it misses.
+          const bool rejected = cr.q.p_value < 1e-3;
+          std::snprintf(label, sizeof label, "creep fit: F_c = %.3g(%.2g), beta = %.2f(%.0f)%s", cr.F_c.value, cr.F_c.se,
+                        cr.beta.value, 100 * cr.beta.se, rejected ? ", rejected by chi2" : "");
           fits += ", \\\n     (x > " + num(cr.F_c.value) + " ? " + num(cr.A.value) + "*(x - " + num(cr.F_c.value) +
-                  ")**" + num(cr.beta.value) + " : 1/0) w l lw 2 lc rgb '" + c + "' t '" + label + "'";
+                  ")**" + num(cr.beta.value) + " : 1/0) w l lw 2 " + (rejected ? "dt 2 " : "") + "lc rgb '" + c +
+                  "' t '" + label + "'";
         }
         ++idx;
         continue;

@@ -190,11 +190,11 @@ TEST(AnalysisCli, OneRunThroughTheCommandLine) {
 namespace {
 
 // A fake run at phi = 0.465 whose V_s(F) has a threshold at F = F_c (V = 0.02 (F - F_c)^0.6
-// above it, and V = 0 at F <= held_below whatever the law says), with `seeds` per-seed series
-// (seed_NNN.csv: random-walk dy, dz) and the ensemble.csv they give.
+// above it, and V = 0 at F <= held_below whatever the law says; `lift` multiplies V), with `seeds`
+// per-seed series (seed_NNN.csv: random-walk dy, dz) and the ensemble.csv they give.
 std::string write_creep_run(const fs::path& root, double F, int seeds, std::mt19937_64& rng, double F_c = 40.0,
-                            double held_below = 0.0) {
-  const double Vs = F <= held_below ? 0.0 : creep_model(F, F_c, 0.02, 0.6), se = 0.002 + 0.03 * Vs;
+                            double held_below = 0.0, double lift = 1.0) {
+  const double Vs = F <= held_below ? 0.0 : lift * creep_model(F, F_c, 0.02, 0.6), se = 0.002 + 0.03 * Vs;
   const fs::path d = root / ("Fc" + std::to_string(F_c) + "_F" + std::to_string(F));
   fs::create_directories(d);
   {
@@ -276,6 +276,7 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
     make_figures(std::vector<std::string>(dirs.begin(), dirs.begin() + 8), fo);
     const std::string gp = imd::test::slurp(root / "figs" / "fig3_phi0.465.gp");
     EXPECT_NE(gp.find("creep fit: F_c = 40"), std::string::npos) << gp;
+    EXPECT_EQ(gp.find("rejected"), std::string::npos) << gp;  // exact data: the law fits
     EXPECT_EQ(gp.find("F_{cross}"), std::string::npos) << gp;
     // Fig. 5's legend gives each force's bootstrap exponent with its interval, as analysis.json.
     const std::string g5 = imd::test::slurp(root / "figs" / "fig5_phi0.465_k5.gp");
@@ -373,6 +374,34 @@ TEST(AnalysisCli, CreepFitOutsideItsBracketIsLabelled) {
   EXPECT_NE(js_in.find("\"F_c_in_bracket\": true"), std::string::npos);
   EXPECT_NE(table_in.find("## Creep: critical force"), std::string::npos);
   EXPECT_EQ(table_in.find("outside the bracket"), std::string::npos) << table_in;
+  fs::remove_all(root);
+}
+
+TEST(AnalysisCli, CreepFitTheDataRejectIsDrawnDashedAndSaysSo) {
+  // The law of the test above with its threshold in the bracket (F_c = 40), but the point at
+  // F = 300 30% faster than the law (10 standard errors): a fit with a bracketed F_c that the chi2 rejects. Fig. 3
+  // draws it dashed and says "rejected" rather than showing a good-looking F_c and beta.
+  const fs::path root = scratch();
+  std::mt19937_64 rng(7);
+  std::vector<std::string> dirs;
+  for (double F : {1.0, 3.0, 10.0, 30.0, 50.0, 100.0, 300.0, 1000.0})
+    dirs.push_back(write_creep_run(root, F, 2, rng, 40.0, 0.0, F == 300.0 ? 1.3 : 1.0));
+  AnalyzeOptions o;
+  o.out = (root / "analysis.json").string();
+  std::string js;
+  analyze_report(dirs, o, js);
+  const std::string cr = js.substr(js.find("\"critical\": "));
+  ASSERT_NE(cr.find("\"F_c_in_bracket\": true"), std::string::npos) << cr;
+  FiguresOptions fo;
+  fo.out = (root / "figs").string();
+  fo.render = false;
+  make_figures(dirs, fo);
+  const std::string gp = imd::test::slurp(root / "figs" / "fig3_phi0.465.gp");
+  const std::size_t at = gp.find("creep fit: F_c = ");
+  ASSERT_NE(at, std::string::npos) << gp;
+  const std::string curve = gp.substr(gp.rfind("w l", at), gp.find('\n', at) - gp.rfind("w l", at));
+  EXPECT_NE(curve.find("rejected by chi2"), std::string::npos) << curve;
+  EXPECT_NE(curve.find("dt 2"), std::string::npos) << curve;
   fs::remove_all(root);
 }
 
