@@ -30,13 +30,13 @@ if(INTRUDERMD_SANITIZE)
   add_link_options(-fsanitize=${INTRUDERMD_SANITIZE})
 endif()
 
-# Version stamp for the run records.
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE INTRUDERMD_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT INTRUDERMD_GIT)
-  set(INTRUDERMD_GIT "unknown")
-endif()
+# Version stamp for the run records, refreshed at every build (cmake/write_git_version.cmake).
+set(GIT_VERSION_CPP ${CMAKE_BINARY_DIR}/generated/git_version.cpp)
+add_custom_target(git_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${GIT_VERSION_CPP}
+          -P ${CMAKE_SOURCE_DIR}/cmake/write_git_version.cmake
+  BYPRODUCTS ${GIT_VERSION_CPP}
+  COMMENT "git version stamp")
 
 # The default scene is embedded in the program, from the same file users read.
 set(DEFAULT_SCENE ${CMAKE_SOURCE_DIR}/data/scenes/default.toml)
@@ -46,13 +46,13 @@ configure_file(src/io/default_scene.inc.in ${CMAKE_BINARY_DIR}/generated/default
 
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(REMOVE_ITEM CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
-add_library(intrudermd_core STATIC ${CORE_SOURCES})
+add_library(intrudermd_core STATIC ${CORE_SOURCES} ${GIT_VERSION_CPP})
+add_dependencies(intrudermd_core git_version)
 target_include_directories(intrudermd_core PUBLIC include ${RANDOM123_INCLUDE_DIR}
                            PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(intrudermd_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen GSL::gsl
                       tomlplusplus::tomlplusplus)
 target_compile_definitions(intrudermd_core PUBLIC
-  INTRUDERMD_GIT="${INTRUDERMD_GIT}"
   INTRUDERMD_CXX_FLAGS="${INTRUDERMD_OPTFLAGS} ${INTRUDERMD_ARCHFLAGS}"
   $<$<BOOL:${INTRUDERMD_TIMERS}>:INTRUDERMD_TIMERS=1>)
 

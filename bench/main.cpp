@@ -12,6 +12,7 @@
 #include <omp.h>
 
 #include "fixtures.hpp"
+#include "intrudermd/version.hpp"
 
 int main(int argc, char** argv) {
   imd::bench::register_prepare_benchmarks();
@@ -22,7 +23,7 @@ int main(int argc, char** argv) {
   imd::bench::register_machine_benchmarks();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::AddCustomContext("intrudermd_git", INTRUDERMD_GIT);
+  benchmark::AddCustomContext("intrudermd_git", imd::git_version());
   benchmark::AddCustomContext("intrudermd_cxx_flags", INTRUDERMD_CXX_FLAGS);
   benchmark::AddCustomContext("omp_max_threads", std::to_string(omp_get_max_threads()));
 #ifdef INTRUDERMD_TIMERS

@@ -18,6 +18,7 @@
 #include "intrudermd/checkpoint.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/protocol.hpp"
+#include "intrudermd/version.hpp"
 
 namespace fs = std::filesystem;
 
@@ -332,7 +333,7 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
                  "  \"guarded_steps\": %lld,\n  \"guard_max_substeps\": %d,\n  \"guard_max_rate_dt\": %.4g,\n"
                  "  \"energy_residual_max\": %.6g,\n  \"energy_residual_ratio_max\": %.4g,\n"
                  "  \"energy_books_tolerance\": %.4g,\n",
-                 INTRUDERMD_GIT, __VERSION__, INTRUDERMD_CXX_FLAGS, json_escape(command_line).c_str(),
+                 git_version(), __VERSION__, INTRUDERMD_CXX_FLAGS, json_escape(command_line).c_str(),
                  opt.threads, opt.jobs, seeds, sum.wall, sum.ns_per_particle_step,
                  static_cast<long long>(builds), static_cast<long long>(dangerous),
                  static_cast<long long>(s.guard), static_cast<long long>(substeps),

@@ -16,6 +16,7 @@
 #include "intrudermd/scene.hpp"
 #include "intrudermd/slurm.hpp"
 #include "intrudermd/sweep.hpp"
+#include "intrudermd/version.hpp"
 
 namespace imd {
 
@@ -305,7 +306,7 @@ int app_main(int argc, char** argv) {
     return 0;
   }
   if (argc > 1 && std::string(argv[1]) == "--version") {
-    std::printf("intrudermd %s (g++ %s, %s)\n", INTRUDERMD_GIT, __VERSION__, INTRUDERMD_CXX_FLAGS);
+    std::printf("intrudermd %s (g++ %s, %s)\n", git_version(), __VERSION__, INTRUDERMD_CXX_FLAGS);
     return 0;
   }
   if (argc > 1 && std::string(argv[1]) == "analyze")
