@@ -10,4 +10,6 @@ set format y '10^{%T}'
 set xlabel 'F  (u / R_1)'
 set ylabel 'V_s  (R_1 per unit time)'
 set key bottom right
-plot 'fig3_phi0.465.dat' index 0 u 1:2:3 w yerrorbars pt 7 ps 1.2 lc rgb '#1f77b4' t 'k = 3'
+plot 'fig3_phi0.465.dat' index 0 u 1:2:3 w yerrorbars pt 7 ps 1.2 lc rgb '#1f77b4' t 'k = 3', \
+     'fig3_phi0.465.dat' index 1 u 1:2:3 w yerrorbars pt 7 ps 1.2 lc rgb '#d62728' t 'k = 5', \
+     (x > 88.17523203 ? 0.001396587737*(x - 88.17523203)**1.082692464 : 1/0) w l lw 2 lc rgb '#d62728' t 'creep fit: F_c = 88.2(0.93), beta = 1.08(1)'
