@@ -13,9 +13,10 @@ def est(e, digits=3):
     if not e or e.get("value") is None:
         return "-"
     v, ci = e["value"], e.get("ci") or [None, None]
-    if ci[0] is None:
+    if ci[0] is None and ci[1] is None:
         return f"{v:.{digits}g}"
-    return f"{v:.{digits}g} [{ci[0]:.{digits}g}, {ci[1]:.{digits}g}]"
+    lo, hi = (f"{c:.{digits}g}" if c is not None else "inf" for c in ci)  # null: unbounded
+    return f"{v:.{digits}g} [{lo}, {hi}]"
 
 
 def box(b):

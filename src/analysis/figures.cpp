@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -246,6 +247,17 @@ std::string crossover_expr(const CrossoverFit& c) {
   return Vc + "*((x/" + Fc + ")**(-" + s + "*" + a1 + ") + (x/" + Fc + ")**(-" + s + "*" + a2 + "))**(-1.0/" + s + ")";
 }
 
+// The x range of a V_s(F) figure: the forces run, a factor 2 either side, so that fitted lines
+// are drawn where there are data and do not stretch the axes.
+std::string xrange_of_forces(const std::vector<const ForceGroup*>& gs) {
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (const ForceGroup* g : gs)
+    for (auto* r : g->runs)
+      if (r->force > 0.0) lo = std::min(lo, r->force), hi = std::max(hi, r->force);
+  if (!(hi > 0.0)) return "";
+  return "set xrange [" + num(lo / 2) + ":" + num(hi * 2) + "]\n";
+}
+
 void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
   // One figure per (phi, box), the intruder sizes side by side.
   std::map<std::pair<long, std::string>, std::vector<const ForceGroup*>> byphi;
@@ -295,7 +307,10 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
                       100 * g->free.small_exponent.se, g->free.large_exponent.value, 100 * g->free.large_exponent.se);
         fits += ", \\\n     " + crossover_expr(g->free) + " w l lw 2 lc rgb '" + c + "' t '" + label + "'";
       }
-      if (g->fixed.ok) {
+      // A fixed-exponent crossover outside the forces run (a curve with no linear branch, such as
+      // phi 0.465 with a1 near 2.3) extrapolates to absurd forces: analysis.md lists it, the
+      // figure leaves it out.
+      if (g->fixed.ok && g->fixed.cross_in_range) {
         const CrossoverFit& x = g->fixed;
         fits += ", \\\n     " + num(x.small_prefactor.value) + "*x w l dt 2 lc rgb '" + c + "' t 'V = c_1 F', " +
                 num(x.large_prefactor.value) + "*x**0.5 w l dt 4 lc rgb '" + c + "' t 'V = c_2 F^{1/2}'";
@@ -312,7 +327,7 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
     }
     gp << fits << '\n';
     w.table(f, f.name + ".dat", t.str());
-    w.script(f, gp.str());
+    w.script(f, xrange_of_forces(gs) + gp.str());
   }
 }
 

@@ -277,6 +277,8 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
     const std::string gp = imd::test::slurp(root / "figs" / "fig3_phi0.465.gp");
     EXPECT_NE(gp.find("creep fit: F_c = 40"), std::string::npos) << gp;
     EXPECT_EQ(gp.find("rejected"), std::string::npos) << gp;  // exact data: the law fits
+    // The axes span the forces run (1 to 1000), a factor 2 either side, not the fitted lines.
+    EXPECT_NE(gp.find("set xrange [0.5:2000]"), std::string::npos) << gp;
     EXPECT_EQ(gp.find("F_{cross}"), std::string::npos) << gp;
     // Fig. 5's legend gives each force's bootstrap exponent with its interval, as analysis.json.
     const std::string g5 = imd::test::slurp(root / "figs" / "fig5_phi0.465_k5.gp");
