@@ -3,6 +3,7 @@ set encoding utf8
 set key top left box opaque
 set grid back lc rgb '#dddddd'
 set output 'fig3_phi0.3_L30x15x15.png'
+set xrange [0.5:5000]
 set title 'phi = 0.3, box 30 x 15 x 15: steady intruder velocity'
 set logscale xy
 set format x '10^{%T}'

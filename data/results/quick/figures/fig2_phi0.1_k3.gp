@@ -1,0 +1,17 @@
+set terminal pngcairo size 1000,700 enhanced font ',12'
+set encoding utf8
+set key top left box opaque
+set grid back lc rgb '#dddddd'
+set output 'fig2_phi0.1_k3.png'
+set title 'phi = 0.1, k = 3, box 60 x 15 x 15: intruder velocity V(t) (mean over seeds)'
+set xlabel 't  (units of (m R_1^2/u)^{1/2})'
+set ylabel 'V(t)  (R_1 per unit time)'
+set key outside right top
+plot 'fig2_phi0.1_k3.dat' index 0 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#1f77b4' notitle, '' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 1', \
+     'fig2_phi0.1_k3.dat' index 1 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#d62728' notitle, '' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 3', \
+     'fig2_phi0.1_k3.dat' index 2 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#2ca02c' notitle, '' index 2 u 1:2 w l lw 1.5 lc rgb '#2ca02c' t 'F = 10', \
+     'fig2_phi0.1_k3.dat' index 3 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#9467bd' notitle, '' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 30', \
+     'fig2_phi0.1_k3.dat' index 4 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#ff7f0e' notitle, '' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 100', \
+     'fig2_phi0.1_k3.dat' index 5 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#17becf' notitle, '' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 300', \
+     'fig2_phi0.1_k3.dat' index 6 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#8c564b' notitle, '' index 6 u 1:2 w l lw 1.5 lc rgb '#8c564b' t 'F = 1000', \
+     'fig2_phi0.1_k3.dat' index 7 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#e377c2' notitle, '' index 7 u 1:2 w l lw 1.5 lc rgb '#e377c2' t 'F = 2500'
