@@ -19,7 +19,7 @@ def box_for(n):
 
 def run(binary, n, steps, threads, work):
     out = os.path.join(work, "run")
-    dt = 0.0005
+    dt = 0.0005  # the time step of data/scenes/paper_phi030_k3.toml: --steps counts these
     cmd = [binary, "run", os.path.join(REPO, "data/scenes/paper_phi030_k3.toml"), "--out", out, "--force", "--quiet",
            "--threads", str(threads), "--jobs", "1", "--seeds", "1", "--cache", os.path.join(work, "prepared"),
            "--set", "box.lengths=" + box_for(n), "--set", "grains.count=0", "--set", "grains.phi=0.30",
