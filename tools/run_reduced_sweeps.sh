@@ -2,10 +2,11 @@
 # Runs the sweeps of the paper's figures in priority order, each point an ensemble; finished points
 # are skipped, so the script resumes where it stopped.
 #   SET=reduced (default): data/sweeps/*_reduced.toml, the set data/results/REPORT.md is built from
-#                          (box 30 x 15 x 15 for Fig. 3, 8 seeds, 100 time units; about 10 hours
-#                          on 2 cores, most of it Fig. 3 at phi = 0.465)
+#                          (box 30 x 15 x 15 for Fig. 3, 8 seeds, 100 time units; about 3 hours
+#                          on 2 quiet cores, most of it Fig. 3 at phi = 0.465)
 #   SET=quick:             data/sweeps/*_quick.toml, the two-hour set (box 60 x 15 x 15 for Fig. 3,
-#                          4 seeds, 40-60 time units); its results go to data/results/quick/
+#                          4 seeds, 40-60 time units; Fig. 4 8 seeds): 78 minutes here; its
+#                          results go to data/results/quick/ (make results-quick)
 # Usage: tools/run_reduced_sweeps.sh [BINARY] [OUT_ROOT] [JOBS]
 #   BINARY   intrudermd to use (default build/intrudermd)
 #   OUT_ROOT where sweep directories go (default runs/sweeps, runs/quick for SET=quick); one

@@ -291,7 +291,8 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
         const CriticalForce& cr = g->critical;
         if (cr.fit_ok && cr.F_c_in_bracket) {  // a fit that puts F_c where points move is no fit
           // A law the data reject (few points, tiny errors) is still drawn, dashed and labelled so,
-          // for the eye to see where it misses.
+          // for the eye to see where it misses. 1e-3, not the creep test's 0.05: only a clear
+          // misfit is called one on a figure.
           const bool rejected = cr.q.p_value < 1e-3;
           std::snprintf(label, sizeof label, "creep fit: F_c = %.3g(%.2g), beta = %.2f(%.0f)%s", cr.F_c.value, cr.F_c.se,
                         cr.beta.value, 100 * cr.beta.se, rejected ? ", rejected by chi2" : "");

@@ -154,6 +154,38 @@ TEST(AnalysisCli, FitsEachPhiAndTheDivergence) {
   fs::remove_all(root);
 }
 
+TEST(AnalysisCli, Fig3DrawsTheFixedCrossoverOnlyWithinTheForcesRun) {
+  // Exact crossover data at two phi: at 0.1 the forces span the crossover, at 0.3 they stop 30x
+  // below it, where the fixed-exponent fit's F_cross is an extrapolation. Fig. 3 marks the first
+  // and leaves the second out (analysis.json keeps both), and each x range is its forces'.
+  const fs::path root = scratch();
+  std::mt19937_64 rng(23);
+  std::vector<std::string> dirs;
+  const double Fc01 = kVc / mobility(0.1), Fc03 = kVc / mobility(0.3);
+  for (int i = 0; i < 9; ++i) dirs.push_back(write_run(root, 0.1, Fc01 * std::pow(10.0, -2.0 + 0.5 * i), rng));
+  for (int i = 0; i < 9; ++i) dirs.push_back(write_run(root, 0.3, Fc03 * std::pow(10.0, -5.5 + 0.5 * i), rng));
+  AnalyzeOptions o;
+  o.out = (root / "analysis.json").string();
+  std::string js;
+  analyze_report(dirs, o, js);
+  EXPECT_EQ(count(js, "\"cross_in_range\": false"), 2) << js;  // phi 0.3: free and fixed fits
+  FiguresOptions fo;
+  fo.out = (root / "figs").string();
+  fo.render = false;
+  make_figures(dirs, fo);
+  const std::string in = imd::test::slurp(root / "figs" / "fig3_phi0.1.gp");
+  const std::string out = imd::test::slurp(root / "figs" / "fig3_phi0.3.gp");
+  EXPECT_NE(in.find("F_{cross}"), std::string::npos) << in;
+  EXPECT_EQ(out.find("F_{cross}"), std::string::npos) << out;
+  const double lo = Fc03 * std::pow(10.0, -5.5) / 2, hi = Fc03 * std::pow(10.0, -1.5) * 2;
+  const std::size_t at = out.find("set xrange [");
+  ASSERT_NE(at, std::string::npos) << out;
+  const std::string range = out.substr(at, out.find('\n', at) - at);
+  EXPECT_NEAR(number_after(range, "["), lo, 1e-6 * lo) << range;
+  EXPECT_NEAR(number_after(range, ":"), hi, 1e-6 * hi) << range;
+  fs::remove_all(root);
+}
+
 TEST(AnalysisCli, OneRunThroughTheCommandLine) {
   const fs::path root = scratch();
   std::mt19937_64 rng(3);
