@@ -36,16 +36,19 @@ inline void note_overlap(Overlap& o, std::uint32_t i, std::uint32_t j, double r2
 // contact (4% / 10% / 32% at phi = 0.10 / 0.30 / 0.465 with skin 0.3), and rows are short (1-6
 // pairs): a loop per row mispredicts its exit about once a row, and a contact test inside the
 // force arithmetic is a branch the predictor cannot learn, which also keeps the arithmetic scalar.
-//   1. separations: the block's listed pairs, then the contacts picked without a branch;
-//   2. contact arithmetic: one loop over the picked contacts, no data-dependent branch, vectorised
-//      (gathers for both grains' velocities and spins);
+//   1. separations: each listed pair's separation and both grains' indices are written at the
+//      block's next free contact slot, which only a contact advances (compaction without a
+//      branch), so the contacts end up packed in list order;
+//   2. contact arithmetic: one loop over the packed contacts, no data-dependent branch, vectorised
+//      (gathers for both grains' velocities and spins only: separations and indices are
+//      contiguous);
 //   3. accumulate: +F on i, -F on j, contact by contact in list order.
 // The additions happen in list order whatever the block size, so results depend on the thread
 // count (each thread sums into its own slice) but not on anything else.
 struct ContactBlock {
-  static constexpr std::size_t capacity = 512;  // listed pairs per block: 55 kB, L1/L2-resident
+  static constexpr std::size_t capacity = 512;  // listed pairs per block: 56 kB, L1/L2-resident
   alignas(64) double dx[capacity], dy[capacity], dz[capacity], r2[capacity];
-  alignas(64) std::uint32_t pick[capacity];  // block positions of the contacts, in list order
+  alignas(64) std::uint32_t i[capacity], j[capacity];  // the contacts' grains
   alignas(64) double out[ForceBuffers::components][capacity];  // per contact: F, tau, F_f on i
 };
 
@@ -66,16 +69,16 @@ struct Sinks {
 // per-particle frictional forces), and max is exact in any order.
 template <bool Friction, bool Guard>
 std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBlock& b,
-                               const std::uint32_t* __restrict owner,
-                               const std::uint32_t* __restrict list, std::size_t n,
-                               double& dissipation, double& closing, double& stiffness) {
+                               std::size_t n, double& dissipation, double& closing,
+                               double& stiffness) {
   const double* __restrict vx = g.vx.data();
   const double* __restrict vy = g.vy.data();
   const double* __restrict vz = g.vz.data();
   const double* __restrict wx = g.wx.data();
   const double* __restrict wy = g.wy.data();
   const double* __restrict wz = g.wz.data();
-  const std::uint32_t* __restrict pick = b.pick;
+  const std::uint32_t* __restrict is = b.i;
+  const std::uint32_t* __restrict js = b.j;
   const double* __restrict dxs = b.dx;
   const double* __restrict dys = b.dy;
   const double* __restrict dzs = b.dz;
@@ -92,14 +95,13 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
   double lost = 0.0, cl = closing, st = stiffness;
 #pragma omp simd reduction(+ : lost) reduction(max : cl, st)
   for (std::size_t c = 0; c < n; ++c) {
-    const std::uint32_t q = pick[c];
-    const std::uint32_t i = owner[q], j = list[q];
-    const double dx = dxs[q], dy = dys[q], dz = dzs[q];
+    const std::uint32_t i = is[c], j = js[c];
+    const double dx = dxs[c], dy = dys[c], dz = dzs[c];
     double dvx = 0, dvy = 0, dvz = 0, Wx = 0, Wy = 0, Wz = 0;
     if constexpr (Friction || Guard) dvx = vx[i] - vx[j], dvy = vy[i] - vy[j], dvz = vz[i] - vz[j];
     if constexpr (Friction) Wx = wx[i] + wx[j], Wy = wy[i] + wy[j], Wz = wz[i] + wz[j];
     const PairContribution p =
-        pair_contribution<Friction, Guard>(law, dx, dy, dz, r2s[q], dvx, dvy, dvz, Wx, Wy, Wz);
+        pair_contribution<Friction, Guard>(law, dx, dy, dz, r2s[c], dvx, dvy, dvz, Wx, Wy, Wz);
     o0[c] = p.fx;
     o1[c] = p.fy;
     o2[c] = p.fz;
@@ -126,11 +128,9 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
 // Pass 3: +F (and tau, F_f) on i, and with Newton (a half list) -F (and +tau, -F_f) on j, in
 // list order.
 template <bool Friction, bool Newton>
-void accumulate(const ContactBlock& b, const std::uint32_t* owner, const std::uint32_t* list,
-                std::size_t n, const Sinks& s) {
+void accumulate(const ContactBlock& b, std::size_t n, const Sinks& s) {
   for (std::size_t c = 0; c < n; ++c) {
-    const std::uint32_t q = b.pick[c];
-    const std::uint32_t i = owner[q], j = list[q];
+    const std::uint32_t i = b.i[c], j = b.j[c];
     s.fx[i] += b.out[0][c];
     s.fy[i] += b.out[1][c];
     s.fz[i] += b.out[2][c];
@@ -189,33 +189,37 @@ void grain_rows(const System& sys, const Rows& nl, Range rows, const Sinks& sink
     double* __restrict bdy = b.dy;
     double* __restrict bdz = b.dz;
     double* __restrict br2 = b.r2;
-    // Scalar on purpose: `omp simd` here (gathers of x, y, z) measured 0.95-1.0x this loop.
+    std::uint32_t* __restrict bi = b.i;
+    std::uint32_t* __restrict bj = b.j;
+    // Every pair is written at slot n, only a contact advances n: no branch on r2. Scalar on
+    // purpose: the stores go to a data-dependent slot.
+    std::size_t n = 0;
+    bool overlap = false;
     for (std::size_t c = 0; c < m; ++c) {
       const std::uint32_t i = owner[c], j = list[c];
       const double dx = box(x[i] - x[j], 0);
       const double dy = box(y[i] - y[j], 1);
       const double dz = box(z[i] - z[j], 2);
-      bdx[c] = dx;
-      bdy[c] = dy;
-      bdz[c] = dz;
-      br2[c] = dx * dx + dy * dy + dz * dz;
-    }
-    // Every position is written, only a contact advances n: no branch on r2.
-    std::size_t n = 0;
-    bool overlap = false;
-    for (std::size_t c = 0; c < m; ++c) {
-      const double r2 = br2[c];
-      b.pick[n] = static_cast<std::uint32_t>(c);
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      bdx[n] = dx;
+      bdy[n] = dy;
+      bdz[n] = dz;
+      br2[n] = r2;
+      bi[n] = i;
+      bj[n] = j;
       n += static_cast<std::size_t>((r2 < shell2) & (r2 > core2));
       overlap |= r2 <= core2;
     }
-    if (overlap) [[unlikely]] {
-      for (std::size_t c = 0; c < m; ++c)
-        if (br2[c] <= core2) note_overlap(tally.overlap, owner[c], list[c], br2[c], law.core);
+    if (overlap) [[unlikely]] {  // a core overlap ends the run: find the closest pair, slowly
+      for (std::size_t c = 0; c < m; ++c) {
+        const std::uint32_t i = owner[c], j = list[c];
+        const double dx = box(x[i] - x[j], 0), dy = box(y[i] - y[j], 1), dz = box(z[i] - z[j], 2);
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        if (r2 <= core2) note_overlap(tally.overlap, i, j, r2, law.core);
+      }
     }
-    contacts += contact_arithmetic<Friction, Guard>(g, law, b, owner, list, n, dissipation,
-                                                    closing, stiffness);
-    accumulate<Friction, Newton>(b, owner, list, n, sinks);
+    contacts += contact_arithmetic<Friction, Guard>(g, law, b, n, dissipation, closing, stiffness);
+    accumulate<Friction, Newton>(b, n, sinks);
   }
   tally.dissipation += dissipation;
   tally.contacts += contacts;
