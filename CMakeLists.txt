@@ -48,6 +48,12 @@ file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(REMOVE_ITEM CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
 add_library(intrudermd_core STATIC ${CORE_SOURCES} ${GIT_VERSION_CPP})
 add_dependencies(intrudermd_core git_version)
+# The kicks and the intruder's pairs round each product before its addition, whatever else uses
+# it: then the step with the energy books and the one without (and a joined pair of kicks and two
+# separate ones) give the same bits, which contraction into FMAs would make depend on the
+# products' other uses. Both are cheap (the kicks bandwidth-bound, the intruder one particle).
+set_source_files_properties(src/integrate/kicks.cpp src/forces/intruder_pairs.cpp
+                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(intrudermd_core PUBLIC include ${RANDOM123_INCLUDE_DIR}
                            PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(intrudermd_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen GSL::gsl

@@ -4,6 +4,8 @@
 //   ns_per_particle, ns_per_pair (pairs in the half list), ns_per_contact (pairs within the shell)
 //   pairs_per_particle (half list), contacts_per_particle (ForceTally::contacts / N).
 // "forces/friction_guard" adds the step guard's rates (compute_forces<true, true>).
+// "forces/friction_unbooked" leaves out the energy books' frictional forces
+// (compute_forces<true, false, false>).
 // "forces_unsorted" runs the same kernel with the grains stored in id order (spatially random),
 // which is what locality-sorting buys.
 // "forces_full" is the alternative to per-thread accumulators (full_list.hpp): a full list, each
@@ -35,16 +37,16 @@ const PairFixture& pair_fixture(std::size_t n, bool sorted) {
   return *slot;
 }
 
-template <bool Friction, bool Guarded = false>
+template <bool Friction, bool Guarded = false, bool Books = true>
 void forces_case(benchmark::State& state, std::size_t n, int threads, bool sorted) {
   const PairFixture& fx = pair_fixture(n, sorted);
   System sys = fx.sys;  // the kernel writes forces: work on a private copy of the fixture
   const NeighbourList& nl = fx.nl;
   ForceBuffers buf;
-  ForceTally tally = compute_forces<Friction, Guarded>(sys, nl, buf, threads);  // warm the buffers
+  ForceTally tally = compute_forces<Friction, Guarded, Books>(sys, nl, buf, threads);  // warm the buffers
   const LoopClock clock;
   for (auto _ : state) {
-    tally = compute_forces<Friction, Guarded>(sys, nl, buf, threads);
+    tally = compute_forces<Friction, Guarded, Books>(sys, nl, buf, threads);
     benchmark::DoNotOptimize(tally);
     benchmark::ClobberMemory();
   }
@@ -98,6 +100,7 @@ void register_pair_benchmarks() {
     for (const int t : kThreadCounts) {
       add("forces/friction", forces_case<true>, n, t, true);
       add("forces/frictionless", forces_case<false>, n, t, true);
+      add("forces/friction_unbooked", forces_case<true, false, false>, n, t, true);
     }
   // The step guard's extra work in the kernel (closing rates and stiffnesses), one thread.
   for (const std::size_t n : kGrainCounts)

@@ -14,6 +14,7 @@
 //   particle arrays, neighbour list and cells, force buffers).
 // "step/..." use the engine's default guard (Guard::Adapt); "step_unguarded" is Guard::None.
 // "step_skin" repeats the full model at one thread for other neighbour skins (default 0.3).
+// "step_unbooked/full" is the full model without the energy books (integration.books = 0).
 #include "fixtures.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/memory.hpp"
@@ -26,9 +27,10 @@ namespace {
 inline constexpr std::int64_t kStepsPerIteration = 200;
 
 void step_case(benchmark::State& state, std::size_t n, int threads, bool full, double skin,
-               Guard guard) {
+               Guard guard, bool books) {
   StepParams p;
   p.guard = guard;
+  p.books = books;
   p.skin = skin;
   p.threads = threads;
   p.seed = kSeed;
@@ -74,15 +76,24 @@ void register_step_benchmarks() {
     for (const std::size_t n : kGrainCounts)
       for (const int t : kThreadCounts)
         benchmark::RegisterBenchmark(case_name(full ? "step/full" : "step/elastic", n, t).c_str(),
-                                     step_case, n, t, full, 0.3, Guard::Adapt)
+                                     step_case, n, t, full, 0.3, Guard::Adapt, true)
             ->MeasureProcessCPUTime()
             ->UseRealTime()
             ->Unit(benchmark::kMillisecond)
             ->MinTime(0.5);
+  // What the energy books cost: the full model without them (the same trajectory).
+  for (const std::size_t n : kGrainCounts)
+    for (const int t : kThreadCounts)
+      benchmark::RegisterBenchmark(case_name("step_unbooked/full", n, t).c_str(), step_case, n, t,
+                                   true, 0.3, Guard::Adapt, false)
+          ->MeasureProcessCPUTime()
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(0.5);
   // What the step guard costs: the full model at one thread with Guard::None.
   for (const std::size_t n : kGrainCounts)
     benchmark::RegisterBenchmark(case_name("step_unguarded/full", n, 1).c_str(), step_case, n, 1,
-                                 true, 0.3, Guard::None)
+                                 true, 0.3, Guard::None, true)
         ->MeasureProcessCPUTime()
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond)
@@ -93,7 +104,7 @@ void register_step_benchmarks() {
       char tag[32];
       std::snprintf(tag, sizeof tag, "step_skin/full/skin:%.2f", skin);
       benchmark::RegisterBenchmark(case_name(tag, n, 1).c_str(), step_case, n, 1, true, skin,
-                                   Guard::Adapt)
+                                   Guard::Adapt, true)
           ->MeasureProcessCPUTime()
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond)

@@ -47,10 +47,12 @@ struct ForceBuffers {
 };
 
 // Overwrites the forces of grains and intruder (external force included) for the current
-// positions and velocities, and the torques and the frictional forces (buf.ffx...) when Friction
-// (without friction both are left as they were: nothing reads them). Overlapping pairs are skipped and reported in the tally.
-// With Guard, the tally also carries the contacts' closing rates and stiffnesses.
-template <bool Friction, bool Guard = false>
+// positions and velocities, and the torques when Friction, and the frictional forces
+// (buf.ffx...) when Friction and Books (otherwise they are left as they were: nothing reads them;
+// only the energy books do, and without Books the force loop skips their three accumulators).
+// Overlapping pairs are skipped and reported in the tally. With Guard, the tally also carries the
+// contacts' closing rates and stiffnesses. Books changes no force, torque or tally bit.
+template <bool Friction, bool Guard = false, bool Books = true>
 ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads);
 
 // Runtime-dispatched form for tests and tools; the time loop calls the template directly.

@@ -25,22 +25,29 @@ struct BookedKick {
 };
 BookedKick half_kick_booked(System& sys, const ForceBuffers& buf, double dt, int threads);
 
-// The intruder's half kick alone (the kicks above include it). With buf (a frictional step) it
-// adds friction's power F_f . (u + F h/4m) + tau . (w + tau h/4I) to `power`, component by
-// component as half_kick_booked does.
-void intruder_half_kick(System& sys, const ForceBuffers* buf, double dt, double& power);
+// The same kick without the books (a frictional scene run with integration.books = 0): the same
+// velocities and spins, bit for bit, and the largest grain speed squared after it.
+double half_kick_spins(System& sys, double dt, int threads);
+
+// The intruder's half kick alone (the kicks above include it): its spin too with `spins` or
+// `books`. With books (a booked frictional step) it adds friction's power
+// F_f . (u + F h/4m) + tau . (w + tau h/4I) to `power`, component by component as
+// half_kick_booked does.
+void intruder_half_kick(System& sys, const ForceBuffers* books, bool spins, double dt, double& power);
 
 // The closing half kick of one step and the opening one of the next, in one pass over the grains
 // (not the intruder: the step guard reads its speed in between). Each grain gets the same two
 // additions the two half kicks would give it, so the same bits; the pass saves one stream of the
 // particle arrays. vmax2 is the largest grain speed squared between the two (what the closing
 // kick returns); the powers are the grains' sums before the factor h/2 (half_kick_booked's
-// friction_work = h/2 (grains + intruder)), zero without buf.
+// friction_work = h/2 (grains + intruder)), zero without books. With books the spins are kicked
+// too; without, only with `spins`.
 struct JoinedKick {
   double vmax2 = 0.0;
   double power_close = 0.0, power_open = 0.0;
 };
-JoinedKick joined_kicks(System& sys, const ForceBuffers* buf, double h_close, double h_open, int threads);
+JoinedKick joined_kicks(System& sys, const ForceBuffers* books, bool spins, double h_close,
+                        double h_open, int threads);
 // Takes back the grains' opening kick of joined_kicks (to round-off), when the guard finds that
 // the next step must be sub-stepped after all.
 void unkick_grains(System& sys, bool spins, double h, int threads);

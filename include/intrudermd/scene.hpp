@@ -31,6 +31,7 @@ struct Scene {
   std::int64_t sort_every = 1;
   std::int64_t guard = 2;  // 0 none, 1 check, 2 adaptive sub-steps (imd::Guard)
   double books_tolerance = 2e-3;  // c of books_check.hpp (0: no check)
+  std::int64_t books = 1;         // 1: energy books kept (and checked); 0: not kept (StepParams::books)
   // [preparation]
   double prep_duration = 50.0, initial_speed = 1.0, placement_distance = 1.1;
   // [run]

@@ -37,6 +37,10 @@ struct StepParams {
   double xi = 1.0;       // noise strength (0 = no noise)
   double skin = 0.3;
   int sort_every = 1;    // re-sort by cell every this many neighbour builds (0 = never)
+  // Energy books kept (friction's exact work booked in every kick). Off, a frictional step skips
+  // the per-particle frictional forces (three of the force loop's nine accumulators) and the
+  // kicks' power sums; the trajectory is the same bits, but books().dissipated stays 0.
+  bool books = true;
   std::uint32_t seed = 1;
   int threads = 0;       // 0 = omp_get_max_threads()
 };
@@ -59,6 +63,7 @@ struct Features {
   bool noise = false;
   bool intruder = false;
   bool guard = false;  // guard rates computed in the force loop (Check or Adapt)
+  bool books = true;   // friction's work booked (StepParams::books); always true without friction
 };
 
 // The features a system and step parameters switch on (what advance() dispatches on).
@@ -119,20 +124,22 @@ class Simulation {
 
  private:
   Simulation() = default;
-  template <bool Friction, bool Noise, bool HasIntruder, bool Guarded>
+  // Books: friction's work booked (only meaningful with Friction; the frictionless kernels are
+  // instantiated with Books = true).
+  template <bool Friction, bool Books, bool Noise, bool HasIntruder, bool Guarded>
   void run(std::int64_t steps);
   // A step in parts: the opening half kick (unless `kicked`: done by close_and_open), drift,
   // lists and forces; the closing half kick; or the closing kick joined with the next step's
   // opening one (false when the guard then asks for sub-steps, which takes the opening back).
-  template <bool Friction, bool HasIntruder, bool Guarded>
+  template <bool Friction, bool Books, bool HasIntruder, bool Guarded>
   void open_step(double h, bool kicked);
-  template <bool Friction>
+  template <bool Friction, bool Books>
   void close_step(double h);
-  template <bool Friction, bool Guarded>
+  template <bool Friction, bool Books, bool Guarded>
   bool close_and_open(double h, double& rate_dt);
-  template <bool Friction, bool HasIntruder, bool Guarded>
+  template <bool Friction, bool Books, bool HasIntruder, bool Guarded>
   void substep(double h);
-  template <bool Friction, bool Guarded>
+  template <bool Friction, bool Books, bool Guarded>
   void evaluate_forces();
   void check_tally(std::int64_t step) const;
   void check_rate(double rate_dt) const;  // rate_dt = guard_rate() dt

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include "intrudermd/errors.hpp"
 #include "intrudermd/integrator.hpp"
@@ -20,6 +21,7 @@ Features features_of(const System& sys, const StepParams& p) {
   f.friction = sys.grain_law.mu > 0.0 || (f.intruder && sys.intruder_law.mu > 0.0);
   f.noise = p.xi > 0.0 && p.n_kick > 0;
   f.guard = p.guard != Guard::None;
+  f.books = p.books || !f.friction;
   return f;
 }
 
@@ -33,10 +35,11 @@ void Simulation::reconfigure(const StepParams& p) {
   nl_.skin = p.skin;
   nl_.sort_every = p.sort_every;
   nl_.build(sys_, threads_);
+  // Booked, so that the first kick finds the frictional forces whatever the scene asks.
   if (features_.friction)
-    evaluate_forces<true, true>();
+    evaluate_forces<true, true, true>();
   else
-    evaluate_forces<false, true>();
+    evaluate_forces<false, true, true>();
   check_tally(step_);
   vmax2_ = 0.0;
   for (std::size_t i = 0; i < sys_.grains.size(); ++i) {
@@ -47,10 +50,10 @@ void Simulation::reconfigure(const StepParams& p) {
   books_.initial = total_energy();
 }
 
-template <bool Friction, bool Guarded>
+template <bool Friction, bool Books, bool Guarded>
 void Simulation::evaluate_forces() {
   ScopedPhase timer(timers_, Phase::Force);
-  tally_ = compute_forces<Friction, Guarded>(sys_, nl_, buf_, threads_);
+  tally_ = compute_forces<Friction, Guarded, Books>(sys_, nl_, buf_, threads_);
 }
 
 double Simulation::guard_rate() const {
@@ -110,14 +113,15 @@ void Simulation::check_tally(std::int64_t step) const {
   throw SimulationError(msg.str());
 }
 
-template <bool Friction, bool HasIntruder, bool Guarded>
+template <bool Friction, bool Books, bool HasIntruder, bool Guarded>
 void Simulation::open_step(double h, bool kicked) {
   double dx_intruder;
   NeighbourList::Displacement moved;
   {
     ScopedPhase timer(timers_, Phase::Integrate);
     if (!kicked) {
-      if constexpr (Friction) books_.dissipated -= half_kick_booked(sys_, buf_, h, threads_).friction_work;
+      if constexpr (Friction && Books) books_.dissipated -= half_kick_booked(sys_, buf_, h, threads_).friction_work;
+      else if constexpr (Friction) half_kick_spins(sys_, h, threads_);
       else half_kick(sys_, h, threads_);
     }
     dx_intruder = drift(sys_, h, threads_, nl_, moved);  // measures the rebuild criterion too
@@ -127,30 +131,32 @@ void Simulation::open_step(double h, bool kicked) {
     ScopedPhase timer(timers_, Phase::Neighbour);
     if (nl_.needs_rebuild(sys_, moved)) nl_.build(sys_, threads_);
   }
-  evaluate_forces<Friction, Guarded>();
+  evaluate_forces<Friction, Books, Guarded>();
   check_tally(step_ + 1);
 }
 
-template <bool Friction>
+template <bool Friction, bool Books>
 void Simulation::close_step(double h) {
   ScopedPhase timer(timers_, Phase::Integrate);
-  if constexpr (Friction) {
+  if constexpr (Friction && Books) {
     const BookedKick k = half_kick_booked(sys_, buf_, h, threads_);
     books_.dissipated -= k.friction_work;
     vmax2_ = k.vmax2;
+  } else if constexpr (Friction) {
+    vmax2_ = half_kick_spins(sys_, h, threads_);
   } else {
     vmax2_ = half_kick(sys_, h, threads_);
   }
 }
 
-template <bool Friction, bool Guarded>
+template <bool Friction, bool Books, bool Guarded>
 bool Simulation::close_and_open(double h, double& rate_dt) {
   ScopedPhase timer(timers_, Phase::Integrate);
-  const ForceBuffers* buf = Friction ? &buf_ : nullptr;
-  const JoinedKick k = joined_kicks(sys_, buf, h, h, threads_);
+  const ForceBuffers* books = Friction && Books ? &buf_ : nullptr;
+  const JoinedKick k = joined_kicks(sys_, books, Friction, h, h, threads_);
   double close = k.power_close, open = k.power_open;
-  intruder_half_kick(sys_, buf, h, close);
-  if constexpr (Friction) books_.dissipated -= 0.5 * h * close;
+  intruder_half_kick(sys_, books, Friction, h, close);
+  if constexpr (Friction && Books) books_.dissipated -= 0.5 * h * close;
   vmax2_ = k.vmax2;
   // The velocities are those at the end of the step here (the intruder's too), as the guard reads
   // them after a plain closing kick. A next step to be sub-stepped (or stopped, guard 1) starts
@@ -162,18 +168,18 @@ bool Simulation::close_and_open(double h, double& rate_dt) {
       return false;
     }
   }
-  intruder_half_kick(sys_, buf, h, open);
-  if constexpr (Friction) books_.dissipated -= 0.5 * h * open;
+  intruder_half_kick(sys_, books, Friction, h, open);
+  if constexpr (Friction && Books) books_.dissipated -= 0.5 * h * open;
   return true;
 }
 
-template <bool Friction, bool HasIntruder, bool Guarded>
+template <bool Friction, bool Books, bool HasIntruder, bool Guarded>
 void Simulation::substep(double h) {
-  open_step<Friction, HasIntruder, Guarded>(h, false);
-  close_step<Friction>(h);
+  open_step<Friction, Books, HasIntruder, Guarded>(h, false);
+  close_step<Friction, Books>(h);
 }
 
-template <bool Friction, bool Noise, bool HasIntruder, bool Guarded>
+template <bool Friction, bool Books, bool Noise, bool HasIntruder, bool Guarded>
 void Simulation::run(std::int64_t steps) {
   const double dt = p_.dt;
   const double amplitude = Noise ? kick_amplitude(p_.xi, p_.n_kick * dt) : 0.0;
@@ -198,7 +204,7 @@ void Simulation::run(std::int64_t steps) {
         for (;;) {
           const double n = std::ceil(remaining * guard_rate() * (1.0 - 1e-12));
           if (n <= 1.0) {
-            substep<Friction, HasIntruder, Guarded>(remaining);
+            substep<Friction, Books, HasIntruder, Guarded>(remaining);
             ++taken;
             break;
           }
@@ -211,7 +217,7 @@ void Simulation::run(std::int64_t steps) {
             throw SimulationError(msg.str());
           }
           const double h = remaining / n;
-          substep<Friction, HasIntruder, Guarded>(h);
+          substep<Friction, Books, HasIntruder, Guarded>(h);
           remaining -= h;
           ++taken;
         }
@@ -224,11 +230,11 @@ void Simulation::run(std::int64_t steps) {
       }
     }
     if (plain) {
-      open_step<Friction, HasIntruder, Guarded>(dt, opened);
+      open_step<Friction, Books, HasIntruder, Guarded>(dt, opened);
       if (join) {
-        opened = close_and_open<Friction, Guarded>(dt, rate_dt);
+        opened = close_and_open<Friction, Books, Guarded>(dt, rate_dt);
       } else {
-        close_step<Friction>(dt);
+        close_step<Friction, Books>(dt);
         opened = false;
         if constexpr (Guarded) rate_dt = guard_rate() * dt;
       }
@@ -246,28 +252,34 @@ void Simulation::run(std::int64_t steps) {
   }
 }
 
+namespace {
+
+// Calls f with std::true_type or std::false_type for a runtime flag (a feature's dispatch).
+template <class F>
+void with_flag(bool on, F&& f) {
+  if (on) f(std::true_type{});
+  else f(std::false_type{});
+}
+
+}  // namespace
+
 void Simulation::advance(std::int64_t steps) {
   // One dispatch per call: the time loop below carries only the scene's features.
   const Features f = features_;
-  const int key = (f.guard ? 8 : 0) | (f.friction ? 4 : 0) | (f.noise ? 2 : 0) | (f.intruder ? 1 : 0);
-  switch (key) {
-    case 0: run<false, false, false, false>(steps); break;
-    case 1: run<false, false, true, false>(steps); break;
-    case 2: run<false, true, false, false>(steps); break;
-    case 3: run<false, true, true, false>(steps); break;
-    case 4: run<true, false, false, false>(steps); break;
-    case 5: run<true, false, true, false>(steps); break;
-    case 6: run<true, true, false, false>(steps); break;
-    case 7: run<true, true, true, false>(steps); break;
-    case 8: run<false, false, false, true>(steps); break;
-    case 9: run<false, false, true, true>(steps); break;
-    case 10: run<false, true, false, true>(steps); break;
-    case 11: run<false, true, true, true>(steps); break;
-    case 12: run<true, false, false, true>(steps); break;
-    case 13: run<true, false, true, true>(steps); break;
-    case 14: run<true, true, false, true>(steps); break;
-    default: run<true, true, true, true>(steps); break;
-  }
+  with_flag(f.friction, [&](auto friction) {
+    with_flag(f.books, [&](auto books) {
+      with_flag(f.noise, [&](auto noise) {
+        with_flag(f.intruder, [&](auto intruder) {
+          with_flag(f.guard, [&](auto guard) {
+            // Without friction there is nothing to skip: only the booked kernels exist.
+            if constexpr (decltype(friction)::value || decltype(books)::value)
+              run<decltype(friction)::value, decltype(books)::value, decltype(noise)::value,
+                  decltype(intruder)::value, decltype(guard)::value>(steps);
+          });
+        });
+      });
+    });
+  });
 }
 
 double Simulation::potential_energy() { return imd::potential_energy(sys_, nl_, threads_); }

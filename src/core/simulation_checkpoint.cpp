@@ -50,6 +50,7 @@ void check_params(const ByteReader& in, const StepParams& saved, const StepParam
   differ("skin", saved.skin, p.skin);
   differ("sort_every", saved.sort_every, p.sort_every);
   differ("seed", saved.seed, p.seed);
+  differ("books", saved.books, p.books);
   differ("threads", saved.threads, threads);
   if (why.tellp() > 0)
     in.fail("it was made with other step parameters: " + why.str() +

@@ -261,6 +261,14 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
   double psteps = 0.0, seed_wall = 0.0;
   std::int64_t builds = 0, dangerous = 0, substeps = 0, guarded = 0;
   double books_max = 0.0, books_ratio = 0.0, books_final_max = 0.0;
+  // Without books (integration.books = 0) the residuals are null in JSON and empty in seeds.csv.
+  const bool booked = s.books != 0;
+  auto books_json = [&](double v, const char* format) {
+    if (!booked) return std::string("null");
+    char t[32];
+    std::snprintf(t, sizeof t, format, v);
+    return std::string(t);
+  };
   int max_sub = 1;
   double max_rate_dt = 0.0;
   PhaseTimers phases;
@@ -294,12 +302,17 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
                     "index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_s,builds,dangerous,"
                     "books_residual,books_residual_max,books_scale,books_ratio_max\n",
                  s.steady_start);
-    for (const auto& r : results)
-      std::fprintf(f, "%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld,%.6g,%.6g,%.6g,%.4g\n", r.index, r.seed,
+    for (const auto& r : results) {
+      std::fprintf(f, "%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld,", r.index, r.seed,
                    r.vs, r.T_s, r.a2, r.prep.temperature, r.prep.a2, r.prep.ks, r.prep.msd,
                    r.prep.fluid ? 1 : 0, r.prep.q6, r.prep.solid_fraction, r.prep.from_cache ? 1 : 0, r.wall,
-                   static_cast<long long>(r.builds), static_cast<long long>(r.dangerous),
-                   r.books.final_residual, r.books.max_abs_residual, r.books.final_scale, r.books.max_ratio);
+                   static_cast<long long>(r.builds), static_cast<long long>(r.dangerous));
+      if (booked)
+        std::fprintf(f, "%.6g,%.6g,%.6g,%.4g\n", r.books.final_residual, r.books.max_abs_residual,
+                     r.books.final_scale, r.books.max_ratio);
+      else
+        std::fprintf(f, ",,,\n");
+    }
     std::fclose(f);
   }
   bool all_fluid = true;
@@ -312,14 +325,17 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
                  "  \"box\": [%.9g, %.9g, %.9g],\n  \"force\": %.9g,\n  \"seeds\": %zu,\n  \"steady_window\": [%.6g, %.6g],\n"
                  "  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": %.9g,\n  \"T_s_se\": %.6g,\n"
                  "  \"a2\": %.6g,\n  \"prepared_state\": \"%s\",\n"
-                 "  \"energy_residual_max\": %.6g,\n  \"energy_residual_final_max\": %.6g,\n"
-                 "  \"energy_residual_ratio_max\": %.4g,\n  \"energy_books_tolerance\": %.4g\n}\n",
+                 "  \"energy_books\": %s,\n"
+                 "  \"energy_residual_max\": %s,\n  \"energy_residual_final_max\": %s,\n"
+                 "  \"energy_residual_ratio_max\": %s,\n  \"energy_books_tolerance\": %.4g\n}\n",
                  json_escape(s.name).c_str(), s.grain_count(), s.k,
                  s.phi_given() ? std::to_string(s.phi).c_str() : "null", s.actual_phi(),
                  s.phi_given() ? "phi as given" : "phi that the given grain count really gives",
                  s.box[0], s.box[1], s.box[2], s.force, seeds, s.steady_start, s.duration, sum.vs, sum.vs_se, sum.T_s, sum.T_s_se,
                  sum.a2, all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)",
-                 books_max, books_final_max, books_ratio, s.books_tolerance);
+                 booked ? "true" : "false", books_json(books_max, "%.6g").c_str(),
+                 books_json(books_final_max, "%.6g").c_str(), books_json(books_ratio, "%.4g").c_str(),
+                 s.books_tolerance);
     std::fclose(f);
   }
   {
@@ -331,13 +347,15 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
                  "  \"ns_per_particle_step_per_core\": %.4g,\n  \"neighbour_builds\": %lld,\n"
                  "  \"dangerous_builds\": %lld,\n  \"guard\": %lld,\n  \"guard_substeps\": %lld,\n"
                  "  \"guarded_steps\": %lld,\n  \"guard_max_substeps\": %d,\n  \"guard_max_rate_dt\": %.4g,\n"
-                 "  \"energy_residual_max\": %.6g,\n  \"energy_residual_ratio_max\": %.4g,\n"
+                 "  \"energy_books\": %s,\n"
+                 "  \"energy_residual_max\": %s,\n  \"energy_residual_ratio_max\": %s,\n"
                  "  \"energy_books_tolerance\": %.4g,\n",
                  git_version(), __VERSION__, INTRUDERMD_CXX_FLAGS, json_escape(command_line).c_str(),
                  opt.threads, opt.jobs, seeds, sum.wall, sum.ns_per_particle_step,
                  static_cast<long long>(builds), static_cast<long long>(dangerous),
                  static_cast<long long>(s.guard), static_cast<long long>(substeps),
-                 static_cast<long long>(guarded), max_sub, max_rate_dt, books_max, books_ratio,
+                 static_cast<long long>(guarded), max_sub, max_rate_dt, booked ? "true" : "false",
+                 books_json(books_max, "%.6g").c_str(), books_json(books_ratio, "%.4g").c_str(),
                  s.books_tolerance);
     // Where the production steps spent their wall time, summed over seeds (phase timers).
     std::fprintf(f, "  \"phase_seconds\": {");

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <optional>
+#include <limits>
 #include <sstream>
 
 #include "intrudermd/checkpoint.hpp"
@@ -77,6 +78,7 @@ StepParams step_params(const Scene& s, std::uint32_t seed, int threads, bool pro
   p.xi = production ? s.xi : 0.0;
   p.seed = seed;
   p.threads = threads;
+  p.books = s.books != 0;
   return p;
 }
 
@@ -460,15 +462,20 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
     const GrainTemperature T = grain_temperature(y);
     row.T_trans = T.translational, row.T_rot = T.rotational;
     row.energy = sim.total_energy();
-    row.residual = sim.books().residual(row.energy);
+    // Without books (integration.books = 0) there is no residual: the column says nan.
+    const bool booked = s.books != 0;
+    row.residual = booked ? sim.books().residual(row.energy) : std::numeric_limits<double>::quiet_NaN();
     if (!std::isfinite(row.energy))
       throw SimulationError("seed " + std::to_string(index) + ": total energy is not finite at t = " + std::to_string(row.t));
-    const BooksCheck books = check_books(sim, row.energy, s.books_tolerance);
-    r.books.add(books);
+    BooksCheck books;
+    if (booked) {
+      books = check_books(sim, row.energy, s.books_tolerance);
+      r.books.add(books);
+    }
     std::fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g,%.6g\n", row.t, row.vx, row.vy,
                  row.vz, row.dy, row.dz, row.T_trans, row.T_rot, row.energy, row.residual);
     std::fflush(csv);
-    enforce_books(sim, books, "seed " + std::to_string(index));
+    if (booked) enforce_books(sim, books, "seed " + std::to_string(index));
     if (row.t >= s.steady_start - 1e-9) {
       st.vs_sum += row.vx;
       st.T_sum += row.T_trans;

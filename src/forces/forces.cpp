@@ -8,6 +8,7 @@
 
 #include "intrudermd/full_list.hpp"
 #include "intrudermd/parallel.hpp"
+#include "intruder_pairs.hpp"
 
 namespace imd {
 
@@ -26,10 +27,6 @@ void ForceBuffers::resize(int nthreads, std::size_t n) {
 
 namespace {
 
-inline void note_overlap(Overlap& o, std::uint32_t i, std::uint32_t j, double r2, double core) {
-  const double r = std::sqrt(r2);
-  if (!o.found || r < o.r) o = Overlap{true, i, j, r, core};
-}
 
 // The grain-grain loop runs over a thread's listed pairs flat (NeighbourList::owner gives each
 // pair's row), in blocks, in three passes, because only a fraction of the listed pairs are in
@@ -66,7 +63,10 @@ struct Sinks {
 
 // Pass 2: the contact law over the picked contacts. The reductions are in an order of the
 // compiler's (vector lanes): the dissipation is a diagnostic (the energy books use the
-// per-particle frictional forces), and max is exact in any order.
+// per-particle frictional forces), and max is exact in any order. The frictional forces are
+// stored whether or not the books want them (block-local, in L1): one instantiation for both, so
+// that the compiler's contraction of products into FMAs, which depends on every use of a
+// product, cannot make the forces depend on the books.
 template <bool Friction, bool Guard>
 std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBlock& b,
                                std::size_t n, double& dissipation, double& closing,
@@ -125,9 +125,9 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
   return n;
 }
 
-// Pass 3: +F (and tau, F_f) on i, and with Newton (a half list) -F (and +tau, -F_f) on j, in
-// list order.
-template <bool Friction, bool Newton>
+// Pass 3: +F (and tau, with Books F_f) on i, and with Newton (a half list) -F (and +tau, -F_f)
+// on j, in list order.
+template <bool Friction, bool Books, bool Newton>
 void accumulate(const ContactBlock& b, std::size_t n, const Sinks& s) {
   for (std::size_t c = 0; c < n; ++c) {
     const std::uint32_t i = b.i[c], j = b.j[c];
@@ -143,16 +143,20 @@ void accumulate(const ContactBlock& b, std::size_t n, const Sinks& s) {
       s.tx[i] += b.out[3][c];
       s.ty[i] += b.out[4][c];
       s.tz[i] += b.out[5][c];
-      s.ffx[i] += b.out[6][c];
-      s.ffy[i] += b.out[7][c];
-      s.ffz[i] += b.out[8][c];
       if constexpr (Newton) {
         s.tx[j] += b.out[3][c];
         s.ty[j] += b.out[4][c];
         s.tz[j] += b.out[5][c];
-        s.ffx[j] -= b.out[6][c];
-        s.ffy[j] -= b.out[7][c];
-        s.ffz[j] -= b.out[8][c];
+      }
+      if constexpr (Books) {
+        s.ffx[i] += b.out[6][c];
+        s.ffy[i] += b.out[7][c];
+        s.ffz[i] += b.out[8][c];
+        if constexpr (Newton) {
+          s.ffx[j] -= b.out[6][c];
+          s.ffy[j] -= b.out[7][c];
+          s.ffz[j] -= b.out[8][c];
+        }
       }
     }
   }
@@ -167,7 +171,7 @@ struct Rows {
 
 // One thread's rows, written into that thread's arrays (Newton: a half list, both grains of a
 // pair; otherwise a full list, row grains only).
-template <bool Friction, bool Guard, bool Newton = true>
+template <bool Friction, bool Guard, bool Books, bool Newton = true>
 void grain_rows(const System& sys, const Rows& nl, Range rows, const Sinks& sinks,
                 ForceTally& tally) {
   const Grains& g = sys.grains;
@@ -219,7 +223,7 @@ void grain_rows(const System& sys, const Rows& nl, Range rows, const Sinks& sink
       }
     }
     contacts += contact_arithmetic<Friction, Guard>(g, law, b, n, dissipation, closing, stiffness);
-    accumulate<Friction, Newton>(b, n, sinks);
+    accumulate<Friction, Books, Newton>(b, n, sinks);
   }
   tally.dissipation += dissipation;
   tally.contacts += contacts;
@@ -228,61 +232,6 @@ void grain_rows(const System& sys, const Rows& nl, Range rows, const Sinks& sink
     tally.closing = std::max(tally.closing, closing);
     tally.omega2 = std::max(tally.omega2, stiffness / m_red);
   }
-}
-
-// The intruder's pairs, after the grain forces are reduced (one particle: serial is cheapest).
-template <bool Friction, bool Guard>
-void intruder_pairs(System& sys, const NeighbourList& nl, ForceBuffers& buf, ForceTally& tally) {
-  Grains& g = sys.grains;
-  Intruder& in = sys.intruder;
-  const Box& box = sys.box;
-  const ContactLaw law = sys.intruder_law;
-  const double shell2 = law.shell2(), core2 = law.core2();
-  Vec3 f{}, t{}, ff{};
-  for (const std::uint32_t j : nl.intruder) {
-    const double dx = box.min_image(in.x[0] - g.x[j], 0);
-    const double dy = box.min_image(in.x[1] - g.y[j], 1);
-    const double dz = box.min_image(in.x[2] - g.z[j], 2);
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    if (r2 >= shell2) continue;
-    if (r2 <= core2) {
-      note_overlap(tally.overlap, j, std::numeric_limits<std::uint32_t>::max(), r2, law.core);
-      continue;
-    }
-    ++tally.contacts;
-    const PairContribution p = pair_contribution<Friction, Guard>(
-        law, dx, dy, dz, r2, in.v[0] - g.vx[j], in.v[1] - g.vy[j], in.v[2] - g.vz[j],
-        in.w[0] + g.wx[j], in.w[1] + g.wy[j], in.w[2] + g.wz[j]);
-    if constexpr (Guard) {
-      const double m_red = in.mass * g.mass / (in.mass + g.mass);
-      tally.closing = std::max(tally.closing, p.closing);
-      tally.omega2 = std::max(tally.omega2, p.stiffness / m_red);
-    }
-    f[0] += p.fx;
-    f[1] += p.fy;
-    f[2] += p.fz;
-    g.fx[j] -= p.fx;
-    g.fy[j] -= p.fy;
-    g.fz[j] -= p.fz;
-    if constexpr (Friction) {
-      t[0] += p.tx;
-      t[1] += p.ty;
-      t[2] += p.tz;
-      g.tx[j] += p.tx;
-      g.ty[j] += p.ty;
-      g.tz[j] += p.tz;
-      ff[0] += p.ffx;
-      ff[1] += p.ffy;
-      ff[2] += p.ffz;
-      buf.ffx[j] -= p.ffx;
-      buf.ffy[j] -= p.ffy;
-      buf.ffz[j] -= p.ffz;
-      tally.dissipation -= p.power;
-    }
-  }
-  in.f = {f[0] + sys.external_force, f[1], f[2]};
-  in.t = t;
-  if constexpr (Friction) buf.intruder_ff = ff;
 }
 
 // The threads' tallies in thread order.
@@ -302,12 +251,13 @@ ForceTally combined(const std::vector<ForceTally>& tallies, int threads) {
 
 }  // namespace
 
-template <bool Friction, bool Guard>
+template <bool Friction, bool Guard, bool Books>
 ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads) {
+  static_assert(Friction || Books, "a frictionless kernel has no books to skip: instantiate it with Books");
   Grains& g = sys.grains;
   const std::size_t n = g.size();
   buf.resize(threads, n);
-  constexpr int ncomp = Friction ? ForceBuffers::components : 3;
+  constexpr int ncomp = Friction ? (Books ? ForceBuffers::components : 6) : 3;
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
@@ -336,7 +286,7 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
       std::memset(a[c] + clear_from, 0, (own_range.end - clear_from) * sizeof(double));
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
-    grain_rows<Friction, Guard>(sys, Rows{nl.offset.data(), nl.owner.data(), nl.list.data()}, mine,
+    grain_rows<Friction, Guard, Books>(sys, Rows{nl.offset.data(), nl.owner.data(), nl.list.data()}, mine,
                                 Sinks{a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8]}, tally);
 #pragma omp barrier
     // Parallel reduction: each thread sums its own chunk of particles across the slices that
@@ -359,7 +309,7 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
     }
   }
   ForceTally total = combined(buf.tally, threads);
-  if (sys.intruder.present) intruder_pairs<Friction, Guard>(sys, nl, buf, total);
+  if (sys.intruder.present) intruder_pairs<Friction, Guard, Books>(sys, nl, buf, total);
   return total;
 }
 
@@ -380,21 +330,23 @@ ForceTally compute_forces_full(System& sys, const NeighbourList& half, const Ful
     for (int c = 0; c < ncomp; ++c) std::memset(own[c] + mine.begin, 0, (mine.end - mine.begin) * sizeof(double));
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
-    grain_rows<Friction, Guard, false>(sys, Rows{full.offset.data(), full.owner.data(), full.list.data()},
+    grain_rows<Friction, Guard, true, false>(sys, Rows{full.offset.data(), full.owner.data(), full.list.data()},
                                        mine, Sinks{own[0], own[1], own[2], own[3], own[4], own[5],
                                                    own[6], own[7], own[8]}, tally);
   }
   ForceTally total = combined(buf.tally, threads);
   total.dissipation *= 0.5;  // a full list meets every pair twice
   total.contacts /= 2;
-  if (sys.intruder.present) intruder_pairs<Friction, Guard>(sys, half, buf, total);
+  if (sys.intruder.present) intruder_pairs<Friction, Guard, true>(sys, half, buf, total);
   return total;
 }
 
-template ForceTally compute_forces<true, false>(System&, const NeighbourList&, ForceBuffers&, int);
-template ForceTally compute_forces<false, false>(System&, const NeighbourList&, ForceBuffers&, int);
-template ForceTally compute_forces<true, true>(System&, const NeighbourList&, ForceBuffers&, int);
-template ForceTally compute_forces<false, true>(System&, const NeighbourList&, ForceBuffers&, int);
+template ForceTally compute_forces<true, false, true>(System&, const NeighbourList&, ForceBuffers&, int);
+template ForceTally compute_forces<false, false, true>(System&, const NeighbourList&, ForceBuffers&, int);
+template ForceTally compute_forces<true, true, true>(System&, const NeighbourList&, ForceBuffers&, int);
+template ForceTally compute_forces<false, true, true>(System&, const NeighbourList&, ForceBuffers&, int);
+template ForceTally compute_forces<true, false, false>(System&, const NeighbourList&, ForceBuffers&, int);
+template ForceTally compute_forces<true, true, false>(System&, const NeighbourList&, ForceBuffers&, int);
 template ForceTally compute_forces_full<true, false>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);
 template ForceTally compute_forces_full<false, false>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);
 template ForceTally compute_forces_full<true, true>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);

@@ -9,12 +9,13 @@ namespace imd {
 
 namespace {
 
-// The grains' half kicks, one pass: the closing kick v += F h_close/2m (with Booked the spins too,
-// and friction's power F_f . (u + F h/4m) + tau . (w + tau h/4I) summed), the largest speed
-// squared after it, and with Join the opening kick of the next step on the same values. The sums
-// are per thread over a static chunk and combined in thread order (an OpenMP reduction may
-// combine in any order, and the books must be bit-identical on a rerun).
-template <bool Booked, bool Join>
+// The grains' half kicks, one pass: the closing kick v += F h_close/2m (with Spins the spins too,
+// with Booked also friction's power F_f . (u + F h/4m) + tau . (w + tau h/4I) summed), the largest
+// speed squared after it, and with Join the opening kick of the next step on the same values. The
+// sums are per thread over a static chunk and combined in thread order (an OpenMP reduction may
+// combine in any order, and the books must be bit-identical on a rerun). Booking changes no
+// velocity: the kick's additions are the same statements with or without it.
+template <bool Spins, bool Booked, bool Join>
 JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, double h_open, int threads) {
   const std::size_t n = g.size();
   const double ac = 0.5 * h_close / g.mass, ao = 0.5 * h_open / g.mass;
@@ -31,6 +32,7 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
   const double* __restrict tx = g.tx.data();
   const double* __restrict ty = g.ty.data();
   const double* __restrict tz = g.tz.data();
+  static_assert(Spins || !Booked, "friction's books need the spins");
   const double* __restrict ffx = Booked ? buf->ffx.data() : nullptr;
   const double* __restrict ffy = Booked ? buf->ffy.data() : nullptr;
   const double* __restrict ffz = Booked ? buf->ffz.data() : nullptr;
@@ -49,12 +51,13 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
       double ux = vx[i], uy = vy[i], uz = vz[i];
       const double dvx = ac * fx[i], dvy = ac * fy[i], dvz = ac * fz[i];
       double sx = 0.0, sy = 0.0, sz = 0.0;
-      if constexpr (Booked) {
+      if constexpr (Spins) {
         sx = wx[i], sy = wy[i], sz = wz[i];
         const double dwx = bc * tx[i], dwy = bc * ty[i], dwz = bc * tz[i];
         // Mid-point velocities of the kick: old + half the change.
-        pc += ffx[i] * (ux + 0.5 * dvx) + ffy[i] * (uy + 0.5 * dvy) + ffz[i] * (uz + 0.5 * dvz) +
-              tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
+        if constexpr (Booked)
+          pc += ffx[i] * (ux + 0.5 * dvx) + ffy[i] * (uy + 0.5 * dvy) + ffz[i] * (uz + 0.5 * dvz) +
+                tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
         sx += dwx, sy += dwy, sz += dwz;
       }
       ux += dvx, uy += dvy, uz += dvz;
@@ -62,16 +65,17 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
       m = v2 > m ? v2 : m;
       if constexpr (Join) {
         const double ex = ao * fx[i], ey = ao * fy[i], ez = ao * fz[i];
-        if constexpr (Booked) {
+        if constexpr (Spins) {
           const double dwx = bo * tx[i], dwy = bo * ty[i], dwz = bo * tz[i];
-          po += ffx[i] * (ux + 0.5 * ex) + ffy[i] * (uy + 0.5 * ey) + ffz[i] * (uz + 0.5 * ez) +
-                tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
+          if constexpr (Booked)
+            po += ffx[i] * (ux + 0.5 * ex) + ffy[i] * (uy + 0.5 * ey) + ffz[i] * (uz + 0.5 * ez) +
+                  tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
           sx += dwx, sy += dwy, sz += dwz;
         }
         ux += ex, uy += ey, uz += ez;
       }
       vx[i] = ux, vy[i] = uy, vz[i] = uz;
-      if constexpr (Booked) wx[i] = sx, wy[i] = sy, wz[i] = sz;
+      if constexpr (Spins) wx[i] = sx, wy[i] = sy, wz[i] = sz;
     }
     part[t * pad] = pc;
     part[t * pad + 1] = po;
@@ -89,32 +93,41 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
 }  // namespace
 
 double half_kick(System& sys, double dt, int threads) {
-  const JoinedKick k = grain_kicks<false, false>(sys.grains, nullptr, dt, 0.0, threads);
+  const JoinedKick k = grain_kicks<false, false, false>(sys.grains, nullptr, dt, 0.0, threads);
   double unused = 0.0;
-  intruder_half_kick(sys, nullptr, dt, unused);
+  intruder_half_kick(sys, nullptr, false, dt, unused);
+  return k.vmax2;
+}
+
+double half_kick_spins(System& sys, double dt, int threads) {
+  const JoinedKick k = grain_kicks<true, false, false>(sys.grains, nullptr, dt, 0.0, threads);
+  double unused = 0.0;
+  intruder_half_kick(sys, nullptr, true, dt, unused);
   return k.vmax2;
 }
 
 BookedKick half_kick_booked(System& sys, const ForceBuffers& buf, double dt, int threads) {
-  const JoinedKick k = grain_kicks<true, false>(sys.grains, &buf, dt, 0.0, threads);
+  const JoinedKick k = grain_kicks<true, true, false>(sys.grains, &buf, dt, 0.0, threads);
   double power = k.power_close;
-  intruder_half_kick(sys, &buf, dt, power);
+  intruder_half_kick(sys, &buf, true, dt, power);
   return {k.vmax2, 0.5 * dt * power};
 }
 
-JoinedKick joined_kicks(System& sys, const ForceBuffers* buf, double h_close, double h_open, int threads) {
-  return buf ? grain_kicks<true, true>(sys.grains, buf, h_close, h_open, threads)
-             : grain_kicks<false, true>(sys.grains, nullptr, h_close, h_open, threads);
+JoinedKick joined_kicks(System& sys, const ForceBuffers* books, bool spins, double h_close,
+                        double h_open, int threads) {
+  if (books) return grain_kicks<true, true, true>(sys.grains, books, h_close, h_open, threads);
+  return spins ? grain_kicks<true, false, true>(sys.grains, nullptr, h_close, h_open, threads)
+               : grain_kicks<false, false, true>(sys.grains, nullptr, h_close, h_open, threads);
 }
 
-void intruder_half_kick(System& sys, const ForceBuffers* buf, double dt, double& power) {
+void intruder_half_kick(System& sys, const ForceBuffers* books, bool spins, double dt, double& power) {
   Intruder& in = sys.intruder;
   if (!in.present) return;
   for (int c = 0; c < 3; ++c) {
     const double dv = 0.5 * dt / in.mass * in.f[c];
-    if (buf) {
+    if (spins || books) {
       const double dw = 0.5 * dt / in.inertia * in.t[c];
-      power += buf->intruder_ff[c] * (in.v[c] + 0.5 * dv) + in.t[c] * (in.w[c] + 0.5 * dw);
+      if (books) power += books->intruder_ff[c] * (in.v[c] + 0.5 * dv) + in.t[c] * (in.w[c] + 0.5 * dw);
       in.w[c] += dw;
     }
     in.v[c] += dv;

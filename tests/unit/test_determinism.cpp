@@ -332,3 +332,47 @@ TEST(Determinism, KicksInsideTheSimulationAreAFunctionOfSeedIdAndKickIndex) {
 }
 
 }  // namespace
+
+// integration.books = 0 (StepParams::books): the force loop skips the per-particle frictional
+// forces and the kicks their power sums. Only the books read those, so the trajectory must be
+// the same bits, through joined kicks, noise kicks and list rebuilds, on 1 and 2 threads, and
+// the books' dissipation stays zero.
+TEST(BooksOff, SameTrajectoryBitsWithoutTheBooks) {
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " thread(s)");
+    const System start = frictional_scene(5);
+    StepParams off = scene_params(threads);
+    off.books = false;
+    Simulation booked(start, scene_params(threads));
+    Simulation unbooked(start, off);
+    EXPECT_TRUE(booked.features().books);
+    EXPECT_FALSE(unbooked.features().books);
+    booked.advance(3000);
+    unbooked.advance(3000);
+    EXPECT_GT(booked.books().dissipated, 0.0);
+    EXPECT_EQ(unbooked.books().dissipated, 0.0);
+    EXPECT_GT(booked.neighbours().builds, 2);
+    EXPECT_EQ(bit_differences(snapshot(booked), snapshot(unbooked), false), 0u);
+  }
+}
+
+// The same through the guard's sub-steps (close_step and open_step without books, and the
+// opening kick taken back), and the books' switch is a no-op without friction.
+TEST(BooksOff, SameTrajectoryBitsThroughSubSteps) {
+  System start = imd::test::random_fluid(0.45, {16.0, 11.0, 11.0}, 0.1, 11, 3.0, 1.5);
+  start.external_force = 5000.0;
+  StepParams on;
+  on.threads = 1;
+  StepParams off = on;
+  off.books = false;
+  Simulation booked(start, on);
+  Simulation unbooked(start, off);
+  booked.advance(300);
+  unbooked.advance(300);
+  ASSERT_GT(booked.guard_stats().guarded_steps, 20);
+  EXPECT_EQ(booked.guard_stats().guarded_steps, unbooked.guard_stats().guarded_steps);
+  EXPECT_EQ(bit_differences(snapshot(booked), snapshot(unbooked), false), 0u);
+
+  const System elastic = imd::test::random_fluid(0.30, {12.0, 8.0, 8.0}, 0.0, 9, 3.0, 1.0);
+  EXPECT_TRUE(Simulation(elastic, off).features().books) << "frictionless books cost nothing: kept";
+}

@@ -224,3 +224,39 @@ TEST(Ensemble, FieldAroundTheIntruderIsInTheGrainsComFrame) {
   }
   EXPECT_GT(rows, 10);
 }
+
+// integration.books = 0: the same results (the trajectories are the same bits), no residual in
+// the series (nan), null residuals and "energy_books": false in the JSON files, empty books
+// columns in seeds.csv.
+TEST(Ensemble, BooksOffGivesTheSameResultsWithoutResiduals) {
+  const fs::path on = scratch() / "books_on", off = scratch() / "books_off";
+  fs::remove_all(on);
+  fs::remove_all(off);
+  Scene unbooked = tiny();
+  unbooked.books = 0;
+  const EnsembleSummary a = run_ensemble(tiny(), options(on, ""), "test");
+  const EnsembleSummary b = run_ensemble(unbooked, options(off, ""), "test");
+  EXPECT_EQ(a.vs, b.vs);
+  EXPECT_EQ(a.T_s, b.T_s);
+  for (const char* file : {"summary.json", "run.json"}) {
+    SCOPED_TRACE(file);
+    const std::string s_on = slurp(on / file), s_off = slurp(off / file);
+    EXPECT_NE(s_on.find("\"energy_books\": true"), std::string::npos);
+    EXPECT_NE(s_off.find("\"energy_books\": false"), std::string::npos);
+    EXPECT_NE(s_off.find("\"energy_residual_max\": null"), std::string::npos);
+    EXPECT_EQ(s_on.find("null,"), s_on.find("\"phi_given\": null,"));  // booked: numbers
+  }
+  // Every series column but the residual is the same text.
+  std::ifstream fa(on / "seed_000.csv"), fb(off / "seed_000.csv");
+  int rows = 0;
+  for (std::string la, lb; std::getline(fa, la) && std::getline(fb, lb);) {
+    if (la.empty() || la[0] == '#' || la[0] == 't') continue;
+    ++rows;
+    EXPECT_EQ(la.substr(0, la.rfind(',')), lb.substr(0, lb.rfind(',')));
+    EXPECT_EQ(lb.substr(lb.rfind(',') + 1), "nan");
+    EXPECT_NE(la.substr(la.rfind(',') + 1), "nan");
+  }
+  EXPECT_EQ(rows, 11);
+  const std::string seeds = slurp(off / "seeds.csv");
+  EXPECT_NE(seeds.find(",,,\n"), std::string::npos) << seeds;
+}

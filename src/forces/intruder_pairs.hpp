@@ -1,0 +1,21 @@
+#pragma once
+// The intruder's pairs, after the grain forces are reduced (one particle: serial is cheapest).
+// In a file of its own, compiled without FMA contraction (CMakeLists.txt): the intruder's
+// frictional force is summed only with Books, and contraction, which depends on every use of a
+// product, would otherwise make the forces depend on the books.
+#include <cmath>
+#include <cstdint>
+
+#include "intrudermd/forces.hpp"
+
+namespace imd {
+
+inline void note_overlap(Overlap& o, std::uint32_t i, std::uint32_t j, double r2, double core) {
+  const double r = std::sqrt(r2);
+  if (!o.found || r < o.r) o = Overlap{true, i, j, r, core};
+}
+
+template <bool Friction, bool Guard, bool Books>
+void intruder_pairs(System& sys, const NeighbourList& nl, ForceBuffers& buf, ForceTally& tally);
+
+}  // namespace imd
