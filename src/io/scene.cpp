@@ -104,6 +104,8 @@ void assign(Scene& s, const Key& k, const toml::node& n) {
           s.*member = v;
         } else if constexpr (std::is_same_v<T, std::int64_t>) {
           auto v = n.value_exact<std::int64_t>();
+          // A switch (range [0, 1]) also takes true / false.
+          if (const auto b = n.value_exact<bool>(); b && k.lo == 0.0 && k.hi == 1.0) v = *b ? 1 : 0;
           if (!v) throw InputError(where(s, k) + " must be an integer; allowed " + range_text(k));
           check_range(s, k, static_cast<double>(*v));
           s.*member = *v;

@@ -69,6 +69,11 @@ TEST(Scene, OutOfRangeValuesNameTheKeyAndRange) {
   expect_error(std::string(kMinimal) + "[integration]\ndt = -0.001\n", {"integration.dt", "allowed"});
   expect_error(std::string(kMinimal) + "[intruder]\nk = 0.5\n", {"intruder.k", "[1, 50]"});
   expect_error(std::string(kMinimal) + "[drive]\nmu = -0.1\n", {"drive.mu"});
+  expect_error(std::string(kMinimal) + "[integration]\nbooks = 2\n", {"integration.books", "[0, 1]"});
+  expect_error(std::string(kMinimal) + "[integration]\nguard = true\n", {"integration.guard", "integer"});
+  // A switch takes true / false as well as 1 / 0.
+  EXPECT_EQ(imd::parse_scene(std::string(kMinimal) + "[integration]\nbooks = false\n", "s.toml").books, 0);
+  EXPECT_EQ(imd::parse_scene(std::string(kMinimal) + "[integration]\nbooks = true\n", "s.toml").books, 1);
 }
 
 TEST(Scene, CrossKeyChecks) {
