@@ -34,6 +34,9 @@ void join_rows(NeighbourList& nl, const std::vector<std::uint32_t>& out, std::ve
   for (std::size_t i = r.begin; i < r.end; ++i) nl.offset[i + 1] += static_cast<std::uint32_t>(base[t]);
   std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(count),
             nl.list.begin() + static_cast<std::ptrdiff_t>(base[t]));
+  // A thread's first row starts at offset[r.begin], which the previous thread fixes above: wait
+  // for it (without this, 3 or more threads raced here and gave rows wrong owners).
+#pragma omp barrier
   nl.fill_owner(r);
 }
 
