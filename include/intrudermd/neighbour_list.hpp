@@ -26,10 +26,13 @@ struct NeighbourList {
   std::vector<std::uint32_t> owner;       // the row of each entry (i of pair k): lets the force
                                           // loop run over pairs flat, without a loop per row
   std::vector<std::uint32_t> intruder;    // grains within the intruder's range + skin
-  // For the static chunk t of reach.size() threads: one past the highest j its rows list (every
-  // j > i, so a thread's pairs touch only [chunk begin, reach[t])). The force loop clears and
-  // reduces only that range of each thread's slices.
+  // For the static chunk t of reach.size() threads, the grains its pairs touch (every j > i):
+  // [chunk begin, reach[t]) and [wrap[t], N). The second range is the periodic seam: storage
+  // sorted by cell puts the first cell layer's partners across the boundary at the end. The force
+  // loop clears and reduces only these ranges of each thread's accumulators, so thread 0 no
+  // longer clears all N for the sake of the seam.
   std::vector<std::uint32_t> reach;
+  std::vector<std::uint32_t> wrap;
   CellGrid cells{kNeighbourCellOrder};
 
   // Positions at the last build, for the displacement criterion.

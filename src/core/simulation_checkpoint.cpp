@@ -61,14 +61,14 @@ void check_params(const ByteReader& in, const StepParams& saved, const StepParam
 
 void NeighbourList::save(ByteWriter& out) const {
   out.put(skin), out.put(sort_every);
-  out.put(offset), out.put(list), out.put(intruder), out.put(reach);
+  out.put(offset), out.put(list), out.put(intruder), out.put(reach), out.put(wrap);
   out.put(x0), out.put(y0), out.put(z0), out.put(intruder_x0);
   out.put(builds), out.put(dangerous), out.put(sorts), out.put(checked_max2_);
 }
 
 void NeighbourList::load(ByteReader& in) {
   in.get(skin), in.get(sort_every);
-  in.get(offset), in.get(list), in.get(intruder), in.get(reach);
+  in.get(offset), in.get(list), in.get(intruder), in.get(reach), in.get(wrap);
   if (offset.empty() || offset.back() != list.size() || !std::is_sorted(offset.begin(), offset.end()))
     in.fail("the neighbour list's row offsets do not match its length");
   owner.resize(list.size());

@@ -234,6 +234,18 @@ void grain_rows(const System& sys, const Rows& nl, Range rows, const Sinks& sink
   }
 }
 
+// The grains one thread's pairs touch: [begin, near) and [wrap, n).
+struct Touched {
+  std::size_t begin, near, wrap;
+};
+
+// f(i) for every i in both ranges, in ascending order.
+template <class F>
+void for_overlap(Range a, Range b, F&& f) {
+  const std::size_t lo = std::max(a.begin, b.begin), hi = std::min(a.end, b.end);
+  for (std::size_t i = lo; i < hi; ++i) f(i);
+}
+
 // The threads' tallies in thread order.
 ForceTally combined(const std::vector<ForceTally>& tallies, int threads) {
   ForceTally total;
@@ -271,41 +283,45 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
     } else {
       for (int c = 0; c < ForceBuffers::components; ++c) a[c] = buf.slice(t, c);
     }
-    // Thread t's pairs touch [its first row, reach[t]) only (j > i), so each thread clears just
-    // that range: thread 0 of the particle arrays, the others of their slices. What thread 0
-    // never touched is not cleared but overwritten by the reduction.
+    // Thread t's pairs touch [its first row, reach[t]) and [wrap[t], n) only (j > i; the second
+    // range is the periodic seam's), so each thread clears just those: thread 0 of the particle
+    // arrays, the others of their slices. What thread 0 never touched is not cleared but
+    // overwritten by the reduction.
     const Range mine = static_chunk(n, t, nt);
-    const bool known = nl.reach.size() == static_cast<std::size_t>(nt);
-    auto touched = [&](int u) -> Range {
+    const bool known = nl.reach.size() == static_cast<std::size_t>(nt) &&
+                       nl.wrap.size() == static_cast<std::size_t>(nt);
+    auto touched = [&](int u) -> Touched {
       const Range c = static_chunk(n, u, nt);
-      return {c.begin, known ? std::min<std::size_t>(n, nl.reach[u]) : n};
+      if (!known) return {c.begin, n, n};
+      const std::size_t near = std::min<std::size_t>(n, nl.reach[u]);
+      return {c.begin, near, std::clamp<std::size_t>(nl.wrap[u], near, n)};
     };
-    const Range own_range = touched(t);
-    const std::size_t clear_from = t == 0 ? 0 : own_range.begin;
-    for (int c = 0; c < ncomp; ++c)
-      std::memset(a[c] + clear_from, 0, (own_range.end - clear_from) * sizeof(double));
+    const Touched own_range = touched(t);
+    for (int c = 0; c < ncomp; ++c) {
+      std::memset(a[c] + own_range.begin, 0, (own_range.near - own_range.begin) * sizeof(double));
+      std::memset(a[c] + own_range.wrap, 0, (n - own_range.wrap) * sizeof(double));
+    }
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
     grain_rows<Friction, Guard, Books>(sys, Rows{nl.offset.data(), nl.owner.data(), nl.list.data()}, mine,
                                 Sinks{a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8]}, tally);
 #pragma omp barrier
     // Parallel reduction: each thread sums its own chunk of particles across the slices that
-    // reach into it, always in thread order. Equal to summing whole cleared slices: the skipped
-    // terms are zeros.
+    // touch it, always in thread order. Equal to summing whole cleared slices: the skipped terms
+    // are zeros (and 0 + x is x, so the bits too).
     if (nt > 1) {
-      const std::size_t own0 = touched(0).end;  // thread 0 wrote the particle arrays below this
+      const Touched zero = touched(0);  // thread 0 wrote the particle arrays in these ranges
       for (int c = 0; c < ncomp; ++c) {
         double* dst = own[c];
-        for (std::size_t i = std::max(mine.begin, own0); i < mine.end; ++i) dst[i] = 0.0;
+        for_overlap(mine, {zero.near, zero.wrap}, [&](std::size_t i) { dst[i] = 0.0; });
         for (int u = 1; u < nt; ++u) {
-          const Range w = touched(u);
+          const Touched w = touched(u);
           const double* src = buf.slice(u, c);
-          const std::size_t b = std::max(mine.begin, w.begin), e = std::min(mine.end, w.end);
-          for (std::size_t i = b; i < e; ++i) dst[i] += src[i];
+          auto add = [&](std::size_t i) { dst[i] += src[i]; };
+          for_overlap(mine, {w.begin, w.near}, add);
+          for_overlap(mine, {w.wrap, n}, add);
         }
       }
-    } else if (own_range.end < n) {
-      for (int c = 0; c < ncomp; ++c) std::memset(a[c] + own_range.end, 0, (n - own_range.end) * sizeof(double));
     }
   }
   ForceTally total = combined(buf.tally, threads);

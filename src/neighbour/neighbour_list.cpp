@@ -16,12 +16,21 @@ namespace {
 // Joins the threads' rows into one list: offset[i + 1] holds the row ends counted from the
 // thread's own start (set by the caller); called inside the parallel region by every thread.
 // base[u + 1] first receives thread u's count, then the running sum.
-// Also records how far past its own rows each thread's pairs reach (NeighbourList::reach).
+// Also records which grains each thread's pairs touch (NeighbourList::reach and wrap): partners
+// in the nearer half of the storage beyond the thread's rows count towards reach, those in the
+// farther half (the periodic seam's) towards wrap. Any split covers every partner; this one
+// keeps the gap between the two ranges as large as the storage order allows.
 void join_rows(NeighbourList& nl, const std::vector<std::uint32_t>& out, std::vector<std::size_t>& base,
                Range r, std::size_t count, int t, int nt) {
   base[t + 1] = count;
-  std::uint32_t reach = static_cast<std::uint32_t>(r.end);
-  for (std::size_t k = 0; k < count; ++k) reach = std::max(reach, out[k] + 1);
+  const std::size_t n = nl.offset.size() - 1;
+  const std::uint32_t split = static_cast<std::uint32_t>(r.end + (n - r.end) / 2);
+  std::uint32_t reach = static_cast<std::uint32_t>(r.end), wrap = static_cast<std::uint32_t>(n);
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t j = out[k];
+    if (j < split) reach = std::max(reach, j + 1);
+    else wrap = std::min(wrap, j);
+  }
 #pragma omp barrier
 #pragma omp single
   {
@@ -29,8 +38,10 @@ void join_rows(NeighbourList& nl, const std::vector<std::uint32_t>& out, std::ve
     nl.list.resize(base[nt]);
     nl.owner.resize(base[nt]);
     nl.reach.assign(nt, 0);
+    nl.wrap.assign(nt, 0);
   }
   nl.reach[t] = reach;
+  nl.wrap[t] = std::max(wrap, reach);
   for (std::size_t i = r.begin; i < r.end; ++i) nl.offset[i + 1] += static_cast<std::uint32_t>(base[t]);
   std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(count),
             nl.list.begin() + static_cast<std::ptrdiff_t>(base[t]));

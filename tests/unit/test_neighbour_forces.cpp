@@ -478,7 +478,7 @@ TEST_P(NeighbourForces, MatchBruteForceSum) {
     ASSERT_EQ(ref.overlaps, 0);
     // Placement at 1.05 gives ~0.5 contacts per grain at phi = 0.3, ~1.5 at 0.45.
     ASSERT_GT(ref.contacts, base.grains.size() / 4) << "scene is not dense";
-    for (const int threads : {1, 2})
+    for (const int threads : {1, 2, 3})
       for (const int sort_every : {0, 1}) {
         SCOPED_TRACE(::testing::Message() << "friction " << friction << ", threads " << threads
                                           << ", sort_every " << sort_every);
@@ -494,7 +494,17 @@ TEST_P(NeighbourForces, MatchBruteForceSum) {
           ASSERT_GT(moved, s.grains.size() / 2) << "re-sort did not permute: id test is vacuous";
         else
           ASSERT_EQ(moved, 0u);
+        if (sort_every == 1 && threads > 1) {
+          // Cell-sorted storage: thread 0's seam partners lie at the end, apart from its near
+          // ones, so the accumulators between are neither cleared nor reduced from thread 0.
+          ASSERT_LT(nl.wrap[0], s.grains.size()) << "no seam partners: the wrap range is untested";
+          ASSERT_LE(nl.reach[0], nl.wrap[0]);
+          // The small boxes have too few cell layers for a gap between the two ranges.
+          if (sc.L[0] >= 16) ASSERT_LT(nl.reach[0], nl.wrap[0]) << "no gap: nothing is skipped";
+        }
         imd::ForceBuffers buf;
+        buf.resize(threads, s.grains.size());  // stale slices, as after an earlier step
+        std::fill(buf.f.begin(), buf.f.end(), std::numeric_limits<double>::quiet_NaN());
         const imd::ForceTally tally = imd::compute_forces(s, nl, buf, threads);
         expect_forces_match(s, ref, tally, friction);
         EXPECT_NEAR(imd::potential_energy(s, nl, threads), ref.potential,
@@ -652,7 +662,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Scene{{12, 7, 9}, 0.45, 5, true}, Scene{{12, 7, 9}, 0.30, 3, true},
                       // Three cells across y and z, where the half stencil's merged index
                       // runs wrap around (too narrow for the hand-built face pairs).
-                      Scene{{9, 5, 5}, 0.30, 3, true}, Scene{{9, 5, 5}, 0.45, 3, true}),
+                      Scene{{9, 5, 5}, 0.30, 3, true}, Scene{{9, 5, 5}, 0.45, 3, true},
+                      // Enough cell layers that thread 0's seam partners are apart from its
+                      // near ones (NeighbourList::wrap).
+                      Scene{{16, 12, 12}, 0.30, 3, false}),
     [](const ::testing::TestParamInfo<Scene>& info) { return info.param.name(); });
 
 // ---------------------------------------------------------------------------------------------
