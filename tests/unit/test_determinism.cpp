@@ -376,3 +376,22 @@ TEST(BooksOff, SameTrajectoryBitsThroughSubSteps) {
   const System elastic = imd::test::random_fluid(0.30, {12.0, 8.0, 8.0}, 0.0, 9, 3.0, 1.0);
   EXPECT_TRUE(Simulation(elastic, off).features().books) << "frictionless books cost nothing: kept";
 }
+
+// More threads than this machine's two cores: three and four threads split the rows, the seam
+// ranges and the reduction differently (the neighbour build once raced here), yet agree with one
+// thread to round-off after 50 steps, and rerun bit-identically.
+TEST(Determinism, ThreeAndFourThreadsAgreeWithOneToRoundOff) {
+  const System start = frictional_scene(5);
+  Simulation one(start, scene_params(1));
+  one.advance(50);
+  for (const int threads : {3, 4}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    Simulation many(start, scene_params(threads));
+    Simulation again(start, scene_params(threads));
+    many.advance(50);
+    again.advance(50);
+    EXPECT_GE(many.neighbours().builds, 1);  // built at this thread count
+    EXPECT_LT(max_relative_difference(snapshot(one), snapshot(many), start.box), 1e-10);
+    EXPECT_EQ(bit_differences(snapshot(many), snapshot(again)), 0u);
+  }
+}
