@@ -1,6 +1,7 @@
 #pragma once
-// Force evaluation: the grain-grain half-list loop with per-thread force/torque slices reduced in
-// parallel (no atomics), then the intruder's pairs. A template over the friction switch, so a
+// Force evaluation: the grain-grain half-list loop, each thread writing its own chunk of grains
+// (pairs across chunks computed by both threads, each for its own grain: no atomics, no copies,
+// no reduction), then the intruder's pairs. A template over the friction switch, so a
 // frictionless scene carries no friction or torque code.
 #include <cstdint>
 #include <vector>
@@ -28,22 +29,17 @@ struct ForceTally {
   Overlap overlap;
 };
 
-// Per-thread force and torque slices for threads 1..T-1 (thread 0 writes the particle arrays),
-// and the frictional part of the force per particle: the energy books charge friction with the
-// exact work of its two half kicks (integrator.hpp, half_kick_booked), which needs it apart from
-// the total (the torque is friction only already).
+// The per-thread tallies, and the frictional part of the force per particle: the energy books
+// charge friction with the exact work of its two half kicks (integrator.hpp, half_kick_booked),
+// which needs it apart from the total (the torque is friction only already). Every thread writes
+// the particle arrays themselves, each its own chunk of grains (NeighbourList::import_owner):
+// there are no per-thread copies of the forces.
 struct ForceBuffers {
-  int threads = 1;
-  std::size_t stride = 0;  // padded slice length
-  Array f;                 // [thread-1][component 0..8][particle]: force, torque, friction force
   std::vector<ForceTally> tally;  // one per thread
-  Array ffx, ffy, ffz;     // frictional force on each grain (written only with friction)
+  Array ffx, ffy, ffz;     // frictional force on each grain (written only with friction and books)
   Vec3 intruder_ff{};      // and on the intruder
-  static constexpr int components = 9;
+  static constexpr int components = 9;  // force, torque, frictional force
   void resize(int threads, std::size_t n);
-  double* slice(int thread, int component) {
-    return f.data() + (static_cast<std::size_t>(thread - 1) * components + component) * stride;
-  }
 };
 
 // Overwrites the forces of grains and intruder (external force included) for the current

@@ -26,13 +26,14 @@ struct NeighbourList {
   std::vector<std::uint32_t> owner;       // the row of each entry (i of pair k): lets the force
                                           // loop run over pairs flat, without a loop per row
   std::vector<std::uint32_t> intruder;    // grains within the intruder's range + skin
-  // For the static chunk t of reach.size() threads, the grains its pairs touch (every j > i):
-  // [chunk begin, reach[t]) and [wrap[t], N). The second range is the periodic seam: storage
-  // sorted by cell puts the first cell layer's partners across the boundary at the end. The force
-  // loop clears and reduces only these ranges of each thread's accumulators, so thread 0 no
-  // longer clears all N for the sake of the seam.
-  std::vector<std::uint32_t> reach;
-  std::vector<std::uint32_t> wrap;
+  // The force loop's split between threads: thread t of import_threads writes only its static
+  // chunk of grains. A pair of its rows whose partner j lies in a later thread's chunk is
+  // computed by both threads, each for its own grain: here are, for thread t, the pairs
+  // (row j in t's chunk, partner i in an earlier chunk), flat in import_owner / import_list
+  // [import_offset[t], import_offset[t + 1]), by source thread and then in list order. No
+  // per-thread force copies, no clearing of other threads' ranges, no reduction.
+  int import_threads = 0;
+  std::vector<std::uint32_t> import_offset, import_owner, import_list;
   CellGrid cells{kNeighbourCellOrder};
 
   // Positions at the last build, for the displacement criterion.
@@ -68,6 +69,7 @@ struct NeighbourList {
   void load(ByteReader& in);
 
   std::vector<std::vector<std::uint32_t>> scratch;  // per-thread rows during a build
+  std::vector<std::vector<std::uint32_t>> import_scratch;  // per-thread imports during a build
 
   // Sets owner for the given rows from offset (after a build's join, and after a load).
   void fill_owner(Range rows);

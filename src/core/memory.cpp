@@ -20,7 +20,7 @@ std::size_t heap_bytes(const CellGrid& c) {
 
 std::size_t heap_bytes(const NeighbourList& nl) {
   std::size_t b = capacity_bytes(nl.offset) + capacity_bytes(nl.list) + capacity_bytes(nl.owner) +
-                  capacity_bytes(nl.intruder) + capacity_bytes(nl.reach) + capacity_bytes(nl.wrap) + capacity_bytes(nl.x0) +
+                  capacity_bytes(nl.intruder) + capacity_bytes(nl.import_offset) + capacity_bytes(nl.import_owner) + capacity_bytes(nl.import_list) + capacity_bytes(nl.x0) +
                   capacity_bytes(nl.y0) + capacity_bytes(nl.z0) + heap_bytes(nl.cells) +
                   capacity_bytes(nl.scratch);
   for (const auto& rows : nl.scratch) b += capacity_bytes(rows);
@@ -28,7 +28,7 @@ std::size_t heap_bytes(const NeighbourList& nl) {
 }
 
 std::size_t heap_bytes(const ForceBuffers& f) {
-  return capacity_bytes(f.f) + capacity_bytes(f.tally) + capacity_bytes(f.ffx) + capacity_bytes(f.ffy) +
+  return capacity_bytes(f.tally) + capacity_bytes(f.ffx) + capacity_bytes(f.ffy) +
          capacity_bytes(f.ffz);
 }
 

@@ -61,14 +61,23 @@ void check_params(const ByteReader& in, const StepParams& saved, const StepParam
 
 void NeighbourList::save(ByteWriter& out) const {
   out.put(skin), out.put(sort_every);
-  out.put(offset), out.put(list), out.put(intruder), out.put(reach), out.put(wrap);
+  out.put(offset), out.put(list), out.put(intruder);
+  out.put(import_threads), out.put(import_offset), out.put(import_owner), out.put(import_list);
   out.put(x0), out.put(y0), out.put(z0), out.put(intruder_x0);
   out.put(builds), out.put(dangerous), out.put(sorts), out.put(checked_max2_);
 }
 
 void NeighbourList::load(ByteReader& in) {
   in.get(skin), in.get(sort_every);
-  in.get(offset), in.get(list), in.get(intruder), in.get(reach), in.get(wrap);
+  in.get(offset), in.get(list), in.get(intruder);
+  in.get(import_threads), in.get(import_offset), in.get(import_owner), in.get(import_list);
+  const bool imports_ok =
+      import_threads >= 0 && import_owner.size() == import_list.size() &&
+      (import_threads == 0 ? import_offset.empty()
+                           : import_offset.size() == static_cast<std::size_t>(import_threads) + 1 &&
+                                 import_offset.back() == import_owner.size());
+  if (!imports_ok)
+    in.fail("the neighbour list's thread imports do not match their offsets");
   if (offset.empty() || offset.back() != list.size() || !std::is_sorted(offset.begin(), offset.end()))
     in.fail("the neighbour list's row offsets do not match its length");
   owner.resize(list.size());

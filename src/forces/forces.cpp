@@ -13,10 +13,6 @@
 namespace imd {
 
 void ForceBuffers::resize(int nthreads, std::size_t n) {
-  threads = nthreads;
-  stride = padded(n);
-  const std::size_t want = static_cast<std::size_t>(std::max(0, nthreads - 1)) * components * stride;
-  if (f.size() != want) f.assign(want, 0.0);
   if (ffx.size() != n) {
     ffx.assign(n, 0.0);
     ffy.assign(n, 0.0);
@@ -41,7 +37,8 @@ namespace {
 //      contiguous);
 //   3. accumulate: +F on i, -F on j, contact by contact in list order.
 // The additions happen in list order whatever the block size, so results depend on the thread
-// count (each thread sums into its own slice) but not on anything else.
+// count (which pairs a thread computes for its grains alone, NeighbourList::import_owner) but not
+// on anything else.
 struct ContactBlock {
   static constexpr std::size_t capacity = 512;  // listed pairs per block: 56 kB, L1/L2-resident
   alignas(64) double dx[capacity], dy[capacity], dz[capacity], r2[capacity];
@@ -126,15 +123,19 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
 }
 
 // Pass 3: +F (and tau, with Books F_f) on i, and with Newton (a half list) -F (and +tau, -F_f)
-// on j, in list order.
-template <bool Friction, bool Books, bool Newton>
-void accumulate(const ContactBlock& b, std::size_t n, const Sinks& s) {
+// on j if j is the thread's own (in `own`: else j's thread computes the pair for j), in list
+// order. The test on j is a branch the predictor learns: a thread's foreign partners come in
+// runs, from the rows next to its chunk's ends.
+template <bool Friction, bool Books, bool Newton, bool Split>
+void accumulate(const ContactBlock& b, std::size_t n, const Sinks& s, Range own) {
+  const std::size_t own_size = own.end - own.begin;
   for (std::size_t c = 0; c < n; ++c) {
     const std::uint32_t i = b.i[c], j = b.j[c];
+    const bool j_own = Newton && (!Split || static_cast<std::size_t>(j) - own.begin < own_size);
     s.fx[i] += b.out[0][c];
     s.fy[i] += b.out[1][c];
     s.fz[i] += b.out[2][c];
-    if constexpr (Newton) {
+    if (j_own) {
       s.fx[j] -= b.out[0][c];
       s.fy[j] -= b.out[1][c];
       s.fz[j] -= b.out[2][c];
@@ -143,7 +144,7 @@ void accumulate(const ContactBlock& b, std::size_t n, const Sinks& s) {
       s.tx[i] += b.out[3][c];
       s.ty[i] += b.out[4][c];
       s.tz[i] += b.out[5][c];
-      if constexpr (Newton) {
+      if (j_own) {
         s.tx[j] += b.out[3][c];
         s.ty[j] += b.out[4][c];
         s.tz[j] += b.out[5][c];
@@ -152,7 +153,7 @@ void accumulate(const ContactBlock& b, std::size_t n, const Sinks& s) {
         s.ffx[i] += b.out[6][c];
         s.ffy[i] += b.out[7][c];
         s.ffz[i] += b.out[8][c];
-        if constexpr (Newton) {
+        if (j_own) {
           s.ffx[j] -= b.out[6][c];
           s.ffy[j] -= b.out[7][c];
           s.ffz[j] -= b.out[8][c];
@@ -162,18 +163,21 @@ void accumulate(const ContactBlock& b, std::size_t n, const Sinks& s) {
   }
 }
 
-// The rows a force loop walks: the half list's or a full list's.
-struct Rows {
-  const std::uint32_t* offset;
+// The pairs a force loop walks, flat: entries [begin, end) of a list's rows (half or full) or of
+// a thread's imports.
+struct Pairs {
   const std::uint32_t* owner;
   const std::uint32_t* list;
+  std::size_t begin, end;
 };
 
-// One thread's rows, written into that thread's arrays (Newton: a half list, both grains of a
-// pair; otherwise a full list, row grains only).
-template <bool Friction, bool Guard, bool Books, bool Newton = true>
-void grain_rows(const System& sys, const Rows& nl, Range rows, const Sinks& sinks,
-                ForceTally& tally) {
+// One thread's pairs (Newton: a half list, both grains of a pair where the partner is in `own`;
+// otherwise the row grains only: a full list, or a thread's imports; without Split every grain
+// is the thread's own: one thread). Without `counted` (the imports, whose pairs the rows' threads
+// count) the contacts and dissipation are not tallied.
+template <bool Friction, bool Guard, bool Books, bool Newton = true, bool Split = false>
+void grain_rows(const System& sys, const Pairs& nl, Range own, const Sinks& sinks,
+                ForceTally& tally, bool counted = true) {
   const Grains& g = sys.grains;
   const Box::Image box = sys.box.image();
   const ContactLaw law = sys.grain_law;
@@ -184,8 +188,8 @@ void grain_rows(const System& sys, const Rows& nl, Range rows, const Sinks& sink
   double dissipation = 0.0, closing = 0.0, stiffness = 0.0;
   std::uint64_t contacts = 0;
   ContactBlock b;  // on the thread's stack, reused block after block
-  const std::size_t k_end = nl.offset[rows.end];
-  for (std::size_t k0 = nl.offset[rows.begin]; k0 < k_end; k0 += ContactBlock::capacity) {
+  const std::size_t k_end = nl.end;
+  for (std::size_t k0 = nl.begin; k0 < k_end; k0 += ContactBlock::capacity) {
     const std::size_t m = std::min(ContactBlock::capacity, k_end - k0);
     const std::uint32_t* __restrict owner = nl.owner + k0;
     const std::uint32_t* __restrict list = nl.list + k0;
@@ -223,27 +227,17 @@ void grain_rows(const System& sys, const Rows& nl, Range rows, const Sinks& sink
       }
     }
     contacts += contact_arithmetic<Friction, Guard>(g, law, b, n, dissipation, closing, stiffness);
-    accumulate<Friction, Books, Newton>(b, n, sinks);
+    accumulate<Friction, Books, Newton, Split>(b, n, sinks, own);
   }
-  tally.dissipation += dissipation;
-  tally.contacts += contacts;
+  if (counted) {
+    tally.dissipation += dissipation;
+    tally.contacts += contacts;
+  }
   if constexpr (Guard) {
     const double m_red = 0.5 * g.mass;
     tally.closing = std::max(tally.closing, closing);
     tally.omega2 = std::max(tally.omega2, stiffness / m_red);
   }
-}
-
-// The grains one thread's pairs touch: [begin, near) and [wrap, n).
-struct Touched {
-  std::size_t begin, near, wrap;
-};
-
-// f(i) for every i in both ranges, in ascending order.
-template <class F>
-void for_overlap(Range a, Range b, F&& f) {
-  const std::size_t lo = std::max(a.begin, b.begin), hi = std::min(a.end, b.end);
-  for (std::size_t i = lo; i < hi; ++i) f(i);
 }
 
 // The threads' tallies in thread order.
@@ -270,61 +264,43 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
   const std::size_t n = g.size();
   buf.resize(threads, n);
   constexpr int ncomp = Friction ? (Books ? ForceBuffers::components : 6) : 3;
-#pragma omp parallel num_threads(threads)
+  double* own[ForceBuffers::components] = {g.fx.data(),  g.fy.data(),  g.fz.data(),
+                                            g.tx.data(),  g.ty.data(),  g.tz.data(),
+                                            buf.ffx.data(), buf.ffy.data(), buf.ffz.data()};
+  const Sinks sinks{own[0], own[1], own[2], own[3], own[4], own[5], own[6], own[7], own[8]};
+  // Each thread writes only its own chunk of grains: its rows' pairs (both grains where the
+  // partner is its own too) and its imports (the pairs of other threads' rows with a partner in
+  // its chunk, for that partner). A list split for another thread count runs on one thread.
+  const bool partitioned = threads == 1 || nl.import_threads == threads;
+  const int team = partitioned ? threads : 1;
+  int ran = team;
+#pragma omp parallel num_threads(team)
   {
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
-    double* a[ForceBuffers::components];
-    double* own[ForceBuffers::components] = {g.fx.data(),  g.fy.data(),  g.fz.data(),
-                                              g.tx.data(),  g.ty.data(),  g.tz.data(),
-                                              buf.ffx.data(), buf.ffy.data(), buf.ffz.data()};
-    if (t == 0) {
-      std::copy(own, own + ForceBuffers::components, a);
-    } else {
-      for (int c = 0; c < ForceBuffers::components; ++c) a[c] = buf.slice(t, c);
-    }
-    // Thread t's pairs touch [its first row, reach[t]) and [wrap[t], n) only (j > i; the second
-    // range is the periodic seam's), so each thread clears just those: thread 0 of the particle
-    // arrays, the others of their slices. What thread 0 never touched is not cleared but
-    // overwritten by the reduction.
-    const Range mine = static_chunk(n, t, nt);
-    const bool known = nl.reach.size() == static_cast<std::size_t>(nt) &&
-                       nl.wrap.size() == static_cast<std::size_t>(nt);
-    auto touched = [&](int u) -> Touched {
-      const Range c = static_chunk(n, u, nt);
-      if (!known) return {c.begin, n, n};
-      const std::size_t near = std::min<std::size_t>(n, nl.reach[u]);
-      return {c.begin, near, std::clamp<std::size_t>(nl.wrap[u], near, n)};
-    };
-    const Touched own_range = touched(t);
-    for (int c = 0; c < ncomp; ++c) {
-      std::memset(a[c] + own_range.begin, 0, (own_range.near - own_range.begin) * sizeof(double));
-      std::memset(a[c] + own_range.wrap, 0, (n - own_range.wrap) * sizeof(double));
-    }
+    if (t == 0 && nt != team) ran = 1;
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
-    grain_rows<Friction, Guard, Books>(sys, Rows{nl.offset.data(), nl.owner.data(), nl.list.data()}, mine,
-                                Sinks{a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8]}, tally);
-#pragma omp barrier
-    // Parallel reduction: each thread sums its own chunk of particles across the slices that
-    // touch it, always in thread order. Equal to summing whole cleared slices: the skipped terms
-    // are zeros (and 0 + x is x, so the bits too).
-    if (nt > 1) {
-      const Touched zero = touched(0);  // thread 0 wrote the particle arrays in these ranges
-      for (int c = 0; c < ncomp; ++c) {
-        double* dst = own[c];
-        for_overlap(mine, {zero.near, zero.wrap}, [&](std::size_t i) { dst[i] = 0.0; });
-        for (int u = 1; u < nt; ++u) {
-          const Touched w = touched(u);
-          const double* src = buf.slice(u, c);
-          auto add = [&](std::size_t i) { dst[i] += src[i]; };
-          for_overlap(mine, {w.begin, w.near}, add);
-          for_overlap(mine, {w.wrap, n}, add);
-        }
+    if (nt == team) {
+      const Range mine = static_chunk(n, t, nt);
+      for (int c = 0; c < ncomp; ++c)
+        std::memset(own[c] + mine.begin, 0, (mine.end - mine.begin) * sizeof(double));
+      const Pairs rows{nl.owner.data(), nl.list.data(), nl.offset[mine.begin], nl.offset[mine.end]};
+      if (nt == 1) {
+        grain_rows<Friction, Guard, Books>(sys, rows, mine, sinks, tally);
+      } else {
+        grain_rows<Friction, Guard, Books, true, true>(sys, rows, mine, sinks, tally);
+        grain_rows<Friction, Guard, Books, false>(
+            sys, Pairs{nl.import_owner.data(), nl.import_list.data(), nl.import_offset[t], nl.import_offset[t + 1]},
+            mine, sinks, tally, false);
       }
+    } else if (t == 0) {  // the runtime gave fewer threads than the list was split for
+      for (int c = 0; c < ncomp; ++c) std::memset(own[c], 0, n * sizeof(double));
+      grain_rows<Friction, Guard, Books>(sys, Pairs{nl.owner.data(), nl.list.data(), 0, nl.list.size()},
+                                         Range{0, n}, sinks, tally);
     }
   }
-  ForceTally total = combined(buf.tally, threads);
+  ForceTally total = combined(buf.tally, ran);
   if (sys.intruder.present) intruder_pairs<Friction, Guard, Books>(sys, nl, buf, total);
   return total;
 }
@@ -346,9 +322,9 @@ ForceTally compute_forces_full(System& sys, const NeighbourList& half, const Ful
     for (int c = 0; c < ncomp; ++c) std::memset(own[c] + mine.begin, 0, (mine.end - mine.begin) * sizeof(double));
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
-    grain_rows<Friction, Guard, true, false>(sys, Rows{full.offset.data(), full.owner.data(), full.list.data()},
-                                       mine, Sinks{own[0], own[1], own[2], own[3], own[4], own[5],
-                                                   own[6], own[7], own[8]}, tally);
+    grain_rows<Friction, Guard, true, false>(
+        sys, Pairs{full.owner.data(), full.list.data(), full.offset[mine.begin], full.offset[mine.end]}, mine,
+        Sinks{own[0], own[1], own[2], own[3], own[4], own[5], own[6], own[7], own[8]}, tally);
   }
   ForceTally total = combined(buf.tally, threads);
   total.dissipation *= 0.5;  // a full list meets every pair twice

@@ -16,32 +16,18 @@ namespace {
 // Joins the threads' rows into one list: offset[i + 1] holds the row ends counted from the
 // thread's own start (set by the caller); called inside the parallel region by every thread.
 // base[u + 1] first receives thread u's count, then the running sum.
-// Also records which grains each thread's pairs touch (NeighbourList::reach and wrap): partners
-// in the nearer half of the storage beyond the thread's rows count towards reach, those in the
-// farther half (the periodic seam's) towards wrap. Any split covers every partner; this one
-// keeps the gap between the two ranges as large as the storage order allows.
+// Then collects each thread's imports (NeighbourList::import_owner): the pairs of earlier
+// threads' rows whose partner lies in its chunk.
 void join_rows(NeighbourList& nl, const std::vector<std::uint32_t>& out, std::vector<std::size_t>& base,
                Range r, std::size_t count, int t, int nt) {
   base[t + 1] = count;
-  const std::size_t n = nl.offset.size() - 1;
-  const std::uint32_t split = static_cast<std::uint32_t>(r.end + (n - r.end) / 2);
-  std::uint32_t reach = static_cast<std::uint32_t>(r.end), wrap = static_cast<std::uint32_t>(n);
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t j = out[k];
-    if (j < split) reach = std::max(reach, j + 1);
-    else wrap = std::min(wrap, j);
-  }
 #pragma omp barrier
 #pragma omp single
   {
     for (int u = 0; u < nt; ++u) base[u + 1] += base[u];
     nl.list.resize(base[nt]);
     nl.owner.resize(base[nt]);
-    nl.reach.assign(nt, 0);
-    nl.wrap.assign(nt, 0);
   }
-  nl.reach[t] = reach;
-  nl.wrap[t] = std::max(wrap, reach);
   for (std::size_t i = r.begin; i < r.end; ++i) nl.offset[i + 1] += static_cast<std::uint32_t>(base[t]);
   std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(count),
             nl.list.begin() + static_cast<std::ptrdiff_t>(base[t]));
@@ -49,6 +35,33 @@ void join_rows(NeighbourList& nl, const std::vector<std::uint32_t>& out, std::ve
   // for it (without this, 3 or more threads raced here and gave rows wrong owners).
 #pragma omp barrier
   nl.fill_owner(r);
+#pragma omp barrier
+  // Imports: every thread scans the earlier threads' pairs for partners in its own chunk (a
+  // seam partner can come from any row, so all of them; at most one pass over the list).
+#pragma omp single
+  nl.import_scratch.resize(static_cast<std::size_t>(nt));
+  std::vector<std::uint32_t>& mine = nl.import_scratch[t];
+  mine.clear();
+  for (std::size_t k = 0; k < base[t]; ++k) {
+    const std::uint32_t j = nl.list[k];
+    if (j >= r.begin && j < r.end) {
+      mine.push_back(j);
+      mine.push_back(nl.owner[k]);
+    }
+  }
+#pragma omp barrier
+#pragma omp single
+  {
+    nl.import_threads = nt;
+    nl.import_offset.assign(static_cast<std::size_t>(nt) + 1, 0);
+    for (int u = 0; u < nt; ++u) nl.import_offset[u + 1] = nl.import_offset[u] + static_cast<std::uint32_t>(nl.import_scratch[u].size() / 2);
+    nl.import_owner.resize(nl.import_offset[nt]);
+    nl.import_list.resize(nl.import_offset[nt]);
+  }
+  for (std::size_t q = 0; q < mine.size() / 2; ++q) {
+    nl.import_owner[nl.import_offset[t] + q] = mine[2 * q];
+    nl.import_list[nl.import_offset[t] + q] = mine[2 * q + 1];
+  }
 }
 
 // Grain-grain half list on storage sorted by cell: for each i, its own cell after i and the

@@ -26,6 +26,7 @@
 #include "intrudermd/forces.hpp"
 #include "intrudermd/full_list.hpp"
 #include "intrudermd/neighbour_list.hpp"
+#include "intrudermd/parallel.hpp"
 #include "intrudermd/observables.hpp"
 #include "intrudermd/preparation.hpp"
 #include "intrudermd/system.hpp"
@@ -494,17 +495,27 @@ TEST_P(NeighbourForces, MatchBruteForceSum) {
           ASSERT_GT(moved, s.grains.size() / 2) << "re-sort did not permute: id test is vacuous";
         else
           ASSERT_EQ(moved, 0u);
-        if (sort_every == 1 && threads > 1) {
-          // Cell-sorted storage: thread 0's seam partners lie at the end, apart from its near
-          // ones, so the accumulators between are neither cleared nor reduced from thread 0.
-          ASSERT_LT(nl.wrap[0], s.grains.size()) << "no seam partners: the wrap range is untested";
-          ASSERT_LE(nl.reach[0], nl.wrap[0]);
-          // The small boxes have too few cell layers for a gap between the two ranges.
-          if (sc.L[0] >= 16) ASSERT_LT(nl.reach[0], nl.wrap[0]) << "no gap: nothing is skipped";
+        if (threads > 1) {
+          // Each thread's imports are exactly the pairs of other threads' rows with a partner in
+          // its chunk, as (own partner, foreign row grain), by source thread then list order.
+          ASSERT_EQ(nl.import_threads, threads);
+          const std::size_t n = s.grains.size();
+          std::size_t crossing = 0;
+          for (int u = 0; u < threads; ++u) {
+            const imd::Range c = imd::static_chunk(n, u, threads);
+            std::vector<std::pair<std::uint32_t, std::uint32_t>> expect;
+            for (std::size_t k = 0; k < nl.list.size(); ++k)
+              if (nl.list[k] >= c.begin && nl.list[k] < c.end && nl.owner[k] < c.begin)
+                expect.emplace_back(nl.list[k], nl.owner[k]);
+            std::vector<std::pair<std::uint32_t, std::uint32_t>> got;
+            for (std::size_t q = nl.import_offset[u]; q < nl.import_offset[u + 1]; ++q)
+              got.emplace_back(nl.import_owner[q], nl.import_list[q]);
+            EXPECT_EQ(got, expect) << "thread " << u;
+            crossing += got.size();
+          }
+          ASSERT_GT(crossing, 0u) << "no pair crosses the threads' chunks: the imports are untested";
         }
         imd::ForceBuffers buf;
-        buf.resize(threads, s.grains.size());  // stale slices, as after an earlier step
-        std::fill(buf.f.begin(), buf.f.end(), std::numeric_limits<double>::quiet_NaN());
         const imd::ForceTally tally = imd::compute_forces(s, nl, buf, threads);
         expect_forces_match(s, ref, tally, friction);
         EXPECT_NEAR(imd::potential_energy(s, nl, threads), ref.potential,
@@ -663,8 +674,6 @@ INSTANTIATE_TEST_SUITE_P(
                       // Three cells across y and z, where the half stencil's merged index
                       // runs wrap around (too narrow for the hand-built face pairs).
                       Scene{{9, 5, 5}, 0.30, 3, true}, Scene{{9, 5, 5}, 0.45, 3, true},
-                      // Enough cell layers that thread 0's seam partners are apart from its
-                      // near ones (NeighbourList::wrap).
                       Scene{{16, 12, 12}, 0.30, 3, false}),
     [](const ::testing::TestParamInfo<Scene>& info) { return info.param.name(); });
 
