@@ -1,6 +1,6 @@
 #pragma once
 // Cache-line aligned storage for the structure-of-arrays particle data: aligned loads in the
-// kernels, and per-thread slices that never share a line (no false sharing). Arrays of 2 MB and
+// kernels, and arrays that share no line with other data (no false sharing). Arrays of 2 MB and
 // more are aligned to 2 MB and offered to the kernel as transparent huge pages (madvise): the
 // force loop's gathers from a million particles otherwise miss the TLB on most partners.
 #include <sys/mman.h>
@@ -37,11 +37,5 @@ struct AlignedAllocator {
 template <class T>
 using AlignedVector = std::vector<T, AlignedAllocator<T>>;
 using Array = AlignedVector<double>;
-
-// Pads a count so that consecutive slices of doubles start on separate cache lines.
-inline std::size_t padded(std::size_t n) {
-  constexpr std::size_t per_line = kCacheLine / sizeof(double);
-  return (n + per_line - 1) / per_line * per_line;
-}
 
 }  // namespace imd

@@ -24,7 +24,8 @@ struct FullList {
 FullList mirror(const NeighbourList& half, std::size_t grains);
 
 // compute_forces over a full list: the same forces, torques, frictional forces and tally
-// (dissipation counted once per pair), without slices or reduction.
+// (dissipation counted once per pair), every pair computed from both sides (the half list
+// computes only the pairs across the threads' chunks twice).
 template <bool Friction, bool Guard = false>
 ForceTally compute_forces_full(System& sys, const NeighbourList& half, const FullList& full,
                                ForceBuffers& buf, int threads);

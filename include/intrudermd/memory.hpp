@@ -1,7 +1,7 @@
 #pragma once
 // Heap bytes held by the engine's storage (capacities, not sizes: what the process really holds),
-// for the benchmarks' bytes per particle and for the check that threads add only their force
-// accumulators (ForceBuffers' slices), nothing per particle besides.
+// for the benchmarks' bytes per particle and for the check that threads add nothing per particle
+// (only their imports, NeighbourList::import_owner).
 #include <cstddef>
 
 #include "intrudermd/forces.hpp"
