@@ -25,6 +25,10 @@ add_compile_options(-Wall -Wextra)
 set(CMAKE_CXX_FLAGS_RELEASE "${INTRUDERMD_OPTFLAGS} -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "${INTRUDERMD_OPTFLAGS} -g -DNDEBUG")
 add_compile_options(${INTRUDERMD_ARCHFLAGS})
+# Nothing here reads errno after a math call; with errno set, g++ keeps a scalar call to sqrt for
+# the error case inside every loop that takes a square root, and that alone stopped the contact
+# law's loop from vectorising (it ran scalar until session 6).
+add_compile_options(-fno-math-errno)
 if(INTRUDERMD_SANITIZE)
   add_compile_options(-fsanitize=${INTRUDERMD_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${INTRUDERMD_SANITIZE})
@@ -48,11 +52,13 @@ file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(REMOVE_ITEM CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
 add_library(intrudermd_core STATIC ${CORE_SOURCES} ${GIT_VERSION_CPP})
 add_dependencies(intrudermd_core git_version)
-# The kicks and the intruder's pairs round each product before its addition, whatever else uses
-# it: then the step with the energy books and the one without (and a joined pair of kicks and two
-# separate ones) give the same bits, which contraction into FMAs would make depend on the
-# products' other uses. Both are cheap (the kicks bandwidth-bound, the intruder one particle).
-set_source_files_properties(src/integrate/kicks.cpp src/forces/intruder_pairs.cpp
+# The kicks and the force loops round each product before its addition, whatever else uses it.
+# Contraction into FMAs is decided after vectorisation, separately for a loop's vector body and
+# its remainder, and from each product's other uses: with it, a pair's force would depend on its
+# place in a block (so on the thread count even for the full list), and the step with the energy
+# books would differ from the one without, or a joined pair of kicks from two separate ones.
+# Measured: the step costs the same either way (bench/RESULTS.md, session 6).
+set_source_files_properties(src/integrate/kicks.cpp src/forces/forces.cpp src/forces/intruder_pairs.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(intrudermd_core PUBLIC include ${RANDOM123_INCLUDE_DIR}
                            PRIVATE ${CMAKE_BINARY_DIR}/generated)

@@ -61,9 +61,9 @@ struct Sinks {
 // Pass 2: the contact law over the picked contacts. The reductions are in an order of the
 // compiler's (vector lanes): the dissipation is a diagnostic (the energy books use the
 // per-particle frictional forces), and max is exact in any order. The frictional forces are
-// stored whether or not the books want them (block-local, in L1): one instantiation for both, so
-// that the compiler's contraction of products into FMAs, which depends on every use of a
-// product, cannot make the forces depend on the books.
+// stored whether or not the books want them (block-local, in L1): one instantiation for both.
+// The loop vectorises (gathers of the velocities and spins) only because the build has
+// -fno-math-errno: errno kept a scalar sqrt call in it.
 template <bool Friction, bool Guard>
 std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBlock& b,
                                std::size_t n, double& dissipation, double& closing,

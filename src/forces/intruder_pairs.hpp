@@ -1,8 +1,8 @@
 #pragma once
-// The intruder's pairs, after the grain forces are reduced (one particle: serial is cheapest).
-// In a file of its own, compiled without FMA contraction (CMakeLists.txt): the intruder's
-// frictional force is summed only with Books, and contraction, which depends on every use of a
-// product, would otherwise make the forces depend on the books.
+// The intruder's pairs, after the grain forces (one particle: serial is cheapest). Compiled
+// without FMA contraction, as the grain loop is (CMakeLists.txt): the intruder's frictional force
+// is summed only with Books, and contraction, which depends on every use of a product, would
+// otherwise make the forces depend on the books.
 #include <cmath>
 #include <cstdint>
 
