@@ -32,9 +32,9 @@ namespace {
 //   1. separations: each listed pair's separation and both grains' indices are written at the
 //      block's next free contact slot, which only a contact advances (compaction without a
 //      branch), so the contacts end up packed in list order;
-//   2. contact arithmetic: one loop over the packed contacts, no data-dependent branch, vectorised
-//      (gathers for both grains' velocities and spins only: separations and indices are
-//      contiguous);
+//   2. contact arithmetic: the contacts' relative velocities and spin sums packed by scalar
+//      loads, then one loop over the packed contacts, no data-dependent branch, vectorised, all
+//      its inputs contiguous;
 //   3. accumulate: +F on i, -F on j, contact by contact in list order.
 // The additions happen in list order whatever the block size, so results depend on the thread
 // count (which pairs a thread computes for its grains alone, NeighbourList::import_owner) but not
@@ -62,8 +62,8 @@ struct Sinks {
 // compiler's (vector lanes): the dissipation is a diagnostic (the energy books use the
 // per-particle frictional forces), and max is exact in any order. The frictional forces are
 // stored whether or not the books want them (block-local, in L1): one instantiation for both.
-// The loop vectorises (gathers of the velocities and spins) only because the build has
-// -fno-math-errno: errno kept a scalar sqrt call in it.
+// The loop vectorises only because the build has -fno-math-errno: errno kept a scalar sqrt call
+// in it.
 template <bool Friction, bool Guard>
 std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBlock& b,
                                std::size_t n, double& dissipation, double& closing,
@@ -89,14 +89,23 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
   double* __restrict o6 = b.out[6];
   double* __restrict o7 = b.out[7];
   double* __restrict o8 = b.out[8];
+  // The relative velocities and spin sums first, by scalar loads into the output slots that the
+  // arithmetic then overwrites: cheaper than the loop's own gathers (1.02-1.09x per step,
+  // bench/RESULTS.md, session 6).
+  if constexpr (Friction || Guard) {
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::uint32_t i = is[c], j = js[c];
+      o6[c] = vx[i] - vx[j], o7[c] = vy[i] - vy[j], o8[c] = vz[i] - vz[j];
+      if constexpr (Friction) o3[c] = wx[i] + wx[j], o4[c] = wy[i] + wy[j], o5[c] = wz[i] + wz[j];
+    }
+  }
   double lost = 0.0, cl = closing, st = stiffness;
 #pragma omp simd reduction(+ : lost) reduction(max : cl, st)
   for (std::size_t c = 0; c < n; ++c) {
-    const std::uint32_t i = is[c], j = js[c];
     const double dx = dxs[c], dy = dys[c], dz = dzs[c];
     double dvx = 0, dvy = 0, dvz = 0, Wx = 0, Wy = 0, Wz = 0;
-    if constexpr (Friction || Guard) dvx = vx[i] - vx[j], dvy = vy[i] - vy[j], dvz = vz[i] - vz[j];
-    if constexpr (Friction) Wx = wx[i] + wx[j], Wy = wy[i] + wy[j], Wz = wz[i] + wz[j];
+    if constexpr (Friction || Guard) dvx = o6[c], dvy = o7[c], dvz = o8[c];
+    if constexpr (Friction) Wx = o3[c], Wy = o4[c], Wz = o5[c];
     const PairContribution p =
         pair_contribution<Friction, Guard>(law, dx, dy, dz, r2s[c], dvx, dvy, dvz, Wx, Wy, Wz);
     o0[c] = p.fx;
