@@ -23,7 +23,6 @@ void ForceBuffers::resize(int nthreads, std::size_t n) {
 
 namespace {
 
-
 // The grain-grain loop runs over a thread's listed pairs flat (NeighbourList::owner gives each
 // pair's row), in blocks, in three passes, because only a fraction of the listed pairs are in
 // contact (4% / 10% / 32% at phi = 0.10 / 0.30 / 0.465 with skin 0.3), and rows are short (1-6

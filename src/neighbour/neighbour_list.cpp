@@ -54,7 +54,9 @@ void join_rows(NeighbourList& nl, const std::vector<std::uint32_t>& out, std::ve
   {
     nl.import_threads = nt;
     nl.import_offset.assign(static_cast<std::size_t>(nt) + 1, 0);
-    for (int u = 0; u < nt; ++u) nl.import_offset[u + 1] = nl.import_offset[u] + static_cast<std::uint32_t>(nl.import_scratch[u].size() / 2);
+    for (int u = 0; u < nt; ++u)
+      nl.import_offset[u + 1] =
+          nl.import_offset[u] + static_cast<std::uint32_t>(nl.import_scratch[u].size() / 2);
     nl.import_owner.resize(nl.import_offset[nt]);
     nl.import_list.resize(nl.import_offset[nt]);
   }
