@@ -244,7 +244,7 @@ TEST(Ensemble, BooksOffGivesTheSameResultsWithoutResiduals) {
     EXPECT_NE(s_on.find("\"energy_books\": true"), std::string::npos);
     EXPECT_NE(s_off.find("\"energy_books\": false"), std::string::npos);
     EXPECT_NE(s_off.find("\"energy_residual_max\": null"), std::string::npos);
-    EXPECT_EQ(s_on.find("null,"), s_on.find("\"phi_given\": null,"));  // booked: numbers
+    EXPECT_EQ(s_on.find("\"energy_residual_max\": null"), std::string::npos);  // booked: numbers
   }
   // Every series column but the residual is the same text.
   std::ifstream fa(on / "seed_000.csv"), fb(off / "seed_000.csv");
