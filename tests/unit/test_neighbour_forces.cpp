@@ -616,6 +616,25 @@ TEST_P(NeighbourForces, ListsHoldExactlyThePairsInRange) {
 // Either numbering of the cells is a permutation whose stencils hold the 27 cells around each
 // cell (fewer where the grid is under three wide), and whose upper runs hold exactly the stencil
 // cells at or above it, each once.
+// A list split for one thread count, used at another: the force loop runs it on one thread
+// (the imports belong to the split), which gives exactly the one-thread forces.
+TEST(NeighbourForcesThreads, AListSplitForOtherThreadsRunsOnOne) {
+  System base = imd::test::random_fluid(0.30, {16.0, 12.0, 12.0}, 0.1, 21, 3.0, 1.0);
+  NeighbourList nl;
+  nl.skin = kSkin;
+  nl.build(base, 2);
+  ASSERT_EQ(nl.import_threads, 2);
+  System one = base, other = base;
+  imd::ForceBuffers b1, b3;
+  const imd::ForceTally t1 = imd::compute_forces(one, nl, b1, 1);
+  const imd::ForceTally t3 = imd::compute_forces(other, nl, b3, 3);
+  EXPECT_EQ(one.grains.fx, other.grains.fx);
+  EXPECT_EQ(one.grains.ty, other.grains.ty);
+  EXPECT_EQ(one.intruder.f, other.intruder.f);
+  EXPECT_EQ(t1.contacts, t3.contacts);
+  EXPECT_GT(t1.contacts, 0u);
+}
+
 TEST(CellGrid, NumberingsGiveTheSameStencils) {
   for (const std::array<double, 3> L : {std::array<double, 3>{22.4, 9.8, 12.6}, std::array<double, 3>{9.0, 4.2, 4.2}}) {
     imd::Box box;
