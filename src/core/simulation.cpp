@@ -35,9 +35,10 @@ void Simulation::reconfigure(const StepParams& p) {
   nl_.skin = p.skin;
   nl_.sort_every = p.sort_every;
   nl_.build(sys_, threads_);
-  // Booked, so that the first kick finds the frictional forces whatever the scene asks.
-  if (features_.friction)
+  if (features_.friction && features_.books)
     evaluate_forces<true, true, true>();
+  else if (features_.friction)
+    evaluate_forces<true, false, true>();
   else
     evaluate_forces<false, true, true>();
   check_tally(step_);

@@ -59,11 +59,10 @@ struct Sinks {
 
 // Pass 2: the contact law over the picked contacts. The reductions are in an order of the
 // compiler's (vector lanes): the dissipation is a diagnostic (the energy books use the
-// per-particle frictional forces), and max is exact in any order. The frictional forces are
-// stored whether or not the books want them (block-local, in L1): one instantiation for both.
-// The loop vectorises only because the build has -fno-math-errno: errno kept a scalar sqrt call
-// in it.
-template <bool Friction, bool Guard>
+// per-particle frictional forces, stored only with Books), and max is exact in any order. The
+// loop vectorises only because the build has -fno-math-errno: errno kept a scalar sqrt call in
+// it. This file is compiled without FMA contraction, so Books changes no other bit.
+template <bool Friction, bool Guard, bool Books>
 std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBlock& b,
                                std::size_t n, double& dissipation, double& closing,
                                double& stiffness) {
@@ -114,9 +113,11 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
       o3[c] = p.tx;
       o4[c] = p.ty;
       o5[c] = p.tz;
-      o6[c] = p.ffx;
-      o7[c] = p.ffy;
-      o8[c] = p.ffz;
+      if constexpr (Books) {
+        o6[c] = p.ffx;
+        o7[c] = p.ffy;
+        o8[c] = p.ffz;
+      }
       lost -= p.power;
     }
     if constexpr (Guard) {
@@ -234,7 +235,7 @@ void grain_rows(const System& sys, const Pairs& nl, Range own, const Sinks& sink
         if (r2 <= core2) note_overlap(tally.overlap, i, j, r2, law.core);
       }
     }
-    contacts += contact_arithmetic<Friction, Guard>(g, law, b, n, dissipation, closing, stiffness);
+    contacts += contact_arithmetic<Friction, Guard, Books>(g, law, b, n, dissipation, closing, stiffness);
     accumulate<Friction, Books, Newton, Split>(b, n, sinks, own);
   }
   if (counted) {

@@ -46,8 +46,8 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
 #pragma omp simd reduction(+ : pc, po) reduction(max : m)
     for (std::size_t i = r.begin; i < r.end; ++i) {
       // Each kick is the same statements (a change, then its addition), so that a joined pair
-      // rounds as two separate kicks do: the compiler contracts a product into an addition
-      // only where the product has no other use, the same way in both.
+      // rounds as two separate kicks do (this file is compiled without FMA contraction, so
+      // every product is rounded before its addition, booked or not).
       double ux = vx[i], uy = vy[i], uz = vz[i];
       const double dvx = ac * fx[i], dvy = ac * fy[i], dvz = ac * fz[i];
       double sx = 0.0, sy = 0.0, sz = 0.0;
