@@ -26,6 +26,7 @@ struct CellGrid {
   CellOrder curve = CellOrder::Rows;
   std::array<int, 3> n{1, 1, 1};            // cells along each axis
   std::array<double, 3> inv_size{1, 1, 1};  // inverse cell edges
+  std::array<double, 3> length{1, 1, 1};    // the box's edges
   std::vector<std::uint32_t> start;         // particles of cell c: order[start[c] .. start[c+1])
   std::vector<std::uint32_t> order;         // particle indices grouped by cell
   std::vector<std::uint32_t> cell_of;       // cell of each particle
@@ -44,8 +45,12 @@ struct CellGrid {
   int count() const { return n[0] * n[1] * n[2]; }
   // The number of the cell at (cx, cy, cz) on the curve.
   int index(int cx, int cy, int cz) const { return static_cast<int>(number[(cz * n[1] + cy) * n[0] + cx]); }
+  // The cell along axis a of a position within one box length of [0, L) (grains stand up to
+  // half the skin outside the box between list builds), periodically.
   int coordinate(double x, int a) const {
-    int c = static_cast<int>(x * inv_size[a]);
+    if (x < 0.0) x += length[a];
+    else if (x >= length[a]) x -= length[a];
+    const int c = static_cast<int>(x * inv_size[a]);
     return c >= n[a] ? n[a] - 1 : (c < 0 ? 0 : c);
   }
   // Counting sort of the grains into cells (stable: equal cells keep their storage order).

@@ -52,13 +52,15 @@ JoinedKick joined_kicks(System& sys, const ForceBuffers* books, bool spins, doub
 // the next step must be sub-stepped after all.
 void unkick_grains(System& sys, bool spins, double h, int threads);
 
-// x += v dt, wrapped into the box with image counts. Returns the intruder's x-displacement
-// (for the work done by the external force).
+// x += v dt. The grains are not wrapped here: NeighbourList::build wraps them (and counts their
+// images), and until then the list's plain rows take raw separations, so a grain may stand up to
+// the skin's half outside the box. The intruder is wrapped. Returns the intruder's
+// x-displacement (for the work done by the external force).
 double drift(System& sys, double dt, int threads);
 
-// The same drift, measuring on the way each grain's displacement since the list's last build
-// (minimum image, as NeighbourList::needs_rebuild does): the largest, and the first grain whose
-// displacement is not finite. Feed `moved` to NeighbourList::needs_rebuild(sys, moved).
+// The same drift, measuring on the way each grain's displacement since the list's last build:
+// the largest, and the first grain whose displacement is not finite. Feed `moved` to
+// NeighbourList::needs_rebuild(sys, moved).
 double drift(System& sys, double dt, int threads, const NeighbourList& nl,
              NeighbourList::Displacement& moved);
 

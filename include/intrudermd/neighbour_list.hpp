@@ -21,7 +21,18 @@ struct NeighbourList {
   double skin = 0.3;
   int sort_every = 1;  // re-sort grain storage by cell every this many builds (0 = never)
 
-  std::vector<std::uint32_t> offset;      // neighbours of i: list[offset[i] .. offset[i+1])
+  // Each grain's partners come in two rows. Grains are wrapped into the box only at a build
+  // (drift() leaves them where they move), so until the next build a pair's raw separation
+  // x_i - x_j stays what it was at the build, up to the moves. The plain row holds the partners
+  // whose raw separation is the minimum image, and the force loop takes it as it is; the
+  // crossing row holds the partners across a periodic face (a few per cent of the pairs), which
+  // need the minimum image. The list is all plain rows, then all crossing rows:
+  //   plain:    list[offset[i] .. offset[i+1]),              offset[0] = 0
+  //   crossing: list[cross_offset[i] .. cross_offset[i+1]),  cross_offset[0] = offset[n],
+  //                                                          cross_offset[n] = list.size()
+  // for_each_partner() walks both.
+  std::vector<std::uint32_t> offset;
+  std::vector<std::uint32_t> cross_offset;
   std::vector<std::uint32_t> list;
   std::vector<std::uint32_t> owner;       // the row of each entry (i of pair k): lets the force
                                           // loop run over pairs flat, without a loop per row
@@ -44,7 +55,8 @@ struct NeighbourList {
   std::int64_t dangerous = 0;  // builds after a particle moved further than the whole skin
   std::int64_t sorts = 0;
 
-  // Builds the lists; re-sorts the grain storage by cell when due, so indices may change.
+  // Wraps the grains into the box (their image counts follow) and builds the lists; re-sorts
+  // the grain storage by cell when due, so indices may change.
   void build(System& sys, int threads);
 
   // The grains' largest squared displacement since the last build and the first grain (storage
@@ -64,14 +76,23 @@ struct NeighbourList {
 
   std::size_t pair_count() const { return list.size(); }
 
+  // f(j, k) for each partner j > i of grain i (entry k of the list), plain row then crossing row.
+  template <class F>
+  void for_each_partner(std::size_t i, F&& f) const {
+    for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) f(list[k], k);
+    for (std::uint32_t k = cross_offset[i]; k < cross_offset[i + 1]; ++k) f(list[k], k);
+  }
+
   // The list as last built, for checkpoints (the cells are rebuilt at the next build).
   void save(ByteWriter& out) const;
   void load(ByteReader& in);
 
-  std::vector<std::vector<std::uint32_t>> scratch;  // per-thread rows during a build
+  std::vector<std::vector<std::uint32_t>> scratch;  // per-thread plain rows during a build
+  std::vector<std::vector<std::uint32_t>> cross_scratch;  // per-thread crossing rows
   std::vector<std::vector<std::uint32_t>> import_scratch;  // per-thread imports during a build
 
-  // Sets owner for the given rows from offset (after a build's join, and after a load).
+  // Sets owner for the given grains' rows, plain and crossing (after a build's join, and after a
+  // load).
   void fill_owner(Range rows);
 
  private:

@@ -19,11 +19,13 @@ std::size_t heap_bytes(const CellGrid& c) {
 }
 
 std::size_t heap_bytes(const NeighbourList& nl) {
-  std::size_t b = capacity_bytes(nl.offset) + capacity_bytes(nl.list) + capacity_bytes(nl.owner) +
+  std::size_t b = capacity_bytes(nl.offset) + capacity_bytes(nl.cross_offset) + capacity_bytes(nl.list) + capacity_bytes(nl.owner) +
                   capacity_bytes(nl.intruder) + capacity_bytes(nl.import_offset) + capacity_bytes(nl.import_owner) + capacity_bytes(nl.import_list) + capacity_bytes(nl.x0) +
                   capacity_bytes(nl.y0) + capacity_bytes(nl.z0) + heap_bytes(nl.cells) +
                   capacity_bytes(nl.scratch);
   for (const auto& rows : nl.scratch) b += capacity_bytes(rows);
+  b += capacity_bytes(nl.cross_scratch);
+  for (const auto& rows : nl.cross_scratch) b += capacity_bytes(rows);
   return b;
 }
 

@@ -61,7 +61,7 @@ void check_params(const ByteReader& in, const StepParams& saved, const StepParam
 
 void NeighbourList::save(ByteWriter& out) const {
   out.put(skin), out.put(sort_every);
-  out.put(offset), out.put(list), out.put(intruder);
+  out.put(offset), out.put(cross_offset), out.put(list), out.put(intruder);
   out.put(import_threads), out.put(import_offset), out.put(import_owner), out.put(import_list);
   out.put(x0), out.put(y0), out.put(z0), out.put(intruder_x0);
   out.put(builds), out.put(dangerous), out.put(sorts), out.put(checked_max2_);
@@ -69,7 +69,7 @@ void NeighbourList::save(ByteWriter& out) const {
 
 void NeighbourList::load(ByteReader& in) {
   in.get(skin), in.get(sort_every);
-  in.get(offset), in.get(list), in.get(intruder);
+  in.get(offset), in.get(cross_offset), in.get(list), in.get(intruder);
   in.get(import_threads), in.get(import_offset), in.get(import_owner), in.get(import_list);
   const bool imports_ok =
       import_threads >= 0 && import_owner.size() == import_list.size() &&
@@ -78,7 +78,9 @@ void NeighbourList::load(ByteReader& in) {
                                  import_offset.back() == import_owner.size());
   if (!imports_ok)
     in.fail("the neighbour list's thread imports do not match their offsets");
-  if (offset.empty() || offset.back() != list.size() || !std::is_sorted(offset.begin(), offset.end()))
+  if (offset.empty() || offset.front() != 0 || cross_offset.size() != offset.size() ||
+      cross_offset.front() != offset.back() || cross_offset.back() != list.size() ||
+      !std::is_sorted(offset.begin(), offset.end()) || !std::is_sorted(cross_offset.begin(), cross_offset.end()))
     in.fail("the neighbour list's row offsets do not match its length");
   owner.resize(list.size());
   fill_owner({0, offset.size() - 1});

@@ -173,7 +173,8 @@ void accumulate(const ContactBlock& b, std::size_t n, const Sinks& s, Range own)
 }
 
 // The pairs a force loop walks, flat: entries [begin, end) of a list's rows (half or full) or of
-// a thread's imports.
+// a thread's imports. With Image their separations take the minimum image; without, the raw
+// separation is the one (a half list's plain rows, NeighbourList).
 struct Pairs {
   const std::uint32_t* owner;
   const std::uint32_t* list;
@@ -184,7 +185,7 @@ struct Pairs {
 // otherwise the row grains only: a full list, or a thread's imports; without Split every grain
 // is the thread's own: one thread). Without `counted` (the imports, whose pairs the rows' threads
 // count) the contacts and dissipation are not tallied.
-template <bool Friction, bool Guard, bool Books, bool Newton = true, bool Split = false>
+template <bool Friction, bool Guard, bool Books, bool Image, bool Newton = true, bool Split = false>
 void grain_rows(const System& sys, const Pairs& nl, Range own, const Sinks& sinks,
                 ForceTally& tally, bool counted = true) {
   const Grains& g = sys.grains;
@@ -209,14 +210,15 @@ void grain_rows(const System& sys, const Pairs& nl, Range own, const Sinks& sink
     std::uint32_t* __restrict bi = b.i;
     std::uint32_t* __restrict bj = b.j;
     // Every pair is written at slot n, only a contact advances n: no branch on r2. Scalar on
-    // purpose: the stores go to a data-dependent slot.
+    // purpose: the stores go to a data-dependent slot. The minimum image is a third of this
+    // loop's instructions (1.09-1.18x in the forces benchmark without it): only the crossing
+    // rows take it.
     std::size_t n = 0;
     bool overlap = false;
     for (std::size_t c = 0; c < m; ++c) {
       const std::uint32_t i = owner[c], j = list[c];
-      const double dx = box(x[i] - x[j], 0);
-      const double dy = box(y[i] - y[j], 1);
-      const double dz = box(z[i] - z[j], 2);
+      double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+      if constexpr (Image) dx = box(dx, 0), dy = box(dy, 1), dz = box(dz, 2);
       const double r2 = dx * dx + dy * dy + dz * dz;
       bdx[n] = dx;
       bdy[n] = dy;
@@ -295,18 +297,21 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
       for (int c = 0; c < ncomp; ++c)
         std::memset(own[c] + mine.begin, 0, (mine.end - mine.begin) * sizeof(double));
       const Pairs rows{nl.owner.data(), nl.list.data(), nl.offset[mine.begin], nl.offset[mine.end]};
+      const Pairs crossing{nl.owner.data(), nl.list.data(), nl.cross_offset[mine.begin], nl.cross_offset[mine.end]};
       if (nt == 1) {
-        grain_rows<Friction, Guard, Books>(sys, rows, mine, sinks, tally);
+        grain_rows<Friction, Guard, Books, false>(sys, rows, mine, sinks, tally);
+        grain_rows<Friction, Guard, Books, true>(sys, crossing, mine, sinks, tally);
       } else {
-        grain_rows<Friction, Guard, Books, true, true>(sys, rows, mine, sinks, tally);
-        grain_rows<Friction, Guard, Books, false>(
+        grain_rows<Friction, Guard, Books, false, true, true>(sys, rows, mine, sinks, tally);
+        grain_rows<Friction, Guard, Books, true, true, true>(sys, crossing, mine, sinks, tally);
+        grain_rows<Friction, Guard, Books, true, false>(
             sys, Pairs{nl.import_owner.data(), nl.import_list.data(), nl.import_offset[t], nl.import_offset[t + 1]},
             mine, sinks, tally, false);
       }
     } else if (t == 0) {  // the runtime gave fewer threads than the list was split for
       for (int c = 0; c < ncomp; ++c) std::memset(own[c], 0, n * sizeof(double));
-      grain_rows<Friction, Guard, Books>(sys, Pairs{nl.owner.data(), nl.list.data(), 0, nl.list.size()},
-                                         Range{0, n}, sinks, tally);
+      grain_rows<Friction, Guard, Books, true>(sys, Pairs{nl.owner.data(), nl.list.data(), 0, nl.list.size()},
+                                               Range{0, n}, sinks, tally);
     }
   }
   ForceTally total = combined(buf.tally, ran);
@@ -331,7 +336,7 @@ ForceTally compute_forces_full(System& sys, const NeighbourList& half, const Ful
     for (int c = 0; c < ncomp; ++c) std::memset(own[c] + mine.begin, 0, (mine.end - mine.begin) * sizeof(double));
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
-    grain_rows<Friction, Guard, true, false>(
+    grain_rows<Friction, Guard, true, true, false>(
         sys, Pairs{full.owner.data(), full.list.data(), full.offset[mine.begin], full.offset[mine.end]}, mine,
         Sinks{own[0], own[1], own[2], own[3], own[4], own[5], own[6], own[7], own[8]}, tally);
   }
@@ -369,13 +374,12 @@ double potential_energy(const System& sys, const NeighbourList& nl, int threads)
   const ContactLaw& law = sys.grain_law;
   double e = parallel_sum(g.size(), threads, [&](std::size_t i) {
     double s = 0.0;
-    for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
-      const std::uint32_t j = nl.list[k];
+    nl.for_each_partner(i, [&](std::uint32_t j, std::uint32_t) {
       const double dx = box.min_image(g.x[i] - g.x[j], 0);
       const double dy = box.min_image(g.y[i] - g.y[j], 1);
       const double dz = box.min_image(g.z[i] - g.z[j], 2);
       s += law.potential(std::sqrt(dx * dx + dy * dy + dz * dz));
-    }
+    });
     return s;
   });
   if (sys.intruder.present) {

@@ -78,10 +78,16 @@ void write_state(const std::string& path, const System& sys, const StateInfo& in
                  kProperties);
     for (const auto& [k, v] : info) std::fprintf(f, " %s=\"%s\"", k.c_str(), v.c_str());
     std::fprintf(f, "\n");
-    for (std::size_t i = 0; i < g.size(); ++i)
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      // Between list builds a grain may stand just outside the box (drift() does not wrap): the
+      // file has it wrapped, with its image count to match.
+      double r[3] = {g.x[i], g.y[i], g.z[i]};
+      std::int32_t im[3] = {g.ix[i], g.iy[i], g.iz[i]};
+      for (int a = 0; a < 3; ++a) im[a] += sys.box.wrap(r[a], a);
       std::fprintf(f, "%u G %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %d %d %d\n", g.id[i],
-                   g.x[i], g.y[i], g.z[i], g.vx[i], g.vy[i], g.vz[i], g.wx[i], g.wy[i], g.wz[i],
-                   g.ix[i], g.iy[i], g.iz[i]);
+                   r[0], r[1], r[2], g.vx[i], g.vy[i], g.vz[i], g.wx[i], g.wy[i], g.wz[i],
+                   im[0], im[1], im[2]);
+    }
     if (sys.intruder.present) {
       const Intruder& in = sys.intruder;
       std::fprintf(f, "%u I %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %lld %lld %lld\n",

@@ -41,7 +41,7 @@ void CellGrid::resize(const Box& box, double min_size) {
   std::array<int, 3> want{};
   for (int a = 0; a < 3; ++a) want[a] = std::max(1, static_cast<int>(std::floor(box.L[a] / min_size)));
   const bool same = want == n && curve == numbered_ && !stencil_start.empty();
-  for (int a = 0; a < 3; ++a) inv_size[a] = want[a] / box.L[a];
+  for (int a = 0; a < 3; ++a) inv_size[a] = want[a] / box.L[a], length[a] = box.L[a];
   if (same) return;
   n = want;
   numbered_ = curve;

@@ -5,10 +5,8 @@ namespace imd {
 FullList mirror(const NeighbourList& half, std::size_t grains) {
   FullList f;
   f.offset.assign(grains + 1, 0);
-  for (std::size_t i = 0; i < grains; ++i) {
-    f.offset[i + 1] += half.offset[i + 1] - half.offset[i];
-    for (std::uint32_t k = half.offset[i]; k < half.offset[i + 1]; ++k) ++f.offset[half.list[k] + 1];
-  }
+  for (std::size_t i = 0; i < grains; ++i)
+    half.for_each_partner(i, [&](std::uint32_t j, std::uint32_t) { ++f.offset[i + 1], ++f.offset[j + 1]; });
   for (std::size_t i = 0; i < grains; ++i) f.offset[i + 1] += f.offset[i];
   f.list.resize(f.offset[grains]);
   f.owner.resize(f.offset[grains]);
@@ -16,14 +14,13 @@ FullList mirror(const NeighbourList& half, std::size_t grains) {
   std::vector<std::uint32_t> lower_end(f.offset.begin(), f.offset.end() - 1);
   std::vector<std::uint32_t> lower_count(grains, 0);
   for (std::size_t i = 0; i < grains; ++i)
-    for (std::uint32_t k = half.offset[i]; k < half.offset[i + 1]; ++k) ++lower_count[half.list[k]];
+    half.for_each_partner(i, [&](std::uint32_t j, std::uint32_t) { ++lower_count[j]; });
   for (std::size_t i = 0; i < grains; ++i) {
     std::uint32_t upper = f.offset[i] + lower_count[i];
-    for (std::uint32_t k = half.offset[i]; k < half.offset[i + 1]; ++k) {
-      const std::uint32_t j = half.list[k];
+    half.for_each_partner(i, [&](std::uint32_t j, std::uint32_t) {
       f.list[upper++] = j;
       f.list[lower_end[j]++] = static_cast<std::uint32_t>(i);
-    }
+    });
   }
   for (std::size_t i = 0; i < grains; ++i)
     for (std::uint32_t k = f.offset[i]; k < f.offset[i + 1]; ++k) f.owner[k] = static_cast<std::uint32_t>(i);

@@ -13,26 +13,37 @@ namespace imd {
 
 namespace {
 
-// Joins the threads' rows into one list: offset[i + 1] holds the row ends counted from the
-// thread's own start (set by the caller); called inside the parallel region by every thread.
-// base[u + 1] first receives thread u's count, then the running sum.
+// Joins the threads' rows into one list, plain rows first, then crossing rows (NeighbourList):
+// offset[i + 1] and cross_offset[i + 1] hold the row ends counted from the thread's own start
+// (set by the caller); called inside the parallel region by every thread. base[u + 1] and
+// cbase[u + 1] first receive thread u's counts, then the running sums.
 // Then collects each thread's imports (NeighbourList::import_owner): the pairs of earlier
-// threads' rows whose partner lies in its chunk.
-void join_rows(NeighbourList& nl, const std::vector<std::uint32_t>& out, std::vector<std::size_t>& base,
-               Range r, std::size_t count, int t, int nt) {
+// threads' rows, plain or crossing, whose partner lies in its chunk.
+void join_rows(NeighbourList& nl, const std::vector<std::uint32_t>& plain, std::size_t count,
+               const std::vector<std::uint32_t>& cross, std::size_t ccount, std::vector<std::size_t>& base,
+               std::vector<std::size_t>& cbase, Range r, int t, int nt) {
   base[t + 1] = count;
+  cbase[t + 1] = ccount;
 #pragma omp barrier
 #pragma omp single
   {
-    for (int u = 0; u < nt; ++u) base[u + 1] += base[u];
-    nl.list.resize(base[nt]);
-    nl.owner.resize(base[nt]);
+    for (int u = 0; u < nt; ++u) base[u + 1] += base[u], cbase[u + 1] += cbase[u];
+    nl.list.resize(base[nt] + cbase[nt]);
+    nl.owner.resize(base[nt] + cbase[nt]);
+    nl.cross_offset[0] = static_cast<std::uint32_t>(base[nt]);
   }
-  for (std::size_t i = r.begin; i < r.end; ++i) nl.offset[i + 1] += static_cast<std::uint32_t>(base[t]);
-  std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(count),
+  const std::size_t cross_begin = base[nt] + cbase[t];
+  for (std::size_t i = r.begin; i < r.end; ++i) {
+    nl.offset[i + 1] += static_cast<std::uint32_t>(base[t]);
+    nl.cross_offset[i + 1] += static_cast<std::uint32_t>(cross_begin);
+  }
+  std::copy(plain.begin(), plain.begin() + static_cast<std::ptrdiff_t>(count),
             nl.list.begin() + static_cast<std::ptrdiff_t>(base[t]));
-  // A thread's first row starts at offset[r.begin], which the previous thread fixes above: wait
-  // for it (without this, 3 or more threads raced here and gave rows wrong owners).
+  std::copy(cross.begin(), cross.begin() + static_cast<std::ptrdiff_t>(ccount),
+            nl.list.begin() + static_cast<std::ptrdiff_t>(cross_begin));
+  // A thread's first rows start at offset[r.begin] and cross_offset[r.begin], which the previous
+  // thread fixes above: wait for it (without this, 3 or more threads raced here and gave rows
+  // wrong owners).
 #pragma omp barrier
   nl.fill_owner(r);
 #pragma omp barrier
@@ -42,13 +53,17 @@ void join_rows(NeighbourList& nl, const std::vector<std::uint32_t>& out, std::ve
   nl.import_scratch.resize(static_cast<std::size_t>(nt));
   std::vector<std::uint32_t>& mine = nl.import_scratch[t];
   mine.clear();
-  for (std::size_t k = 0; k < base[t]; ++k) {
-    const std::uint32_t j = nl.list[k];
-    if (j >= r.begin && j < r.end) {
-      mine.push_back(j);
-      mine.push_back(nl.owner[k]);
+  const auto scan = [&](std::size_t k0, std::size_t k1) {
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::uint32_t j = nl.list[k];
+      if (j >= r.begin && j < r.end) {
+        mine.push_back(j);
+        mine.push_back(nl.owner[k]);
+      }
     }
-  }
+  };
+  scan(0, base[t]);
+  scan(base[nt], cross_begin);
 #pragma omp barrier
 #pragma omp single
   {
@@ -83,17 +98,22 @@ void build_half_list_sorted(const System& sys, NeighbourList& nl, double range, 
   const double Lx = box.L[0], Ly = box.L[1], Lz = box.L[2];
   const double hx = box.h[0], hy = box.h[1], hz = box.h[2];
   nl.offset.assign(n + 1, 0);
+  nl.cross_offset.assign(n + 1, 0);
   auto& local = nl.scratch;
+  auto& local_cross = nl.cross_scratch;
   if (local.size() < static_cast<std::size_t>(threads)) local.resize(threads);
-  std::vector<std::size_t> base(threads + 1, 0);
+  if (local_cross.size() < static_cast<std::size_t>(threads)) local_cross.resize(threads);
+  std::vector<std::size_t> base(threads + 1, 0), cbase(threads + 1, 0);
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
     const Range r = static_chunk(n, t, nt);
     auto& out = local[t];
+    auto& cross = local_cross[t];
     if (out.size() < (r.end - r.begin) * 8 + 1024) out.resize((r.end - r.begin) * 8 + 1024);
-    std::size_t count = 0;
+    if (cross.size() < 1024) cross.resize(1024);
+    std::size_t count = 0, ccount = 0;
     for (std::size_t i = r.begin; i < r.end; ++i) {
       const double xi = x[i], yi = y[i], zi = z[i];
       const std::uint32_t c = cg.cell_of[i];
@@ -101,22 +121,29 @@ void build_half_list_sorted(const System& sys, NeighbourList& nl, double range, 
       std::size_t candidates = 0;
       for (std::uint32_t s = s0; s < s1; ++s) candidates += start[upper[2 * s + 1]] - start[upper[2 * s]];
       if (out.size() < count + candidates) out.resize(2 * (count + candidates));
+      if (cross.size() < ccount + candidates) cross.resize(2 * (ccount + candidates));
       std::uint32_t* __restrict dst = out.data();
+      std::uint32_t* __restrict cdst = cross.data();
       for (std::uint32_t s = s0; s < s1; ++s) {
         const std::uint32_t b = std::max(start[upper[2 * s]], static_cast<std::uint32_t>(i + 1));
         const std::uint32_t e = start[upper[2 * s + 1]];
         for (std::uint32_t j = b; j < e; ++j) {
           double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+          const bool crossing = (dx > hx) | (dx < -hx) | (dy > hy) | (dy < -hy) | (dz > hz) | (dz < -hz);
           dx = dx > hx ? dx - Lx : (dx < -hx ? dx + Lx : dx);
           dy = dy > hy ? dy - Ly : (dy < -hy ? dy + Ly : dy);
           dz = dz > hz ? dz - Lz : (dz < -hz ? dz + Lz : dz);
+          const bool in_range = dx * dx + dy * dy + dz * dz < rc2;
           dst[count] = j;
-          count += dx * dx + dy * dy + dz * dz < rc2 ? 1 : 0;
+          cdst[ccount] = j;
+          count += in_range & !crossing;
+          ccount += in_range & crossing;
         }
       }
-      nl.offset[i + 1] = static_cast<std::uint32_t>(count);  // local count, fixed below
+      nl.offset[i + 1] = static_cast<std::uint32_t>(count);  // local counts, fixed below
+      nl.cross_offset[i + 1] = static_cast<std::uint32_t>(ccount);
     }
-    join_rows(nl, out, base, r, count, t, nt);
+    join_rows(nl, out, count, cross, ccount, base, cbase, r, t, nt);
   }
 }
 
@@ -128,15 +155,18 @@ void build_half_list(const System& sys, NeighbourList& nl, double range, int thr
   const CellGrid& cg = nl.cells;
   const std::size_t n = g.size();
   const double rc2 = range * range;
+  const double hx = box.h[0], hy = box.h[1], hz = box.h[2];
   nl.offset.assign(n + 1, 0);
-  std::vector<std::vector<std::uint32_t>> local(threads);
-  std::vector<std::size_t> base(threads + 1, 0);
+  nl.cross_offset.assign(n + 1, 0);
+  std::vector<std::vector<std::uint32_t>> local(threads), local_cross(threads);
+  std::vector<std::size_t> base(threads + 1, 0), cbase(threads + 1, 0);
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
     const Range r = static_chunk(n, t, nt);
     auto& out = local[t];
+    auto& cross = local_cross[t];
     out.clear();
     out.reserve((r.end - r.begin) * 8);
     for (std::size_t i = r.begin; i < r.end; ++i) {
@@ -147,15 +177,17 @@ void build_half_list(const System& sys, NeighbourList& nl, double range, int thr
         for (std::uint32_t k = cg.start[cc]; k < cg.start[cc + 1]; ++k) {
           const std::uint32_t j = cg.order[k];
           if (j <= i) continue;
-          const double dx = box(xi - g.x[j], 0);
-          const double dy = box(yi - g.y[j], 1);
-          const double dz = box(zi - g.z[j], 2);
-          if (dx * dx + dy * dy + dz * dz < rc2) out.push_back(j);
+          const double rx = xi - g.x[j], ry = yi - g.y[j], rz = zi - g.z[j];
+          const double dx = box(rx, 0), dy = box(ry, 1), dz = box(rz, 2);
+          if (dx * dx + dy * dy + dz * dz >= rc2) continue;
+          const bool crossing = std::abs(rx) > hx || std::abs(ry) > hy || std::abs(rz) > hz;
+          (crossing ? cross : out).push_back(j);
         }
       }
-      nl.offset[i + 1] = static_cast<std::uint32_t>(out.size());  // local count, fixed below
+      nl.offset[i + 1] = static_cast<std::uint32_t>(out.size());  // local counts, fixed below
+      nl.cross_offset[i + 1] = static_cast<std::uint32_t>(cross.size());
     }
-    join_rows(nl, out, base, r, out.size(), t, nt);
+    join_rows(nl, out, out.size(), cross, cross.size(), base, cbase, r, t, nt);
   }
 }
 
@@ -190,8 +222,10 @@ void build_intruder_list(const System& sys, NeighbourList& nl, double range) {
 }  // namespace
 
 void NeighbourList::fill_owner(Range rows) {
-  for (std::size_t i = rows.begin; i < rows.end; ++i)
+  for (std::size_t i = rows.begin; i < rows.end; ++i) {
     std::fill(owner.begin() + offset[i], owner.begin() + offset[i + 1], static_cast<std::uint32_t>(i));
+    std::fill(owner.begin() + cross_offset[i], owner.begin() + cross_offset[i + 1], static_cast<std::uint32_t>(i));
+  }
 }
 
 void NeighbourList::build(System& sys, int threads) {
@@ -217,6 +251,14 @@ void NeighbourList::build(System& sys, int threads) {
   }
   checked_max2_ = -1.0;
 
+  // The only place grains are wrapped: between builds the plain rows take raw separations.
+  const Box& box = sys.box;
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.ix[i] += box.wrap(g.x[i], 0);
+    g.iy[i] += box.wrap(g.y[i], 1);
+    g.iz[i] += box.wrap(g.z[i], 2);
+  }
   cells.bin(g);
   if (sort_every > 0 && builds % sort_every == 0) {
     g.permute(cells.order);

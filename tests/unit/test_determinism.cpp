@@ -149,19 +149,31 @@ TEST(Determinism, BitIdenticalRerunsTwoThreads) { expect_bit_identical_reruns(2)
 
 // Inside one advance() call the closing half kick of a step and the opening one of the next are
 // one pass (Simulation::close_and_open); stepping one step per call never joins them. Both give
-// the same bits, books included, with and without friction.
-TEST(Determinism, JoinedHalfKicksGiveTheBitsOfSeparateOnes) {
-  for (const double mu : {0.1, 0.0}) {
-    SCOPED_TRACE(mu > 0 ? "friction" : "frictionless");
-    System start = imd::test::random_fluid(0.30, {12.0, 8.0, 8.0}, mu, 9, 3.0, 1.0);
-    if (mu > 0) imd::assign_maxwell_spins(start, 1.0, 9);
-    start.external_force = 20.0;
-    Simulation joined(start, scene_params(2));
-    Simulation apart(start, scene_params(2));
-    joined.advance(600);
-    for (int s = 0; s < 600; ++s) apart.advance(1);
-    EXPECT_EQ(bit_differences(snapshot(joined), snapshot(apart)), 0u);
-    if (mu > 0) EXPECT_GT(joined.books().dissipated, 0.0);
+// the same trajectory bits, with and without friction. The dissipation's books agree to
+// round-off only: the kicks' power sums are vector reductions, and the joined and the separate
+// kick are two instantiations whose vector loops the compiler may split differently (seen in
+// session 7: 1-2 ulp in D for 2 of 5 seeds, on the code of session 6 as on the new code).
+TEST(Determinism, JoinedHalfKicksGiveTheTrajectoryBitsOfSeparateOnes) {
+  for (const std::uint32_t seed : {9u, 10u, 11u}) {
+    for (const double mu : {0.1, 0.0}) {
+      SCOPED_TRACE(::testing::Message() << (mu > 0 ? "friction" : "frictionless") << ", seed " << seed);
+      System start = imd::test::random_fluid(0.30, {12.0, 8.0, 8.0}, mu, seed, 3.0, 1.0);
+      if (mu > 0) imd::assign_maxwell_spins(start, 1.0, seed);
+      start.external_force = 20.0;
+      Simulation joined(start, scene_params(2));
+      Simulation apart(start, scene_params(2));
+      joined.advance(600);
+      for (int s = 0; s < 600; ++s) apart.advance(1);
+      EXPECT_EQ(bit_differences(snapshot(joined), snapshot(apart), false), 0u);
+      const imd::EnergyBooks& a = joined.books();
+      const imd::EnergyBooks& b = apart.books();
+      EXPECT_EQ(a.initial, b.initial);
+      EXPECT_EQ(a.external_work, b.external_work);
+      EXPECT_EQ(a.noise_input, b.noise_input);
+      EXPECT_NEAR(a.dissipated, b.dissipated, 1e-14 * std::abs(a.dissipated));
+      if (mu > 0) EXPECT_GT(a.dissipated, 0.0);
+      else EXPECT_EQ(a.dissipated, b.dissipated);
+    }
   }
 }
 

@@ -355,21 +355,36 @@ std::set<std::uint32_t> brute_intruder(const System& s, double range) {
   return out;
 }
 
-// The half list as id pairs; fails the test on self pairs, j <= i or a pair listed twice.
+// The half list as id pairs; fails the test on self pairs, j <= i, a pair listed twice, an entry
+// whose owner is not its row, a plain row's pair whose raw separation is not the minimum image
+// or a crossing row's whose is (NeighbourList: the force loop drops the image on plain rows).
 PairSet listed_pairs(const System& s, const NeighbourList& nl) {
   PairSet out;
   const std::size_t n = s.grains.size();
   EXPECT_EQ(nl.offset.size(), n + 1);
-  std::size_t repeats = 0, wrong_order = 0;
+  EXPECT_EQ(nl.cross_offset.size(), n + 1);
+  EXPECT_EQ(nl.offset.front(), 0u);
+  EXPECT_EQ(nl.cross_offset.front(), nl.offset.back());
+  EXPECT_EQ(nl.cross_offset.back(), nl.list.size());
+  std::size_t repeats = 0, wrong_order = 0, wrong_owner = 0, misfiled = 0, crossing = 0;
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
-      const std::uint32_t j = nl.list[k];
+    nl.for_each_partner(i, [&](std::uint32_t j, std::uint32_t k) {
       if (j <= i) ++wrong_order;
+      if (nl.owner[k] != i) ++wrong_owner;
+      const Vec3 raw{s.grains.x[i] - s.grains.x[j], s.grains.y[i] - s.grains.y[j], s.grains.z[i] - s.grains.z[j]};
+      const Vec3 image = separation(s.box, grain_x(s, i), grain_x(s, j));
+      const bool is_crossing = raw != image;
+      const bool filed_crossing = k >= nl.cross_offset.front();
+      misfiled += is_crossing != filed_crossing;
+      crossing += filed_crossing;
       const std::uint32_t a = s.grains.id[i], b = s.grains.id[j];
       if (!out.emplace(std::min(a, b), std::max(a, b)).second) ++repeats;
-    }
+    });
   EXPECT_EQ(wrong_order, 0u) << "half list must hold j > i in storage order";
+  EXPECT_EQ(wrong_owner, 0u) << "an entry's owner is not its row";
   EXPECT_EQ(repeats, 0u) << "a pair is listed more than once";
+  EXPECT_EQ(misfiled, 0u) << "a pair is in the wrong row (plain or crossing)";
+  EXPECT_GT(crossing, 0u) << "these boxes are small: some pairs must cross a face";
   EXPECT_EQ(out.size(), nl.pair_count());
   return out;
 }
@@ -544,8 +559,7 @@ TEST_P(NeighbourForces, FullListMatchesBruteForceAtAnyThreadCount) {
     ASSERT_EQ(full.list.size(), 2 * nl.pair_count());
     std::set<std::pair<std::uint32_t, std::uint32_t>> half_pairs, full_pairs;
     for (std::size_t i = 0; i < base.grains.size(); ++i) {
-      for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k)
-        half_pairs.emplace(static_cast<std::uint32_t>(i), nl.list[k]);
+      nl.for_each_partner(i, [&](std::uint32_t j, std::uint32_t) { half_pairs.emplace(static_cast<std::uint32_t>(i), j); });
       for (std::uint32_t k = full.offset[i]; k < full.offset[i + 1]; ++k) {
         EXPECT_EQ(full.owner[k], i);
         full_pairs.emplace(static_cast<std::uint32_t>(i), full.list[k]);
@@ -635,6 +649,24 @@ TEST(NeighbourForcesThreads, AListSplitForOtherThreadsRunsOnOne) {
   EXPECT_GT(t1.contacts, 0u);
 }
 
+// Grains stand up to half the skin outside the box between list builds (drift() does not wrap):
+// their cells are the periodic ones, so the observables that bin them find their neighbours.
+TEST(CellGrid, PositionsJustOutsideTheBoxFallInThePeriodicCell) {
+  Box box;
+  box.L = {10.0, 7.0, 9.0};
+  imd::CellGrid cg;
+  cg.resize(box, 1.4);
+  for (int a = 0; a < 3; ++a) {
+    const int n = cg.n[a];
+    ASSERT_GE(n, 3);
+    EXPECT_EQ(cg.coordinate(-0.1, a), n - 1) << "axis " << a;
+    EXPECT_EQ(cg.coordinate(box.L[a] + 0.1, a), 0) << "axis " << a;
+    EXPECT_EQ(cg.coordinate(std::nextafter(box.L[a], 0.0), a), n - 1) << "axis " << a;
+    EXPECT_EQ(cg.coordinate(0.0, a), 0) << "axis " << a;
+    EXPECT_EQ(cg.coordinate(0.5 * box.L[a], a), static_cast<int>(0.5 * n)) << "axis " << a;
+  }
+}
+
 TEST(CellGrid, NumberingsGiveTheSameStencils) {
   for (const std::array<double, 3> L : {std::array<double, 3>{22.4, 9.8, 12.6}, std::array<double, 3>{9.0, 4.2, 4.2}}) {
     imd::Box box;
@@ -706,13 +738,12 @@ Vec3 random_direction(std::mt19937_64& rng) {
   return {d[0] / m, d[1] / m, d[2] / m};
 }
 
+// As drift() moves a grain: not wrapped (the next build wraps it), so a stale list's plain rows
+// still hold the minimum-image pairs.
 void displace_grain(System& s, std::size_t i, const Vec3& d) {
   s.grains.x[i] += d[0];
   s.grains.y[i] += d[1];
   s.grains.z[i] += d[2];
-  s.box.wrap(s.grains.x[i], 0);
-  s.box.wrap(s.grains.y[i], 1);
-  s.box.wrap(s.grains.z[i], 2);
 }
 
 void displace_intruder(System& s, const Vec3& d) {
@@ -767,10 +798,7 @@ TEST_P(RebuildCriterion, SmallMovesKeepListsComplete) {
         const Vec3 d = random_direction(rng);
         const double m = 0.999 * 0.5 * kSkin;
         Vec3 x = grain_x(s, i);
-        for (int a = 0; a < 3; ++a) {
-          x[a] += m * d[a];
-          s.box.wrap(x[a], a);
-        }
+        for (int a = 0; a < 3; ++a) x[a] += m * d[a];
         bool clear = norm(separation(s.box, x, s.intruder.x)) > s.intruder_law.core + kClearance;
         for (std::size_t j = 0; j < s.grains.size() && clear; ++j)
           clear = j == i || norm(separation(s.box, x, grain_x(s, j))) > s.grain_law.core + kClearance;
@@ -783,6 +811,13 @@ TEST_P(RebuildCriterion, SmallMovesKeepListsComplete) {
     // Measured: ~95% at phi = 0.3 and ~60% at 0.45 (cages); the test needs many, not all.
     ASSERT_GT(moved, s.grains.size() / 2);
     EXPECT_FALSE(nl.needs_rebuild(s, threads));
+    std::size_t outside = 0;  // grains the moves took out of the box: the raw separations' case
+    for (std::size_t i = 0; i < s.grains.size(); ++i)
+      for (int a = 0; a < 3; ++a) {
+        const double xa = a == 0 ? s.grains.x[i] : (a == 1 ? s.grains.y[i] : s.grains.z[i]);
+        outside += xa < 0.0 || xa >= s.box.L[a];
+      }
+    EXPECT_GT(outside, 0u);
 
     // Pairs in contact now (not merely in the list's range) must all be listed.
     const PairSet listed = listed_pairs(s, nl);

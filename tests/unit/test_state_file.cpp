@@ -47,6 +47,42 @@ TEST(StateFile, RoundTripIsBitIdentical) {
   EXPECT_EQ(b.intruder.image, a.intruder.image);
 }
 
+// Between list builds drift() leaves grains where they move, up to half the skin outside the
+// box: the file holds them wrapped, with image counts that keep the unwrapped position.
+TEST(StateFile, GrainsOutsideTheBoxAreWrittenWrapped) {
+  System a = test::random_fluid(0.3, {10.0, 8.0, 9.0}, 0.1, 7, 3.0);
+  // A rigid shift (no gap changes) takes the grains near two faces out of the box, as drift()
+  // would leave them; the intruder is wrapped every step, so it is wrapped here too.
+  const double sx = -0.1, sy = 0.05;
+  std::size_t outside = 0;
+  for (std::size_t i = 0; i < a.grains.size(); ++i) {
+    a.grains.x[i] += sx;
+    a.grains.y[i] += sy;
+    outside += a.grains.x[i] < 0.0 || a.grains.y[i] >= a.box.L[1];
+  }
+  a.intruder.x[0] += sx, a.intruder.x[1] += sy;
+  for (int c = 0; c < 3; ++c) a.intruder.image[c] += a.box.wrap(a.intruder.x[c], c);
+  ASSERT_GT(outside, 0u);
+  const std::string path = temp_path("outside.xyz");
+  write_state(path, a, {});
+  System b = test::make_system(a.box.L, 0.1, 3.0);
+  read_state(path, b);  // refuses positions outside the box
+  ASSERT_EQ(b.grains.size(), a.grains.size());
+  const auto unwrapped = [](const System& s, std::size_t i, int c) {
+    const imd::Grains& g = s.grains;
+    const double x = c == 0 ? g.x[i] : (c == 1 ? g.y[i] : g.z[i]);
+    const int n = c == 0 ? g.ix[i] : (c == 1 ? g.iy[i] : g.iz[i]);
+    return x + n * s.box.L[c];
+  };
+  for (std::size_t i = 0; i < a.grains.size(); ++i) {
+    const bool inside = a.grains.x[i] >= 0.0 && a.grains.y[i] < a.box.L[1];
+    for (int c = 0; c < 3; ++c) {
+      if (inside) EXPECT_EQ(unwrapped(b, i, c), unwrapped(a, i, c));  // untouched, bit for bit
+      else EXPECT_NEAR(unwrapped(b, i, c), unwrapped(a, i, c), 1e-12);
+    }
+  }
+}
+
 TEST(StateFile, RefusesOverlapsWrongColumnsAndMismatches) {
   System a = test::random_fluid(0.2, {10.0, 10.0, 10.0}, 0.0, 3);
   const std::string good = temp_path("good.xyz");
