@@ -2,10 +2,13 @@
 //   full:    mu = 0.1, xi = 1, n_kick = 200, F = 100 on the intruder (Maxwellian spins drawn at
 //            the fluid's temperature, as at t = 0 of the protocol);
 //   elastic: mu = 0, xi = 0, F = 0 (the preparation stage).
-// One iteration is one kick period (200 steps). Every call (Google Benchmark's iteration-count
-// trials and each repetition) starts afresh from the same prepared t = 0 state, so repetitions
-// and thread counts time the same trajectory: the first t_run time units after t = 0 (friction
-// just switched on, the intruder accelerating), not the heated steady state. Counters:
+// One iteration is one kick period (200 steps), and each case runs a fixed number of them
+// (step_iterations: about a second at one thread), from the same prepared t = 0 state every
+// call, so that two builds, repetitions and thread counts time the same trajectory: the first
+// t_run time units after t = 0 (friction just switched on, the intruder accelerating), not the
+// heated steady state. (Until session 7 the count came from a minimum time, so a faster build
+// ran further into the start, whose cost changes with time, and A/B ratios were biased: at
+// N 55960 the later state had half the guard's sub-steps.) Counters:
 //   ns_per_particle_step (N = grains), builds_per_1000_steps, dangerous_builds,
 //   frac_force / frac_neighbour / frac_integrate / frac_noise (the engine's phase timers, as a
 //   fraction of the loop's wall time; the neighbour phase is needs_rebuild + build),
@@ -25,6 +28,11 @@ namespace imd::bench {
 namespace {
 
 inline constexpr std::int64_t kStepsPerIteration = 200;
+
+// Kick periods per case: about 4e7 particle-steps (12007: 17, 36070: 6, 55960: 4).
+benchmark::IterationCount step_iterations(std::size_t n) {
+  return static_cast<benchmark::IterationCount>(200000 / n + 1);
+}
 
 void step_case(benchmark::State& state, std::size_t n, int threads, bool full, double skin,
                Guard guard, bool books) {
@@ -80,7 +88,7 @@ void register_step_benchmarks() {
             ->MeasureProcessCPUTime()
             ->UseRealTime()
             ->Unit(benchmark::kMillisecond)
-            ->MinTime(0.5);
+            ->Iterations(step_iterations(n));
   // What the energy books cost: the full model without them (the same trajectory).
   for (const std::size_t n : kGrainCounts)
     for (const int t : kThreadCounts)
@@ -89,7 +97,7 @@ void register_step_benchmarks() {
           ->MeasureProcessCPUTime()
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond)
-          ->MinTime(0.5);
+          ->Iterations(step_iterations(n));
   // What the step guard costs: the full model at one thread with Guard::None.
   for (const std::size_t n : kGrainCounts)
     benchmark::RegisterBenchmark(case_name("step_unguarded/full", n, 1).c_str(), step_case, n, 1,
@@ -97,7 +105,7 @@ void register_step_benchmarks() {
         ->MeasureProcessCPUTime()
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond)
-        ->MinTime(0.5);
+        ->Iterations(step_iterations(n));
   // The skin trades list length (force cost) against build frequency: the full model, one thread.
   for (const std::size_t n : kGrainCounts)
     for (const double skin : {0.15, 0.2, 0.4, 0.5}) {
@@ -108,7 +116,7 @@ void register_step_benchmarks() {
           ->MeasureProcessCPUTime()
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond)
-          ->MinTime(0.5)
+          ->Iterations(step_iterations(n))
           ->Repetitions(3);
     }
 }

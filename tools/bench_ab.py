@@ -6,7 +6,7 @@ each case's median time for A and B and the ratio A/B (> 1: B is faster).
 Usage: tools/bench_ab.py BENCH_A BENCH_B --filter REGEX [--rounds 5] [--counter ns_per_particle]
        [--json OUT] [--min-time 0.3]
 Ratios from one invocation only: timings from separate runs on a shared machine do not compare."""
-import argparse, json, statistics, subprocess, sys
+import argparse, json, re, statistics, subprocess, sys
 
 
 def run(binary, flt, min_time):
@@ -14,7 +14,13 @@ def run(binary, flt, min_time):
     if min_time:
         cmd.append(f"--benchmark_min_time={min_time}")
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
-    return {b["name"]: b for b in json.loads(out)["benchmarks"] if b.get("run_type", "iteration") == "iteration"}
+    return {case(b["name"]): b for b in json.loads(out)["benchmarks"] if b.get("run_type", "iteration") == "iteration"}
+
+
+def case(name):
+    """A case's name without how long it ran (/min_time:0.500 or /iterations:17), so that builds
+    from before and after a change of that setting (bench_step.cpp, session 7) still pair up."""
+    return re.sub(r"/(min_time:[0-9.]+|iterations:[0-9]+)", "", name)
 
 
 def main():

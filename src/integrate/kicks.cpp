@@ -1,5 +1,6 @@
 #include <omp.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "intrudermd/integrator.hpp"
@@ -8,6 +9,18 @@
 namespace imd {
 
 namespace {
+
+constexpr std::size_t kLanes = 8;
+constexpr std::size_t kBlock = 512;  // grains per block of the kicks' power buffers (a multiple of kLanes)
+
+// acc[k mod kLanes] += p[k] for k < len, in k order: a sum whose association does not depend
+// on how a loop was vectorised. Blocks of a multiple of kLanes keep the lanes running on.
+inline void add_in_lanes(const double* __restrict p, std::size_t len, double (&acc)[kLanes]) {
+  std::size_t k = 0;
+  for (; k + kLanes <= len; k += kLanes)
+    for (std::size_t l = 0; l < kLanes; ++l) acc[l] += p[k + l];
+  for (std::size_t l = 0; k < len; ++k, ++l) acc[l] += p[k];
+}
 
 // The grains' half kicks, one pass: the closing kick v += F h_close/2m (with Spins the spins too,
 // with Booked also friction's power F_f . (u + F h/4m) + tau . (w + tau h/4I) summed), the largest
@@ -42,43 +55,61 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
   {
     const int t = omp_get_thread_num();
     const Range r = static_chunk(n, t, omp_get_num_threads());
-    double pc = 0.0, po = 0.0, m = 0.0;
-#pragma omp simd reduction(+ : pc, po) reduction(max : m)
-    for (std::size_t i = r.begin; i < r.end; ++i) {
-      // Each kick is the same statements (a change, then its addition), so that a joined pair
-      // rounds as two separate kicks do (this file is compiled without FMA contraction, so
-      // every product is rounded before its addition, booked or not).
-      double ux = vx[i], uy = vy[i], uz = vz[i];
-      const double dvx = ac * fx[i], dvy = ac * fy[i], dvz = ac * fz[i];
-      double sx = 0.0, sy = 0.0, sz = 0.0;
-      if constexpr (Spins) {
-        sx = wx[i], sy = wy[i], sz = wz[i];
-        const double dwx = bc * tx[i], dwy = bc * ty[i], dwz = bc * tz[i];
-        // Mid-point velocities of the kick: old + half the change.
-        if constexpr (Booked)
-          pc += ffx[i] * (ux + 0.5 * dvx) + ffy[i] * (uy + 0.5 * dvy) + ffz[i] * (uz + 0.5 * dvz) +
-                tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
-        sx += dwx, sy += dwy, sz += dwz;
-      }
-      ux += dvx, uy += dvy, uz += dvz;
-      const double v2 = ux * ux + uy * uy + uz * uz;
-      m = v2 > m ? v2 : m;
-      if constexpr (Join) {
-        const double ex = ao * fx[i], ey = ao * fy[i], ez = ao * fz[i];
+    // The powers go to a block buffer, grain by grain, and are summed from it in kLanes running
+    // sums (grain i of the chunk into lane i mod kLanes), then the lanes in order: an order of
+    // our own. The vectoriser's own reduction split the joined and the separate kick's loops
+    // differently, and D differed in its last bits between them.
+    alignas(64) double pc_of[kBlock], po_of[kBlock];
+    double pc[kLanes] = {}, po[kLanes] = {};
+    double m = 0.0;
+    const std::size_t block = Booked ? kBlock : r.end - r.begin + 1;  // unbooked: one loop
+    for (std::size_t b0 = r.begin; b0 < r.end; b0 += block) {
+      const std::size_t b1 = std::min(b0 + block, r.end);
+      double* __restrict pci = pc_of - b0;
+      double* __restrict poi = po_of - b0;
+#pragma omp simd reduction(max : m)
+      for (std::size_t i = b0; i < b1; ++i) {
+        // Each kick is the same statements (a change, then its addition), so that a joined pair
+        // rounds as two separate kicks do (this file is compiled without FMA contraction, so
+        // every product is rounded before its addition, booked or not).
+        double ux = vx[i], uy = vy[i], uz = vz[i];
+        const double dvx = ac * fx[i], dvy = ac * fy[i], dvz = ac * fz[i];
+        double sx = 0.0, sy = 0.0, sz = 0.0;
         if constexpr (Spins) {
-          const double dwx = bo * tx[i], dwy = bo * ty[i], dwz = bo * tz[i];
+          sx = wx[i], sy = wy[i], sz = wz[i];
+          const double dwx = bc * tx[i], dwy = bc * ty[i], dwz = bc * tz[i];
+          // Mid-point velocities of the kick: old + half the change.
           if constexpr (Booked)
-            po += ffx[i] * (ux + 0.5 * ex) + ffy[i] * (uy + 0.5 * ey) + ffz[i] * (uz + 0.5 * ez) +
-                  tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
+            pci[i] = ffx[i] * (ux + 0.5 * dvx) + ffy[i] * (uy + 0.5 * dvy) + ffz[i] * (uz + 0.5 * dvz) +
+                     tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
           sx += dwx, sy += dwy, sz += dwz;
         }
-        ux += ex, uy += ey, uz += ez;
+        ux += dvx, uy += dvy, uz += dvz;
+        const double v2 = ux * ux + uy * uy + uz * uz;
+        m = v2 > m ? v2 : m;
+        if constexpr (Join) {
+          const double ex = ao * fx[i], ey = ao * fy[i], ez = ao * fz[i];
+          if constexpr (Spins) {
+            const double dwx = bo * tx[i], dwy = bo * ty[i], dwz = bo * tz[i];
+            if constexpr (Booked)
+              poi[i] = ffx[i] * (ux + 0.5 * ex) + ffy[i] * (uy + 0.5 * ey) + ffz[i] * (uz + 0.5 * ez) +
+                       tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
+            sx += dwx, sy += dwy, sz += dwz;
+          }
+          ux += ex, uy += ey, uz += ez;
+        }
+        vx[i] = ux, vy[i] = uy, vz[i] = uz;
+        if constexpr (Spins) wx[i] = sx, wy[i] = sy, wz[i] = sz;
       }
-      vx[i] = ux, vy[i] = uy, vz[i] = uz;
-      if constexpr (Spins) wx[i] = sx, wy[i] = sy, wz[i] = sz;
+      if constexpr (Booked) {
+        add_in_lanes(pc_of, b1 - b0, pc);
+        if constexpr (Join) add_in_lanes(po_of, b1 - b0, po);
+      }
     }
-    part[t * pad] = pc;
-    part[t * pad + 1] = po;
+    double pc_sum = 0.0, po_sum = 0.0;
+    for (std::size_t l = 0; l < kLanes; ++l) pc_sum += pc[l], po_sum += po[l];
+    part[t * pad] = pc_sum;
+    part[t * pad + 1] = po_sum;
     part[t * pad + 2] = m;
   }
   JoinedKick k;

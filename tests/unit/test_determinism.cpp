@@ -149,11 +149,11 @@ TEST(Determinism, BitIdenticalRerunsTwoThreads) { expect_bit_identical_reruns(2)
 
 // Inside one advance() call the closing half kick of a step and the opening one of the next are
 // one pass (Simulation::close_and_open); stepping one step per call never joins them. Both give
-// the same trajectory bits, with and without friction. The dissipation's books agree to
-// round-off only: the kicks' power sums are vector reductions, and the joined and the separate
-// kick are two instantiations whose vector loops the compiler may split differently (seen in
-// session 7: 1-2 ulp in D for 2 of 5 seeds, on the code of session 6 as on the new code).
-TEST(Determinism, JoinedHalfKicksGiveTheTrajectoryBitsOfSeparateOnes) {
+// the same bits, books included, with and without friction. (The kicks' power sums used to be the
+// vectoriser's reductions, which split the joined and the separate kick differently: D differed
+// in its last bits for seeds 10 and 11; seed 9 agreed by luck. They are now summed in lanes of
+// our own, grain_kicks.)
+TEST(Determinism, JoinedHalfKicksGiveTheBitsOfSeparateOnes) {
   for (const std::uint32_t seed : {9u, 10u, 11u}) {
     for (const double mu : {0.1, 0.0}) {
       SCOPED_TRACE(::testing::Message() << (mu > 0 ? "friction" : "frictionless") << ", seed " << seed);
@@ -164,15 +164,8 @@ TEST(Determinism, JoinedHalfKicksGiveTheTrajectoryBitsOfSeparateOnes) {
       Simulation apart(start, scene_params(2));
       joined.advance(600);
       for (int s = 0; s < 600; ++s) apart.advance(1);
-      EXPECT_EQ(bit_differences(snapshot(joined), snapshot(apart), false), 0u);
-      const imd::EnergyBooks& a = joined.books();
-      const imd::EnergyBooks& b = apart.books();
-      EXPECT_EQ(a.initial, b.initial);
-      EXPECT_EQ(a.external_work, b.external_work);
-      EXPECT_EQ(a.noise_input, b.noise_input);
-      EXPECT_NEAR(a.dissipated, b.dissipated, 1e-14 * std::abs(a.dissipated));
-      if (mu > 0) EXPECT_GT(a.dissipated, 0.0);
-      else EXPECT_EQ(a.dissipated, b.dissipated);
+      EXPECT_EQ(bit_differences(snapshot(joined), snapshot(apart)), 0u);
+      if (mu > 0) EXPECT_GT(joined.books().dissipated, 0.0);
     }
   }
 }
