@@ -1,5 +1,7 @@
 #pragma once
-// Orthorhombic periodic box with the origin at a corner; positions live in [0, L).
+// Orthorhombic periodic box with the origin at a corner; positions live in [0, L), except the
+// grains' between neighbour-list builds, which may stand up to half the skin outside
+// (NeighbourList).
 #include <array>
 #include <cmath>
 
@@ -10,8 +12,8 @@ struct Box {
 
   double volume() const { return L[0] * L[1] * L[2]; }
 
-  // Minimum image of a separation component; exact for |d| < 1.5 L, which holds for two wrapped
-  // positions.
+  // Minimum image of a separation component; exact for |d| < 1.5 L, which holds for any two
+  // positions within half a box length of [0, L).
   double min_image(double d, int a) const {
     const double h = 0.5 * L[a];
     if (d > h) return d - L[a];

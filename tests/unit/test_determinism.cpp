@@ -165,7 +165,9 @@ TEST(Determinism, JoinedHalfKicksGiveTheBitsOfSeparateOnes) {
       joined.advance(600);
       for (int s = 0; s < 600; ++s) apart.advance(1);
       EXPECT_EQ(bit_differences(snapshot(joined), snapshot(apart)), 0u);
-      if (mu > 0) EXPECT_GT(joined.books().dissipated, 0.0);
+      if (mu > 0) {
+        EXPECT_GT(joined.books().dissipated, 0.0);
+      }
     }
   }
 }
