@@ -22,37 +22,14 @@ double drift_intruder(System& sys, double dt) {
   return dx;
 }
 
-}  // namespace
-
-double drift(System& sys, double dt, int threads) {
-  Grains& g = sys.grains;
+// x += v dt over the grains; with Measure also each grain's displacement from (x0, y0, z0): the
+// largest squared, and the first grain whose displacement is not finite.
+template <bool Measure>
+NeighbourList::Displacement drift_grains(Grains& g, double dt, int threads, const NeighbourList* nl) {
   const std::size_t n = g.size();
-  double* __restrict x = g.x.data();
-  double* __restrict y = g.y.data();
-  double* __restrict z = g.z.data();
-  const double* __restrict vx = g.vx.data();
-  const double* __restrict vy = g.vy.data();
-  const double* __restrict vz = g.vz.data();
-#pragma omp parallel for simd num_threads(threads) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    x[i] += dt * vx[i];
-    y[i] += dt * vy[i];
-    z[i] += dt * vz[i];
-  }
-  return drift_intruder(sys, dt);
-}
-
-double drift(System& sys, double dt, int threads, const NeighbourList& nl,
-             NeighbourList::Displacement& moved) {
-  Grains& g = sys.grains;
-  const std::size_t n = g.size();
-  if (nl.x0.size() != n) {  // no build yet for these grains: ask for one
-    moved = {std::numeric_limits<double>::infinity(), NeighbourList::Displacement::none};
-    return drift(sys, dt, threads);
-  }
-  const double* __restrict x0 = nl.x0.data();
-  const double* __restrict y0 = nl.y0.data();
-  const double* __restrict z0 = nl.z0.data();
+  const double* __restrict x0 = Measure ? nl->x0.data() : nullptr;
+  const double* __restrict y0 = Measure ? nl->y0.data() : nullptr;
+  const double* __restrict z0 = Measure ? nl->z0.data() : nullptr;
   double* __restrict x = g.x.data();
   double* __restrict y = g.y.data();
   double* __restrict z = g.z.data();
@@ -70,14 +47,31 @@ double drift(System& sys, double dt, int threads, const NeighbourList& nl,
     x[i] = xi;
     y[i] = yi;
     z[i] = zi;
-    const double dx = xi - x0[i], dy = yi - y0[i], dz = zi - z0[i];
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    const std::size_t bad = d2 < 1e300 ? NeighbourList::Displacement::none : i;  // NaN or inf
-    first_bad = bad < first_bad ? bad : first_bad;
-    m2 = d2 > m2 ? d2 : m2;
+    if constexpr (Measure) {
+      const double dx = xi - x0[i], dy = yi - y0[i], dz = zi - z0[i];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      const std::size_t bad = d2 < 1e300 ? NeighbourList::Displacement::none : i;  // NaN or inf
+      first_bad = bad < first_bad ? bad : first_bad;
+      m2 = d2 > m2 ? d2 : m2;
+    }
   }
-  moved.max2 = m2;
-  moved.first_bad = first_bad;
+  return {m2, first_bad};
+}
+
+}  // namespace
+
+double drift(System& sys, double dt, int threads) {
+  drift_grains<false>(sys.grains, dt, threads, nullptr);
+  return drift_intruder(sys, dt);
+}
+
+double drift(System& sys, double dt, int threads, const NeighbourList& nl,
+             NeighbourList::Displacement& moved) {
+  if (nl.x0.size() != sys.grains.size()) {  // no build yet for these grains: ask for one
+    moved = {std::numeric_limits<double>::infinity(), NeighbourList::Displacement::none};
+    return drift(sys, dt, threads);
+  }
+  moved = drift_grains<true>(sys.grains, dt, threads, &nl);
   return drift_intruder(sys, dt);
 }
 
