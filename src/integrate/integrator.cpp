@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
+
+#include "intrudermd/parallel.hpp"
 
 namespace imd {
 
@@ -36,26 +39,43 @@ NeighbourList::Displacement drift_grains(Grains& g, double dt, int threads, cons
   const double* __restrict vx = g.vx.data();
   const double* __restrict vy = g.vy.data();
   const double* __restrict vz = g.vz.data();
-  double m2 = 0.0;
-  std::size_t first_bad = NeighbourList::Displacement::none;
-#pragma omp parallel for simd num_threads(threads) schedule(static) reduction(max : m2) \
-    reduction(min : first_bad)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double xi = x[i] + dt * vx[i];
-    const double yi = y[i] + dt * vy[i];
-    const double zi = z[i] + dt * vz[i];
-    x[i] = xi;
-    y[i] = yi;
-    z[i] = zi;
-    if constexpr (Measure) {
-      const double dx = xi - x0[i], dy = yi - y0[i], dz = zi - z0[i];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      const std::size_t bad = d2 < 1e300 ? NeighbourList::Displacement::none : i;  // NaN or inf
-      first_bad = bad < first_bad ? bad : first_bad;
-      m2 = d2 > m2 ? d2 : m2;
+  // Per thread, then combined in thread order. Not `omp parallel for simd` with the reductions:
+  // clang 14 lost grains from the max there (the largest displacement came out short, so a
+  // rebuild due was missed; found by the tsan build, test Drift.MeasuresTheLargestDisplacement).
+  constexpr int pad = 8;
+  std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
+  std::vector<std::size_t> bad(static_cast<std::size_t>(threads) * pad, NeighbourList::Displacement::none);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const Range r = static_chunk(n, t, omp_get_num_threads());
+    double m2 = 0.0;
+    std::size_t first_bad = NeighbourList::Displacement::none;
+#pragma omp simd reduction(max : m2) reduction(min : first_bad)
+    for (std::size_t i = r.begin; i < r.end; ++i) {
+      const double xi = x[i] + dt * vx[i];
+      const double yi = y[i] + dt * vy[i];
+      const double zi = z[i] + dt * vz[i];
+      x[i] = xi;
+      y[i] = yi;
+      z[i] = zi;
+      if constexpr (Measure) {
+        const double dx = xi - x0[i], dy = yi - y0[i], dz = zi - z0[i];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        const std::size_t b = d2 < 1e300 ? NeighbourList::Displacement::none : i;  // NaN or inf
+        first_bad = b < first_bad ? b : first_bad;
+        m2 = d2 > m2 ? d2 : m2;
+      }
     }
+    part[t * pad] = m2;
+    bad[t * pad] = first_bad;
   }
-  return {m2, first_bad};
+  NeighbourList::Displacement d;
+  for (int t = 0; t < threads; ++t) {
+    d.max2 = part[t * pad] > d.max2 ? part[t * pad] : d.max2;
+    d.first_bad = bad[t * pad] < d.first_bad ? bad[t * pad] : d.first_bad;
+  }
+  return d;
 }
 
 }  // namespace

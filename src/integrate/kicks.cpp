@@ -65,8 +65,6 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
     const std::size_t block = Booked ? kBlock : r.end - r.begin + 1;  // unbooked: one loop
     for (std::size_t b0 = r.begin; b0 < r.end; b0 += block) {
       const std::size_t b1 = std::min(b0 + block, r.end);
-      double* __restrict pci = pc_of - b0;
-      double* __restrict poi = po_of - b0;
 #pragma omp simd reduction(max : m)
       for (std::size_t i = b0; i < b1; ++i) {
         // Each kick is the same statements (a change, then its addition), so that a joined pair
@@ -80,7 +78,7 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
           const double dwx = bc * tx[i], dwy = bc * ty[i], dwz = bc * tz[i];
           // Mid-point velocities of the kick: old + half the change.
           if constexpr (Booked)
-            pci[i] = ffx[i] * (ux + 0.5 * dvx) + ffy[i] * (uy + 0.5 * dvy) + ffz[i] * (uz + 0.5 * dvz) +
+            pc_of[i - b0] = ffx[i] * (ux + 0.5 * dvx) + ffy[i] * (uy + 0.5 * dvy) + ffz[i] * (uz + 0.5 * dvz) +
                      tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
           sx += dwx, sy += dwy, sz += dwz;
         }
@@ -92,7 +90,7 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
           if constexpr (Spins) {
             const double dwx = bo * tx[i], dwy = bo * ty[i], dwz = bo * tz[i];
             if constexpr (Booked)
-              poi[i] = ffx[i] * (ux + 0.5 * ex) + ffy[i] * (uy + 0.5 * ey) + ffz[i] * (uz + 0.5 * ez) +
+              po_of[i - b0] = ffx[i] * (ux + 0.5 * ex) + ffy[i] * (uy + 0.5 * ey) + ffz[i] * (uz + 0.5 * ez) +
                        tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
             sx += dwx, sy += dwy, sz += dwz;
           }

@@ -1,0 +1,110 @@
+// The streaming passes' reductions against plain loops: the drift's largest displacement since the
+// list's build (it decides the rebuilds) and the kicks' largest speed (the step guard reads it).
+// Both are maxima, exact in any order, so they must equal a plain loop's at any thread count,
+// wherever the extreme grain sits: the first, a chunk's first and last, the very last. (To
+// round-off only: the kicks' file is compiled without FMA contraction, this one with it. A lost
+// grain is far off: the extreme grain is ten times faster than the rest.)
+// (clang 14's `omp parallel for simd` with these reductions lost grains from the drift's max:
+// the rebuild it asked for came too late, and a pair met unlisted.)
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+#include <random>
+
+#include "intrudermd/forces.hpp"
+#include "intrudermd/integrator.hpp"
+#include "intrudermd/neighbour_list.hpp"
+#include "intrudermd/parallel.hpp"
+#include "support.hpp"
+
+using namespace imd;
+
+namespace {
+
+System moving_fluid(std::uint32_t seed) {
+  System s = test::random_fluid(0.3, {14.0, 10.0, 10.0}, 0.1, seed, 3.0, 1.2);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> nd;
+  Grains& g = s.grains;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.vx[i] = nd(rng), g.vy[i] = nd(rng), g.vz[i] = nd(rng);
+    g.fx[i] = nd(rng), g.fy[i] = nd(rng), g.fz[i] = nd(rng);
+  }
+  return s;
+}
+
+// The grains where a loop split into chunks and vector blocks could lose one.
+std::vector<std::size_t> edge_grains(std::size_t n, int threads) {
+  std::vector<std::size_t> out{0, n - 1, n - 2, n - 7};
+  for (int t = 0; t < threads; ++t) {
+    const Range r = static_chunk(n, t, threads);
+    out.push_back(r.begin);
+    if (r.end > r.begin) out.push_back(r.end - 1);
+  }
+  return out;
+}
+
+double speed2(const Grains& g, std::size_t i) { return g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]; }
+
+}  // namespace
+
+TEST(Drift, MeasuresTheLargestDisplacement) {
+  for (const int threads : {1, 2, 3}) {
+    const std::size_t n = moving_fluid(4u).grains.size();
+    for (const std::size_t fast : edge_grains(n, threads)) {
+      SCOPED_TRACE(::testing::Message() << threads << " thread(s), fastest grain " << fast << " of " << n);
+      System s = moving_fluid(4u);
+      NeighbourList nl;
+      nl.build(s, threads);
+      s.grains.vx[fast] = 40.0;  // by far the fastest
+      for (int k = 0; k < 3; ++k) {
+        NeighbourList::Displacement moved;
+        drift(s, 0.001, threads, nl, moved);
+        double want = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+          const double dx = s.grains.x[i] - nl.x0[i], dy = s.grains.y[i] - nl.y0[i], dz = s.grains.z[i] - nl.z0[i];
+          want = std::max(want, dx * dx + dy * dy + dz * dz);
+        }
+        EXPECT_NEAR(moved.max2, want, 1e-14 * want) << "drift " << k;
+        EXPECT_EQ(moved.first_bad, NeighbourList::Displacement::none);
+      }
+      // A non-finite velocity is found, and the first such grain named.
+      s.grains.vy[fast] = std::numeric_limits<double>::quiet_NaN();
+      NeighbourList::Displacement moved;
+      drift(s, 0.001, threads, nl, moved);
+      EXPECT_EQ(moved.first_bad, fast);
+    }
+  }
+}
+
+TEST(Kicks, ReturnTheLargestSpeed) {
+  for (const int threads : {1, 2, 3}) {
+    const std::size_t n = moving_fluid(5u).grains.size();
+    for (const std::size_t fast : edge_grains(n, threads)) {
+      SCOPED_TRACE(::testing::Message() << threads << " thread(s), fastest grain " << fast << " of " << n);
+      System s = moving_fluid(5u);
+      s.grains.vz[fast] = -35.0;
+      ForceBuffers buf;
+      buf.resize(threads, n);
+      const auto largest = [&] {
+        double m = 0.0;
+        for (std::size_t i = 0; i < n; ++i) m = std::max(m, speed2(s.grains, i));
+        return m;
+      };
+      const double plain = half_kick(s, 0.0005, threads);  // each before the loop that checks it
+      EXPECT_NEAR(plain, largest(), 1e-14 * plain);
+      const double spins = half_kick_spins(s, 0.0005, threads);
+      EXPECT_NEAR(spins, largest(), 1e-14 * spins);
+      const double booked = half_kick_booked(s, buf, 0.0005, threads).vmax2;
+      EXPECT_NEAR(booked, largest(), 1e-14 * booked);
+      // The joined kicks return the speed between their two halves: the closing kick's.
+      System t = s;
+      half_kick_spins(t, 0.0005, threads);
+      double between = 0.0;
+      for (std::size_t i = 0; i < n; ++i) between = std::max(between, speed2(t.grains, i));
+      const double joined = joined_kicks(s, &buf, true, 0.0005, 0.0005, threads).vmax2;
+      EXPECT_NEAR(joined, between, 1e-14 * joined);
+    }
+  }
+}
