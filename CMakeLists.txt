@@ -57,8 +57,12 @@ add_dependencies(intrudermd_core git_version)
 # its remainder, and from each product's other uses: with it, a pair's force would depend on its
 # place in a block (so on the thread count even for the full list), and the step with the energy
 # books would differ from the one without, or a joined pair of kicks from two separate ones.
-# Measured: the step costs the same either way (bench/RESULTS.md, session 6).
+# Measured: the step costs the same either way (bench/RESULTS.md, session 6). The engine's loop
+# (simulation.cpp) too: it books the kicks' work as D -= h/2 P, which clang contracted into one
+# FMA on the joined path but not on the separate one (whose h/2 P comes rounded from kicks.cpp),
+# so D differed by an ulp between them.
 set_source_files_properties(src/integrate/kicks.cpp src/forces/forces.cpp src/forces/intruder_pairs.cpp
+                            src/core/simulation.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(intrudermd_core PUBLIC include ${RANDOM123_INCLUDE_DIR}
                            PRIVATE ${CMAKE_BINARY_DIR}/generated)
