@@ -66,6 +66,7 @@ template <bool Friction, bool Guard, bool Books>
 std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBlock& b,
                                std::size_t n, double& dissipation, double& closing,
                                double& stiffness) {
+  const double core2 = law.core2(), shell2 = law.shell2();
   const double* __restrict vx = g.vx.data();
   const double* __restrict vy = g.vy.data();
   const double* __restrict vz = g.vz.data();
@@ -98,14 +99,17 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
     }
   }
   double lost = 0.0, cl = closing, st = stiffness;
-#pragma omp simd reduction(+ : lost) reduction(max : cl, st)
+  double overlaps = 0.0;  // a count, as a double: an integer lane would halve the vector width
+#pragma omp simd reduction(+ : lost, overlaps) reduction(max : cl, st)
   for (std::size_t c = 0; c < n; ++c) {
     const double dx = dxs[c], dy = dys[c], dz = dzs[c];
+    // A core overlap is taken at the shell's edge, where the law gives no force (the run ends).
+    const bool hit = r2s[c] > core2;
     double dvx = 0, dvy = 0, dvz = 0, Wx = 0, Wy = 0, Wz = 0;
     if constexpr (Friction || Guard) dvx = o6[c], dvy = o7[c], dvz = o8[c];
     if constexpr (Friction) Wx = o3[c], Wy = o4[c], Wz = o5[c];
     const PairContribution p =
-        pair_contribution<Friction, Guard>(law, dx, dy, dz, r2s[c], dvx, dvy, dvz, Wx, Wy, Wz);
+        pair_contribution<Friction, Guard>(law, dx, dy, dz, hit ? r2s[c] : shell2, dvx, dvy, dvz, Wx, Wy, Wz);
     o0[c] = p.fx;
     o1[c] = p.fy;
     o2[c] = p.fz;
@@ -121,14 +125,15 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
       lost -= p.power;
     }
     if constexpr (Guard) {
-      cl = p.closing > cl ? p.closing : cl;
-      st = p.stiffness > st ? p.stiffness : st;
+      cl = hit && p.closing > cl ? p.closing : cl;
+      st = hit && p.stiffness > st ? p.stiffness : st;
     }
+    overlaps += hit ? 0.0 : 1.0;
   }
   dissipation += lost;
   closing = cl;
   stiffness = st;
-  return n;
+  return static_cast<std::size_t>(overlaps);
 }
 
 // Pass 3: +F (and tau, with Books F_f) on i, and with Newton (a half list) -F (and +tau, -F_f)
@@ -214,7 +219,6 @@ void grain_rows(const System& sys, const Pairs& nl, Range own, const Sinks& sink
     // loop's instructions (1.09-1.18x in the forces benchmark without it): only the crossing
     // rows take it.
     std::size_t n = 0;
-    bool overlap = false;
     for (std::size_t c = 0; c < m; ++c) {
       const std::uint32_t i = owner[c], j = list[c];
       double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
@@ -226,18 +230,14 @@ void grain_rows(const System& sys, const Pairs& nl, Range own, const Sinks& sink
       br2[n] = r2;
       bi[n] = i;
       bj[n] = j;
-      n += static_cast<std::size_t>((r2 < shell2) & (r2 > core2));
-      overlap |= r2 <= core2;
+      n += static_cast<std::size_t>(r2 < shell2);
     }
-    if (overlap) [[unlikely]] {  // a core overlap ends the run: find the closest pair, slowly
-      for (std::size_t c = 0; c < m; ++c) {
-        const std::uint32_t i = owner[c], j = list[c];
-        const double dx = box(x[i] - x[j], 0), dy = box(y[i] - y[j], 1), dz = box(z[i] - z[j], 2);
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        if (r2 <= core2) note_overlap(tally.overlap, i, j, r2, law.core);
-      }
+    const std::size_t overlaps = contact_arithmetic<Friction, Guard, Books>(g, law, b, n, dissipation, closing, stiffness);
+    contacts += n - overlaps;
+    if (overlaps > 0) [[unlikely]] {  // a core overlap ends the run: find the closest pair
+      for (std::size_t c = 0; c < n; ++c)
+        if (b.r2[c] <= core2) note_overlap(tally.overlap, b.i[c], b.j[c], b.r2[c], law.core);
     }
-    contacts += contact_arithmetic<Friction, Guard, Books>(g, law, b, n, dissipation, closing, stiffness);
     accumulate<Friction, Books, Newton, Split>(b, n, sinks, own);
   }
   if (counted) {

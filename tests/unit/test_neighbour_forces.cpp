@@ -649,6 +649,52 @@ TEST(NeighbourForcesThreads, AListSplitForOtherThreadsRunsOnOne) {
   EXPECT_GT(t1.contacts, 0u);
 }
 
+// Core overlaps in the force loop: they are reported (the closest pair, its distance), add no
+// force, torque, dissipation or contact, and do not feed the step guard's rates. Three pairs in
+// a small box, one across a face: A-B overlapping (0.93), A-C in contact (1.05), D-E
+// overlapping deeper (0.9) across the x face, friction and spins on.
+TEST(ForceLoop, CoreOverlapsAreReportedAndAddNothing) {
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(::testing::Message() << threads << " thread(s)");
+    System s = imd::test::make_system({9.0, 9.0, 9.0}, 0.2);
+    s.grains.resize(5);
+    const Vec3 at[5] = {{4.0, 4.0, 4.0}, {4.93, 4.0, 4.0}, {4.0, 5.05, 4.0}, {0.3, 7.0, 7.0}, {8.4, 7.0, 7.0}};
+    for (std::size_t i = 0; i < 5; ++i) {
+      s.grains.x[i] = at[i][0], s.grains.y[i] = at[i][1], s.grains.z[i] = at[i][2];
+      s.grains.vx[i] = 0.1 * i, s.grains.vy[i] = -0.2, s.grains.vz[i] = 0.3;
+      s.grains.wx[i] = 0.5, s.grains.wy[i] = 0.1 * i, s.grains.wz[i] = -0.4;
+      s.grains.id[i] = static_cast<std::uint32_t>(i);
+    }
+    NeighbourList nl;
+    nl.skin = kSkin;
+    nl.sort_every = 0;  // keep the storage order: A..E are 0..4
+    nl.build(s, threads);
+    imd::ForceBuffers buf;
+    const imd::ForceTally tally = imd::compute_forces(s, nl, buf, threads, true);
+    ASSERT_TRUE(tally.overlap.found);
+    EXPECT_EQ(std::min(tally.overlap.i, tally.overlap.j), 3u);  // the deeper pair, D-E
+    EXPECT_EQ(std::max(tally.overlap.i, tally.overlap.j), 4u);
+    EXPECT_NEAR(tally.overlap.r, 0.9, 1e-12);
+    EXPECT_EQ(tally.contacts, 1u);
+    // A-C alone, from the contact law.
+    const imd::PairContribution p = imd::pair_contribution<true, true>(
+        s.grain_law, 0.0, -1.05, 0.0, 1.05 * 1.05, s.grains.vx[0] - s.grains.vx[2], 0.0, 0.0,
+        s.grains.wx[0] + s.grains.wx[2], s.grains.wy[0] + s.grains.wy[2], s.grains.wz[0] + s.grains.wz[2]);
+    EXPECT_NEAR(s.grains.fy[0], p.fy, 1e-12 * std::abs(p.fy));
+    EXPECT_NEAR(s.grains.fy[2], -p.fy, 1e-12 * std::abs(p.fy));
+    EXPECT_NEAR(tally.dissipation, -p.power, 1e-12 * std::abs(p.power));
+    EXPECT_NEAR(tally.closing, p.closing, 1e-12 * std::abs(p.closing) + 1e-300);
+    EXPECT_NEAR(tally.omega2, p.stiffness / (0.5 * s.grains.mass), 1e-12 * p.stiffness);
+    for (const std::size_t i : {1u, 3u, 4u}) {
+      EXPECT_EQ(s.grains.fx[i], 0.0) << "grain " << i;
+      EXPECT_EQ(s.grains.fy[i], 0.0) << "grain " << i;
+      EXPECT_EQ(s.grains.fz[i], 0.0) << "grain " << i;
+      EXPECT_EQ(s.grains.tx[i], 0.0) << "grain " << i;
+      EXPECT_EQ(s.grains.tz[i], 0.0) << "grain " << i;
+    }
+  }
+}
+
 // Grains stand up to half the skin outside the box between list builds (drift() does not wrap):
 // their cells are the periodic ones, so the observables that bin them find their neighbours.
 TEST(CellGrid, PositionsJustOutsideTheBoxFallInThePeriodicCell) {
