@@ -29,11 +29,13 @@ namespace {
 // pairs): a loop per row mispredicts its exit about once a row, and a contact test inside the
 // force arithmetic is a branch the predictor cannot learn, which also keeps the arithmetic scalar.
 //   1. separations: each listed pair's separation and both grains' indices are written at the
-//      block's next free contact slot, which only a contact advances (compaction without a
-//      branch), so the contacts end up packed in list order;
+//      block's next free contact slot, which only a pair inside the shell advances (compaction
+//      without a branch), so the contacts end up packed in list order;
 //   2. contact arithmetic: the contacts' relative velocities and spin sums packed by scalar
 //      loads, then one loop over the packed contacts, no data-dependent branch, vectorised, all
-//      its inputs contiguous;
+//      its inputs contiguous. It also finds core overlaps (r <= R1, which end the run): one
+//      compare a contact here, where pass 1 paid two compares and an or for every listed pair
+//      (forces benchmark 1.01-1.13x);
 //   3. accumulate: +F on i, -F on j, contact by contact in list order.
 // The additions happen in list order whatever the block size, so results depend on the thread
 // count (which pairs a thread computes for its grains alone, NeighbourList::import_owner) but not
@@ -57,11 +59,13 @@ struct Sinks {
   double* __restrict ffz;
 };
 
-// Pass 2: the contact law over the picked contacts. The reductions are in an order of the
-// compiler's (vector lanes): the dissipation is a diagnostic (the energy books use the
-// per-particle frictional forces, stored only with Books), and max is exact in any order. The
-// loop vectorises only because the build has -fno-math-errno: errno kept a scalar sqrt call in
-// it. This file is compiled without FMA contraction, so Books changes no other bit.
+// Pass 2: the contact law over the picked contacts; returns how many are core overlaps (each
+// taken at the shell's edge, where the law gives zero force, and kept out of the guard's rates).
+// The reductions are in an order of the compiler's (vector lanes): the dissipation is a
+// diagnostic (the energy books use the per-particle frictional forces, stored only with Books),
+// and max is exact in any order. The loop vectorises only because the build has
+// -fno-math-errno: errno kept a scalar sqrt call in it. This file is compiled without FMA
+// contraction, so Books changes no other bit.
 template <bool Friction, bool Guard, bool Books>
 std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBlock& b,
                                std::size_t n, double& dissipation, double& closing,
@@ -214,10 +218,10 @@ void grain_rows(const System& sys, const Pairs& nl, Range own, const Sinks& sink
     double* __restrict br2 = b.r2;
     std::uint32_t* __restrict bi = b.i;
     std::uint32_t* __restrict bj = b.j;
-    // Every pair is written at slot n, only a contact advances n: no branch on r2. Scalar on
-    // purpose: the stores go to a data-dependent slot. The minimum image is a third of this
-    // loop's instructions (1.09-1.18x in the forces benchmark without it): only the crossing
-    // rows take it.
+    // Every pair is written at slot n, only a pair inside the shell advances n: no branch on
+    // r2. Scalar on purpose: the stores go to a data-dependent slot. The minimum image is a
+    // third of this loop's instructions (1.09-1.18x in the forces benchmark without it): only
+    // the crossing rows take it.
     std::size_t n = 0;
     for (std::size_t c = 0; c < m; ++c) {
       const std::uint32_t i = owner[c], j = list[c];
