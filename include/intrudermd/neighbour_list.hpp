@@ -72,6 +72,9 @@ struct NeighbourList {
   // displacements itself (a parallel pass); the second takes them from drift(). Either keeps
   // the largest for the next build's count of dangerous builds.
   bool needs_rebuild(const System& sys, int threads) const;
+  // The grains' displacements since the last build, measured by a parallel pass (what drift()
+  // measures on its way); for these grains only when x0 holds them.
+  Displacement displacement(const System& sys, int threads) const;
   bool needs_rebuild(const System& sys, const Displacement& d) const;
 
   std::size_t pair_count() const { return list.size(); }

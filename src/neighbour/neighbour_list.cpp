@@ -238,15 +238,7 @@ void NeighbourList::build(System& sys, int threads) {
   // one the last rebuild check found for these positions; without one it is computed here.
   if (builds > 0 && !x0.empty() && x0.size() == g.size()) {
     double m2 = checked_max2_;
-    if (!(m2 >= 0.0)) {
-      m2 = 0.0;
-      for (std::size_t i = 0; i < g.size(); ++i) {
-        const double dx = sys.box.min_image(g.x[i] - x0[i], 0);
-        const double dy = sys.box.min_image(g.y[i] - y0[i], 1);
-        const double dz = sys.box.min_image(g.z[i] - z0[i], 2);
-        m2 = std::max(m2, dx * dx + dy * dy + dz * dz);
-      }
-    }
+    if (!(m2 >= 0.0)) m2 = displacement(sys, threads).max2;
     if (m2 > skin * skin) ++dangerous;
   }
   checked_max2_ = -1.0;
@@ -278,9 +270,8 @@ void NeighbourList::build(System& sys, int threads) {
   ++builds;
 }
 
-bool NeighbourList::needs_rebuild(const System& sys, int threads) const {
+NeighbourList::Displacement NeighbourList::displacement(const System& sys, int threads) const {
   const Grains& g = sys.grains;
-  const Box::Image box = sys.box.image();
   const std::size_t n = g.size();
   constexpr int pad = 8;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
@@ -292,9 +283,8 @@ bool NeighbourList::needs_rebuild(const System& sys, int threads) const {
     double m2 = 0.0;
     std::size_t first_bad = n;
     for (std::size_t i = r.begin; i < r.end; ++i) {
-      const double dx = box(g.x[i] - x0[i], 0);
-      const double dy = box(g.y[i] - y0[i], 1);
-      const double dz = box(g.z[i] - z0[i], 2);
+      // Grains are not wrapped between builds: the plain difference is the displacement.
+      const double dx = g.x[i] - x0[i], dy = g.y[i] - y0[i], dz = g.z[i] - z0[i];
       const double d2 = dx * dx + dy * dy + dz * dz;
       if (!(d2 < 1e300) && first_bad == n) first_bad = i;  // NaN or inf
       m2 = d2 > m2 ? d2 : m2;
@@ -308,7 +298,11 @@ bool NeighbourList::needs_rebuild(const System& sys, int threads) const {
     d.max2 = std::max(d.max2, part[t * pad]);
   }
   if (d.first_bad == n) d.first_bad = Displacement::none;
-  return needs_rebuild(sys, d);
+  return d;
+}
+
+bool NeighbourList::needs_rebuild(const System& sys, int threads) const {
+  return needs_rebuild(sys, displacement(sys, threads));
 }
 
 bool NeighbourList::needs_rebuild(const System& sys, const Displacement& d) const {
