@@ -8,12 +8,17 @@
 // (compute_forces<true, false, false>).
 // "forces_unsorted" runs the same kernel with the grains stored in id order (spatially random),
 // which is what locality-sorting buys.
+// "forces_pruned" walks the pruned list (PrunedList, inner skin 0.025, the default) instead of
+// the Verlet list: the same bits; ns_per_pair still counts the Verlet list's pairs, and
+// pruned_fraction says what share of them the pruned list keeps. "prune" times the pruning.
 // "forces_full" is the alternative to per-thread accumulators (full_list.hpp): a full list, each
 // pair computed from both sides, each thread writing only its own rows, no slices or reduction
 // (ns_per_pair counts the half list's pairs, as above, so the columns compare).
 #include "fixtures.hpp"
 #include "intrudermd/forces.hpp"
 #include "intrudermd/full_list.hpp"
+#include "intrudermd/pruned_list.hpp"
+#include "intrudermd/simulation.hpp"
 
 namespace imd::bench {
 
@@ -63,6 +68,47 @@ void forces_case(benchmark::State& state, std::size_t n, int threads, bool sorte
 }
 
 template <bool Friction>
+void forces_pruned_case(benchmark::State& state, std::size_t n, int threads, bool sorted) {
+  const PairFixture& fx = pair_fixture(n, sorted);
+  System sys = fx.sys;
+  const NeighbourList& nl = fx.nl;
+  PrunedList pl;
+  pl.skin = StepParams{}.prune_skin;
+  pl.prune(sys, nl, threads);
+  ForceBuffers buf;
+  ForceTally tally = compute_forces<Friction, false, true>(sys, nl, buf, threads, &pl);
+  const LoopClock clock;
+  for (auto _ : state) {
+    tally = compute_forces<Friction, false, true>(sys, nl, buf, threads, &pl);
+    benchmark::DoNotOptimize(tally);
+    benchmark::ClobberMemory();
+  }
+  const double pairs = static_cast<double>(nl.pair_count());
+  clock.report(state, "particle", static_cast<double>(n), threads);
+  state.counters["ns_per_pair"] = clock.ns_per(state, pairs);
+  state.counters["ns_per_contact"] = clock.ns_per(state, static_cast<double>(tally.contacts));
+  state.counters["contacts_per_particle"] = static_cast<double>(tally.contacts) / n;
+  state.counters["pruned_fraction"] = static_cast<double>(pl.pair_count()) / pairs;
+  if (tally.overlap.found) state.SkipWithError("core overlap in the fixture");
+}
+
+void prune_case(benchmark::State& state, std::size_t n, int threads, bool sorted) {
+  const PairFixture& fx = pair_fixture(n, sorted);
+  PrunedList pl;
+  pl.skin = StepParams{}.prune_skin;
+  pl.prune(fx.sys, fx.nl, threads);
+  const LoopClock clock;
+  for (auto _ : state) {
+    pl.prune(fx.sys, fx.nl, threads);
+    benchmark::ClobberMemory();
+  }
+  const double pairs = static_cast<double>(fx.nl.pair_count());
+  clock.report(state, "particle", static_cast<double>(n), threads);
+  state.counters["ns_per_pair"] = clock.ns_per(state, pairs);
+  state.counters["pruned_fraction"] = static_cast<double>(pl.pair_count()) / pairs;
+}
+
+template <bool Friction>
 void forces_full_case(benchmark::State& state, std::size_t n, int threads, bool sorted) {
   const PairFixture& fx = pair_fixture(n, sorted);
   System sys = fx.sys;
@@ -101,6 +147,9 @@ void register_pair_benchmarks() {
       add("forces/friction", forces_case<true>, n, t, true);
       add("forces/frictionless", forces_case<false>, n, t, true);
       add("forces/friction_unbooked", forces_case<true, false, false>, n, t, true);
+      add("forces_pruned/friction", forces_pruned_case<true>, n, t, true);
+      add("forces_pruned/frictionless", forces_pruned_case<false>, n, t, true);
+      add("prune", prune_case, n, t, true);
     }
   // The step guard's extra work in the kernel (closing rates and stiffnesses), one thread.
   for (const std::size_t n : kGrainCounts)

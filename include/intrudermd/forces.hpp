@@ -8,6 +8,7 @@
 
 #include "intrudermd/aligned.hpp"
 #include "intrudermd/neighbour_list.hpp"
+#include "intrudermd/pruned_list.hpp"
 #include "intrudermd/system.hpp"
 
 namespace imd {
@@ -48,8 +49,11 @@ struct ForceBuffers {
 // only the energy books do, and without Books the force loop skips their three accumulators).
 // Overlapping pairs are skipped and reported in the tally. With Guard, the tally also carries the
 // contacts' closing rates and stiffnesses. Books changes no force, torque or tally bit.
+// With `inner` (usable for nl and threads: PrunedList::usable) the grain pairs come from it
+// instead of nl's rows: the same bits, fewer pairs.
 template <bool Friction, bool Guard = false, bool Books = true>
-ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads);
+ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
+                          const PrunedList* inner = nullptr);
 
 // Runtime-dispatched form for tests and tools; the time loop calls the template directly.
 ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,

@@ -65,6 +65,7 @@ struct NeighbourList {
     static constexpr std::size_t none = static_cast<std::size_t>(-1);
     double max2 = 0.0;
     std::size_t first_bad = none;
+    double step2 = 0.0;  // drift() only: its largest squared step (v dt)^2, for PrunedList
   };
 
   // True when some pair could have come within range since the last build. Throws

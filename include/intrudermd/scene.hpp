@@ -27,7 +27,7 @@ struct Scene {
   double force = 10.0, mu = 0.1, xi = 1.0;
   std::int64_t n_kick = 200;
   // [integration]
-  double dt = 0.0005, skin = 0.3;
+  double dt = 0.0005, skin = 0.3, prune_skin = 0.025;
   std::int64_t sort_every = 1;
   std::int64_t guard = 2;  // 0 none, 1 check, 2 adaptive sub-steps (imd::Guard)
   double books_tolerance = 2e-3;  // c of books_check.hpp (0: no check)

@@ -8,6 +8,7 @@
 #include "intrudermd/checkpoint.hpp"
 #include "intrudermd/forces.hpp"
 #include "intrudermd/neighbour_list.hpp"
+#include "intrudermd/pruned_list.hpp"
 #include "intrudermd/system.hpp"
 #include "intrudermd/timers.hpp"
 
@@ -36,6 +37,9 @@ struct StepParams {
   int n_kick = 200;      // steps between noise kicks
   double xi = 1.0;       // noise strength (0 = no noise)
   double skin = 0.3;
+  // Inner skin of the pruned pair list the force loop walks (PrunedList; 0 = the Verlet list
+  // itself). Changes no bit of the trajectory, only its cost.
+  double prune_skin = 0.025;
   int sort_every = 1;    // re-sort by cell every this many neighbour builds (0 = never)
   // Energy books kept (friction's exact work booked in every kick). Off, a frictional step skips
   // the per-particle frictional forces (three of the force loop's nine accumulators) and the
@@ -97,6 +101,7 @@ class Simulation {
   System& system() { return sys_; }
   const System& system() const { return sys_; }
   const NeighbourList& neighbours() const { return nl_; }
+  const PrunedList& pruned() const { return pruned_; }
   const StepParams& params() const { return p_; }
   Features features() const { return features_; }
   const EnergyBooks& books() const { return books_; }
@@ -148,6 +153,7 @@ class Simulation {
   StepParams p_;
   Features features_;
   NeighbourList nl_;
+  PrunedList pruned_;  // re-picked from nl_ when its budget is spent (open_step)
   ForceBuffers buf_;
   ForceTally tally_;
   EnergyBooks books_;

@@ -35,7 +35,7 @@ std::size_t heap_bytes(const ForceBuffers& f) {
 }
 
 std::size_t Simulation::heap_bytes() const {
-  return imd::heap_bytes(sys_.grains) + imd::heap_bytes(nl_) + imd::heap_bytes(buf_);
+  return imd::heap_bytes(sys_.grains) + imd::heap_bytes(nl_) + pruned_.heap_bytes() + imd::heap_bytes(buf_);
 }
 
 }  // namespace imd

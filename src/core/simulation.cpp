@@ -35,6 +35,8 @@ void Simulation::reconfigure(const StepParams& p) {
   nl_.skin = p.skin;
   nl_.sort_every = p.sort_every;
   nl_.build(sys_, threads_);
+  pruned_.skin = p.prune_skin;
+  pruned_.invalidate();
   if (features_.friction && features_.books)
     evaluate_forces<true, true, true>();
   else if (features_.friction)
@@ -54,7 +56,7 @@ void Simulation::reconfigure(const StepParams& p) {
 template <bool Friction, bool Books, bool Guarded>
 void Simulation::evaluate_forces() {
   ScopedPhase timer(timers_, Phase::Force);
-  tally_ = compute_forces<Friction, Guarded, Books>(sys_, nl_, buf_, threads_);
+  tally_ = compute_forces<Friction, Guarded, Books>(sys_, nl_, buf_, threads_, &pruned_);
 }
 
 double Simulation::guard_rate() const {
@@ -131,6 +133,10 @@ void Simulation::open_step(double h, bool kicked) {
   {
     ScopedPhase timer(timers_, Phase::Neighbour);
     if (nl_.needs_rebuild(sys_, moved)) nl_.build(sys_, threads_);
+    if (pruned_.skin > 0.0) {
+      pruned_.moved_by(std::sqrt(moved.step2));
+      if (!pruned_.usable(nl_, threads_)) pruned_.prune(sys_, nl_, threads_);
+    }
   }
   evaluate_forces<Friction, Books, Guarded>();
   check_tally(step_ + 1);

@@ -120,6 +120,7 @@ Simulation Simulation::restore(ByteReader& in, const StepParams& p) {
   if (sim.nl_.offset.size() != sim.sys_.grains.size() + 1 || sim.nl_.x0.size() != sim.sys_.grains.size())
     in.fail("neighbour list does not match the grains");
   sim.features_ = features_of(sim.sys_, sim.p_);
+  sim.pruned_.skin = p.prune_skin;  // pruned at the first step: any valid pruning gives the same bits
   return sim;
 }
 

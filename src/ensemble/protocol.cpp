@@ -72,6 +72,7 @@ StepParams step_params(const Scene& s, std::uint32_t seed, int threads, bool pro
   StepParams p;
   p.dt = s.dt;
   p.skin = s.skin;
+  p.prune_skin = s.prune_skin;
   p.sort_every = static_cast<int>(s.sort_every);
   p.guard = static_cast<Guard>(s.guard);
   p.n_kick = static_cast<int>(s.n_kick);

@@ -273,7 +273,8 @@ ForceTally combined(const std::vector<ForceTally>& tallies, int threads) {
 }  // namespace
 
 template <bool Friction, bool Guard, bool Books>
-ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads) {
+ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
+                          const PrunedList* inner) {
   static_assert(Friction || Books, "a frictionless kernel has no books to skip: instantiate it with Books");
   Grains& g = sys.grains;
   const std::size_t n = g.size();
@@ -288,6 +289,7 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
   // its chunk, for that partner). A list split for another thread count runs on one thread.
   const bool partitioned = threads == 1 || nl.import_threads == threads;
   const int team = partitioned ? threads : 1;
+  if (inner && !inner->usable(nl, threads)) inner = nullptr;
   int ran = team;
 #pragma omp parallel num_threads(team)
   {
@@ -300,17 +302,23 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
       const Range mine = static_chunk(n, t, nt);
       for (int c = 0; c < ncomp; ++c)
         std::memset(own[c] + mine.begin, 0, (mine.end - mine.begin) * sizeof(double));
-      const Pairs rows{nl.owner.data(), nl.list.data(), nl.offset[mine.begin], nl.offset[mine.end]};
-      const Pairs crossing{nl.owner.data(), nl.list.data(), nl.cross_offset[mine.begin], nl.cross_offset[mine.end]};
+      Pairs rows{nl.owner.data(), nl.list.data(), nl.offset[mine.begin], nl.offset[mine.end]};
+      Pairs crossing{nl.owner.data(), nl.list.data(), nl.cross_offset[mine.begin], nl.cross_offset[mine.end]};
+      Pairs imports{nl.import_owner.data(), nl.import_list.data(), 0, 0};
+      if (nt > 1) imports.begin = nl.import_offset[t], imports.end = nl.import_offset[t + 1];
+      if (inner) {
+        const PrunedList::Part& p = inner->parts[t];
+        rows = Pairs{p.owner.data(), p.list.data(), 0, p.plain};
+        crossing = Pairs{p.owner.data(), p.list.data(), p.plain, p.crossing};
+        imports = Pairs{p.owner.data(), p.list.data(), p.crossing, p.list.size()};
+      }
       if (nt == 1) {
         grain_rows<Friction, Guard, Books, false>(sys, rows, mine, sinks, tally);
         grain_rows<Friction, Guard, Books, true>(sys, crossing, mine, sinks, tally);
       } else {
         grain_rows<Friction, Guard, Books, false, true, true>(sys, rows, mine, sinks, tally);
         grain_rows<Friction, Guard, Books, true, true, true>(sys, crossing, mine, sinks, tally);
-        grain_rows<Friction, Guard, Books, true, false>(
-            sys, Pairs{nl.import_owner.data(), nl.import_list.data(), nl.import_offset[t], nl.import_offset[t + 1]},
-            mine, sinks, tally, false);
+        grain_rows<Friction, Guard, Books, true, false>(sys, imports, mine, sinks, tally, false);
       }
     } else if (t == 0) {  // the runtime gave fewer threads than the list was split for
       for (int c = 0; c < ncomp; ++c) std::memset(own[c], 0, n * sizeof(double));
@@ -351,12 +359,12 @@ ForceTally compute_forces_full(System& sys, const NeighbourList& half, const Ful
   return total;
 }
 
-template ForceTally compute_forces<true, false, true>(System&, const NeighbourList&, ForceBuffers&, int);
-template ForceTally compute_forces<false, false, true>(System&, const NeighbourList&, ForceBuffers&, int);
-template ForceTally compute_forces<true, true, true>(System&, const NeighbourList&, ForceBuffers&, int);
-template ForceTally compute_forces<false, true, true>(System&, const NeighbourList&, ForceBuffers&, int);
-template ForceTally compute_forces<true, false, false>(System&, const NeighbourList&, ForceBuffers&, int);
-template ForceTally compute_forces<true, true, false>(System&, const NeighbourList&, ForceBuffers&, int);
+template ForceTally compute_forces<true, false, true>(System&, const NeighbourList&, ForceBuffers&, int, const PrunedList*);
+template ForceTally compute_forces<false, false, true>(System&, const NeighbourList&, ForceBuffers&, int, const PrunedList*);
+template ForceTally compute_forces<true, true, true>(System&, const NeighbourList&, ForceBuffers&, int, const PrunedList*);
+template ForceTally compute_forces<false, true, true>(System&, const NeighbourList&, ForceBuffers&, int, const PrunedList*);
+template ForceTally compute_forces<true, false, false>(System&, const NeighbourList&, ForceBuffers&, int, const PrunedList*);
+template ForceTally compute_forces<true, true, false>(System&, const NeighbourList&, ForceBuffers&, int, const PrunedList*);
 template ForceTally compute_forces_full<true, false>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);
 template ForceTally compute_forces_full<false, false>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);
 template ForceTally compute_forces_full<true, true>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);

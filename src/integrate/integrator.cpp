@@ -26,7 +26,8 @@ double drift_intruder(System& sys, double dt) {
 }
 
 // x += v dt over the grains; with Measure also each grain's displacement from (x0, y0, z0): the
-// largest squared, and the first grain whose displacement is not finite.
+// largest squared, and the first grain whose displacement is not finite; and the largest squared
+// step v dt (PrunedList's budget).
 template <bool Measure>
 NeighbourList::Displacement drift_grains(Grains& g, double dt, int threads, const NeighbourList* nl) {
   const std::size_t n = g.size();
@@ -44,18 +45,20 @@ NeighbourList::Displacement drift_grains(Grains& g, double dt, int threads, cons
   // rebuild due was missed; found by the tsan build, test Drift.MeasuresTheLargestDisplacement).
   constexpr int pad = 8;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
+  std::vector<double> steps(static_cast<std::size_t>(threads) * pad, 0.0);
   std::vector<std::size_t> bad(static_cast<std::size_t>(threads) * pad, NeighbourList::Displacement::none);
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     const Range r = static_chunk(n, t, omp_get_num_threads());
-    double m2 = 0.0;
+    double m2 = 0.0, s2 = 0.0;
     std::size_t first_bad = NeighbourList::Displacement::none;
-#pragma omp simd reduction(max : m2) reduction(min : first_bad)
+#pragma omp simd reduction(max : m2, s2) reduction(min : first_bad)
     for (std::size_t i = r.begin; i < r.end; ++i) {
-      const double xi = x[i] + dt * vx[i];
-      const double yi = y[i] + dt * vy[i];
-      const double zi = z[i] + dt * vz[i];
+      const double sx = dt * vx[i], sy = dt * vy[i], sz = dt * vz[i];
+      const double xi = x[i] + sx;
+      const double yi = y[i] + sy;
+      const double zi = z[i] + sz;
       x[i] = xi;
       y[i] = yi;
       z[i] = zi;
@@ -65,15 +68,19 @@ NeighbourList::Displacement drift_grains(Grains& g, double dt, int threads, cons
         const std::size_t b = d2 < 1e300 ? NeighbourList::Displacement::none : i;  // NaN or inf
         first_bad = b < first_bad ? b : first_bad;
         m2 = d2 > m2 ? d2 : m2;
+        const double step2 = sx * sx + sy * sy + sz * sz;
+        s2 = step2 > s2 ? step2 : s2;
       }
     }
     part[t * pad] = m2;
+    steps[t * pad] = s2;
     bad[t * pad] = first_bad;
   }
   NeighbourList::Displacement d;
   for (int t = 0; t < threads; ++t) {
     d.max2 = part[t * pad] > d.max2 ? part[t * pad] : d.max2;
     d.first_bad = bad[t * pad] < d.first_bad ? bad[t * pad] : d.first_bad;
+    d.step2 = steps[t * pad] > d.step2 ? steps[t * pad] : d.step2;
   }
   return d;
 }
@@ -88,7 +95,8 @@ double drift(System& sys, double dt, int threads) {
 double drift(System& sys, double dt, int threads, const NeighbourList& nl,
              NeighbourList::Displacement& moved) {
   if (nl.x0.size() != sys.grains.size()) {  // no build yet for these grains: ask for one
-    moved = {std::numeric_limits<double>::infinity(), NeighbourList::Displacement::none};
+    const double inf = std::numeric_limits<double>::infinity();
+    moved = {inf, NeighbourList::Displacement::none, inf};
     return drift(sys, dt, threads);
   }
   moved = drift_grains<true>(sys.grains, dt, threads, &nl);

@@ -43,6 +43,7 @@ const std::vector<Key>& keys() {
       {"drive", "n_kick", &Scene::n_kick, 1, 1e9, "steps between noise kicks"},
       {"integration", "dt", &Scene::dt, 1e-7, 0.01, "time step"},
       {"integration", "skin", &Scene::skin, 0.01, 5.0, "Verlet skin"},
+      {"integration", "prune_skin", &Scene::prune_skin, 0.0, 5.0, "inner skin of the pruned pair list the force loop walks, re-picked from the Verlet list whenever grains may have moved half of it (0: the Verlet list itself); below integration.skin; changes the cost, not the trajectory"},
       {"integration", "sort_every", &Scene::sort_every, 0, 1e6, "re-sort storage by cell every this many list builds (0: never)"},
       {"integration", "guard", &Scene::guard, 0, 2, "collision guard: 0 none (core crossing only), 1 stop when a contact is too fast for dt, 2 sub-step such contacts"},
       {"integration", "books", &Scene::books, 0, 1, "energy books: 1 kept every step (friction's exact work) and checked; 0 off, no residual and no check: a frictional step skips the per-particle frictional forces, the same trajectory for less work"},
@@ -258,6 +259,8 @@ void validate(const Scene& s) {
         << 2.0 * (range + s.skin) << ")";
       fail("box.lengths", o.str());
     }
+  if (s.prune_skin >= s.skin && s.prune_skin > 0.0)
+    fail("integration.prune_skin", "must be 0 (off) or below integration.skin (" + shortest(s.skin) + ")");
   if (s.grain_count() < 2) fail("grains.phi", "gives fewer than 2 grains");
   if (s.actual_phi() > 0.55) fail("grains.count", "gives phi = " + std::to_string(s.actual_phi()) + " above 0.55, beyond what the placement can reach");
   if (s.steady_start > s.duration) fail("run.steady_start", "must lie within [0, run.duration]");

@@ -71,6 +71,8 @@ TEST(Scene, OutOfRangeValuesNameTheKeyAndRange) {
   expect_error(std::string(kMinimal) + "[drive]\nmu = -0.1\n", {"drive.mu"});
   expect_error(std::string(kMinimal) + "[integration]\nbooks = 2\n", {"integration.books", "[0, 1]"});
   expect_error(std::string(kMinimal) + "[integration]\nguard = true\n", {"integration.guard", "integer"});
+  expect_error(std::string(kMinimal) + "[integration]\nprune_skin = 0.3\n", {"integration.prune_skin", "below integration.skin (0.3)"});
+  expect_error(std::string(kMinimal) + "[integration]\nprune_skin = -0.01\n", {"integration.prune_skin", "[0, 5]"});
   // A switch takes true / false as well as 1 / 0.
   EXPECT_EQ(imd::parse_scene(std::string(kMinimal) + "[integration]\nbooks = false\n", "s.toml").books, 0);
   EXPECT_EQ(imd::parse_scene(std::string(kMinimal) + "[integration]\nbooks = true\n", "s.toml").books, 1);
