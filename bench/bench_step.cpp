@@ -18,6 +18,8 @@
 // "step/..." use the engine's default guard (Guard::Adapt); "step_unguarded" is Guard::None.
 // "step_skin" repeats the full model at one thread for other neighbour skins (default 0.3).
 // "step_unbooked/full" is the full model without the energy books (integration.books = 0).
+// "step_prune" repeats the full model at one thread for other inner skins of the pruned list
+// (PrunedList; default 0.025, 0 = none): prunes_per_1000_steps, pruned_pairs_per_particle.
 #include "fixtures.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/memory.hpp"
@@ -35,8 +37,9 @@ benchmark::IterationCount step_iterations(std::size_t n) {
 }
 
 void step_case(benchmark::State& state, std::size_t n, int threads, bool full, double skin,
-               Guard guard, bool books) {
+               Guard guard, bool books, double prune_skin = StepParams{}.prune_skin) {
   StepParams p;
+  p.prune_skin = prune_skin;
   p.guard = guard;
   p.books = books;
   p.skin = skin;
@@ -47,6 +50,7 @@ void step_case(benchmark::State& state, std::size_t n, int threads, bool full, d
   Simulation sim(full ? full_model_system(n) : prepared(n).fluid, p);
   const std::int64_t builds0 = sim.neighbours().builds;
   const std::int64_t dangerous0 = sim.neighbours().dangerous;
+  const std::int64_t prunes0 = sim.pruned().prunes;
   const PhaseTimers timers0 = sim.timers();
   const GuardStats guard0 = sim.guard_stats();
   const LoopClock clock;
@@ -61,6 +65,9 @@ void step_case(benchmark::State& state, std::size_t n, int threads, bool full, d
   clock.report(state, "particle_step", kStepsPerIteration * static_cast<double>(n), threads);
   state.counters["builds_per_1000_steps"] =
       1000.0 * static_cast<double>(sim.neighbours().builds - builds0) / steps;
+  state.counters["prunes_per_1000_steps"] = 1000.0 * static_cast<double>(sim.pruned().prunes - prunes0) / steps;
+  state.counters["pruned_pairs_per_particle"] =
+      static_cast<double>(sim.pruned().pair_count()) / static_cast<double>(n);
   state.counters["dangerous_builds"] = static_cast<double>(sim.neighbours().dangerous - dangerous0);
   const char* names[] = {"frac_force", "frac_neighbour", "frac_integrate", "frac_noise"};
   for (int ph = 0; ph < 4; ++ph)
@@ -118,6 +125,18 @@ void register_step_benchmarks() {
           ->Unit(benchmark::kMillisecond)
           ->Iterations(step_iterations(n))
           ->Repetitions(3);
+    }
+  // The pruned list's inner skin trades its length against how often it is re-picked.
+  for (const std::size_t n : kGrainCounts)
+    for (const double prune : {0.0, 0.01, 0.015, 0.025, 0.05, 0.1}) {
+      char tag[40];
+      std::snprintf(tag, sizeof tag, "step_prune/full/prune:%.3f", prune);
+      benchmark::RegisterBenchmark(case_name(tag, n, 1).c_str(), step_case, n, 1, true, 0.3,
+                                   Guard::Adapt, true, prune)
+          ->MeasureProcessCPUTime()
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(step_iterations(n));
     }
 }
 

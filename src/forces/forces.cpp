@@ -25,8 +25,9 @@ namespace {
 
 // The grain-grain loop runs over a thread's listed pairs flat (NeighbourList::owner gives each
 // pair's row), in blocks, in three passes, because only a fraction of the listed pairs are in
-// contact (4% / 10% / 32% at phi = 0.10 / 0.30 / 0.465 with skin 0.3), and rows are short (1-6
-// pairs): a loop per row mispredicts its exit about once a row, and a contact test inside the
+// contact (6% / 8% / 22% of the Verlet list at phi = 0.10 / 0.30 / 0.465 with skin 0.3; 48% /
+// 42% / 44% of the pruned list, PrunedList, which the time loop hands in), and rows are short
+// (1-6 pairs): a loop per row mispredicts its exit about once a row, and a contact test inside the
 // force arithmetic is a branch the predictor cannot learn, which also keeps the arithmetic scalar.
 //   1. separations: each listed pair's separation and both grains' indices are written at the
 //      block's next free contact slot, which only a pair inside the shell advances (compaction
