@@ -30,6 +30,7 @@ namespace imd::bench {
 namespace {
 
 inline constexpr std::int64_t kStepsPerIteration = 200;
+inline constexpr double kPrune = StepParams{}.prune_skin;  // the engine's default inner skin
 
 // Kick periods per case: about 4e7 particle-steps (12007: 17, 36070: 6, 55960: 4).
 benchmark::IterationCount step_iterations(std::size_t n) {
@@ -37,7 +38,7 @@ benchmark::IterationCount step_iterations(std::size_t n) {
 }
 
 void step_case(benchmark::State& state, std::size_t n, int threads, bool full, double skin,
-               Guard guard, bool books, double prune_skin = StepParams{}.prune_skin) {
+               Guard guard, bool books, double prune_skin) {
   StepParams p;
   p.prune_skin = prune_skin;
   p.guard = guard;
@@ -91,7 +92,7 @@ void register_step_benchmarks() {
     for (const std::size_t n : kGrainCounts)
       for (const int t : kThreadCounts)
         benchmark::RegisterBenchmark(case_name(full ? "step/full" : "step/elastic", n, t).c_str(),
-                                     step_case, n, t, full, 0.3, Guard::Adapt, true)
+                                     step_case, n, t, full, 0.3, Guard::Adapt, true, kPrune)
             ->MeasureProcessCPUTime()
             ->UseRealTime()
             ->Unit(benchmark::kMillisecond)
@@ -100,7 +101,7 @@ void register_step_benchmarks() {
   for (const std::size_t n : kGrainCounts)
     for (const int t : kThreadCounts)
       benchmark::RegisterBenchmark(case_name("step_unbooked/full", n, t).c_str(), step_case, n, t,
-                                   true, 0.3, Guard::Adapt, false)
+                                   true, 0.3, Guard::Adapt, false, kPrune)
           ->MeasureProcessCPUTime()
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond)
@@ -108,7 +109,7 @@ void register_step_benchmarks() {
   // What the step guard costs: the full model at one thread with Guard::None.
   for (const std::size_t n : kGrainCounts)
     benchmark::RegisterBenchmark(case_name("step_unguarded/full", n, 1).c_str(), step_case, n, 1,
-                                 true, 0.3, Guard::None, true)
+                                 true, 0.3, Guard::None, true, kPrune)
         ->MeasureProcessCPUTime()
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond)
@@ -119,7 +120,7 @@ void register_step_benchmarks() {
       char tag[32];
       std::snprintf(tag, sizeof tag, "step_skin/full/skin:%.2f", skin);
       benchmark::RegisterBenchmark(case_name(tag, n, 1).c_str(), step_case, n, 1, true, skin,
-                                   Guard::Adapt, true)
+                                   Guard::Adapt, true, kPrune)
           ->MeasureProcessCPUTime()
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond)
