@@ -79,6 +79,20 @@ void drift_then_check_case(benchmark::State& state, std::size_t n, int threads) 
   clock.report(state, "particle", static_cast<double>(n), threads);
 }
 
+// The closing half kick of one step joined with the opening one of the next, booked (the full
+// model's kick between plain steps).
+void joined_kicks_case(benchmark::State& state, std::size_t n, int threads) {
+  System sys = streaming_system(n);
+  ForceBuffers buf;
+  buf.resize(threads, n);
+  const LoopClock clock;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(joined_kicks(sys, &buf, true, 0.0005, 0.0005, threads));
+    benchmark::ClobberMemory();
+  }
+  clock.report(state, "particle", static_cast<double>(n), threads);
+}
+
 void kick_case(benchmark::State& state, std::size_t n, int threads) {
   System sys = streaming_system(n);
   const double amplitude = kick_amplitude(kXi, kNKick * 0.0005);
@@ -107,6 +121,7 @@ void register_integrate_benchmarks() {
     for (const int t : kThreadCounts) {
       add("half_kick/friction", half_kick_case<true>, n, t);
       add("half_kick/translation", half_kick_case<false>, n, t);
+      add("joined_kicks/friction", joined_kicks_case, n, t);
       add("drift", drift_case, n, t);
       add("drift_measured", drift_measured_case, n, t);
       add("drift_then_check", drift_then_check_case, n, t);
