@@ -38,6 +38,13 @@ struct CellGrid {
   // sorted by cell a run is one contiguous range of particles, and every pair of neighbouring
   // cells is met once, from its lower cell (the half list's j > i for free).
   std::vector<std::uint32_t> upper_start, upper;
+  // Each run's periodic image, one code a run: two bits an axis (bits 2a, 2a + 1), 0 = the cells
+  // are not across a face from c, 1 = across the upper face (the run's particles' images are at
+  // x_j + L: the separation is (x_i - L) - x_j), 2 = across the lower face ((x_i + L) - x_j), 3 =
+  // either (an axis of 1 or 2 cells: the minimum image decides pair by pair). The cells of a run
+  // share their code (runs split where it changes).
+  std::vector<std::uint8_t> upper_image;
+  static constexpr std::uint8_t kEitherImage = 3;
   std::vector<std::uint32_t> number;  // cell numbers by (cz, cy, cx) row position
 
   // Sets the grid for a box and minimum cell edge (and the stencil table); cheap if unchanged.

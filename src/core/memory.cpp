@@ -15,7 +15,7 @@ std::size_t heap_bytes(const Grains& g) {
 std::size_t heap_bytes(const CellGrid& c) {
   return capacity_bytes(c.start) + capacity_bytes(c.order) + capacity_bytes(c.cell_of) +
          capacity_bytes(c.stencil_start) + capacity_bytes(c.stencil) + capacity_bytes(c.upper_start) +
-         capacity_bytes(c.upper);
+         capacity_bytes(c.upper) + capacity_bytes(c.upper_image);
 }
 
 std::size_t heap_bytes(const NeighbourList& nl) {

@@ -35,6 +35,15 @@ std::vector<std::uint32_t> number_cells(const std::array<int, 3>& n, CellOrder c
   return number;
 }
 
+// The image code (CellGrid::upper_image) along one axis of neighbour cell q of cell c, on an
+// axis of n cells.
+std::uint8_t image_code(int c, int q, int n) {
+  if (n <= 2) return CellGrid::kEitherImage;  // q is both c + 1 and c - 1, or c itself both ways
+  if (c == n - 1 && q == 0) return 1;
+  if (c == 0 && q == n - 1) return 2;
+  return 0;
+}
+
 }  // namespace
 
 void CellGrid::resize(const Box& box, double min_size) {
@@ -51,6 +60,7 @@ void CellGrid::resize(const Box& box, double min_size) {
   stencil.clear();
   upper_start.assign(count() + 1, 0);
   upper.clear();
+  upper_image.clear();
   // Cells in their own numbering, so that each one's stencil is one range of the table.
   std::vector<std::array<int, 3>> at(count());
   for (int cz = 0; cz < n[2]; ++cz)
@@ -62,15 +72,22 @@ void CellGrid::resize(const Box& box, double min_size) {
       for (int y : ay)
         for (int x : ax) stencil.push_back(static_cast<std::uint32_t>(index(x, y, z)));
     stencil_start[c + 1] = static_cast<std::uint32_t>(stencil.size());
-    std::vector<std::uint32_t> up;
+    // The cells at or above c with their image codes, merged into runs of consecutive cells
+    // with the same code.
+    std::vector<std::pair<std::uint32_t, std::uint8_t>> up;
     for (std::uint32_t s = stencil_start[c]; s < stencil_start[c + 1]; ++s)
-      if (stencil[s] >= static_cast<std::uint32_t>(c)) up.push_back(stencil[s]);
+      if (stencil[s] >= static_cast<std::uint32_t>(c)) {
+        std::uint8_t code = 0;
+        for (int a = 0; a < 3; ++a) code |= static_cast<std::uint8_t>(image_code(at[c][a], at[stencil[s]][a], n[a]) << (2 * a));
+        up.emplace_back(stencil[s], code);
+      }
     std::sort(up.begin(), up.end());
     for (std::size_t k = 0; k < up.size();) {
       std::size_t e = k + 1;
-      while (e < up.size() && up[e] == up[e - 1] + 1) ++e;
-      upper.push_back(up[k]);
-      upper.push_back(up[e - 1] + 1);
+      while (e < up.size() && up[e].first == up[e - 1].first + 1 && up[e].second == up[k].second) ++e;
+      upper.push_back(up[k].first);
+      upper.push_back(up[e - 1].first + 1);
+      upper_image.push_back(up[k].second);
       k = e;
     }
     upper_start[c + 1] = static_cast<std::uint32_t>(upper.size() / 2);

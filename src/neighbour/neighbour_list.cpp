@@ -95,6 +95,7 @@ void build_half_list_sorted(const System& sys, NeighbourList& nl, double range, 
   const double* __restrict z = g.z.data();
   const std::uint32_t* __restrict start = cg.start.data();
   const std::uint32_t* __restrict upper = cg.upper.data();
+  const std::uint8_t* __restrict image = cg.upper_image.data();
   const double Lx = box.L[0], Ly = box.L[1], Lz = box.L[2];
   const double hx = box.h[0], hy = box.h[1], hz = box.h[2];
   nl.offset.assign(n + 1, 0);
@@ -127,7 +128,24 @@ void build_half_list_sorted(const System& sys, NeighbourList& nl, double range, 
       for (std::uint32_t s = s0; s < s1; ++s) {
         const std::uint32_t b = std::max(start[upper[2 * s]], static_cast<std::uint32_t>(i + 1));
         const std::uint32_t e = start[upper[2 * s + 1]];
-        for (std::uint32_t j = b; j < e; ++j) {
+        const std::uint8_t code = image[s];
+        if (((code & (code >> 1)) & 0x15) == 0) {
+          // The run's image is known (CellGrid::upper_image): its pairs are all plain or all
+          // crossing, and the separation needs no minimum image (half the instructions).
+          const double ix = (code & 3) == 1 ? xi - Lx : ((code & 3) == 2 ? xi + Lx : xi);
+          const double iy = (code >> 2 & 3) == 1 ? yi - Ly : ((code >> 2 & 3) == 2 ? yi + Ly : yi);
+          const double iz = (code >> 4 & 3) == 1 ? zi - Lz : ((code >> 4 & 3) == 2 ? zi + Lz : zi);
+          std::uint32_t* __restrict to = code == 0 ? dst : cdst;
+          std::size_t k = code == 0 ? count : ccount;
+          for (std::uint32_t j = b; j < e; ++j) {
+            const double dx = ix - x[j], dy = iy - y[j], dz = iz - z[j];
+            to[k] = j;
+            k += dx * dx + dy * dy + dz * dz < rc2;
+          }
+          (code == 0 ? count : ccount) = k;
+          continue;
+        }
+        for (std::uint32_t j = b; j < e; ++j) {  // an axis of 1 or 2 cells: pair by pair
           double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
           const bool crossing = (dx > hx) | (dx < -hx) | (dy > hy) | (dy < -hy) | (dz > hz) | (dz < -hz);
           dx = dx > hx ? dx - Lx : (dx < -hx ? dx + Lx : dx);

@@ -714,7 +714,8 @@ TEST(CellGrid, PositionsJustOutsideTheBoxFallInThePeriodicCell) {
 }
 
 TEST(CellGrid, NumberingsGiveTheSameStencils) {
-  for (const std::array<double, 3> L : {std::array<double, 3>{22.4, 9.8, 12.6}, std::array<double, 3>{9.0, 4.2, 4.2}}) {
+  for (const std::array<double, 3> L : {std::array<double, 3>{22.4, 9.8, 12.6}, std::array<double, 3>{9.0, 4.2, 4.2},
+                                        std::array<double, 3>{9.0, 2.8, 1.5}}) {  // 3, 2 and 1 cells across
     imd::Box box;
     box.L = L;
     std::map<std::array<int, 3>, std::set<std::array<int, 3>>> stencil_of[2];
@@ -753,7 +754,18 @@ TEST(CellGrid, NumberingsGiveTheSameStencils) {
         EXPECT_EQ(cells, want) << "cell " << c;
         std::multiset<std::uint32_t> runs;
         for (std::uint32_t u = cg.upper_start[c]; u < cg.upper_start[c + 1]; ++u)
-          for (std::uint32_t k = cg.upper[2 * u]; k < cg.upper[2 * u + 1]; ++k) runs.insert(k);
+          for (std::uint32_t k = cg.upper[2 * u]; k < cg.upper[2 * u + 1]; ++k) {
+            runs.insert(k);
+            // Every cell of a run is across the same faces from c (the build takes the run's
+            // image instead of each pair's minimum image).
+            int code = 0;
+            for (int a = 0; a < 3; ++a) {
+              const int here = at[c][a], there = at[k][a], m = cg.n[a];
+              const int axis = m <= 2 ? 3 : (here == m - 1 && there == 0 ? 1 : (here == 0 && there == m - 1 ? 2 : 0));
+              code |= axis << (2 * a);
+            }
+            EXPECT_EQ(cg.upper_image[u], code) << "cell " << c << ", run cell " << k;
+          }
         EXPECT_EQ(runs, std::multiset<std::uint32_t>(above.begin(), above.end())) << "cell " << c;
         stencil_of[o][at[c]] = cells;
       }
