@@ -17,31 +17,19 @@ inline Range static_chunk(std::size_t n, int thread, int threads) {
   return {n * thread / threads, n * (thread + 1) / threads};
 }
 
-// body(t, nt) on each thread t of a team of nt (nt = threads, unless the runtime gives fewer);
-// for one thread, directly on the calling thread. A parallel region of one thread is not free
-// in libgomp: it ends with a futex system call, about 2 us on this VM (strace; 4-13% of a step,
-// most at small N, bench/RESULTS.md, session 8).
-template <class F>
-void on_threads(int threads, F&& body) {
-  if (threads <= 1) {
-    body(0, 1);
-    return;
-  }
-#pragma omp parallel num_threads(threads)
-  body(omp_get_thread_num(), omp_get_num_threads());
-}
-
 // sum over i of f(i), for any thread count always combined in the same order for that count.
 template <class F>
 double parallel_sum(std::size_t n, int threads, F&& f) {
   constexpr int pad = 8;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
-  on_threads(threads, [&](const int t, const int nt) {
-    const Range r = static_chunk(n, t, nt);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const Range r = static_chunk(n, t, omp_get_num_threads());
     double s = 0.0;
     for (std::size_t i = r.begin; i < r.end; ++i) s += f(i);
     part[t * pad] = s;
-  });
+  }
   double s = 0.0;
   for (int t = 0; t < threads; ++t) s += part[t * pad];
   return s;

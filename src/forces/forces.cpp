@@ -292,7 +292,10 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
   const int team = partitioned ? threads : 1;
   if (inner && !inner->usable(nl, threads)) inner = nullptr;
   int ran = team;
-  on_threads(team, [&](const int t, const int nt) {
+#pragma omp parallel num_threads(team)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
     if (t == 0 && nt != team) ran = 1;
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
@@ -323,7 +326,7 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
       grain_rows<Friction, Guard, Books, true>(sys, Pairs{nl.owner.data(), nl.list.data(), 0, nl.list.size()},
                                                Range{0, n}, sinks, tally);
     }
-  });
+  }
   ForceTally total = combined(buf.tally, ran);
   if (sys.intruder.present) intruder_pairs<Friction, Guard, Books>(sys, nl, buf, total);
   return total;
@@ -339,15 +342,17 @@ ForceTally compute_forces_full(System& sys, const NeighbourList& half, const Ful
   double* own[ForceBuffers::components] = {g.fx.data(),  g.fy.data(),  g.fz.data(),
                                             g.tx.data(),  g.ty.data(),  g.tz.data(),
                                             buf.ffx.data(), buf.ffy.data(), buf.ffz.data()};
-  on_threads(threads, [&](const int t, const int nt) {
-    const Range mine = static_chunk(n, t, nt);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const Range mine = static_chunk(n, t, omp_get_num_threads());
     for (int c = 0; c < ncomp; ++c) std::memset(own[c] + mine.begin, 0, (mine.end - mine.begin) * sizeof(double));
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
     grain_rows<Friction, Guard, true, true, false>(
         sys, Pairs{full.owner.data(), full.list.data(), full.offset[mine.begin], full.offset[mine.end]}, mine,
         Sinks{own[0], own[1], own[2], own[3], own[4], own[5], own[6], own[7], own[8]}, tally);
-  });
+  }
   ForceTally total = combined(buf.tally, threads);
   total.dissipation *= 0.5;  // a full list meets every pair twice
   total.contacts /= 2;

@@ -47,8 +47,10 @@ NeighbourList::Displacement drift_grains(Grains& g, double dt, int threads, cons
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
   std::vector<double> steps(static_cast<std::size_t>(threads) * pad, 0.0);
   std::vector<std::size_t> bad(static_cast<std::size_t>(threads) * pad, NeighbourList::Displacement::none);
-  on_threads(threads, [&](const int t, const int nt) {
-    const Range r = static_chunk(n, t, nt);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const Range r = static_chunk(n, t, omp_get_num_threads());
     double m2 = 0.0, s2 = 0.0;
     std::size_t first_bad = NeighbourList::Displacement::none;
 #pragma omp simd reduction(max : m2, s2) reduction(min : first_bad)
@@ -73,7 +75,7 @@ NeighbourList::Displacement drift_grains(Grains& g, double dt, int threads, cons
     part[t * pad] = m2;
     steps[t * pad] = s2;
     bad[t * pad] = first_bad;
-  });
+  }
   NeighbourList::Displacement d;
   for (int t = 0; t < threads; ++t) {
     d.max2 = part[t * pad] > d.max2 ? part[t * pad] : d.max2;

@@ -51,8 +51,10 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
   const double* __restrict ffz = Booked ? buf->ffz.data() : nullptr;
   constexpr int pad = 8;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
-  on_threads(threads, [&](const int t, const int nt) {
-    const Range r = static_chunk(n, t, nt);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const Range r = static_chunk(n, t, omp_get_num_threads());
     // The powers go to a block buffer, grain by grain, and are summed from it in kLanes running
     // sums (grain i of the chunk into lane i mod kLanes), then the lanes in order: an order of
     // our own. The vectoriser's own reduction split the joined and the separate kick's loops
@@ -107,7 +109,7 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
     part[t * pad] = pc_sum;
     part[t * pad + 1] = po_sum;
     part[t * pad + 2] = m;
-  });
+  }
   JoinedKick k;
   for (int t = 0; t < threads; ++t) {
     k.power_close += part[t * pad];

@@ -294,8 +294,10 @@ NeighbourList::Displacement NeighbourList::displacement(const System& sys, int t
   constexpr int pad = 8;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
   std::vector<std::size_t> bad(static_cast<std::size_t>(threads) * pad, n);
-  on_threads(threads, [&](const int t, const int nt) {
-    const Range r = static_chunk(n, t, nt);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const Range r = static_chunk(n, t, omp_get_num_threads());
     double m2 = 0.0;
     std::size_t first_bad = n;
     for (std::size_t i = r.begin; i < r.end; ++i) {
@@ -307,7 +309,7 @@ NeighbourList::Displacement NeighbourList::displacement(const System& sys, int t
     }
     part[t * pad] = m2;
     bad[t * pad] = first_bad;
-  });
+  }
   Displacement d;
   for (int t = 0; t < threads; ++t) {
     d.first_bad = std::min(d.first_bad, bad[t * pad]);

@@ -14,8 +14,10 @@ KickEnergy apply_kick(Grains& g, std::uint32_t seed, std::uint64_t kick, double 
   const std::size_t n = g.size();
   constexpr int pad = 8;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
-  on_threads(threads, [&](const int t, const int nt) {
-    const Range r = static_chunk(n, t, nt);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const Range r = static_chunk(n, t, omp_get_num_threads());
     double et = 0.0, er = 0.0;
     for (std::size_t i = r.begin; i < r.end; ++i) {
       // Six uniforms for one particle: draw 0 gives v and w_x, draw 1 gives w_y, w_z.
@@ -36,7 +38,7 @@ KickEnergy apply_kick(Grains& g, std::uint32_t seed, std::uint64_t kick, double 
     }
     part[t * pad] = et;
     part[t * pad + 1] = er;
-  });
+  }
   KickEnergy e;
   for (int t = 0; t < threads; ++t) {
     e.translational += g.mass * part[t * pad];
