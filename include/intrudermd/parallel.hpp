@@ -17,6 +17,22 @@ inline Range static_chunk(std::size_t n, int thread, int threads) {
   return {n * thread / threads, n * (thread + 1) / threads};
 }
 
+// body(t, nt) on each thread t of a team of nt (nt = threads, unless the runtime gives fewer);
+// for one thread directly, without a parallel region: in libgomp a region of one thread still
+// ends with a futex system call, which costs microseconds on a paravirtualised VM (session 8:
+// 1.2-1.8x on the kicks and the drift at N 12007). The body should hand its loops to a function
+// that takes the arrays itself: loops over arrays captured by the lambda were read through the
+// closure, not vectorised, and ran 10x slower.
+template <class F>
+void on_threads(int threads, F&& body) {
+  if (threads <= 1) {
+    body(0, 1);
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  body(omp_get_thread_num(), omp_get_num_threads());
+}
+
 // sum over i of f(i), for any thread count always combined in the same order for that count.
 template <class F>
 double parallel_sum(std::size_t n, int threads, F&& f) {

@@ -292,10 +292,7 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
   const int team = partitioned ? threads : 1;
   if (inner && !inner->usable(nl, threads)) inner = nullptr;
   int ran = team;
-#pragma omp parallel num_threads(team)
-  {
-    const int t = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
+  on_threads(team, [&](const int t, const int nt) {  // the pair loops are grain_rows'
     if (t == 0 && nt != team) ran = 1;
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
@@ -326,7 +323,7 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
       grain_rows<Friction, Guard, Books, true>(sys, Pairs{nl.owner.data(), nl.list.data(), 0, nl.list.size()},
                                                Range{0, n}, sinks, tally);
     }
-  }
+  });
   ForceTally total = combined(buf.tally, ran);
   if (sys.intruder.present) intruder_pairs<Friction, Guard, Books>(sys, nl, buf, total);
   return total;

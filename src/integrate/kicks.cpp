@@ -22,15 +22,11 @@ inline void add_in_lanes(const double* __restrict p, std::size_t len, double (&a
   for (std::size_t l = 0; k < len; ++k, ++l) acc[l] += p[k];
 }
 
-// The grains' half kicks, one pass: the closing kick v += F h_close/2m (with Spins the spins too,
-// with Booked also friction's power F_f . (u + F h/4m) + tau . (w + tau h/4I) summed), the largest
-// speed squared after it, and with Join the opening kick of the next step on the same values. The
-// sums are per thread over a static chunk and combined in thread order (an OpenMP reduction may
-// combine in any order, and the books must be bit-identical on a rerun). Booking changes no
-// velocity: the kick's additions are the same statements with or without it.
+// One thread's part of grain_kicks: grains `r`; out[0], out[1], out[2] = its closing and opening
+// powers and its largest speed squared. A function of its own, with its own restrict pointers to
+// the arrays (on_threads says why).
 template <bool Spins, bool Booked, bool Join>
-JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, double h_open, int threads) {
-  const std::size_t n = g.size();
+void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_open, Range r, double* out) {
   const double ac = 0.5 * h_close / g.mass, ao = 0.5 * h_open / g.mass;
   const double bc = 0.5 * h_close / g.inertia, bo = 0.5 * h_open / g.inertia;
   double* __restrict vx = g.vx.data();
@@ -49,67 +45,76 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
   const double* __restrict ffx = Booked ? buf->ffx.data() : nullptr;
   const double* __restrict ffy = Booked ? buf->ffy.data() : nullptr;
   const double* __restrict ffz = Booked ? buf->ffz.data() : nullptr;
-  constexpr int pad = 8;
-  std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
-#pragma omp parallel num_threads(threads)
-  {
-    const int t = omp_get_thread_num();
-    const Range r = static_chunk(n, t, omp_get_num_threads());
-    // The powers go to a block buffer, grain by grain, and are summed from it in kLanes running
-    // sums (grain i of the chunk into lane i mod kLanes), then the lanes in order: an order of
-    // our own. The vectoriser's own reduction split the joined and the separate kick's loops
-    // differently, and D differed in its last bits between them.
-    alignas(64) double pc_of[kBlock], po_of[kBlock];
-    double pc[kLanes] = {}, po[kLanes] = {};
-    double m = 0.0;
-    const std::size_t block = Booked ? kBlock : r.end - r.begin + 1;  // unbooked: one loop
-    for (std::size_t b0 = r.begin; b0 < r.end; b0 += block) {
-      const std::size_t b1 = std::min(b0 + block, r.end);
+  // The powers go to a block buffer, grain by grain, and are summed from it in kLanes running
+  // sums (grain i of the chunk into lane i mod kLanes), then the lanes in order: an order of
+  // our own. The vectoriser's own reduction split the joined and the separate kick's loops
+  // differently, and D differed in its last bits between them.
+  alignas(64) double pc_of[kBlock], po_of[kBlock];
+  double pc[kLanes] = {}, po[kLanes] = {};
+  double m = 0.0;
+  const std::size_t block = Booked ? kBlock : r.end - r.begin + 1;  // unbooked: one loop
+  for (std::size_t b0 = r.begin; b0 < r.end; b0 += block) {
+    const std::size_t b1 = std::min(b0 + block, r.end);
 #pragma omp simd reduction(max : m)
-      for (std::size_t i = b0; i < b1; ++i) {
-        // Each kick is the same statements (a change, then its addition), so that a joined pair
-        // rounds as two separate kicks do (this file is compiled without FMA contraction, so
-        // every product is rounded before its addition, booked or not).
-        double ux = vx[i], uy = vy[i], uz = vz[i];
-        const double dvx = ac * fx[i], dvy = ac * fy[i], dvz = ac * fz[i];
-        double sx = 0.0, sy = 0.0, sz = 0.0;
+    for (std::size_t i = b0; i < b1; ++i) {
+      // Each kick is the same statements (a change, then its addition), so that a joined pair
+      // rounds as two separate kicks do (this file is compiled without FMA contraction, so
+      // every product is rounded before its addition, booked or not).
+      double ux = vx[i], uy = vy[i], uz = vz[i];
+      const double dvx = ac * fx[i], dvy = ac * fy[i], dvz = ac * fz[i];
+      double sx = 0.0, sy = 0.0, sz = 0.0;
+      if constexpr (Spins) {
+        sx = wx[i], sy = wy[i], sz = wz[i];
+        const double dwx = bc * tx[i], dwy = bc * ty[i], dwz = bc * tz[i];
+        // Mid-point velocities of the kick: old + half the change.
+        if constexpr (Booked)
+          pc_of[i - b0] = ffx[i] * (ux + 0.5 * dvx) + ffy[i] * (uy + 0.5 * dvy) + ffz[i] * (uz + 0.5 * dvz) +
+                   tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
+        sx += dwx, sy += dwy, sz += dwz;
+      }
+      ux += dvx, uy += dvy, uz += dvz;
+      const double v2 = ux * ux + uy * uy + uz * uz;
+      m = v2 > m ? v2 : m;
+      if constexpr (Join) {
+        const double ex = ao * fx[i], ey = ao * fy[i], ez = ao * fz[i];
         if constexpr (Spins) {
-          sx = wx[i], sy = wy[i], sz = wz[i];
-          const double dwx = bc * tx[i], dwy = bc * ty[i], dwz = bc * tz[i];
-          // Mid-point velocities of the kick: old + half the change.
+          const double dwx = bo * tx[i], dwy = bo * ty[i], dwz = bo * tz[i];
           if constexpr (Booked)
-            pc_of[i - b0] = ffx[i] * (ux + 0.5 * dvx) + ffy[i] * (uy + 0.5 * dvy) + ffz[i] * (uz + 0.5 * dvz) +
+            po_of[i - b0] = ffx[i] * (ux + 0.5 * ex) + ffy[i] * (uy + 0.5 * ey) + ffz[i] * (uz + 0.5 * ez) +
                      tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
           sx += dwx, sy += dwy, sz += dwz;
         }
-        ux += dvx, uy += dvy, uz += dvz;
-        const double v2 = ux * ux + uy * uy + uz * uz;
-        m = v2 > m ? v2 : m;
-        if constexpr (Join) {
-          const double ex = ao * fx[i], ey = ao * fy[i], ez = ao * fz[i];
-          if constexpr (Spins) {
-            const double dwx = bo * tx[i], dwy = bo * ty[i], dwz = bo * tz[i];
-            if constexpr (Booked)
-              po_of[i - b0] = ffx[i] * (ux + 0.5 * ex) + ffy[i] * (uy + 0.5 * ey) + ffz[i] * (uz + 0.5 * ez) +
-                       tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
-            sx += dwx, sy += dwy, sz += dwz;
-          }
-          ux += ex, uy += ey, uz += ez;
-        }
-        vx[i] = ux, vy[i] = uy, vz[i] = uz;
-        if constexpr (Spins) wx[i] = sx, wy[i] = sy, wz[i] = sz;
+        ux += ex, uy += ey, uz += ez;
       }
-      if constexpr (Booked) {
-        add_in_lanes(pc_of, b1 - b0, pc);
-        if constexpr (Join) add_in_lanes(po_of, b1 - b0, po);
-      }
+      vx[i] = ux, vy[i] = uy, vz[i] = uz;
+      if constexpr (Spins) wx[i] = sx, wy[i] = sy, wz[i] = sz;
     }
-    double pc_sum = 0.0, po_sum = 0.0;
-    for (std::size_t l = 0; l < kLanes; ++l) pc_sum += pc[l], po_sum += po[l];
-    part[t * pad] = pc_sum;
-    part[t * pad + 1] = po_sum;
-    part[t * pad + 2] = m;
+    if constexpr (Booked) {
+      add_in_lanes(pc_of, b1 - b0, pc);
+      if constexpr (Join) add_in_lanes(po_of, b1 - b0, po);
+    }
   }
+  double pc_sum = 0.0, po_sum = 0.0;
+  for (std::size_t l = 0; l < kLanes; ++l) pc_sum += pc[l], po_sum += po[l];
+  out[0] = pc_sum;
+  out[1] = po_sum;
+  out[2] = m;
+}
+
+// The grains' half kicks, one pass: the closing kick v += F h_close/2m (with Spins the spins too,
+// with Booked also friction's power F_f . (u + F h/4m) + tau . (w + tau h/4I) summed), the largest
+// speed squared after it, and with Join the opening kick of the next step on the same values. The
+// sums are per thread over a static chunk and combined in thread order (an OpenMP reduction may
+// combine in any order, and the books must be bit-identical on a rerun). Booking changes no
+// velocity: the kick's additions are the same statements with or without it.
+template <bool Spins, bool Booked, bool Join>
+JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, double h_open, int threads) {
+  const std::size_t n = g.size();
+  constexpr int pad = 8;
+  std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
+  on_threads(threads, [&](const int t, const int nt) {
+    kick_chunk<Spins, Booked, Join>(g, buf, h_close, h_open, static_chunk(n, t, nt), &part[t * pad]);
+  });
   JoinedKick k;
   for (int t = 0; t < threads; ++t) {
     k.power_close += part[t * pad];

@@ -54,23 +54,24 @@ void PrunedList::prune(const System& sys, const NeighbourList& nl, int nthreads)
   const double reach = sys.grain_law.shell + skin;
   const double reach2 = reach * reach;
   parts.resize(static_cast<std::size_t>(team));
-#pragma omp parallel num_threads(team)
   // Each thread prunes the pairs it will compute, into its own arrays (first touched by it); if
-  // the runtime gives fewer threads, some take more than one part.
-  for (int t = omp_get_thread_num(); t < team; t += omp_get_num_threads()) {
-    const Range mine = static_chunk(n, t, team);
-    Part& p = parts[t];
-    p.owner.clear();
-    p.list.clear();
-    keep_close<false>(sys, nl.owner.data(), nl.list.data(), nl.offset[mine.begin], nl.offset[mine.end], reach2, p);
-    p.plain = p.list.size();
-    keep_close<true>(sys, nl.owner.data(), nl.list.data(), nl.cross_offset[mine.begin],
-                     nl.cross_offset[mine.end], reach2, p);
-    p.crossing = p.list.size();
-    if (team > 1)
-      keep_close<true>(sys, nl.import_owner.data(), nl.import_list.data(), nl.import_offset[t],
-                       nl.import_offset[t + 1], reach2, p);
-  }
+  // the runtime gives fewer threads, some take more than one part. The loops are keep_close's.
+  on_threads(team, [&](const int first, const int nt) {
+    for (int t = first; t < team; t += nt) {
+      const Range mine = static_chunk(n, t, team);
+      Part& p = parts[t];
+      p.owner.clear();
+      p.list.clear();
+      keep_close<false>(sys, nl.owner.data(), nl.list.data(), nl.offset[mine.begin], nl.offset[mine.end], reach2, p);
+      p.plain = p.list.size();
+      keep_close<true>(sys, nl.owner.data(), nl.list.data(), nl.cross_offset[mine.begin],
+                       nl.cross_offset[mine.end], reach2, p);
+      p.crossing = p.list.size();
+      if (team > 1)
+        keep_close<true>(sys, nl.import_owner.data(), nl.import_list.data(), nl.import_offset[t],
+                         nl.import_offset[t + 1], reach2, p);
+    }
+  });
   threads = team;
   build = nl.builds;
   moved = 0.0;
