@@ -42,29 +42,37 @@ const PairFixture& pair_fixture(std::size_t n, bool sorted) {
   return *slot;
 }
 
+// Times kernel() (one force evaluation, warmed once) and sets the counters every force case
+// has; `pairs` is the Verlet list's count. Returns the last evaluation's tally.
+template <class Kernel>
+ForceTally time_forces(benchmark::State& state, std::size_t n, int threads, double pairs, Kernel&& kernel) {
+  ForceTally tally = kernel();  // warm the buffers
+  const LoopClock clock;
+  for (auto _ : state) {
+    tally = kernel();
+    benchmark::DoNotOptimize(tally);
+    benchmark::ClobberMemory();
+  }
+  clock.report(state, "particle", static_cast<double>(n), threads);
+  state.counters["ns_per_pair"] = clock.ns_per(state, pairs);
+  state.counters["cpu_ns_per_pair"] =
+      1e9 * clock.cpu_seconds() / (static_cast<double>(state.iterations()) * pairs);
+  state.counters["ns_per_contact"] = clock.ns_per(state, static_cast<double>(tally.contacts));
+  state.counters["contacts_per_particle"] = static_cast<double>(tally.contacts) / n;
+  if (tally.overlap.found) state.SkipWithError("core overlap in the fixture");
+  return tally;
+}
+
 template <bool Friction, bool Guarded = false, bool Books = true>
 void forces_case(benchmark::State& state, std::size_t n, int threads, bool sorted) {
   const PairFixture& fx = pair_fixture(n, sorted);
   System sys = fx.sys;  // the kernel writes forces: work on a private copy of the fixture
   const NeighbourList& nl = fx.nl;
   ForceBuffers buf;
-  ForceTally tally = compute_forces<Friction, Guarded, Books>(sys, nl, buf, threads);  // warm the buffers
-  const LoopClock clock;
-  for (auto _ : state) {
-    tally = compute_forces<Friction, Guarded, Books>(sys, nl, buf, threads);
-    benchmark::DoNotOptimize(tally);
-    benchmark::ClobberMemory();
-  }
   const double pairs = static_cast<double>(nl.pair_count());
-  clock.report(state, "particle", static_cast<double>(n), threads);
-  state.counters["ns_per_pair"] = clock.ns_per(state, pairs);
-  state.counters["cpu_ns_per_pair"] =
-      1e9 * clock.cpu_seconds() / (static_cast<double>(state.iterations()) * pairs);
-  state.counters["ns_per_contact"] = clock.ns_per(state, static_cast<double>(tally.contacts));
+  time_forces(state, n, threads, pairs, [&] { return compute_forces<Friction, Guarded, Books>(sys, nl, buf, threads); });
   state.counters["pairs_per_particle"] = pairs / n;
-  state.counters["contacts_per_particle"] = static_cast<double>(tally.contacts) / n;
   state.counters["intruder_list"] = static_cast<double>(nl.intruder.size());
-  if (tally.overlap.found) state.SkipWithError("core overlap in the fixture");
 }
 
 template <bool Friction>
@@ -76,20 +84,9 @@ void forces_pruned_case(benchmark::State& state, std::size_t n, int threads, boo
   pl.skin = StepParams{}.prune_skin;
   pl.prune(sys, nl, threads);
   ForceBuffers buf;
-  ForceTally tally = compute_forces<Friction, false, true>(sys, nl, buf, threads, &pl);
-  const LoopClock clock;
-  for (auto _ : state) {
-    tally = compute_forces<Friction, false, true>(sys, nl, buf, threads, &pl);
-    benchmark::DoNotOptimize(tally);
-    benchmark::ClobberMemory();
-  }
   const double pairs = static_cast<double>(nl.pair_count());
-  clock.report(state, "particle", static_cast<double>(n), threads);
-  state.counters["ns_per_pair"] = clock.ns_per(state, pairs);
-  state.counters["ns_per_contact"] = clock.ns_per(state, static_cast<double>(tally.contacts));
-  state.counters["contacts_per_particle"] = static_cast<double>(tally.contacts) / n;
+  time_forces(state, n, threads, pairs, [&] { return compute_forces<Friction, false, true>(sys, nl, buf, threads, &pl); });
   state.counters["pruned_fraction"] = static_cast<double>(pl.pair_count()) / pairs;
-  if (tally.overlap.found) state.SkipWithError("core overlap in the fixture");
 }
 
 void prune_case(benchmark::State& state, std::size_t n, int threads, bool sorted) {
@@ -115,19 +112,8 @@ void forces_full_case(benchmark::State& state, std::size_t n, int threads, bool 
   const NeighbourList& nl = fx.nl;
   const FullList full = mirror(nl, sys.grains.size());
   ForceBuffers buf;
-  ForceTally tally = compute_forces_full<Friction>(sys, nl, full, buf, threads);
-  const LoopClock clock;
-  for (auto _ : state) {
-    tally = compute_forces_full<Friction>(sys, nl, full, buf, threads);
-    benchmark::DoNotOptimize(tally);
-    benchmark::ClobberMemory();
-  }
-  const double pairs = static_cast<double>(nl.pair_count());
-  clock.report(state, "particle", static_cast<double>(n), threads);
-  state.counters["ns_per_pair"] = clock.ns_per(state, pairs);
-  state.counters["ns_per_contact"] = clock.ns_per(state, static_cast<double>(tally.contacts));
-  state.counters["contacts_per_particle"] = static_cast<double>(tally.contacts) / n;
-  if (tally.overlap.found) state.SkipWithError("core overlap in the fixture");
+  time_forces(state, n, threads, static_cast<double>(nl.pair_count()),
+              [&] { return compute_forces_full<Friction>(sys, nl, full, buf, threads); });
 }
 
 void add(const std::string& name, void (*fn)(benchmark::State&, std::size_t, int, bool),
