@@ -74,6 +74,8 @@ TEST(PrunedList, HoldsExactlyTheListedPairsWithinReachInListOrder) {
     NeighbourList nl;
     const System s = stale_fluid(11u, nl, threads);
     PrunedList pl;
+    pl.skin = 0.2;  // a longer pruning first: the next one reuses its arrays and must not keep any of it
+    pl.prune(s, nl, threads);
     pl.skin = 0.05;
     pl.prune(s, nl, threads);
     const double reach = s.grain_law.shell + pl.skin;
