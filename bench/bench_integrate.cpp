@@ -22,31 +22,33 @@ System streaming_system(std::size_t n) {
   return sys;
 }
 
+// Times pass() (one streaming pass; it returns what DoNotOptimize should keep) and reports ns
+// per particle.
+template <class Pass>
+void time_pass(benchmark::State& state, std::size_t n, int threads, Pass&& pass) {
+  const LoopClock clock;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(pass());
+    benchmark::ClobberMemory();
+  }
+  clock.report(state, "particle", static_cast<double>(n), threads);
+}
+
 // The frictional kick (spins, and friction's work booked) or the frictionless one.
 template <bool Friction>
 void half_kick_case(benchmark::State& state, std::size_t n, int threads) {
   System sys = streaming_system(n);
   ForceBuffers buf;
   buf.resize(threads, n);
-  const LoopClock clock;
-  for (auto _ : state) {
-    if constexpr (Friction)
-      benchmark::DoNotOptimize(half_kick_booked(sys, buf, 0.0005, threads));
-    else
-      benchmark::DoNotOptimize(half_kick(sys, 0.0005, threads));
-    benchmark::ClobberMemory();
-  }
-  clock.report(state, "particle", static_cast<double>(n), threads);
+  time_pass(state, n, threads, [&] {
+    if constexpr (Friction) return half_kick_booked(sys, buf, 0.0005, threads).vmax2;
+    else return half_kick(sys, 0.0005, threads);
+  });
 }
 
 void drift_case(benchmark::State& state, std::size_t n, int threads) {
   System sys = streaming_system(n);
-  const LoopClock clock;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(drift(sys, 0.0005, threads));
-    benchmark::ClobberMemory();
-  }
-  clock.report(state, "particle", static_cast<double>(n), threads);
+  time_pass(state, n, threads, [&] { return drift(sys, 0.0005, threads); });
 }
 
 // The drift the time loop runs: with the neighbour list's displacement check fused in, followed
@@ -55,14 +57,11 @@ void drift_measured_case(benchmark::State& state, std::size_t n, int threads) {
   System sys = streaming_system(n);
   NeighbourList nl;
   nl.build(sys, threads);
-  const LoopClock clock;
-  for (auto _ : state) {
+  time_pass(state, n, threads, [&] {
     NeighbourList::Displacement moved;
     benchmark::DoNotOptimize(drift(sys, 0.0005, threads, nl, moved));
-    benchmark::DoNotOptimize(nl.needs_rebuild(sys, moved));
-    benchmark::ClobberMemory();
-  }
-  clock.report(state, "particle", static_cast<double>(n), threads);
+    return nl.needs_rebuild(sys, moved);
+  });
 }
 
 // The same work as before the fusion: drift, then needs_rebuild's own pass.
@@ -70,13 +69,10 @@ void drift_then_check_case(benchmark::State& state, std::size_t n, int threads) 
   System sys = streaming_system(n);
   NeighbourList nl;
   nl.build(sys, threads);
-  const LoopClock clock;
-  for (auto _ : state) {
+  time_pass(state, n, threads, [&] {
     benchmark::DoNotOptimize(drift(sys, 0.0005, threads));
-    benchmark::DoNotOptimize(nl.needs_rebuild(sys, threads));
-    benchmark::ClobberMemory();
-  }
-  clock.report(state, "particle", static_cast<double>(n), threads);
+    return nl.needs_rebuild(sys, threads);
+  });
 }
 
 // The closing half kick of one step joined with the opening one of the next, booked (the full
@@ -85,24 +81,14 @@ void joined_kicks_case(benchmark::State& state, std::size_t n, int threads) {
   System sys = streaming_system(n);
   ForceBuffers buf;
   buf.resize(threads, n);
-  const LoopClock clock;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(joined_kicks(sys, &buf, true, 0.0005, 0.0005, threads));
-    benchmark::ClobberMemory();
-  }
-  clock.report(state, "particle", static_cast<double>(n), threads);
+  time_pass(state, n, threads, [&] { return joined_kicks(sys, &buf, true, 0.0005, 0.0005, threads).vmax2; });
 }
 
 void kick_case(benchmark::State& state, std::size_t n, int threads) {
   System sys = streaming_system(n);
   const double amplitude = kick_amplitude(kXi, kNKick * 0.0005);
   std::uint64_t k = 0;
-  const LoopClock clock;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(apply_kick(sys.grains, kSeed, ++k, amplitude, threads));
-    benchmark::ClobberMemory();
-  }
-  clock.report(state, "particle", static_cast<double>(n), threads);
+  time_pass(state, n, threads, [&] { return apply_kick(sys.grains, kSeed, ++k, amplitude, threads).translational; });
 }
 
 void add(const std::string& name, void (*fn)(benchmark::State&, std::size_t, int), std::size_t n,
