@@ -21,15 +21,14 @@ namespace imd {
 struct PrunedList {
   double skin = 0.0;  // inner skin (0: no pruning)
 
-  // Thread t's pairs (of `threads`, as the force loop splits them, NeighbourList::import_owner),
+  // Thread t's pairs (of the force loop's team, split as it splits them, NeighbourList::import_owner),
   // flat, in the order of the Verlet list: its plain rows' pairs [0, plain), its crossing rows'
   // [plain, crossing), its imports [crossing, list.size()).
   struct Part {
     std::vector<std::uint32_t> owner, list;
     std::size_t plain = 0, crossing = 0;
   };
-  std::vector<Part> parts;
-  int threads = 0;
+  std::vector<Part> parts;  // one a thread of the force loop's team
   std::int64_t build = -1;  // the Verlet list's build this was pruned from (NeighbourList::builds)
   double moved = 0.0;       // bound on any grain's displacement since the pruning
   std::int64_t prunes = 0;

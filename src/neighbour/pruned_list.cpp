@@ -72,7 +72,6 @@ void PrunedList::prune(const System& sys, const NeighbourList& nl, int nthreads)
                          nl.import_offset[t + 1], reach2, p);
     }
   });
-  threads = team;
   build = nl.builds;
   moved = 0.0;
   ++prunes;
@@ -81,7 +80,7 @@ void PrunedList::prune(const System& sys, const NeighbourList& nl, int nthreads)
 bool PrunedList::usable(const NeighbourList& nl, int nthreads) const {
   // Strictly inside the inner skin, with room for the round-off of positions that a drift step's
   // |v| h does not see (x + v h is rounded to the positions' ulp, about 1e-14 here).
-  return skin > 0.0 && build == nl.builds && threads == force_team(nl, nthreads) && 2.0 * moved < skin - 1e-9;
+  return skin > 0.0 && build == nl.builds && parts.size() == static_cast<std::size_t>(force_team(nl, nthreads)) && 2.0 * moved < skin - 1e-9;
 }
 
 std::size_t PrunedList::pair_count() const {
