@@ -1,10 +1,12 @@
-// intrudermd: the command-line front end. Thin by design: all work lives in the library.
+// intrudermd: the command-line front end. Thin by design: all work lives in the library; this file
+// only turns each class of failure into its exit code (errors.hpp).
 #include <cstdio>
 #include <exception>
-#include <string>
+#include <filesystem>
+#include <new>
 
 #include "intrudermd/app.hpp"
-#include "intrudermd/checkpoint.hpp"
+#include "intrudermd/errors.hpp"
 
 int main(int argc, char** argv) {
   try {
@@ -12,8 +14,23 @@ int main(int argc, char** argv) {
   } catch (const imd::Interrupted& e) {
     std::fprintf(stderr, "intrudermd: interrupted: %s\n", e.what());
     return imd::kExitInterrupted;
-  } catch (const std::exception& e) {
+  } catch (const imd::InputError& e) {
     std::fprintf(stderr, "intrudermd: error: %s\n", e.what());
-    return 2;
+    return imd::kExitInput;
+  } catch (const imd::SimulationError& e) {
+    std::fprintf(stderr, "intrudermd: simulation failed: %s\n", e.what());
+    return imd::kExitSimulation;
+  } catch (const imd::IoError& e) {
+    std::fprintf(stderr, "intrudermd: I/O error: %s\n", e.what());
+    return imd::kExitIo;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "intrudermd: I/O error: %s\n", e.what());
+    return imd::kExitIo;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "intrudermd: internal error: out of memory (the memory estimate did not foresee this)\n");
+    return imd::kExitInternal;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "intrudermd: internal error: %s\n", e.what());
+    return imd::kExitInternal;
   }
 }

@@ -12,22 +12,15 @@
 #include <vector>
 
 #include "intrudermd/aligned.hpp"
+#include "intrudermd/errors.hpp"
 
 namespace imd {
 
 // A checkpoint that cannot be used: wrong magic, version, kind, length or checksum.
-struct CheckpointError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct CheckpointError : IoError {
+  using IoError::IoError;
 };
 
-// A run stopped on request (SIGTERM, SIGINT or a test's stop step) after writing its checkpoint.
-struct Interrupted : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-// The exit code of a run that stopped on a signal with its checkpoints written (EX_TEMPFAIL):
-// rerun the same command with --resume to continue.
-inline constexpr int kExitInterrupted = 75;
 
 class ByteWriter {
  public:

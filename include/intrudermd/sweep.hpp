@@ -41,9 +41,6 @@ struct SweepOptions {
   EnsembleOptions ensemble;  // threads, jobs, cache, checkpoint intervals of the seeds
 };
 
-// The exit code of `sweep --merge` when some point still lacks seeds.
-inline constexpr int kExitIncomplete = 3;
-
 
 // The sweep's output directory (opt.out, default runs/<name>).
 std::string sweep_root(const Sweep& sw, const SweepOptions& opt);

@@ -55,14 +55,14 @@ void write_checkpoint(const std::string& path, const std::string& kind, const st
   const std::string tmp = path + ".tmp";
   {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw std::runtime_error(path + ": cannot write the checkpoint");
+    if (!f) throw IoError(path + ": cannot write the checkpoint");
     const bool ok = std::fwrite(head.bytes().data(), 1, head.bytes().size(), f) == head.bytes().size() &&
                     std::fwrite(payload.data(), 1, payload.size(), f) == payload.size() &&
                     std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
     std::fclose(f);
     if (!ok) {
       fs::remove(tmp);
-      throw std::runtime_error(path + ": writing the checkpoint failed (disk full?); the previous one is kept");
+      throw IoError(path + ": writing the checkpoint failed (disk full?); the previous one is kept");
     }
   }
   std::error_code ec;
