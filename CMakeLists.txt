@@ -19,6 +19,7 @@ find_package(benchmark REQUIRED)
 find_package(GSL REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
 add_compile_options(-Wall -Wextra)
@@ -68,6 +69,14 @@ target_include_directories(intrudermd_core PUBLIC include ${RANDOM123_INCLUDE_DI
                            PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(intrudermd_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen GSL::gsl
                       tomlplusplus::tomlplusplus)
+target_link_libraries(intrudermd_core PRIVATE CLI11::CLI11)
+# The installed data (scenes, sweeps): sweeps look for their scene there when it is not beside them.
+include(GNUInstallDirs)
+set(INTRUDERMD_DATA_DIR ${CMAKE_INSTALL_FULL_DATADIR}/intrudermd)
+set_property(SOURCE src/ensemble/sweep.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             INTRUDERMD_DATA_DIR="${INTRUDERMD_DATA_DIR}")
+set_property(SOURCE src/io/command_line.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             INTRUDERMD_VERSION="${PROJECT_VERSION}")
 target_compile_definitions(intrudermd_core PUBLIC
   INTRUDERMD_CXX_FLAGS="${INTRUDERMD_OPTFLAGS} ${INTRUDERMD_ARCHFLAGS}"
   $<$<BOOL:${INTRUDERMD_TIMERS}>:INTRUDERMD_TIMERS=1>)

@@ -36,3 +36,8 @@ set_tests_properties(cli_errors PROPERTIES LABELS unit)
 # one, and resumed outputs equal an uninterrupted run's.
 add_test(NAME cli_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_restart.sh $<TARGET_FILE:intrudermd>)
 set_tests_properties(cli_restart PROPERTIES LABELS cli)
+
+# The command line as a table of invocations, exit codes and outputs (--help, --version, both
+# spellings of every option, ranges, sweep --set/--seeds, scene lookup).
+add_test(NAME cli_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli.sh $<TARGET_FILE:intrudermd>)
+set_tests_properties(cli_table PROPERTIES LABELS unit)

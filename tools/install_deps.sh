@@ -7,7 +7,7 @@
 #               (optional: without it the figures command writes tables and scripts only)
 set -euo pipefail
 packages=(g++ cmake make libeigen3-dev libgsl-dev librandom123-dev libgtest-dev
-          libbenchmark-dev libtomlplusplus-dev)
+          libbenchmark-dev libtomlplusplus-dev libcli11-dev)
 for group in "$@"; do
   case "$group" in
     figures) packages=(gnuplot-nox) ;;

@@ -22,16 +22,25 @@ struct Sweep {
   std::string source;      // sweep file
   std::string scene_file;  // resolved path of the scene
   std::vector<std::pair<std::string, std::string>> fixed;  // [set] overrides for every point
+  std::vector<std::string> overrides;  // "section.key=value" from the command line, after [set]
   std::vector<SweepPoint> points;
 };
 
 // Reads a sweep file:
 //   name = "fig3"            (optional; default: the file's stem)
-//   scene = "paper_phi030_k3.toml"   (relative to the sweep file, or to data/scenes/)
+//   scene = "paper_phi030_k3.toml"   (found by find_sweep_scene)
 //   [set]   "run.duration" = 200.0   (overrides for every point)
 //   [vary]  "drive.force" = [1.0, 10.0, 100.0]   (one or more keys; Cartesian product)
-// Every key is checked against the scene's key table now, so a typo fails before any run.
-Sweep load_sweep(const std::string& path);
+// `overrides` (the command line's --set) apply to every point after [set]; a varied key cannot
+// be overridden. Every key is checked against the scene's key table now, so a typo fails before
+// any run.
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The scene file a sweep names: next to the sweep file, then in scenes/ beside the sweep file's
+// directory (the layout of the repository's data/ and of the installed share/intrudermd/), then
+// in the installed scenes (share/intrudermd/scenes beside the program, then the directory fixed
+// at configure time). The error lists every place tried.
+std::string find_sweep_scene(const std::string& sweep_file, const std::string& scene);
 
 // The scene of one point (scene file, then [set], then the point's values).
 Scene point_scene(const Sweep& sw, const SweepPoint& p);

@@ -63,7 +63,8 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
   const std::string root = absolute(sweep_root(sw, opt));
   const std::string logs = root + "/slurm/logs";
   const std::string sweep_file = quote(absolute(sw.source));
-  const std::string common = " " + sweep_file + " --out " + quote(root) + " --fingerprint " + sweep_fingerprint(sw);
+  std::string common = " " + sweep_file + " --out " + quote(root) + " --fingerprint " + sweep_fingerprint(sw);
+  for (const std::string& o : sw.overrides) common += " --set " + quote(o);
   std::string task_args = common;
   task_args += " --cache " + (opt.ensemble.cache.empty() ? std::string("none") : quote(absolute(opt.ensemble.cache)));
   auto number = [](double x) {

@@ -54,7 +54,22 @@ std::string short_value(const std::string& v) {
 
 }  // namespace
 
-Sweep load_sweep(const std::string& path) {
+std::string find_sweep_scene(const std::string& sweep_file, const std::string& scene) {
+  const fs::path dir = fs::path(sweep_file).parent_path();
+  std::vector<fs::path> places = {dir / scene, dir / ".." / "scenes" / scene};
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) places.push_back(exe.parent_path() / ".." / "share" / "intrudermd" / "scenes" / scene);
+  places.push_back(fs::path(INTRUDERMD_DATA_DIR) / "scenes" / scene);
+  std::string tried;
+  for (const fs::path& p : places) {
+    if (fs::is_regular_file(p, ec)) return p.lexically_normal().string();
+    tried += (tried.empty() ? "" : ", ") + p.lexically_normal().string();
+  }
+  throw InputError(sweep_file + ": scene file " + scene + " not found (looked for " + tried + ")");
+}
+
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides) {
   Sweep sw;
   sw.source = path;
   toml::table root;
@@ -66,7 +81,6 @@ Sweep load_sweep(const std::string& path) {
       << ": malformed TOML: " << e.description();
     throw InputError(o.str());
   }
-  const fs::path dir = fs::path(path).parent_path();
   sw.name = fs::path(path).stem().string();
   std::vector<std::pair<std::string, std::vector<std::string>>> axes;
   for (const auto& [k, node] : root) {
@@ -78,10 +92,7 @@ Sweep load_sweep(const std::string& path) {
     } else if (key == "scene") {
       auto v = node.value_exact<std::string>();
       if (!v) throw InputError(path + ": scene must be a path string");
-      fs::path p = dir / *v;
-      if (!fs::exists(p)) p = fs::path("data/scenes") / *v;
-      if (!fs::exists(p)) throw InputError(path + ": scene file " + *v + " not found (next to the sweep file or in data/scenes/)");
-      sw.scene_file = p.string();
+      sw.scene_file = find_sweep_scene(path, *v);
     } else if (key == "set" || key == "vary") {
       const toml::table* t = node.as_table();
       if (!t) throw InputError(path + ": [" + key + "] must be a table of \"section.key\" = value");
@@ -103,6 +114,19 @@ Sweep load_sweep(const std::string& path) {
   }
   if (sw.scene_file.empty()) throw InputError(path + ": scene is missing");
   if (axes.empty()) throw InputError(path + ": [vary] is missing or empty");
+  for (const std::string& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    for (const auto& axis : axes)
+      if (axis.first == key)
+        throw InputError("--set " + o + ": " + path + " varies " + key + " ([vary]); a varied key cannot be set for every point");
+    Scene s = load_scene(sw.scene_file);
+    try {
+      apply_override(s, o);
+    } catch (const InputError& e) {
+      throw InputError("--set " + o + ": " + e.what());
+    }
+  }
+  sw.overrides = overrides;
   // Cartesian product, first axis slowest.
   std::vector<SweepPoint> points(1);
   for (const auto& [key, values] : axes) {
@@ -131,6 +155,7 @@ Sweep load_sweep(const std::string& path) {
 Scene point_scene(const Sweep& sw, const SweepPoint& p) {
   Scene s = load_scene(sw.scene_file);
   for (const auto& [k, v] : sw.fixed) apply_override(s, k + "=" + v);
+  for (const std::string& o : sw.overrides) apply_override(s, o);
   for (const auto& [k, v] : p.sets) apply_override(s, k + "=" + v);
   s.name = sw.name + "/" + p.label;
   validate(s);

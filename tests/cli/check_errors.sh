@@ -25,7 +25,7 @@ expect "integration.dt" "$bin" run --set integration.dt=0 --out o4
 expect "unknown key intruder.size" "$bin" run --set intruder.size=3 --out o5
 expect "cannot open the scene file" "$bin" run missing.toml --out o6
 expect "unknown option --sedes" "$bin" run --sedes 3
-expect "--seeds 0: expected an integer" "$bin" run --seeds 0
+expect "--seeds: 0 is not an integer in \[1, 100000\]" "$bin" run --seeds 0
 mkdir existing
 expect "output directory exists" "$bin" run --out existing --set run.duration=0.01 --set run.steady_start=0
 expect "cannot create the output directory" "$bin" run --out /proc/imd_out --set run.duration=0.01 --set run.steady_start=0
