@@ -272,7 +272,8 @@ struct VelocityDistribution {
 };
 VelocityDistribution velocity_distribution(const std::vector<Velocities>& states, double bin_width = 0.25,
                                            double c_max = 5.0, double level = 0.95);
-// Grain velocities (species G) of an extended-XYZ state file; InputError naming the file.
+// Grain velocities of an extended-XYZ state file (its last frame; FILE@K for frame K); InputError
+// naming the file.
 Velocities read_grain_velocities(const std::string& path);
 // Asymptotic Kolmogorov survival function Q(lambda) with Stephens' small-n correction.
 double kolmogorov_p(double D, std::size_t n);

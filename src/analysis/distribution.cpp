@@ -9,6 +9,7 @@
 
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/state_file.hpp"
 
 namespace imd::analysis {
 
@@ -104,44 +105,11 @@ VelocityDistribution velocity_distribution(const std::vector<Velocities>& states
 }
 
 Velocities read_grain_velocities(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot read");
-  std::string line;
-  std::size_t n = 0;
-  if (!std::getline(in, line) || (n = std::strtoul(line.c_str(), nullptr, 10)) == 0)
-    throw InputError(path + ":1: expected the particle count");
-  if (!std::getline(in, line)) throw InputError(path + ":2: no header line");
-  // Column positions of species and velo from Properties=name:type:count:...
-  const std::size_t p = line.find("Properties=");
-  if (p == std::string::npos) throw InputError(path + ":2: no Properties= in the header");
-  std::string props = line.substr(p + 11);
-  props = props.substr(0, props.find(' '));
-  std::stringstream ps(props);
-  std::vector<std::string> parts;
-  for (std::string x; std::getline(ps, x, ':');) parts.push_back(x);
-  long species = -1, velo = -1, col = 0;
-  for (std::size_t i = 0; i + 2 < parts.size(); i += 3) {
-    if (parts[i] == "species") species = col;
-    if (parts[i] == "velo") velo = col;
-    col += std::strtol(parts[i + 2].c_str(), nullptr, 10);
-  }
-  if (species < 0 || velo < 0) throw InputError(path + ":2: Properties lacks species or velo");
+  const StateFrame frame = read_state_frame(path);
   Velocities out;
-  out.reserve(n);
-  for (std::size_t row = 0; row < n; ++row) {
-    if (!std::getline(in, line))
-      throw InputError(path + ": " + std::to_string(n) + " particles announced, " + std::to_string(row) + " found");
-    std::stringstream ls(line);
-    std::vector<std::string> f;
-    for (std::string x; ls >> x;) f.push_back(x);
-    if (static_cast<long>(f.size()) < col)
-      throw InputError(path + ":" + std::to_string(row + 3) + ": " + std::to_string(f.size()) + " columns, " +
-                       std::to_string(col) + " expected");
-    if (f[static_cast<std::size_t>(species)] != "G") continue;
-    std::array<double, 3> v{};
-    for (int a = 0; a < 3; ++a) v[a] = std::strtod(f[static_cast<std::size_t>(velo + a)].c_str(), nullptr);
-    out.push_back(v);
-  }
+  out.reserve(frame.rows.size());
+  for (const StateRow& p : frame.rows)
+    if (!p.intruder) out.push_back({p.v[0], p.v[1], p.v[2]});
   return out;
 }
 

@@ -18,6 +18,8 @@
 #include "intrudermd/checkpoint.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/protocol.hpp"
+#include "intrudermd/scene.hpp"
+#include "intrudermd/state_file.hpp"
 #include "intrudermd/version.hpp"
 
 namespace fs = std::filesystem;
@@ -156,7 +158,11 @@ void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, int
 
 EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::string& command_line) {
   validate(s);
-  if (!opt.init.empty() && !fs::exists(opt.init)) throw InputError(opt.init + ": --init state file does not exist");
+  if (!opt.init.empty()) {
+    // The whole state (frame, count, box, ids, numbers) is checked before anything is written.
+    System probe = make_system(s);
+    read_state(opt.init, probe, s.grain_count());
+  }
   const fs::path scene_file = fs::path(opt.out) / "scene.toml";
   const std::string scene_text = to_toml(s);
   if (opt.resume && fs::exists(opt.out)) {

@@ -238,7 +238,7 @@ System prepare_seed(const Scene& s, std::uint32_t seed, int threads, const std::
   sys.external_force = 0.0;
   const std::string cached = cache_file(cache_dir, report.key);
   if (!cached.empty() && std::filesystem::exists(cached)) {
-    const StateInfo info = read_state(cached, sys);
+    const StateInfo info = read_state(cached, sys, s.grain_count());
     const auto it = info.find("prep_key");
     if (it != info.end() && it->second == report.key) {
       report.from_cache = true;
@@ -412,7 +412,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
     sys = prepare_seed(s, r.seed, out.threads, out.cache, r.prep, out.progress, &ck);
   } else {
     sys = make_system(s);
-    read_state(out.init, sys);
+    read_state(out.init, sys, s.grain_count());
     fill_report(r.prep, sys);
   }
   const auto t0 = std::chrono::steady_clock::now();

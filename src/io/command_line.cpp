@@ -181,8 +181,10 @@ int app_main(int argc, char** argv) {
   add_parallel_options(run, run_args.opt);
   run->add_option("--out", run_args.opt.out, "output directory (default runs/<scene name>); must not exist")->type_name("DIR");
   run->add_flag("--force", run_args.opt.force, "replace an existing output directory");
-  run->add_option("--init", run_args.opt.init, "start every seed from this extended-XYZ state (skips preparation)")
-      ->type_name("FILE");
+  run->add_option("--init", run_args.opt.init,
+                  "start every seed from this extended-XYZ state (skips preparation): its last frame, or frame K "
+                  "(from 0; -1 the last) of a trajectory with FILE@K")
+      ->type_name("FILE[@K]");
   run->add_flag("--resume", run_args.opt.resume,
                 "continue the run in --out: finished seeds are kept, the others go on from their checkpoints (same "
                 "scene and --threads), the rest start");

@@ -198,7 +198,7 @@ TEST(Ensemble, FieldAroundTheIntruderIsInTheGrainsComFrame) {
   s.force = 400.0;  // enough momentum fed in that the lab frame's drift is plain
   run_ensemble(s, options(d, ""), "test");
   System sys = make_system(s);
-  read_state((d / "seed_000_final.xyz").string(), sys);
+  read_state((d / "seed_000_final.xyz").string(), sys, s.grain_count());
   const Vec3 c = grain_com_velocity(sys);
   ASSERT_GT(std::abs(c[0]), 0.1) << "the test needs a drifting lab frame";
   std::vector<std::size_t> at(sys.grains.size());

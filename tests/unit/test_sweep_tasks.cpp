@@ -243,7 +243,7 @@ TEST(SweepTasks, ConcurrentWritersOfOneStateFileDoNotCollide) {
   b.join();
   EXPECT_EQ(errors.load(), 0);
   System back = sys;
-  ASSERT_NO_THROW(read_state(path, back));
+  ASSERT_NO_THROW(read_state(path, back, sys.grains.size()));
   EXPECT_EQ(back.grains.x, sys.grains.x);
   std::size_t left = 0;
   for (auto& e : fs::directory_iterator(d)) left += e.path().filename() != "prep.xyz";
