@@ -41,3 +41,14 @@ set_tests_properties(cli_restart PROPERTIES LABELS cli)
 # spellings of every option, ranges, sweep --set/--seeds, scene lookup).
 add_test(NAME cli_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli.sh $<TARGET_FILE:intrudermd>)
 set_tests_properties(cli_table PROPERTIES LABELS unit)
+
+# The state files and trajectories read by ASE and MDAnalysis through Debian's own interpreter
+# (a python3 earlier on PATH may lack them), the columns checked against OVITO's documented
+# names. Exit 77 (a reader missing) is a skip, except under CI=true, where the script fails.
+find_program(INTRUDERMD_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT INTRUDERMD_DEBIAN_PYTHON)
+  set(INTRUDERMD_DEBIAN_PYTHON python3)
+endif()
+add_test(NAME tools_extxyz COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_extxyz.py
+         $<TARGET_FILE:intrudermd> ${CMAKE_SOURCE_DIR})
+set_tests_properties(tools_extxyz PROPERTIES LABELS unit SKIP_RETURN_CODE 77)

@@ -19,6 +19,7 @@
 #include "intrudermd/rng.hpp"
 #include "intrudermd/simulation.hpp"
 #include "intrudermd/state_file.hpp"
+#include "intrudermd/trajectory.hpp"
 #include "intrudermd/structure.hpp"
 
 namespace imd {
@@ -446,8 +447,20 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
 
   const std::int64_t per_row = std::llround(s.series_interval / s.dt);
   const std::int64_t total = std::llround(s.duration / s.dt);
+  // Frames every snapshot_interval exactly (the scene check makes it a whole number of steps).
   const std::int64_t per_snap =
       s.snapshot_interval > 0.0 ? std::max<std::int64_t>(1, std::llround(s.snapshot_interval / s.dt)) : 0;
+  std::optional<Trajectory> trajectory;
+  if (per_snap > 0) {
+    const std::string path = stem + "_traj.xyz";
+    if (phase == SeedCheckpointing::Run) {
+      std::string note;
+      trajectory.emplace(Trajectory::resume(path, st.done, static_cast<std::size_t>(st.done / per_snap) + 1, note));
+      if (!note.empty() && out.log) out.log("seed " + std::to_string(index) + ": " + note);
+    } else {
+      trajectory.emplace(Trajectory::create(path));
+    }
+  }
   auto record = [&]() {
     const System& y = sim.system();
     SeriesRow row{};
@@ -473,7 +486,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
       books = check_books(sim, row.energy, s.books_tolerance);
       r.books.add(books);
     }
-    std::fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g,%.6g\n", row.t, row.vx, row.vy,
+    std::fprintf(csv, "%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g,%.6g\n", exact_number(row.t).c_str(), row.vx, row.vy,
                  row.vz, row.dy, row.dz, row.T_trans, row.T_rot, row.energy, row.residual);
     std::fflush(csv);
     if (booked) enforce_books(sim, books, "seed " + std::to_string(index));
@@ -497,23 +510,26 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
     sim.save(w);
     ck.write(w, st.done);
   };
+  auto frame = [&]() {
+    if (trajectory && st.done % per_snap == 0)
+      trajectory->write(sim.system(), sim.time(), st.done, {{"seed", std::to_string(r.seed)}});
+  };
   try {
-    if (phase != SeedCheckpointing::Run) record();
+    if (phase != SeedCheckpointing::Run) {
+      record();
+      frame();
+    }
     while (st.done < total) {
       const std::int64_t to_row = per_row - st.done % per_row;
-      const std::int64_t n = ck.until_poll(SeedCheckpointing::Run, st.done, std::min(to_row, total - st.done));
+      const std::int64_t to_frame = per_snap > 0 ? per_snap - st.done % per_snap : to_row;
+      const std::int64_t n =
+          ck.until_poll(SeedCheckpointing::Run, st.done, std::min({to_row, to_frame, total - st.done}));
       sim.advance(n);
       st.done += n;
       const bool row_due = st.done % per_row == 0 || st.done == total;
-      if (row_due) {
-        record();
-        if (per_snap > 0 && st.done % per_snap == 0) {
-          char snap[96];
-          std::snprintf(snap, sizeof snap, "%s_t%010.3f.xyz", stem.c_str(), sim.time());
-          write_state(snap, sim.system(), {{"Time", std::to_string(sim.time())}, {"seed", std::to_string(r.seed)}});
-        }
-        if (out.progress) out.progress(sim.time());
-      }
+      if (row_due) record();
+      frame();
+      if (row_due && out.progress) out.progress(sim.time());
       if (st.done == total) break;
       const bool stop = ck.stop_now(SeedCheckpointing::Run, st.done);
       if (stop || ck.due(st.done)) {
@@ -530,10 +546,11 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   } catch (...) {
     if (csv) std::fclose(csv);
     // Keep what the failing run reached, for diagnosis.
-    write_state(stem + "_failed.xyz", sim.system(), {{"Time", std::to_string(sim.time())}});
+    write_state(stem + "_failed.xyz", sim.system(), {{"Time", exact_number(sim.time())}});
     throw;
   }
   std::fclose(csv);
+  if (trajectory) trajectory->close();
   r.wall = st.wall_before + seconds_since(t0);
   r.particle_steps = static_cast<double>(total) * (cur.grains.size() + (cur.intruder.present ? 1 : 0));
   r.guard = sim.guard_stats();
@@ -544,7 +561,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   r.T_s = st.n_steady ? st.T_sum / st.n_steady : 0.0;
   r.a2 = st.n_steady ? st.a2_sum / st.n_steady : 0.0;
 
-  write_state(stem + "_final.xyz", sim.system(), {{"Time", std::to_string(sim.time())}, {"seed", std::to_string(r.seed)}});
+  write_state(stem + "_final.xyz", sim.system(), {{"Time", exact_number(sim.time())}, {"seed", std::to_string(r.seed)}});
   // The velocity field around the intruder (the paper's Fig. 1) in the grains' centre-of-mass
   // frame: the lab frame drifts with the momentum F t the force has fed in, which at large F
   // exceeds the thermal speed and would make every grain look aligned with +x.

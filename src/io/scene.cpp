@@ -267,6 +267,11 @@ void validate(const Scene& s) {
   const double steps_per_row = s.series_interval / s.dt;
   if (std::abs(steps_per_row - std::round(steps_per_row)) > 1e-6 * steps_per_row)
     fail("output.series_interval", "must be a whole number of time steps (integration.dt)");
+  const double steps_per_frame = s.snapshot_interval / s.dt;
+  if (s.snapshot_interval > 0.0 &&
+      (steps_per_frame < 0.5 || std::abs(steps_per_frame - std::round(steps_per_frame)) > 1e-6 * steps_per_frame))
+    fail("output.snapshot_interval", "must be 0 (no trajectory) or a whole number of time steps (integration.dt = " +
+                                         shortest(s.dt) + "); frames are written at exactly its multiples");
 }
 
 std::string to_toml(const Scene& s) {

@@ -7,7 +7,7 @@ bin=$1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 args=(--set "box.lengths=[12.0,8.0,8.0]" --set preparation.duration=10 --set run.duration=40
-      --set run.steady_start=5 --seeds 2 --threads 1 --jobs 2 --cache none --quiet)
+      --set run.steady_start=5 --set output.snapshot_interval=1.5 --seeds 2 --threads 1 --jobs 2 --cache none --quiet)
 fail() { echo "check_restart: FAIL: $*"; exit 1; }
 
 "$bin" run "${args[@]}" --out "$work/ref" > /dev/null 2>&1 || fail "reference run"
@@ -39,9 +39,12 @@ kill -9 $pid 2> /dev/null; wait $pid 2> /dev/null
 # 3. Resume to the end: it says where it resumed and what is redone.
 "$bin" run "${args[@]}" --out "$work/b" --resume > /dev/null 2> "$work/d.log" || { cat "$work/d.log"; fail "final resume"; }
 grep -q "resumed" "$work/d.log" || echo "check_restart: warning: nothing to resume after kill -9 (the run had finished)"
-for f in ensemble.csv summary.json seed_000.csv seed_001.csv seed_000_final.xyz seed_001_final.xyz; do
+for f in ensemble.csv summary.json seed_000.csv seed_001.csv seed_000_final.xyz seed_001_final.xyz \
+         seed_000_traj.xyz seed_001_traj.xyz; do
   cmp -s "$work/ref/$f" "$work/b/$f" || fail "$f differs from the uninterrupted run"
 done
+# One frame every 1.5 from t = 0 to 40: 27 frames, none lost or doubled by the restarts.
+[ "$(grep -c '^Lattice=' "$work/b/seed_000_traj.xyz")" -eq 27 ] || fail "seed_000_traj.xyz does not hold 27 frames"
 diff <(cut -d, -f1-13 "$work/ref/seeds.csv") <(cut -d, -f1-13 "$work/b/seeds.csv") > /dev/null || fail "seeds.csv differs"
 ls "$work/b"/*.ckpt* > /dev/null 2>&1 && fail "checkpoints left after the run finished"
 echo "check_restart: ok ($(grep -c resumed "$work/d.log") seeds resumed after kill -9)"; sed 's/^/  /' "$work/d.log"

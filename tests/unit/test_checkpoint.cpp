@@ -176,7 +176,8 @@ TEST(CheckpointSimulation, RefusesOtherStepParameters) {
 imd::Scene small_scene() {
   imd::Scene s = imd::default_scene();
   for (const char* set : {"box.lengths=[10.0,8.0,8.0]", "preparation.duration=2.0", "run.duration=4.0",
-                          "run.steady_start=1.0", "drive.force=50.0", "output.series_interval=0.25"})
+                          "run.steady_start=1.0", "drive.force=50.0", "output.series_interval=0.25",
+                          "output.snapshot_interval=0.75"})
     imd::apply_override(s, set);
   return s;
 }
@@ -192,7 +193,7 @@ imd::SeedOutput seed_output(const fs::path& dir) {
 // The files a finished seed leaves, as bytes (the result file holds wall times: compared by field).
 std::string outputs(const fs::path& dir) {
   std::string all;
-  for (const char* f : {"seed_000.csv", "seed_000_final.xyz", "seed_000_field.csv"})
+  for (const char* f : {"seed_000.csv", "seed_000_final.xyz", "seed_000_field.csv", "seed_000_traj.xyz"})
     all += std::string(f) + ":" + imd::test::slurp(dir / f);
   return all;
 }
@@ -265,10 +266,36 @@ TEST_F(SeedRestart, AfterACrashTheSeriesIsCutBackToTheCheckpointAndATornFileIsRe
   const imd::SeedResult r = imd::run_seed(scene, 0, o);
   expect_same_result(r, ref);
   EXPECT_EQ(outputs(dir), outputs(root / "ref")) << "rows lost or duplicated by the restart";
-  ASSERT_EQ(said.size(), 2u);
+  ASSERT_EQ(said.size(), 3u);
   EXPECT_NE(said[0].find("truncated"), std::string::npos) << said[0];
   EXPECT_NE(said[1].find("at t = 2;"), std::string::npos) << said[1];
   EXPECT_NE(said[1].find("2 series rows"), std::string::npos) << said[1];  // t = 2.25 and 2.5 redone
+  EXPECT_NE(said[2].find("1 trajectory frame written after it is redone"), std::string::npos) << said[2];  // t = 2.25
+}
+
+// The trajectory on disk must hold the frames the checkpoint counts (t = 0, 0.75 and 1.5 before
+// step 3100): one cut short or gone is refused, never continued with frames missing.
+TEST_F(SeedRestart, ATrajectoryShorterThanItsCheckpointIsRefused) {
+  const fs::path dir = root / "short_traj";
+  fs::create_directories(dir);
+  imd::SeedOutput o = seed_output(dir);
+  o.stop_after_run_steps = 3100;
+  EXPECT_THROW(imd::run_seed(scene, 0, o), imd::Interrupted);
+  const fs::path traj = dir / "seed_000_traj.xyz";
+  const auto size = fs::file_size(traj);
+  fs::resize_file(traj, size * 2 / 3);  // the last of the three frames torn
+  o.stop_after_run_steps = -1;
+  try {
+    imd::run_seed(scene, 0, o);
+    FAIL() << "resumed with a frame missing";
+  } catch (const imd::CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("seed_000_traj.xyz: holds 2 frame(s) up to the checkpoint's step 3100, the "
+                                         "checkpoint expects 3"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove(traj);
+  EXPECT_THROW(imd::run_seed(scene, 0, o), imd::CheckpointError);
 }
 
 TEST_F(SeedRestart, ACheckpointOfAnotherSceneIsRefused) {
