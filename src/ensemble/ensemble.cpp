@@ -75,7 +75,7 @@ void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& 
     const MeanSe mv = mean_se(v), md = mean_se(d2), mT = mean_se(T);
     const double drms = std::sqrt(md.mean);
     const double drms_se = drms > 0.0 ? md.se / (2.0 * drms) : 0.0;  // delta method
-    std::fprintf(f, "%.6f,%.9g,%.4g,%.9g,%.4g,%.9g,%.4g,%zu\n", runs.front().rows[k].t, mv.mean,
+    std::fprintf(f, "%s,%.9g,%.4g,%.9g,%.4g,%.9g,%.4g,%zu\n", exact_number(runs.front().rows[k].t).c_str(), mv.mean,
                  mv.se, drms, drms_se, mT.mean, mT.se, runs.size());
   }
   std::fclose(f);

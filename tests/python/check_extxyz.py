@@ -149,6 +149,7 @@ rc, err = run("c", "--init", rewritten)
 check(rc == 0, f"--init of a frame ASE wrote failed: {err}")
 rc, err = run("d", "--init", traj + "@5")
 check(rc == 2 and "frame 5 does not exist" in err, f"--init FILE@5 of 5 frames: exit {rc}, {err.strip()}")
+check(not os.path.exists(os.path.join(work, "d")), "a refused --init left an output directory")
 
 # --- the snapshot interval is honoured exactly, or refused with the reason ------------------
 rc, err = run("e", "--set", "output.snapshot_interval=0.00075")
@@ -159,6 +160,9 @@ check(rc == 2 and "output.snapshot_interval" in err and "whole number of time st
 with open(os.path.join(a, "seed_000.csv")) as f:
     t = [float(line.split(",")[0]) for line in f if line[:1].isdigit()]
 check(t == [0.5 * k for k in range(7)], f"series times {t}")
+with open(os.path.join(a, "ensemble.csv")) as f:
+    t = [line.split(",")[0] for line in f if line[:1].isdigit()]
+check(t == ["0", "0.5", "1", "1.5", "2", "2.5", "3"], f"ensemble.csv times {t}")
 
 print(f"check_extxyz: {'ok' if not failures else str(len(failures)) + ' failures'} "
       f"(ASE {ase.__version__}, MDAnalysis {MDAnalysis.__version__})")
