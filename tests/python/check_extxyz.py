@@ -9,7 +9,9 @@ usage: check_extxyz.py INTRUDERMD SOURCE_DIR
 Exit 0 when every check passes, 1 on a failure, 77 (skip) when ASE or MDAnalysis is missing,
 unless CI=true, where a missing reader is a failure.
 """
+import atexit
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -38,6 +40,7 @@ except ImportError as e:
     sys.exit(1 if os.environ.get("CI") == "true" else 77)
 
 work = tempfile.mkdtemp(prefix="imd_extxyz_")
+atexit.register(shutil.rmtree, work, True)
 scene = ["--set", "box.lengths=[8.0,7.0,7.0]", "--set", "grains.phi=0.1", "--set", "preparation.duration=1",
          "--set", "run.duration=3", "--set", "run.steady_start=0", "--set", "output.series_interval=0.5",
          "--seeds", "1", "--threads", "1", "--quiet"]
