@@ -5,13 +5,17 @@
 #   BINARY     intrudermd (default build/intrudermd)
 #   RUNS_ROOT  where the sweeps ran (default runs/sweeps; one directory per sweep)
 #   RESULTS    destination (default data/results)
-# Per sweep: RESULTS/<sweep>/<point>/{summary.json,ensemble.csv,seeds.csv,run.json,scene.toml,
-# seed_NNN_field.csv} for every complete point (summary.json present), and sweep.csv when the
-# sweep has finished. Not copied: the per-seed series and the extended-XYZ states (megabytes).
+# Per sweep: RESULTS/<sweep>/<point>/{summary.json,ensemble.csv,seeds.csv,run.json,scene.toml}
+# for every complete point (summary.json present), and sweep.csv when the sweep has finished.
+# Not copied: the per-seed series, the extended-XYZ states and the field files (megabytes).
 # Then, over every sweep together (Fig. 3 puts k = 3 and 5 side by side, Fig. 4 has its own
 # sweep): RESULTS/analysis.md + analysis.json and RESULTS/figures/ (tables, scripts, PNGs). The
-# analysis and the velocity-distribution figure read the final states, so they run on RUNS_ROOT,
-# not on the copies.
+# analysis and the velocity-distribution figure read the final states, and Fig. 1 the field
+# files, so they run on RUNS_ROOT, not on the copies.
+# Last, the field files of the runs the paper's Fig. 1 panels are drawn from (phi 0.10 and 0.30,
+# k = 3, the forces nearest 10 and 600, in every box: each fig1 table names its run in its first
+# line) are copied, so that RESULTS can draw them again; FIELD_FIGURES overrides the figure
+# names (space-separated prefixes; empty: none).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-build/intrudermd}
@@ -30,7 +34,6 @@ for s in "$root"/*/; do
     out="$dest/$name/$(basename "$p")"
     mkdir -p "$out"
     for f in summary.json ensemble.csv seeds.csv run.json scene.toml; do cp "$p/$f" "$out/"; done
-    cp "$p"/seed_*_field.csv "$out/" 2>/dev/null || true
     points=$((points + 1))
   done
   [ -f "$s/sweep.csv" ] && cp "$s/sweep.csv" "$dest/$name/"
@@ -45,4 +48,18 @@ rm -rf "$dest/figures"
 "$bin" figures "${sweeps[@]}" --out "$dest/figures"
 # The tables name the run directories they came from; the logs of a successful gnuplot are empty.
 rm -f "$dest"/figures/*.log
+fields=0
+for prefix in ${FIELD_FIGURES-fig1_phi0.1_k3 fig1_phi0.3_k3}; do
+  for table in "$dest"/figures/"$prefix"*.dat; do
+    [ -f "$table" ] || continue
+    # First line: "# <run dir>/seed_NNN_field.csv: ..."; the run dir lies under RUNS_ROOT.
+    run=$(head -n 1 "$table" | sed -E 's/^# //; s#/seed_[0-9]+_field\.csv.*##')
+    rel=${run#"$root"/}
+    [ "$rel" != "$run" ] || { echo "collect_results: $table names $run, not under $root" >&2; exit 1; }
+    [ -f "$dest/$rel/summary.json" ] || continue
+    cp "$run"/seed_*_field.csv "$dest/$rel/"
+    fields=$((fields + 1))
+  done
+done
+echo "collect_results: field files of $fields runs (Fig. 1: ${FIELD_FIGURES-fig1_phi0.1_k3 fig1_phi0.3_k3})"
 echo "collect_results: analysis in $dest/analysis.md, figures in $dest/figures/"
