@@ -27,8 +27,8 @@ set(CMAKE_CXX_FLAGS_RELEASE "${INTRUDERMD_OPTFLAGS} -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "${INTRUDERMD_OPTFLAGS} -g -DNDEBUG")
 add_compile_options(${INTRUDERMD_ARCHFLAGS})
 # Nothing here reads errno after a math call; with errno set, g++ keeps a scalar call to sqrt for
-# the error case inside every loop that takes a square root, and that alone stopped the contact
-# law's loop from vectorising (it ran scalar until session 6).
+# the error case inside every loop that takes a square root, and that alone keeps the contact
+# law's loop from vectorising (docs/design/smaller-choices.md).
 add_compile_options(-fno-math-errno)
 if(INTRUDERMD_SANITIZE)
   add_compile_options(-fsanitize=${INTRUDERMD_SANITIZE} -fno-omit-frame-pointer)
@@ -58,10 +58,10 @@ add_dependencies(intrudermd_core git_version)
 # its remainder, and from each product's other uses: with it, a pair's force would depend on its
 # place in a block (so on the thread count even for the full list), and the step with the energy
 # books would differ from the one without, or a joined pair of kicks from two separate ones.
-# Measured: the step costs the same either way (bench/RESULTS.md, session 6). The engine's loop
-# (simulation.cpp) too: it books the kicks' work as D -= h/2 P, which clang contracted into one
+# Measured: the step costs the same either way (docs/design/fp-contract.md). The engine's loop
+# (simulation.cpp) too: it books the kicks' work as D -= h/2 P, which clang contracts into one
 # FMA on the joined path but not on the separate one (whose h/2 P comes rounded from kicks.cpp),
-# so D differed by an ulp between them.
+# so D would differ by an ulp between them.
 set_source_files_properties(src/integrate/kicks.cpp src/forces/forces.cpp src/forces/intruder_pairs.cpp
                             src/core/simulation.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -64,7 +64,7 @@ void drift_measured_case(benchmark::State& state, std::size_t n, int threads) {
   });
 }
 
-// The same work as before the fusion: drift, then needs_rebuild's own pass.
+// The same work unfused (the fused drift's baseline): drift, then needs_rebuild's own pass.
 void drift_then_check_case(benchmark::State& state, std::size_t n, int threads) {
   System sys = streaming_system(n);
   NeighbourList nl;

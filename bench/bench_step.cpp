@@ -6,9 +6,9 @@
 // (step_iterations: about a second at one thread), from the same prepared t = 0 state every
 // call, so that two builds, repetitions and thread counts time the same trajectory: the first
 // t_run time units after t = 0 (friction just switched on, the intruder accelerating), not the
-// heated steady state. (Until session 7 the count came from a minimum time, so a faster build
-// ran further into the start, whose cost changes with time, and A/B ratios were biased: at
-// N 55960 the later state had half the guard's sub-steps.) Counters:
+// heated steady state. (A count set by a minimum time would let a faster build run further into
+// the start, whose cost changes with time, and bias A/B ratios: at N 55960 a later state has
+// half the guard's sub-steps.) Counters:
 //   ns_per_particle_step (N = grains), builds_per_1000_steps, dangerous_builds,
 //   frac_force / frac_neighbour / frac_integrate / frac_noise (the engine's phase timers, as a
 //   fraction of the loop's wall time; the neighbour phase is needs_rebuild + build),

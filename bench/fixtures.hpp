@@ -1,6 +1,6 @@
 #pragma once
 // Systems shared by the benchmarks, each prepared once per process and cached in static storage:
-// the paper's box 70 x 30 x 30 with its grain counts for k = 3 (MODEL.md), random placement,
+// the paper's box 70 x 30 x 30 with its grain counts for k = 3 (docs/model.md), random placement,
 // equal speeds, then a short elastic run (mu = 0, xi = 0, F = 0) so the configuration is a fluid
 // rather than the placement's artefact (close pairs parked at the placement distance).
 // The full-model fixtures then switch on friction, noise and F as at t = 0 of the protocol, so
@@ -38,7 +38,7 @@ inline constexpr std::uint32_t kSeed = 20240;
 inline constexpr double kStartSpeed = 1.0;         // equal-speed start, as src/io/app.cpp
 inline constexpr std::int64_t kElasticSteps = 1000;  // t = 0.5 of elastic relaxation
 
-// The full model's switches (MODEL.md): mu = 0.1, xi = 1, n_kick = 200, F = 100.
+// The full model's switches (docs/model.md): mu = 0.1, xi = 1, n_kick = 200, F = 100.
 inline constexpr double kMu = 0.1;
 inline constexpr double kXi = 1.0;
 inline constexpr int kNKick = 200;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Cost per particle-step against N at fixed phi (issue 4: flat within 20% from N = 1e3 to 1e6),
+# Cost per particle-step against N at fixed phi (the aim: flat within 20% from N = 1e3 to 1e6),
 # and with a k = 10 intruder against k = 3 (no more than 10% dearer). The full model (mu 0.1,
 # xi 1, n_kick 200, F 100) at phi = 0.30, box 70:30:30 scaled to N, one seed, short runs
 # (preparation 0.5, run 1.0 time units = 2000 steps); the figure is run.json's production-phase

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# IntruderMD against LAMMPS on the same system (issue 4): `make bench-lammps`.
+# IntruderMD against LAMMPS on the same system: `make bench-lammps`.
 #
 # 1. Elastic (the like-for-like comparison): the core-shell potential V = 10((1.1-r)/(r-1))^2,
 #    mu = 0, no noise, no intruder, box 70 x 30 x 30, the paper's N = 12007, 36070, 55960

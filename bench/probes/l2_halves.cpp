@@ -1,11 +1,11 @@
 // Stand-alone probe (not built by CMake): g++ -O3 -march=native -fopenmp l2_halves.cpp -o l2_halves
 // && ./l2_halves GAP (GAP: bytes between the arrays in one block; -1: separate allocations).
 // Six arrays of n doubles, x += c v as the drift does, on 2 threads (halves; swap 1 gives each
-// thread the other half), per-thread time of the loop. Session 8 found on the 2-vCPU EPYC VM that
+// thread the other half), per-thread time of the loop. On the 2-vCPU EPYC development VM,
 // at n = 36070 (the paper's N at phi 0.30; 1.73 MB) one half runs 3.4x slower than the other,
 // whichever thread runs it, whatever the layout (GAP) or the values; at n 12000-24000 and 60000
 // the halves run alike. Single-threaded, either half alone is L2-fast (each is 0.87 MB). So at this
-// N the streaming passes cannot scale to two threads here, and no code change of ours fixed it.
+// N the streaming passes cannot scale to two threads there, and no code change fixes it.
 #include <omp.h>
 #include <chrono>
 #include <cstdio>

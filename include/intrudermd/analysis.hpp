@@ -256,7 +256,7 @@ BootstrapExponent bootstrap_late_exponent(const std::vector<double>& t, const st
 // --- the grains' velocity distribution ------------------------------------------------------------
 // From states (lab-frame grain velocities, one vector per state): in each state the velocities are
 // taken in the grains' COM frame and each component scaled by the state's sqrt(<u^2>/3), so every
-// state contributes unit-variance components c. a2 = 3<u^4>/(5<u^2>^2) - 1 per state (MODEL.md);
+// state contributes unit-variance components c. a2 = 3<u^4>/(5<u^2>^2) - 1 per state (docs/model.md);
 // the estimate is the mean over states with the standard error between them (Student t interval;
 // one state: se from the Gaussian sampling error sqrt(8/(3N)) of a2 at N grains). ks_D is the
 // Kolmogorov-Smirnov distance of the pooled c from N(0,1), ks_p its asymptotic p-value (the
@@ -368,7 +368,7 @@ std::vector<BoxFamily> box_families(const std::vector<ForceGroup>& groups, doubl
 
 struct AnalyzeOptions {
   std::string out = "analysis.json";
-  double phi_J = 0.48;  // the fixed phi_J of the divergence fit (MODEL.md)
+  double phi_J = 0.48;  // the fixed phi_J of the divergence fit (docs/model.md)
 };
 // Arguments: run or sweep directories (expand_run_dirs).
 // Per run: steady-state start, time-averaged V, transverse-motion class and the local exponents

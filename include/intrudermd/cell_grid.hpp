@@ -14,9 +14,9 @@ namespace imd {
 // How the cells are numbered, and so the storage order a sort leaves: rows (x fastest, then y,
 // then z) or the Morton (Z-order) curve, meant to keep the 27 cells of a stencil closer in memory.
 enum class CellOrder { Rows, Morton };
-// The order of the neighbour list's cells. Morton was measured against rows (session 4, whole
-// steps, A/B in one run): 0.97-1.03x at N = 12007 and 55960, equal at 3e5 and 8% slower at 1e6
-// (bench/RESULTS.md), so rows stay.
+// The order of the neighbour list's cells. Morton against rows (whole steps, A/B in
+// one run): 0.97-1.03x at N = 12007 and 55960, equal at 3e5 and 8% slower at 1e6
+// (bench/RESULTS.md), so rows are used.
 inline constexpr CellOrder kNeighbourCellOrder = CellOrder::Rows;
 
 struct CellGrid {

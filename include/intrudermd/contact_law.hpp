@@ -1,7 +1,7 @@
 #pragma once
 // The pair physics of one contact, as a small value function the pair loops call (and the unit
 // tests call alone). Core-shell repulsion plus Coulomb-like friction along the whole relative
-// velocity at the midpoint, exactly as in MODEL.md:
+// velocity at the midpoint, exactly as in docs/model.md:
 //   V(r)  = V0 ((R2 - r)/(r - R1))^2            for R1 <= r < R2
 //   F_n   = 2 V0 (R2 - R1)(R2 - r)/(r - R1)^3 n  (on i, n = r_ij / r)
 //   v_ij  = v_i - v_j - (w_i + w_j) x r_ij / 2
@@ -64,7 +64,7 @@ struct PairContribution {
 };
 
 // d = r_i - r_j (minimum image) with core2 < r2 < shell2; dv = v_i - v_j; W = w_i + w_j.
-// (One division for the three reciprocals, 1/(r g |v_ij|) then products, was measured no faster,
+// (One division for the three reciprocals, 1/(r g |v_ij|) then products, measures no faster,
 // 0.94-1.07x of this form in the forces benchmark: the loop waits on its gathers, not on the
 // divider.)
 template <bool Friction, bool Rates = false>

@@ -1,6 +1,6 @@
 #pragma once
 // An ensemble: N seeds of one scene, J at a time with T OpenMP threads each, with progress on
-// stderr and the outputs of MODEL.md's "What is measured" written to one directory.
+// stderr and the outputs of docs/model.md's "What is measured" written to one directory.
 #include <string>
 #include <vector>
 

@@ -1,9 +1,10 @@
 #pragma once
-// The alternative to per-thread accumulators that issue 4 asks to measure: a full neighbour list
+// The alternative to the half list with owner writes: a full neighbour list
 // (every pair in both grains' rows) and a force loop in which each thread writes only the rows it
 // owns. Each pair's force is computed twice and nothing is reduced, so the forces are the same bit
-// for bit at any thread count. Measured against the half list in bench/bench_forces.cpp
-// ("forces_full"); the time loop uses the half list (bench/RESULTS.md says why).
+// for bit at any thread count. Measured against the half list by the
+// "forces_full" benchmarks (bench/bench_pair.cpp); the time loop uses the half list
+// (docs/design/threads-own-their-grains.md says why).
 #include <cstdint>
 #include <vector>
 

@@ -17,8 +17,9 @@ double half_kick(System& sys, double dt, int threads);
 // part of it is F_f . (u + F h/4m) h/2, plus tau . (w + tau h/4I) h/2 for the spins (torques are
 // friction only). The two half kicks that apply one force evaluation thus charge friction exactly
 // what it did, whatever happens between them (a noise kick, a sub-step boundary), and the books'
-// residual keeps only the conservative forces' integrator error (O(dt^2)). Without this, the
-// half-step power mu |F_n| |v_ij| over-counts wherever the slip chatters (session-01 notes).
+// residual keeps only the conservative forces' integrator error (O(dt^2)). A book of the
+// half-step power mu |F_n| |v_ij| would over-count wherever the slip chatters
+// (docs/design/exact-energy-books.md).
 struct BookedKick {
   double vmax2 = 0.0;          // as half_kick returns
   double friction_work = 0.0;  // work done by friction during this half kick (<= 0 in the mean)

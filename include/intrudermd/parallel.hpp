@@ -19,10 +19,10 @@ inline Range static_chunk(std::size_t n, int thread, int threads) {
 
 // body(t, nt) on each thread t of a team of nt (nt = threads, unless the runtime gives fewer);
 // for one thread directly, without a parallel region: in libgomp a region of one thread still
-// ends with a futex system call, which costs microseconds on a paravirtualised VM (session 8:
-// 1.2-1.8x on the kicks and the drift at N 12007). The body should hand its loops to a function
-// that takes the arrays itself: loops over arrays captured by the lambda were read through the
-// closure, not vectorised, and ran 10x slower.
+// ends with a futex system call, which costs microseconds on a paravirtualised VM (without
+// it the kicks and the drift run 1.2-1.8x faster at N 12007). The body should hand its loops
+// to a function that takes the arrays itself: loops over arrays captured by the lambda are read through the
+// closure, not vectorised, and run 10x slower.
 template <class F>
 void on_threads(int threads, F&& body) {
   if (threads <= 1) {

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's preparation protocol, step by step (MODEL.md, "Preparation protocol").
+// The paper's preparation protocol, step by step (docs/model.md, "The protocol of a run").
 #include <cstdint>
 
 #include "intrudermd/system.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // A scene: one run description, read from a TOML file. Every key has a default, a range and a
 // line of documentation in one table (scene.cpp), which drives parsing, validation, `--set`
-// overrides, the resolved scene written with every run, and the README's key list.
+// overrides, the resolved scene written with every run, and the key table of docs/user-guide.md.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -60,7 +60,7 @@ void apply_override(Scene& s, const std::string& assignment);
 void validate(const Scene& s);
 // The resolved scene as TOML, every key written.
 std::string to_toml(const Scene& s);
-// The key table as Markdown (for the README).
+// The key table as Markdown (`intrudermd keys`, docs/user-guide.md).
 std::string key_table_markdown();
 
 // The physical system the scene describes (no particles placed yet).

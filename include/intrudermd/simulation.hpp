@@ -14,8 +14,8 @@
 
 namespace imd {
 
-// How the time step protects collisions (MODEL.md, "Traps": a fast impact goes wrong long before
-// a core is crossed).
+// How the time step protects collisions (docs/model.md, "The step guard": a fast impact goes
+// wrong long before a core is crossed).
 enum class Guard : int {
   None = 0,   // fixed step; only a core crossing stops the run
   Check = 1,  // fixed step; stops with a diagnosis when a contact is too fast or stiff for dt
@@ -29,7 +29,7 @@ struct StepParams {
   // fraction of its gap to the core), h * omega <= omega_dt (omega = sqrt(stiffness/m_red)), and
   // no pair outside the shell may cross more than entry_fraction of the shell in one step.
   // Defaults from a scan of head-on impacts (u = 15..200, k = 0, 3, 5, mu = 0.1, 32 entry
-  // phases): worst restitution error 0.63%, 9-175 sub-steps an impact; omega_dt = 0.5 gave 3%.
+  // phases): worst restitution error 0.63%, 9-175 sub-steps an impact; omega_dt = 0.5 gives 3%.
   double gap_fraction = 0.25;
   double omega_dt = 0.25;
   double entry_fraction = 0.5;

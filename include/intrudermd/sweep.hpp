@@ -32,8 +32,8 @@ struct Sweep {
 //   [set]   "run.duration" = 200.0   (overrides for every point)
 //   [vary]  "drive.force" = [1.0, 10.0, 100.0]   (one or more keys; Cartesian product)
 // `overrides` (the command line's --set) apply to every point after [set]; a varied key cannot
-// be overridden. Every key is checked against the scene's key table now, so a typo fails before
-// any run.
+// be overridden. Every key is checked against the scene's key table when the file is read, so a
+// typo fails before any run.
 Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // The scene file a sweep names: next to the sweep file, then in scenes/ beside the sweep file's

@@ -15,7 +15,7 @@ struct System {
   double external_force = 0.0;  // on the intruder, along +x
 
   std::size_t grain_count() const { return grains.size(); }
-  // Volume fraction of hard cores, intruder included (MODEL.md's definition).
+  // Volume fraction of hard cores, intruder included (docs/model.md's definition).
   double core_volume_fraction() const;
 };
 

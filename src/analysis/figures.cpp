@@ -96,10 +96,10 @@ class Writer {
 };
 
 // --- Fig. 1: the velocity field around the intruder --------------------------------------------
-// Field files hold velocities in the grains' COM frame (their first line says so). Older ones
-// hold lab-frame velocities, and the lab frame drifts (total momentum F t): at t = 100 and F = 10
-// the drift is about half the thermal speed, at F = 1000 it dwarfs it, so in the lab frame every
-// grain looks aligned with +x. For those the grains' COM velocity of the same instant comes from
+// Field files hold velocities in the grains' COM frame (their first line says so). Files
+// without that line hold lab-frame velocities, and the lab frame drifts (total momentum F t): at
+// t = 100 and F = 10 the drift is about half the thermal speed, at F = 1000 it dwarfs it, so in
+// the lab frame every grain looks aligned with +x. For those the grains' COM velocity of the same instant comes from
 // the seed's final state (same t) and is subtracted when that file exists.
 struct FieldRow {
   double rx, ry, ux, uy;
@@ -118,7 +118,7 @@ std::vector<FieldRow> read_field(const std::string& path, FieldCount& n) {
   std::getline(in, first);
   in.seekg(0);
   if (first.find("centre-of-mass frame") != std::string::npos) {
-    ++n.seeds_com;  // written in the COM frame already (since session 2)
+    ++n.seeds_com;  // written in the COM frame already
   } else if (fs::exists(stem + "_final.xyz")) {
     const Velocities v = read_grain_velocities(stem + "_final.xyz");
     for (const auto& u : v)

@@ -156,8 +156,8 @@ RunData read_run(const std::string& dir) {
   r.seeds = std::isfinite(seeds) ? static_cast<std::size_t>(seeds) : 0;
   const auto w = json_numbers(s, "steady_window", sf, false);
   if (w.size() == 2) r.steady_from = w[0], r.steady_to = w[1];
-  // xi, mu and the box are in the resolved scene written with every run; summary.json carries
-  // the box too (since session 4), for a run directory copied without its scene.
+  // xi, mu and the box are in the resolved scene written with every run; summary.json may carry
+  // the box too, for a run directory copied without its scene.
   const fs::path scene = fs::path(dir) / "scene.toml";
   if (fs::exists(scene)) {
     const Scene sc = load_scene(scene.string());

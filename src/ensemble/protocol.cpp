@@ -419,7 +419,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!resumed) {
     // t = 0: Maxwellian spins at the current translational temperature, then friction, noise and
-    // force on (MODEL.md, step 4).
+    // force on (docs/model.md, step 4).
     sys.grain_law.mu = s.mu;
     sys.intruder_law.mu = sys.intruder.present ? s.mu : 0.0;
     sys.external_force = sys.intruder.present ? s.force : 0.0;

@@ -95,7 +95,7 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
   double* __restrict o8 = b.out[8];
   // The relative velocities and spin sums first, by scalar loads into the output slots that the
   // arithmetic then overwrites: cheaper than the loop's own gathers (1.02-1.09x per step,
-  // bench/RESULTS.md, session 6).
+  // bench/RESULTS.md).
   if constexpr (Friction || Guard) {
     for (std::size_t c = 0; c < n; ++c) {
       const std::uint32_t i = is[c], j = js[c];

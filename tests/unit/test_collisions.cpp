@@ -333,7 +333,7 @@ Oblique run_oblique(double k, double dt, int threads) {
 // -6.4e-7 (k = 3): second order down to a floor of a few 1e-6 (the force's kink at R2 and the
 // slip's sign flips during the roll-off make the small-dt values irregular). Bounds: 1e-3 of the
 // dissipation at dt, 3e-5 at dt/4. A book off by a missing pair type or a wrong factor is off by
-// O(1) of the dissipation; the old half-step power book was first order (2e-3 .. 1e-2 at dt).
+// O(1) of the dissipation; a half-step power book is first order (2e-3 .. 1e-2 at dt).
 TEST(ObliqueCollision, ConservesMomentaAndBalancesEnergy) {
   for (double k : {0.0, 3.0}) {
     // One thread (see quiet()); the threaded loop is run once below.
@@ -343,7 +343,7 @@ TEST(ObliqueCollision, ConservesMomentaAndBalancesEnergy) {
     SCOPED_TRACE("k=" + std::to_string(k));
     if (k == 0.0) {
       // Forces are reduced over the threads' slices in a fixed order, so the thread count may
-      // not change a single bit (MODEL.md: results independent of the thread count).
+      // not change a single bit (docs/model.md: results independent of the thread count).
       const Oblique threaded = run_oblique(k, kDt, 2);
       EXPECT_EQ(threaded.residual, r1.residual);
       EXPECT_EQ(threaded.dissipated, r1.dissipated);

@@ -125,12 +125,12 @@ EnergyTrace elastic_trace(const System& start, double dt, double t0, double t1) 
 // 0.0005, 0.00025 (after a transient, so the error is the steady one of a fluid, not of the
 // start):
 //  - fluctuation: the rms of the energy increments over intervals of 0.01 (300 of them). This is
-//    self-averaging: over 10 seeds the order per halving was 1.77..2.08 (first) and 1.89..2.26
+//    self-averaging: over 10 seeds the order per halving is 1.77..2.08 (first) and 1.89..2.26
 //    (second), the order over the factor 4 1.89..2.13 (mean 2.03, sd 0.07).
 //  - drift: max |E(t) - E(0)|. The potential's F' jumps at R2 (V'' = 2 V0 / (R2 - R1)^2 = 2000
 //    just inside, 0 outside), so every crossing of a shell edge leaves an O(dt^2) energy error of
 //    random sign that does not average out: E(0) - E(t) random-walks, and its maximum scatters.
-//    Over 10 seeds its order over the factor 4 was 1.58..2.53 (mean 2.0, sd 0.3).
+//    Over 10 seeds its order over the factor 4 is 1.58..2.53 (mean 2.0, sd 0.3).
 // Bounds: fluctuation, factor 4 in [1.7, 2.3] (> 4 sd, false-alarm rate < 1e-4 per new
 // trajectory) and each halving in [1.6, 2.4] (~3.5 sd); drift, factor 4 in [1.2, 2.8] (~2.7 sd,
 // ~1%). A first-order scheme (e.g. forces a half step stale) gives ~1 for both.
@@ -163,7 +163,7 @@ TEST(ElasticEnergy, ConservedToSecondOrderInDt) {
   EXPECT_LE(f2, 2.4);
   EXPECT_GE(d4, 1.2);
   EXPECT_LE(d4, 2.8);
-  // At the paper's dt the drift over t = 5 was (1.0..2.2)e-5 of E over 10 seeds: 1e-4 is the
+  // At the paper's dt the drift over t = 5 is (1.0..2.2)e-5 of E over 10 seeds: 1e-4 is the
   // guard that the paper's step is adequate for an elastic fluid at T ~ 1/3.
   EXPECT_LT(tr[1].max_drift, 1e-4 * e0);
 }
@@ -265,7 +265,7 @@ double friction_residual(const System& start, double dt, double t1, double* diss
 }
 
 // With friction the forces see the half-step velocities v + F dt/2m, so the trajectory is only
-// first order in dt (MODEL.md), but the books charge friction with the exact work of the half
+// first order in dt (docs/model.md), but the books charge friction with the exact work of the half
 // kicks that apply it (half_kick_booked): the residual E + dissipated - E(0) is then the
 // conservative forces' Verlet error alone, second order. Over 5 seeds the orders (mean of the
 // two factor-2 steps) were 1.74..2.58, each step 1.35..3.2 (the max of a small cluster's
@@ -367,8 +367,8 @@ TEST(ExternalForce, MomentumGrowsAsFtAndBooksClose) {
 // kicks); the kicks themselves are booked exactly (their energy change is computed from the kick).
 // Kicks at dt_k = n_kick dt = 0.1 for every dt (n_kick = 100, 200, 400: the paper's 200 at its
 // dt), so the three runs get the same kicks at the same times (the draw is keyed by kick index)
-// and the residual's order is clean (t = 0..1, 10 kicks, N = 546). With the old half-step
-// friction book the orders were 1.05..1.13 over 8 seeds and the residual 3.6e-3 of the input. A kick booked without its cross term v.dv or its
+// and the residual's order is clean (t = 0..1, 10 kicks, N = 546). With a half-step power
+// friction book the orders are 1.05..1.13 over 8 seeds and the residual 3.6e-3 of the input. A kick booked without its cross term v.dv or its
 // dv^2/2 term, or a missing rotational part, is off by ~0.1..1 per grain per kick: > 50 here.
 TEST(NoisyFriction, AllBooksClose) {
   System start = elastic_fluid(0.3, {10, 10, 10}, 3.0, 6u);
@@ -400,8 +400,8 @@ TEST(NoisyFriction, AllBooksClose) {
   }
   EXPECT_GT(noise[1], 0.0);
   EXPECT_GT(diss[1], 0.0);
-  // Exact friction books: second order (5 seeds: 1.90..2.14); the old half-step book gave ~1.
-  // At dt = 0.0005 the residual was (0.96..1.24)e-4 of the noise input (bound 5e-4).
+  // Exact friction books: second order (5 seeds: 1.90..2.14); a half-step power book gives ~1.
+  // At dt = 0.0005 the residual is (0.96..1.24)e-4 of the noise input (bound 5e-4).
   EXPECT_GE(o1, 1.6);
   EXPECT_LE(o1, 2.5);
   EXPECT_GE(o2, 1.6);

@@ -1,5 +1,5 @@
 // Unit tests of the pair physics alone: imd::ContactLaw and imd::pair_contribution, checked
-// against the formulas of MODEL.md written out independently here, and against the invariants a
+// against the formulas of docs/model.md written out independently here, and against the invariants a
 // pair must keep (Newton's third law, angular momentum, the sign and size of the frictional power).
 #include <gtest/gtest.h>
 
@@ -140,7 +140,7 @@ struct Hand {
   double fn_mag;
 };
 
-// MODEL.md, "Interactions", written out directly.
+// docs/model.md, "Interactions", written out directly.
 Hand by_hand(const ContactLaw& c, const Config& s) {
   Hand h;
   const V rij = s.d();

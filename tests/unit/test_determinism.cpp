@@ -149,10 +149,10 @@ TEST(Determinism, BitIdenticalRerunsTwoThreads) { expect_bit_identical_reruns(2)
 
 // Inside one advance() call the closing half kick of a step and the opening one of the next are
 // one pass (Simulation::close_and_open); stepping one step per call never joins them. Both give
-// the same bits, books included, with and without friction. (The kicks' power sums used to be the
-// vectoriser's reductions, which split the joined and the separate kick differently: D differed
-// in its last bits for seeds 10 and 11; seed 9 agreed by luck. They are now summed in lanes of
-// our own, grain_kicks.)
+// the same bits, books included, with and without friction. (The kicks' power sums are added in
+// lanes of our own, grain_kicks: the vectoriser's reductions split the joined and the separate kick
+// differently, and D then differs in its last bits for seeds 10 and 11, while seed 9 agrees by
+// chance; hence three seeds.)
 TEST(Determinism, JoinedHalfKicksGiveTheBitsOfSeparateOnes) {
   for (const std::uint32_t seed : {9u, 10u, 11u}) {
     for (const double mu : {0.1, 0.0}) {

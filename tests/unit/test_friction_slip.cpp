@@ -1,4 +1,4 @@
-// Friction at vanishing relative velocity (issue "Accuracy ... stability"): a grain pushed
+// Friction at vanishing relative velocity: a grain pushed
 // steadily by the intruder slides across it, Coulomb friction stops the slip in the time the
 // equations of motion predict, and afterwards the half-step velocity lag makes the direction of
 // v_ij chatter: the test bounds that chatter, checks that it injects no energy and that nothing
@@ -97,8 +97,8 @@ TEST(FrictionSlip, StopsAsPredictedThenChattersWithoutInjectingEnergy) {
   EXPECT_LT(worst, 4.0 * rate * dt);
   // During chatter the true energy changes by the work of F and, to within 1e-6 of it, nothing
   // else: no energy injected. The books charge friction with the exact work of its half kicks,
-  // which is tiny here (measured 1.4e-3 of mu F_n <slip> t); the old book, the half-step power
-  // -mu F_n |v_ij|, counted about twice mu F_n <slip> t that the dynamics never took.
+  // which is tiny here (measured 1.4e-3 of mu F_n <slip> t); a book of the half-step power
+  // -mu F_n |v_ij| counts about twice mu F_n <slip> t that the dynamics never took.
   const double res1 = sim.books().residual(sim.total_energy());
   const double chatter_diss = sim.books().dissipated - diss0;
   const double work = sim.books().external_work - work0;

@@ -114,7 +114,7 @@ struct Scene {
   double phi, k;
 };
 
-// The densest is the paper's N at "0.45", which really gives phi = 0.465 (MODEL.md), in a reduced
+// The densest is the paper's N at "0.45", which really gives phi = 0.465 (docs/model.md), in a reduced
 // 20 x 10 x 10 box to keep the run short.
 const imd::Vec3 kBox{20.0, 10.0, 10.0};
 
@@ -233,7 +233,7 @@ TEST(PlaceRandom, DeterministicForASeedAndTheThreadCount) {
   EXPECT_NE(again.intruder.x, one.intruder.x);
 }
 
-// Not a lattice: a crystal start at phi = 0.45 would stay crystalline (MODEL.md). A single
+// Not a lattice: a crystal start at phi = 0.45 would stay crystalline (docs/model.md). A single
 // crystal has Q6 >= 0.35 (sc) to 0.57 (fcc); independent bonds give ~1/sqrt(N_b) ~ 0.015. The bar
 // 0.1 lies between the two, and the solid-like fraction must be that of a disordered packing.
 TEST(PlaceRandom, IsAmorphous) {

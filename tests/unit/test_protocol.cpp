@@ -48,8 +48,8 @@ TEST_P(Prepared, OverlapFreeMaxwellianAmorphous) {
   // At 0.465 crystallites nucleate (below), and a solid fraction f adds about f x 0.57 (fcc) to
   // Q6: the bound there is the liquid's 0.06 plus the most the solid-fraction check below allows
   // (0.25), still well under a crystal's 0.35. (One realisation, and round-off decides which:
-  // the same seed gave 8% solid and Q6 < 0.1 with the session-2 force loop, 13.5% and 0.119 with
-  // the block loop of session 3.)
+  // the same seed gives 8% solid and Q6 < 0.1, or 13.5% and 0.119, with two force loops that
+  // differ only in their summation order.)
   const BondOrder b = bond_order(sys, 1.3);
   EXPECT_DOUBLE_EQ(b.q6, rep.q6);
   const double liquid_q6 = std::max(0.1, 1.92 / std::sqrt(static_cast<double>(b.bonds)));

@@ -45,8 +45,8 @@ TEST(Scene, PaperGrainCountsGiveThePhiMODELmdStates) {
   EXPECT_NEAR(s.actual_phi(), 0.300, 5e-4);
   s.count = 55960;
   EXPECT_NEAR(s.actual_phi(), 0.465, 5e-4);
-  // phi = 0.45 exactly needs N = 54118 with the intruder's volume counted (MODEL.md's 54145
-  // leaves it out; the paper's own counts only fit with it in: 12034 pi/6/63000 = 0.10002).
+  // phi = 0.45 exactly needs N = 54118 with the intruder's volume counted (54145 would leave
+  // it out; the paper's own counts only fit with it in: 12034 pi/6/63000 = 0.10002).
   Scene p = parse_scene("[grains]\nphi = 0.45\n", "p");
   EXPECT_EQ(p.grain_count(), 54118u);
 }

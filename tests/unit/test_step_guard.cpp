@@ -1,4 +1,4 @@
-// The step guard (MODEL.md "Traps"; issue "Accuracy ... stability"): fast head-on impacts, which
+// The step guard (docs/model.md, "The step guard"): fast head-on impacts, which
 // at the fixed dt = 0.0005 leave with wrong speeds long before any core is crossed, must with the
 // adaptive guard leave with the exact restitution, and with the checking guard either be right
 // or stop with the guard's error: never a silent speed-up.
@@ -90,7 +90,7 @@ TEST_P(FastImpact, AdaptiveGuardKeepsTheExactRestitution) {
     const double phase = m / 8.0;
     const Impact a = head_on(k, mu, u, phase, Guard::Adapt);
     ASSERT_FALSE(a.threw) << "k " << k << " u " << u;
-    // Requirement from the issue: outgoing speed within 1% of e u.
+    // The guard's aim: outgoing speed within 1% of e u.
     EXPECT_NEAR(a.out_speed / (e * u), 1.0, 0.01) << "k " << k << " u " << u << " phase " << phase;
     // Closest approach: sampled only at base steps (the impact lasts a few of them), so the
     // samples can only lie outside the true minimum; none may lie deeper than it by more than
