@@ -6,7 +6,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
               -DINTRUDERMD_OPTFLAGS="$(OPTFLAGS)" -DINTRUDERMD_ARCHFLAGS="$(ARCHFLAGS)"
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps configure build test validate run figures results results-quick bench bench-lammps accuracy stability asan tsan clean slurm-test
+.PHONY: all deps configure build test validate check-bits run figures results results-quick bench bench-lammps accuracy stability asan tsan clean slurm-test
 
 all: build
 
@@ -32,6 +32,13 @@ validate: build
 # merge with a local run; a few minutes, log in $(BUILD)/slurm-test.log. Not part of `make test`.
 slurm-test: build
 	@bash tools/slurm/slurm_test.sh $(BUILD)/intrudermd $(CURDIR)/$(BUILD)/slurm-test.log
+
+# Bit-identity against a reference commit (tools/check_bits.sh, docs/design/bit_identity.md):
+# the same short cases run with its binary and with this build, final states and series compared.
+check-bits: build
+	@[ -n "$(REF)" ] || { echo "make check-bits: name the reference commit, REF=<commit>"; exit 2; }
+	@CXX="$(CXX)" OPTFLAGS="$(OPTFLAGS)" ARCHFLAGS="$(ARCHFLAGS)" JOBS="$(JOBS)" \
+	    bash tools/check_bits.sh $(REF) $(BUILD)/intrudermd
 
 run: build
 	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/intrudermd run --out runs/default --force
