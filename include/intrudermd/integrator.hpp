@@ -52,6 +52,11 @@ JoinedKick joined_kicks(System& sys, const ForceBuffers* books, bool spins, doub
 // Takes back the grains' opening kick of joined_kicks (to round-off), when the guard finds that
 // the next step must be sub-stepped after all.
 void unkick_grains(System& sys, bool spins, double h, int threads);
+// The grains' opening kick and its taking back, in one pass: each velocity (and spin, with
+// `spins`) ends with the bits joined_kicks then unkick_grains give it, (u + e) - e. A step the
+// guard sub-steps starts from these velocities whether or not its opening kick was joined to the
+// closing one before it, so that the trajectory does not depend on where the loop joins kicks.
+void kick_and_take_back_grains(System& sys, bool spins, double h, int threads);
 
 // x += v dt. The grains are not wrapped here: NeighbourList::build wraps them (and counts their
 // images), and until then the list's plain rows take raw separations, so a grain may stand up to

@@ -15,6 +15,15 @@
 
 namespace imd {
 
+namespace {
+
+// The guard sub-steps (Adapt) or stops (Check) a step whose rate x dt is above this.
+bool guard_takes_up(const StepParams& p, double rate_dt) {
+  return rate_dt > (p.guard == Guard::Adapt ? 1.0 : 1.5);
+}
+
+}  // namespace
+
 Features features_of(const System& sys, const StepParams& p) {
   Features f;
   f.intruder = sys.intruder.present;
@@ -166,11 +175,11 @@ bool Simulation::close_and_open(double h, double& rate_dt) {
   if constexpr (Friction && Books) books_.dissipated -= 0.5 * h * close;
   vmax2_ = k.vmax2;
   // The velocities are those at the end of the step here (the intruder's too), as the guard reads
-  // them after a plain closing kick. A next step to be sub-stepped (or stopped, guard 1) starts
-  // from them: the grains' opening kick is taken back.
+  // them after a plain closing kick. A next step the guard takes up (sub-steps, or stops with
+  // guard 1) starts from the grains' opening kick taken back (run() says why).
   if constexpr (Guarded) {
     rate_dt = guard_rate() * p_.dt;
-    if (rate_dt > (p_.guard == Guard::Adapt ? 1.0 : 1.5)) {
+    if (guard_takes_up(p_, rate_dt)) {
       unkick_grains(sys_, Friction, h, threads_);
       return false;
     }
@@ -193,16 +202,29 @@ void Simulation::run(std::int64_t steps) {
   const bool adapt = p_.guard == Guard::Adapt;
   // Between two plain steps the closing half kick of one and the opening one of the next are one
   // pass (close_and_open); `opened` says the coming step's opening kick is done. A step is closed
-  // on its own before a noise kick, at the end of this call (so velocities are synchronised
-  // whenever anything outside reads them) and before sub-steps. The guard's rate for the next step
-  // is read at each close, with the velocities at the step's end.
-  bool opened = false;
+  // on its own before a noise kick and at the end of this call (so velocities are synchronised
+  // whenever anything outside reads them). The guard's rate for the next step is read at each
+  // close, with the velocities at the step's end.
+  //
+  // A step the guard takes up starts from the grains' velocities with the opening kick applied
+  // and taken back, (u + e) - e, which differ from u in the last bits: a joined kick cannot know
+  // the guard's verdict before its pass has applied the opening kick, and keeping u would cost a
+  // second copy of the velocities. Where the closing kick was not joined (the first step of a call,
+  // the step after a noise kick), the same round trip is applied (`taken_back` says it already
+  // was), so the trajectory is a function of the state at a step boundary alone: advance(n) and n
+  // calls of advance(1) give the same bits, and a checkpoint between any two steps resumes them.
+  bool opened = false, taken_back = false;
   double rate_dt = Guarded ? guard_rate() * dt : 0.0;
   for (std::int64_t s = 0; s < steps; ++s) {
     const bool join = s + 1 < steps && !(Noise && (step_ + 1) % p_.n_kick == 0);
     bool plain = true;
     if constexpr (Guarded) {
       guard_stats_.max_rate_dt = std::max(guard_stats_.max_rate_dt, rate_dt);
+      if (guard_takes_up(p_, rate_dt) && !taken_back) {
+        ScopedPhase timer(timers_, Phase::Integrate);
+        kick_and_take_back_grains(sys_, Friction, dt, threads_);
+      }
+      taken_back = false;
       if (adapt && rate_dt > 1.0) {
         plain = false;
         // Sub-steps that land exactly on the end of the base step; each re-reads the rate.
@@ -240,6 +262,7 @@ void Simulation::run(std::int64_t steps) {
       open_step<Friction, Books, HasIntruder, Guarded>(dt, opened);
       if (join) {
         opened = close_and_open<Friction, Books, Guarded>(dt, rate_dt);
+        taken_back = Guarded && !opened;
       } else {
         close_step<Friction, Books>(dt);
         opened = false;

@@ -168,6 +168,27 @@ void intruder_half_kick(System& sys, const ForceBuffers* books, bool spins, doub
   }
 }
 
+void kick_and_take_back_grains(System& sys, bool spins, double h, int threads) {
+  Grains& g = sys.grains;
+  const std::size_t n = g.size();
+  // The same products as kick_chunk's opening kick and unkick_grains (a = 0.5 h/m, e = a f), so
+  // each grain ends with the bits of a joined kick taken back: (u + e) - e.
+  const double a = 0.5 * h / g.mass, b = 0.5 * h / g.inertia;
+#pragma omp parallel for simd num_threads(threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ex = a * g.fx[i], ey = a * g.fy[i], ez = a * g.fz[i];
+    g.vx[i] = (g.vx[i] + ex) - ex;
+    g.vy[i] = (g.vy[i] + ey) - ey;
+    g.vz[i] = (g.vz[i] + ez) - ez;
+    if (spins) {
+      const double sx = b * g.tx[i], sy = b * g.ty[i], sz = b * g.tz[i];
+      g.wx[i] = (g.wx[i] + sx) - sx;
+      g.wy[i] = (g.wy[i] + sy) - sy;
+      g.wz[i] = (g.wz[i] + sz) - sz;
+    }
+  }
+}
+
 void unkick_grains(System& sys, bool spins, double h, int threads) {
   Grains& g = sys.grains;
   const std::size_t n = g.size();

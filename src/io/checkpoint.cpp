@@ -16,7 +16,10 @@ namespace imd {
 namespace {
 
 constexpr char kMagic[8] = {'I', 'M', 'D', 'C', 'K', 'P', 'T', '\n'};
-constexpr std::uint32_t kVersion = 4;  // 2: StepParams::books, the list's thread imports; 3: crossing rows; 4: StepParams::prune_skin
+// 2: StepParams::books, the list's thread imports; 3: crossing rows; 4: StepParams::prune_skin;
+// 5: a step the guard takes up starts from its opening kick taken back wherever it follows (the
+// same layout, but a version-4 state continues on other bits than the run that wrote it).
+constexpr std::uint32_t kVersion = 5;
 
 
 void fsync_path(const std::string& path, int flags) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "intrudermd/checkpoint.hpp"
 #include "intrudermd/preparation.hpp"
@@ -151,6 +152,43 @@ TEST(CheckpointSimulation, GuardSubstepsAreExercised) {
   Simulation ref(heated_scene(5), params(1));
   ref.advance(3000);
   EXPECT_GT(ref.guard_stats().substeps, 0) << "raise the force: the restore tests should cross guarded steps";
+}
+
+// A checkpoint at any step boundary, here just before steps the guard sub-steps (where an
+// uninterrupted run has joined the closing kick to the opening one and taken that back), resumes
+// the uninterrupted run bit for bit.
+TEST(CheckpointSimulation, RestoreBeforeASubSteppedStepContinuesBitwise) {
+  System start = imd::test::random_fluid(0.45, {16.0, 11.0, 11.0}, 0.1, 11, 3.0, 1.5);
+  start.external_force = 5000.0;
+  const std::int64_t total = 200;
+  for (const int threads : {1, 2}) {
+    Simulation ref(start, params(threads));
+    ref.advance(total);
+    // The boundaries after a plain step that precede a sub-stepped one.
+    std::vector<std::int64_t> stops;
+    Simulation probe(start, params(threads));
+    std::int64_t guarded = 0;
+    bool last_plain = true;
+    while (probe.step() < total) {
+      probe.advance(1);
+      const bool plain = probe.guard_stats().guarded_steps == guarded;
+      if (!plain && last_plain && probe.step() > 1) stops.push_back(probe.step() - 1);
+      guarded = probe.guard_stats().guarded_steps, last_plain = plain;
+    }
+    ASSERT_GE(stops.size(), 2u) << "the scene must alternate plain and sub-stepped steps";
+    for (const std::int64_t stop : {stops[0], stops[1]}) {
+      Simulation first(start, params(threads));
+      first.advance(stop);
+      ByteWriter w;
+      first.save(w);
+      ByteReader r(w.bytes(), "memory");
+      Simulation second = Simulation::restore(r, params(threads));
+      second.advance(total - stop);
+      EXPECT_EQ(bytes_of(second.system()), bytes_of(ref.system())) << threads << " thread(s), stop at " << stop;
+      EXPECT_EQ(std::memcmp(&second.books(), &ref.books(), sizeof(imd::EnergyBooks)), 0);
+      EXPECT_EQ(second.guard_stats().substeps, ref.guard_stats().substeps);
+    }
+  }
 }
 
 TEST(CheckpointSimulation, RefusesOtherStepParameters) {

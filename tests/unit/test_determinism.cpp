@@ -172,27 +172,59 @@ TEST(Determinism, JoinedHalfKicksGiveTheBitsOfSeparateOnes) {
   }
 }
 
-// Where the guard finds, after a joined kick, that the next step needs sub-steps, the opening
-// kick is taken back (to round-off): the trajectory is the separate kicks' to round-off, and the
-// books still close.
-TEST(Determinism, JoinedHalfKicksTakenBackBeforeSubSteps) {
-  System start = imd::test::random_fluid(0.45, {16.0, 11.0, 11.0}, 0.1, 11, 3.0, 1.5);
-  start.external_force = 5000.0;
-  StepParams p;
-  p.threads = 1;
-  Simulation joined(start, p);
-  Simulation apart(start, p);
-  joined.advance(300);
-  for (int s = 0; s < 300; ++s) apart.advance(1);
-  ASSERT_GT(joined.guard_stats().guarded_steps, 20) << "the scene must switch between plain and sub-stepped steps";
-  ASSERT_LT(joined.guard_stats().guarded_steps, 280);
-  EXPECT_EQ(joined.guard_stats().guarded_steps, apart.guard_stats().guarded_steps);
-  EXPECT_LT(max_relative_difference(snapshot(joined), snapshot(apart), start.box), 1e-9);
-  const double work = joined.books().external_work;
-  EXPECT_LT(std::abs(joined.books().residual(joined.total_energy())), 1e-2 * work);
-  EXPECT_NEAR(joined.books().residual(joined.total_energy()), apart.books().residual(apart.total_energy()),
-              1e-9 * work);
+// The trajectory is a function of the state at a step boundary alone: advance(300) and 300 calls
+// of advance(1) give the same bits, books included, whether or not the guard sub-steps (a step
+// it takes up starts from the grains' opening kick taken back, joined to the closing kick before
+// it or not), with the books on and off, on 1 and 2 threads.
+struct PiecesCase {
+  bool substeps;
+  bool books;
+  int threads;
+};
+
+class AdvanceInPieces : public ::testing::TestWithParam<PiecesCase> {};
+
+TEST_P(AdvanceInPieces, GivesTheBitsOfOneCall) {
+  const PiecesCase c = GetParam();
+  // Dense and pulled hard: the guard switches between plain and sub-stepped steps; or the
+  // brief's scene, where it never sub-steps.
+  System start = c.substeps ? imd::test::random_fluid(0.45, {16.0, 11.0, 11.0}, 0.1, 11, 3.0, 1.5)
+                            : frictional_scene(7);
+  start.external_force = c.substeps ? 5000.0 : 20.0;
+  StepParams p = scene_params(c.threads);
+  p.books = c.books;
+  Simulation whole(start, p);
+  Simulation pieces(start, p);
+  whole.advance(300);
+  for (int s = 0; s < 300; ++s) pieces.advance(1);
+  if (c.substeps) {
+    ASSERT_GT(whole.guard_stats().guarded_steps, 20) << "the scene must switch between plain and sub-stepped steps";
+    ASSERT_LT(whole.guard_stats().guarded_steps, 280);
+  } else {
+    ASSERT_EQ(whole.guard_stats().guarded_steps, 0);
+  }
+  EXPECT_EQ(whole.guard_stats().guarded_steps, pieces.guard_stats().guarded_steps);
+  EXPECT_EQ(whole.guard_stats().substeps, pieces.guard_stats().substeps);
+  EXPECT_EQ(bit_differences(snapshot(whole), snapshot(pieces)), 0u);
+  EXPECT_GT(whole.books().noise_input, 0.0);
+  if (c.books) {  // and the books close, to the run check's bound (integration.books_tolerance)
+    const imd::EnergyBooks& b = whole.books();
+    EXPECT_GT(b.dissipated, 0.0);
+    const double scale = std::abs(b.initial) + std::abs(b.external_work) + b.noise_input + b.dissipated;
+    EXPECT_LT(std::abs(b.residual(whole.total_energy())), 2e-3 * scale);
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Determinism, AdvanceInPieces,
+                         ::testing::Values(PiecesCase{true, true, 1}, PiecesCase{true, true, 2},
+                                           PiecesCase{true, false, 1}, PiecesCase{true, false, 2},
+                                           PiecesCase{false, true, 1}, PiecesCase{false, true, 2},
+                                           PiecesCase{false, false, 1}, PiecesCase{false, false, 2}),
+                         [](const auto& info) {
+                           const PiecesCase& c = info.param;
+                           return std::string(c.substeps ? "SubSteps" : "NoSubSteps") +
+                                  (c.books ? "BooksOn" : "BooksOff") + std::to_string(c.threads) + "Threads";
+                         });
 
 // 1 versus 2 threads: the force sums associate differently, so the trajectories differ by
 // round-off that the chaotic dynamics then amplifies exponentially (printed below: ~1e-16 after
