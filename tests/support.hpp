@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "intrudermd/preparation.hpp"
+#include "intrudermd/simulation.hpp"
 #include "intrudermd/system.hpp"
 
 namespace imd::test {
@@ -30,6 +31,30 @@ inline System make_system(Vec3 L, double mu, double k = 0.0) {
   return s;
 }
 
+// A grain (id 0) at speed u along +x towards a resting partner: a grain (k = 0) or an intruder of
+// size k. The pair starts just outside the shell, shifted by `phase` (in [0, 1)) of one step's
+// flight at dt, so that the impact meets the step grid at every entry phase.
+inline System head_on_pair(double k, double mu, double u, double phase, double dt) {
+  System s = make_system({40.0, 20.0, 20.0}, mu, k);
+  const double contact = k > 0.0 ? s.intruder_law.shell : s.grain_law.shell;
+  const double x0 = 10.0, gap = 0.05 + phase * u * dt;
+  if (k > 0.0) {
+    s.grains.resize(1);
+    s.intruder.x = {x0 + contact + gap, 10.0, 10.0};
+  } else {
+    s.grains.resize(2);
+    s.grains.x[1] = x0 + contact + gap, s.grains.y[1] = 10.0, s.grains.z[1] = 10.0;
+  }
+  s.grains.x[0] = x0, s.grains.y[0] = 10.0, s.grains.z[0] = 10.0;
+  s.grains.vx[0] = u;
+  return s;
+}
+
+// Steps for a head-on impact at speed u to cross the shell twice at the slowest outgoing speed.
+inline std::int64_t head_on_steps(double u, double dt) {
+  return static_cast<std::int64_t>(std::ceil(1.0 / (u * dt))) + 40;
+}
+
 // Grain count for a core volume fraction phi (intruder included) in box L.
 inline std::size_t grains_for(double phi, const Vec3& L, double k = 0.0) {
   const double v = L[0] * L[1] * L[2];
@@ -44,6 +69,23 @@ inline System random_fluid(double phi, Vec3 L, double mu, std::uint32_t seed, do
   place_random(s, grains_for(phi, L, k), seed);
   assign_equal_speeds(s, speed, seed);
   return s;
+}
+
+// A dense elastic fluid with an intruder of size k: random placement with no pair inside the
+// shell (min distance 1.1, so the start holds no potential energy), equal speeds 1, then t = 1 of
+// elastic evolution at dt = 0.0005 on one thread, so the start is a fluid, not the placement's.
+inline System elastic_fluid(double phi, Vec3 L, double k, std::uint32_t seed) {
+  System sys = make_system(L, 0.0, k);
+  place_random(sys, grains_for(phi, L, k), seed, 1.1);
+  assign_equal_speeds(sys, 1.0, seed);
+  StepParams p;
+  p.dt = 0.0005;
+  p.xi = 0.0;
+  p.threads = 1;
+  p.seed = 31;
+  Simulation sim(std::move(sys), p);
+  sim.advance(2000);
+  return sim.system();
 }
 
 // A random permutation of 0..n-1 from a fixed state (splitmix64 + Fisher-Yates), for shuffling

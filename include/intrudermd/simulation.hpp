@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "intrudermd/books_check.hpp"
 #include "intrudermd/checkpoint.hpp"
 #include "intrudermd/forces.hpp"
 #include "intrudermd/neighbour_list.hpp"
@@ -57,6 +58,10 @@ struct EnergyBooks {
   double external_work = 0.0;
   double noise_input = 0.0;
   double dissipated = 0.0;
+  // Not a term of the balance: the guard's ledger, the kinetic energy the fastest contact turns
+  // over in sub-steps and in plain steps near the guard's limit (those weighted by (rate x dt)^2).
+  // Their error is proportional to it, not to dt^2 (books_check.hpp).
+  double guarded_turnover = 0.0;
   double residual(double current) const {
     return current - (initial + external_work + noise_input - dissipated);
   }
@@ -160,6 +165,7 @@ class Simulation {
   PhaseTimers timers_;
   GuardStats guard_stats_;
   double vmax2_ = 0.0;  // largest grain speed squared after the last kick
+  KineticSnapshot guard_snapshot_;  // the guard's ledger: positions and forces at the last look
   std::int64_t step_ = 0;
   double time_origin_ = 0.0;
   int threads_ = 1;

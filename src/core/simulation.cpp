@@ -205,6 +205,7 @@ void Simulation::run(std::int64_t steps) {
       guard_stats_.max_rate_dt = std::max(guard_stats_.max_rate_dt, rate_dt);
       if (adapt && rate_dt > 1.0) {
         plain = false;
+        if constexpr (Books) take_snapshot(sys_, guard_snapshot_);
         // Sub-steps that land exactly on the end of the base step; each re-reads the rate.
         double remaining = dt;
         int taken = 0;
@@ -212,6 +213,7 @@ void Simulation::run(std::int64_t steps) {
           const double n = std::ceil(remaining * guard_rate() * (1.0 - 1e-12));
           if (n <= 1.0) {
             substep<Friction, Books, HasIntruder, Guarded>(remaining);
+            if constexpr (Books) books_.guarded_turnover += turnover_since(sys_, guard_snapshot_);
             ++taken;
             break;
           }
@@ -225,6 +227,7 @@ void Simulation::run(std::int64_t steps) {
           }
           const double h = remaining / n;
           substep<Friction, Books, HasIntruder, Guarded>(h);
+          if constexpr (Books) books_.guarded_turnover += turnover_since(sys_, guard_snapshot_);
           remaining -= h;
           ++taken;
         }
@@ -237,6 +240,10 @@ void Simulation::run(std::int64_t steps) {
       }
     }
     if (plain) {
+      // A plain step near the guard's limit is booked in the guard's ledger too, weighted by
+      // (rate x dt)^2, its error's share.
+      const double weight = Guarded && Books && rate_dt >= kBooksLedgerRate ? rate_dt * rate_dt : 0.0;
+      if (weight > 0.0) take_snapshot(sys_, guard_snapshot_);
       open_step<Friction, Books, HasIntruder, Guarded>(dt, opened);
       if (join) {
         opened = close_and_open<Friction, Books, Guarded>(dt, rate_dt);
@@ -245,6 +252,7 @@ void Simulation::run(std::int64_t steps) {
         opened = false;
         if constexpr (Guarded) rate_dt = guard_rate() * dt;
       }
+      if (weight > 0.0) books_.guarded_turnover += weight * turnover_since(sys_, guard_snapshot_);
     }
     ++step_;
     if constexpr (Noise) {

@@ -16,7 +16,7 @@ namespace imd {
 namespace {
 
 constexpr char kMagic[8] = {'I', 'M', 'D', 'C', 'K', 'P', 'T', '\n'};
-constexpr std::uint32_t kVersion = 4;  // 2: StepParams::books, the list's thread imports; 3: crossing rows; 4: StepParams::prune_skin
+constexpr std::uint32_t kVersion = 5;  // 2: StepParams::books, the list's thread imports; 3: crossing rows; 4: StepParams::prune_skin; 5: the books' guard ledger
 
 
 void fsync_path(const std::string& path, int flags) {

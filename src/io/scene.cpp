@@ -47,7 +47,7 @@ const std::vector<Key>& keys() {
       {"integration", "sort_every", &Scene::sort_every, 0, 1e6, "re-sort storage by cell every this many list builds (0: never)"},
       {"integration", "guard", &Scene::guard, 0, 2, "collision guard: 0 none (core crossing only), 1 stop when a contact is too fast for dt, 2 sub-step such contacts"},
       {"integration", "books", &Scene::books, 0, 1, "energy books: 1 kept every step (friction's exact work) and checked; 0 off, no residual and no check: a frictional step skips the per-particle frictional forces, the same trajectory for less work"},
-      {"integration", "books_tolerance", &Scene::books_tolerance, 0.0, 1.0, "energy books: stop when abs(E - (E0 + W_F + Q - D)) > c (dt/0.0005)^2 S, S = abs(E0) + abs(W_F) + Q + D (0: no check)"},
+      {"integration", "books_tolerance", &Scene::books_tolerance, 0.0, 1.0, "energy books: stop when abs(E - (E0 + W_F + Q - D)) > c (dt/0.0005)^2 S + the guard's share, S = abs(E0) + abs(W_F) + Q + D (docs/design/books.md; 0: no check)"},
       {"preparation", "duration", &Scene::prep_duration, 0.0, 1e6, "elastic relaxation time before t = 0 (paper: 50)"},
       {"preparation", "initial_speed", &Scene::initial_speed, 0.0, 100.0, "equal initial grain speed (T = m v^2/3)"},
       {"preparation", "placement_distance", &Scene::placement_distance, 1.0, 2.0, "closest start distance in units of the pair's core (lowered automatically where phi cannot reach it)"},

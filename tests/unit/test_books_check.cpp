@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "intrudermd/books_check.hpp"
 #include "intrudermd/errors.hpp"
@@ -21,20 +22,55 @@ namespace {
 
 constexpr double kC = 2e-3;  // the scene key's default
 
-// A driven frictional fluid with noise: every book non-zero.
-Simulation driven(double dt, Guard guard, double speed = 1.2, std::uint32_t seed = 4u) {
+// A driven frictional fluid with noise: every book non-zero. The kick interval n_kick x dt is
+// 0.1 whatever dt (so every dt gets the same kicks at the same times).
+Simulation driven(double dt, Guard guard, double speed = 1.2, std::uint32_t seed = 4u, double xi = 1.0) {
   System s = test::random_fluid(0.3, {14.0, 10.0, 10.0}, 0.1, seed, 3.0, speed);
   s.external_force = 50.0;
   assign_maxwell_spins(s, grain_temperature(s).translational, seed);
   StepParams p;
   p.dt = dt;
   p.guard = guard;
-  p.xi = 1.0;
+  p.xi = xi;
   p.n_kick = static_cast<int>(std::lround(0.1 / dt));
   p.threads = 1;
   p.seed = seed;
   return Simulation(std::move(s), p);
 }
+
+// A head-on grain pair at speed u (test::head_on_pair, mu = 0.1), the books checked after every
+// step; returns the worst |residual| / tolerance and, through `message`, the first failure's error.
+struct PairRun {
+  double worst = 0.0;     // max over steps of |residual| / tolerance
+  double restitution = 0.0;  // outgoing relative speed / (e u)
+  std::string message;    // enforce_books's error at the first failing step ("" if none)
+};
+PairRun checked_pair(double u, double phase, double dt, Guard guard) {
+  StepParams p;
+  p.dt = dt;
+  p.xi = 0.0;
+  p.threads = 1;
+  p.guard = guard;
+  Simulation sim(test::head_on_pair(0.0, 0.1, u, phase, dt), p);
+  PairRun r;
+  for (std::int64_t n = 0; n < test::head_on_steps(u, dt); ++n) {
+    sim.advance(1);
+    const BooksCheck b = check_books(sim, sim.total_energy(), kC);
+    r.worst = std::max(r.worst, std::abs(b.residual) / b.tolerance);
+    if (!b.ok() && r.message.empty()) {
+      try {
+        enforce_books(sim, b, "pair");
+      } catch (const SimulationError& e) {
+        r.message = e.what();
+      }
+    }
+  }
+  const Grains& g = sim.system().grains;
+  r.restitution = (g.vx[1] - g.vx[0]) / (std::sqrt(0.9 / 1.1) * u);
+  return r;
+}
+
+bool says(const std::string& m, const std::string& what) { return m.find(what) != std::string::npos; }
 
 }  // namespace
 
@@ -121,7 +157,8 @@ TEST(BooksCheck, SeesTheUnguardedStepsImpactErrors) {
 }
 
 // Through the protocol: every seed reports its residual, and a bound set absurdly tight stops the
-// run with the books' error (the plumbing from the check to the run).
+// run with the books' error (the plumbing from the check to the run; without the guard, whose
+// share of the bound does not depend on c).
 TEST(BooksCheck, RunSeedReportsAndEnforces) {
   Scene s = parse_scene(R"(
 [box]
@@ -150,10 +187,93 @@ count = 1
   EXPECT_GT(r.books.final_scale, 0.0);
   EXPECT_LT(r.books.max_ratio, s.books_tolerance);
   s.books_tolerance = 1e-12;
+  s.guard = 0;
   try {
     run_seed(s, 0, out);
     ADD_FAILURE() << "no error";
   } catch (const SimulationError& e) {
     EXPECT_NE(std::string(e.what()).find("energy books do not close"), std::string::npos) << e.what();
   }
+}
+
+// A correct fast impact is not rejected: the speed-30 pair, which the guard integrates to within
+// 1% of the exact restitution, finishes with the books checked at every step and every entry
+// phase. Its residual (up to 3.8 of S = 490 mid-impact, 0.8% of S) is the guard's error, which
+// does not scale with dt; the dt^2 term alone allows 0.2% of S. Worst |residual| / bound measured
+// here: 0.38.
+TEST(BooksCheck, GuardedFastImpactPasses) {
+  for (int m = 0; m < 8; ++m) {
+    const PairRun r = checked_pair(30.0, m / 8.0, 0.0005, Guard::Adapt);
+    EXPECT_TRUE(r.message.empty()) << r.message;
+    EXPECT_LT(r.worst, 0.6) << "phase " << m / 8.0;
+    EXPECT_NEAR(r.restitution, 1.0, 0.01);
+  }
+  // A smaller dt changes nothing: the guard's share does not shrink with dt.
+  EXPECT_TRUE(checked_pair(30.0, 0.25, 0.0001, Guard::Adapt).message.empty());
+}
+
+// The check still fires where the answer is wrong: the same impact without the guard leaves with
+// up to 15% wrong speed and a residual 4-8% of S; the check trips (|residual| / bound 20-40)
+// and its advice is the guard.
+TEST(BooksCheck, UnguardedFastImpactTripsAndAdvisesTheGuard) {
+  int tripped = 0;
+  for (int m = 0; m < 8; ++m) {
+    const PairRun r = checked_pair(30.0, m / 8.0, 0.0005, Guard::None);
+    if (r.message.empty()) continue;
+    ++tripped;
+    EXPECT_GT(r.worst, 5.0);
+    EXPECT_TRUE(says(r.message, "set integration.guard = 2")) << r.message;
+  }
+  EXPECT_EQ(tripped, 8);
+}
+
+// Under guard 2 the advice never names the guard as the fix (it is on), and a smaller dt is
+// advised together with scaling drive.n_kick, which keeps the kicks' interval and so the physics.
+TEST(BooksCheck, AdviceFitsTheSettings) {
+  Simulation sim = driven(0.0005, Guard::Adapt);
+  sim.advance(400);
+  Grains& g = sim.system().grains;
+  for (std::size_t i = 0; i < g.size(); ++i) g.vx[i] *= 1.01, g.vy[i] *= 1.01, g.vz[i] *= 1.01;
+  sim.advance(10);
+  const BooksCheck b = check_books(sim, sim.total_energy(), kC);
+  ASSERT_FALSE(b.ok());
+  std::string m;
+  try {
+    enforce_books(sim, b, "seed 1");
+  } catch (const SimulationError& e) {
+    m = e.what();
+  }
+  EXPECT_FALSE(says(m, "guard = 2")) << m;
+  EXPECT_TRUE(says(m, "already resolves fast impacts")) << m;
+  EXPECT_TRUE(says(m, "smaller integration.dt with drive.n_kick scaled up by the same factor")) << m;
+  // Without noise there is no n_kick to scale.
+  const PairRun r = checked_pair(30.0, 0.25, 0.0005, Guard::None);
+  ASSERT_FALSE(r.message.empty());
+  EXPECT_FALSE(says(r.message, "n_kick")) << r.message;
+  EXPECT_TRUE(says(r.message, "a smaller integration.dt")) << r.message;
+}
+
+// Strong noise (xi = 100: T ~ 1200, kicks of 30 per component) at a fixed kick interval
+// n_kick x dt = 0.1: 80-90% of the base steps are sub-stepped, and the residual does not fall as
+// dt^2: measured |residual| / S = 3.5e-4, 2.0e-4, 2.0e-4 at dt = 0.0005, 0.00025, 0.000125 (the
+// sub-step is set by the guard, not by dt). The dt^2 term alone would stop the run at the
+// smallest dt (|residual| / (S (dt / 0.0005)^2) = 3.3e-3 > c); the guard's share carries it.
+TEST(BooksCheck, StrongNoiseResidualIsTheGuardsAndPasses) {
+  std::vector<double> relative;
+  for (double dt : {0.0005, 0.00025, 0.000125}) {
+    Simulation sim = driven(dt, Guard::Adapt, 1.2, 4u, 100.0);
+    const std::int64_t chunk = std::llround(0.1 / dt);
+    for (int k = 0; k < 5; ++k) {
+      sim.advance(chunk);
+      const BooksCheck b = check_books(sim, sim.total_energy(), kC);
+      EXPECT_TRUE(b.ok()) << "dt " << dt << " t " << sim.time() << ": |residual| " << b.residual
+                          << " bound " << b.tolerance;
+      if (k == 4) relative.push_back(std::abs(b.residual) / b.scale);
+    }
+    EXPECT_GT(sim.guard_stats().guarded_steps, sim.step() / 2);
+    std::printf("  xi 100, dt %g: |residual| / S %.3g\n", dt, relative.back());
+  }
+  // Not second order: a quarter of the step leaves more than a quarter of the residual (dt^2
+  // would leave a sixteenth).
+  EXPECT_GT(relative[2], 0.25 * relative[0]);
 }

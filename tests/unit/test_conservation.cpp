@@ -52,17 +52,10 @@ double order(double coarse, double fine, double factor = 2.0) {
   return std::log(coarse / fine) / std::log(factor);
 }
 
-// A dense elastic fluid with the intruder: random placement with no pair inside the shell
-// (min distance 1.1, so the start holds no potential energy and the speeds stay near 1; the
-// default 1.05 parks every close pair at V = 10 and heats the fluid to T ~ 10), equal speeds 1,
-// then t = 1 of elastic evolution so the start is a fluid, not the placement's artefact.
+// A dense elastic fluid with the intruder (test::elastic_fluid: no pair inside the shell, so the
+// speeds stay near 1, then t = 1 of elastic evolution).
 System elastic_fluid(double phi, Vec3 L, double k, std::uint32_t seed) {
-  System sys = imd::test::make_system(L, 0.0, k);
-  imd::place_random(sys, imd::test::grains_for(phi, L, k), seed, 1.1);
-  imd::assign_equal_speeds(sys, 1.0, seed);
-  Simulation sim(std::move(sys), params(0.0005));
-  sim.advance(2000);
-  return sim.system();
+  return imd::test::elastic_fluid(phi, L, k, seed);
 }
 
 double sum_abs_momentum(const System& s) {

@@ -25,23 +25,10 @@ struct Impact {
   std::int64_t substeps = 0;
 };
 
-// Grain (id 0) at speed u towards a resting partner: grain (k = 0) or intruder of size k.
-// `phase` in [0, 1) shifts the start by a fraction of one step's flight, so the impact meets
-// the step grid at every entry phase.
+// A head-on impact (test::head_on_pair) through a Simulation at dt = 0.0005.
 Impact head_on(double k, double mu, double u, double phase, Guard guard) {
-  System s = test::make_system({40.0, 20.0, 20.0}, mu, k);
   const double dt = 0.0005;
-  const double contact = k > 0.0 ? s.intruder_law.shell : s.grain_law.shell;
-  const double x0 = 10.0, gap = 0.05 + phase * u * dt;  // start just outside the shell
-  if (k > 0.0) {
-    s.grains.resize(1);
-    s.intruder.x = {x0 + contact + gap, 10.0, 10.0};
-  } else {
-    s.grains.resize(2);
-    s.grains.x[1] = x0 + contact + gap, s.grains.y[1] = 10.0, s.grains.z[1] = 10.0;
-  }
-  s.grains.x[0] = x0, s.grains.y[0] = 10.0, s.grains.z[0] = 10.0;
-  s.grains.vx[0] = u;
+  System s = test::head_on_pair(k, mu, u, phase, dt);
   StepParams p;
   p.dt = dt;
   p.xi = 0.0;
@@ -50,8 +37,7 @@ Impact head_on(double k, double mu, double u, double phase, Guard guard) {
   Impact out;
   try {
     Simulation sim(std::move(s), p);
-    // Long enough to cross the shell twice at the slowest outgoing speed.
-    const std::int64_t steps = static_cast<std::int64_t>(std::ceil(1.0 / (u * dt))) + 40;
+    const std::int64_t steps = test::head_on_steps(u, dt);
     for (std::int64_t n = 0; n < steps; ++n) {
       sim.advance(1);
       const System& y = sim.system();
