@@ -52,3 +52,9 @@ endif()
 add_test(NAME tools_extxyz COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_extxyz.py
          $<TARGET_FILE:intrudermd> ${CMAKE_SOURCE_DIR})
 set_tests_properties(tools_extxyz PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
+# Fault injection: --force on what is not a run of ours, bad inputs under --force, names that would
+# leave runs/, a full disk and too few inodes (a tmpfs, as root), damaged cache entries; every
+# failing call held to one rule (tests/cli/lib_faults.sh).
+add_test(NAME cli_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_faults.sh $<TARGET_FILE:intrudermd>)
+set_tests_properties(cli_faults PROPERTIES LABELS cli)

@@ -4,6 +4,7 @@
 // Maxwellian spins, friction, noise and force switched on.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,8 @@ struct SeedOutput {
   std::string dir;       // where per-seed files go
   std::string cache;     // preparation cache ("" = none)
   std::string init;      // start from this state file instead of the protocol
+  // The --init state, read and checked once before the run (read from `init` when not given).
+  std::shared_ptr<const System> init_state;
   int threads = 1;
   // Called with the simulated time reached, from -preparation.duration on (for progress).
   std::function<void(double)> progress;

@@ -38,6 +38,9 @@ std::string exact_number(double x);
 // IoError naming `path` when a write fails.
 void write_frame(std::FILE* f, const std::string& path, const System& sys, const StateInfo& info);
 
+// The text of a single-frame state file (what write_state writes).
+std::string state_text(const System& sys, const StateInfo& info);
+
 // Writes a single-frame state file atomically: a temporary file renamed into place.
 void write_state(const std::string& path, const System& sys, const StateInfo& info);
 

@@ -9,6 +9,7 @@
 
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/output_file.hpp"
 
 namespace imd::analysis {
 
@@ -394,10 +395,7 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
     std::fprintf(md, "\n(no (phi, k) with 3 or more forces: no V_s(F) fit)\n");
 
   if (!o.out.empty()) {
-    std::ofstream f(o.out);
-    if (!f) throw InputError(o.out + ": cannot write");
-    f << js;
-    if (!f) throw InputError(o.out + ": write failed");
+    write_file_atomically(o.out, js);
   }
   return js;
 }

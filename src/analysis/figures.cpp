@@ -16,6 +16,7 @@
 
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/output_file.hpp"
 
 namespace imd::analysis {
 
@@ -87,10 +88,7 @@ class Writer {
 
  private:
   void write(const std::string& file, const std::string& text) {
-    const fs::path p = fs::path(o_.out) / file;
-    std::ofstream out(p);
-    out << text;
-    if (!out) throw InputError(p.string() + ": cannot write");
+    write_file_atomically((fs::path(o_.out) / file).string(), text);
   }
   const FiguresOptions& o_;
 };

@@ -141,6 +141,16 @@ std::vector<std::string> seed_series(const fs::path& dir) {
 RunData read_run(const std::string& dir) {
   RunData r;
   r.dir = dir;
+  // Only a complete result is analysed: its summary.json is written last, after run.json, and a
+  // run that failed or stopped carries its marker.
+  for (const char* marker : {"FAILED", "INTERRUPTED", "RUNNING"})
+    if (fs::exists(fs::path(dir) / marker))
+      throw InputError(dir + ": not a complete result (" + marker + " is there: " +
+                       (std::string(marker) == "RUNNING" ? "the run is going on, or was killed; resume it"
+                                                         : "rerun it, or resume it") + ")");
+  if (!fs::exists(fs::path(dir) / "run.json"))
+    throw InputError(dir + ": not a complete result (summary.json without its run.json: the run did not finish "
+                     "writing its outputs)");
   const fs::path sp = fs::path(dir) / "summary.json";
   const std::string s = slurp(sp);
   const std::string sf = sp.string();

@@ -10,12 +10,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <thread>
 #include <vector>
 
 #include "intrudermd/checkpoint.hpp"
+#include "intrudermd/output_file.hpp"
+#include "intrudermd/run_directory.hpp"
+#include "intrudermd/run_inputs.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/protocol.hpp"
 #include "intrudermd/scene.hpp"
@@ -55,9 +59,7 @@ std::string json_escape(const std::string& s) {
 }
 
 void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& runs) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw InputError(path + ": cannot write");
-  std::fprintf(f,
+  std::string text = format_text(
                "# mean and standard error over %zu seeds; V in the grains' COM frame; d_rms = "
                "<dy^2 + dz^2>^(1/2) (unwrapped, since t = 0)\n"
                "t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n",
@@ -75,10 +77,10 @@ void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& 
     const MeanSe mv = mean_se(v), md = mean_se(d2), mT = mean_se(T);
     const double drms = std::sqrt(md.mean);
     const double drms_se = drms > 0.0 ? md.se / (2.0 * drms) : 0.0;  // delta method
-    std::fprintf(f, "%s,%.9g,%.4g,%.9g,%.4g,%.9g,%.4g,%zu\n", exact_number(runs.front().rows[k].t).c_str(), mv.mean,
-                 mv.se, drms, drms_se, mT.mean, mT.se, runs.size());
+    text += format_text("%s,%.9g,%.4g,%.9g,%.4g,%.9g,%.4g,%zu\n", exact_number(runs.front().rows[k].t).c_str(), mv.mean,
+                        mv.se, drms, drms_se, mT.mean, mT.se, runs.size());
   }
-  std::fclose(f);
+  write_file_atomically(path, text);
 }
 
 // Progress line: seeds done, simulated time, particle-steps per second, ETA.
@@ -156,43 +158,96 @@ void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, int
   jobs = static_cast<int>(std::min<std::size_t>(jobs, seeds));
 }
 
+namespace {
+
+// The first failure of a seed, raised again with `message` and its own class, so that the exit
+// code tells an I/O failure from a simulation that went wrong or a bad input.
+[[noreturn]] void rethrow_as(const std::exception_ptr& e, const std::string& message) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const InputError&) {
+    throw InputError(message);
+  } catch (const IoError&) {
+    throw IoError(message);
+  } catch (const std::filesystem::filesystem_error&) {
+    throw IoError(message);
+  } catch (const SimulationError&) {
+    throw SimulationError(message);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (...) {
+    throw std::runtime_error(message);
+  }
+}
+
+// A one-line marker file (FAILED, INTERRUPTED, RUNNING). Written with care but never allowed to
+// hide the failure it reports: a marker that cannot be written (the disk is full) is said so.
+std::string write_marker(const fs::path& dir, const char* name, const std::string& text) {
+  try {
+    write_file_atomically((dir / name).string(), text + "\n");
+    return {};
+  } catch (const IoError& e) {
+    return std::string("; the ") + name + " marker could not be written either: " + e.what();
+  }
+}
+
+}  // namespace
+
 EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::string& command_line) {
   validate(s);
-  if (!opt.init.empty()) {
-    // The whole state (frame, count, box, ids, numbers) is checked before anything is written.
-    System probe = make_system(s);
-    read_state(opt.init, probe, s.grain_count());
-  }
-  const fs::path scene_file = fs::path(opt.out) / "scene.toml";
+  // Every input is read and checked before anything is created or removed.
+  std::shared_ptr<const System> init_state;
+  if (!opt.init.empty()) init_state = std::make_shared<const System>(read_initial_state(s, opt.init));
+  check_cache_directory(opt.cache);
   const std::string scene_text = to_toml(s);
-  if (opt.resume && fs::exists(opt.out)) {
+  std::error_code ec;
+  const bool exists = fs::exists(fs::symlink_status(opt.out, ec));
+  // Where the seeds write: --out itself, or for --force a new sibling swapped in at the end, so
+  // that the old run survives anything that goes wrong before the new one is complete.
+  std::string dir = opt.out;
+  bool staged = false;
+  if (opt.resume && exists) {
+    if (!is_run_directory(opt.out) && !fs::exists(fs::path(opt.out) / "scene.toml"))
+      throw InputError(opt.out + ": --resume needs a run directory of intrudermd (no scene.toml here)");
+    const fs::path scene_file = fs::path(opt.out) / "scene.toml";
     std::ifstream in(scene_file);
     std::stringstream was;
     was << in.rdbuf();
     if (!in || was.str() != scene_text)
       throw InputError(scene_file.string() + ": --resume needs the scene this directory was run with (it differs; "
                        "compare with `intrudermd scene`), or a new --out");
-  } else if (fs::exists(opt.out)) {
+  } else if (exists) {
     if (!opt.force) throw InputError(opt.out + ": output directory exists; choose another --out, pass --force, or --resume");
-    fs::remove_all(opt.out);
+    check_replaceable(opt.out, {s.source, opt.cache, opt.init});
+    dir = staging_directory(opt.out);
+    staged = true;
+    fs::remove_all(dir, ec);  // a staging directory of this host and pid: an earlier attempt's
   }
   try {
-    fs::create_directories(opt.out);
+    fs::create_directories(dir);
   } catch (const fs::filesystem_error& e) {
-    throw InputError(opt.out + ": cannot create the output directory (" + e.code().message() + ")");
+    throw IoError(opt.out + ": cannot create the output directory (" + e.code().message() + ")");
   }
-  {
-    std::FILE* probe = std::fopen(scene_file.c_str(), "w");
-    if (!probe) throw InputError(opt.out + ": output directory is not writable");
-    std::fwrite(scene_text.data(), 1, scene_text.size(), probe);
-    std::fclose(probe);
+  const fs::path out_dir(dir);
+  // What the user is told about the old run when the new one does not complete.
+  const std::string where = staged ? " (partial outputs kept in " + dir + ", marked FAILED; " + opt.out +
+                                         " is unchanged)"
+                                   : " (partial outputs kept in " + opt.out + ", marked FAILED)";
+  try {
+    mark_run_directory(dir);
+    write_file_atomically((out_dir / "scene.toml").string(), scene_text);
+    remove_stale_temporaries(dir);
+    if (!opt.cache.empty()) remove_stale_temporaries(opt.cache);
+    fs::remove(out_dir / "INTERRUPTED");
+    fs::remove(out_dir / "FAILED");
+    write_file_atomically((out_dir / "RUNNING").string(), command_line + "\n");
+  } catch (const std::exception& e) {
+    const std::string marker = write_marker(out_dir, "FAILED", e.what());
+    rethrow_as(std::current_exception(), std::string(e.what()) + where + marker);
   }
-  fs::remove(fs::path(opt.out) / "INTERRUPTED");
-  fs::remove(fs::path(opt.out) / "FAILED");
   const std::size_t seeds = static_cast<std::size_t>(s.seeds);
   const std::size_t particles = s.grain_count() + (s.k > 0.0 ? 1 : 0);
   choose_parallelism(particles, seeds, omp_get_num_procs(), opt.threads, opt.jobs);
-  std::ofstream(fs::path(opt.out) / "RUNNING") << command_line << "\n";
 
   const auto t0 = std::chrono::steady_clock::now();
   // Progress counts the elastic phase too (simulated time from -preparation.duration).
@@ -203,6 +258,7 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false}, interrupted{false};
   std::string error, stopped;
+  std::exception_ptr first_failure;
   std::mutex error_lock;
   auto worker = [&]() {
     while (!failed && !interrupted) {
@@ -210,9 +266,10 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
       if (i >= seeds) return;
       try {
         SeedOutput out;
-        out.dir = opt.out;
+        out.dir = dir;
         out.cache = opt.cache;
         out.init = opt.init;
+        out.init_state = init_state;
         out.threads = opt.threads;
         out.checkpoint_every = opt.checkpoint_every;
         out.checkpoint_wall = opt.checkpoint_wall;
@@ -230,7 +287,10 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
         interrupted = true;
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(error_lock);
-        if (!failed) error = "seed " + std::to_string(i) + ": " + e.what();
+        if (!failed) {
+          error = "seed " + std::to_string(i) + ": " + e.what();
+          first_failure = std::current_exception();
+        }
         failed = true;
       }
     }
@@ -239,17 +299,28 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   for (int j = 0; j < opt.jobs; ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   progress.finish();
-  fs::remove(fs::path(opt.out) / "RUNNING");
+  fs::remove(out_dir / "RUNNING", ec);
   if (failed) {
-    std::ofstream(fs::path(opt.out) / "FAILED") << error << "\n";
-    throw SimulationError(error + " (partial outputs kept in " + opt.out + ", marked FAILED)");
+    const std::string marker = write_marker(out_dir, "FAILED", error);
+    rethrow_as(first_failure, error + where + marker);
   }
   if (interrupted) {
-    std::ofstream(fs::path(opt.out) / "INTERRUPTED") << stopped << "\n";
-    throw Interrupted(stopped + ". Continue with the same command plus --resume (outputs in " + opt.out + ")");
+    // The user asked for the old run to be replaced: the stopped new run takes its place, so that
+    // --resume continues it where --out says.
+    if (staged) replace_directory(opt.out, dir);
+    const std::string marker = write_marker(opt.out, "INTERRUPTED", stopped);
+    throw Interrupted(stopped + ". Continue with the same command plus --resume (outputs in " + opt.out + ")" + marker);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return write_ensemble_outputs(s, opt.out, results, opt.threads, opt.jobs, wall, command_line);
+  EnsembleSummary sum;
+  try {
+    sum = write_ensemble_outputs(s, dir, results, opt.threads, opt.jobs, wall, command_line);
+  } catch (const std::exception& e) {
+    const std::string marker = write_marker(out_dir, "FAILED", e.what());
+    rethrow_as(std::current_exception(), std::string(e.what()) + where + marker);
+  }
+  if (staged) replace_directory(opt.out, dir);
+  return sum;
 }
 
 EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, const std::vector<SeedResult>& results,
@@ -300,53 +371,34 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
   // Cost per particle-step per core (production phase only).
   sum.ns_per_particle_step = psteps > 0 ? seed_wall / psteps * 1e9 : 0.0;
 
+  // A summary.json marks a complete result: the old one goes before any output is rewritten.
+  std::error_code gone;
+  fs::remove(fs::path(opt.out) / "summary.json", gone);
+  if (gone) throw IoError((fs::path(opt.out) / "summary.json").string() + ": cannot remove: " + gone.message());
   write_ensemble_csv((fs::path(opt.out) / "ensemble.csv").string(), results);
 
   {
-    std::FILE* f = std::fopen((fs::path(opt.out) / "seeds.csv").c_str(), "w");
-    std::fprintf(f, "# per-seed steady-state averages over t >= %.6g; prep: t = 0 state\n"
+    std::string text = format_text("# per-seed steady-state averages over t >= %.6g; prep: t = 0 state\n"
                     "index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_s,builds,dangerous,"
                     "books_residual,books_residual_max,books_scale,books_ratio_max\n",
                  s.steady_start);
     for (const auto& r : results) {
-      std::fprintf(f, "%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld,", r.index, r.seed,
+      text += format_text("%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld,", r.index, r.seed,
                    r.vs, r.T_s, r.a2, r.prep.temperature, r.prep.a2, r.prep.ks, r.prep.msd,
                    r.prep.fluid ? 1 : 0, r.prep.q6, r.prep.solid_fraction, r.prep.from_cache ? 1 : 0, r.wall,
                    static_cast<long long>(r.builds), static_cast<long long>(r.dangerous));
       if (booked)
-        std::fprintf(f, "%.6g,%.6g,%.6g,%.4g\n", r.books.final_residual, r.books.max_abs_residual,
-                     r.books.final_scale, r.books.max_ratio);
+        text += format_text("%.6g,%.6g,%.6g,%.4g\n", r.books.final_residual, r.books.max_abs_residual,
+                            r.books.final_scale, r.books.max_ratio);
       else
-        std::fprintf(f, ",,,\n");
+        text += ",,,\n";
     }
-    std::fclose(f);
+    write_file_atomically((fs::path(opt.out) / "seeds.csv").string(), text);
   }
   bool all_fluid = true;
   for (const auto& r : results) all_fluid = all_fluid && r.prep.fluid;
   {
-    std::FILE* f = std::fopen((fs::path(opt.out) / "summary.json").c_str(), "w");
-    std::fprintf(f,
-                 "{\n  \"scene\": \"%s\",\n  \"grains\": %zu,\n  \"intruder_k\": %.6g,\n"
-                 "  \"phi_given\": %s,\n  \"phi\": %.6f,\n  \"phi_note\": \"%s\",\n"
-                 "  \"box\": [%.9g, %.9g, %.9g],\n  \"force\": %.9g,\n  \"seeds\": %zu,\n  \"steady_window\": [%.6g, %.6g],\n"
-                 "  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": %.9g,\n  \"T_s_se\": %.6g,\n"
-                 "  \"a2\": %.6g,\n  \"prepared_state\": \"%s\",\n"
-                 "  \"energy_books\": %s,\n"
-                 "  \"energy_residual_max\": %s,\n  \"energy_residual_final_max\": %s,\n"
-                 "  \"energy_residual_ratio_max\": %s,\n  \"energy_books_tolerance\": %.4g\n}\n",
-                 json_escape(s.name).c_str(), s.grain_count(), s.k,
-                 s.phi_given() ? std::to_string(s.phi).c_str() : "null", s.actual_phi(),
-                 s.phi_given() ? "phi as given" : "phi that the given grain count really gives",
-                 s.box[0], s.box[1], s.box[2], s.force, seeds, s.steady_start, s.duration, sum.vs, sum.vs_se, sum.T_s, sum.T_s_se,
-                 sum.a2, all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)",
-                 booked ? "true" : "false", books_json(books_max, "%.6g").c_str(),
-                 books_json(books_final_max, "%.6g").c_str(), books_json(books_ratio, "%.4g").c_str(),
-                 s.books_tolerance);
-    std::fclose(f);
-  }
-  {
-    std::FILE* f = std::fopen((fs::path(opt.out) / "run.json").c_str(), "w");
-    std::fprintf(f,
+    std::string text = format_text(
                  "{\n  \"code\": \"IntruderMD\",\n  \"git\": \"%s\",\n  \"compiler\": \"g++ %s\",\n"
                  "  \"flags\": \"%s\",\n  \"command\": \"%s\",\n  \"threads_per_seed\": %d,\n"
                  "  \"jobs\": %d,\n  \"seeds\": %zu,\n  \"wall_s\": %.3f,\n"
@@ -364,11 +416,32 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
                  books_json(books_max, "%.6g").c_str(), books_json(books_ratio, "%.4g").c_str(),
                  s.books_tolerance);
     // Where the production steps spent their wall time, summed over seeds (phase timers).
-    std::fprintf(f, "  \"phase_seconds\": {");
+    text += "  \"phase_seconds\": {";
     for (std::size_t ph = 0; ph < phases.seconds.size(); ++ph)
-      std::fprintf(f, "%s\"%s\": %.4g", ph ? ", " : "", std::string(kPhaseNames[ph]).c_str(), phases.seconds[ph]);
-    std::fprintf(f, "}\n}\n");
-    std::fclose(f);
+      text += format_text("%s\"%s\": %.4g", ph ? ", " : "", std::string(kPhaseNames[ph]).c_str(), phases.seconds[ph]);
+    text += "}\n}\n";
+    write_file_atomically((fs::path(opt.out) / "run.json").string(), text);
+  }
+  {
+    // Last: a summary.json means the run is complete, its run.json beside it.
+    const std::string text = format_text(
+                 "{\n  \"scene\": \"%s\",\n  \"grains\": %zu,\n  \"intruder_k\": %.6g,\n"
+                 "  \"phi_given\": %s,\n  \"phi\": %.6f,\n  \"phi_note\": \"%s\",\n"
+                 "  \"box\": [%.9g, %.9g, %.9g],\n  \"force\": %.9g,\n  \"seeds\": %zu,\n  \"steady_window\": [%.6g, %.6g],\n"
+                 "  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": %.9g,\n  \"T_s_se\": %.6g,\n"
+                 "  \"a2\": %.6g,\n  \"prepared_state\": \"%s\",\n"
+                 "  \"energy_books\": %s,\n"
+                 "  \"energy_residual_max\": %s,\n  \"energy_residual_final_max\": %s,\n"
+                 "  \"energy_residual_ratio_max\": %s,\n  \"energy_books_tolerance\": %.4g\n}\n",
+                 json_escape(s.name).c_str(), s.grain_count(), s.k,
+                 s.phi_given() ? std::to_string(s.phi).c_str() : "null", s.actual_phi(),
+                 s.phi_given() ? "phi as given" : "phi that the given grain count really gives",
+                 s.box[0], s.box[1], s.box[2], s.force, seeds, s.steady_start, s.duration, sum.vs, sum.vs_se, sum.T_s, sum.T_s_se,
+                 sum.a2, all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)",
+                 booked ? "true" : "false", books_json(books_max, "%.6g").c_str(),
+                 books_json(books_final_max, "%.6g").c_str(), books_json(books_ratio, "%.4g").c_str(),
+                 s.books_tolerance);
+    write_file_atomically((fs::path(opt.out) / "summary.json").string(), text);
   }
   return sum;
 }

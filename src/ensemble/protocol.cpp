@@ -16,7 +16,10 @@
 #include "intrudermd/errors.hpp"
 #include "intrudermd/observables.hpp"
 #include "intrudermd/preparation.hpp"
+#include "intrudermd/prepared_cache.hpp"
+#include "intrudermd/output_file.hpp"
 #include "intrudermd/rng.hpp"
+#include "intrudermd/run_inputs.hpp"
 #include "intrudermd/simulation.hpp"
 #include "intrudermd/state_file.hpp"
 #include "intrudermd/trajectory.hpp"
@@ -181,13 +184,6 @@ std::string exact(double x) {
   return b;
 }
 
-std::string cache_file(const std::string& cache_dir, const std::string& key) {
-  if (cache_dir.empty()) return {};
-  char name[64];
-  std::snprintf(name, sizeof name, "prep-%016llx.xyz", static_cast<unsigned long long>(fnv1a(key)));
-  return (std::filesystem::path(cache_dir) / name).string();
-}
-
 // The elastic phase from `done` steps on, with checkpoints when `ck` is given; then the report
 // and the cache. `start` is the placed state (for the grains' msd over the phase).
 System finish_preparation(const Scene& s, Simulation& sim, const Grains& start, std::int64_t done,
@@ -218,12 +214,12 @@ System finish_preparation(const Scene& s, Simulation& sim, const Grains& start, 
   report.msd = grain_msd(out, start);
   report.fluid = report.msd > s.core * s.core;
   fill_report(report, out);
-  const std::string cached = cache_file(cache_dir, report.key);
+  const std::string cached = cache_entry_path(cache_dir, report.key);
   if (!cached.empty()) {
     std::filesystem::create_directories(cache_dir);
-    write_state(cached, out,
-                {{"prep_key", report.key}, {"Time", "0"}, {"msd", exact(report.msd)},
-                 {"fluid", report.fluid ? "T" : "F"}});
+    write_cache_entry(cached, out,
+                      {{"prep_key", report.key}, {"Time", "0"}, {"msd", exact(report.msd)},
+                       {"fluid", report.fluid ? "T" : "F"}});
   }
   report.wall += seconds_since(t0);
   return out;
@@ -231,25 +227,29 @@ System finish_preparation(const Scene& s, Simulation& sim, const Grains& start, 
 
 System prepare_seed(const Scene& s, std::uint32_t seed, int threads, const std::string& cache_dir,
                     PreparationReport& report, const std::function<void(double)>& progress,
-                    SeedCheckpointing* ck) {
+                    SeedCheckpointing* ck, const std::function<void(const std::string&)>& log) {
   const auto t0 = std::chrono::steady_clock::now();
   report.key = preparation_key(s, seed, threads);
   System sys = make_system(s);
   sys.grain_law.mu = sys.intruder_law.mu = 0.0;  // the elastic phase
   sys.external_force = 0.0;
-  const std::string cached = cache_file(cache_dir, report.key);
+  const std::string cached = cache_entry_path(cache_dir, report.key);
   if (!cached.empty() && std::filesystem::exists(cached)) {
-    const StateInfo info = read_state(cached, sys, s.grain_count());
-    const auto it = info.find("prep_key");
-    if (it != info.end() && it->second == report.key) {
+    StateInfo info;
+    std::string why;
+    System from_cache = sys;
+    if (read_cache_entry(cached, report.key, s.grain_count(), from_cache, info, why)) {
       report.from_cache = true;
-      report.msd = std::stod(info.at("msd"));
+      report.msd = std::strtod(info.at("msd").c_str(), nullptr);
       report.fluid = info.at("fluid") == "T";
-      fill_report(report, sys);
+      fill_report(report, from_cache);
       report.wall = seconds_since(t0);
-      return sys;
+      return from_cache;
     }
-    // Same hash, other parameters: recompute and overwrite.
+    // A damaged entry (or the same hash for other parameters): recomputed and overwritten.
+    const std::string line = cached + ": prepared state not used (" + why + "); recomputing it";
+    if (log) log(line);
+    else std::fprintf(stderr, "[intrudermd] %s\n", line.c_str());
   }
   place_random(sys, s.grain_count(), seed, s.placement_distance);
   assign_equal_speeds(sys, s.initial_speed, seed);
@@ -303,7 +303,7 @@ struct RunState {
 
 System prepare(const Scene& s, std::uint32_t seed, int threads, const std::string& cache_dir,
                PreparationReport& report, const std::function<void(double)>& progress) {
-  return prepare_seed(s, seed, threads, cache_dir, report, progress, nullptr);
+  return prepare_seed(s, seed, threads, cache_dir, report, progress, nullptr, {});
 }
 
 std::string seed_path(const std::string& dir, std::size_t index, const std::string& suffix) {
@@ -410,10 +410,9 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
     if (out.log) out.log("seed " + std::to_string(index) + ": " + what);
     ck.last_step = st.done;
   } else if (out.init.empty()) {
-    sys = prepare_seed(s, r.seed, out.threads, out.cache, r.prep, out.progress, &ck);
+    sys = prepare_seed(s, r.seed, out.threads, out.cache, r.prep, out.progress, &ck, out.log);
   } else {
-    sys = make_system(s);
-    read_state(out.init, sys, s.grain_count());
+    sys = out.init_state ? *out.init_state : read_initial_state(s, out.init);
     fill_report(r.prep, sys);
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -436,14 +435,13 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   const System& cur = sim.system();
   if (phase != SeedCheckpointing::Run) ck.last_step = 0;  // production steps count from here
 
-  std::FILE* csv = std::fopen(csv_path.c_str(), phase == SeedCheckpointing::Run ? "a" : "w");
-  if (!csv) throw InputError(csv_path + ": cannot write");
+  std::optional<OutputStream> csv;
+  csv.emplace(csv_path, phase == SeedCheckpointing::Run);
   if (phase != SeedCheckpointing::Run)
-    std::fprintf(csv,
-                 "# seed %u of scene %s; V, dy, dz: intruder velocity and displacement relative to the grains' centre of mass; "
+    csv->print("# seed %u of scene %s; V, dy, dz: intruder velocity and displacement relative to the grains' centre of mass; "
                  "units: length R1, mass m, energy u = V0/10 (= kB T), time sqrt(m R1^2/u)\n"
-                 "t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual\n",
-                 r.seed, s.name.c_str());
+               "t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual\n",
+               r.seed, s.name.c_str());
 
   const std::int64_t per_row = std::llround(s.series_interval / s.dt);
   const std::int64_t total = std::llround(s.duration / s.dt);
@@ -486,9 +484,9 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
       books = check_books(sim, row.energy, s.books_tolerance);
       r.books.add(books);
     }
-    std::fprintf(csv, "%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g,%.6g\n", exact_number(row.t).c_str(), row.vx, row.vy,
-                 row.vz, row.dy, row.dz, row.T_trans, row.T_rot, row.energy, row.residual);
-    std::fflush(csv);
+    csv->print("%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g,%.6g\n", exact_number(row.t).c_str(), row.vx, row.vy,
+               row.vz, row.dy, row.dz, row.T_trans, row.T_rot, row.energy, row.residual);
+    csv->flush();
     if (booked) enforce_books(sim, books, "seed " + std::to_string(index));
     if (row.t >= s.steady_start - 1e-9) {
       st.vs_sum += row.vx;
@@ -506,7 +504,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
     w.put(now);
     w.put(r.rows);
     w.put(r.books);
-    w.put<std::uint64_t>(static_cast<std::uint64_t>(std::ftell(csv)));
+    w.put<std::uint64_t>(static_cast<std::uint64_t>(csv->tell()));
     sim.save(w);
     ck.write(w, st.done);
   };
@@ -535,8 +533,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
       if (stop || ck.due(st.done)) {
         checkpoint();
         if (stop) {
-          std::fclose(csv);
-          csv = nullptr;
+          csv->close();
           ck.interrupted(sim.time());
         }
       }
@@ -544,12 +541,16 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   } catch (const Interrupted&) {
     throw;
   } catch (...) {
-    if (csv) std::fclose(csv);
-    // Keep what the failing run reached, for diagnosis.
-    write_state(stem + "_failed.xyz", sim.system(), {{"Time", exact_number(sim.time())}});
+    csv.reset();
+    // Keep what the failing run reached, for diagnosis; a failure to write it (the disk that
+    // made the run fail may be full) must not hide the first failure.
+    try {
+      write_state(stem + "_failed.xyz", sim.system(), {{"Time", exact_number(sim.time())}});
+    } catch (const std::exception&) {
+    }
     throw;
   }
-  std::fclose(csv);
+  csv->close();
   if (trajectory) trajectory->close();
   r.wall = st.wall_before + seconds_since(t0);
   r.particle_steps = static_cast<double>(total) * (cur.grains.size() + (cur.intruder.present ? 1 : 0));
@@ -566,25 +567,22 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   // frame: the lab frame drifts with the momentum F t the force has fed in, which at large F
   // exceeds the thermal speed and would make every grain look aligned with +x.
   if (cur.intruder.present && s.field_radius > 0.0) {
-    std::FILE* f = std::fopen((stem + "_field.csv").c_str(), "w");
-    if (f) {
-      const Vec3 c = grain_com_velocity(cur);
-      std::fprintf(f, "# grains within %.3g of the intruder at t = %.3f; velocities in the grains' centre-of-mass frame "
-                      "(lab COM velocity %.9g %.9g %.9g subtracted); aligned: angle with +x < 0.2 pi\n"
-                      "id,rx,ry,rz,vx,vy,vz,aligned\n", s.field_radius, sim.time(), c[0], c[1], c[2]);
-      const Grains& g = cur.grains;
-      for (std::size_t i = 0; i < g.size(); ++i) {
-        const double rx = cur.box.min_image(g.x[i] - cur.intruder.x[0], 0);
-        const double ry = cur.box.min_image(g.y[i] - cur.intruder.x[1], 1);
-        const double rz = cur.box.min_image(g.z[i] - cur.intruder.x[2], 2);
-        if (rx * rx + ry * ry + rz * rz > s.field_radius * s.field_radius) continue;
-        const double ux = g.vx[i] - c[0], uy = g.vy[i] - c[1], uz = g.vz[i] - c[2];
-        const double v = std::sqrt(ux * ux + uy * uy + uz * uz);
-        const bool aligned = v > 0.0 && ux / v > std::cos(0.2 * std::numbers::pi);
-        std::fprintf(f, "%u,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n", g.id[i], rx, ry, rz, ux, uy, uz, aligned ? 1 : 0);
-      }
-      std::fclose(f);
+    const Vec3 c = grain_com_velocity(cur);
+    std::string text = format_text("# grains within %.3g of the intruder at t = %.3f; velocities in the grains' centre-of-mass "
+                              "frame (lab COM velocity %.9g %.9g %.9g subtracted); aligned: angle with +x < 0.2 pi\n"
+                              "id,rx,ry,rz,vx,vy,vz,aligned\n", s.field_radius, sim.time(), c[0], c[1], c[2]);
+    const Grains& g = cur.grains;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const double rx = cur.box.min_image(g.x[i] - cur.intruder.x[0], 0);
+      const double ry = cur.box.min_image(g.y[i] - cur.intruder.x[1], 1);
+      const double rz = cur.box.min_image(g.z[i] - cur.intruder.x[2], 2);
+      if (rx * rx + ry * ry + rz * rz > s.field_radius * s.field_radius) continue;
+      const double ux = g.vx[i] - c[0], uy = g.vy[i] - c[1], uz = g.vz[i] - c[2];
+      const double v = std::sqrt(ux * ux + uy * uy + uz * uz);
+      const bool aligned = v > 0.0 && ux / v > std::cos(0.2 * std::numbers::pi);
+      text += format_text("%u,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n", g.id[i], rx, ry, rz, ux, uy, uz, aligned ? 1 : 0);
     }
+    write_file_atomically(stem + "_field.csv", text);
   }
   write_seed_result(result_file, r);
   remove_checkpoint(ck.path);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -18,7 +19,10 @@
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/checkpoint.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/output_file.hpp"
 #include "intrudermd/protocol.hpp"
+#include "intrudermd/run_directory.hpp"
+#include "intrudermd/run_inputs.hpp"
 
 namespace fs = std::filesystem;
 
@@ -88,6 +92,7 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
     if (key == "name") {
       auto v = node.value_exact<std::string>();
       if (!v) throw InputError(path + ": name must be a string");
+      check_run_name(*v, path + ": name");
       sw.name = *v;
     } else if (key == "scene") {
       auto v = node.value_exact<std::string>();
@@ -223,11 +228,7 @@ void check_point_scene(const fs::path& dir, const Scene& s) {
 // nodes): the same bytes, each through a temporary of its own, renamed.
 void write_point_scene(const fs::path& dir, const Scene& s) {
   if (fs::exists(dir / "scene.toml")) return;
-  std::ostringstream name;
-  name << "scene.toml.tmp." << ::getpid() << "." << std::this_thread::get_id();
-  const fs::path tmp = dir / name.str();
-  std::ofstream(tmp) << to_toml(s);
-  fs::rename(tmp, dir / "scene.toml");
+  write_file_atomically((dir / "scene.toml").string(), to_toml(s));
 }
 
 }  // namespace
@@ -248,7 +249,9 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) 
                    p.label.c_str(), t.seed);
     return 0;
   }
+  check_cache_directory(opt.ensemble.cache);
   fs::create_directories(dir);
+  if (!fs::exists(dir / kRunMarker)) mark_run_directory(dir.string());
   write_point_scene(dir, s);
   SeedOutput out;
   out.dir = dir.string();
@@ -323,7 +326,7 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
   }
   // The index of points, for the analysis.
   {
-    std::ofstream idx(root / "sweep.csv");
+    std::ostringstream idx;
     idx << "# sweep " << sw.name << " of " << sw.scene_file << "\npoint";
     for (const auto& kv : sw.points.front().sets) idx << "," << kv.first;
     idx << ",complete\n";
@@ -332,24 +335,33 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
       for (const auto& kv : p.sets) idx << "," << kv.second;
       idx << "," << (fs::exists(root / p.label / "summary.json") ? 1 : 0) << "\n";
     }
+    write_file_atomically((root / "sweep.csv").string(), idx.str());
   }
   if (!dirs.empty()) {
     analysis::AnalyzeOptions ao;
     ao.out = (root / "analysis.json").string();
-    std::FILE* md = std::fopen((root / "analysis.md").c_str(), "w");
-    if (!md) throw InputError((root / "analysis.md").string() + ": cannot write");
+    // The Markdown goes to memory first, then into place whole, like every result file.
+    char* text = nullptr;
+    std::size_t size = 0;
+    std::FILE* md = ::open_memstream(&text, &size);
+    if (!md) throw IoError((root / "analysis.md").string() + ": open_memstream failed");
     try {
       analysis::analyze(dirs, ao, md);
     } catch (...) {
       std::fclose(md);
+      std::free(text);
       throw;
     }
     std::fclose(md);
+    const std::string body(text, size);
+    std::free(text);
+    write_file_atomically((root / "analysis.md").string(), body);
   }
   return complete;
 }
 
 int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& command_line) {
+  check_cache_directory(opt.ensemble.cache);
   std::vector<std::size_t> todo;
   for (const SweepTask& t : sweep_tasks(sw))
     if (task_state(sw, opt, t) != TaskState::Done) todo.push_back(t.index);

@@ -10,6 +10,7 @@
 #include "intrudermd/ensemble.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/figures.hpp"
+#include "intrudermd/run_directory.hpp"
 #include "intrudermd/scene.hpp"
 #include "intrudermd/slurm.hpp"
 #include "intrudermd/sweep.hpp"
@@ -43,7 +44,7 @@ int run_command(const RunArgs& a, const std::string& cmd) {
   if (a.opt.resume && a.opt.force) throw InputError("--resume and --force contradict each other: keep or replace --out?");
   install_stop_handlers();
   EnsembleOptions opt = a.opt;
-  if (opt.out.empty()) opt.out = "runs/" + s.name;
+  if (opt.out.empty()) opt.out = default_run_directory(s.name, (s.source.empty() ? "scene" : s.source) + ": name");
   std::fprintf(stderr, "[intrudermd] scene %s: N = %zu grains, phi = %.4f (%s), k = %g, F = %g, %lld seeds -> %s\n",
                s.name.c_str(), s.grain_count(), s.actual_phi(),
                s.phi_given() ? "as given" : "from the grain count", s.k, s.force,

@@ -3,7 +3,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -58,14 +60,18 @@ void write_checkpoint(const std::string& path, const std::string& kind, const st
   const std::string tmp = path + ".tmp";
   {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw IoError(path + ": cannot write the checkpoint");
-    const bool ok = std::fwrite(head.bytes().data(), 1, head.bytes().size(), f) == head.bytes().size() &&
-                    std::fwrite(payload.data(), 1, payload.size(), f) == payload.size() &&
-                    std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-    std::fclose(f);
+    if (!f) throw IoError(path + ": cannot write the checkpoint: " + std::strerror(errno));
+    errno = 0;
+    bool ok = std::fwrite(head.bytes().data(), 1, head.bytes().size(), f) == head.bytes().size() &&
+              std::fwrite(payload.data(), 1, payload.size(), f) == payload.size() &&
+              std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
+    const int err = errno;
+    ok = std::fclose(f) == 0 && ok;
     if (!ok) {
-      fs::remove(tmp);
-      throw IoError(path + ": writing the checkpoint failed (disk full?); the previous one is kept");
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw IoError(path + ": writing the checkpoint failed: " + std::strerror(err ? err : errno) +
+                    "; the previous one is kept");
     }
   }
   std::error_code ec;

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <climits>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <limits>
 #include <cstdio>
@@ -17,6 +18,7 @@
 
 #include "intrudermd/errors.hpp"
 #include "intrudermd/observables.hpp"
+#include "intrudermd/output_file.hpp"
 
 namespace imd {
 
@@ -248,41 +250,26 @@ void write_frame(std::FILE* f, const std::string& path, const System& sys, const
   flush();
 }
 
-// A temporary name of this writer alone: the tasks of one seed at different forces (a job array
-// runs them at once, on one node or several sharing a file system) write the same prepared state
-// into the shared cache, and with one common temporary name they truncate each other's file and
-// one rename finds nothing to rename.
-namespace {
-std::string private_temporary(const std::string& path) {
-  char host[256] = "host";
-  ::gethostname(host, sizeof host - 1);
-  std::ostringstream o;
-  o << path << ".tmp." << host << "." << ::getpid() << "." << std::this_thread::get_id();
-  return o.str();
-}
-}  // namespace
-
-void write_state(const std::string& path, const System& sys, const StateInfo& info) {
-  const std::string tmp = private_temporary(path);
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw IoError(path + ": cannot write the state file");
+std::string state_text(const System& sys, const StateInfo& info) {
+  char* buf = nullptr;
+  std::size_t size = 0;
+  std::FILE* f = ::open_memstream(&buf, &size);
+  if (!f) throw IoError("state text: open_memstream failed");
   try {
-    write_frame(f, path, sys, info);
+    write_frame(f, "state text", sys, info);
   } catch (...) {
     std::fclose(f);
-    std::remove(tmp.c_str());
+    std::free(buf);
     throw;
   }
-  if (std::fflush(f) != 0 || std::ferror(f) || std::fclose(f) != 0) {
-    std::remove(tmp.c_str());
-    throw IoError(path + ": write failed (disk full?)");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw IoError(path + ": cannot rename its temporary into place: " + ec.message());
-  }
+  std::fclose(f);
+  std::string text(buf, size);
+  std::free(buf);
+  return text;
+}
+
+void write_state(const std::string& path, const System& sys, const StateInfo& info) {
+  write_file_atomically(path, state_text(sys, info));
 }
 
 StateFrame read_state_frame(const std::string& spec) {

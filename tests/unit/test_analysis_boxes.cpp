@@ -195,6 +195,7 @@ fs::path run_dir(const std::string& tag, const analysis::Box* scene_box, const s
     s.phi = 0.3;
     std::ofstream(d / "scene.toml") << to_toml(s);
   }
+  std::ofstream(d / "run.json") << "{}\n";  // a complete result has its run.json
   std::ofstream(d / "summary.json") << "{\n  \"intruder_k\": 3,\n  \"phi\": 0.3,\n" << summary_box
                                    << "  \"force\": 10,\n  \"seeds\": 4,\n  \"V_s\": 1.0,\n  \"V_s_se\": 0.01\n}\n";
   std::ofstream e(d / "ensemble.csv");

@@ -42,6 +42,7 @@ std::string write_run(const fs::path& root, double phi, double F, std::mt19937_6
   const fs::path d = root / ("L" + std::to_string(Lx) + "_phi" + std::to_string(phi) + "_F" + std::to_string(F));
   fs::create_directories(d);
   {
+    std::ofstream(d / "run.json") << "{}\n";  // a complete result has its run.json
     std::ofstream f(d / "summary.json");
     char b[1024];
     std::snprintf(b, sizeof b,
@@ -230,6 +231,7 @@ std::string write_creep_run(const fs::path& root, double F, int seeds, std::mt19
   const fs::path d = root / ("Fc" + std::to_string(F_c) + "_F" + std::to_string(F));
   fs::create_directories(d);
   {
+    std::ofstream(d / "run.json") << "{}\n";  // a complete result has its run.json
     std::ofstream f(d / "summary.json");
     char b[512];
     std::snprintf(b, sizeof b,

@@ -96,9 +96,20 @@ TEST(Ensemble, RefusesAnExistingDirectoryUnlessForced) {
   std::ofstream(d / "keep.txt") << "precious";
   EXPECT_THROW(run_ensemble(tiny(), options(d, ""), "test"), InputError);
   EXPECT_TRUE(fs::exists(d / "keep.txt"));
+  // --force replaces only a run directory intrudermd made: this one is the user's.
   EnsembleOptions o = options(d, "");
   o.force = true;
-  EXPECT_NO_THROW(run_ensemble(tiny(), o, "test"));
+  EXPECT_THROW(run_ensemble(tiny(), o, "test"), InputError);
+  EXPECT_EQ(slurp(d / "keep.txt"), "precious");
+  const fs::path run = scratch() / "replaced";
+  fs::remove_all(run);
+  run_ensemble(tiny(), options(run, ""), "test");
+  std::ofstream(run / "seed_009.csv") << "stale";
+  EnsembleOptions again = options(run, "");
+  again.force = true;
+  EXPECT_NO_THROW(run_ensemble(tiny(), again, "test"));
+  EXPECT_FALSE(fs::exists(run / "seed_009.csv"));
+  EXPECT_TRUE(fs::exists(run / "summary.json"));
 }
 
 TEST(Ensemble, PreparedStatesAreReusedBitForBitAndKeyedByParameters) {

@@ -197,6 +197,7 @@ void write_fake(const fs::path& d, const Fake& f, std::mt19937_64& rng, bool wit
                 "  \"a2\": 0.01\n}\n",
                 f.k, f.phi, f.F, f.Vs, 0.01 * f.Vs, f.Ts, 0.01 * f.Ts);
   std::ofstream(d / "summary.json") << b;
+  std::ofstream(d / "run.json") << "{}\n";  // a complete result has its run.json
   std::ofstream e(d / "ensemble.csv");
   e << "# fake\nt,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n";
   for (int i = 0; i <= 200; ++i) {
