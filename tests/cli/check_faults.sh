@@ -52,7 +52,7 @@ expect_fault 2 "big.xyz: $((n_scene + 40)) particles, the scene needs $n_scene" 
   "$bin" run scene.toml "${tiny[@]}" --cache none --out old --force --init big.xyz
 echo "garbage" > bad.xyz
 expect_fault 2 "bad.xyz" "" -- "$bin" run scene.toml "${tiny[@]}" --cache none --out old --force --init bad.xyz
-expect_fault 2 "missing.xyz: --init state file does not exist" "" -- \
+expect_fault 2 "missing.xyz: cannot open the state file" "" -- \
   "$bin" run scene.toml "${tiny[@]}" --cache none --out old --force --init missing.xyz
 expect_fault 2 "notes.txt: --cache must be a directory" "" -- \
   "$bin" run scene.toml "${tiny[@]}" --cache notes.txt --out old --force
