@@ -52,3 +52,15 @@ endif()
 add_test(NAME tools_extxyz COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_extxyz.py
          $<TARGET_FILE:intrudermd> ${CMAKE_SOURCE_DIR})
 set_tests_properties(tools_extxyz PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
+# Exit codes: one row per class of outcome (errors.hpp), each a real process.
+add_test(NAME cli_exit_codes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_exit_codes.sh $<TARGET_FILE:intrudermd>)
+set_tests_properties(cli_exit_codes PROPERTIES LABELS cli)
+
+# SIGTERM between short seeds, in a short phase and between sweep tasks; resumed = uninterrupted.
+add_test(NAME cli_signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_signals.sh $<TARGET_FILE:intrudermd>)
+set_tests_properties(cli_signals PROPERTIES LABELS cli)
+
+# Sweep tasks: two processes on one task, failed and corrupted tasks, Slurm injection.
+add_test(NAME cli_tasks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_tasks.sh $<TARGET_FILE:intrudermd>)
+set_tests_properties(cli_tasks PROPERTIES LABELS cli)

@@ -22,6 +22,10 @@ struct EnsembleOptions {
   double checkpoint_every = 0.0;
   double checkpoint_wall = 600.0;
   bool resume = false;
+  // More threads x jobs than cores are refused unless asked for (resources.hpp).
+  bool oversubscribe = false;
+  // Progress lines: seconds between two when stderr is not a terminal (a log, a Slurm task).
+  double progress_every = 30.0;
 };
 
 struct EnsembleSummary {

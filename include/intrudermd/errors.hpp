@@ -1,6 +1,9 @@
 #pragma once
 // The program's error classes and the exit code of each. A script that runs intrudermd tells the
 // classes apart by the code alone; the one-line message on stderr says what and where.
+#include <exception>
+#include <filesystem>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -34,5 +37,29 @@ struct IoError : std::runtime_error {
 struct Interrupted : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// Rethrows `e` with `context` ("sweep fig3, point drive.force=10, seed 2 (task 7): ") before its
+// message and `after` behind it, keeping its class (and so its exit code): a runner that catches a seed's failure
+// reports where it happened without turning an I/O error into a simulation error.
+[[noreturn]] inline void rethrow_with_context(const std::exception_ptr& e, const std::string& context,
+                                            const std::string& after = "") {
+  try {
+    std::rethrow_exception(e);
+  } catch (const Interrupted& x) {
+    throw Interrupted(context + x.what() + after);
+  } catch (const InputError& x) {
+    throw InputError(context + x.what() + after);
+  } catch (const SimulationError& x) {
+    throw SimulationError(context + x.what() + after);
+  } catch (const IoError& x) {
+    throw IoError(context + x.what() + after);
+  } catch (const std::filesystem::filesystem_error& x) {
+    throw IoError(context + x.what() + after);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& x) {
+    throw std::runtime_error(context + x.what() + after);
+  }
+}
 
 }  // namespace imd

@@ -1,7 +1,8 @@
 #pragma once
 // Slurm job arrays for a sweep: one array task per (point, seed), each running
 // `intrudermd sweep SWEEP --task I` with its own checkpoint and requeueing itself when a signal
-// stopped it, and a merge job that runs after the whole array succeeded.
+// stopped it, and a merge job that runs after the whole array succeeded. Every value written
+// into a script is checked first (names, times, paths) and quoted where a shell reads it.
 #include <string>
 
 #include "intrudermd/sweep.hpp"
@@ -12,6 +13,7 @@ struct SlurmOptions {
   std::string binary;        // absolute path of intrudermd as the compute nodes see it
   std::string workdir;       // directory the jobs start in (the sweep file's paths are relative to it)
   std::string partition;     // "" = the cluster's default
+  std::string account;       // "" = the user's default account
   std::string time = "24:00:00";  // wall-time limit per array task (Slurm's [D-]HH:MM:SS)
   int cpus = 1;              // CPUs per task = OpenMP threads of its seed
   int max_running = 0;       // array throttle (%N); 0 = none
@@ -20,6 +22,8 @@ struct SlurmOptions {
   // defaults, which are off and 600 s).
   double checkpoint_every = -1.0;
   double checkpoint_wall = -1.0;
+  // Seconds between two progress lines in a task's log.
+  double progress_every = 60.0;
 };
 
 // The files a submission needs, written into <sweep out>/slurm/.
@@ -39,5 +43,9 @@ std::string array_ranges(const std::vector<std::size_t>& tasks);
 
 // Checks a [D-]HH:MM:SS, MM:SS or minutes wall time; throws InputError naming the flag.
 void check_slurm_time(const std::string& flag, const std::string& t);
+
+// Checks a partition or account name (letters, digits, _ . + -; partitions comma-separated):
+// every value that reaches a script is checked, so that none can add a command or a directive.
+void check_slurm_name(const std::string& flag, const std::string& v);
 
 }  // namespace imd

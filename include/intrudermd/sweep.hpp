@@ -3,6 +3,7 @@
 // run as an ensemble into its own directory. Points already complete are skipped, so a stopped
 // sweep resumes where it was; the prepared t = 0 states are shared through the cache, so every
 // force of a (phi, k, seed) reuses one preparation.
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,6 +49,8 @@ Scene point_scene(const Sweep& sw, const SweepPoint& p);
 struct SweepOptions {
   std::string out;   // sweep directory (default runs/<name>)
   EnsembleOptions ensemble;  // threads, jobs, cache, checkpoint intervals of the seeds
+  // Called with (task index, simulated time reached) as a task runs (progress lines).
+  std::function<void(std::size_t, double)> progress;
 };
 
 
@@ -68,12 +71,22 @@ std::vector<SweepTask> sweep_tasks(const Sweep& sw);
 // run when the sweep file has changed under a submitted array (its numbering would have moved).
 std::string sweep_fingerprint(const Sweep& sw);
 
-enum class TaskState { Pending, Partial, Done };
+// Done: the seed's result file reads back whole (or the point was merged). Corrupt: a result file
+// that does not (torn, truncated, edited): never counted, moved aside and rerun. Failed: the last
+// attempt stopped with an error, its reason in seed_NNN.failed. Partial: a checkpoint to resume.
+// Every state but Done is pending (--pending, submit.sh).
+enum class TaskState { Pending, Partial, Failed, Corrupt, Done };
 const char* task_state_name(TaskState s);
 TaskState task_state(const Sweep& sw, const SweepOptions& opt, const SweepTask& t);
 
+// "sweep NAME, point LABEL, seed K (task I): ", the prefix of every error a task reports.
+std::string task_context(const Sweep& sw, const SweepTask& t);
+
 // Runs task `index` (one seed) into its point's directory, resuming from the seed's checkpoint
-// when there is one; a task already done returns at once. Returns 0, or kExitInterrupted when a
+// when there is one; a task already done returns at once. The task holds an exclusive lock
+// (seed_NNN.lock) while it runs: a second process on the same task fails at once with IoError.
+// A failure leaves seed_NNN.failed with its reason and is rethrown, its class kept, with the
+// task named. Returns 0, or kExitInterrupted when a
 // stop signal made it checkpoint and stop.
 int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index);
 

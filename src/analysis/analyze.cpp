@@ -395,7 +395,7 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
 
   if (!o.out.empty()) {
     std::ofstream f(o.out);
-    if (!f) throw InputError(o.out + ": cannot write");
+    if (!f) throw IoError(o.out + ": cannot write");
     f << js;
     if (!f) throw InputError(o.out + ": write failed");
   }

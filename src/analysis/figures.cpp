@@ -90,7 +90,7 @@ class Writer {
     const fs::path p = fs::path(o_.out) / file;
     std::ofstream out(p);
     out << text;
-    if (!out) throw InputError(p.string() + ": cannot write");
+    if (!out) throw IoError(p.string() + ": cannot write");
   }
   const FiguresOptions& o_;
 };

@@ -224,10 +224,19 @@ RunData read_run(const std::string& dir) {
 
 std::vector<std::string> expand_run_dirs(const std::vector<std::string>& args) {
   std::vector<std::string> out;
+  // A run given twice (also as ./x, x/ or through a link, or once alone and once in its sweep)
+  // is one run: counted twice it would weigh double in every fit.
+  std::vector<fs::path> seen;
+  auto add = [&](const std::string& dir) {
+    const fs::path id = fs::weakly_canonical(fs::absolute(dir));
+    if (std::find(seen.begin(), seen.end(), id) != seen.end()) return;
+    seen.push_back(id);
+    out.push_back(dir);
+  };
   for (const auto& a : args) {
     const fs::path p(a);
     if (fs::exists(p / "summary.json")) {
-      out.push_back(a);
+      add(a);
       continue;
     }
     if (!fs::is_directory(p)) throw InputError(a + ": no such directory");
@@ -237,7 +246,7 @@ std::vector<std::string> expand_run_dirs(const std::vector<std::string>& args) {
     if (points.empty())
       throw InputError(a + ": neither a run directory (no summary.json) nor a sweep directory (no point with one)");
     std::sort(points.begin(), points.end());
-    out.insert(out.end(), points.begin(), points.end());
+    for (const auto& d : points) add(d);
   }
   return out;
 }

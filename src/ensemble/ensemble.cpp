@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -17,9 +19,11 @@
 
 #include "intrudermd/checkpoint.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/progress.hpp"
 #include "intrudermd/protocol.hpp"
 #include "intrudermd/scene.hpp"
 #include "intrudermd/state_file.hpp"
+#include "intrudermd/resources.hpp"
 #include "intrudermd/version.hpp"
 
 namespace fs = std::filesystem;
@@ -56,7 +60,7 @@ std::string json_escape(const std::string& s) {
 
 void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& runs) {
   std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw InputError(path + ": cannot write");
+  if (!f) throw IoError(path + ": cannot write (" + std::strerror(errno) + ")");
   std::fprintf(f,
                "# mean and standard error over %zu seeds; V in the grains' COM frame; d_rms = "
                "<dy^2 + dz^2>^(1/2) (unwrapped, since t = 0)\n"
@@ -80,60 +84,6 @@ void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& 
   }
   std::fclose(f);
 }
-
-// Progress line: seeds done, simulated time, particle-steps per second, ETA.
-class Progress {
- public:
-  Progress(std::size_t seeds, double seed_time, double particles, bool quiet)
-      : seeds_(seeds), seed_time_(seed_time), particles_(particles), quiet_(quiet),
-        tty_(isatty(STDERR_FILENO)), t0_(std::chrono::steady_clock::now()), sim_(seeds, 0.0) {}
-  void update(std::size_t seed, double t) {
-    std::lock_guard<std::mutex> lock(m_);
-    sim_[seed] = std::max(0.0, t);
-    maybe_print(false);
-  }
-  void done(std::size_t seed) {
-    std::lock_guard<std::mutex> lock(m_);
-    sim_[seed] = seed_time_;
-    ++done_;
-    maybe_print(false);
-  }
-  void finish() {
-    std::lock_guard<std::mutex> lock(m_);
-    maybe_print(true);
-    if (tty_ && !quiet_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  void maybe_print(bool force) {
-    if (quiet_) return;
-    const auto now = std::chrono::steady_clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (!force && since < (tty_ ? 0.5 : 30.0)) return;
-    last_ = now;
-    const double wall = std::chrono::duration<double>(now - t0_).count();
-    double simulated = 0.0;
-    for (double t : sim_) simulated += t;
-    const double fraction = simulated / (seed_time_ * seeds_);
-    const double rate = wall > 0 ? simulated / dt_ * particles_ / wall : 0.0;
-    const double eta = fraction > 0 ? wall * (1.0 - fraction) / fraction : 0.0;
-    std::fprintf(stderr, "%s[intrudermd] seeds %zu/%zu done, %.0f%% of the simulated time, %.3g particle-steps/s, ETA %.0f s%s",
-                 tty_ ? "\r" : "", done_, seeds_, 100.0 * fraction, rate, eta, tty_ ? "   " : "\n");
-    std::fflush(stderr);
-  }
-
- public:
-  double dt_ = 1.0;
-
- private:
-  std::size_t seeds_;
-  double seed_time_, particles_;
-  bool quiet_, tty_;
-  std::chrono::steady_clock::time_point t0_, last_{};
-  std::vector<double> sim_;
-  std::size_t done_ = 0;
-  std::mutex m_;
-};
 
 }  // namespace
 
@@ -163,6 +113,12 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
     System probe = make_system(s);
     read_state(opt.init, probe, s.grain_count());
   }
+  // Threads and memory are checked before anything is written or allocated.
+  const std::size_t seeds = static_cast<std::size_t>(s.seeds);
+  const std::size_t particles = s.grain_count() + (s.k > 0.0 ? 1 : 0);
+  const int cores = available_cores();
+  choose_parallelism(particles, seeds, cores, opt.threads, opt.jobs);
+  check_resources({s}, opt.threads, opt.jobs, cores, opt.oversubscribe, memory_limit());
   const fs::path scene_file = fs::path(opt.out) / "scene.toml";
   const std::string scene_text = to_toml(s);
   if (opt.resume && fs::exists(opt.out)) {
@@ -179,33 +135,37 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   try {
     fs::create_directories(opt.out);
   } catch (const fs::filesystem_error& e) {
-    throw InputError(opt.out + ": cannot create the output directory (" + e.code().message() + ")");
+    throw IoError(opt.out + ": cannot create the output directory (" + e.code().message() + ")");
   }
   {
     std::FILE* probe = std::fopen(scene_file.c_str(), "w");
-    if (!probe) throw InputError(opt.out + ": output directory is not writable");
+    if (!probe) throw IoError(opt.out + ": output directory is not writable (" + std::strerror(errno) + ")");
     std::fwrite(scene_text.data(), 1, scene_text.size(), probe);
     std::fclose(probe);
   }
   fs::remove(fs::path(opt.out) / "INTERRUPTED");
   fs::remove(fs::path(opt.out) / "FAILED");
-  const std::size_t seeds = static_cast<std::size_t>(s.seeds);
-  const std::size_t particles = s.grain_count() + (s.k > 0.0 ? 1 : 0);
-  choose_parallelism(particles, seeds, omp_get_num_procs(), opt.threads, opt.jobs);
   std::ofstream(fs::path(opt.out) / "RUNNING") << command_line << "\n";
 
   const auto t0 = std::chrono::steady_clock::now();
   // Progress counts the elastic phase too (simulated time from -preparation.duration).
   const double offset = opt.init.empty() ? s.prep_duration : 0.0;
-  Progress progress(seeds, s.duration + offset, static_cast<double>(particles), opt.quiet);
-  progress.dt_ = s.dt;
+  const ProgressUnit unit{-offset, s.duration, s.dt, static_cast<double>(particles)};
+  Progress progress("seeds", std::vector<ProgressUnit>(seeds, unit), opt.progress_every, opt.quiet);
   std::vector<SeedResult> results(seeds);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false}, interrupted{false};
   std::string error, stopped;
+  std::exception_ptr first_failure;  // rethrown with its class, so that its exit code is kept
+  std::size_t failed_seed = 0;
   std::mutex error_lock;
   auto worker = [&]() {
     while (!failed && !interrupted) {
+      // A stop request is honoured between seeds too: the seeds not started stay to do.
+      if (stop_requested()) {
+        interrupted = true;
+        return;
+      }
       const std::size_t i = next++;
       if (i >= seeds) return;
       try {
@@ -217,7 +177,7 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
         out.checkpoint_every = opt.checkpoint_every;
         out.checkpoint_wall = opt.checkpoint_wall;
         out.resume = opt.resume;
-        out.progress = [&progress, i, offset](double t) { progress.update(i, t + offset); };
+        out.progress = [&progress, i](double t) { progress.update(i, t); };
         out.log = [&error_lock](const std::string& m) {
           std::lock_guard<std::mutex> lock(error_lock);
           std::fprintf(stderr, "[intrudermd] %s\n", m.c_str());
@@ -230,7 +190,11 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
         interrupted = true;
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(error_lock);
-        if (!failed) error = "seed " + std::to_string(i) + ": " + e.what();
+        if (!failed) {
+          error = "seed " + std::to_string(i) + ": " + e.what();
+          first_failure = std::current_exception();
+          failed_seed = i;
+        }
         failed = true;
       }
     }
@@ -242,9 +206,11 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   fs::remove(fs::path(opt.out) / "RUNNING");
   if (failed) {
     std::ofstream(fs::path(opt.out) / "FAILED") << error << "\n";
-    throw SimulationError(error + " (partial outputs kept in " + opt.out + ", marked FAILED)");
+    rethrow_with_context(first_failure, "seed " + std::to_string(failed_seed) + ": ",
+                         " (partial outputs kept in " + opt.out + ", marked FAILED)");
   }
   if (interrupted) {
+    if (stopped.empty()) stopped = "stopped by signal " + std::to_string(stop_signal()) + " between seeds";
     std::ofstream(fs::path(opt.out) / "INTERRUPTED") << stopped << "\n";
     throw Interrupted(stopped + ". Continue with the same command plus --resume (outputs in " + opt.out + ")");
   }

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <cerrno>
 #include <filesystem>
 #include <numbers>
 #include <fstream>
@@ -202,9 +204,12 @@ System finish_preparation(const Scene& s, Simulation& sim, const Grains& start, 
     sim.advance(n);
     done += n;
     if (progress && (done % per_progress == 0 || done == steps)) progress(sim.time());
-    if (!ck || done == steps) continue;
+    if (!ck) continue;
+    // The phase's end is a boundary too: a stop there checkpoints the whole elastic phase (the
+    // resumed seed then only writes the cache and starts the run), so that a short phase cannot
+    // run past a stop request.
     const bool stop = ck->stop_now(SeedCheckpointing::Prep, done);
-    if (stop || ck->due(done)) {
+    if (stop || (done < steps && ck->due(done))) {
       ByteWriter w = ck->begin(SeedCheckpointing::Prep);
       w.put(done);
       save_report(w, report);
@@ -372,6 +377,10 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
       if (phase != SeedCheckpointing::Prep && phase != SeedCheckpointing::Run) saved.fail("unknown phase");
     }
   }
+  // Progress counts from where this session starts (a resumed seed: its checkpoint).
+  const auto report_start = [&](double t) {
+    if (out.progress) out.progress(t);
+  };
   // The run's time series starts afresh unless it resumes from a production checkpoint.
   const std::string csv_path = seed_path(out.dir, index, ".csv");
   const std::string stem = seed_path(out.dir, index, "");
@@ -385,6 +394,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
     Grains start;
     load(saved, start);
     Simulation sim = Simulation::restore(saved, step_params(s, r.seed, out.threads, false));
+    report_start(sim.time());
     if (out.log) {
       std::string lost;
       if (std::filesystem::exists(csv_path)) {
@@ -406,15 +416,18 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
     saved.get(r.books);
     const auto csv_bytes = saved.get<std::uint64_t>();
     resumed.emplace(Simulation::restore(saved, step_params(s, r.seed, out.threads, true)));
+    report_start(resumed->time());
     const std::string what = rewind_series(csv_path, csv_bytes, resumed->time());
     if (out.log) out.log("seed " + std::to_string(index) + ": " + what);
     ck.last_step = st.done;
   } else if (out.init.empty()) {
+    report_start(-s.prep_duration);
     sys = prepare_seed(s, r.seed, out.threads, out.cache, r.prep, out.progress, &ck);
   } else {
     sys = make_system(s);
     read_state(out.init, sys, s.grain_count());
     fill_report(r.prep, sys);
+    report_start(0.0);
   }
   const auto t0 = std::chrono::steady_clock::now();
   if (!resumed) {
@@ -437,7 +450,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   if (phase != SeedCheckpointing::Run) ck.last_step = 0;  // production steps count from here
 
   std::FILE* csv = std::fopen(csv_path.c_str(), phase == SeedCheckpointing::Run ? "a" : "w");
-  if (!csv) throw InputError(csv_path + ": cannot write");
+  if (!csv) throw IoError(csv_path + ": cannot write (" + std::strerror(errno) + ")");
   if (phase != SeedCheckpointing::Run)
     std::fprintf(csv,
                  "# seed %u of scene %s; V, dy, dz: intruder velocity and displacement relative to the grains' centre of mass; "
@@ -518,6 +531,14 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
     if (phase != SeedCheckpointing::Run) {
       record();
       frame();
+      // t = 0 is a boundary: a stop that came during the preparation (or its cache read) is
+      // honoured before the run's first chunk of steps.
+      if (ck.stop_now(SeedCheckpointing::Run, 0) && total > 0) {
+        checkpoint();
+        std::fclose(csv);
+        csv = nullptr;
+        ck.interrupted(sim.time());
+      }
     }
     while (st.done < total) {
       const std::int64_t to_row = per_row - st.done % per_row;

@@ -24,7 +24,7 @@ std::string absolute(const std::string& p) { return fs::absolute(p).lexically_no
 
 void write_file(const fs::path& p, const std::string& text, bool executable) {
   std::ofstream f(p);
-  if (!f) throw InputError(p.string() + ": cannot write");
+  if (!f) throw IoError(p.string() + ": cannot write");
   f << text;
   f.close();
   if (executable)
@@ -53,10 +53,49 @@ void check_slurm_time(const std::string& flag, const std::string& t) {
     throw InputError(flag + " " + t + ": expected a Slurm time limit (minutes, MM:SS, HH:MM:SS or D-HH[:MM[:SS]])");
 }
 
+void check_slurm_name(const std::string& flag, const std::string& v) {
+  // Partition and account names (a comma-separated list of partitions is allowed).
+  static const std::regex form(R"(^[A-Za-z0-9_.+-]+(,[A-Za-z0-9_.+-]+)*$)");
+  if (!std::regex_match(v, form) || v.size() > 200)
+    throw InputError(flag + " '" + v + "': expected a Slurm name (letters, digits and _ . + -; partitions "
+                     "separated by commas), nothing else: it is written into #SBATCH lines");
+}
+
+namespace {
+
+// No value with a control character (a newline would end an #SBATCH line or a command).
+void check_no_control(const std::string& what, const std::string& v) {
+  for (unsigned char c : v)
+    if (c < 0x20 || c == 0x7f)
+      throw InputError(what + " '" + v + "': contains a control character (newline, tab, ...), which "
+                       "cannot go into a job script");
+}
+
+// Paths in #SBATCH lines: sbatch reads those itself, without a shell, taking "..." as one word
+// and \\ as an escape, and expanding % patterns in file names. The path is written in double
+// quotes; a path with a double quote, a backslash or a % is refused.
+void check_directive_path(const std::string& what, const std::string& v) {
+  check_no_control(what, v);
+  if (v.find_first_of("\"\\%") != std::string::npos)
+    throw InputError(what + " '" + v + "': Slurm reads this path from an #SBATCH line, where \", \\ and % "
+                     "have meanings of their own: use a directory without them");
+}
+
+std::string directive_quote(const std::string& path) { return "\"" + path + "\""; }
+
+}  // namespace
+
 SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const SlurmOptions& so) {
   if (so.binary.empty()) throw InputError("--emit-slurm: the path of the intrudermd binary is unknown");
   if (so.cpus < 1) throw InputError("--cpus must be at least 1");
   check_slurm_time("--time", so.time);
+  if (!so.partition.empty()) check_slurm_name("--partition", so.partition);
+  if (!so.account.empty()) check_slurm_name("--account", so.account);
+  check_no_control("--binary", so.binary);
+  check_no_control("the sweep file", sw.source);
+  check_no_control("--cache", opt.ensemble.cache);
+  check_directive_path("the working directory", absolute(so.workdir.empty() ? "." : so.workdir));
+  check_directive_path("--out", absolute(sweep_root(sw, opt)));
   const std::size_t tasks = sweep_tasks(sw).size();
   const std::string bin = quote(absolute(so.binary));
   const std::string workdir = absolute(so.workdir.empty() ? "." : so.workdir);
@@ -75,7 +114,8 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
   };
   if (so.checkpoint_every >= 0.0) task_args += " --checkpoint-every " + number(so.checkpoint_every);
   if (so.checkpoint_wall >= 0.0) task_args += " --checkpoint-wall " + number(so.checkpoint_wall);
-  const std::string partition = so.partition.empty() ? "" : "#SBATCH --partition=" + so.partition + "\n";
+  const std::string partition = (so.partition.empty() ? "" : "#SBATCH --partition=" + so.partition + "\n") +
+                                (so.account.empty() ? "" : "#SBATCH --account=" + so.account + "\n");
 
   SlurmScripts out;
   std::ostringstream a;
@@ -92,8 +132,8 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
     << "#SBATCH --requeue\n"
     << "#SBATCH --signal=TERM@" << so.signal_lead << "\n"
     << "#SBATCH --open-mode=append\n"
-    << "#SBATCH --output=" << logs << "/task_%a.log\n"
-    << "#SBATCH --chdir=" << workdir << "\n"
+    << "#SBATCH --output=" << directive_quote(logs + "/task_%a.log") << "\n"
+    << "#SBATCH --chdir=" << directive_quote(workdir) << "\n"
     << "\n"
     << "# Slurm sends SIGTERM to the step (--signal above: before the time limit; scancel --signal=TERM;\n"
     << "# preemption), intrudermd writes its checkpoint and exits 75. The batch shell traps TERM so that it\n"
@@ -104,7 +144,8 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
        " start $((${SLURM_RESTART_COUNT:-0} + 1)) on $(hostname) at $(date -Is)\"\n"
     << "# Slurm 22.05's srun does not inherit --cpus-per-task from the batch job: say it again.\n"
     << "srun --ntasks=1 --cpus-per-task=" << so.cpus << " " << bin << " sweep" << task_args
-    << " --threads " << so.cpus << " --quiet --task \"$SLURM_ARRAY_TASK_ID\"\n"
+    << " --threads " << so.cpus << " --progress-every " << number(so.progress_every)
+    << " --task \"$SLURM_ARRAY_TASK_ID\"\n"
     << "rc=$?\n"
     << "echo \"[slurm] task $SLURM_ARRAY_TASK_ID: intrudermd exited $rc at $(date -Is)\"\n"
     << "if [ \"$rc\" -eq 75 ]; then\n"
@@ -128,8 +169,8 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
     << "#SBATCH --time=01:00:00\n"
     << partition
     << "#SBATCH --open-mode=append\n"
-    << "#SBATCH --output=" << logs << "/merge.log\n"
-    << "#SBATCH --chdir=" << workdir << "\n"
+    << "#SBATCH --output=" << directive_quote(logs + "/merge.log") << "\n"
+    << "#SBATCH --chdir=" << directive_quote(workdir) << "\n"
     << "\n"
     << "# --threads: what the tasks ran with, for run.json's cost per particle-step per core.\n"
     << "srun --ntasks=1 " << bin << " sweep" << common << " --threads " << so.cpus << " --merge\n";
@@ -159,7 +200,8 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
     << "  dependency=\"--dependency=afterok:$array --kill-on-invalid-dep=yes\"\n"
     << "  echo \"array=$array tasks=$pending\"\n"
     << "fi\n"
-    << "merge=$(sbatch --parsable $dependency \"$here/merge.sbatch\")\n"
+    << "# Extra sbatch arguments (submit.sh --account=A ...) go to the array and the merge alike.\n"
+    << "merge=$(sbatch --parsable $dependency \"$@\" \"$here/merge.sbatch\")\n"
     << "echo \"merge=${merge%%;*}\"\n";
   out.submit = s.str();
   return out;

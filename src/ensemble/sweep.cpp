@@ -1,15 +1,18 @@
 #include "intrudermd/sweep.hpp"
 
-#include <omp.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -18,7 +21,10 @@
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/checkpoint.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/progress.hpp"
 #include "intrudermd/protocol.hpp"
+#include "intrudermd/resources.hpp"
+#include "intrudermd/task_lock.hpp"
 
 namespace fs = std::filesystem;
 
@@ -43,6 +49,22 @@ std::string value_text(const toml::node& n, const std::string& where) {
     return t + "]";
   }
   throw InputError(where + ": values must be numbers or arrays of numbers");
+}
+
+// A value's numbers, whatever their spelling (10, 10.0 and 1e1 are one value): for finding
+// duplicates in a [vary] list.
+std::vector<double> value_numbers(const std::string& v) {
+  std::vector<double> x;
+  std::string token;
+  for (char c : v + ",") {
+    if (c == ',' || c == '[' || c == ']' || c == ' ') {
+      if (!token.empty()) x.push_back(std::strtod(token.c_str(), nullptr));
+      token.clear();
+    } else {
+      token += c;
+    }
+  }
+  return x;
 }
 
 std::string short_value(const std::string& v) {
@@ -104,7 +126,15 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
           const toml::array* a = value.as_array();
           if (!a || a->empty()) throw InputError(where + " must be a non-empty array of values");
           std::vector<std::string> values;
-          for (std::size_t i = 0; i < a->size(); ++i) values.push_back(value_text(*a->get(i), where));
+          for (std::size_t i = 0; i < a->size(); ++i) {
+            values.push_back(value_text(*a->get(i), where));
+            // Two equal values would be two points in one directory, counted twice by the fits.
+            for (std::size_t j = 0; j + 1 < values.size(); ++j)
+              if (value_numbers(values[j]) == value_numbers(values.back()))
+                throw InputError(where + ": the value " + values.back() + " is listed twice (entries " +
+                                 std::to_string(j + 1) + " and " + std::to_string(i + 1) +
+                                 "); every value of a [vary] list must differ");
+          }
           axes.emplace_back(std::string(name.str()), values);
         }
       }
@@ -112,6 +142,11 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
       throw InputError(path + ": unknown key '" + key + "'; a sweep has name, scene, [set] and [vary]");
     }
   }
+  // The name becomes a directory, a Slurm job name and text in the emitted scripts.
+  static const std::regex safe_name(R"(^[A-Za-z0-9][A-Za-z0-9_.+=-]*$)");
+  if (!std::regex_match(sw.name, safe_name) || sw.name.size() > 200)
+    throw InputError(path + ": name \"" + sw.name + "\" must be 1 to 200 letters, digits and _ . + = - (no spaces, "
+                     "slashes or other characters), starting with a letter or digit");
   if (sw.scene_file.empty()) throw InputError(path + ": scene is missing");
   if (axes.empty()) throw InputError(path + ": [vary] is missing or empty");
   for (const std::string& o : overrides) {
@@ -191,15 +226,32 @@ const char* task_state_name(TaskState s) {
   switch (s) {
     case TaskState::Pending: return "pending";
     case TaskState::Partial: return "partial";
+    case TaskState::Failed: return "failed";
+    case TaskState::Corrupt: return "corrupt";
     case TaskState::Done: return "done";
   }
   return "?";
 }
 
+std::string task_failure_file(const Sweep& sw, const SweepOptions& opt, const SweepTask& t) {
+  return seed_path((fs::path(sweep_root(sw, opt)) / sw.points[t.point].label).string(), t.seed, ".failed");
+}
+
 TaskState task_state(const Sweep& sw, const SweepOptions& opt, const SweepTask& t) {
   const fs::path dir = fs::path(sweep_root(sw, opt)) / sw.points[t.point].label;
   // A point merged by an older IntruderMD has its summary but no per-seed result files.
-  if (fs::exists(dir / "summary.json") || fs::exists(seed_path(dir.string(), t.seed, ".result"))) return TaskState::Done;
+  if (fs::exists(dir / "summary.json")) return TaskState::Done;
+  const std::string result = seed_path(dir.string(), t.seed, ".result");
+  if (fs::exists(result)) {
+    // Done only when the result reads back whole (checksum, length, the seed it names).
+    try {
+      const SeedResult r = read_seed_result(result);
+      return r.index == t.seed ? TaskState::Done : TaskState::Corrupt;
+    } catch (const IoError&) {
+      return TaskState::Corrupt;
+    }
+  }
+  if (fs::exists(seed_path(dir.string(), t.seed, ".failed"))) return TaskState::Failed;
   if (fs::exists(seed_path(dir.string(), t.seed, ".ckpt"))) return TaskState::Partial;
   return TaskState::Pending;
 }
@@ -232,6 +284,19 @@ void write_point_scene(const fs::path& dir, const Scene& s) {
 
 }  // namespace
 
+namespace {
+
+ProgressUnit progress_unit(const Scene& s) {
+  return {-s.prep_duration, s.duration, s.dt, static_cast<double>(s.grain_count() + (s.k > 0.0 ? 1 : 0))};
+}
+
+}  // namespace
+
+std::string task_context(const Sweep& sw, const SweepTask& t) {
+  return "sweep " + sw.name + ", point " + sw.points[t.point].label + ", seed " + std::to_string(t.seed) + " (task " +
+         std::to_string(t.index) + "): ";
+}
+
 int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) {
   const std::vector<SweepTask> tasks = sweep_tasks(sw);
   if (index >= tasks.size())
@@ -248,7 +313,29 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) 
                    p.label.c_str(), t.seed);
     return 0;
   }
+  if (stop_requested()) return kExitInterrupted;  // nothing started, nothing to checkpoint
+  if (!opt.progress)  // run alone (--task): its own threads and memory; run_sweep checked its whole pool
+    check_resources({s}, opt.ensemble.threads, 1, available_cores(), opt.ensemble.oversubscribe, memory_limit());
   fs::create_directories(dir);
+  // From here on this process alone runs the task; what an earlier attempt left is looked at
+  // again under the lock (it may have finished meanwhile).
+  const TaskLock lock(seed_path(dir.string(), t.seed, ".lock"));
+  const std::string failed = seed_path(dir.string(), t.seed, ".failed");
+  switch (task_state(sw, opt, t)) {
+    case TaskState::Done:
+      return 0;
+    case TaskState::Corrupt: {
+      // Kept for inspection beside the rerun, never counted.
+      const std::string result = seed_path(dir.string(), t.seed, ".result");
+      fs::rename(result, result + ".corrupt");
+      std::fprintf(stderr, "[intrudermd] %s%s is unreadable (torn or edited): moved to %s.corrupt, the seed is rerun\n",
+                   task_context(sw, t).c_str(), result.c_str(), result.c_str());
+      break;
+    }
+    default:
+      break;
+  }
+  fs::remove(failed);
   write_point_scene(dir, s);
   SeedOutput out;
   out.dir = dir.string();
@@ -258,13 +345,29 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) 
   out.checkpoint_wall = opt.ensemble.checkpoint_wall;
   out.resume = true;  // a task always continues what an earlier attempt left
   out.log = [](const std::string& m) { std::fprintf(stderr, "[intrudermd] %s\n", m.c_str()); };
+  // A task run on its own (a Slurm array element) has a progress line of its own, a full line
+  // every progress_every seconds in its log.
+  std::optional<Progress> own;
+  if (opt.progress) {
+    out.progress = [&](double time) { opt.progress(index, time); };
+  } else if (!opt.ensemble.quiet) {
+    own.emplace("sweep " + sw.name + ": task " + std::to_string(index) + " (" + p.label + ", seed " +
+                    std::to_string(t.seed) + "):",
+                std::vector<ProgressUnit>{progress_unit(s)}, opt.ensemble.progress_every, false);
+    out.progress = [&](double time) { own->update(0, time); };
+  }
   const auto t0 = std::chrono::steady_clock::now();
   try {
     run_seed(s, t.seed, out);  // writes seed_NNN.result, which the merge reads
+    if (own) own->done(0), own->finish();
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) stopped: %s\n", sw.name.c_str(), index,
                  p.label.c_str(), t.seed, e.what());
     return kExitInterrupted;
+  } catch (const std::exception& e) {
+    // The task's own marker: --list-tasks shows it failed, --pending lists it again.
+    std::ofstream(failed) << task_context(sw, t) << e.what() << "\n";
+    rethrow_with_context(std::current_exception(), task_context(sw, t));
   }
   if (!opt.ensemble.quiet)
     std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) done in %.1f s\n", sw.name.c_str(), index,
@@ -280,16 +383,23 @@ bool merge_point(const Sweep& sw, const SweepOptions& opt, const std::vector<Swe
                  const std::string& command_line) {
   const SweepPoint& p = sw.points[pi];
   const fs::path dir = fs::path(sweep_root(sw, opt)) / p.label;
-  std::vector<std::string> files;
+  std::vector<const SweepTask*> seeds;
   for (const SweepTask& t : tasks)
-    if (t.point == pi) files.push_back(seed_path(dir.string(), t.seed, ".result"));
-  for (const auto& f : files)
-    if (!fs::exists(f)) return false;
+    if (t.point == pi) seeds.push_back(&t);
+  for (const SweepTask* t : seeds)
+    if (!fs::exists(seed_path(dir.string(), t->seed, ".result"))) return false;
   check_point_scene(dir, point_scene(sw, p));
   std::vector<SeedResult> results;
   double wall = 0.0;
-  for (const auto& f : files) {
-    results.push_back(read_seed_result(f));
+  for (const SweepTask* t : seeds) {
+    // A result that does not read back whole is never merged: the point waits for its rerun.
+    try {
+      results.push_back(read_seed_result(seed_path(dir.string(), t->seed, ".result")));
+    } catch (const IoError& e) {
+      std::fprintf(stderr, "[intrudermd] %s%s; not merged: rerun the task (submit.sh or --task %zu)\n",
+                   task_context(sw, *t).c_str(), e.what(), t->index);
+      return false;
+    }
     wall += results.back().wall;
   }
   // The seeds ran apart: run.json's wall_s is their sum (seed-seconds), not one elapsed time.
@@ -316,7 +426,7 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
     } else if (!opt.ensemble.quiet) {
       std::size_t have = 0, want = 0;
       for (const SweepTask& t : tasks)
-        if (t.point == pi) ++want, have += fs::exists(seed_path(dir.string(), t.seed, ".result"));
+        if (t.point == pi) ++want, have += task_state(sw, opt, t) == TaskState::Done;
       std::fprintf(stderr, "[intrudermd] sweep %s: point %s has %zu of %zu seeds, not merged\n", sw.name.c_str(),
                    p.label.c_str(), have, want);
     }
@@ -337,7 +447,7 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
     analysis::AnalyzeOptions ao;
     ao.out = (root / "analysis.json").string();
     std::FILE* md = std::fopen((root / "analysis.md").c_str(), "w");
-    if (!md) throw InputError((root / "analysis.md").string() + ": cannot write");
+    if (!md) throw IoError((root / "analysis.md").string() + ": cannot write (" + std::strerror(errno) + ")");
     try {
       analysis::analyze(dirs, ao, md);
     } catch (...) {
@@ -350,40 +460,65 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
 }
 
 int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& command_line) {
+  const std::vector<SweepTask> all_tasks = sweep_tasks(sw);
   std::vector<std::size_t> todo;
-  for (const SweepTask& t : sweep_tasks(sw))
+  std::vector<ProgressUnit> units;
+  std::vector<Scene> scenes;
+  for (const SweepPoint& p : sw.points) scenes.push_back(point_scene(sw, p));
+  for (const SweepTask& t : all_tasks) {
+    units.push_back(progress_unit(scenes[t.point]));
     if (task_state(sw, opt, t) != TaskState::Done) todo.push_back(t.index);
+  }
   int threads = opt.ensemble.threads, jobs = opt.ensemble.jobs;
   if (!todo.empty()) {
-    const Scene first = point_scene(sw, sw.points.front());
-    choose_parallelism(first.grain_count() + 1, todo.size(), omp_get_num_procs(), threads, jobs);
+    std::size_t largest = 0;
+    for (const Scene& s : scenes) largest = std::max(largest, s.grain_count() + 1);
+    const int cores = available_cores();
+    choose_parallelism(largest, todo.size(), cores, threads, jobs);
+    std::vector<Scene> pending;
+    for (std::size_t i : todo) pending.push_back(scenes[all_tasks[i].point]);
+    check_resources(pending, threads, jobs, cores, opt.ensemble.oversubscribe, memory_limit());
   }
   SweepOptions o = opt;
   o.ensemble.threads = threads;
   if (!opt.ensemble.quiet)
     std::fprintf(stderr, "[intrudermd] sweep %s: %zu of %zu tasks to run, %d at a time with %d threads each\n",
-               sw.name.c_str(), todo.size(), sweep_tasks(sw).size(), jobs, threads);
+                 sw.name.c_str(), todo.size(), all_tasks.size(), jobs, threads);
+  // One progress line over the whole sweep; the tasks done before count as done, not as speed.
+  Progress progress("sweep " + sw.name + ": tasks", units, opt.ensemble.progress_every, opt.ensemble.quiet);
+  {
+    std::vector<bool> pending(all_tasks.size(), false);
+    for (std::size_t i : todo) pending[i] = true;
+    for (std::size_t i = 0; i < all_tasks.size(); ++i)
+      if (!pending[i]) progress.done(i);
+  }
+  o.progress = [&progress](std::size_t task, double t) { progress.update(task, t); };
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false}, stopped{false};
-  std::string error;
+  std::exception_ptr failure;  // the first, rethrown with its class (its exit code)
   std::mutex error_lock, merge_lock;
-  const std::vector<SweepTask> all_tasks = sweep_tasks(sw);
   auto worker = [&]() {
     while (!failed && !stopped) {
+      // Between tasks too: a stop request leaves the tasks not started to do.
+      if (stop_requested()) {
+        stopped = true;
+        return;
+      }
       const std::size_t i = next++;
       if (i >= todo.size()) return;
       try {
         if (run_sweep_task(sw, o, todo[i]) == kExitInterrupted) {
           stopped = true;
         } else {
+          progress.done(todo[i]);
           // A point is merged as soon as its last seed is done, so that a long sweep's finished
           // points can be analysed (and survive a kill) before the whole sweep ends.
           std::lock_guard<std::mutex> lock(merge_lock);
           merge_point(sw, o, all_tasks, all_tasks[todo[i]].point, command_line);
         }
-      } catch (const std::exception& e) {
+      } catch (const std::exception&) {
         std::lock_guard<std::mutex> lock(error_lock);
-        if (!failed) error = "task " + std::to_string(todo[i]) + ": " + e.what();
+        if (!failed) failure = std::current_exception();
         failed = true;
       }
     }
@@ -391,12 +526,12 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& comma
   std::vector<std::thread> pool;
   for (int j = 0; j < jobs && j < static_cast<int>(todo.size()); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  if (failed) throw SimulationError(error);
+  progress.finish();
+  if (failed) std::rethrow_exception(failure);  // the task already named itself
   if (stopped) return -1;
   merge_sweep(sw, opt, command_line);
   std::vector<bool> touched(sw.points.size(), false);
-  const std::vector<SweepTask> tasks = sweep_tasks(sw);
-  for (std::size_t i : todo) touched[tasks[i].point] = true;
+  for (std::size_t i : todo) touched[all_tasks[i].point] = true;
   return static_cast<int>(std::count(touched.begin(), touched.end(), true));
 }
 

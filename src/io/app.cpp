@@ -84,7 +84,11 @@ int figures_command(const FiguresArgs& a) {
                  "then rerun, or run `cd %s && gnuplot *.gp`.\n", r.figures.size(), o.out.c_str(), o.out.c_str());
   else
     std::fprintf(stderr, "[intrudermd] %zu figures in %s/, %d failed\n", r.figures.size(), o.out.c_str(), failed);
-  return failed ? 1 : 0;
+  if (failed)
+    throw IoError(std::to_string(failed) + " of " + std::to_string(r.figures.size()) +
+                  " figures could not be rendered by gnuplot (its messages above); their tables and scripts are in " +
+                  a.opt.out + "/");
+  return 0;
 }
 
 // `sweep` and its modes: run locally (default), one task, the task list, merge, Slurm scripts.

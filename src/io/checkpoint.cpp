@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -55,7 +56,7 @@ void write_checkpoint(const std::string& path, const std::string& kind, const st
   head.put(kind);
   head.put<std::uint64_t>(payload.size());
   head.put(fnv1a(payload));
-  const std::string tmp = path + ".tmp";
+  const std::string tmp = private_temporary(path);
   {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) throw IoError(path + ": cannot write the checkpoint");
@@ -119,11 +120,24 @@ bool read_latest_checkpoint(const std::string& path, const std::string& kind, By
   return true;
 }
 
+std::string private_temporary(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
+  char host[64] = {0};
+  ::gethostname(host, sizeof host - 1);  // pids repeat across the nodes sharing a file system
+  return path + ".tmp." + host + "." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+}
+
 void remove_checkpoint(const std::string& path) {
   std::error_code ec;
   fs::remove(path, ec);
   fs::remove(path + ".prev", ec);
-  fs::remove(path + ".tmp", ec);
+  const fs::path p(path);
+  const std::string prefix = p.filename().string() + ".tmp.";
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::vector<fs::path> left;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) left.push_back(e.path());
+  for (const auto& f : left) fs::remove(f, ec);
 }
 
 void install_stop_handlers() {

@@ -59,10 +59,12 @@ std::string exit_codes_text() {
   return "Exit codes:\n"
          "  " + std::to_string(kExitOk) + "   done\n"
          "  " + std::to_string(kExitInternal) + "   internal error (a bug: please report it)\n"
-         "  " + std::to_string(kExitInput) + "   bad input: command line, scene, sweep or state file (nothing written)\n"
+         "  " + std::to_string(kExitInput) + "   bad input: command line, scene, sweep or state file, or more threads or\n"
+         "      memory than the machine has (nothing written)\n"
          "  " + std::to_string(kExitIncomplete) + "   incomplete: sweep --merge found points not done yet\n"
          "  " + std::to_string(kExitSimulation) + "   a run went numerically wrong (the message gives the diagnosis)\n"
-         "  " + std::to_string(kExitIo) + "   a file could not be read, written, renamed or removed\n"
+         "  " + std::to_string(kExitIo) + "   a file could not be read, written, renamed, removed or locked (a sweep task\n"
+         "      another process is running), or figures gnuplot could not render\n"
          "  " + std::to_string(kExitInterrupted) + "  stopped by SIGTERM or SIGINT after writing checkpoints: rerun to resume\n";
 }
 
@@ -96,6 +98,13 @@ void add_parallel_options(CLI::App* c, EnsembleOptions& e) {
       ->check(integer_in(1, 4096));
   c->add_option("--cache", e.cache, "prepared t = 0 states, or none (default runs/prepared)")->type_name("DIR|none");
   c->add_flag("--quiet", e.quiet, "no progress on stderr");
+  c->add_flag("--oversubscribe", e.oversubscribe,
+              "run more threads (threads x jobs) than this process has cores; refused otherwise (the thread "
+              "count is never changed for you)");
+  c->add_option("--progress-every", e.progress_every,
+                "seconds between progress lines when stderr is a log, not a terminal, in [0, 1e9] (default 30)")
+      ->type_name("S")
+      ->check(number_in(0.0, 1e9));
 }
 
 void add_checkpoint_options(CLI::App* c, double& every, double& wall) {
@@ -235,6 +244,9 @@ int app_main(int argc, char** argv) {
       sweep->add_option("--partition", sw.slurm.partition, "partition (default: the cluster's default)")
           ->type_name("P")
           ->group(slurm_group),
+      sweep->add_option("--account", sw.slurm.account, "account the jobs are charged to (default: yours)")
+          ->type_name("A")
+          ->group(slurm_group),
       sweep->add_option("--time", sw.slurm.time, "wall-time limit per task, [D-]HH:MM:SS, MM:SS or minutes (default 24:00:00)")
           ->type_name("T")
           ->group(slurm_group),
@@ -307,12 +319,13 @@ int app_main(int argc, char** argv) {
     }
     for (const CLI::Option* o : slurm_opts)
       if (o->count() > 0 && sw.mode != SweepMode::Slurm)
-        throw InputError("sweep: " + o->get_name() + " is a Slurm option: --partition, --time, --cpus, "
+        throw InputError("sweep: " + o->get_name() + " is a Slurm option: --partition, --account, --time, --cpus, "
                          "--max-running and --binary go with --emit-slurm");
     if (sw.opt.ensemble.cache == "none") sw.opt.ensemble.cache.clear();
     // The Slurm tasks get the checkpoint intervals only when given here.
     if (sweep->get_option("--checkpoint-every")->count() > 0) sw.slurm.checkpoint_every = sw.opt.ensemble.checkpoint_every;
     if (sweep->get_option("--checkpoint-wall")->count() > 0) sw.slurm.checkpoint_wall = sw.opt.ensemble.checkpoint_wall;
+    if (sweep->get_option("--progress-every")->count() > 0) sw.slurm.progress_every = sw.opt.ensemble.progress_every;
     return sweep_command(sw, command_line);
   }
   if (analyze->parsed()) {

@@ -261,6 +261,10 @@ void validate(const Scene& s) {
     }
   if (s.prune_skin >= s.skin && s.prune_skin > 0.0)
     fail("integration.prune_skin", "must be 0 (off) or below integration.skin (" + shortest(s.skin) + ")");
+  if (s.grain_count() > 100000000)
+    fail("grains.phi", "= " + shortest(s.phi) + " gives N = " + std::to_string(s.grain_count()) +
+         " grains in this box with grains.core = " + shortest(s.core) +
+         ", above the limit of 1e8 grains (grains.count's range); use a smaller box or a larger core");
   if (s.grain_count() < 2) fail("grains.phi", "gives fewer than 2 grains");
   if (s.actual_phi() > 0.55) fail("grains.count", "gives phi = " + std::to_string(s.actual_phi()) + " above 0.55, beyond what the placement can reach");
   if (s.steady_start > s.duration) fail("run.steady_start", "must lie within [0, run.duration]");

@@ -78,7 +78,7 @@ TEST(Sweep, MergesEachPointWhenItsSeedsAreDone) {
   std::ofstream(out / "drive.force=50.0" / "scene.toml") << "# another scene\n";
   SweepOptions o = options(out, d / "cache");
   o.ensemble.jobs = 1;  // point 0's seeds first, then point 1's
-  EXPECT_THROW(run_sweep(sw, o, "test"), SimulationError);
+  EXPECT_THROW(run_sweep(sw, o, "test"), InputError);  // the class of the point's own error
   EXPECT_TRUE(fs::exists(out / "drive.force=5.0" / "summary.json"));
   EXPECT_FALSE(fs::exists(out / "drive.force=50.0" / "summary.json"));
 }

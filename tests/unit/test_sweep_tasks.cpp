@@ -15,6 +15,7 @@
 #include "intrudermd/slurm.hpp"
 #include "intrudermd/state_file.hpp"
 #include "intrudermd/sweep.hpp"
+#include "intrudermd/task_lock.hpp"
 #include "support.hpp"
 
 using namespace imd;
@@ -124,12 +125,14 @@ TEST(SweepTasks, MergeOfTasksEqualsTheInProcessEnsemble) {
   EXPECT_EQ(merge_sweep(sw, o, "test"), 0u);  // each point has one of its two seeds
   EXPECT_FALSE(fs::exists(d / "tasks" / sw.points[0].label / "summary.json"));
 
-  // Task 2 is asked to stop before its first step: it checkpoints, reports 75 and is partial.
+  // Task 2 is asked to stop before it starts: it reports 75 at once and stays pending (nothing
+  // ran, so there is nothing to checkpoint).
   request_stop(SIGTERM);
   const int rc = run_sweep_task(sw, o, 2);
   request_stop(0);
   EXPECT_EQ(rc, kExitInterrupted);
-  EXPECT_EQ(task_state(sw, o, sweep_tasks(sw)[2]), TaskState::Partial);
+  EXPECT_EQ(task_state(sw, o, sweep_tasks(sw)[2]), TaskState::Pending);
+  EXPECT_FALSE(fs::exists(d / "tasks" / sw.points[1].label / "seed_000.csv"));
   EXPECT_EQ(run_sweep_task(sw, o, 2), 0);
   EXPECT_EQ(task_state(sw, o, sweep_tasks(sw)[2]), TaskState::Done);
   EXPECT_EQ(run_sweep_task(sw, o, 1), 0);
@@ -198,7 +201,7 @@ TEST(SweepTasks, SlurmScriptsRunEveryTaskRequeueOnExit75AndMergeAfterOk) {
   has(s.array, "export OMP_NUM_THREADS=4\n");
   has(s.array, "srun --ntasks=1 --cpus-per-task=4 '/opt/imd/bin/intrudermd' sweep '" + (d / "sweep.toml").string() +
                    "' --out '" + (d / "out dir").string() + "' --fingerprint " + sweep_fingerprint(sw) + " --cache '" +
-                   (d / "cache").string() + "' --checkpoint-wall 900 --threads 4 --quiet --task \"$SLURM_ARRAY_TASK_ID\"");
+                   (d / "cache").string() + "' --checkpoint-wall 900 --threads 4 --progress-every 60 --task \"$SLURM_ARRAY_TASK_ID\"");
   has(s.array, "trap '");
   has(s.array, "if [ \"$rc\" -eq 75 ]; then");
   has(s.array, "scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"");
@@ -272,4 +275,161 @@ TEST(SweepTasks, RefusesSeedsOfAnotherScene) {
   }
   EXPECT_THROW(merge_sweep(after, o, "test"), InputError);
   EXPECT_EQ(merge_sweep(before, o, "test"), 1u);
+}
+
+// Two equal values in a [vary] list would be two points in one directory, counted twice by the
+// fits: refused, naming the file, the key and the value, however the value is spelled.
+TEST(SweepTasks, RefusesDuplicateValuesInAVaryList) {
+  const fs::path d = test::scratch_dir("tasks") / "duplicates";
+  for (const char* list : {"[5.0, 50.0, 5.0]", "[10, 10.0]", "[1e1, 10.0]"}) {
+    const fs::path file = write_files(d, std::string("\"drive.force\" = ") + list + "\n");
+    try {
+      load_sweep(file.string());
+      FAIL() << list << " was accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(file.string() + ": vary.drive.force: the value "), std::string::npos) << m;
+      EXPECT_NE(m.find("is listed twice"), std::string::npos) << m;
+    }
+  }
+  EXPECT_NO_THROW(load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n\"seeds.count\" = [2, 3]\n").string()));
+}
+
+// A seed that fails leaves seed_NNN.failed with the reason; the error names the sweep, point,
+// seed and task and keeps its class (an I/O failure stays an IoError, exit code 5); the task is
+// listed as failed and pending; a rerun that succeeds removes the marker.
+TEST(SweepTasks, FailedTaskLeavesAMarkerKeepsItsClassAndIsRerun) {
+  const fs::path d = test::scratch_dir("tasks") / "failed";
+  const Sweep sw = load_sweep(write_files(d, "\"drive.force\" = [5.0]\n").string());
+  const SweepOptions o = options(d / "out");
+  const fs::path blocker = d / "out" / "drive.force=5.0" / "seed_001.csv";
+  fs::create_directories(blocker);  // the seed's series cannot be written
+  const SweepTask t = sweep_tasks(sw)[1];
+  try {
+    run_sweep_task(sw, o, 1);
+    FAIL() << "the task ran with its series file a directory";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("sweep tiny, point drive.force=5.0, seed 1 (task 1): ", 0), 0u) << e.what();
+  }
+  const fs::path marker = d / "out" / "drive.force=5.0" / "seed_001.failed";
+  ASSERT_TRUE(fs::exists(marker));
+  EXPECT_NE(slurp(marker).find("seed 1 (task 1): "), std::string::npos) << slurp(marker);
+  EXPECT_EQ(task_state(sw, o, t), TaskState::Failed);
+  EXPECT_STREQ(task_state_name(TaskState::Failed), "failed");
+  // The local runner rethrows the same class.
+  EXPECT_THROW(run_sweep(sw, o, "test"), IoError);
+  fs::remove(blocker);
+  EXPECT_EQ(run_sweep_task(sw, o, 1), 0);
+  EXPECT_FALSE(fs::exists(marker));
+  EXPECT_EQ(task_state(sw, o, t), TaskState::Done);
+}
+
+// A result file torn or edited is never counted: not done for --list-tasks and --pending, not
+// merged; the task's rerun moves it aside (kept, as .corrupt) and writes a good one.
+TEST(SweepTasks, CorruptedOrTruncatedResultIsNeverCountedAsDone) {
+  const fs::path d = test::scratch_dir("tasks") / "corrupt";
+  const Sweep sw = load_sweep(write_files(d, "\"drive.force\" = [5.0]\n").string());
+  const SweepOptions o = options(d / "out");
+  for (std::size_t i : {0u, 1u}) ASSERT_EQ(run_sweep_task(sw, o, i), 0);
+  const fs::path dir = d / "out" / "drive.force=5.0";
+  const fs::path result = dir / "seed_001.result";
+  const std::string good = slurp(result);
+  for (int fault = 0; fault < 2; ++fault) {
+    std::string bad = good;
+    if (fault == 0) bad[bad.size() / 2] ^= 0x01;  // one bit of one number
+    else bad.resize(bad.size() - 9);              // cut short
+    std::ofstream(result, std::ios::binary | std::ios::trunc) << bad;
+    fs::remove(dir / "summary.json");
+    EXPECT_EQ(task_state(sw, o, sweep_tasks(sw)[1]), TaskState::Corrupt) << "fault " << fault;
+    EXPECT_EQ(merge_sweep(sw, o, "test"), 0u) << "fault " << fault;
+    EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  }
+  EXPECT_EQ(run_sweep_task(sw, o, 1), 0);
+  EXPECT_TRUE(fs::exists(dir / "seed_001.result.corrupt"));
+  EXPECT_EQ(task_state(sw, o, sweep_tasks(sw)[1]), TaskState::Done);
+  EXPECT_EQ(slurp(result).size(), good.size());
+  EXPECT_EQ(merge_sweep(sw, o, "test"), 1u);
+}
+
+// While another process holds a task, a second one is refused at once, naming the lock and the
+// holder, and writes nothing into the task's files.
+TEST(SweepTasks, SecondRunOfATaskIsRefusedWhileTheFirstHoldsIt) {
+  const fs::path d = test::scratch_dir("tasks") / "locked";
+  const Sweep sw = load_sweep(write_files(d, "\"drive.force\" = [5.0]\n").string());
+  const SweepOptions o = options(d / "out");
+  const fs::path dir = d / "out" / "drive.force=5.0";
+  fs::create_directories(dir);
+  {
+    const TaskLock held((dir / "seed_000.lock").string());
+    try {
+      run_sweep_task(sw, o, 0);
+      FAIL() << "the task ran while locked";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("seed_000.lock: this task is being run by pid "), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(dir / "seed_000.csv"));
+    EXPECT_FALSE(fs::exists(dir / "seed_000.failed"));
+    EXPECT_EQ(run_sweep_task(sw, o, 1), 0);  // the other seed is not locked
+  }
+  EXPECT_EQ(run_sweep_task(sw, o, 0), 0);
+  EXPECT_EQ(task_state(sw, o, sweep_tasks(sw)[0]), TaskState::Done);
+}
+
+// Every value that reaches a script is checked: a newline or a shell character in an option
+// cannot add a command or end the #SBATCH block.
+TEST(SweepTasks, SlurmValuesCannotInjectCommands) {
+  const fs::path d = test::scratch_dir("tasks") / "inject";
+  const Sweep sw = load_sweep(write_files(d, "\"drive.force\" = [5.0]\n").string());
+  const SweepOptions o = options(d / "out");
+  SlurmOptions base;
+  base.binary = "/opt/imd/bin/intrudermd";
+  base.workdir = d.string();
+  auto refused = [&](SlurmOptions so, const std::string& what) {
+    try {
+      slurm_scripts(sw, o, so);
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  SlurmOptions so = base;
+  so.partition = "long\ntouch /tmp/pwned";
+  refused(so, "--partition");
+  so = base, so.partition = "long;reboot";
+  refused(so, "--partition");
+  so = base, so.account = "proj$(id)";
+  refused(so, "--account");
+  so = base, so.time = "1:00:00\n#SBATCH --mem=1T";
+  refused(so, "--time");
+  so = base, so.binary = "/opt/imd\n/rm";
+  refused(so, "--binary");
+  so = base, so.workdir = (d / "a\"b").string();
+  refused(so, "the working directory");
+  SweepOptions pct = o;
+  pct.out = (d / "out%j").string();
+  try {
+    slurm_scripts(sw, pct, base);
+    ADD_FAILURE() << "accepted a % in --out";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--out"), std::string::npos) << e.what();
+  }
+  // Accepted values with shell characters are inert: quoted where a shell reads them.
+  so = base, so.binary = "/opt/i md/$(touch pwned)/intrudermd", so.account = "proj-1", so.partition = "a,b";
+  const SlurmScripts s = slurm_scripts(sw, o, so);
+  EXPECT_NE(s.array.find("'/opt/i md/$(touch pwned)/intrudermd' sweep"), std::string::npos) << s.array;
+  EXPECT_NE(s.array.find("#SBATCH --account=proj-1\n"), std::string::npos);
+  EXPECT_NE(s.merge.find("#SBATCH --account=proj-1\n"), std::string::npos);
+  // The extra sbatch arguments of submit.sh reach the merge job too.
+  EXPECT_NE(s.submit.find("merge=$(sbatch --parsable $dependency \"$@\" \"$here/merge.sbatch\")"), std::string::npos)
+      << s.submit;
+}
+
+// The sweep's name becomes a directory and a job name: only plain characters.
+TEST(SweepTasks, RefusesSweepNamesThatAreNotPlain) {
+  const fs::path d = test::scratch_dir("tasks") / "names";
+  for (const char* name : {"", "../up", "a b", "x\\ny", "$(id)", ".hidden"}) {
+    const fs::path file = write_files(d, "\"drive.force\" = [5.0]\n");
+    std::ofstream(file) << "name = \"" << name << "\"\nscene = \"tiny.toml\"\n[vary]\n\"drive.force\" = [5.0]\n";
+    EXPECT_THROW(load_sweep(file.string()), InputError) << name;
+  }
 }

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# SIGTERM where a stop used to be ignored: between the seeds of a many-seed run whose phases are
+# shorter than one poll of the step loop, and between the tasks of a sweep. The process must stop
+# at once (at most the seeds already running finish or checkpoint), exit 75, and the resumed
+# outputs must equal an uninterrupted run's byte for byte (wall times aside).
+set -uo pipefail
+bin=$(readlink -f "$1")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+fail() { echo "check_signals: FAIL: $*"; exit 1; }
+# 20 seeds of 40 elastic and 60 production steps each, one series row at the end: no phase is
+# longer than one poll of the step loop (100 steps), nor has a row inside it.
+args=(--set "box.lengths=[12.0,8.0,8.0]" --set grains.phi=0.2 --set preparation.duration=0.02
+      --set run.duration=0.03 --set run.steady_start=0 --set output.series_interval=0.03 --seeds 20
+      --threads 1 --jobs 1 --cache none --quiet)
+"$bin" run "${args[@]}" --out ref > /dev/null 2>&1 || fail "reference run"
+
+wait_for() { local f=$1 pid=$2; for _ in $(seq 1 600); do [ -e "$f" ] && return 0; kill -0 "$pid" 2> /dev/null || return 1; sleep 0.02; done; return 1; }
+results() { ls "$1"/seed_*.result 2> /dev/null | wc -l; }
+
+# 1. A run of many short seeds: SIGTERM once seed 2 has its result.
+"$bin" run "${args[@]}" --out b > /dev/null 2> b.log &
+pid=$!
+wait_for b/seed_002.result $pid || fail "the run ended before seed 2 finished"
+at_kill=$(results b)
+kill -TERM $pid; wait $pid; rc=$?
+[ $rc -eq 75 ] || { cat b.log; fail "SIGTERM between short seeds gave exit $rc, expected 75"; }
+after=$(results b)
+[ "$after" -le $((at_kill + 1)) ] || fail "$((after - at_kill)) seeds finished after SIGTERM (at most the running one may)"
+[ -e b/INTERRUPTED ] || fail "no INTERRUPTED marker"
+[ -e b/summary.json ] && fail "an interrupted run wrote summary.json"
+grep -q -- "--resume" b.log || fail "the message does not say how to continue"
+"$bin" run "${args[@]}" --out b --resume > /dev/null 2> b2.log || { cat b2.log; fail "resume"; }
+for f in ensemble.csv summary.json seed_000.csv seed_019.csv seed_003_final.xyz; do
+  cmp -s "ref/$f" "b/$f" || fail "$f differs from the uninterrupted run"
+done
+diff <(cut -d, -f1-13 ref/seeds.csv) <(cut -d, -f1-13 b/seeds.csv) > /dev/null || fail "seeds.csv differs"
+
+# 2. SIGTERM as a seed's short elastic phase ends (the stop lands on the phase boundary): the
+#    seed checkpoints there and resumes bit-identically. Seeds prepare 40 steps, run 2000.
+long=(--set "box.lengths=[12.0,8.0,8.0]" --set grains.phi=0.2 --set preparation.duration=0.02
+      --set run.duration=1.0 --set run.steady_start=0 --seeds 1 --threads 1 --cache none --quiet)
+"$bin" run "${long[@]}" --out ref2 > /dev/null 2>&1 || fail "reference run 2"
+"$bin" run "${long[@]}" --out c > /dev/null 2> c.log &
+pid=$!
+wait_for c/seed_000.csv $pid
+kill -TERM $pid; wait $pid; rc=$?
+if [ $rc -eq 0 ]; then
+  echo "check_signals: warning: run 2 finished before SIGTERM arrived"
+else
+  [ $rc -eq 75 ] || { cat c.log; fail "SIGTERM in a short phase gave exit $rc"; }
+  [ -e c/seed_000.ckpt ] || fail "no checkpoint after SIGTERM in run 2"
+  "$bin" run "${long[@]}" --out c --resume > /dev/null 2> c2.log || { cat c2.log; fail "resume 2"; }
+fi
+for f in ensemble.csv summary.json seed_000.csv seed_000_final.xyz; do
+  cmp -s "ref2/$f" "c/$f" || fail "run 2: $f differs from the uninterrupted run"
+done
+
+# 3. A sweep of 2 points x 6 short seeds: SIGTERM between tasks, then the rerun resumes.
+printf '[box]\nlengths = [12.0, 8.0, 8.0]\n[grains]\nphi = 0.2\n[preparation]\nduration = 0.02\n[run]\nduration = 0.03\nsteady_start = 0.0\n[output]\nseries_interval = 0.03\n[seeds]\ncount = 6\n' > short.toml
+printf 'scene = "short.toml"\n[vary]\n"drive.force" = [1.0, 2.0]\n' > sw.toml
+"$bin" sweep sw.toml --out swref --threads 1 --jobs 1 --cache none --quiet > /dev/null 2>&1 || fail "reference sweep"
+"$bin" sweep sw.toml --out swb --threads 1 --jobs 1 --cache none --quiet > /dev/null 2> sw.log &
+pid=$!
+wait_for swb/drive.force=1.0/seed_002.result $pid || fail "the sweep ended before task 2 finished"
+kill -TERM $pid; wait $pid; rc=$?
+[ $rc -eq 75 ] || { cat sw.log; fail "SIGTERM between sweep tasks gave exit $rc, expected 75"; }
+[ "$(results swb/drive.force=2.0)" -eq 0 ] || fail "the sweep went on to the second point after SIGTERM"
+"$bin" sweep sw.toml --out swb --threads 1 --jobs 1 --cache none --quiet > /dev/null 2> sw2.log || { cat sw2.log; fail "sweep resume"; }
+for p in drive.force=1.0 drive.force=2.0; do
+  for f in ensemble.csv summary.json seed_000.csv seed_005.csv; do
+    cmp -s "swref/$p/$f" "swb/$p/$f" || fail "sweep: $p/$f differs from the uninterrupted sweep"
+  done
+done
+echo "check_signals: ok (run 1 stopped with $after of 20 seeds done, $((after - at_kill)) after the signal)"
