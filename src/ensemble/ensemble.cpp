@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -21,9 +23,11 @@
 #include "intrudermd/run_directory.hpp"
 #include "intrudermd/run_inputs.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/progress.hpp"
 #include "intrudermd/protocol.hpp"
 #include "intrudermd/scene.hpp"
 #include "intrudermd/state_file.hpp"
+#include "intrudermd/resources.hpp"
 #include "intrudermd/version.hpp"
 
 namespace fs = std::filesystem;
@@ -82,60 +86,6 @@ void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& 
   }
   write_file_atomically(path, text);
 }
-
-// Progress line: seeds done, simulated time, particle-steps per second, ETA.
-class Progress {
- public:
-  Progress(std::size_t seeds, double seed_time, double particles, bool quiet)
-      : seeds_(seeds), seed_time_(seed_time), particles_(particles), quiet_(quiet),
-        tty_(isatty(STDERR_FILENO)), t0_(std::chrono::steady_clock::now()), sim_(seeds, 0.0) {}
-  void update(std::size_t seed, double t) {
-    std::lock_guard<std::mutex> lock(m_);
-    sim_[seed] = std::max(0.0, t);
-    maybe_print(false);
-  }
-  void done(std::size_t seed) {
-    std::lock_guard<std::mutex> lock(m_);
-    sim_[seed] = seed_time_;
-    ++done_;
-    maybe_print(false);
-  }
-  void finish() {
-    std::lock_guard<std::mutex> lock(m_);
-    maybe_print(true);
-    if (tty_ && !quiet_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  void maybe_print(bool force) {
-    if (quiet_) return;
-    const auto now = std::chrono::steady_clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (!force && since < (tty_ ? 0.5 : 30.0)) return;
-    last_ = now;
-    const double wall = std::chrono::duration<double>(now - t0_).count();
-    double simulated = 0.0;
-    for (double t : sim_) simulated += t;
-    const double fraction = simulated / (seed_time_ * seeds_);
-    const double rate = wall > 0 ? simulated / dt_ * particles_ / wall : 0.0;
-    const double eta = fraction > 0 ? wall * (1.0 - fraction) / fraction : 0.0;
-    std::fprintf(stderr, "%s[intrudermd] seeds %zu/%zu done, %.0f%% of the simulated time, %.3g particle-steps/s, ETA %.0f s%s",
-                 tty_ ? "\r" : "", done_, seeds_, 100.0 * fraction, rate, eta, tty_ ? "   " : "\n");
-    std::fflush(stderr);
-  }
-
- public:
-  double dt_ = 1.0;
-
- private:
-  std::size_t seeds_;
-  double seed_time_, particles_;
-  bool quiet_, tty_;
-  std::chrono::steady_clock::time_point t0_, last_{};
-  std::vector<double> sim_;
-  std::size_t done_ = 0;
-  std::mutex m_;
-};
 
 }  // namespace
 
@@ -199,6 +149,12 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   std::shared_ptr<const System> init_state;
   if (!opt.init.empty()) init_state = std::make_shared<const System>(read_initial_state(s, opt.init));
   check_cache_directory(opt.cache);
+  // Threads and memory are checked before anything is written or allocated.
+  const std::size_t seeds = static_cast<std::size_t>(s.seeds);
+  const std::size_t particles = s.grain_count() + (s.k > 0.0 ? 1 : 0);
+  const int cores = available_cores();
+  choose_parallelism(particles, seeds, cores, opt.threads, opt.jobs);
+  check_resources({s}, opt.threads, opt.jobs, cores, opt.oversubscribe, memory_limit());
   const std::string scene_text = to_toml(s);
   std::error_code ec;
   const bool exists = fs::exists(fs::symlink_status(opt.out, ec));
@@ -245,15 +201,12 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
     const std::string marker = write_marker(out_dir, "FAILED", e.what());
     rethrow_as(std::current_exception(), std::string(e.what()) + where + marker);
   }
-  const std::size_t seeds = static_cast<std::size_t>(s.seeds);
-  const std::size_t particles = s.grain_count() + (s.k > 0.0 ? 1 : 0);
-  choose_parallelism(particles, seeds, omp_get_num_procs(), opt.threads, opt.jobs);
 
   const auto t0 = std::chrono::steady_clock::now();
   // Progress counts the elastic phase too (simulated time from -preparation.duration).
   const double offset = opt.init.empty() ? s.prep_duration : 0.0;
-  Progress progress(seeds, s.duration + offset, static_cast<double>(particles), opt.quiet);
-  progress.dt_ = s.dt;
+  const ProgressUnit unit{-offset, s.duration, s.dt, static_cast<double>(particles)};
+  Progress progress("seeds", std::vector<ProgressUnit>(seeds, unit), opt.progress_every, opt.quiet);
   std::vector<SeedResult> results(seeds);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false}, interrupted{false};
@@ -262,6 +215,11 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   std::mutex error_lock;
   auto worker = [&]() {
     while (!failed && !interrupted) {
+      // A stop request is honoured between seeds too: the seeds not started stay to do.
+      if (stop_requested()) {
+        interrupted = true;
+        return;
+      }
       const std::size_t i = next++;
       if (i >= seeds) return;
       try {
@@ -274,7 +232,7 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
         out.checkpoint_every = opt.checkpoint_every;
         out.checkpoint_wall = opt.checkpoint_wall;
         out.resume = opt.resume;
-        out.progress = [&progress, i, offset](double t) { progress.update(i, t + offset); };
+        out.progress = [&progress, i](double t) { progress.update(i, t); };
         out.log = [&error_lock](const std::string& m) {
           std::lock_guard<std::mutex> lock(error_lock);
           std::fprintf(stderr, "[intrudermd] %s\n", m.c_str());
@@ -305,6 +263,7 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
     rethrow_as(first_failure, error + where + marker);
   }
   if (interrupted) {
+    if (stopped.empty()) stopped = "stopped by signal " + std::to_string(stop_signal()) + " between seeds";
     // The user asked for the old run to be replaced: the stopped new run takes its place, so that
     // --resume continues it where --out says.
     if (staged) replace_directory(opt.out, dir);
