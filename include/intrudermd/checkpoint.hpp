@@ -101,10 +101,6 @@ ByteReader read_checkpoint(const std::string& path, const std::string& kind);
 bool read_latest_checkpoint(const std::string& path, const std::string& kind, ByteReader& out,
                             std::string& note);
 
-// A name no other process or thread uses for a temporary of `path`:
-// <path>.tmp.<host>.<pid>.<counter>, so that concurrent writers never share one.
-std::string private_temporary(const std::string& path);
-
 // Removes `path`, `<path>.prev` and temporaries of `path` that a killed writer left (after the
 // run they belong to has finished; its task lock keeps other writers away).
 void remove_checkpoint(const std::string& path);

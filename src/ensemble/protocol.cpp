@@ -533,8 +533,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
       // honoured before the run's first chunk of steps.
       if (ck.stop_now(SeedCheckpointing::Run, 0) && total > 0) {
         checkpoint();
-        std::fclose(csv);
-        csv = nullptr;
+        csv->close();
         ck.interrupted(sim.time());
       }
     }

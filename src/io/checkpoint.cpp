@@ -1,4 +1,5 @@
 #include "intrudermd/checkpoint.hpp"
+#include "intrudermd/output_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -125,13 +126,6 @@ bool read_latest_checkpoint(const std::string& path, const std::string& kind, By
   }
   out = read_checkpoint(prev, kind);
   return true;
-}
-
-std::string private_temporary(const std::string& path) {
-  static std::atomic<unsigned long> counter{0};
-  char host[64] = {0};
-  ::gethostname(host, sizeof host - 1);  // pids repeat across the nodes sharing a file system
-  return path + ".tmp." + host + "." + std::to_string(::getpid()) + "." + std::to_string(counter++);
 }
 
 void remove_checkpoint(const std::string& path) {

@@ -50,7 +50,7 @@ row 4 "simulation failed: seed 0: .*too fast\|simulation failed: seed 0: .*core 
 # class kept through the ensemble), a task another process holds.
 row 5 "cannot create the output directory" "$bin" run "${tiny[@]}" "${one[@]}" --out /proc/imd_out
 mkdir -p io/blocked && mkdir io/blocked/seed_000.csv && cp ok/scene.toml io/blocked/
-row 5 "I/O error: seed 0: .*seed_000.csv: cannot write" "$bin" run "${tiny[@]}" "${one[@]}" --out io/blocked --resume
+row 5 "I/O error: seed 0: .*seed_000.csv: opening failed" "$bin" run "${tiny[@]}" "${one[@]}" --out io/blocked --resume
 # figures: gnuplot found but failing to render is an I/O failure (the PNGs were not written).
 mkdir -p fake && printf '#!/bin/sh\ncase "$*" in *-e*) exit 0;; esac\necho "fake gnuplot: cannot render" >&2\nexit 1\n' > fake/gnuplot
 chmod +x fake/gnuplot

@@ -27,7 +27,9 @@ at_kill=$(results b)
 kill -TERM $pid; wait $pid; rc=$?
 [ $rc -eq 75 ] || { cat b.log; fail "SIGTERM between short seeds gave exit $rc, expected 75"; }
 after=$(results b)
-[ "$after" -le $((at_kill + 1)) ] || fail "$((after - at_kill)) seeds finished after SIGTERM (at most the running one may)"
+# The count is taken just before the signal is sent: the seed running then may finish, and one more
+# may have finished between the count and the kill (a seed takes milliseconds here).
+[ "$after" -le $((at_kill + 2)) ] || fail "$((after - at_kill)) seeds finished after SIGTERM (at most the running one may)"
 [ -e b/INTERRUPTED ] || fail "no INTERRUPTED marker"
 [ -e b/summary.json ] && fail "an interrupted run wrote summary.json"
 grep -q -- "--resume" b.log || fail "the message does not say how to continue"
@@ -50,7 +52,9 @@ if [ $rc -eq 0 ]; then
   echo "check_signals: warning: run 2 finished before SIGTERM arrived"
 else
   [ $rc -eq 75 ] || { cat c.log; fail "SIGTERM in a short phase gave exit $rc"; }
-  [ -e c/seed_000.ckpt ] || fail "no checkpoint after SIGTERM in run 2"
+  # A stop that lands before the production phase's first chunk may leave the preparation's
+  # checkpoint or none (nothing to keep yet); what must hold is the bit-identical resume below.
+  [ -e c/INTERRUPTED ] || fail "no INTERRUPTED marker after SIGTERM in run 2"
   "$bin" run "${long[@]}" --out c --resume > /dev/null 2> c2.log || { cat c2.log; fail "resume 2"; }
 fi
 for f in ensemble.csv summary.json seed_000.csv seed_000_final.xyz; do

@@ -32,7 +32,7 @@ sort -t, -k1,1 -n -c -u <(grep '^[0-9]' $p/seed_000.csv) 2> /dev/null || fail "s
 mkdir $p/seed_001.csv  # its series cannot be written
 out=$("$bin" sweep "${common[@]}" --task 1 2>&1); rc=$?
 [ $rc -eq 5 ] || fail "the failing task exited $rc, expected 5 (an I/O failure): $out"
-grep -q "sweep tasks, point drive.force=1.0, seed 1 (task 1): .*seed_001.csv: cannot write" <<< "$out" || fail "the error does not name the task: $out"
+grep -q "sweep tasks, point drive.force=1.0, seed 1 (task 1): .*seed_001.csv: opening failed" <<< "$out" || fail "the error does not name the task: $out"
 grep -q "seed 1 (task 1)" $p/seed_001.failed 2> /dev/null || fail "no seed_001.failed with the reason"
 "$bin" sweep "${common[@]}" --list-tasks | grep -q "^1 0 1 drive.force=1.0 failed$" || fail "task 1 not listed failed"
 [ "$("$bin" sweep "${common[@]}" --pending)" = "1-3" ] || fail "--pending does not list the failed task"
