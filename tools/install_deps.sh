@@ -8,7 +8,7 @@
 set -euo pipefail
 # python3-ase and python3-mdanalysis: the tests read the program's extended-XYZ files with them.
 packages=(g++ cmake make libeigen3-dev libgsl-dev librandom123-dev libgtest-dev
-          libbenchmark-dev libtomlplusplus-dev libcli11-dev python3 python3-ase python3-mdanalysis)
+          libbenchmark-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev python3 python3-ase python3-mdanalysis)
 for group in "$@"; do
   case "$group" in
     figures) packages=(gnuplot-nox) ;;

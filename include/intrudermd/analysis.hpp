@@ -10,6 +10,7 @@
 // parameters (F_cross, V_cross, C) are computed on their logarithm, so they stay positive.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <optional>
@@ -149,6 +150,7 @@ struct DivergenceFit {
   bool ok = false;
   bool phi_J_fixed = false;
   Estimate C, gamma, phi_J;  // phi_J: se 0 and a point interval when fixed
+  double cov_gamma_phi_J = kNaN;  // covariance of gamma and phi_J (free), scaled as their errors
   FitQuality q;
 };
 DivergenceFit fit_divergence(const std::vector<double>& phi, const std::vector<double>& inv_mu,
@@ -299,6 +301,10 @@ struct RunData {
   std::vector<double> t, V, V_se, d, d_se;  // ensemble.csv
   // dy^2 + dz^2 per seed (seed_NNN.csv, in seed order) at the rows of t; empty without seed files.
   std::vector<std::vector<double>> seed_r2;
+  std::vector<std::vector<double>> seed_dy, seed_dz;  // the same rows' dy, dz per seed
+  // seeds.csv: each seed's id and steady-state V_s, in file order; empty without seeds.csv.
+  std::vector<std::uint64_t> seed_ids;
+  std::vector<double> seed_V;
   std::vector<std::string> final_states, fields;  // seed_NNN_final.xyz, seed_NNN_field.csv (sorted)
 };
 // Reads DIR/summary.json and DIR/ensemble.csv (and the seed_NNN.csv present, whose times must be

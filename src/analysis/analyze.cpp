@@ -9,6 +9,7 @@
 
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/seed_stats.hpp"
 
 namespace imd::analysis {
 
@@ -389,9 +390,12 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
           (in43s ? "true" : "false") + "}";
     first_t = false;
   }
-  js += "\n  ]\n}\n";
   if (!header)
     std::fprintf(md, "\n(no (phi, k) with 3 or more forces: no V_s(F) fit)\n");
+  const std::vector<DivergenceSet> dsets = divergence_sets(groups, o.phi_J);
+  const SeedAnalysis seeds = seed_analysis(runs, groups, dsets);
+  write_seed_markdown(seeds, md);
+  js += "\n  ],\n  \"seed_statistics\": " + seed_json(seeds) + "\n}\n";
 
   if (!o.out.empty()) {
     std::ofstream f(o.out);

@@ -298,7 +298,10 @@ DivergenceFit fit_divergence(const std::vector<double>& phi, const std::vector<d
   out.C = exp_of(param(r, 0, z, scaled));
   out.gamma = param(r, 1, z, scaled);
   if (out.phi_J_fixed) out.phi_J = Estimate{pj0, 0.0, pj0, pj0};
-  else out.phi_J = param(r, 2, z, scaled);
+  else {
+    out.phi_J = param(r, 2, z, scaled);
+    out.cov_gamma_phi_J = r.cov[1 * 3 + 2] * (scaled ? (r.dof > 0 ? r.chi2 / r.dof : kNaN) : 1.0);
+  }
   out.q = quality(r.chi2, r.dof);
   out.ok = std::isfinite(out.gamma.se) && std::isfinite(out.phi_J.se);
   return out;

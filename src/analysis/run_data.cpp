@@ -216,6 +216,14 @@ RunData read_run(const std::string& dir) {
       r2[i] = c[1][i] * c[1][i] + c[2][i] * c[2][i];
     }
     r.seed_r2.push_back(std::move(r2));
+    r.seed_dy.emplace_back(c[1].begin(), c[1].begin() + static_cast<std::ptrdiff_t>(r.t.size()));
+    r.seed_dz.emplace_back(c[2].begin(), c[2].begin() + static_cast<std::ptrdiff_t>(r.t.size()));
+  }
+  const fs::path seeds_csv = fs::path(dir) / "seeds.csv";
+  if (fs::exists(seeds_csv)) {
+    const auto c = csv_columns(seeds_csv, {"seed", "V_s"});
+    for (double id : c[0]) r.seed_ids.push_back(static_cast<std::uint64_t>(id));
+    r.seed_V = c[1];
   }
   r.final_states = seed_files(dir, "_final.xyz");
   r.fields = seed_files(dir, "_field.csv");
