@@ -5,6 +5,7 @@
 #   (no group)  the build and test toolchain (what `make test` needs)
 #   figures     gnuplot with the pngcairo terminal, for `intrudermd figures` / `make figures`
 #               (optional: without it the figures command writes tables and scripts only)
+#   report      numpy, pandas and scipy for tools/fig1_drift.py (data/results/REPORT.md)
 set -euo pipefail
 # python3-ase and python3-mdanalysis: the tests read the program's extended-XYZ files with them.
 packages=(g++ cmake make libeigen3-dev libgsl-dev librandom123-dev libgtest-dev
@@ -12,7 +13,8 @@ packages=(g++ cmake make libeigen3-dev libgsl-dev librandom123-dev libgtest-dev
 for group in "$@"; do
   case "$group" in
     figures) packages=(gnuplot-nox) ;;
-    *) echo "install_deps: unknown group '$group' (known: figures)" >&2; exit 2 ;;
+    report) packages=(python3-numpy python3-pandas python3-scipy) ;;
+    *) echo "install_deps: unknown group '$group' (known: figures, report)" >&2; exit 2 ;;
   esac
 done
 missing=()
