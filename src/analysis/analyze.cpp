@@ -11,6 +11,8 @@
 #include "intrudermd/errors.hpp"
 #include "intrudermd/output_file.hpp"
 
+#include "intrudermd/seed_stats.hpp"
+
 namespace imd::analysis {
 
 namespace fs = std::filesystem;
@@ -390,9 +392,12 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
           (in43s ? "true" : "false") + "}";
     first_t = false;
   }
-  js += "\n  ]\n}\n";
   if (!header)
     std::fprintf(md, "\n(no (phi, k) with 3 or more forces: no V_s(F) fit)\n");
+  const std::vector<DivergenceSet> dsets = divergence_sets(groups, o.phi_J);
+  const SeedAnalysis seeds = seed_analysis(runs, groups, dsets);
+  write_seed_markdown(seeds, md);
+  js += "\n  ],\n  \"seed_statistics\": " + seed_json(seeds) + "\n}\n";
 
   if (!o.out.empty()) {
     write_file_atomically(o.out, js);
