@@ -110,26 +110,6 @@ void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, int
 
 namespace {
 
-// The first failure of a seed, raised again with `message` and its own class, so that the exit
-// code tells an I/O failure from a simulation that went wrong or a bad input.
-[[noreturn]] void rethrow_as(const std::exception_ptr& e, const std::string& message) {
-  try {
-    std::rethrow_exception(e);
-  } catch (const InputError&) {
-    throw InputError(message);
-  } catch (const IoError&) {
-    throw IoError(message);
-  } catch (const std::filesystem::filesystem_error&) {
-    throw IoError(message);
-  } catch (const SimulationError&) {
-    throw SimulationError(message);
-  } catch (const std::bad_alloc&) {
-    throw;
-  } catch (...) {
-    throw std::runtime_error(message);
-  }
-}
-
 // A one-line marker file (FAILED, INTERRUPTED, RUNNING). Written with care but never allowed to
 // hide the failure it reports: a marker that cannot be written (the disk is full) is said so.
 std::string write_marker(const fs::path& dir, const char* name, const std::string& text) {
@@ -199,7 +179,7 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
     write_file_atomically((out_dir / "RUNNING").string(), command_line + "\n");
   } catch (const std::exception& e) {
     const std::string marker = write_marker(out_dir, "FAILED", e.what());
-    rethrow_as(std::current_exception(), std::string(e.what()) + where + marker);
+    rethrow_with_context(std::current_exception(), "", where + marker);
   }
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -212,6 +192,7 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   std::atomic<bool> failed{false}, interrupted{false};
   std::string error, stopped;
   std::exception_ptr first_failure;
+  std::string failed_seed;
   std::mutex error_lock;
   auto worker = [&]() {
     while (!failed && !interrupted) {
@@ -246,7 +227,8 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(error_lock);
         if (!failed) {
-          error = "seed " + std::to_string(i) + ": " + e.what();
+          failed_seed = "seed " + std::to_string(i) + ": ";
+          error = failed_seed + e.what();
           first_failure = std::current_exception();
         }
         failed = true;
@@ -260,7 +242,7 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   fs::remove(out_dir / "RUNNING", ec);
   if (failed) {
     const std::string marker = write_marker(out_dir, "FAILED", error);
-    rethrow_as(first_failure, error + where + marker);
+    rethrow_with_context(first_failure, failed_seed, where + marker);
   }
   if (interrupted) {
     if (stopped.empty()) stopped = "stopped by signal " + std::to_string(stop_signal()) + " between seeds";
@@ -276,7 +258,7 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
     sum = write_ensemble_outputs(s, dir, results, opt.threads, opt.jobs, wall, command_line);
   } catch (const std::exception& e) {
     const std::string marker = write_marker(out_dir, "FAILED", e.what());
-    rethrow_as(std::current_exception(), std::string(e.what()) + where + marker);
+    rethrow_with_context(std::current_exception(), "", where + marker);
   }
   if (staged) replace_directory(opt.out, dir);
   return sum;
