@@ -52,8 +52,9 @@ if [ $rc -eq 0 ]; then
   echo "check_signals: warning: run 2 finished before SIGTERM arrived"
 else
   [ $rc -eq 75 ] || { cat c.log; fail "SIGTERM in a short phase gave exit $rc"; }
-  # A stop that lands before the production phase's first chunk may leave the preparation's
-  # checkpoint or none (nothing to keep yet); what must hold is the bit-identical resume below.
+  # The seed may finish its 2000 steps before the signal lands: then it leaves its result and no
+  # checkpoint, the run stops before writing the ensemble (exit 75) and --resume completes it.
+  # Either way what must hold is the bit-identical resume below.
   [ -e c/INTERRUPTED ] || fail "no INTERRUPTED marker after SIGTERM in run 2"
   "$bin" run "${long[@]}" --out c --resume > /dev/null 2> c2.log || { cat c2.log; fail "resume 2"; }
 fi
