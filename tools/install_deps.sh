@@ -3,7 +3,8 @@
 # apt-get line and fails, so that a user never builds against a half-installed toolchain.
 # Usage: tools/install_deps.sh [GROUP...]
 #   (no group)  the build and test toolchain (what `make test` needs)
-#   figures     gnuplot with the pngcairo terminal, for `intrudermd figures` / `make figures`
+#   figures     gnuplot with the pngcairo and svg terminals and the font the scripts name (DejaVu
+#               Sans: Greek letters, ±, ×, ≤), for `intrudermd figures` / `make figures`
 #               (optional: without it the figures command writes tables and scripts only)
 #   report      numpy, pandas and scipy for tools/fig1_drift.py (data/results/REPORT.md)
 set -euo pipefail
@@ -12,7 +13,7 @@ packages=(g++ cmake make libeigen3-dev libgsl-dev librandom123-dev libgtest-dev
           libbenchmark-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev python3 python3-ase python3-mdanalysis)
 for group in "$@"; do
   case "$group" in
-    figures) packages=(gnuplot-nox) ;;
+    figures) packages=(gnuplot-nox fonts-dejavu-core) ;;
     report) packages=(python3-numpy python3-pandas python3-scipy) ;;
     *) echo "install_deps: unknown group '$group' (known: figures, report)" >&2; exit 2 ;;
   esac

@@ -1,8 +1,10 @@
 #pragma once
 // The paper's figures from run outputs: for every figure a plain data table (.dat, whitespace
-// columns, gnuplot `index` blocks) and a gnuplot script (.gp, pngcairo) in one directory, then
-// gnuplot run on each script when it is installed. The tables are the figures' numbers, so a
-// figure can be redrawn with any tool; the fits drawn are the ones `analyze` reports.
+// columns, gnuplot `index` blocks) and a gnuplot script (.gp) in one directory, then gnuplot run
+// on each script when it is installed, once for the PNG (pngcairo) and once for the SVG (svg):
+// `gnuplot NAME.gp` draws NAME.png, `gnuplot -e "fmt='svg'" NAME.gp` NAME.svg. The tables are
+// the figures' numbers, so a figure can be redrawn with any tool; the fits drawn are the ones
+// `analyze` reports.
 #include <string>
 #include <vector>
 
@@ -16,11 +18,12 @@ struct FiguresOptions {
 };
 
 struct Figure {
-  std::string name;                 // e.g. fig3_phi0.1 (the .gp and .png share it)
-  std::string caption;              // one line: what is drawn
+  std::string name;                 // e.g. fig3_phi0.1 (the .gp, .png and .svg share it)
+  std::string caption;              // one line: what is drawn, and what a log axis leaves out
   std::vector<std::string> tables;  // data files written, relative to out
-  bool rendered = false;            // a non-empty PNG was produced
+  bool rendered = false;            // a non-empty PNG and SVG were produced
   std::string error;                // gnuplot's complaint when rendering failed
+  std::string warnings;             // what gnuplot printed while rendering succeeded (none expected)
 };
 
 struct FiguresResult {
@@ -38,7 +41,7 @@ struct FiguresResult {
 // velocity distribution against the Gaussian. A figure whose data are absent is not written.
 FiguresResult make_figures(const std::vector<std::string>& args, const FiguresOptions& o = {});
 
-// Whether `gnuplot` runs here and has the pngcairo terminal.
+// Whether `gnuplot` runs here and has the pngcairo and svg terminals.
 bool gnuplot_available(const std::string& gnuplot = "gnuplot");
 
 }  // namespace imd::analysis

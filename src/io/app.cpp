@@ -70,17 +70,19 @@ int figures_command(const FiguresArgs& a) {
   int failed = 0;
   for (const auto& f : r.figures) {
     std::printf("%-28s %s  %s\n", f.name.c_str(),
-                r.gnuplot_found ? (f.rendered ? "png " : "FAILED") : "gp  ", f.caption.c_str());
+                r.gnuplot_found ? (f.rendered ? "png svg" : "FAILED ") : "gp     ", f.caption.c_str());
     if (r.gnuplot_found && !f.rendered) {
       ++failed;
       std::fprintf(stderr, "[intrudermd] %s: gnuplot failed:\n%s\n", f.name.c_str(), f.error.c_str());
     }
+    if (!f.warnings.empty())
+      std::fprintf(stderr, "[intrudermd] %s: gnuplot warned:\n%s\n", f.name.c_str(), f.warnings.c_str());
   }
   if (!o.render)
     std::fprintf(stderr, "[intrudermd] %zu figures: tables and scripts in %s/ (not rendered: --no-render)\n",
                  r.figures.size(), o.out.c_str());
   else if (!r.gnuplot_found)
-    std::fprintf(stderr, "[intrudermd] gnuplot (with pngcairo) not found: %zu figures written as tables and "
+    std::fprintf(stderr, "[intrudermd] gnuplot (with pngcairo and svg) not found: %zu figures written as tables and "
                  "scripts only, in %s/. Install it with `tools/install_deps.sh figures` (Debian gnuplot-nox), "
                  "then rerun, or run `cd %s && gnuplot *.gp`.\n", r.figures.size(), o.out.c_str(), o.out.c_str());
   else

@@ -436,7 +436,7 @@ TEST(AnalysisCli, CreepFitTheDataRejectIsDrawnDashedAndSaysSo) {
   const std::size_t at = gp.find("creep fit: F_c = ");
   ASSERT_NE(at, std::string::npos) << gp;
   const std::string curve = gp.substr(gp.rfind("w l", at), gp.find('\n', at) - gp.rfind("w l", at));
-  EXPECT_NE(curve.find("rejected by chi2"), std::string::npos) << curve;
+  EXPECT_NE(curve.find("rejected by χ²"), std::string::npos) << curve;
   EXPECT_NE(curve.find("dt 2"), std::string::npos) << curve;
   fs::remove_all(root);
 }
@@ -500,6 +500,6 @@ TEST(AnalysisCli, BoxLengthsKeptApartInTheReportAndTheFigures) {
     EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
   EXPECT_EQ(std::find(names.begin(), names.end(), "fig3_phi0.3"), names.end());
   const std::string gp = imd::test::slurp(root / "figs" / "fig3_phi0.3_L120x15x15.gp");
-  EXPECT_NE(gp.find("phi = 0.3, box 120 x 15 x 15"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("φ = 0.3, box 120 × 15 × 15"), std::string::npos) << gp;
   fs::remove_all(root);
 }

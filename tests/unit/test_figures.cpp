@@ -464,8 +464,8 @@ TEST(Figures, BoxLengthsSideBySideWithTheSyntheticValuesAndSlopes) {
   // The script draws both lengths in both panels, the F^(1/2) line through the longest box's last
   // point (1.5 F^0.5: prefactor 1.5), and the paper's exponents.
   const std::string gp = test::slurp(fs::path(o.out) / "fig3_boxes_phi0.3_k3.gp");
-  for (const char* want : {"L_x = 30", "L_x = 120", "1.5*x**0.5", "plot 1 w l", "0.5 w l", "cross-section 15 x 15",
-                           "phi = 0.3, k = 3", "_slope.dat' index 1"})
+  for (const char* want : {"L_x = 30", "L_x = 120", "1.5*x**0.5", "plot 1 w l", "0.5 w l", "cross-section 15 × 15",
+                           "φ = 0.3, k = 3", "_slope.dat' index 1"})
     EXPECT_NE(gp.find(want), std::string::npos) << want;
   if (r.gnuplot_found) {
     EXPECT_TRUE(f.rendered) << f.error;

@@ -1,0 +1,169 @@
+// Fig. 1: the grains' velocities around the intruder, the aligned ones highlighted.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "figure_script.hpp"
+#include "intrudermd/errors.hpp"
+
+namespace imd::analysis::figure {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Field files hold velocities in the grains' COM frame: those with a prose first line say so in
+// it, and those whose first line is the header are written in that frame (their run.json keeps
+// the lab-frame COM velocity). A prose line without that phrase marks lab-frame velocities, and
+// the lab frame drifts (total momentum F t): at t = 100 and F = 10 the drift is about half the
+// thermal speed, at F = 1000 it dwarfs it, so in the lab frame every grain looks aligned with +x.
+// For those the grains' COM velocity of the same instant comes from the seed's final state (same
+// t) and is subtracted when that file exists.
+struct FieldRow {
+  double rx, ry, ux, uy;
+  bool aligned;
+};
+struct FieldCount {
+  std::size_t aligned = 0, total = 0, aligned_lab = 0;
+  std::size_t seeds_com = 0;  // seeds whose velocities were taken in the COM frame
+};
+
+constexpr const char* kFieldHeader = "id,rx,ry,rz,vx,vy,vz,aligned";
+
+// The grains' lab-frame COM velocity to subtract from one field file (zero when it is in the COM
+// frame already or the final state is missing); counts the seeds in the COM frame.
+std::array<double, 3> lab_com_velocity(const std::string& path, const std::string& first, FieldCount& n) {
+  std::array<double, 3> com{0.0, 0.0, 0.0};
+  const std::string stem = path.substr(0, path.size() - std::string("_field.csv").size());
+  if (first.rfind(kFieldHeader, 0) == 0 || first.find("centre-of-mass frame") != std::string::npos) {
+    ++n.seeds_com;
+  } else if (fs::exists(stem + "_final.xyz")) {
+    const Velocities v = read_grain_velocities(stem + "_final.xyz");
+    for (const auto& u : v)
+      for (int a = 0; a < 3; ++a) com[a] += u[a] / static_cast<double>(v.size());
+    ++n.seeds_com;
+  }
+  return com;
+}
+
+std::vector<FieldRow> read_field(const std::string& path, FieldCount& n) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read");
+  std::string first;
+  std::getline(in, first);
+  in.seekg(0);
+  const std::array<double, 3> com = lab_com_velocity(path, first, n);
+  std::vector<FieldRow> out;
+  std::string line;
+  bool header = false;
+  std::size_t lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      if (line.rfind(kFieldHeader, 0) != 0)
+        throw InputError(path + ":" + std::to_string(lineno) + ": expected the header " + kFieldHeader);
+      header = true;
+      continue;
+    }
+    double v[8];
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6],
+                    &v[7]) != 8)
+      throw InputError(path + ":" + std::to_string(lineno) + ": expected 8 numbers");
+    const double ux = v[4] - com[0], uy = v[5] - com[1], uz = v[6] - com[2];
+    const double s = std::sqrt(ux * ux + uy * uy + uz * uz);
+    const bool aligned = s > 0.0 && std::acos(std::clamp(ux / s, -1.0, 1.0)) < 0.2 * std::numbers::pi;
+    // Unit velocity (the paper normalises lengths to one), then projected on x-y.
+    out.push_back({v[1], v[2], s > 0 ? ux / s : 0.0, s > 0 ? uy / s : 0.0, aligned});
+    n.aligned += aligned;
+    n.aligned_lab += v[7] > 0.5;
+    ++n.total;
+  }
+  return out;
+}
+
+// The runs drawn: the paper's panels are F = 10 and F = 600 (the nearest on a log scale).
+std::vector<const RunData*> panel_runs(const ForceGroup& g) {
+  std::vector<const RunData*> with;
+  for (auto* r : g.runs)
+    if (!r->fields.empty()) with.push_back(r);
+  std::vector<const RunData*> pick;
+  if (with.empty()) return pick;
+  for (double target : {10.0, 600.0}) {
+    const RunData* best = *std::min_element(with.begin(), with.end(), [&](auto* a, auto* b) {
+      return std::abs(std::log(a->force / target)) < std::abs(std::log(b->force / target));
+    });
+    if (std::find(pick.begin(), pick.end(), best) == pick.end()) pick.push_back(best);
+  }
+  return pick;
+}
+
+// One panel: its table (one seed's snapshot, as in the paper; the aligned count over every seed)
+// and its plot. `com` says whether every seed was taken in the grains' COM frame.
+std::string panel(Writer& w, Figure& f, const RunData& r, char letter, bool& com) {
+  FieldCount n;
+  std::vector<FieldRow> rows;
+  for (std::size_t s = 0; s < r.fields.size(); ++s) {
+    auto rs = read_field(r.fields[s], n);
+    if (s == 0) rows = std::move(rs);
+  }
+  com = n.seeds_com == r.fields.size();
+  std::ostringstream t;
+  t << "# " << r.dir << "/" << fs::path(r.fields[0]).filename().string()
+    << ": relative position x y, unit velocity projected ux uy, aligned (1: within 0.2 pi of +x)\n"
+    << "# velocities in the " << (com ? "grains' COM frame (COM from the final states)" : "LAB frame (final states missing)")
+    << "\n# aligned over all " << r.fields.size() << " seeds: " << n.aligned << " of " << n.total
+    << "; in the lab frame: " << n.aligned_lab << "\n";
+  for (const auto& row : rows)
+    t << num(row.rx) << ' ' << num(row.ry) << ' ' << num(row.ux) << ' ' << num(row.uy) << ' ' << row.aligned << '\n';
+  const std::string file = f.name + "_F" + tag(r.force) + ".dat";
+  w.table(f, file, t.str());
+  char title[256];
+  std::snprintf(title, sizeof title, "(%c) F = %g: %zu of %zu aligned (%.1f%%, %zu seeds)", letter, r.force, n.aligned,
+                n.total, n.total ? 100.0 * n.aligned / n.total : 0.0, r.fields.size());
+  return "set title " + quoted(title) + "\nplot " + quoted(file) +
+         " u 1:2:($5 < 0.5 ? 0.8*$3 : 1/0):(0.8*$4) w vectors head size 0.25,20 lc rgb '#bbbbbb' t 'not aligned', \\\n"
+         "     '' u 1:2:($5 > 0.5 ? 0.8*$3 : 1/0):(0.8*$4) w vectors head size 0.25,20 lw 2 lc rgb '#d62728' "
+         "t 'aligned: angle with +x < 0.2π'\n";
+}
+
+}  // namespace
+
+void fig1(Writer& w, const std::vector<ForceGroup>& groups) {
+  const std::vector<std::string> names = group_names("fig1", groups);
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+    const ForceGroup& g = groups[gi];
+    const std::vector<const RunData*> pick = panel_runs(g);
+    if (pick.empty()) continue;
+    Figure f;
+    f.name = names[gi];
+    f.caption = "Fig. 1: unit grain velocities within the field radius, x-y projection, aligned (< 0.2π of +x) in red";
+    std::string panels;
+    bool all_com = true;
+    for (std::size_t i = 0; i < pick.size(); ++i) {
+      bool com = true;
+      panels += panel(w, f, *pick[i], static_cast<char>('a' + i), com);
+      all_com = all_com && com;
+    }
+    // The panels share everything but the force: the common part is the figure's title, and each
+    // panel's own title is short enough not to run into its neighbour's.
+    const std::string title = "φ = " + phi_tag(g.phi) + ", k = " + tag(g.k) + box_title(g.box) +
+                              ": unit grain velocities (" + (all_com ? "grains' COM frame" : "LAB frame") +
+                              "), x–y projection\ndisc: the intruder; dashed circle: the field radius";
+    std::ostringstream gp;
+    gp << "set multiplot layout 1," << pick.size() << " title " << quoted_lines(title) << " font ',13'\n"
+       << "set size ratio -1\nset xlabel 'x - x_{int}  (R_1)'\nset ylabel 'y - y_{int}  (R_1)'\n"
+       << "set xrange [-8.5:8.5]\nset yrange [-8.5:8.5]\nset key below horizontal box opaque\n"
+       << "set object 1 circle at 0,0 size " << num(g.k / 2) << " fc rgb '#444444' fs solid 0.4 noborder\n"
+       << "set object 2 circle at 0,0 size 7.5 fs empty border lc rgb '#888888' dt 2\n"
+       << panels << "unset multiplot\n";
+    w.script(f, gp.str(), {600 * static_cast<int>(pick.size()), 680});
+  }
+}
+
+}  // namespace imd::analysis::figure
