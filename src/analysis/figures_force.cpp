@@ -246,7 +246,8 @@ void fig3_boxes(Writer& w, const std::vector<ForceGroup>& groups) {
     gp << "set multiplot layout 1,2 title "
        << quoted("φ = " + phi_tag(fam.phi) + ", k = " + tag(fam.k) + ", cross-section " + tag(fam.Ly) + " × " + tag(fam.Lz) +
                  ": V_s(F) against the box length L_x")
-       << " font ',13'\nset title " << quoted_lines("(a) V_s(F)" + (note.empty() ? "" : "\n" + note)) << " font ',10'\n"
+       << " font ',13'\n" << panel_margins(note.empty() ? 1 : 2, std::max<std::size_t>(n + 1, 2)) << "set title "
+       << quoted_lines("(a) V_s(F)" + (note.empty() ? "" : "\n" + note)) << " font ',10'\n"
        << "set logscale xy\nset format x '10^{%T}'\nset format y '10^{%T}'\nset xlabel 'F  (u / R_1)'\n"
        << "set ylabel 'V_s  (R_1 per unit time)'\nset key below vertical Left reverse font ',10'\nplot " << a
        << half_power_reference(fam) << '\n'

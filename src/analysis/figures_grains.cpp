@@ -104,10 +104,10 @@ void fig_velocity(Writer& w, const std::vector<RunData>& runs, const std::vector
     b += ", \\\n     " + blk + " u 1:($2/g($1) - 1):($3/g($1)) w yerrorbars pt 7 ps 0.6 lc rgb '" + colour(i) + "' notitle";
   }
   gp << "g(x) = exp(-x*x/2)/sqrt(2*pi)\nset multiplot layout 1,2 title 'grain velocity components against the Gaussian'"
-     << " font ',13'\nset title '(a) velocity distribution'\nset logscale y\n"
+     << " font ',13'\n" << panel_margins(1, pick.size() + 1) << "set title '(a) velocity distribution'\nset logscale y\n"
      << "set format y '10^{%T}'\nset xlabel 'c = u_a / (T/m)^{1/2}'\nset ylabel 'P(c)'\nset key below vertical Left reverse font ',10'\n"
      << "set xrange [-5:5]\n" << a << "\nset title '(b) relative deviation from the Gaussian, colours as in (a)'\n"
-     << "unset logscale y\nset format y '%g'\nset ylabel 'P(c) / Gaussian - 1'\nset xrange [-4:4]\nset yrange [-0.5:0.5]\n"
+     << "unset key\nunset logscale y\nset format y '%g'\nset ylabel 'P(c) / Gaussian - 1'\nset xrange [-4:4]\nset yrange [-0.5:0.5]\n"
      << b << "\nunset multiplot\n";
   w.table(f, f.name + ".dat", t.str());
   w.script(f, gp.str(), {1300, 700});
