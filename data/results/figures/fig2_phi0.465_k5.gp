@@ -1,9 +1,17 @@
-set terminal pngcairo size 1000,700 enhanced font ',12'
+# fig2_phi0.465_k5: Fig. 2: V(t) averaged over seeds (band: standard error), one curve per F
+# gnuplot fig2_phi0.465_k5.gp writes fig2_phi0.465_k5.png; gnuplot -e "fmt='svg'" fig2_phi0.465_k5.gp writes fig2_phi0.465_k5.svg
+if (!exists("fmt")) fmt = 'png'
+if (!exists("out")) out = 'fig2_phi0.465_k5.'.fmt
 set encoding utf8
-set key top left box opaque
+if (fmt eq 'svg') {
+  set terminal svg size 1100,700 dynamic enhanced font 'DejaVu Sans,12' background '#ffffff'
+} else {
+  set terminal pngcairo size 1100,700 enhanced font 'DejaVu Sans,12'
+}
+set output out
+set key box opaque
 set grid back lc rgb '#dddddd'
-set output 'fig2_phi0.465_k5.png'
-set title 'phi = 0.465, k = 5, box 30 x 15 x 15: intruder velocity V(t) (mean over seeds)'
+set title 'φ = 0.465, k = 5, box 30 × 15 × 15: intruder velocity V(t), mean over seeds (band: ± s.e.)'
 set xlabel 't  (units of (m R_1^2/u)^{1/2})'
 set ylabel 'V(t)  (R_1 per unit time)'
 set key outside right top

@@ -1,44 +1,47 @@
-set terminal pngcairo size 1000,700 enhanced font ',12'
+# fig5_phi0.1_k5: Fig. 5: transverse d_rms(t) log-log with t^{1/2}, and its local exponent (lines: the seed-averaged curve; no late-time error bars: no per-seed series (seed_NNN.csv))
+# gnuplot fig5_phi0.1_k5.gp writes fig5_phi0.1_k5.png; gnuplot -e "fmt='svg'" fig5_phi0.1_k5.gp writes fig5_phi0.1_k5.svg
+if (!exists("fmt")) fmt = 'png'
+if (!exists("out")) out = 'fig5_phi0.1_k5.'.fmt
 set encoding utf8
-set key top left box opaque
+if (fmt eq 'svg') {
+  set terminal svg size 1300,820 dynamic enhanced font 'DejaVu Sans,12' background '#ffffff'
+} else {
+  set terminal pngcairo size 1300,820 enhanced font 'DejaVu Sans,12'
+}
+set output out
+set key box opaque
 set grid back lc rgb '#dddddd'
-set output 'fig5_phi0.1_k5.png'
-set multiplot layout 1,2
-set title '(a) phi = 0.1, k = 5, box 30 x 15 x 15'
+set multiplot layout 1,2 title 'φ = 0.1, k = 5, box 30 × 15 × 15: transverse displacement of the intruder' font ',13'
+set tmargin 3.9
+set bmargin 12.5
+set title "(a) d_{rms}(t)\nlegend: late-time exponent [expanded 95%] (regime)"
 set logscale xy
 set format x '10^{%T}'
 set format y '10^{%T}'
 set xlabel 't'
 set ylabel 'd_{rms}  (R_1)'
-set key bottom right font ',10'
-plot 'fig5_phi0.1_k5.dat' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 1: 0.62 [0.32, 0.99] (diffusive)', \
-     'fig5_phi0.1_k5.dat' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 2: 0.79 [0.51, 1.10] (superdiffusive)', \
-     'fig5_phi0.1_k5.dat' index 2 u 1:2 w l lw 1.5 lc rgb '#2ca02c' t 'F = 5: 0.55 [-0.06, 0.85] (diffusive)', \
-     'fig5_phi0.1_k5.dat' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 10: 0.58 [0.40, 0.75] (diffusive)', \
-     'fig5_phi0.1_k5.dat' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 100: 0.77 [0.53, 1.04] (superdiffusive)', \
-     'fig5_phi0.1_k5.dat' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 1000: 0.61 [0.23, 0.83] (diffusive)', \
-     'fig5_phi0.1_k5.dat' index 6 u 1:2 w l lw 1.5 lc rgb '#8c564b' t 'F = 2500: 0.65 [0.44, 0.85] (superdiffusive)', \
+set key below vertical Left reverse font ',10'
+plot 'fig5_phi0.1_k5.dat' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 1 (diffusive)', \
+     'fig5_phi0.1_k5.dat' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 2 (superdiffusive)', \
+     'fig5_phi0.1_k5.dat' index 2 u 1:2 w l lw 1.5 lc rgb '#2ca02c' t 'F = 5 (diffusive)', \
+     'fig5_phi0.1_k5.dat' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 10 (diffusive)', \
+     'fig5_phi0.1_k5.dat' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 100 (superdiffusive)', \
+     'fig5_phi0.1_k5.dat' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 1000 (diffusive)', \
+     'fig5_phi0.1_k5.dat' index 6 u 1:2 w l lw 1.5 lc rgb '#8c564b' t 'F = 2500 (diffusive)', \
      1.00994125*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'
-set title '(b) local exponent (lines: the seed-averaged curve; bars: late-time bootstrap over seeds)' font ',10'
+set title "(b) local exponent, colours as in (a)\nno late-time error bars: no per-seed series (seed\\_NNN.csv)"
 unset logscale
 set logscale x
 set format y '%g'
 set ylabel 'd ln d_{rms} / d ln t'
 set yrange [-0.2:1.6]
-set key top right font ',9'
-plot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive 1/2', 0.15 w l dt 3 lc rgb '#7f7f7f' t 'trapped < 0.15', 0.35 w l dt 2 lc rgb '#7f7f7f' t 'subdiffusive < 0.35', \
-     'fig5_phi0.1_k5_exponent.dat' index 0 u 1:2 w lp pt 7 ps 0.7 lc rgb '#1f77b4' t 'F = 1', \
-     'fig5_phi0.1_k5_late.dat' every ::0::0 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#1f77b4' t 'late t >= 10: bootstrap median, expanded 95%', \
-     'fig5_phi0.1_k5_exponent.dat' index 1 u 1:2 w lp pt 7 ps 0.7 lc rgb '#d62728' t 'F = 2', \
-     'fig5_phi0.1_k5_late.dat' every ::1::1 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#d62728' notitle, \
-     'fig5_phi0.1_k5_exponent.dat' index 2 u 1:2 w lp pt 7 ps 0.7 lc rgb '#2ca02c' t 'F = 5', \
-     'fig5_phi0.1_k5_late.dat' every ::2::2 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#2ca02c' notitle, \
-     'fig5_phi0.1_k5_exponent.dat' index 3 u 1:2 w lp pt 7 ps 0.7 lc rgb '#9467bd' t 'F = 10', \
-     'fig5_phi0.1_k5_late.dat' every ::3::3 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#9467bd' notitle, \
-     'fig5_phi0.1_k5_exponent.dat' index 4 u 1:2 w lp pt 7 ps 0.7 lc rgb '#ff7f0e' t 'F = 100', \
-     'fig5_phi0.1_k5_late.dat' every ::4::4 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#ff7f0e' notitle, \
-     'fig5_phi0.1_k5_exponent.dat' index 5 u 1:2 w lp pt 7 ps 0.7 lc rgb '#17becf' t 'F = 1000', \
-     'fig5_phi0.1_k5_late.dat' every ::5::5 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#17becf' notitle, \
-     'fig5_phi0.1_k5_exponent.dat' index 6 u 1:2 w lp pt 7 ps 0.7 lc rgb '#8c564b' t 'F = 2500', \
-     'fig5_phi0.1_k5_late.dat' every ::6::6 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#8c564b' notitle
+set key below vertical Left reverse font ',10'
+plot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive: 1/2', 0.15 w l dt 3 lc rgb '#7f7f7f' t 'trapped: < 0.15', 0.35 w l dt 2 lc rgb '#7f7f7f' t 'subdiffusive: < 0.35', \
+     'fig5_phi0.1_k5_exponent.dat' index 0 u 1:2 w lp pt 7 ps 0.7 lc rgb '#1f77b4' notitle, \
+     'fig5_phi0.1_k5_exponent.dat' index 1 u 1:2 w lp pt 7 ps 0.7 lc rgb '#d62728' notitle, \
+     'fig5_phi0.1_k5_exponent.dat' index 2 u 1:2 w lp pt 7 ps 0.7 lc rgb '#2ca02c' notitle, \
+     'fig5_phi0.1_k5_exponent.dat' index 3 u 1:2 w lp pt 7 ps 0.7 lc rgb '#9467bd' notitle, \
+     'fig5_phi0.1_k5_exponent.dat' index 4 u 1:2 w lp pt 7 ps 0.7 lc rgb '#ff7f0e' notitle, \
+     'fig5_phi0.1_k5_exponent.dat' index 5 u 1:2 w lp pt 7 ps 0.7 lc rgb '#17becf' notitle, \
+     'fig5_phi0.1_k5_exponent.dat' index 6 u 1:2 w lp pt 7 ps 0.7 lc rgb '#8c564b' notitle
 unset multiplot

@@ -1,29 +1,37 @@
-set terminal pngcairo size 1000,700 enhanced font ',12'
+# fig5_phi0.4_k5: Fig. 5: transverse d_rms(t) log-log with t^{1/2}, and its local exponent (lines: the seed-averaged curve; no late-time error bars: no per-seed series (seed_NNN.csv))
+# gnuplot fig5_phi0.4_k5.gp writes fig5_phi0.4_k5.png; gnuplot -e "fmt='svg'" fig5_phi0.4_k5.gp writes fig5_phi0.4_k5.svg
+if (!exists("fmt")) fmt = 'png'
+if (!exists("out")) out = 'fig5_phi0.4_k5.'.fmt
 set encoding utf8
-set key top left box opaque
+if (fmt eq 'svg') {
+  set terminal svg size 1300,820 dynamic enhanced font 'DejaVu Sans,12' background '#ffffff'
+} else {
+  set terminal pngcairo size 1300,820 enhanced font 'DejaVu Sans,12'
+}
+set output out
+set key box opaque
 set grid back lc rgb '#dddddd'
-set output 'fig5_phi0.4_k5.png'
-set multiplot layout 1,2
-set title '(a) phi = 0.4, k = 5, box 30 x 15 x 15'
+set multiplot layout 1,2 title 'φ = 0.4, k = 5, box 30 × 15 × 15: transverse displacement of the intruder' font ',13'
+set tmargin 3.9
+set bmargin 7.5
+set title "(a) d_{rms}(t)\nlegend: late-time exponent [expanded 95%] (regime)"
 set logscale xy
 set format x '10^{%T}'
 set format y '10^{%T}'
 set xlabel 't'
 set ylabel 'd_{rms}  (R_1)'
-set key bottom right font ',10'
-plot 'fig5_phi0.4_k5.dat' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 2: 0.72 [0.48, 1.02] (superdiffusive)', \
-     'fig5_phi0.4_k5.dat' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 5: 0.48 [0.21, 0.88] (diffusive)', \
+set key below vertical Left reverse font ',10'
+plot 'fig5_phi0.4_k5.dat' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 2 (superdiffusive)', \
+     'fig5_phi0.4_k5.dat' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 5 (diffusive)', \
      0.156992617*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'
-set title '(b) local exponent (lines: the seed-averaged curve; bars: late-time bootstrap over seeds)' font ',10'
+set title "(b) local exponent, colours as in (a)\nno late-time error bars: no per-seed series (seed\\_NNN.csv)"
 unset logscale
 set logscale x
 set format y '%g'
 set ylabel 'd ln d_{rms} / d ln t'
 set yrange [-0.2:1.6]
-set key top right font ',9'
-plot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive 1/2', 0.15 w l dt 3 lc rgb '#7f7f7f' t 'trapped < 0.15', 0.35 w l dt 2 lc rgb '#7f7f7f' t 'subdiffusive < 0.35', \
-     'fig5_phi0.4_k5_exponent.dat' index 0 u 1:2 w lp pt 7 ps 0.7 lc rgb '#1f77b4' t 'F = 2', \
-     'fig5_phi0.4_k5_late.dat' every ::0::0 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#1f77b4' t 'late t >= 10: bootstrap median, expanded 95%', \
-     'fig5_phi0.4_k5_exponent.dat' index 1 u 1:2 w lp pt 7 ps 0.7 lc rgb '#d62728' t 'F = 5', \
-     'fig5_phi0.4_k5_late.dat' every ::1::1 u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '#d62728' notitle
+set key below vertical Left reverse font ',10'
+plot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive: 1/2', 0.15 w l dt 3 lc rgb '#7f7f7f' t 'trapped: < 0.15', 0.35 w l dt 2 lc rgb '#7f7f7f' t 'subdiffusive: < 0.35', \
+     'fig5_phi0.4_k5_exponent.dat' index 0 u 1:2 w lp pt 7 ps 0.7 lc rgb '#1f77b4' notitle, \
+     'fig5_phi0.4_k5_exponent.dat' index 1 u 1:2 w lp pt 7 ps 0.7 lc rgb '#d62728' notitle
 unset multiplot

@@ -1,0 +1,24 @@
+# fig2_phi0.2_k3: Fig. 2: V(t) averaged over seeds (band: standard error), one curve per F
+# gnuplot fig2_phi0.2_k3.gp writes fig2_phi0.2_k3.png; gnuplot -e "fmt='svg'" fig2_phi0.2_k3.gp writes fig2_phi0.2_k3.svg
+if (!exists("fmt")) fmt = 'png'
+if (!exists("out")) out = 'fig2_phi0.2_k3.'.fmt
+set encoding utf8
+if (fmt eq 'svg') {
+  set terminal svg size 1100,700 dynamic enhanced font 'DejaVu Sans,12' background '#ffffff'
+} else {
+  set terminal pngcairo size 1100,700 enhanced font 'DejaVu Sans,12'
+}
+set output out
+set key box opaque
+set grid back lc rgb '#dddddd'
+set title 'φ = 0.2, k = 3, box 120 × 15 × 15: intruder velocity V(t), mean over seeds (band: ± s.e.)'
+set xlabel 't  (units of (m R_1^2/u)^{1/2})'
+set ylabel 'V(t)  (R_1 per unit time)'
+set key outside right top
+plot 'fig2_phi0.2_k3.dat' index 0 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#1f77b4' notitle, '' index 0 u 1:2 w l lw 1.5 lc rgb '#1f77b4' t 'F = 3', \
+     'fig2_phi0.2_k3.dat' index 1 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#d62728' notitle, '' index 1 u 1:2 w l lw 1.5 lc rgb '#d62728' t 'F = 10', \
+     'fig2_phi0.2_k3.dat' index 2 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#2ca02c' notitle, '' index 2 u 1:2 w l lw 1.5 lc rgb '#2ca02c' t 'F = 30', \
+     'fig2_phi0.2_k3.dat' index 3 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#9467bd' notitle, '' index 3 u 1:2 w l lw 1.5 lc rgb '#9467bd' t 'F = 100', \
+     'fig2_phi0.2_k3.dat' index 4 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#ff7f0e' notitle, '' index 4 u 1:2 w l lw 1.5 lc rgb '#ff7f0e' t 'F = 300', \
+     'fig2_phi0.2_k3.dat' index 5 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#17becf' notitle, '' index 5 u 1:2 w l lw 1.5 lc rgb '#17becf' t 'F = 1000', \
+     'fig2_phi0.2_k3.dat' index 6 u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '#8c564b' notitle, '' index 6 u 1:2 w l lw 1.5 lc rgb '#8c564b' t 'F = 2500'
