@@ -20,6 +20,7 @@ find_package(GSL REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
 add_compile_options(-Wall -Wextra)
@@ -68,7 +69,7 @@ set_source_files_properties(src/integrate/kicks.cpp src/forces/forces.cpp src/fo
 target_include_directories(intrudermd_core PUBLIC include ${RANDOM123_INCLUDE_DIR}
                            PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(intrudermd_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen GSL::gsl
-                      tomlplusplus::tomlplusplus)
+                      tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_link_libraries(intrudermd_core PRIVATE CLI11::CLI11)
 # The installed data (scenes, sweeps): sweeps look for their scene there when it is not beside them.
 include(GNUInstallDirs)

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "intrudermd/analysis.hpp"
+#include "intrudermd/json_file.hpp"
 
 namespace imd::analysis {
 
@@ -198,6 +199,6 @@ struct SeedAnalysis {
 SeedAnalysis seed_analysis(const std::vector<RunData>& runs, const std::vector<ForceGroup>& groups,
                            const std::vector<DivergenceSet>& divergence, const ResampleOptions& o = {});
 void write_seed_markdown(const SeedAnalysis& a, std::FILE* md);
-std::string seed_json(const SeedAnalysis& a);  // one JSON object
+Json seed_json(const SeedAnalysis& a);  // one JSON object
 
 }  // namespace imd::analysis

@@ -12,10 +12,13 @@
 #include "intrudermd/output_file.hpp"
 
 #include "intrudermd/seed_stats.hpp"
+#include "json_values.hpp"
 
 namespace imd::analysis {
 
 namespace fs = std::filesystem;
+using detail::box_json;
+using detail::estimate_json;
 
 namespace {
 
@@ -26,11 +29,6 @@ std::string fmt(double v, int digits = 6) {
   return b;
 }
 
-std::string json_est(const Estimate& e) {
-  return "{\"value\": " + fmt(e.value, 9) + ", \"se\": " + fmt(e.se) + ", \"ci\": [" + fmt(e.lo) + ", " +
-         fmt(e.hi) + "]}";
-}
-
 std::string md_est(const Estimate& e) {
   if (!std::isfinite(e.value)) return "-";
   char b[160];
@@ -39,35 +37,27 @@ std::string md_est(const Estimate& e) {
   return b;
 }
 
-std::string json_bootstrap(const BootstrapExponent& b) {
-  return "{\"ok\": " + std::string(b.ok ? "true" : "false") + ", \"seeds\": " + std::to_string(b.seeds) +
-         ", \"resamples\": " + std::to_string(b.resamples) + ", \"points\": " + std::to_string(b.points) +
-         ", \"t_from\": " + fmt(b.t_from) + ", \"all_seeds\": " + fmt(b.full) + ", \"percentile\": " +
-         json_est(b.percentile) + ", \"half_in_percentile\": " + (b.ok && b.percentile.contains(0.5) ? "true" : "false") +
-         ", \"expanded\": " + json_est(b.expanded) + ", \"half_in_expanded\": " +
-         (b.ok && b.expanded.contains(0.5) ? "true" : "false") + ", \"class\": \"" + b.label + "\"}";
+Json bootstrap_json(const BootstrapExponent& b) {
+  return {{"ok", b.ok}, {"seeds", b.seeds}, {"resamples", b.resamples}, {"points", b.points}, {"t_from", b.t_from},
+          {"all_seeds", b.full}, {"percentile", estimate_json(b.percentile)},
+          {"half_in_percentile", b.ok && b.percentile.contains(0.5)}, {"expanded", estimate_json(b.expanded)},
+          {"half_in_expanded", b.ok && b.expanded.contains(0.5)}, {"class", b.label}};
 }
 
-std::string json_critical(const CriticalForce& c) {
-  return "{\"creep\": " + std::string(c.creep ? "true" : "false") + ", \"F_stuck\": " + fmt(c.F_stuck) +
-         ", \"F_moving\": " + fmt(c.F_moving) + ", \"stuck\": " + std::to_string(c.stuck) + ", \"moving\": " +
-         std::to_string(c.moving) + ", \"outliers\": " + std::to_string(c.outliers) + ", \"linear_chi2\": " +
-         fmt(c.linear.chi2) + ", \"linear_dof\": " + std::to_string(c.linear.dof) + ", \"linear_p\": " +
-         fmt(c.linear.p_value) + ", \"fit_ok\": " + (c.fit_ok ? "true" : "false") + ", \"F_c\": " + json_est(c.F_c) +
-         ", \"beta\": " + json_est(c.beta) + ", \"A\": " + json_est(c.A) + ", \"F_c_in_bracket\": " +
-         (c.F_c_in_bracket ? "true" : "false") + ", \"chi2\": " + fmt(c.q.chi2) + ", \"dof\": " +
-         std::to_string(c.q.dof) + "}";
+Json critical_json(const CriticalForce& c) {
+  return {{"creep", c.creep}, {"F_stuck", c.F_stuck}, {"F_moving", c.F_moving}, {"stuck", c.stuck},
+          {"moving", c.moving}, {"outliers", c.outliers}, {"linear_chi2", c.linear.chi2},
+          {"linear_dof", c.linear.dof}, {"linear_p", c.linear.p_value}, {"fit_ok", c.fit_ok},
+          {"F_c", estimate_json(c.F_c)}, {"beta", estimate_json(c.beta)}, {"A", estimate_json(c.A)},
+          {"F_c_in_bracket", c.F_c_in_bracket}, {"chi2", c.q.chi2}, {"dof", c.q.dof}};
 }
 
-std::string json_box(const Box& b) { return "[" + fmt(b[0]) + ", " + fmt(b[1]) + ", " + fmt(b[2]) + "]"; }
-
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o + "\"";
+Json crossover_json(const CrossoverFit& c) {
+  return {{"ok", c.ok}, {"small_exponent", estimate_json(c.small_exponent)},
+          {"large_exponent", estimate_json(c.large_exponent)}, {"F_cross", estimate_json(c.F_cross)},
+          {"V_cross", estimate_json(c.V_cross)}, {"small_prefactor", estimate_json(c.small_prefactor)},
+          {"large_prefactor", estimate_json(c.large_prefactor)}, {"sharpness", c.sharpness},
+          {"cross_in_range", c.cross_in_range}, {"chi2", c.q.chi2}, {"dof", c.q.dof}, {"p_value", c.q.p_value}};
 }
 
 // The run of a length at force F (the first, if its box was swept twice), or null.
@@ -84,11 +74,11 @@ const LocalSlope* slope_over(const BoxLength& l, double F_lo, double F_hi) {
 }
 
 // V_s(F) side by side per box length (box_families): Markdown to md, JSON returned.
-std::string box_length_section(const std::vector<BoxFamily>& families, std::FILE* md) {
+Json box_length_section(const std::vector<BoxFamily>& families, std::FILE* md) {
   if (!families.empty())
     std::fprintf(md, "\n## V_s(F) against the box length Lx (same phi, k, xi and cross-section; a box too short for a fast "
                      "intruder puts it in its own periodic wake)\n");
-  std::string js;
+  Json js = Json::array();
   for (const BoxFamily& f : families) {
     std::string lens, head, rule;
     for (const auto& l : f.lengths) {
@@ -152,25 +142,17 @@ std::string box_length_section(const std::vector<BoxFamily>& families, std::FILE
         std::fprintf(md, "%s\n", row.c_str());
       }
     }
-    js += std::string(js.empty() ? "" : ",\n") + "    {\"phi\": " + fmt(f.phi) + ", \"k\": " + fmt(f.k) + ", \"xi\": " +
-          fmt(f.xi) + ", \"cross_section\": [" + fmt(f.Ly) + ", " + fmt(f.Lz) + "], \"forces_in_two_or_more\": [";
-    for (std::size_t i = 0; i < f.forces.size(); ++i) js += (i ? ", " : "") + fmt(f.forces[i], 9);
-    js += "],\n     \"lengths\": [";
-    for (std::size_t li = 0; li < f.lengths.size(); ++li) {
-      const BoxLength& l = f.lengths[li];
-      js += std::string(li ? ",\n       " : "") + "{\"Lx\": " + fmt(l.Lx) + ", \"points\": [";
-      for (std::size_t i = 0; i < l.group->runs.size(); ++i) {
-        const RunData& r = *l.group->runs[i];
-        js += std::string(i ? ", " : "") + "{\"force\": " + fmt(r.force, 9) + ", \"V_s\": " + fmt(r.V_s, 9) +
-              ", \"V_s_se\": " + fmt(r.V_s_se) + "}";
-      }
-      js += "], \"local_slopes\": [";
-      for (std::size_t i = 0; i < l.slopes.size(); ++i)
-        js += std::string(i ? ", " : "") + "{\"F_lo\": " + fmt(l.slopes[i].F_lo, 9) + ", \"F_hi\": " +
-              fmt(l.slopes[i].F_hi, 9) + ", \"slope\": " + json_est(l.slopes[i].slope) + "}";
-      js += "]}";
+    Json lengths = Json::array();
+    for (const BoxLength& l : f.lengths) {
+      Json points = Json::array(), slopes = Json::array();
+      for (const RunData* r : l.group->runs)
+        points.push_back({{"force", r->force}, {"V_s", r->V_s}, {"V_s_se", r->V_s_se}});
+      for (const LocalSlope& sl : l.slopes)
+        slopes.push_back({{"F_lo", sl.F_lo}, {"F_hi", sl.F_hi}, {"slope", estimate_json(sl.slope)}});
+      lengths.push_back({{"Lx", l.Lx}, {"points", points}, {"local_slopes", slopes}});
     }
-    js += "]}";
+    js.push_back({{"phi", f.phi}, {"k", f.k}, {"xi", f.xi}, {"cross_section", {f.Ly, f.Lz}},
+                  {"forces_in_two_or_more", f.forces}, {"lengths", lengths}});
   }
   return js;
 }
@@ -182,7 +164,8 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
   std::vector<RunData> runs;
   for (const auto& d : expand_run_dirs(args)) runs.push_back(read_run(d));
 
-  std::string js = "{\n  \"runs\": [\n";
+  Json js = {{"runs", Json::array()}, {"groups", Json::array()}, {"box_lengths", Json::array()},
+             {"crossover_vs_phi", Json::array()}, {"divergence", Json::array()}, {"temperature", Json::array()}};
   std::fprintf(md, "## Runs\n\n| run | phi | k | F | V_s (summary) | t_s (detected) | <V> over [t_s, end] | tau_int | d_rms exponent (late) | transverse |\n|---|---|---|---|---|---|---|---|---|---|\n");
   std::string vmd;  // the velocity-distribution table, printed after the runs
   std::string bmd;  // the bootstrap d_rms exponents, likewise
@@ -199,10 +182,8 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
                     bx.expanded.lo, bx.expanded.hi, bx.expanded.contains(0.5) ? "yes" : "no", bx.label.c_str());
       bmd += b;
     }
-    std::string le = "[";
-    for (const auto& e : local_exponents(r.t, r.d))
-      le += std::string(le.size() > 1 ? ", " : "") + "[" + fmt(e.t) + ", " + fmt(e.exponent) + ", " + fmt(e.se) + "]";
-    le += "]";
+    Json le = Json::array();
+    for (const auto& e : local_exponents(r.t, r.d)) le.push_back({e.t, e.exponent, e.se});
     std::vector<Velocities> states;
     for (const auto& f : r.final_states) states.push_back(read_grain_velocities(f));
     const VelocityDistribution vd = velocity_distribution(states);
@@ -216,17 +197,15 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
                     md_est(vd.a2).c_str(), r.a2, vd.ks_D, vd.ks_p);
       vmd += b;
     }
-    js += "    {\"dir\": " + json_string(r.dir) + ", \"phi\": " + fmt(r.phi) + ", \"k\": " + fmt(r.k) +
-          ", \"box\": " + json_box(r.box) + ", \"force\": " + fmt(r.force, 9) + ", \"xi\": " + fmt(r.xi) +
-          ", \"V_s\": " + fmt(r.V_s, 9) +
-          ", \"V_s_se\": " + fmt(r.V_s_se) + ", \"T_s\": " + fmt(r.T_s, 9) + ", \"T_s_se\": " + fmt(r.T_s_se) +
-          ", \"steady_found\": " + (ss.found ? "true" : "false") + ", \"t_steady\": " + fmt(ss.t_start) + ", \"t_mser\": " + fmt(ss.t_mser) +
-          ", \"V_time_average\": " + json_est(ss.mean) + ", \"block_size\": " + fmt(double(ss.block.block_size)) +
-          ", \"tau_int_samples\": " + fmt(ss.block.tau_int) + ", \"d_rms_exponent\": " + json_est(mo.exponent) +
-          ", \"transverse\": " + json_string(mo.label) + ", \"d_rms_bootstrap\": " + json_bootstrap(bx) +
-          ", \"d_rms_local_exponents\": " + le + ", \"velocity\": {\"states\": " + std::to_string(vd.states) +
-          ", \"a2_final\": " + json_est(vd.a2) + ", \"a2_steady\": " + fmt(r.a2) + ", \"ks_D\": " + fmt(vd.ks_D) +
-          ", \"ks_p\": " + fmt(vd.ks_p) + "}}" + (i + 1 < runs.size() ? "," : "") + "\n";
+    js["runs"].push_back(
+        {{"dir", r.dir}, {"phi", r.phi}, {"k", r.k}, {"box", box_json(r.box)}, {"force", r.force}, {"xi", r.xi},
+         {"V_s", r.V_s}, {"V_s_se", r.V_s_se}, {"T_s", r.T_s}, {"T_s_se", r.T_s_se}, {"steady_found", ss.found},
+         {"t_steady", ss.t_start}, {"t_mser", ss.t_mser}, {"V_time_average", estimate_json(ss.mean)},
+         {"block_size", ss.block.block_size}, {"tau_int_samples", ss.block.tau_int},
+         {"d_rms_exponent", estimate_json(mo.exponent)}, {"transverse", mo.label},
+         {"d_rms_bootstrap", bootstrap_json(bx)}, {"d_rms_local_exponents", le},
+         {"velocity", {{"states", vd.states}, {"a2_final", estimate_json(vd.a2)}, {"a2_steady", r.a2},
+                       {"ks_D", vd.ks_D}, {"ks_p", vd.ks_p}}}});
   }
   if (!bmd.empty())
     std::fprintf(md, "\n## Late-time d_rms exponent, bootstrap over seeds (%zu resamples; the regression error along one "
@@ -239,7 +218,6 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
     std::fprintf(md, "\n## Grain velocity distribution (final states, COM frame; Gaussian: a2 = 0)\n\n"
                      "| run | xi | states | a2 (final states) | a2 (steady window, summary) | KS distance from N(0,1) | KS p |\n"
                      "|---|---|---|---|---|---|---|\n%s", vmd.c_str());
-  js += "  ],\n  \"groups\": [\n";
 
   const std::vector<ForceGroup> groups = force_groups(runs);
   struct Cross {
@@ -248,7 +226,6 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
     Estimate F, V;
   };
   std::vector<Cross> crosses;
-  bool first_group = true;
   bool header = false;
   std::string cmd;  // the creep table, printed after the V_s(F) table
   for (const ForceGroup& g : groups) {
@@ -274,23 +251,13 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
                  g.critical.creep ? "creep (no Stokes regime; below)" : mob.found ? md_est(mob.mu).c_str() : "no linear regime",
                  mob.found ? (std::to_string(mob.n_linear) + " (F <= " + fmt(mob.F_max_linear, 4) + ")").c_str() : "0",
                  md_est(fixed.small_prefactor).c_str());
-    auto jcross = [&](const CrossoverFit& c) {
-      return "{\"ok\": " + std::string(c.ok ? "true" : "false") + ", \"small_exponent\": " + json_est(c.small_exponent) +
-             ", \"large_exponent\": " + json_est(c.large_exponent) + ", \"F_cross\": " + json_est(c.F_cross) +
-             ", \"V_cross\": " + json_est(c.V_cross) + ", \"small_prefactor\": " + json_est(c.small_prefactor) +
-             ", \"large_prefactor\": " + json_est(c.large_prefactor) + ", \"sharpness\": " + fmt(c.sharpness) +
-             ", \"cross_in_range\": " + (c.cross_in_range ? "true" : "false") + ", \"chi2\": " + fmt(c.q.chi2) +
-             ", \"dof\": " + std::to_string(c.q.dof) + ", \"p_value\": " + fmt(c.q.p_value) + "}";
-    };
-    js += std::string(first_group ? "" : ",\n") + "    {\"phi\": " + fmt(phi) + ", \"k\": " + fmt(k) +
-          ", \"xi\": " + fmt(g.xi) + ", \"box\": " + json_box(g.box) + ", \"forces\": " + std::to_string(g.runs.size()) +
-          ", \"crossover_applies\": " + (g.critical.creep ? "false" : "true") +
-          ",\n     \"crossover_free\": " + jcross(free) +
-          ",\n     \"crossover_fixed_exponents\": " + jcross(fixed) + ",\n     \"mobility\": {\"found\": " +
-          (mob.found ? "true" : "false") + ", \"mu\": " + json_est(mob.mu) + ", \"n_linear\": " +
-          std::to_string(mob.n_linear) + ", \"F_max_linear\": " + fmt(mob.F_max_linear) + ", \"slope\": " +
-          json_est(mob.slope) + "},\n     \"critical\": " + json_critical(g.critical) + "}";
-    first_group = false;
+    js["groups"].push_back(
+        {{"phi", phi}, {"k", k}, {"xi", g.xi}, {"box", box_json(g.box)}, {"forces", g.runs.size()},
+         {"crossover_applies", !g.critical.creep}, {"crossover_free", crossover_json(free)},
+         {"crossover_fixed_exponents", crossover_json(fixed)},
+         {"mobility", {{"found", mob.found}, {"mu", estimate_json(mob.mu)}, {"n_linear", mob.n_linear},
+                       {"F_max_linear", mob.F_max_linear}, {"slope", estimate_json(mob.slope)}}},
+         {"critical", critical_json(g.critical)}});
     // The crossover form has V ~ F at small F: a curve with a threshold is not of that form, and
     // its fitted F_cross, V_cross (any size, any error) must not enter the comparison across phi.
     if (fixed.ok && !g.critical.creep) crosses.push_back({phi, k, g.box, fixed.F_cross, fixed.V_cross});
@@ -313,15 +280,14 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
                      "| phi | k | box | forces | stuck / moving run / outliers | F_stuck | F_moving | V = mu F up to F_moving: chi2/dof | "
                      "F_c (V = A (F - F_c)^beta) | beta | A | chi2/dof |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n%s",
                  cmd.c_str());
-  js += "\n  ],\n  \"box_lengths\": [\n" + box_length_section(box_families(groups), md);
-  js += "\n  ],\n  \"crossover_vs_phi\": [\n";
+  js["box_lengths"] = box_length_section(box_families(groups), md);
 
   // The paper: V_cross independent of phi, F_cross linear in phi (exponents fixed at 1 and 1/2).
   // Per (k, box): a group in a box too short for its forces has another crossover (the wake).
   auto key = [](double v) { return std::isfinite(v) ? std::lround(v * 1e3) : -1L; };
   std::map<std::array<long, 4>, std::vector<Cross>> cbyk;
   for (const auto& c : crosses) cbyk[{key(c.k), key(c.box[0]), key(c.box[1]), key(c.box[2])}].push_back(c);
-  bool first_c = true, cheader = false;
+  bool cheader = false;
   for (auto& [kk, cs] : cbyk) {
     if (cs.size() < 2) continue;
     std::vector<double> p, V, Vs, F, Fs;
@@ -336,18 +302,14 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
     std::fprintf(md, "| %.3g | %s | %zu | %s | %s | %s | %s | %s |\n", cs.front().k, box_text(cs.front().box).c_str(), cs.size(), md_est(vm.mean).c_str(),
                  fmt(vm.q.p_value, 3).c_str(), md_est(fl.slope).c_str(), md_est(fl.intercept).c_str(),
                  fmt(fl.q.p_value, 3).c_str());
-    js += std::string(first_c ? "" : ",\n") + "    {\"k\": " + fmt(cs.front().k) + ", \"box\": " +
-          json_box(cs.front().box) + ", \"phis\": " +
-          std::to_string(cs.size()) + ", \"V_cross_mean\": " + json_est(vm.mean) + ", \"V_cross_chi2\": " +
-          fmt(vm.q.chi2) + ", \"V_cross_p_constant\": " + fmt(vm.q.p_value) + ", \"F_cross_slope\": " +
-          json_est(fl.slope) + ", \"F_cross_intercept\": " + json_est(fl.intercept) + ", \"F_cross_line_p\": " +
-          fmt(fl.q.p_value) + "}";
-    first_c = false;
+    js["crossover_vs_phi"].push_back(
+        {{"k", cs.front().k}, {"box", box_json(cs.front().box)}, {"phis", cs.size()},
+         {"V_cross_mean", estimate_json(vm.mean)}, {"V_cross_chi2", vm.q.chi2}, {"V_cross_p_constant", vm.q.p_value},
+         {"F_cross_slope", estimate_json(fl.slope)}, {"F_cross_intercept", estimate_json(fl.intercept)},
+         {"F_cross_line_p", fl.q.p_value}});
   }
-  js += "\n  ],\n  \"divergence\": [\n";
 
   // The divergence of 1/mu_m with phi, per k.
-  bool first_div = true;
   bool dheader = false;
   for (const DivergenceSet& ds : divergence_sets(groups, o.phi_J)) {
     if (!dheader) {
@@ -358,18 +320,14 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
       if (!d->ok) continue;
       std::fprintf(md, "| %.3g | %s | %zu | %s | %s | %s | %s/%d |\n", ds.k, box_text(ds.box).c_str(), ds.phi.size(), md_est(d->phi_J).c_str(),
                    md_est(d->gamma).c_str(), md_est(d->C).c_str(), fmt(d->q.chi2, 3).c_str(), d->q.dof);
-      js += std::string(first_div ? "" : ",\n") + "    {\"k\": " + fmt(ds.k) + ", \"box\": " + json_box(ds.box) +
-            ", \"points\": " +
-            std::to_string(ds.phi.size()) + ", \"phi_J_fixed\": " + (d->phi_J_fixed ? "true" : "false") +
-            ", \"phi_J\": " + json_est(d->phi_J) + ", \"gamma\": " + json_est(d->gamma) + ", \"C\": " +
-            json_est(d->C) + ", \"chi2\": " + fmt(d->q.chi2) + ", \"dof\": " + std::to_string(d->q.dof) + "}";
-      first_div = false;
+      js["divergence"].push_back({{"k", ds.k}, {"box", box_json(ds.box)}, {"points", ds.phi.size()},
+                                  {"phi_J_fixed", d->phi_J_fixed}, {"phi_J", estimate_json(d->phi_J)},
+                                  {"gamma", estimate_json(d->gamma)}, {"C", estimate_json(d->C)},
+                                  {"chi2", d->q.chi2}, {"dof", d->q.dof}});
     }
   }
-  js += "\n  ],\n  \"temperature\": [\n";
 
   // T_s against xi: the paper's T_s ~ xi^(4/3).
-  bool first_t = true;
   bool theader = false;
   for (const TemperatureGroup& tg : temperature_groups(runs)) {
     if (!theader) {
@@ -383,26 +341,21 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
                  tg.runs.size(), md_est(tg.fit.beta).c_str(), md_est(tg.fit_scaled.beta).c_str(),
                  md_est(tg.fit.A).c_str(), fmt(tg.fit.q.chi2, 3).c_str(), tg.fit.q.dof, fmt(tg.fit.q.p_value, 3).c_str(),
                  in43 ? "yes" : "no", in43s ? "yes" : "no");
-    js += std::string(first_t ? "" : ",\n") + "    {\"phi\": " + fmt(tg.phi) + ", \"k\": " + fmt(tg.k) +
-          ", \"force\": " + fmt(tg.force) + ", \"box\": " + json_box(tg.box) + ", \"points\": " + std::to_string(tg.runs.size()) +
-          ", \"ok\": " + (tg.fit.ok ? "true" : "false") + ", \"beta\": " + json_est(tg.fit.beta) + ", \"A\": " +
-          json_est(tg.fit.A) + ", \"chi2\": " + fmt(tg.fit.q.chi2) + ", \"dof\": " + std::to_string(tg.fit.q.dof) +
-          ", \"p_value\": " + fmt(tg.fit.q.p_value) + ", \"beta_scaled\": " + json_est(tg.fit_scaled.beta) +
-          ", \"four_thirds_in_ci\": " + (in43 ? "true" : "false") + ", \"four_thirds_in_ci_scaled\": " +
-          (in43s ? "true" : "false") + "}";
-    first_t = false;
+    js["temperature"].push_back(
+        {{"phi", tg.phi}, {"k", tg.k}, {"force", tg.force}, {"box", box_json(tg.box)}, {"points", tg.runs.size()},
+         {"ok", tg.fit.ok}, {"beta", estimate_json(tg.fit.beta)}, {"A", estimate_json(tg.fit.A)},
+         {"chi2", tg.fit.q.chi2}, {"dof", tg.fit.q.dof}, {"p_value", tg.fit.q.p_value},
+         {"beta_scaled", estimate_json(tg.fit_scaled.beta)}, {"four_thirds_in_ci", in43},
+         {"four_thirds_in_ci_scaled", in43s}});
   }
   if (!header)
     std::fprintf(md, "\n(no (phi, k) with 3 or more forces: no V_s(F) fit)\n");
   const std::vector<DivergenceSet> dsets = divergence_sets(groups, o.phi_J);
   const SeedAnalysis seeds = seed_analysis(runs, groups, dsets);
   write_seed_markdown(seeds, md);
-  js += "\n  ],\n  \"seed_statistics\": " + seed_json(seeds) + "\n}\n";
-
-  if (!o.out.empty()) {
-    write_file_atomically(o.out, js);
-  }
-  return js;
+  js["seed_statistics"] = seed_json(seeds);
+  if (!o.out.empty()) write_json_file(o.out, js);
+  return json_text(js);
 }
 
 }  // namespace imd::analysis

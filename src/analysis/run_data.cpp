@@ -9,6 +9,7 @@
 
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/json_file.hpp"
 #include "intrudermd/scene.hpp"
 
 namespace imd::analysis {
@@ -25,50 +26,17 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-// A number (or null -> NaN) or an array of numbers for "key" in a flat JSON object.
-std::vector<double> json_numbers(const std::string& text, const std::string& key, const std::string& file,
-                                 bool required) {
-  const std::string k = "\"" + key + "\"";
-  const std::size_t p = text.find(k);
-  if (p == std::string::npos) {
-    if (required) throw InputError(file + ": no key \"" + key + "\"");
-    return {};
-  }
-  std::size_t i = text.find(':', p + k.size());
-  if (i == std::string::npos) throw InputError(file + ": key \"" + key + "\" has no value");
-  ++i;
-  while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+// The numbers at `key`: an array's elements, or a lone number as one; null -> NaN; empty when the
+// key is absent. The caller checks the count.
+std::vector<double> json_numbers(const Json& j, const std::string& key, const std::string& file) {
+  const auto it = j.find(key);
+  if (it == j.end()) return {};
   std::vector<double> out;
-  auto one = [&](std::size_t& j) {
-    while (j < text.size() && std::isspace(static_cast<unsigned char>(text[j]))) ++j;
-    if (text.compare(j, 4, "null") == 0) {
-      j += 4;
-      out.push_back(kNaN);
-      return;
-    }
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str() + j, &end);
-    if (end == text.c_str() + j) throw InputError(file + ": key \"" + key + "\" is not a number");
-    out.push_back(v);
-    j = static_cast<std::size_t>(end - text.c_str());
-  };
-  if (i < text.size() && text[i] == '[') {
-    ++i;
-    while (true) {
-      one(i);
-      while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
-      if (i < text.size() && text[i] == ',') ++i;
-      else break;
-    }
-  } else {
-    one(i);
+  for (const Json& v : it->is_array() ? *it : Json::array({*it})) {
+    if (!v.is_number() && !v.is_null()) throw InputError(file + ": key \"" + key + "\" holds " + v.dump() + ", not a number");
+    out.push_back(v.is_null() ? kNaN : v.get<double>());
   }
   return out;
-}
-
-double optional_number(const std::string& text, const std::string& key, const std::string& file) {
-  const auto v = json_numbers(text, key, file, false);
-  return v.empty() ? kNaN : v[0];
 }
 
 // seed_NNN<suffix> files of a run directory, in seed order.
@@ -152,19 +120,20 @@ RunData read_run(const std::string& dir) {
     throw InputError(dir + ": not a complete result (summary.json without its run.json: the run did not finish "
                      "writing its outputs)");
   const fs::path sp = fs::path(dir) / "summary.json";
-  const std::string s = slurp(sp);
   const std::string sf = sp.string();
-  r.force = json_numbers(s, "force", sf, true).at(0);
-  r.phi = json_numbers(s, "phi", sf, true).at(0);
-  r.V_s = json_numbers(s, "V_s", sf, true).at(0);
-  r.V_s_se = json_numbers(s, "V_s_se", sf, true).at(0);
-  r.T_s = optional_number(s, "T_s", sf);
-  r.T_s_se = optional_number(s, "T_s_se", sf);
-  r.a2 = optional_number(s, "a2", sf);
-  r.k = optional_number(s, "intruder_k", sf);
-  const double seeds = optional_number(s, "seeds", sf);
+  const Json s = read_json_file(sf);
+  if (!s.is_object()) throw InputError(sf + ": not a JSON object");
+  r.force = json_number(s, "force", sf, true);
+  r.phi = json_number(s, "phi", sf, true);
+  r.V_s = json_number(s, "V_s", sf, true);
+  r.V_s_se = json_number(s, "V_s_se", sf, true);
+  r.T_s = json_number(s, "T_s", sf, false);
+  r.T_s_se = json_number(s, "T_s_se", sf, false);
+  r.a2 = json_number(s, "a2", sf, false);
+  r.k = json_number(s, "intruder_k", sf, false);
+  const double seeds = json_number(s, "seeds", sf, false);
   r.seeds = std::isfinite(seeds) ? static_cast<std::size_t>(seeds) : 0;
-  const auto w = json_numbers(s, "steady_window", sf, false);
+  const auto w = json_numbers(s, "steady_window", sf);
   if (w.size() == 2) r.steady_from = w[0], r.steady_to = w[1];
   // xi, mu and the box are in the resolved scene written with every run; summary.json may carry
   // the box too, for a run directory copied without its scene.
@@ -175,7 +144,7 @@ RunData read_run(const std::string& dir) {
     r.mu = sc.mu;
     r.box = sc.box;
   } else {
-    const auto b = json_numbers(s, "box", sf, false);
+    const auto b = json_numbers(s, "box", sf);
     if (b.empty())
       throw InputError(sf + ": no \"box\" key and no " + scene.string() +
                        ": the box edges are needed to keep runs in different boxes apart");

@@ -1,16 +1,16 @@
 // Writers of the statistics over seeds (seed_stats.hpp): Markdown tables and one JSON object.
 #include <cmath>
 #include <cstdio>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "intrudermd/seed_stats.hpp"
+#include "json_values.hpp"
 
 namespace imd::analysis {
 
 namespace {
 
-using nlohmann::json;
+using json = Json;
 
 std::string num(double v, int digits = 4) {
   if (!std::isfinite(v)) return "-";
@@ -29,7 +29,7 @@ std::string where(const ForceGroup& g) {
   return num(g.phi) + " | " + num(g.k, 3) + " | " + box_text(g.box);
 }
 
-json est(const Estimate& e) { return {{"value", e.value}, {"se", e.se}, {"ci", {e.lo, e.hi}}}; }
+json est(const Estimate& e) { return detail::estimate_json(e); }
 
 void markdown_forces(const SeedAnalysis& a, std::FILE* md) {
   std::fprintf(md, "\n## V_s per force, t intervals for the number of seeds (95%%)\n\n"
@@ -178,7 +178,7 @@ void write_seed_markdown(const SeedAnalysis& a, std::FILE* md) {
   markdown_displacements(a, md);
 }
 
-std::string seed_json(const SeedAnalysis& a) {
+Json seed_json(const SeedAnalysis& a) {
   json j = {{"groups", json::array()}, {"V_cross_ratios", json::array()}, {"divergence", json::array()},
             {"displacements", json::array()}};
   for (const auto& s : a.groups) j["groups"].push_back(group_json(s));
@@ -197,7 +197,7 @@ std::string seed_json(const SeedAnalysis& a) {
     j["divergence"].push_back(x);
   }
   for (const auto& d : a.displacements) j["displacements"].push_back(displacement_json(d));
-  return j.dump(2);
+  return j;
 }
 
 }  // namespace imd::analysis

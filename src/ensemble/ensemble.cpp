@@ -23,6 +23,7 @@
 #include "intrudermd/run_directory.hpp"
 #include "intrudermd/run_inputs.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/json_file.hpp"
 #include "intrudermd/progress.hpp"
 #include "intrudermd/protocol.hpp"
 #include "intrudermd/scene.hpp"
@@ -51,15 +52,6 @@ MeanSe mean_se(const std::vector<double>& x) {
     m.se = std::sqrt(s / (x.size() - 1) / x.size());
   }
   return m;
-}
-
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o;
 }
 
 void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& runs) {
@@ -279,14 +271,8 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
   double psteps = 0.0, seed_wall = 0.0;
   std::int64_t builds = 0, dangerous = 0, substeps = 0, guarded = 0;
   double books_max = 0.0, books_ratio = 0.0, books_final_max = 0.0;
-  // Without books (integration.books = 0) the residuals are null in JSON and empty in seeds.csv.
+  // Without books (integration.books = 0) the residuals are empty in seeds.csv, null in JSON.
   const bool booked = s.books != 0;
-  auto books_json = [&](double v, const char* format) {
-    if (!booked) return std::string("null");
-    char t[32];
-    std::snprintf(t, sizeof t, format, v);
-    return std::string(t);
-  };
   int max_sub = 1;
   double max_rate_dt = 0.0;
   PhaseTimers phases;
@@ -338,51 +324,61 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
   }
   bool all_fluid = true;
   for (const auto& r : results) all_fluid = all_fluid && r.prep.fluid;
+  // Without books (integration.books = 0) the residuals are null.
+  auto booked_value = [&](double v) { return booked ? Json(v) : Json(nullptr); };
   {
-    std::string text = format_text(
-                 "{\n  \"code\": \"IntruderMD\",\n  \"git\": \"%s\",\n  \"compiler\": \"g++ %s\",\n"
-                 "  \"flags\": \"%s\",\n  \"command\": \"%s\",\n  \"threads_per_seed\": %d,\n"
-                 "  \"jobs\": %d,\n  \"seeds\": %zu,\n  \"wall_s\": %.3f,\n"
-                 "  \"ns_per_particle_step_per_core\": %.4g,\n  \"neighbour_builds\": %lld,\n"
-                 "  \"dangerous_builds\": %lld,\n  \"guard\": %lld,\n  \"guard_substeps\": %lld,\n"
-                 "  \"guarded_steps\": %lld,\n  \"guard_max_substeps\": %d,\n  \"guard_max_rate_dt\": %.4g,\n"
-                 "  \"energy_books\": %s,\n"
-                 "  \"energy_residual_max\": %s,\n  \"energy_residual_ratio_max\": %s,\n"
-                 "  \"energy_books_tolerance\": %.4g,\n",
-                 git_version(), __VERSION__, INTRUDERMD_CXX_FLAGS, json_escape(command_line).c_str(),
-                 opt.threads, opt.jobs, seeds, sum.wall, sum.ns_per_particle_step,
-                 static_cast<long long>(builds), static_cast<long long>(dangerous),
-                 static_cast<long long>(s.guard), static_cast<long long>(substeps),
-                 static_cast<long long>(guarded), max_sub, max_rate_dt, booked ? "true" : "false",
-                 books_json(books_max, "%.6g").c_str(), books_json(books_ratio, "%.4g").c_str(),
-                 s.books_tolerance);
+    Json run = {{"code", "IntruderMD"},
+                {"git", git_version()},
+                {"compiler", std::string("g++ ") + __VERSION__},
+                {"flags", INTRUDERMD_CXX_FLAGS},
+                {"command", command_line},
+                {"threads_per_seed", opt.threads},
+                {"jobs", opt.jobs},
+                {"seeds", seeds},
+                {"wall_s", sum.wall},
+                {"ns_per_particle_step_per_core", sum.ns_per_particle_step},
+                {"neighbour_builds", builds},
+                {"dangerous_builds", dangerous},
+                {"guard", s.guard},
+                {"guard_substeps", substeps},
+                {"guarded_steps", guarded},
+                {"guard_max_substeps", max_sub},
+                {"guard_max_rate_dt", max_rate_dt},
+                {"energy_books", booked},
+                {"energy_residual_max", booked_value(books_max)},
+                {"energy_residual_ratio_max", booked_value(books_ratio)},
+                {"energy_books_tolerance", s.books_tolerance}};
     // Where the production steps spent their wall time, summed over seeds (phase timers).
-    text += "  \"phase_seconds\": {";
-    for (std::size_t ph = 0; ph < phases.seconds.size(); ++ph)
-      text += format_text("%s\"%s\": %.4g", ph ? ", " : "", std::string(kPhaseNames[ph]).c_str(), phases.seconds[ph]);
-    text += "}\n}\n";
-    write_file_atomically((fs::path(opt.out) / "run.json").string(), text);
+    Json& ph = run["phase_seconds"] = Json::object();
+    for (std::size_t i = 0; i < phases.seconds.size(); ++i) ph[std::string(kPhaseNames[i])] = phases.seconds[i];
+    write_json_file((fs::path(opt.out) / "run.json").string(), run);
   }
   {
     // Last: a summary.json means the run is complete, its run.json beside it.
-    const std::string text = format_text(
-                 "{\n  \"scene\": \"%s\",\n  \"grains\": %zu,\n  \"intruder_k\": %.6g,\n"
-                 "  \"phi_given\": %s,\n  \"phi\": %.6f,\n  \"phi_note\": \"%s\",\n"
-                 "  \"box\": [%.9g, %.9g, %.9g],\n  \"force\": %.9g,\n  \"seeds\": %zu,\n  \"steady_window\": [%.6g, %.6g],\n"
-                 "  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": %.9g,\n  \"T_s_se\": %.6g,\n"
-                 "  \"a2\": %.6g,\n  \"prepared_state\": \"%s\",\n"
-                 "  \"energy_books\": %s,\n"
-                 "  \"energy_residual_max\": %s,\n  \"energy_residual_final_max\": %s,\n"
-                 "  \"energy_residual_ratio_max\": %s,\n  \"energy_books_tolerance\": %.4g\n}\n",
-                 json_escape(s.name).c_str(), s.grain_count(), s.k,
-                 s.phi_given() ? std::to_string(s.phi).c_str() : "null", s.actual_phi(),
-                 s.phi_given() ? "phi as given" : "phi that the given grain count really gives",
-                 s.box[0], s.box[1], s.box[2], s.force, seeds, s.steady_start, s.duration, sum.vs, sum.vs_se, sum.T_s, sum.T_s_se,
-                 sum.a2, all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)",
-                 booked ? "true" : "false", books_json(books_max, "%.6g").c_str(),
-                 books_json(books_final_max, "%.6g").c_str(), books_json(books_ratio, "%.4g").c_str(),
-                 s.books_tolerance);
-    write_file_atomically((fs::path(opt.out) / "summary.json").string(), text);
+    const Json summary = {
+        {"scene", s.name},
+        {"grains", s.grain_count()},
+        {"intruder_k", s.k},
+        {"phi_given", s.phi_given() ? Json(s.phi) : Json(nullptr)},
+        {"phi", s.actual_phi()},
+        {"phi_note", s.phi_given() ? "phi as given" : "phi that the given grain count really gives"},
+        {"box", {s.box[0], s.box[1], s.box[2]}},
+        {"force", s.force},
+        {"seeds", seeds},
+        {"steady_window", {s.steady_start, s.duration}},
+        {"V_s", sum.vs},
+        {"V_s_se", sum.vs_se},
+        {"T_s", sum.T_s},
+        {"T_s_se", sum.T_s_se},
+        {"a2", sum.a2},
+        {"prepared_state",
+         all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)"},
+        {"energy_books", booked},
+        {"energy_residual_max", booked_value(books_max)},
+        {"energy_residual_final_max", booked_value(books_final_max)},
+        {"energy_residual_ratio_max", booked_value(books_ratio)},
+        {"energy_books_tolerance", s.books_tolerance}};
+    write_json_file((fs::path(opt.out) / "summary.json").string(), summary);
   }
   return sum;
 }

@@ -15,10 +15,12 @@
 #include "intrudermd/app.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/figures.hpp"
+#include "intrudermd/json_file.hpp"
 #include "support.hpp"
 
 using namespace imd::analysis;
 namespace fs = std::filesystem;
+using json = imd::Json;
 
 namespace {
 
@@ -79,10 +81,10 @@ double number_after(const std::string& text, const std::string& key, int n = 0) 
   return std::strtod(text.c_str() + p + key.size(), nullptr);
 }
 
-int count(const std::string& text, const std::string& key) {
-  int c = 0;
-  for (std::size_t p = text.find(key); p != std::string::npos; p = text.find(key, p + 1)) ++c;
-  return c;
+// The "value" of an estimate object of analysis.json (null: NaN).
+double value(const json& estimate) {
+  const json& v = estimate.at("value");
+  return v.is_null() ? NAN : v.get<double>();
 }
 
 // analyze() with its markdown report captured: the JSON in `js`, the report returned.
@@ -116,42 +118,43 @@ TEST(AnalysisCli, FitsEachPhiAndTheDivergence) {
   EXPECT_NE(table.find("| phi | k | box | forces | a1 (small F)"), std::string::npos);
   EXPECT_NE(table.find("1/mu_m = C (phi_J - phi)^(-gamma)"), std::string::npos);
 
+  const json j = json::parse(js);
+
   // Per run: steady state after the transient, the time average, diffusive transverse motion.
-  EXPECT_EQ(count(js, "\"steady_found\": true"), 100);
-  EXPECT_EQ(count(js, "\"transverse\": \"diffusive\""), 100);
-  for (int r = 0; r < 100; ++r) {
-    const double ts = number_after(js, "\"t_steady\": ", r);
+  ASSERT_EQ(j["runs"].size(), 100u);
+  for (const json& r : j["runs"]) {
+    EXPECT_TRUE(r["steady_found"].get<bool>());
+    EXPECT_EQ(r["transverse"], "diffusive");
+    const double ts = r["t_steady"].get<double>();
     EXPECT_GT(ts, 2.0 * kTau);
     EXPECT_LT(ts, 100.0);
   }
 
   // Per phi: exact data of the crossover form, so the free fit is exact.
-  EXPECT_EQ(count(js, "\"crossover_free\""), 4);
+  ASSERT_EQ(j["groups"].size(), 4u);
   for (int g = 0; g < 4; ++g) {
-    const double phi = number_after(js, "{\"phi\": ", g);
-    EXPECT_NEAR(phi, phis[g], 1e-6);
-    EXPECT_NEAR(number_after(js, "\"small_exponent\": {\"value\": ", 2 * g), 1.0, 1e-4);
-    EXPECT_NEAR(number_after(js, "\"large_exponent\": {\"value\": ", 2 * g), 0.5, 1e-4);
-    EXPECT_NEAR(number_after(js, "\"V_cross\": {\"value\": ", 2 * g), kVc, 1e-3);
-    EXPECT_NEAR(number_after(js, "\"F_cross\": {\"value\": ", 2 * g), kVc / mobility(phis[g]),
-                1e-3 * kVc / mobility(phis[g]));
+    const json& group = j["groups"][g];
+    const json& free = group["crossover_free"];
+    EXPECT_NEAR(group["phi"].get<double>(), phis[g], 1e-6);
+    EXPECT_NEAR(value(free["small_exponent"]), 1.0, 1e-4);
+    EXPECT_NEAR(value(free["large_exponent"]), 0.5, 1e-4);
+    EXPECT_NEAR(value(free["V_cross"]), kVc, 1e-3);
+    EXPECT_NEAR(value(free["F_cross"]), kVc / mobility(phis[g]), 1e-3 * kVc / mobility(phis[g]));
     // The mobility from the linear regime: within a few per cent (the crossover form bends early).
-    const double mu = number_after(js, "\"mu\": {\"value\": ", g);
-    EXPECT_NEAR(mu / mobility(phis[g]), 1.0, 0.03) << "phi " << phis[g];
+    EXPECT_NEAR(value(group["mobility"]["mu"]) / mobility(phis[g]), 1.0, 0.03) << "phi " << phis[g];
   }
 
   // V_cross is the same at every phi here: the weighted mean finds it.
-  EXPECT_EQ(count(js, "\"V_cross_mean\""), 1);
-  EXPECT_NEAR(number_after(js, "\"V_cross_mean\": {\"value\": "), kVc, 1e-3);
+  ASSERT_EQ(j["crossover_vs_phi"].size(), 1u);
+  EXPECT_NEAR(value(j["crossover_vs_phi"][0]["V_cross_mean"]), kVc, 1e-3);
 
   // The divergence: phi_J fixed at 0.48 and free (4 points, 1 dof).
-  EXPECT_EQ(count(js, "\"phi_J_fixed\": "), 2);
-  const std::size_t fixed = js.find("\"phi_J_fixed\": true");
-  ASSERT_NE(fixed, std::string::npos);
-  EXPECT_NEAR(number_after(js.substr(fixed), "\"gamma\": {\"value\": "), kGamma, 0.05);
-  const std::size_t free = js.find("\"phi_J_fixed\": false");
-  ASSERT_NE(free, std::string::npos);
-  EXPECT_NEAR(number_after(js.substr(free), "\"phi_J\": {\"value\": "), kPhiJ, 0.02);
+  ASSERT_EQ(j["divergence"].size(), 2u);
+  for (const json& d : j["divergence"]) {
+    if (d["phi_J_fixed"].get<bool>()) EXPECT_NEAR(value(d["gamma"]), kGamma, 0.05);
+    else EXPECT_NEAR(value(d["phi_J"]), kPhiJ, 0.02);
+  }
+  EXPECT_NE(j["divergence"][0]["phi_J_fixed"], j["divergence"][1]["phi_J_fixed"]);
   fs::remove_all(root);
 }
 
@@ -169,7 +172,11 @@ TEST(AnalysisCli, Fig3DrawsTheFixedCrossoverOnlyWithinTheForcesRun) {
   o.out = (root / "analysis.json").string();
   std::string js;
   analyze_report(dirs, o, js);
-  EXPECT_EQ(count(js, "\"cross_in_range\": false"), 2) << js;  // phi 0.3: free and fixed fits
+  int outside = 0;  // phi 0.3: free and fixed fits
+  const json j = json::parse(js);
+  for (const json& g : j["groups"])
+    outside += !g["crossover_free"]["cross_in_range"].get<bool>() + !g["crossover_fixed_exponents"]["cross_in_range"].get<bool>();
+  EXPECT_EQ(outside, 2) << js;
   FiguresOptions fo;
   fo.out = (root / "figs").string();
   fo.render = false;
@@ -199,13 +206,15 @@ TEST(AnalysisCli, OneRunThroughTheCommandLine) {
   ASSERT_TRUE(fs::exists(out));
   std::ifstream in(out);
   const std::string js((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(count(js, "\"steady_found\": true"), 1);
+  const json j = json::parse(js);
+  ASSERT_EQ(j["runs"].size(), 1u);
+  EXPECT_TRUE(j["runs"][0]["steady_found"].get<bool>());
   const RunData r = read_run(d);
   EXPECT_EQ(r.t.size(), 401u);
   EXPECT_EQ(r.seeds, 25u);
   EXPECT_EQ(r.steady_from, 100.0);
-  EXPECT_NEAR(number_after(js, "\"V_time_average\": {\"value\": "), r.V_s, 0.01 * r.V_s);
-  EXPECT_EQ(count(js, "\"crossover_free\""), 0);  // one force: no V_s(F) fit
+  EXPECT_NEAR(value(j["runs"][0]["V_time_average"]), r.V_s, 0.01 * r.V_s);
+  EXPECT_TRUE(j["groups"].empty());  // one force: no V_s(F) fit
 
   // Errors: a missing directory, no directory, an unknown option, a bad phi_J.
   auto run = [](std::vector<std::string> a) {
@@ -284,23 +293,34 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
   const std::string table = analyze_report(dirs, o, js);
   EXPECT_NE(table.find("## Creep: critical force"), std::string::npos);
   EXPECT_NE(table.find("## Late-time d_rms exponent, bootstrap over seeds"), std::string::npos);
+  const json j = json::parse(js);
   // Exact creep data: stuck up to 30, moving from 50, and the fit finds F_c = 40.
-  EXPECT_EQ(count(js, "\"creep\": true"), 1);
-  const std::string cr = js.substr(js.find("\"creep\": true"));
-  EXPECT_EQ(number_after(cr, "\"F_stuck\": "), 30.0);
-  EXPECT_EQ(number_after(cr, "\"F_moving\": "), 50.0);
-  EXPECT_NEAR(number_after(cr, "\"F_c\": {\"value\": "), 40.0, 1e-3);
-  EXPECT_NEAR(number_after(cr, "\"beta\": {\"value\": "), 0.6, 1e-5);
+  std::vector<json> creep;
+  for (const json& g : j["groups"])
+    if (g["critical"]["creep"].get<bool>()) creep.push_back(g);
+  ASSERT_EQ(creep.size(), 1u);
+  const json& cr = creep[0]["critical"];
+  EXPECT_EQ(cr["F_stuck"].get<double>(), 30.0);
+  EXPECT_EQ(cr["F_moving"].get<double>(), 50.0);
+  EXPECT_NEAR(value(cr["F_c"]), 40.0, 1e-3);
+  EXPECT_NEAR(value(cr["beta"]), 0.6, 1e-5);
   // The creep group is kept out of V_cross and F_cross against phi: two phi there, not three.
-  EXPECT_EQ(count(js, "\"crossover_applies\": false"), 1);
-  EXPECT_EQ(number_after(js, "\"phis\": "), 2.0);
+  EXPECT_FALSE(creep[0]["crossover_applies"].get<bool>());
+  ASSERT_EQ(j["crossover_vs_phi"].size(), 1u);
+  EXPECT_EQ(j["crossover_vs_phi"][0]["phis"], 2);
   EXPECT_NE(table.find("creep: the crossover form does not apply"), std::string::npos);
-  // Every creep run has its bootstrap over its 6 seeds (the others have no seed files), and the
-  // full-ensemble exponent is the regression's.
-  EXPECT_EQ(count(js, "\"d_rms_bootstrap\": {\"ok\": true, \"seeds\": 6"), 8);
-  EXPECT_EQ(count(js, "\"d_rms_bootstrap\": {\"ok\": false, \"seeds\": 0"), 16);
-  for (int r = 0; r < 8; ++r)
-    EXPECT_NEAR(number_after(js, "\"all_seeds\": ", r), number_after(js, "\"d_rms_exponent\": {\"value\": ", r), 1e-6);
+  // Every creep run (the first 8) has its bootstrap over its 6 seeds (the others have no seed
+  // files), and the full-ensemble exponent is the regression's.
+  ASSERT_EQ(j["runs"].size(), 24u);
+  std::vector<json> booted;  // the runs with a bootstrap, in force order
+  for (std::size_t r = 0; r < j["runs"].size(); ++r) {
+    const json& run = j["runs"][r];
+    const json& b = run["d_rms_bootstrap"];
+    EXPECT_EQ(b["ok"].get<bool>(), r < 8) << r;
+    EXPECT_EQ(b["seeds"], r < 8 ? 6 : 0) << r;
+    if (r < 8) EXPECT_NEAR(b["all_seeds"].get<double>(), value(run["d_rms_exponent"]), 1e-6);
+    if (r < 8) booted.push_back(run);
+  }
 
   // Fig. 3 of a creeping group draws the threshold law, not a crossover at absurd forces.
   {
@@ -316,12 +336,10 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
     EXPECT_EQ(gp.find("F_{cross}"), std::string::npos) << gp;
     // Fig. 5's legend gives each force's bootstrap exponent with its interval, as analysis.json.
     const std::string g5 = imd::test::slurp(root / "figs" / "fig5_phi0.465_k5.gp");
-    const std::size_t at = js.find("\"d_rms_bootstrap\": {\"ok\": true");
-    ASSERT_NE(at, std::string::npos);
-    const std::string b = js.substr(at);
+    const json& b = booted[0]["d_rms_bootstrap"];
     char want[64];
-    const double median = number_after(b, "\"percentile\": {\"value\": ");
-    const double lo = number_after(b.substr(b.find("\"expanded\"")), "\"ci\": [");
+    const double median = value(b["percentile"]);
+    const double lo = b["expanded"]["ci"][0].get<double>();
     std::snprintf(want, sizeof want, "%.2f [%.2f, ", median, lo);
     EXPECT_NE(g5.find(want), std::string::npos) << want << "\n" << g5;
     // The exponent panel draws the late-time bootstrap, not the regression: its table holds, per
@@ -337,23 +355,22 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
       double v[11];
       ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4],
                             &v[5], &v[6], &v[7], &v[8], &v[9], &v[10]), 11) << line;
-      const std::size_t rb = js.find("\"d_rms_bootstrap\": {\"ok\": true");
-      std::size_t at_r = rb;
-      for (int k = 0; k < row; ++k) at_r = js.find("\"d_rms_bootstrap\": {\"ok\": true", at_r + 1);
-      ASSERT_NE(at_r, std::string::npos) << row;
-      const std::string jb = js.substr(at_r);
-      const std::string jr = js.substr(js.rfind("{\"dir\": ", at_r));
-      const std::string ex = jb.substr(jb.find("\"expanded\""));
-      const std::string pc = jb.substr(jb.find("\"percentile\""));
-      auto near = [](double a, double b) { return std::fabs(a - b) <= 1e-5 * std::max(1.0, std::fabs(b)); };
-      EXPECT_TRUE(near(v[0], number_after(jr, "\"force\": "))) << line;
-      EXPECT_TRUE(near(v[1], number_after(jb, "\"t_from\": "))) << line;
+      ASSERT_LT(static_cast<std::size_t>(row), booted.size()) << row;
+      const json& jr = booted[row];
+      const json& jb = jr["d_rms_bootstrap"];
+      const json& ex = jb["expanded"];
+      const json& pc = jb["percentile"];
+      auto near = [](double a, const json& b) {
+        return std::fabs(a - b.get<double>()) <= 1e-5 * std::max(1.0, std::fabs(b.get<double>()));
+      };
+      EXPECT_TRUE(near(v[0], jr["force"])) << line;
+      EXPECT_TRUE(near(v[1], jb["t_from"])) << line;
       EXPECT_EQ(v[3], 6.0);
-      EXPECT_TRUE(near(v[4], number_after(jb, "\"all_seeds\": "))) << line;
-      EXPECT_TRUE(near(v[5], number_after(pc, "{\"value\": "))) << line;
-      EXPECT_TRUE(near(v[6], number_after(pc, "\"ci\": ["))) << line;
-      EXPECT_TRUE(near(v[8], number_after(ex, "\"ci\": ["))) << line;
-      EXPECT_TRUE(near(v[9], number_after(ex.substr(ex.find("\"ci\": [") + 8), ", "))) << line;
+      EXPECT_TRUE(near(v[4], jb["all_seeds"])) << line;
+      EXPECT_TRUE(near(v[5], pc["value"])) << line;
+      EXPECT_TRUE(near(v[6], pc["ci"][0])) << line;
+      EXPECT_TRUE(near(v[8], ex["ci"][0])) << line;
+      EXPECT_TRUE(near(v[9], ex["ci"][1])) << line;
       EXPECT_GE(v[10], v[1]);  // the bar sits inside the late window
       EXPECT_LE(v[10], v[2]);
       EXPECT_LT(v[8], v[5]);
@@ -389,12 +406,12 @@ TEST(AnalysisCli, CreepFitOutsideItsBracketIsLabelled) {
   o.out = (root / "analysis.json").string();
   std::string js;
   const std::string table = analyze_report(dirs, o, js);
-  const std::string cr = js.substr(js.find("\"critical\": "));
-  EXPECT_NE(cr.find("\"creep\": true"), std::string::npos) << cr;
-  EXPECT_EQ(number_after(cr, "\"F_stuck\": "), 30.0);
-  EXPECT_EQ(number_after(cr, "\"F_moving\": "), 50.0);
-  EXPECT_NEAR(number_after(cr, "\"F_c\": {\"value\": "), 5.0, 1e-3);
-  EXPECT_NE(cr.find("\"F_c_in_bracket\": false"), std::string::npos) << cr;
+  const json cr = json::parse(js)["groups"].at(0)["critical"];
+  EXPECT_TRUE(cr["creep"].get<bool>()) << cr;
+  EXPECT_EQ(cr["F_stuck"].get<double>(), 30.0);
+  EXPECT_EQ(cr["F_moving"].get<double>(), 50.0);
+  EXPECT_NEAR(value(cr["F_c"]), 5.0, 1e-3);
+  EXPECT_FALSE(cr["F_c_in_bracket"].get<bool>()) << cr;
   const std::size_t row = table.find("\n| 0.465 | 5 | 30 x 15 x 15 | 8 | 4 / 4 / 0 | 30 | 50 |");
   ASSERT_NE(row, std::string::npos) << table;
   const std::string line = table.substr(row + 1, table.find('\n', row + 1) - row - 1);
@@ -407,7 +424,7 @@ TEST(AnalysisCli, CreepFitOutsideItsBracketIsLabelled) {
   o.out = (root / "inside.json").string();
   std::string js_in;
   const std::string table_in = analyze_report(in_dirs, o, js_in);
-  EXPECT_NE(js_in.find("\"F_c_in_bracket\": true"), std::string::npos);
+  EXPECT_TRUE(json::parse(js_in)["groups"].at(0)["critical"]["F_c_in_bracket"].get<bool>());
   EXPECT_NE(table_in.find("## Creep: critical force"), std::string::npos);
   EXPECT_EQ(table_in.find("outside the bracket"), std::string::npos) << table_in;
   fs::remove_all(root);
@@ -426,8 +443,8 @@ TEST(AnalysisCli, CreepFitTheDataRejectIsDrawnDashedAndSaysSo) {
   o.out = (root / "analysis.json").string();
   std::string js;
   analyze_report(dirs, o, js);
-  const std::string cr = js.substr(js.find("\"critical\": "));
-  ASSERT_NE(cr.find("\"F_c_in_bracket\": true"), std::string::npos) << cr;
+  const json cr = json::parse(js)["groups"].at(0)["critical"];
+  ASSERT_TRUE(cr["F_c_in_bracket"].get<bool>()) << cr;
   FiguresOptions fo;
   fo.out = (root / "figs").string();
   fo.render = false;
@@ -457,31 +474,43 @@ TEST(AnalysisCli, BoxLengthsKeptApartInTheReportAndTheFigures) {
   std::string js;
   const std::string table = analyze_report(dirs, o, js);
 
+  const json j = json::parse(js);
   // Three groups, each with its own exact crossover.
-  EXPECT_EQ(count(js, "\"crossover_free\""), 3);
-  EXPECT_EQ(count(js, "\"box\": [120, 15, 15], \"forces\": 8"), 1);
-  EXPECT_EQ(count(js, "\"box\": [30, 15, 15], \"forces\": 8"), 2);
-  const std::string g120 = js.substr(js.find("\"box\": [120, 15, 15], \"forces\""));
-  EXPECT_NEAR(number_after(g120, "\"F_cross\": {\"value\": "), 3.0 * kVc / mobility(0.3), 1e-3 * 3.0 * kVc / mobility(0.3));
+  ASSERT_EQ(j["groups"].size(), 3u);
+  int long_boxes = 0, short_boxes = 0;
+  for (const json& g : j["groups"]) {
+    EXPECT_EQ(g["forces"], 8);
+    if (g["box"] == json({120, 15, 15})) {
+      ++long_boxes;
+      EXPECT_NEAR(value(g["crossover_free"]["F_cross"]), 3.0 * kVc / mobility(0.3), 1e-3 * 3.0 * kVc / mobility(0.3));
+    }
+    short_boxes += g["box"] == json({30, 15, 15});
+  }
+  EXPECT_EQ(long_boxes, 1);
+  EXPECT_EQ(short_boxes, 2);
   EXPECT_NE(table.find("| 0.3 | 5 | 120 x 15 x 15 | 8 |"), std::string::npos) << table;
   EXPECT_NE(table.find("| 0.3 | 5 | 30 x 15 x 15 | 8 |"), std::string::npos) << table;
   // V_cross against phi: the 30-long box has two phi, the 120-long one a single phi (no row).
-  EXPECT_EQ(count(js, "\"V_cross_mean\""), 1);
-  EXPECT_NE(js.find("{\"k\": 5, \"box\": [30, 15, 15], \"phis\": 2"), std::string::npos);
+  ASSERT_EQ(j["crossover_vs_phi"].size(), 1u);
+  EXPECT_EQ(j["crossover_vs_phi"][0]["k"], 5);
+  EXPECT_EQ(j["crossover_vs_phi"][0]["box"], json({30, 15, 15}));
+  EXPECT_EQ(j["crossover_vs_phi"][0]["phis"], 2);
 
   // The box-length comparison: phi = 0.3 only, two lengths, every force in both.
   EXPECT_NE(table.find("## V_s(F) against the box length Lx"), std::string::npos) << table;
   EXPECT_NE(table.find("### phi = 0.3, k = 5, xi = unknown, cross-section 15 x 15: Lx = 30, 120"), std::string::npos) << table;
-  EXPECT_EQ(count(js, "\"cross_section\": [15, 15]"), 1);
-  const std::string bl = js.substr(js.find("\"box_lengths\""));
-  EXPECT_EQ(count(bl.substr(0, bl.find("\"crossover_vs_phi\"")), "\"Lx\": "), 2);
+  ASSERT_EQ(j["box_lengths"].size(), 1u);
+  const json& bl = j["box_lengths"][0];
+  EXPECT_EQ(bl["cross_section"], json({15, 15}));
+  ASSERT_EQ(bl["lengths"].size(), 2u);
   // Its local exponents are those of the runs written: between the two largest forces of the
   // 120-long box, ln(V2/V1)/ln(F2/F1) of the crossover form.
   const double Fc = 3.0 * kVc / mobility(0.3);
   const double V1 = crossover_model(forces[6], Fc, kVc, 1.0, 0.5, 2.0), V2 = crossover_model(forces[7], Fc, kVc, 1.0, 0.5, 2.0);
-  const std::string l120 = bl.substr(bl.find("{\"Lx\": 120"));
-  EXPECT_NEAR(number_after(l120, "\"slope\": {\"value\": ", 6), std::log(V2 / V1) / std::log(forces[7] / forces[6]), 1e-6);
-  EXPECT_NEAR(number_after(l120, "\"slope\": {\"value\": ", 6) , 0.5, 0.1);
+  const json& l120 = bl["lengths"][1];
+  EXPECT_EQ(l120["Lx"], 120);
+  EXPECT_NEAR(value(l120["local_slopes"].at(6)["slope"]), std::log(V2 / V1) / std::log(forces[7] / forces[6]), 1e-6);
+  EXPECT_NEAR(value(l120["local_slopes"].at(6)["slope"]), 0.5, 0.1);
   for (double F : forces) {
     char want[64];
     std::snprintf(want, sizeof want, "\n| %.6g | ", F);

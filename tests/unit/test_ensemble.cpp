@@ -10,6 +10,7 @@
 
 #include "intrudermd/ensemble.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/json_file.hpp"
 #include "support.hpp"
 #include "intrudermd/protocol.hpp"
 #include "intrudermd/observables.hpp"
@@ -74,13 +75,12 @@ TEST(Ensemble, WritesEveryOutputWithHeaders) {
   EXPECT_FALSE(fs::exists(d / "RUNNING"));
   EXPECT_NE(slurp(d / "ensemble.csv").find("t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds"), std::string::npos);
   EXPECT_NE(slurp(d / "seed_000.csv").find("t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual"), std::string::npos);
-  const std::string summary = slurp(d / "summary.json");
-  EXPECT_NE(summary.find("\"V_s\""), std::string::npos);
-  EXPECT_NE(summary.find("\"phi_note\": \"phi as given\""), std::string::npos);
-  // The box, so that the analysis keeps runs in different boxes apart without the scene.
-  char box[96];
-  std::snprintf(box, sizeof box, "\"box\": [%.9g, %.9g, %.9g]", tiny().box[0], tiny().box[1], tiny().box[2]);
-  EXPECT_NE(summary.find(box), std::string::npos) << summary;
+  const Json summary = read_json_file((d / "summary.json").string());
+  EXPECT_TRUE(summary["V_s"].is_number()) << summary;
+  EXPECT_EQ(summary["phi_note"], "phi as given");
+  // The box, so that the analysis keeps runs in different boxes apart without the scene: the
+  // scene's doubles exactly.
+  EXPECT_EQ(summary["box"], Json({tiny().box[0], tiny().box[1], tiny().box[2]})) << summary;
   // 0.5 / 0.05 rows plus the t = 0 row, per seed
   std::ifstream in(d / "seed_001.csv");
   int lines = 0;
@@ -88,6 +88,33 @@ TEST(Ensemble, WritesEveryOutputWithHeaders) {
   EXPECT_EQ(lines, 11);
   // The resolved scene reads back.
   EXPECT_NO_THROW(load_scene((d / "scene.toml").string()));
+}
+
+// run.json and summary.json are JSON whatever a scene name or a command line holds (quotes,
+// backslashes, control characters, bytes that are not UTF-8), and their numbers read back as the
+// doubles computed.
+TEST(Ensemble, JsonOutputsAreValidForAnyNameAndCommandLine) {
+  const fs::path d = scratch() / "json_names";
+  fs::remove_all(d);
+  Scene s = tiny();
+  s.name = std::string("q\"b\\s\x01\x1f\t\n\x7f") + "\xc3\xa9";  // ends in a valid UTF-8 e-acute
+  const std::string command = std::string("intrudermd run --set name=\"x\x02\" \\ \x1b[1m") + "\xff\xfe";
+  const EnsembleSummary r = run_ensemble(s, options(d, ""), command);
+  for (const char* f : {"run.json", "summary.json"}) {
+    SCOPED_TRACE(f);
+    const std::string text = slurp(d / f);
+    for (unsigned char c : text) EXPECT_TRUE(c >= 0x20 || c == '\n') << "raw control character " << int(c);
+    EXPECT_NO_THROW(parse_json(text, f));
+  }
+  const Json summary = read_json_file((d / "summary.json").string());
+  EXPECT_EQ(summary["scene"], s.name);  // every valid byte kept
+  EXPECT_EQ(summary["V_s"].get<double>(), r.vs);
+  EXPECT_EQ(summary["T_s"].get<double>(), r.T_s);
+  EXPECT_EQ(summary["V_s_se"].get<double>(), r.vs_se);
+  const Json run = read_json_file((d / "run.json").string());
+  // The bytes that are not UTF-8 become U+FFFD, the rest is the command line as given.
+  EXPECT_EQ(run["command"], command.substr(0, command.size() - 2) + "\xef\xbf\xbd\xef\xbf\xbd");
+  EXPECT_EQ(run["seeds"], 2);
 }
 
 TEST(Ensemble, RefusesAnExistingDirectoryUnlessForced) {
