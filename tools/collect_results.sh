@@ -6,7 +6,8 @@
 #   RUNS_ROOT  where the sweeps ran (default runs/sweeps; one directory per sweep)
 #   RESULTS    destination (default data/results)
 # Per sweep: RESULTS/<sweep>/<point>/{summary.json,ensemble.csv,seeds.csv,run.json,scene.toml}
-# for every complete point (summary.json present), and sweep.csv when the sweep has finished.
+# for every complete point (summary.json present), and sweep.csv (with sweep.json, which names
+# the sweep and its scene) when the sweep has finished.
 # Not copied: the per-seed series, the extended-XYZ states and the field files (megabytes).
 # Then, over every sweep together (Fig. 3 puts k = 3 and 5 side by side, Fig. 4 has its own
 # sweep): RESULTS/analysis.md + analysis.json and RESULTS/figures/ (tables, scripts, PNGs). The
@@ -37,6 +38,7 @@ for s in "$root"/*/; do
     points=$((points + 1))
   done
   [ -f "$s/sweep.csv" ] && cp "$s/sweep.csv" "$dest/$name/"
+  [ -f "$s/sweep.json" ] && cp "$s/sweep.json" "$dest/$name/"
   if [ $points -gt 0 ]; then
     sweeps+=("$s")
     echo "collect_results: $name: $points complete points$([ -f "$s/sweep.csv" ] || echo ' (sweep still running)')"

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Fig. 1's aligned fraction three ways, from a sweep's lab-frame field files.
+"""Fig. 1's aligned fraction three ways, from a sweep's field files.
 
 Usage: /usr/bin/python3 tools/fig1_drift.py SWEEP_DIR [CONE]
-  SWEEP_DIR  a sweep directory whose points hold seed_NNN_field.csv (lab frame) and summary.json
+  SWEEP_DIR  a sweep directory whose points hold seed_NNN_field.csv, summary.json and run.json
   CONE       half-angle of the aligned cone in units of pi (default 0.2, the paper's)
 
 Per point (force F): the fraction of grains within the field radius whose velocity points within
@@ -37,21 +37,36 @@ def aligned(v, cone):
     return (np.arccos(np.clip(v[:, 0] / speed, -1.0, 1.0)) < cone * math.pi).mean()
 
 
+def field_times(path, files):
+    """The time of a point's field files and each file's lab-frame velocities. Files of this
+    version start with their header, hold velocities in the grains' COM frame and are listed in
+    run.json with their time and the lab COM velocity subtracted; files of earlier versions hold
+    lab-frame velocities and name their time in a first '#' line."""
+    head = open(files[0]).readline()
+    if not head.startswith("#"):
+        notes = json.load(open(os.path.join(path, "run.json")))["files"]["seed_NNN_field.csv"]["files"]
+        lab = {}
+        for f in files:
+            note = notes[os.path.basename(f)]
+            lab[f] = pd.read_csv(f)[["vx", "vy", "vz"]].to_numpy() + np.asarray(note["lab_com_velocity"])
+        return float(notes[os.path.basename(files[0])]["t"]), lab
+    m = re.search(r"at t = ([0-9.]+)", head)
+    if not m or "lab frame" not in head:
+        sys.exit(f"fig1_drift: {files[0]}: expected a lab-frame field file with 'at t = ...' in its first line")
+    return float(m.group(1)), {f: pd.read_csv(f, skiprows=1)[["vx", "vy", "vz"]].to_numpy() for f in files}
+
+
 def point(path, cone, rng):
     s = json.load(open(os.path.join(path, "summary.json")))
     files = sorted(glob.glob(os.path.join(path, "seed_*_field.csv")))
     if not files:
         return None
-    head = open(files[0]).readline()
-    m = re.search(r"at t = ([0-9.]+)", head)
-    if not m or "lab frame" not in head:
-        sys.exit(f"fig1_drift: {files[0]}: expected a lab-frame field file with 'at t = ...' in its header")
-    t = float(m.group(1))
+    t, lab_of = field_times(path, files)
     m_int = float(s["intruder_k"]) ** 3
     v_g = (s["force"] * t - m_int * s["V_s"]) / (s["grains"] + m_int)
     lab, com = [], []
     for f in files:
-        v = pd.read_csv(f, comment="#")[["vx", "vy", "vz"]].to_numpy()
+        v = lab_of[f]
         lab.append(aligned(v, cone))
         w = v.copy()
         w[:, 0] -= v_g

@@ -311,6 +311,11 @@ struct RunData {
 // those of ensemble.csv); InputError naming the file on anything missing or inconsistent. The box
 // comes from DIR/scene.toml, else from summary.json's "box"; a run with neither is an error.
 RunData read_run(const std::string& dir);
+// Whether the velocities of a field file (seed_NNN_field.csv) are in the grains' centre-of-mass
+// frame. Files of this version start with their header and are (run.json lists their lab COM
+// velocity); files of earlier versions start with one '#' line, which names the COM frame when
+// they are in it (otherwise they hold lab-frame velocities).
+bool field_in_com_frame(const std::string& field_file);
 // Run directories from arguments that are run directories (summary.json) or sweep directories
 // (one run directory per point, taken in name order); InputError when an argument is neither.
 std::vector<std::string> expand_run_dirs(const std::vector<std::string>& args);

@@ -54,6 +54,14 @@ struct SeriesRow {
   double residual;        // energy books: E - (E0 + W_F + Q_noise - D)
 };
 
+// What run.json says of a seed's field file (seed_NNN_field.csv): when it was taken and the lab
+// velocity of the grains' centre of mass that was subtracted from its velocities.
+struct FieldRecord {
+  bool written = false;
+  double t = 0.0, radius = 0.0;
+  Vec3 lab_com_velocity{};
+};
+
 struct SeedResult {
   std::size_t index = 0;
   std::uint32_t seed = 0;
@@ -68,6 +76,7 @@ struct SeedResult {
   GuardStats guard;
   BooksRecord books;      // the energy books' worst and final residual
   PhaseTimers timers;     // wall seconds per phase of the production steps
+  FieldRecord field;      // the field file's time and frame (not written: none, or a result of an older version)
 };
 
 struct SeedOutput {

@@ -94,8 +94,8 @@ class Writer {
 };
 
 // --- Fig. 1: the velocity field around the intruder --------------------------------------------
-// Field files hold velocities in the grains' COM frame (their first line says so). Files
-// without that line hold lab-frame velocities, and the lab frame drifts (total momentum F t): at
+// Field files hold velocities in the grains' COM frame (field_in_com_frame). Files of earlier
+// versions whose first line does not say so hold lab-frame velocities, and the lab frame drifts (total momentum F t): at
 // t = 100 and F = 10 the drift is about half the thermal speed, at F = 1000 it dwarfs it, so in
 // the lab frame every grain looks aligned with +x. For those the grains' COM velocity of the same instant comes from
 // the seed's final state (same t) and is subtracted when that file exists.
@@ -112,10 +112,7 @@ std::vector<FieldRow> read_field(const std::string& path, FieldCount& n) {
   if (!in) throw InputError(path + ": cannot read");
   std::array<double, 3> com{0.0, 0.0, 0.0};
   const std::string stem = path.substr(0, path.size() - std::string("_field.csv").size());
-  std::string first;
-  std::getline(in, first);
-  in.seekg(0);
-  if (first.find("centre-of-mass frame") != std::string::npos) {
+  if (field_in_com_frame(path)) {
     ++n.seeds_com;  // written in the COM frame already
   } else if (fs::exists(stem + "_final.xyz")) {
     const Velocities v = read_grain_velocities(stem + "_final.xyz");

@@ -52,41 +52,55 @@ std::vector<std::string> seed_files(const fs::path& dir, const std::string& suff
   return out;
 }
 
-// The comma-separated fields of one CSV line.
+// The comma-separated fields of one CSV line, empty ones kept (a trailing comma ends one).
 std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream ls(line);
-  std::string c;
-  while (std::getline(ls, c, ',')) f.push_back(c);
+  std::vector<std::string> f(1);
+  for (char c : line) {
+    if (c == ',') f.emplace_back();
+    else f.back().push_back(c);
+  }
   return f;
 }
 
-// Columns of a CSV file with a header line (lines starting with # skipped), as numbers.
+// One field as a number: empty (a value the run does not know, such as the standard error of one
+// seed) and nan are NaN.
+double csv_number(const std::string& field, const fs::path& p, std::size_t lineno, const std::string& column) {
+  if (field.empty()) return kNaN;
+  char* end = nullptr;
+  const double v = std::strtod(field.c_str(), &end);
+  if (end != field.c_str() + field.size())
+    throw InputError(p.string() + ":" + std::to_string(lineno) + ": column " + column + ": '" + field +
+                     "' is not a number");
+  return v;
+}
+
+// The named columns of a CSV file as numbers. The header is the first line; files of earlier
+// versions (the committed results) start with one '#' line before it, which is skipped.
 std::vector<std::vector<double>> csv_columns(const fs::path& p, const std::vector<std::string>& names) {
   std::istringstream in(slurp(p));
   std::string line;
-  std::vector<std::size_t> at;
-  std::vector<std::vector<double>> out(names.size());
-  std::size_t lineno = 0, ncols = 0;
+  std::size_t lineno = 0;
   while (std::getline(in, line)) {
     ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> f = split_fields(line);
-    if (at.empty()) {
-      for (const auto& name : names) {
-        const auto it = std::find(f.begin(), f.end(), name);
-        if (it == f.end()) throw InputError(p.string() + ": no column " + name);
-        at.push_back(static_cast<std::size_t>(it - f.begin()));
-      }
-      ncols = f.size();
-      continue;
-    }
-    if (f.size() != ncols)
-      throw InputError(p.string() + ":" + std::to_string(lineno) + ": " + std::to_string(f.size()) +
-                       " fields, header has " + std::to_string(ncols));
-    for (std::size_t k = 0; k < at.size(); ++k) out[k].push_back(std::strtod(f[at[k]].c_str(), nullptr));
+    if (lineno > 1 || line.empty() || line[0] != '#') break;
   }
-  if (at.empty()) throw InputError(p.string() + ": no header");
+  if (lineno == 0 || line.empty() || line[0] == '#') throw InputError(p.string() + ": no header line");
+  const std::vector<std::string> header = split_fields(line);
+  std::vector<std::size_t> at;
+  for (const auto& name : names) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw InputError(p.string() + ":" + std::to_string(lineno) + ": no column " + name);
+    at.push_back(static_cast<std::size_t>(it - header.begin()));
+  }
+  std::vector<std::vector<double>> out(names.size());
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::vector<std::string> f = split_fields(line);
+    if (f.size() != header.size())
+      throw InputError(p.string() + ":" + std::to_string(lineno) + ": " + std::to_string(f.size()) +
+                       " fields, header has " + std::to_string(header.size()));
+    for (std::size_t k = 0; k < at.size(); ++k) out[k].push_back(csv_number(f[at[k]], p, lineno, names[k]));
+  }
   return out;
 }
 
@@ -154,33 +168,11 @@ RunData read_run(const std::string& dir) {
   }
 
   const fs::path ep = fs::path(dir) / "ensemble.csv";
-  std::istringstream in(slurp(ep));
-  std::string line;
-  std::vector<std::string> cols;
-  std::size_t lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> f = split_fields(line);
-    if (cols.empty()) {
-      cols = f;
-      continue;
-    }
-    if (f.size() != cols.size())
-      throw InputError(ep.string() + ":" + std::to_string(lineno) + ": " + std::to_string(f.size()) +
-                       " fields, header has " + std::to_string(cols.size()));
-    auto get = [&](const char* name, std::vector<double>& dst) {
-      const auto it = std::find(cols.begin(), cols.end(), name);
-      if (it == cols.end()) throw InputError(ep.string() + ": no column " + name);
-      dst.push_back(std::strtod(f[static_cast<std::size_t>(it - cols.begin())].c_str(), nullptr));
-    };
-    get("t", r.t);
-    get("V_mean", r.V);
-    get("V_se", r.V_se);
-    get("d_rms", r.d);
-    get("d_rms_se", r.d_se);
+  {
+    auto c = csv_columns(ep, {"t", "V_mean", "V_se", "d_rms", "d_rms_se"});
+    r.t = std::move(c[0]), r.V = std::move(c[1]), r.V_se = std::move(c[2]), r.d = std::move(c[3]);
+    r.d_se = std::move(c[4]);
   }
-  if (cols.empty()) throw InputError(ep.string() + ": no header");
   // The ensemble keeps the rows every seed has; a seed file must have them, at the same times.
   for (const auto& sf : seed_series(dir)) {
     const auto c = csv_columns(sf, {"t", "dy", "dz"});
@@ -207,6 +199,13 @@ RunData read_run(const std::string& dir) {
   r.final_states = seed_files(dir, "_final.xyz");
   r.fields = seed_files(dir, "_field.csv");
   return r;
+}
+
+bool field_in_com_frame(const std::string& field_file) {
+  std::ifstream in(field_file);
+  std::string first;
+  if (!std::getline(in, first)) throw InputError(field_file + ": cannot read, or empty");
+  return first.empty() || first[0] != '#' || first.find("centre-of-mass frame") != std::string::npos;
 }
 
 std::vector<std::string> expand_run_dirs(const std::vector<std::string>& args) {

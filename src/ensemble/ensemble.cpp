@@ -23,6 +23,7 @@
 #include "intrudermd/run_directory.hpp"
 #include "intrudermd/run_inputs.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/file_notes.hpp"
 #include "intrudermd/json_file.hpp"
 #include "intrudermd/progress.hpp"
 #include "intrudermd/protocol.hpp"
@@ -55,11 +56,8 @@ MeanSe mean_se(const std::vector<double>& x) {
 }
 
 void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& runs) {
-  std::string text = format_text(
-               "# mean and standard error over %zu seeds; V in the grains' COM frame; d_rms = "
-               "<dy^2 + dz^2>^(1/2) (unwrapped, since t = 0)\n"
-               "t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n",
-               runs.size());
+  // The header is the first line; what the columns mean beyond their names is in run.json.
+  std::string text = "t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n";
   std::size_t rows = runs.front().rows.size();
   for (const auto& r : runs) rows = std::min(rows, r.rows.size());
   for (std::size_t k = 0; k < rows; ++k) {
@@ -305,10 +303,8 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
   write_ensemble_csv((fs::path(opt.out) / "ensemble.csv").string(), results);
 
   {
-    std::string text = format_text("# per-seed steady-state averages over t >= %.6g; prep: t = 0 state\n"
-                    "index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_s,builds,dangerous,"
-                    "books_residual,books_residual_max,books_scale,books_ratio_max\n",
-                 s.steady_start);
+    std::string text = std::string("index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_s,builds,dangerous,"
+                    "books_residual,books_residual_max,books_scale,books_ratio_max\n");
     for (const auto& r : results) {
       text += format_text("%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld,", r.index, r.seed,
                    r.vs, r.T_s, r.a2, r.prep.temperature, r.prep.a2, r.prep.ks, r.prep.msd,
@@ -351,6 +347,8 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
     // Where the production steps spent their wall time, summed over seeds (phase timers).
     Json& ph = run["phase_seconds"] = Json::object();
     for (std::size_t i = 0; i < phases.seconds.size(); ++i) ph[std::string(kPhaseNames[i])] = phases.seconds[i];
+    run["units"] = run_units();
+    run["files"] = run_file_notes(s, results);
     write_json_file((fs::path(opt.out) / "run.json").string(), run);
   }
   {

@@ -324,6 +324,7 @@ void write_seed_result(const std::string& path, const SeedResult& r) {
   w.put(r.rows);
   w.put(r.vs), w.put(r.T_s), w.put(r.a2), w.put(r.wall), w.put(r.particle_steps);
   w.put(r.builds), w.put(r.dangerous), w.put(r.guard), w.put(r.timers), w.put(r.books);
+  w.put(r.field.written), w.put(r.field.t), w.put(r.field.radius), w.put(r.field.lab_com_velocity);
   write_checkpoint(path, "seed-result", w.bytes());
   std::filesystem::remove(path + ".prev");
 }
@@ -337,6 +338,8 @@ SeedResult read_seed_result(const std::string& path) {
   in.get(r.rows);
   in.get(r.vs), in.get(r.T_s), in.get(r.a2), in.get(r.wall), in.get(r.particle_steps);
   in.get(r.builds), in.get(r.dangerous), in.get(r.guard), in.get(r.timers), in.get(r.books);
+  // Results written before the field record ends here: their field files carry it in a first line.
+  if (!in.done()) in.get(r.field.written), in.get(r.field.t), in.get(r.field.radius), in.get(r.field.lab_com_velocity);
   if (!in.done()) in.fail("trailing bytes");
   return r;
 }
@@ -450,11 +453,8 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
 
   std::optional<OutputStream> csv;
   csv.emplace(csv_path, phase == SeedCheckpointing::Run);
-  if (phase != SeedCheckpointing::Run)
-    csv->print("# seed %u of scene %s; V, dy, dz: intruder velocity and displacement relative to the grains' centre of mass; "
-                 "units: length R1, mass m, energy u = V0/10 (= kB T), time sqrt(m R1^2/u)\n"
-               "t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual\n",
-               r.seed, s.name.c_str());
+  // The header is the first line; the frame and the units are in run.json (ensemble_files.cpp).
+  if (phase != SeedCheckpointing::Run) csv->print("t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual\n");
 
   const std::int64_t per_row = std::llround(s.series_interval / s.dt);
   const std::int64_t total = std::llround(s.duration / s.dt);
@@ -588,9 +588,10 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   // exceeds the thermal speed and would make every grain look aligned with +x.
   if (cur.intruder.present && s.field_radius > 0.0) {
     const Vec3 c = grain_com_velocity(cur);
-    std::string text = format_text("# grains within %.3g of the intruder at t = %.3f; velocities in the grains' centre-of-mass "
-                              "frame (lab COM velocity %.9g %.9g %.9g subtracted); aligned: angle with +x < 0.2 pi\n"
-                              "id,rx,ry,rz,vx,vy,vz,aligned\n", s.field_radius, sim.time(), c[0], c[1], c[2]);
+    // The header is the first line; the time, the radius and the lab COM velocity subtracted go to
+    // run.json through the seed's result.
+    r.field = {true, sim.time(), s.field_radius, c};
+    std::string text = "id,rx,ry,rz,vx,vy,vz,aligned\n";
     const Grains& g = cur.grains;
     for (std::size_t i = 0; i < g.size(); ++i) {
       const double rx = cur.box.min_image(g.x[i] - cur.intruder.x[0], 0);

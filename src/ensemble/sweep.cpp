@@ -22,6 +22,7 @@
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/checkpoint.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/json_file.hpp"
 #include "intrudermd/output_file.hpp"
 #include "intrudermd/protocol.hpp"
 #include "intrudermd/run_directory.hpp"
@@ -436,10 +437,11 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
                    p.label.c_str(), have, want);
     }
   }
-  // The index of points, for the analysis.
+  // The index of points, for the analysis: its header is the first line, the sweep it indexes is
+  // named in sweep.json.
   {
     std::ostringstream idx;
-    idx << "# sweep " << sw.name << " of " << sw.scene_file << "\npoint";
+    idx << "point";
     for (const auto& kv : sw.points.front().sets) idx << "," << kv.first;
     idx << ",complete\n";
     for (const SweepPoint& p : sw.points) {
@@ -448,6 +450,18 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
       idx << "," << (fs::exists(root / p.label / "summary.json") ? 1 : 0) << "\n";
     }
     write_file_atomically((root / "sweep.csv").string(), idx.str());
+    Json varied = Json::array();
+    for (const auto& kv : sw.points.front().sets) varied.push_back(kv.first);
+    const Json index = {{"sweep", sw.name},
+                        {"scene", sw.scene_file},
+                        {"points", sw.points.size()},
+                        {"complete", complete},
+                        {"files",
+                         {{"sweep.csv",
+                           {{"rows", "one per point: its directory, the values of the varied keys, complete (1 when "
+                                     "the point's summary.json is there)"},
+                            {"varied", varied}}}}}};
+    write_json_file((root / "sweep.json").string(), index);
   }
   if (!dirs.empty()) {
     analysis::AnalyzeOptions ao;

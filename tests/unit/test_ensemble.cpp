@@ -73,8 +73,23 @@ TEST(Ensemble, WritesEveryOutputWithHeaders) {
                         "seed_000.csv", "seed_001.csv", "seed_000_final.xyz", "seed_000_field.csv"})
     EXPECT_TRUE(fs::exists(d / f)) << f;
   EXPECT_FALSE(fs::exists(d / "RUNNING"));
-  EXPECT_NE(slurp(d / "ensemble.csv").find("t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds"), std::string::npos);
-  EXPECT_NE(slurp(d / "seed_000.csv").find("t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual"), std::string::npos);
+  // Every CSV starts with its header line (what else a column needs is in run.json).
+  auto first_line = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::string l;
+    std::getline(in, l);
+    return l;
+  };
+  EXPECT_EQ(first_line(d / "ensemble.csv"), "t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds");
+  EXPECT_EQ(first_line(d / "seed_000.csv"), "t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual");
+  EXPECT_EQ(first_line(d / "seed_000_field.csv"), "id,rx,ry,rz,vx,vy,vz,aligned");
+  EXPECT_EQ(first_line(d / "seeds.csv").rfind("index,seed,V_s,T_s,a2,", 0), 0u) << first_line(d / "seeds.csv");
+  const Json run = read_json_file((d / "run.json").string());
+  EXPECT_EQ(run["units"]["time"], "sqrt(m R1^2 / u)");
+  for (const char* f : {"seed_NNN.csv", "ensemble.csv", "seeds.csv", "seed_NNN_field.csv"})
+    EXPECT_TRUE(run["files"].contains(f)) << f;
+  EXPECT_EQ(run["files"]["seeds.csv"]["steady_window"], Json({tiny().steady_start, tiny().duration}));
+  EXPECT_EQ(run["files"]["seed_NNN.csv"]["seeds"]["seed_001.csv"], derive_seed(1, 1));
   const Json summary = read_json_file((d / "summary.json").string());
   EXPECT_TRUE(summary["V_s"].is_number()) << summary;
   EXPECT_EQ(summary["phi_note"], "phi as given");
@@ -241,11 +256,21 @@ TEST(Ensemble, FieldAroundTheIntruderIsInTheGrainsComFrame) {
   ASSERT_GT(std::abs(c[0]), 0.1) << "the test needs a drifting lab frame";
   std::vector<std::size_t> at(sys.grains.size());
   for (std::size_t i = 0; i < sys.grains.size(); ++i) at[sys.grains.id[i]] = i;
+  // run.json names the frame and the lab COM velocity subtracted: the final state's, bit for bit
+  // (the same sum over the same grains), at the final time.
+  const Json run = read_json_file((d / "run.json").string());
+  const Json& field = run["files"]["seed_NNN_field.csv"];
+  EXPECT_EQ(field["radius"].get<double>(), s.field_radius);
+  EXPECT_NE(field["frame"].get<std::string>().find("centre-of-mass frame"), std::string::npos) << field;
+  const Json& f0 = field["files"]["seed_000_field.csv"];
+  EXPECT_EQ(f0["t"].get<double>(), s.duration);
+  EXPECT_EQ(f0["seed"], derive_seed(static_cast<std::uint64_t>(s.base_seed), 0));
+  EXPECT_EQ(f0["lab_com_velocity"], Json({c[0], c[1], c[2]})) << f0;
+  ASSERT_EQ(field["files"].size(), 2u);  // both seeds
   std::ifstream in(d / "seed_000_field.csv");
   std::string line;
   std::getline(in, line);
-  EXPECT_NE(line.find("centre-of-mass frame"), std::string::npos) << line;
-  std::getline(in, line);  // column names
+  EXPECT_EQ(line, "id,rx,ry,rz,vx,vy,vz,aligned");  // the header first
   int rows = 0;
   while (std::getline(in, line)) {
     unsigned id;
