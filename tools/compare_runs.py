@@ -25,6 +25,8 @@ COLUMN_ALIASES = {
 VALUE_ALIASES = {
     "G": "Ar",  # extended XYZ: the grains' species (an element name, for ASE and OVITO)
 }
+# Standard-error columns of one seed: earlier versions wrote 0, the unknown error is now empty.
+UNKNOWN_SE = ({"0", ""}, "_se")
 # Columns that are not physics (wall times, cache flags) and are skipped.
 SKIPPED = {"wall_s", "prep_cached"}
 
@@ -127,6 +129,8 @@ class Tally:
     def check(self, where, a, b, output="", column="", exact=(True, True)):
         self.compared += 1
         verdict = same_value(a, b, *exact)
+        if verdict is None and column.endswith(UNKNOWN_SE[1]) and {a, b} == UNKNOWN_SE[0]:
+            verdict = "same"
         if verdict == "rounded":
             self.rounded += 1
         elif verdict is None:

@@ -295,7 +295,7 @@ struct RunData {
   double force = kNaN, phi = kNaN, k = kNaN, V_s = kNaN, V_s_se = kNaN;
   Box box = kNoBox;                              // scene.toml [box] lengths (or summary.json "box")
   double T_s = kNaN, T_s_se = kNaN, a2 = kNaN;  // summary.json (steady window)
-  double xi = kNaN, mu = kNaN;                   // scene.toml, when present
+  double xi = kNaN, mu = kNaN, dt = kNaN;        // scene.toml, when present
   double steady_from = kNaN, steady_to = kNaN;
   std::size_t seeds = 0;
   std::vector<double> t, V, V_se, d, d_se;  // ensemble.csv
@@ -321,18 +321,23 @@ bool field_in_com_frame(const std::string& field_file);
 std::vector<std::string> expand_run_dirs(const std::vector<std::string>& args);
 
 // --- groups of runs, the fits the analysis and the figures share ---------------------------------
-// V_s(F) at one (phi, k, xi, box), intruder present (k > 0), runs sorted by force: the crossover
-// fits need 3 or more forces (ok = false otherwise), the mobility 2 or more.
+// V_s(F) at one (phi, k, xi, box, dt), intruder present (k > 0), runs sorted by force: the
+// crossover fits need 3 or more forces with a standard error (ok = false otherwise), the mobility
+// 2 or more. A run of one seed has no standard error: it stays in `runs` (drawn and tabulated
+// without an error bar) and is left out of the weighted fits (`unweighted`). Runs at different
+// time steps are different groups (a time-step check compares them, it does not pool them).
 struct ForceGroup {
-  double phi = kNaN, k = kNaN, xi = kNaN;
+  double phi = kNaN, k = kNaN, xi = kNaN, dt = kNaN;
   Box box = kNoBox;
   std::vector<const RunData*> runs;
+  std::vector<const RunData*> unweighted;  // runs without a standard error, not in the fits
   CrossoverFit free, fixed;  // exponents free; fixed at 1 and 1/2
   MobilityFit mobility;
   CriticalForce critical;  // 2 or more forces
 };
 std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs);
-// T_s(xi) at one (phi, k, F, box) with 3 or more distinct xi, runs sorted by xi: T_s = A xi^beta
+// T_s(xi) at one (phi, k, F, box, dt) with 3 or more distinct xi that have a standard error
+// (runs of one seed left out), runs sorted by xi: T_s = A xi^beta
 // with the seeds' errors taken as true (fit) and with the scatter about the line setting the scale
 // (fit_scaled: robust to a model that is not exactly a power law).
 struct TemperatureGroup {

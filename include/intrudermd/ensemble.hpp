@@ -29,8 +29,8 @@ struct EnsembleOptions {
 };
 
 struct EnsembleSummary {
-  double vs = 0.0, vs_se = 0.0;    // V_s: mean and standard error over seeds
-  double T_s = 0.0, T_s_se = 0.0;  // steady grain temperature
+  double vs = 0.0, vs_se = 0.0;    // V_s: mean and standard error over seeds (NaN: one seed)
+  double T_s = 0.0, T_s_se = 0.0;  // steady grain temperature, likewise
   double a2 = 0.0;
   std::size_t seeds = 0;
   double wall = 0.0;
@@ -38,6 +38,10 @@ struct EnsembleSummary {
 };
 
 // Chooses threads and jobs for `seeds` runs of `particles` on `cores` cores when not given.
+// The line `run` prints: "V_s = ... +- ... (standard error over N seeds), T_s = ..., a2 = ...",
+// the errors "n/a" for one seed.
+std::string result_line(const EnsembleSummary& r);
+
 void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, int& threads, int& jobs);
 
 // Runs the seeds into opt.out and writes the ensemble outputs. Throws Interrupted (after every

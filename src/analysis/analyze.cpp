@@ -29,6 +29,19 @@ std::string fmt(double v, int digits = 6) {
   return b;
 }
 
+// "V +- se", the error "n/a" where one seed leaves it unknown.
+std::string md_pm(double v, double se) {
+  char b[96];
+  if (std::isnan(se)) std::snprintf(b, sizeof b, "%.5g +- n/a", v);
+  else std::snprintf(b, sizeof b, "%.5g +- %.2g", v, se);
+  return b;
+}
+
+// A force group's box, with its time step when the scene gave it (groups differ in either).
+std::string group_where(const ForceGroup& g) {
+  return box_text(g.box) + (std::isfinite(g.dt) ? ", dt " + fmt(g.dt, 4) : "");
+}
+
 std::string md_est(const Estimate& e) {
   if (!std::isfinite(e.value)) return "-";
   char b[160];
@@ -102,9 +115,7 @@ Json box_length_section(const std::vector<BoxFamily>& families, std::FILE* md) {
             row += " - |";
             continue;
           }
-          char b[96];
-          std::snprintf(b, sizeof b, " %.5g +- %.2g |", r->V_s, r->V_s_se);
-          row += b;
+          row += " " + md_pm(r->V_s, r->V_s_se) + " |";
           if (!shortest) shortest = r;
           longest = r;
         }
@@ -157,6 +168,23 @@ Json box_length_section(const std::vector<BoxFamily>& families, std::FILE* md) {
   return js;
 }
 
+// Runs of one seed have no standard error: listed, with what that leaves out.
+void unknown_errors_note(const std::vector<RunData>& runs, Json& js, std::FILE* md) {
+  Json list = Json::array();
+  std::string rows;
+  for (const RunData& r : runs) {
+    if (!std::isnan(r.V_s_se) && !std::isnan(r.T_s_se)) continue;
+    list.push_back(r.dir);
+    rows += "| " + r.dir + " | " + fmt(r.force) + " | " + std::to_string(r.seeds) + " | " + md_pm(r.V_s, r.V_s_se) +
+            " | " + md_pm(r.T_s, r.T_s_se) + " |\n";
+  }
+  js["without_standard_error"] = list;
+  if (rows.empty()) return;
+  std::fprintf(md, "\nNote: %zu run(s) have no standard error (one seed): their V_s and T_s are shown without an error "
+                   "bar (n/a) and are left out of every weighted fit (V_s(F), mobility, creep, T_s(xi)).\n\n"
+                   "| run | F | seeds | V_s | T_s |\n|---|---|---|---|---|\n%s", list.size(), rows.c_str());
+}
+
 }  // namespace
 
 std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& o, std::FILE* md) {
@@ -187,8 +215,8 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
     std::vector<Velocities> states;
     for (const auto& f : r.final_states) states.push_back(read_grain_velocities(f));
     const VelocityDistribution vd = velocity_distribution(states);
-    std::fprintf(md, "| %s | %.4g | %.3g | %.6g | %.5g +- %.2g | %s | %s | %s | %s | %s |\n", r.dir.c_str(), r.phi,
-                 r.k, r.force, r.V_s, r.V_s_se, ss.found ? fmt(ss.t_start, 5).c_str() : "not found",
+    std::fprintf(md, "| %s | %.4g | %.3g | %.6g | %s | %s | %s | %s | %s | %s |\n", r.dir.c_str(), r.phi,
+                 r.k, r.force, md_pm(r.V_s, r.V_s_se).c_str(), ss.found ? fmt(ss.t_start, 5).c_str() : "not found",
                  ss.found ? md_est(ss.mean).c_str() : "-", ss.found ? fmt(ss.block.tau_int, 3).c_str() : "-",
                  md_est(mo.exponent).c_str(), mo.label.c_str());
     if (vd.ok) {
@@ -241,7 +269,7 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
       header = true;
     }
     std::fprintf(md, "| %.4g | %.3g | %s | %zu | %s | %s | %s%s | %s | %s/%d | %s | %s | %s | %s | %s |\n", phi, k,
-                 box_text(g.box).c_str(), g.runs.size(),
+                 group_where(g).c_str(), g.runs.size(),
                  md_est(free.small_exponent).c_str(), md_est(free.large_exponent).c_str(),
                  md_est(free.F_cross).c_str(),
                  g.critical.creep ? " (creep: the crossover form does not apply)"
@@ -251,8 +279,11 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
                  g.critical.creep ? "creep (no Stokes regime; below)" : mob.found ? md_est(mob.mu).c_str() : "no linear regime",
                  mob.found ? (std::to_string(mob.n_linear) + " (F <= " + fmt(mob.F_max_linear, 4) + ")").c_str() : "0",
                  md_est(fixed.small_prefactor).c_str());
+    Json unweighted = Json::array();
+    for (const RunData* r : g.unweighted) unweighted.push_back(r->dir);
     js["groups"].push_back(
-        {{"phi", phi}, {"k", k}, {"xi", g.xi}, {"box", box_json(g.box)}, {"forces", g.runs.size()},
+        {{"phi", phi}, {"k", k}, {"xi", g.xi}, {"box", box_json(g.box)}, {"dt", g.dt}, {"forces", g.runs.size()},
+         {"left_out_of_weighted_fits", unweighted},
          {"crossover_applies", !g.critical.creep}, {"crossover_free", crossover_json(free)},
          {"crossover_fixed_exponents", crossover_json(fixed)},
          {"mobility", {{"found", mob.found}, {"mu", estimate_json(mob.mu)}, {"n_linear", mob.n_linear},
@@ -265,7 +296,7 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
       const CriticalForce& c = g.critical;
       char b[1024];
       std::snprintf(b, sizeof b, "| %.4g | %.3g | %s | %zu | %zu / %zu / %zu | %s | %s | %s/%d, p = %s | %s | %s | %s | %s |\n",
-                    phi, k, box_text(g.box).c_str(), g.runs.size(), c.stuck, c.moving, c.outliers, fmt(c.F_stuck, 5).c_str(),
+                    phi, k, group_where(g).c_str(), g.runs.size(), c.stuck, c.moving, c.outliers, fmt(c.F_stuck, 5).c_str(),
                     std::isfinite(c.F_moving) ? fmt(c.F_moving, 5).c_str() : "above the data",
                     fmt(c.linear.chi2, 3).c_str(), c.linear.dof, fmt(c.linear.p_value, 2).c_str(),
                     c.fit_ok ? (md_est(c.F_c) + (c.F_c_in_bracket ? "" : " (outside the bracket: the law does not fit these forces)")).c_str()
@@ -275,6 +306,7 @@ std::string analyze(const std::vector<std::string>& args, const AnalyzeOptions& 
       cmd += b;
     }
   }
+  unknown_errors_note(runs, js, md);
   if (!cmd.empty())
     std::fprintf(md, "\n## Creep: critical force (stuck: |V_s| <= 2 se; moving: V_s > 2 se; F_stuck < F_c <= F_moving)\n\n"
                      "| phi | k | box | forces | stuck / moving run / outliers | F_stuck | F_moving | V = mu F up to F_moving: chi2/dof | "

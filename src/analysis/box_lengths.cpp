@@ -34,11 +34,12 @@ LocalSlope local_slope(double F1, double V1, double se1, double F2, double V2, d
 
 std::vector<BoxFamily> box_families(const std::vector<ForceGroup>& groups, double level) {
   // Only boxes with known edges can be compared; a missing box is no length.
-  std::map<std::tuple<long, long, long, long, long>, BoxFamily> by;
+  // Lengths at one time step: groups at two time steps are a time-step check, not two boxes.
+  std::map<std::tuple<long, long, long, long, long, long>, BoxFamily> by;
   for (const auto& g : groups) {
     if (!std::isfinite(g.box[0]) || g.runs.empty()) continue;
     BoxFamily& f = by[{key_of(g.phi, 1e4), key_of(g.k, 1e3), key_of(g.xi, 1e4), key_of(g.box[1], 1e3),
-                       key_of(g.box[2], 1e3)}];
+                       key_of(g.box[2], 1e3), key_of(g.dt, 1e9)}];
     f.phi = g.phi, f.k = g.k, f.xi = g.xi, f.Ly = g.box[1], f.Lz = g.box[2];
     BoxLength l;
     l.Lx = g.box[0];

@@ -49,11 +49,17 @@ std::vector<std::string> file_names(const std::vector<std::pair<std::string, Box
   return out;
 }
 
-// Per force group: "fig<n>_phi<phi>_k<k>", with the box where needed.
+// Per force group: "fig<n>_phi<phi>_k<k>", with the box where needed, and the time step where
+// groups differ in it alone (a time-step check).
 std::vector<std::string> group_names(const std::string& fig, const std::vector<ForceGroup>& groups) {
   std::vector<std::pair<std::string, Box>> items;
   for (const auto& g : groups) items.push_back({fig + "_phi" + phi_tag(g.phi) + "_k" + tag(g.k), g.box});
-  return file_names(items);
+  std::vector<std::string> names = file_names(items);
+  std::map<std::string, int> uses;
+  for (const auto& n : names) ++uses[n];
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (uses[names[i]] > 1 && std::isfinite(groups[i].dt)) names[i] += "_dt" + tag(groups[i].dt);
+  return names;
 }
 
 // ", box 30 x 15 x 15" for titles.

@@ -1,5 +1,5 @@
-// Runs gathered into the sets the paper fits: V_s(F) at fixed (phi, k, xi, box), T_s(xi) at fixed
-// (phi, k, F, box), and 1/mu_m(phi) per (k, box).
+// Runs gathered into the sets the paper fits: V_s(F) at fixed (phi, k, xi, box, dt), T_s(xi) at
+// fixed (phi, k, F, box, dt), and 1/mu_m(phi) per (k, box, dt).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +17,12 @@ long key_of(double v, double scale) { return std::isfinite(v) ? std::lround(v * 
 
 using BoxKey = std::tuple<long, long, long>;
 BoxKey box_key(const Box& b) { return {key_of(b[0], 1e3), key_of(b[1], 1e3), key_of(b[2], 1e3)}; }
+// Time steps are powers of two times 1e-4 or so: 1e9 keeps 0.0005 and 0.00025 apart, 0.0005 and
+// 0.00050000001 together.
+long dt_key(double dt) { return key_of(dt, 1e9); }
+
+// A standard error a weighted fit can use: one seed has none (NaN).
+bool has_error(double se) { return se > 0.0 && std::isfinite(se); }
 
 std::string edge(double v) {
   char b[32];
@@ -37,25 +43,31 @@ std::string box_tag(const Box& b) {
 }
 
 std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs) {
-  std::map<std::tuple<long, long, long, BoxKey>, ForceGroup> by;
+  std::map<std::tuple<long, long, long, BoxKey, long>, ForceGroup> by;
   for (const auto& r : runs) {
     if (!(r.k > 0.0)) continue;  // no intruder: nothing is pulled
-    ForceGroup& g = by[{key_of(r.phi, 1e4), key_of(r.k, 1e3), key_of(r.xi, 1e4), box_key(r.box)}];
-    g.phi = r.phi, g.k = r.k, g.xi = r.xi, g.box = r.box;
+    ForceGroup& g = by[{key_of(r.phi, 1e4), key_of(r.k, 1e3), key_of(r.xi, 1e4), box_key(r.box), dt_key(r.dt)}];
+    g.phi = r.phi, g.k = r.k, g.xi = r.xi, g.box = r.box, g.dt = r.dt;
     g.runs.push_back(&r);
   }
   std::vector<ForceGroup> out;
   for (auto& [key, g] : by) {
     std::sort(g.runs.begin(), g.runs.end(), [](auto* a, auto* b) { return a->force < b->force; });
     std::vector<double> F, V, S;
-    for (auto* r : g.runs) F.push_back(r->force), V.push_back(r->V_s), S.push_back(r->V_s_se);
-    if (g.runs.size() >= 3) {
+    for (auto* r : g.runs) {
+      if (!has_error(r->V_s_se)) {
+        g.unweighted.push_back(r);
+        continue;
+      }
+      F.push_back(r->force), V.push_back(r->V_s), S.push_back(r->V_s_se);
+    }
+    if (F.size() >= 3) {
       g.free = fit_crossover(F, V, S);
       CrossoverOptions fx;
       fx.fix_exponents = true;
       g.fixed = fit_crossover(F, V, S, fx);
     }
-    if (g.runs.size() >= 2) {
+    if (F.size() >= 2) {
       g.mobility = fit_mobility(F, V, S);
       g.critical = fit_critical_force(F, V, S);
     }
@@ -65,10 +77,11 @@ std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs) {
 }
 
 std::vector<TemperatureGroup> temperature_groups(const std::vector<RunData>& runs) {
-  std::map<std::tuple<long, long, long, BoxKey>, TemperatureGroup> by;
+  std::map<std::tuple<long, long, long, BoxKey, long>, TemperatureGroup> by;
   for (const auto& r : runs) {
-    if (!(r.xi > 0.0) || !(r.T_s > 0.0)) continue;
-    TemperatureGroup& g = by[{key_of(r.phi, 1e4), key_of(r.k, 1e3), key_of(r.force, 1e6), box_key(r.box)}];
+    if (!(r.xi > 0.0) || !(r.T_s > 0.0) || !has_error(r.T_s_se)) continue;
+    TemperatureGroup& g =
+        by[{key_of(r.phi, 1e4), key_of(r.k, 1e3), key_of(r.force, 1e6), box_key(r.box), dt_key(r.dt)}];
     g.phi = r.phi, g.k = r.k, g.force = r.force, g.box = r.box;
     g.runs.push_back(&r);
   }
@@ -90,10 +103,10 @@ std::vector<TemperatureGroup> temperature_groups(const std::vector<RunData>& run
 }
 
 std::vector<DivergenceSet> divergence_sets(const std::vector<ForceGroup>& groups, double phi_J) {
-  std::map<std::tuple<long, BoxKey>, DivergenceSet> by;
+  std::map<std::tuple<long, BoxKey, long>, DivergenceSet> by;
   for (const auto& g : groups) {
     if (!g.mobility.found || !(g.mobility.mu.value > 0.0) || g.critical.creep) continue;
-    DivergenceSet& d = by[{key_of(g.k, 1e3), box_key(g.box)}];
+    DivergenceSet& d = by[{key_of(g.k, 1e3), box_key(g.box), dt_key(g.dt)}];
     d.k = g.k, d.box = g.box;
     const double mu = g.mobility.mu.value;
     d.phi.push_back(g.phi);

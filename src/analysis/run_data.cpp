@@ -156,6 +156,7 @@ RunData read_run(const std::string& dir) {
     const Scene sc = load_scene(scene.string());
     r.xi = sc.xi;
     r.mu = sc.mu;
+    r.dt = sc.dt;
     r.box = sc.box;
   } else {
     const auto b = json_numbers(s, "box", sf);

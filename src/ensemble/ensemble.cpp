@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -38,8 +39,9 @@ namespace imd {
 
 namespace {
 
+// The standard error of one seed is unknown, not zero: NaN (null in JSON, an empty CSV field).
 struct MeanSe {
-  double mean = 0.0, se = 0.0;
+  double mean = 0.0, se = std::numeric_limits<double>::quiet_NaN();
 };
 
 MeanSe mean_se(const std::vector<double>& x) {
@@ -54,6 +56,9 @@ MeanSe mean_se(const std::vector<double>& x) {
   }
   return m;
 }
+
+// A standard error in a CSV field: empty when unknown.
+std::string error_field(double se) { return std::isnan(se) ? std::string() : format_text("%.4g", se); }
 
 void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& runs) {
   // The header is the first line; what the columns mean beyond their names is in run.json.
@@ -70,14 +75,25 @@ void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& 
     }
     const MeanSe mv = mean_se(v), md = mean_se(d2), mT = mean_se(T);
     const double drms = std::sqrt(md.mean);
-    const double drms_se = drms > 0.0 ? md.se / (2.0 * drms) : 0.0;  // delta method
-    text += format_text("%s,%.9g,%.4g,%.9g,%.4g,%.9g,%.4g,%zu\n", exact_number(runs.front().rows[k].t).c_str(), mv.mean,
-                        mv.se, drms, drms_se, mT.mean, mT.se, runs.size());
+    const double drms_se = drms > 0.0 ? md.se / (2.0 * drms) : (std::isnan(md.se) ? md.se : 0.0);  // delta method
+    text += format_text("%s,%.9g,%s,%.9g,%s,%.9g,%s,%zu\n", exact_number(runs.front().rows[k].t).c_str(), mv.mean,
+                        error_field(mv.se).c_str(), drms, error_field(drms_se).c_str(), mT.mean,
+                        error_field(mT.se).c_str(), runs.size());
   }
   write_file_atomically(path, text);
 }
 
 }  // namespace
+
+std::string result_line(const EnsembleSummary& r) {
+  auto pm = [](double se, const char* digits) {
+    return std::isnan(se) ? std::string(" +- n/a") : " +- " + format_text(digits, se);
+  };
+  return format_text("V_s = %.5g", r.vs) + pm(r.vs_se, "%.2g") +
+         (r.seeds > 1 ? format_text(" (standard error over %zu seeds)", r.seeds)
+                      : std::string(" (one seed: no standard error)")) +
+         format_text(", T_s = %.4g", r.T_s) + pm(r.T_s_se, "%.2g") + format_text(", a2 = %.3g", r.a2);
+}
 
 void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, int& threads, int& jobs) {
   cores = std::max(1, cores);

@@ -50,8 +50,7 @@ int run_command(const RunArgs& a, const std::string& cmd) {
                s.phi_given() ? "as given" : "from the grain count", s.k, s.force,
                static_cast<long long>(s.seeds), opt.out.c_str());
   const EnsembleSummary r = run_ensemble(s, opt, cmd);
-  std::printf("V_s = %.5g +- %.2g (standard error over %zu seeds), T_s = %.4g +- %.2g, a2 = %.3g\n",
-              r.vs, r.vs_se, r.seeds, r.T_s, r.T_s_se, r.a2);
+  std::printf("%s\n", result_line(r).c_str());
   std::printf("wall %.1f s, %.3g ns per particle-step per core; outputs in %s/\n", r.wall,
               r.ns_per_particle_step, opt.out.c_str());
   return 0;

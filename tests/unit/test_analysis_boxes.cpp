@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -40,6 +41,60 @@ std::vector<RunData> joined(std::vector<RunData> a, const std::vector<RunData>& 
 }
 
 }  // namespace
+
+TEST(BoxGroups, RunsAtAnotherTimeStepGetTheirOwnFit) {
+  // A time-step check: the same (phi, k, xi, box) at dt 0.0005 and 0.00025 with different V_s(F)
+  // (as if the step moved it). Pooled, the fits would mix the two; kept apart, each is exact and
+  // the V_s at one force can be compared.
+  std::vector<RunData> coarse = crossover_runs(kShort, 100.0), fine = crossover_runs(kShort, 150.0);
+  for (auto& r : coarse) r.dt = 0.0005;
+  for (auto& r : fine) r.dt = 0.00025;
+  const auto groups = force_groups(joined(coarse, fine));
+  ASSERT_EQ(groups.size(), 2u);
+  std::vector<double> dts{groups[0].dt, groups[1].dt};
+  std::sort(dts.begin(), dts.end());
+  EXPECT_EQ(dts, (std::vector<double>{0.00025, 0.0005}));
+  for (const auto& g : groups) {
+    ASSERT_EQ(g.runs.size(), 8u);
+    for (auto* r : g.runs) EXPECT_EQ(r->dt, g.dt);
+    ASSERT_TRUE(g.free.ok);
+    const double Fc = g.dt == 0.0005 ? 100.0 : 150.0;
+    EXPECT_NEAR(g.free.F_cross.value, Fc, 1e-3 * Fc);
+    EXPECT_LT(g.free.q.chi2, 1e-6);
+  }
+  // Runs without a scene (dt unknown) stay one group, as before.
+  EXPECT_EQ(force_groups(crossover_runs(kShort, 100.0)).size(), 1u);
+}
+
+TEST(BoxGroups, OneSeedRunsAreKeptButLeftOutOfTheWeightedFits) {
+  // The exact crossover data plus two runs of one seed (no standard error, NaN as read from
+  // null) far off the law: they stay in the group and out of every weighted fit, which stays exact.
+  std::vector<RunData> runs = crossover_runs(kShort, 100.0);
+  for (double F : {5.0, 50.0}) {
+    RunData r = runs[0];
+    r.force = F, r.V_s = 10.0 * crossover_model(F, 100.0, 5.0, 1.0, 0.5, 2.0), r.V_s_se = kNaN, r.seeds = 1;
+    runs.push_back(r);
+  }
+  const auto groups = force_groups(runs);
+  ASSERT_EQ(groups.size(), 1u);
+  const ForceGroup& g = groups[0];
+  EXPECT_EQ(g.runs.size(), 10u);
+  ASSERT_EQ(g.unweighted.size(), 2u);
+  EXPECT_EQ(g.unweighted[0]->force, 5.0);
+  ASSERT_TRUE(g.free.ok);
+  EXPECT_NEAR(g.free.F_cross.value, 100.0, 1e-1);
+  EXPECT_LT(g.free.q.chi2, 1e-6);
+  EXPECT_EQ(g.free.q.dof, 8 - 4);
+  // A group whose every run has one seed: no fit at all, and no error.
+  std::vector<RunData> single = crossover_runs(kShort, 100.0);
+  for (auto& r : single) r.V_s_se = kNaN, r.seeds = 1;
+  const auto only = force_groups(single);
+  ASSERT_EQ(only.size(), 1u);
+  EXPECT_EQ(only[0].unweighted.size(), 8u);
+  EXPECT_FALSE(only[0].free.ok);
+  EXPECT_FALSE(only[0].fixed.ok);
+  EXPECT_FALSE(only[0].mobility.found);
+}
 
 TEST(BoxGroups, RunsInAnotherBoxLengthGetTheirOwnFit) {
   // The same (phi, k, xi) in two boxes with different crossovers: merged, neither fit would be

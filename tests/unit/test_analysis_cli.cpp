@@ -318,8 +318,10 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
     const json& b = run["d_rms_bootstrap"];
     EXPECT_EQ(b["ok"].get<bool>(), r < 8) << r;
     EXPECT_EQ(b["seeds"], r < 8 ? 6 : 0) << r;
-    if (r < 8) EXPECT_NEAR(b["all_seeds"].get<double>(), value(run["d_rms_exponent"]), 1e-6);
-    if (r < 8) booted.push_back(run);
+    if (r < 8) {
+      EXPECT_NEAR(b["all_seeds"].get<double>(), value(run["d_rms_exponent"]), 1e-6);
+      booted.push_back(run);
+    }
   }
 
   // Fig. 3 of a creeping group draws the threshold law, not a crossover at absurd forces.
@@ -530,5 +532,35 @@ TEST(AnalysisCli, BoxLengthsKeptApartInTheReportAndTheFigures) {
   EXPECT_EQ(std::find(names.begin(), names.end(), "fig3_phi0.3"), names.end());
   const std::string gp = imd::test::slurp(root / "figs" / "fig3_phi0.3_L120x15x15.gp");
   EXPECT_NE(gp.find("phi = 0.3, box 120 x 15 x 15"), std::string::npos) << gp;
+  fs::remove_all(root);
+}
+
+TEST(AnalysisCli, OneSeedRunsCarryNullAndStayOutOfTheFits) {
+  // A sweep of one seed per force: its summaries say V_s_se = null. analyze reads them, reports
+  // each V_s without an error ("n/a"), fits nothing, says why, and keeps null in analysis.json.
+  const fs::path root = scratch();
+  std::mt19937_64 rng(1);
+  std::vector<std::string> dirs;
+  for (double F : {1.0, 10.0, 100.0, 1000.0}) {
+    dirs.push_back(write_run(root, 0.3, F, rng));
+    const fs::path sp = fs::path(dirs.back()) / "summary.json";
+    json s = imd::read_json_file(sp.string());
+    s["V_s_se"] = nullptr, s["T_s_se"] = nullptr, s["seeds"] = 1;
+    imd::write_json_file(sp.string(), s);
+  }
+  AnalyzeOptions o;
+  o.out = (root / "analysis.json").string();
+  std::string js;
+  std::string table;
+  ASSERT_NO_THROW(table = analyze_report(dirs, o, js));
+  const json j = json::parse(js);
+  EXPECT_EQ(j["without_standard_error"].size(), 4u);
+  for (const json& r : j["runs"]) EXPECT_TRUE(r["V_s_se"].is_null()) << r["dir"];
+  ASSERT_EQ(j["groups"].size(), 1u);
+  EXPECT_EQ(j["groups"][0]["left_out_of_weighted_fits"].size(), 4u);
+  EXPECT_FALSE(j["groups"][0]["crossover_free"]["ok"].get<bool>());
+  EXPECT_NE(table.find("have no standard error (one seed)"), std::string::npos) << table;
+  EXPECT_NE(table.find(" +- n/a |"), std::string::npos) << table;
+  EXPECT_EQ(table.find("nan"), std::string::npos) << table;
   fs::remove_all(root);
 }

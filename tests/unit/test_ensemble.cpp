@@ -132,6 +132,47 @@ TEST(Ensemble, JsonOutputsAreValidForAnyNameAndCommandLine) {
   EXPECT_EQ(run["seeds"], 2);
 }
 
+// One seed: its standard error is unknown, not zero: null in summary.json, empty in
+// ensemble.csv, "n/a" on the terminal.
+TEST(Ensemble, OneSeedHasNoStandardError) {
+  const fs::path d = scratch() / "one_seed";
+  fs::remove_all(d);
+  Scene s = tiny();
+  s.seeds = 1;
+  const EnsembleSummary r = run_ensemble(s, options(d, ""), "test");
+  EXPECT_TRUE(std::isnan(r.vs_se));
+  EXPECT_TRUE(std::isnan(r.T_s_se));
+  const Json summary = read_json_file((d / "summary.json").string());
+  EXPECT_TRUE(summary["V_s_se"].is_null()) << summary;
+  EXPECT_TRUE(summary["T_s_se"].is_null()) << summary;
+  EXPECT_EQ(summary["V_s"].get<double>(), r.vs);
+  std::ifstream in(d / "ensemble.csv");
+  std::string line;
+  std::getline(in, line);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    // t,V_mean,(V_se),d_rms,(d_rms_se),T_mean,(T_se),1
+    std::vector<std::string> f(1);
+    for (char c : line) {
+      if (c == ',') f.emplace_back();
+      else f.back().push_back(c);
+    }
+    ASSERT_EQ(f.size(), 8u) << line;
+    EXPECT_EQ(f[2] + f[4] + f[6], "") << line;
+    EXPECT_EQ(f[7], "1");
+  }
+  EXPECT_EQ(rows, 11);
+  const std::string said = result_line(r);
+  EXPECT_NE(said.find("V_s = "), std::string::npos) << said;
+  EXPECT_NE(said.find(" +- n/a (one seed: no standard error), T_s = "), std::string::npos) << said;
+  EXPECT_EQ(said.find("nan"), std::string::npos) << said;
+  // Two seeds: numbers.
+  EnsembleSummary two = r;
+  two.seeds = 2, two.vs_se = 0.25, two.T_s_se = 0.125;
+  EXPECT_NE(result_line(two).find("+- 0.25 (standard error over 2 seeds), T_s = "), std::string::npos) << result_line(two);
+}
+
 TEST(Ensemble, RefusesAnExistingDirectoryUnlessForced) {
   const fs::path d = scratch() / "exists";
   fs::create_directories(d);
