@@ -53,6 +53,12 @@ add_test(NAME tools_extxyz COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_S
          $<TARGET_FILE:intrudermd> ${CMAKE_SOURCE_DIR})
 set_tests_properties(tools_extxyz PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 
+# Every CSV file of a run, a one-seed run and a sweep with its analysis opened by plain
+# pandas.read_csv, every JSON file by a strict parser (no NaN, no key twice); skip and CI=true as above.
+add_test(NAME tools_formats COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_formats.py
+         $<TARGET_FILE:intrudermd>)
+set_tests_properties(tools_formats PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
 # Fault injection: --force on what is not a run of ours, bad inputs under --force, names that would
 # leave runs/, a full disk and too few inodes (a tmpfs, as root), damaged cache entries; every
 # failing call held to one rule (tests/cli/lib_faults.sh).

@@ -7,9 +7,11 @@
 #               (optional: without it the figures command writes tables and scripts only)
 #   report      numpy, pandas and scipy for tools/fig1_drift.py (data/results/REPORT.md)
 set -euo pipefail
-# python3-ase and python3-mdanalysis: the tests read the program's extended-XYZ files with them.
+# python3-ase and python3-mdanalysis: the tests read the program's extended-XYZ files with them;
+# python3-pandas: the tests read every CSV file with it (tests/python/check_formats.py).
 packages=(g++ cmake make libeigen3-dev libgsl-dev librandom123-dev libgtest-dev
-          libbenchmark-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev python3 python3-ase python3-mdanalysis)
+          libbenchmark-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev python3 python3-ase python3-mdanalysis
+          python3-pandas)
 for group in "$@"; do
   case "$group" in
     figures) packages=(gnuplot-nox) ;;
