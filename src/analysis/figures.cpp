@@ -101,7 +101,8 @@ class Writer {
 
 // --- Fig. 1: the velocity field around the intruder --------------------------------------------
 // Field files hold velocities in the grains' COM frame (field_in_com_frame). Files of earlier
-// versions whose first line does not say so hold lab-frame velocities, and the lab frame drifts (total momentum F t): at
+// versions whose first line does not say so hold lab-frame velocities, and the lab frame drifts
+// (total momentum F t): at
 // t = 100 and F = 10 the drift is about half the thermal speed, at F = 1000 it dwarfs it, so in
 // the lab frame every grain looks aligned with +x. For those the grains' COM velocity of the same instant comes from
 // the seed's final state (same t) and is subtracted when that file exists.

@@ -338,7 +338,7 @@ SeedResult read_seed_result(const std::string& path) {
   in.get(r.rows);
   in.get(r.vs), in.get(r.T_s), in.get(r.a2), in.get(r.wall), in.get(r.particle_steps);
   in.get(r.builds), in.get(r.dangerous), in.get(r.guard), in.get(r.timers), in.get(r.books);
-  // Results written before the field record ends here: their field files carry it in a first line.
+  // A result of an earlier version ends here (its field files carry their time in a first line).
   if (!in.done()) in.get(r.field.written), in.get(r.field.t), in.get(r.field.radius), in.get(r.field.lab_com_velocity);
   if (!in.done()) in.fail("trailing bytes");
   return r;
@@ -453,7 +453,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
 
   std::optional<OutputStream> csv;
   csv.emplace(csv_path, phase == SeedCheckpointing::Run);
-  // The header is the first line; the frame and the units are in run.json (ensemble_files.cpp).
+  // The header is the first line; the frame and the units are in run.json (file_notes.cpp).
   if (phase != SeedCheckpointing::Run) csv->print("t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual\n");
 
   const std::int64_t per_row = std::llround(s.series_interval / s.dt);
