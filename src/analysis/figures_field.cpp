@@ -17,13 +17,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Field files hold velocities in the grains' COM frame: those with a prose first line say so in
-// it, and those whose first line is the header are written in that frame (their run.json keeps
-// the lab-frame COM velocity). A prose line without that phrase marks lab-frame velocities, and
-// the lab frame drifts (total momentum F t): at t = 100 and F = 10 the drift is about half the
-// thermal speed, at F = 1000 it dwarfs it, so in the lab frame every grain looks aligned with +x.
-// For those the grains' COM velocity of the same instant comes from the seed's final state (same
-// t) and is subtracted when that file exists.
+// Field files hold velocities in the grains' COM frame where field_in_com_frame says so (the
+// header as the first line, with the lab-frame COM velocity in run.json, or a prose first line
+// saying so). Other files hold lab-frame velocities, and the lab frame drifts (total momentum
+// F t): at t = 100 and F = 10 the drift is about half the thermal speed, at F = 1000 it dwarfs
+// it, so in the lab frame every grain looks aligned with +x. For those the grains' COM velocity
+// of the same instant comes from the seed's final state (same t) and is subtracted when that
+// file exists.
 struct FieldRow {
   double rx, ry, ux, uy;
   bool aligned;
@@ -37,10 +37,10 @@ constexpr const char* kFieldHeader = "id,rx,ry,rz,vx,vy,vz,aligned";
 
 // The grains' lab-frame COM velocity to subtract from one field file (zero when it is in the COM
 // frame already or the final state is missing); counts the seeds in the COM frame.
-std::array<double, 3> lab_com_velocity(const std::string& path, const std::string& first, FieldCount& n) {
+std::array<double, 3> lab_com_velocity(const std::string& path, FieldCount& n) {
   std::array<double, 3> com{0.0, 0.0, 0.0};
   const std::string stem = path.substr(0, path.size() - std::string("_field.csv").size());
-  if (first.rfind(kFieldHeader, 0) == 0 || first.find("centre-of-mass frame") != std::string::npos) {
+  if (field_in_com_frame(path)) {
     ++n.seeds_com;
   } else if (fs::exists(stem + "_final.xyz")) {
     const Velocities v = read_grain_velocities(stem + "_final.xyz");
@@ -54,10 +54,7 @@ std::array<double, 3> lab_com_velocity(const std::string& path, const std::strin
 std::vector<FieldRow> read_field(const std::string& path, FieldCount& n) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot read");
-  std::string first;
-  std::getline(in, first);
-  in.seekg(0);
-  const std::array<double, 3> com = lab_com_velocity(path, first, n);
+  const std::array<double, 3> com = lab_com_velocity(path, n);
   std::vector<FieldRow> out;
   std::string line;
   bool header = false;

@@ -9,6 +9,7 @@
 
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/json_file.hpp"
 #include "intrudermd/scene.hpp"
 
 namespace imd::analysis {
@@ -25,50 +26,17 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-// A number (or null -> NaN) or an array of numbers for "key" in a flat JSON object.
-std::vector<double> json_numbers(const std::string& text, const std::string& key, const std::string& file,
-                                 bool required) {
-  const std::string k = "\"" + key + "\"";
-  const std::size_t p = text.find(k);
-  if (p == std::string::npos) {
-    if (required) throw InputError(file + ": no key \"" + key + "\"");
-    return {};
-  }
-  std::size_t i = text.find(':', p + k.size());
-  if (i == std::string::npos) throw InputError(file + ": key \"" + key + "\" has no value");
-  ++i;
-  while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+// The numbers at `key`: an array's elements, or a lone number as one; null -> NaN; empty when the
+// key is absent. The caller checks the count.
+std::vector<double> json_numbers(const Json& j, const std::string& key, const std::string& file) {
+  const auto it = j.find(key);
+  if (it == j.end()) return {};
   std::vector<double> out;
-  auto one = [&](std::size_t& j) {
-    while (j < text.size() && std::isspace(static_cast<unsigned char>(text[j]))) ++j;
-    if (text.compare(j, 4, "null") == 0) {
-      j += 4;
-      out.push_back(kNaN);
-      return;
-    }
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str() + j, &end);
-    if (end == text.c_str() + j) throw InputError(file + ": key \"" + key + "\" is not a number");
-    out.push_back(v);
-    j = static_cast<std::size_t>(end - text.c_str());
-  };
-  if (i < text.size() && text[i] == '[') {
-    ++i;
-    while (true) {
-      one(i);
-      while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
-      if (i < text.size() && text[i] == ',') ++i;
-      else break;
-    }
-  } else {
-    one(i);
+  for (const Json& v : it->is_array() ? *it : Json::array({*it})) {
+    if (!v.is_number() && !v.is_null()) throw InputError(file + ": key \"" + key + "\" holds " + v.dump() + ", not a number");
+    out.push_back(v.is_null() ? kNaN : v.get<double>());
   }
   return out;
-}
-
-double optional_number(const std::string& text, const std::string& key, const std::string& file) {
-  const auto v = json_numbers(text, key, file, false);
-  return v.empty() ? kNaN : v[0];
 }
 
 // seed_NNN<suffix> files of a run directory, in seed order.
@@ -84,41 +52,55 @@ std::vector<std::string> seed_files(const fs::path& dir, const std::string& suff
   return out;
 }
 
-// The comma-separated fields of one CSV line.
+// The comma-separated fields of one CSV line, empty ones kept (a trailing comma ends one).
 std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream ls(line);
-  std::string c;
-  while (std::getline(ls, c, ',')) f.push_back(c);
+  std::vector<std::string> f(1);
+  for (char c : line) {
+    if (c == ',') f.emplace_back();
+    else f.back().push_back(c);
+  }
   return f;
 }
 
-// Columns of a CSV file with a header line (lines starting with # skipped), as numbers.
+// One field as a number: empty (a value the run does not know, such as the standard error of one
+// seed) and nan are NaN.
+double csv_number(const std::string& field, const fs::path& p, std::size_t lineno, const std::string& column) {
+  if (field.empty()) return kNaN;
+  char* end = nullptr;
+  const double v = std::strtod(field.c_str(), &end);
+  if (end != field.c_str() + field.size())
+    throw InputError(p.string() + ":" + std::to_string(lineno) + ": column " + column + ": '" + field +
+                     "' is not a number");
+  return v;
+}
+
+// The named columns of a CSV file as numbers. The header is the first line; files of earlier
+// versions (the committed results) start with one '#' line before it, which is skipped.
 std::vector<std::vector<double>> csv_columns(const fs::path& p, const std::vector<std::string>& names) {
   std::istringstream in(slurp(p));
   std::string line;
-  std::vector<std::size_t> at;
-  std::vector<std::vector<double>> out(names.size());
-  std::size_t lineno = 0, ncols = 0;
+  std::size_t lineno = 0;
   while (std::getline(in, line)) {
     ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> f = split_fields(line);
-    if (at.empty()) {
-      for (const auto& name : names) {
-        const auto it = std::find(f.begin(), f.end(), name);
-        if (it == f.end()) throw InputError(p.string() + ": no column " + name);
-        at.push_back(static_cast<std::size_t>(it - f.begin()));
-      }
-      ncols = f.size();
-      continue;
-    }
-    if (f.size() != ncols)
-      throw InputError(p.string() + ":" + std::to_string(lineno) + ": " + std::to_string(f.size()) +
-                       " fields, header has " + std::to_string(ncols));
-    for (std::size_t k = 0; k < at.size(); ++k) out[k].push_back(std::strtod(f[at[k]].c_str(), nullptr));
+    if (lineno > 1 || line.empty() || line[0] != '#') break;
   }
-  if (at.empty()) throw InputError(p.string() + ": no header");
+  if (lineno == 0 || line.empty() || line[0] == '#') throw InputError(p.string() + ": no header line");
+  const std::vector<std::string> header = split_fields(line);
+  std::vector<std::size_t> at;
+  for (const auto& name : names) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw InputError(p.string() + ":" + std::to_string(lineno) + ": no column " + name);
+    at.push_back(static_cast<std::size_t>(it - header.begin()));
+  }
+  std::vector<std::vector<double>> out(names.size());
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::vector<std::string> f = split_fields(line);
+    if (f.size() != header.size())
+      throw InputError(p.string() + ":" + std::to_string(lineno) + ": " + std::to_string(f.size()) +
+                       " fields, header has " + std::to_string(header.size()));
+    for (std::size_t k = 0; k < at.size(); ++k) out[k].push_back(csv_number(f[at[k]], p, lineno, names[k]));
+  }
   return out;
 }
 
@@ -152,19 +134,20 @@ RunData read_run(const std::string& dir) {
     throw InputError(dir + ": not a complete result (summary.json without its run.json: the run did not finish "
                      "writing its outputs)");
   const fs::path sp = fs::path(dir) / "summary.json";
-  const std::string s = slurp(sp);
   const std::string sf = sp.string();
-  r.force = json_numbers(s, "force", sf, true).at(0);
-  r.phi = json_numbers(s, "phi", sf, true).at(0);
-  r.V_s = json_numbers(s, "V_s", sf, true).at(0);
-  r.V_s_se = json_numbers(s, "V_s_se", sf, true).at(0);
-  r.T_s = optional_number(s, "T_s", sf);
-  r.T_s_se = optional_number(s, "T_s_se", sf);
-  r.a2 = optional_number(s, "a2", sf);
-  r.k = optional_number(s, "intruder_k", sf);
-  const double seeds = optional_number(s, "seeds", sf);
+  const Json s = read_json_file(sf);
+  if (!s.is_object()) throw InputError(sf + ": not a JSON object");
+  r.force = json_number(s, "force", sf, true);
+  r.phi = json_number(s, "phi", sf, true);
+  r.V_s = json_number(s, "V_s", sf, true);
+  r.V_s_se = json_number(s, "V_s_se", sf, true);
+  r.T_s = json_number(s, "T_s", sf, false);
+  r.T_s_se = json_number(s, "T_s_se", sf, false);
+  r.a2 = json_number(s, "a2", sf, false);
+  r.k = json_number(s, "intruder_k", sf, false);
+  const double seeds = json_number(s, "seeds", sf, false);
   r.seeds = std::isfinite(seeds) ? static_cast<std::size_t>(seeds) : 0;
-  const auto w = json_numbers(s, "steady_window", sf, false);
+  const auto w = json_numbers(s, "steady_window", sf);
   if (w.size() == 2) r.steady_from = w[0], r.steady_to = w[1];
   // xi, mu and the box are in the resolved scene written with every run; summary.json may carry
   // the box too, for a run directory copied without its scene.
@@ -173,9 +156,10 @@ RunData read_run(const std::string& dir) {
     const Scene sc = load_scene(scene.string());
     r.xi = sc.xi;
     r.mu = sc.mu;
+    r.dt = sc.dt;
     r.box = sc.box;
   } else {
-    const auto b = json_numbers(s, "box", sf, false);
+    const auto b = json_numbers(s, "box", sf);
     if (b.empty())
       throw InputError(sf + ": no \"box\" key and no " + scene.string() +
                        ": the box edges are needed to keep runs in different boxes apart");
@@ -185,33 +169,11 @@ RunData read_run(const std::string& dir) {
   }
 
   const fs::path ep = fs::path(dir) / "ensemble.csv";
-  std::istringstream in(slurp(ep));
-  std::string line;
-  std::vector<std::string> cols;
-  std::size_t lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> f = split_fields(line);
-    if (cols.empty()) {
-      cols = f;
-      continue;
-    }
-    if (f.size() != cols.size())
-      throw InputError(ep.string() + ":" + std::to_string(lineno) + ": " + std::to_string(f.size()) +
-                       " fields, header has " + std::to_string(cols.size()));
-    auto get = [&](const char* name, std::vector<double>& dst) {
-      const auto it = std::find(cols.begin(), cols.end(), name);
-      if (it == cols.end()) throw InputError(ep.string() + ": no column " + name);
-      dst.push_back(std::strtod(f[static_cast<std::size_t>(it - cols.begin())].c_str(), nullptr));
-    };
-    get("t", r.t);
-    get("V_mean", r.V);
-    get("V_se", r.V_se);
-    get("d_rms", r.d);
-    get("d_rms_se", r.d_se);
+  {
+    auto c = csv_columns(ep, {"t", "V_mean", "V_se", "d_rms", "d_rms_se"});
+    r.t = std::move(c[0]), r.V = std::move(c[1]), r.V_se = std::move(c[2]), r.d = std::move(c[3]);
+    r.d_se = std::move(c[4]);
   }
-  if (cols.empty()) throw InputError(ep.string() + ": no header");
   // The ensemble keeps the rows every seed has; a seed file must have them, at the same times.
   for (const auto& sf : seed_series(dir)) {
     const auto c = csv_columns(sf, {"t", "dy", "dz"});
@@ -238,6 +200,13 @@ RunData read_run(const std::string& dir) {
   r.final_states = seed_files(dir, "_final.xyz");
   r.fields = seed_files(dir, "_field.csv");
   return r;
+}
+
+bool field_in_com_frame(const std::string& field_file) {
+  std::ifstream in(field_file);
+  std::string first;
+  if (!std::getline(in, first)) throw InputError(field_file + ": cannot read, or empty");
+  return first.empty() || first[0] != '#' || first.find("centre-of-mass frame") != std::string::npos;
 }
 
 std::vector<std::string> expand_run_dirs(const std::vector<std::string>& args) {

@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -23,6 +24,8 @@
 #include "intrudermd/run_directory.hpp"
 #include "intrudermd/run_inputs.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/file_notes.hpp"
+#include "intrudermd/json_file.hpp"
 #include "intrudermd/progress.hpp"
 #include "intrudermd/protocol.hpp"
 #include "intrudermd/scene.hpp"
@@ -36,8 +39,9 @@ namespace imd {
 
 namespace {
 
+// The standard error of one seed is unknown, not zero: NaN (null in JSON, an empty CSV field).
 struct MeanSe {
-  double mean = 0.0, se = 0.0;
+  double mean = 0.0, se = std::numeric_limits<double>::quiet_NaN();
 };
 
 MeanSe mean_se(const std::vector<double>& x) {
@@ -53,21 +57,12 @@ MeanSe mean_se(const std::vector<double>& x) {
   return m;
 }
 
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o;
-}
+// A standard error in a CSV field: empty when unknown.
+std::string error_field(double se) { return std::isnan(se) ? std::string() : format_text("%.4g", se); }
 
 void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& runs) {
-  std::string text = format_text(
-               "# mean and standard error over %zu seeds; V in the grains' COM frame; d_rms = "
-               "<dy^2 + dz^2>^(1/2) (unwrapped, since t = 0)\n"
-               "t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n",
-               runs.size());
+  // The header is the first line; what the columns mean beyond their names is in run.json.
+  std::string text = "t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n";
   std::size_t rows = runs.front().rows.size();
   for (const auto& r : runs) rows = std::min(rows, r.rows.size());
   for (std::size_t k = 0; k < rows; ++k) {
@@ -80,14 +75,25 @@ void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& 
     }
     const MeanSe mv = mean_se(v), md = mean_se(d2), mT = mean_se(T);
     const double drms = std::sqrt(md.mean);
-    const double drms_se = drms > 0.0 ? md.se / (2.0 * drms) : 0.0;  // delta method
-    text += format_text("%s,%.9g,%.4g,%.9g,%.4g,%.9g,%.4g,%zu\n", exact_number(runs.front().rows[k].t).c_str(), mv.mean,
-                        mv.se, drms, drms_se, mT.mean, mT.se, runs.size());
+    const double drms_se = drms > 0.0 ? md.se / (2.0 * drms) : (std::isnan(md.se) ? md.se : 0.0);  // delta method
+    text += format_text("%s,%.9g,%s,%.9g,%s,%.9g,%s,%zu\n", exact_number(runs.front().rows[k].t).c_str(), mv.mean,
+                        error_field(mv.se).c_str(), drms, error_field(drms_se).c_str(), mT.mean,
+                        error_field(mT.se).c_str(), runs.size());
   }
   write_file_atomically(path, text);
 }
 
 }  // namespace
+
+std::string result_line(const EnsembleSummary& r) {
+  auto pm = [](double se, const char* digits) {
+    return std::isnan(se) ? std::string(" +- n/a") : " +- " + format_text(digits, se);
+  };
+  return format_text("V_s = %.5g", r.vs) + pm(r.vs_se, "%.2g") +
+         (r.seeds > 1 ? format_text(" (standard error over %zu seeds)", r.seeds)
+                      : std::string(" (one seed: no standard error)")) +
+         format_text(", T_s = %.4g", r.T_s) + pm(r.T_s_se, "%.2g") + format_text(", a2 = %.3g", r.a2);
+}
 
 void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, int& threads, int& jobs) {
   cores = std::max(1, cores);
@@ -279,14 +285,8 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
   double psteps = 0.0, seed_wall = 0.0;
   std::int64_t builds = 0, dangerous = 0, substeps = 0, guarded = 0;
   double books_max = 0.0, books_ratio = 0.0, books_final_max = 0.0;
-  // Without books (integration.books = 0) the residuals are null in JSON and empty in seeds.csv.
+  // Without books (integration.books = 0) the residuals are empty in seeds.csv, null in JSON.
   const bool booked = s.books != 0;
-  auto books_json = [&](double v, const char* format) {
-    if (!booked) return std::string("null");
-    char t[32];
-    std::snprintf(t, sizeof t, format, v);
-    return std::string(t);
-  };
   int max_sub = 1;
   double max_rate_dt = 0.0;
   PhaseTimers phases;
@@ -319,10 +319,8 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
   write_ensemble_csv((fs::path(opt.out) / "ensemble.csv").string(), results);
 
   {
-    std::string text = format_text("# per-seed steady-state averages over t >= %.6g; prep: t = 0 state\n"
-                    "index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_s,builds,dangerous,"
-                    "books_residual,books_residual_max,books_scale,books_ratio_max\n",
-                 s.steady_start);
+    std::string text = std::string("index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_s,builds,dangerous,"
+                    "books_residual,books_residual_max,books_scale,books_ratio_max\n");
     for (const auto& r : results) {
       text += format_text("%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld,", r.index, r.seed,
                    r.vs, r.T_s, r.a2, r.prep.temperature, r.prep.a2, r.prep.ks, r.prep.msd,
@@ -338,51 +336,63 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, c
   }
   bool all_fluid = true;
   for (const auto& r : results) all_fluid = all_fluid && r.prep.fluid;
+  // Without books (integration.books = 0) the residuals are null.
+  auto booked_value = [&](double v) { return booked ? Json(v) : Json(nullptr); };
   {
-    std::string text = format_text(
-                 "{\n  \"code\": \"IntruderMD\",\n  \"git\": \"%s\",\n  \"compiler\": \"g++ %s\",\n"
-                 "  \"flags\": \"%s\",\n  \"command\": \"%s\",\n  \"threads_per_seed\": %d,\n"
-                 "  \"jobs\": %d,\n  \"seeds\": %zu,\n  \"wall_s\": %.3f,\n"
-                 "  \"ns_per_particle_step_per_core\": %.4g,\n  \"neighbour_builds\": %lld,\n"
-                 "  \"dangerous_builds\": %lld,\n  \"guard\": %lld,\n  \"guard_substeps\": %lld,\n"
-                 "  \"guarded_steps\": %lld,\n  \"guard_max_substeps\": %d,\n  \"guard_max_rate_dt\": %.4g,\n"
-                 "  \"energy_books\": %s,\n"
-                 "  \"energy_residual_max\": %s,\n  \"energy_residual_ratio_max\": %s,\n"
-                 "  \"energy_books_tolerance\": %.4g,\n",
-                 git_version(), __VERSION__, INTRUDERMD_CXX_FLAGS, json_escape(command_line).c_str(),
-                 opt.threads, opt.jobs, seeds, sum.wall, sum.ns_per_particle_step,
-                 static_cast<long long>(builds), static_cast<long long>(dangerous),
-                 static_cast<long long>(s.guard), static_cast<long long>(substeps),
-                 static_cast<long long>(guarded), max_sub, max_rate_dt, booked ? "true" : "false",
-                 books_json(books_max, "%.6g").c_str(), books_json(books_ratio, "%.4g").c_str(),
-                 s.books_tolerance);
+    Json run = {{"code", "IntruderMD"},
+                {"git", git_version()},
+                {"compiler", std::string("g++ ") + __VERSION__},
+                {"flags", INTRUDERMD_CXX_FLAGS},
+                {"command", command_line},
+                {"threads_per_seed", opt.threads},
+                {"jobs", opt.jobs},
+                {"seeds", seeds},
+                {"wall_s", sum.wall},
+                {"ns_per_particle_step_per_core", sum.ns_per_particle_step},
+                {"neighbour_builds", builds},
+                {"dangerous_builds", dangerous},
+                {"guard", s.guard},
+                {"guard_substeps", substeps},
+                {"guarded_steps", guarded},
+                {"guard_max_substeps", max_sub},
+                {"guard_max_rate_dt", max_rate_dt},
+                {"energy_books", booked},
+                {"energy_residual_max", booked_value(books_max)},
+                {"energy_residual_ratio_max", booked_value(books_ratio)},
+                {"energy_books_tolerance", s.books_tolerance}};
     // Where the production steps spent their wall time, summed over seeds (phase timers).
-    text += "  \"phase_seconds\": {";
-    for (std::size_t ph = 0; ph < phases.seconds.size(); ++ph)
-      text += format_text("%s\"%s\": %.4g", ph ? ", " : "", std::string(kPhaseNames[ph]).c_str(), phases.seconds[ph]);
-    text += "}\n}\n";
-    write_file_atomically((fs::path(opt.out) / "run.json").string(), text);
+    Json& ph = run["phase_seconds"] = Json::object();
+    for (std::size_t i = 0; i < phases.seconds.size(); ++i) ph[std::string(kPhaseNames[i])] = phases.seconds[i];
+    run["units"] = run_units();
+    run["files"] = run_file_notes(s, results);
+    write_json_file((fs::path(opt.out) / "run.json").string(), run);
   }
   {
     // Last: a summary.json means the run is complete, its run.json beside it.
-    const std::string text = format_text(
-                 "{\n  \"scene\": \"%s\",\n  \"grains\": %zu,\n  \"intruder_k\": %.6g,\n"
-                 "  \"phi_given\": %s,\n  \"phi\": %.6f,\n  \"phi_note\": \"%s\",\n"
-                 "  \"box\": [%.9g, %.9g, %.9g],\n  \"force\": %.9g,\n  \"seeds\": %zu,\n  \"steady_window\": [%.6g, %.6g],\n"
-                 "  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": %.9g,\n  \"T_s_se\": %.6g,\n"
-                 "  \"a2\": %.6g,\n  \"prepared_state\": \"%s\",\n"
-                 "  \"energy_books\": %s,\n"
-                 "  \"energy_residual_max\": %s,\n  \"energy_residual_final_max\": %s,\n"
-                 "  \"energy_residual_ratio_max\": %s,\n  \"energy_books_tolerance\": %.4g\n}\n",
-                 json_escape(s.name).c_str(), s.grain_count(), s.k,
-                 s.phi_given() ? std::to_string(s.phi).c_str() : "null", s.actual_phi(),
-                 s.phi_given() ? "phi as given" : "phi that the given grain count really gives",
-                 s.box[0], s.box[1], s.box[2], s.force, seeds, s.steady_start, s.duration, sum.vs, sum.vs_se, sum.T_s, sum.T_s_se,
-                 sum.a2, all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)",
-                 booked ? "true" : "false", books_json(books_max, "%.6g").c_str(),
-                 books_json(books_final_max, "%.6g").c_str(), books_json(books_ratio, "%.4g").c_str(),
-                 s.books_tolerance);
-    write_file_atomically((fs::path(opt.out) / "summary.json").string(), text);
+    const Json summary = {
+        {"scene", s.name},
+        {"grains", s.grain_count()},
+        {"intruder_k", s.k},
+        {"phi_given", s.phi_given() ? Json(s.phi) : Json(nullptr)},
+        {"phi", s.actual_phi()},
+        {"phi_note", s.phi_given() ? "phi as given" : "phi that the given grain count really gives"},
+        {"box", {s.box[0], s.box[1], s.box[2]}},
+        {"force", s.force},
+        {"seeds", seeds},
+        {"steady_window", {s.steady_start, s.duration}},
+        {"V_s", sum.vs},
+        {"V_s_se", sum.vs_se},
+        {"T_s", sum.T_s},
+        {"T_s_se", sum.T_s_se},
+        {"a2", sum.a2},
+        {"prepared_state",
+         all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)"},
+        {"energy_books", booked},
+        {"energy_residual_max", booked_value(books_max)},
+        {"energy_residual_final_max", booked_value(books_final_max)},
+        {"energy_residual_ratio_max", booked_value(books_ratio)},
+        {"energy_books_tolerance", s.books_tolerance}};
+    write_json_file((fs::path(opt.out) / "summary.json").string(), summary);
   }
   return sum;
 }

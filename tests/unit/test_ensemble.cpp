@@ -10,6 +10,7 @@
 
 #include "intrudermd/ensemble.hpp"
 #include "intrudermd/errors.hpp"
+#include "intrudermd/json_file.hpp"
 #include "support.hpp"
 #include "intrudermd/protocol.hpp"
 #include "intrudermd/observables.hpp"
@@ -72,15 +73,29 @@ TEST(Ensemble, WritesEveryOutputWithHeaders) {
                         "seed_000.csv", "seed_001.csv", "seed_000_final.xyz", "seed_000_field.csv"})
     EXPECT_TRUE(fs::exists(d / f)) << f;
   EXPECT_FALSE(fs::exists(d / "RUNNING"));
-  EXPECT_NE(slurp(d / "ensemble.csv").find("t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds"), std::string::npos);
-  EXPECT_NE(slurp(d / "seed_000.csv").find("t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual"), std::string::npos);
-  const std::string summary = slurp(d / "summary.json");
-  EXPECT_NE(summary.find("\"V_s\""), std::string::npos);
-  EXPECT_NE(summary.find("\"phi_note\": \"phi as given\""), std::string::npos);
-  // The box, so that the analysis keeps runs in different boxes apart without the scene.
-  char box[96];
-  std::snprintf(box, sizeof box, "\"box\": [%.9g, %.9g, %.9g]", tiny().box[0], tiny().box[1], tiny().box[2]);
-  EXPECT_NE(summary.find(box), std::string::npos) << summary;
+  // Every CSV starts with its header line (what else a column needs is in run.json).
+  auto first_line = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::string l;
+    std::getline(in, l);
+    return l;
+  };
+  EXPECT_EQ(first_line(d / "ensemble.csv"), "t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds");
+  EXPECT_EQ(first_line(d / "seed_000.csv"), "t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual");
+  EXPECT_EQ(first_line(d / "seed_000_field.csv"), "id,rx,ry,rz,vx,vy,vz,aligned");
+  EXPECT_EQ(first_line(d / "seeds.csv").rfind("index,seed,V_s,T_s,a2,", 0), 0u) << first_line(d / "seeds.csv");
+  const Json run = read_json_file((d / "run.json").string());
+  EXPECT_EQ(run["units"]["time"], "sqrt(m R1^2 / u)");
+  for (const char* f : {"seed_NNN.csv", "ensemble.csv", "seeds.csv", "seed_NNN_field.csv"})
+    EXPECT_TRUE(run["files"].contains(f)) << f;
+  EXPECT_EQ(run["files"]["seeds.csv"]["steady_window"], Json({tiny().steady_start, tiny().duration}));
+  EXPECT_EQ(run["files"]["seed_NNN.csv"]["seeds"]["seed_001.csv"], derive_seed(1, 1));
+  const Json summary = read_json_file((d / "summary.json").string());
+  EXPECT_TRUE(summary["V_s"].is_number()) << summary;
+  EXPECT_EQ(summary["phi_note"], "phi as given");
+  // The box, so that the analysis keeps runs in different boxes apart without the scene: the
+  // scene's doubles exactly.
+  EXPECT_EQ(summary["box"], Json({tiny().box[0], tiny().box[1], tiny().box[2]})) << summary;
   // 0.5 / 0.05 rows plus the t = 0 row, per seed
   std::ifstream in(d / "seed_001.csv");
   int lines = 0;
@@ -88,6 +103,74 @@ TEST(Ensemble, WritesEveryOutputWithHeaders) {
   EXPECT_EQ(lines, 11);
   // The resolved scene reads back.
   EXPECT_NO_THROW(load_scene((d / "scene.toml").string()));
+}
+
+// run.json and summary.json are JSON whatever a scene name or a command line holds (quotes,
+// backslashes, control characters, bytes that are not UTF-8), and their numbers read back as the
+// doubles computed.
+TEST(Ensemble, JsonOutputsAreValidForAnyNameAndCommandLine) {
+  const fs::path d = scratch() / "json_names";
+  fs::remove_all(d);
+  Scene s = tiny();
+  s.name = std::string("q\"b\\s\x01\x1f\t\n\x7f") + "\xc3\xa9";  // ends in a valid UTF-8 e-acute
+  const std::string command = std::string("intrudermd run --set name=\"x\x02\" \\ \x1b[1m") + "\xff\xfe";
+  const EnsembleSummary r = run_ensemble(s, options(d, ""), command);
+  for (const char* f : {"run.json", "summary.json"}) {
+    SCOPED_TRACE(f);
+    const std::string text = slurp(d / f);
+    for (unsigned char c : text) EXPECT_TRUE(c >= 0x20 || c == '\n') << "raw control character " << int(c);
+    EXPECT_NO_THROW(parse_json(text, f));
+  }
+  const Json summary = read_json_file((d / "summary.json").string());
+  EXPECT_EQ(summary["scene"], s.name);  // every valid byte kept
+  EXPECT_EQ(summary["V_s"].get<double>(), r.vs);
+  EXPECT_EQ(summary["T_s"].get<double>(), r.T_s);
+  EXPECT_EQ(summary["V_s_se"].get<double>(), r.vs_se);
+  const Json run = read_json_file((d / "run.json").string());
+  // The bytes that are not UTF-8 become U+FFFD, the rest is the command line as given.
+  EXPECT_EQ(run["command"], command.substr(0, command.size() - 2) + "\xef\xbf\xbd\xef\xbf\xbd");
+  EXPECT_EQ(run["seeds"], 2);
+}
+
+// One seed: its standard error is unknown, not zero: null in summary.json, empty in
+// ensemble.csv, "n/a" on the terminal.
+TEST(Ensemble, OneSeedHasNoStandardError) {
+  const fs::path d = scratch() / "one_seed";
+  fs::remove_all(d);
+  Scene s = tiny();
+  s.seeds = 1;
+  const EnsembleSummary r = run_ensemble(s, options(d, ""), "test");
+  EXPECT_TRUE(std::isnan(r.vs_se));
+  EXPECT_TRUE(std::isnan(r.T_s_se));
+  const Json summary = read_json_file((d / "summary.json").string());
+  EXPECT_TRUE(summary["V_s_se"].is_null()) << summary;
+  EXPECT_TRUE(summary["T_s_se"].is_null()) << summary;
+  EXPECT_EQ(summary["V_s"].get<double>(), r.vs);
+  std::ifstream in(d / "ensemble.csv");
+  std::string line;
+  std::getline(in, line);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    // t,V_mean,(V_se),d_rms,(d_rms_se),T_mean,(T_se),1
+    std::vector<std::string> f(1);
+    for (char c : line) {
+      if (c == ',') f.emplace_back();
+      else f.back().push_back(c);
+    }
+    ASSERT_EQ(f.size(), 8u) << line;
+    EXPECT_EQ(f[2] + f[4] + f[6], "") << line;
+    EXPECT_EQ(f[7], "1");
+  }
+  EXPECT_EQ(rows, 11);
+  const std::string said = result_line(r);
+  EXPECT_NE(said.find("V_s = "), std::string::npos) << said;
+  EXPECT_NE(said.find(" +- n/a (one seed: no standard error), T_s = "), std::string::npos) << said;
+  EXPECT_EQ(said.find("nan"), std::string::npos) << said;
+  // Two seeds: numbers.
+  EnsembleSummary two = r;
+  two.seeds = 2, two.vs_se = 0.25, two.T_s_se = 0.125;
+  EXPECT_NE(result_line(two).find("+- 0.25 (standard error over 2 seeds), T_s = "), std::string::npos) << result_line(two);
 }
 
 TEST(Ensemble, RefusesAnExistingDirectoryUnlessForced) {
@@ -214,11 +297,21 @@ TEST(Ensemble, FieldAroundTheIntruderIsInTheGrainsComFrame) {
   ASSERT_GT(std::abs(c[0]), 0.1) << "the test needs a drifting lab frame";
   std::vector<std::size_t> at(sys.grains.size());
   for (std::size_t i = 0; i < sys.grains.size(); ++i) at[sys.grains.id[i]] = i;
+  // run.json names the frame and the lab COM velocity subtracted: the final state's, bit for bit
+  // (the same sum over the same grains), at the final time.
+  const Json run = read_json_file((d / "run.json").string());
+  const Json& field = run["files"]["seed_NNN_field.csv"];
+  EXPECT_EQ(field["radius"].get<double>(), s.field_radius);
+  EXPECT_NE(field["frame"].get<std::string>().find("centre-of-mass frame"), std::string::npos) << field;
+  const Json& f0 = field["files"]["seed_000_field.csv"];
+  EXPECT_EQ(f0["t"].get<double>(), s.duration);
+  EXPECT_EQ(f0["seed"], derive_seed(static_cast<std::uint64_t>(s.base_seed), 0));
+  EXPECT_EQ(f0["lab_com_velocity"], Json({c[0], c[1], c[2]})) << f0;
+  ASSERT_EQ(field["files"].size(), 2u);  // both seeds
   std::ifstream in(d / "seed_000_field.csv");
   std::string line;
   std::getline(in, line);
-  EXPECT_NE(line.find("centre-of-mass frame"), std::string::npos) << line;
-  std::getline(in, line);  // column names
+  EXPECT_EQ(line, "id,rx,ry,rz,vx,vy,vz,aligned");  // the header first
   int rows = 0;
   while (std::getline(in, line)) {
     unsigned id;
