@@ -49,7 +49,7 @@ bool any_slope(const BoxLength& l) {
 }
 
 // The V_s(F) table of one group: F V_s V_s_se seeds. A one-seed point has no standard error
-// (NaN); the scripts draw it without a bar ($3==$3 is false for NaN) instead of dropping it.
+// (NaN); the scripts draw it without a bar (the table writes it as NaN) instead of dropping it.
 std::string vs_rows(const ForceGroup& g) {
   std::ostringstream t;
   for (auto* r : g.runs) t << num(r->force) << ' ' << num(r->V_s) << ' ' << num(r->V_s_se) << ' ' << r->seeds << '\n';
@@ -124,7 +124,7 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
       const char* c = colour(idx);
       if (any_positive_vs(g))
         plot += (plot.empty() ? "" : ", \\\n     ") + quoted(f.name + ".dat") + " index " + std::to_string(idx) +
-                " u 1:2:($3==$3 ? $3 : 0) w yerrorbars pt 7 ps 1.2 lc rgb '" + c + "' t 'k = " + tag(g.k) + "'";
+                " u 1:2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 ps 1.2 lc rgb '" + c + "' t 'k = " + tag(g.k) + "'";
       fits += fig3_fits(w, f, g, c);
       hidden.push_back(hidden_vs(g, "k = " + tag(g.k)));
     }
@@ -229,11 +229,11 @@ void fig3_boxes(Writer& w, const std::vector<ForceGroup>& groups) {
       const std::string c = colour(li), label = "L_x = " + tag(l.Lx), i = std::to_string(li);
       if (any_positive_vs(*l.group))
         a += (a.empty() ? "" : ", \\\n     ") + quoted(vfile) + " index " + i + " u ($1*" + shift +
-             "):2:($3==$3 ? $3 : 0) w yerrorbars pt 7 ps 1.2 lc rgb '" + c + "' t '" + label + "', '' index " + i + " u ($1*" + shift +
+             "):2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 ps 1.2 lc rgb '" + c + "' t '" + label + "', '' index " + i + " u ($1*" + shift +
              "):2 w l lw 1 lc rgb '" + c + "' notitle";
       if (any_slope(l)) {
         const std::string si = std::to_string(slope_blocks++);
-        b += ", \\\n     " + quoted(sfile) + " index " + si + " u ($1*" + shift + "):2:($3==$3 ? $3 : 0) w yerrorbars pt 7 ps 1.2 lc rgb '" +
+        b += ", \\\n     " + quoted(sfile) + " index " + si + " u ($1*" + shift + "):2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 ps 1.2 lc rgb '" +
              c + "' notitle, '' index " + si + " u ($1*" + shift + "):2 w l lw 1 lc rgb '" + c + "' notitle";
       }
       hidden.push_back(hidden_vs(*l.group, label));
@@ -291,7 +291,7 @@ void fig4(Writer& w, const std::vector<ForceGroup>& groups, double phi_J) {
        << " font ',13'" << (note.empty() ? "" : "\nset label 1 " + quoted(note) + " at screen 0.5,0.03 center font ',10'")
        << "\nset logscale y\nset xlabel 'φ'\nset ylabel '1/μ_m  (F per V)'\n"
        << "set title '(a) against φ'\nset xrange [0:*]\nset samples 400\nset key top left\nplot " << quoted(file)
-       << " u 1:2:($3==$3 ? $3 : 0) w yerrorbars pt 7 lc rgb '#1f77b4' t 'measured'";
+       << " u 1:2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 lc rgb '#1f77b4' t 'measured'";
     char label[256];
     if (d.free.ok) {
       std::snprintf(label, sizeof label, "φ_J = %.3f(%.0f), γ = %.2f(%.0f) free", d.free.phi_J.value, 1000 * d.free.phi_J.se,
@@ -307,7 +307,7 @@ void fig4(Writer& w, const std::vector<ForceGroup>& groups, double phi_J) {
     }
     gp << "\nset title '(b) against φ_J - φ, φ_J = " << tag(phi_J) << " fixed'\nset logscale xy\nset xrange [*:*]\n"
        << "set xlabel '" << tag(phi_J) << " - φ'\nset key top right\nplot " << quoted(file) << " u (" << num(phi_J)
-       << "-$1):2:($3==$3 ? $3 : 0) w yerrorbars pt 7 lc rgb '#1f77b4' t 'measured'";
+       << "-$1):2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 lc rgb '#1f77b4' t 'measured'";
     if (d.fixed.ok)
       gp << ", \\\n     " << num(d.fixed.C.value) << "*x**(-" << num(d.fixed.gamma.value)
          << ") w l lw 2 dt 2 lc rgb '#2ca02c' t 'fit, γ = " << tag(d.fixed.gamma.value) << "', \\\n     "
