@@ -85,5 +85,6 @@ add_executable(intrudermd src/main.cpp)
 target_link_libraries(intrudermd PRIVATE intrudermd_core)
 
 enable_testing()
+add_subdirectory(tests/support)
 add_subdirectory(tests)
 add_subdirectory(bench)

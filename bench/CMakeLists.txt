@@ -1,5 +1,5 @@
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
 if(BENCH_SOURCES)
   add_executable(intrudermd_bench ${BENCH_SOURCES})
-  target_link_libraries(intrudermd_bench PRIVATE intrudermd_core benchmark::benchmark)
+  target_link_libraries(intrudermd_bench PRIVATE intrudermd_core intrudermd_support benchmark::benchmark)
 endif()

@@ -1,5 +1,5 @@
-// The streaming kernels of the time step: imd::half_kick_booked and imd::half_kick (with and
-// without friction),
+// The streaming kernels of the time step: imd::half_kick (booked with friction, and without
+// friction),
 // imd::drift (alone, with the rebuild check fused in as the time loop runs it, and followed by
 // the separate check NeighbourList::needs_rebuild for comparison) and the noise kick
 // imd::apply_kick. Memory-bound loops over the grain arrays; their
@@ -41,8 +41,7 @@ void half_kick_case(benchmark::State& state, std::size_t n, int threads) {
   ForceBuffers buf;
   buf.resize(threads, n);
   time_pass(state, n, threads, [&] {
-    if constexpr (Friction) return half_kick_booked(sys, buf, 0.0005, threads).vmax2;
-    else return half_kick(sys, 0.0005, threads);
+    return half_kick(sys, buf, Kernel{Friction, true, false}, 0.0005, threads).vmax2;
   });
 }
 
@@ -81,7 +80,7 @@ void joined_kicks_case(benchmark::State& state, std::size_t n, int threads) {
   System sys = streaming_system(n);
   ForceBuffers buf;
   buf.resize(threads, n);
-  time_pass(state, n, threads, [&] { return joined_kicks(sys, &buf, true, 0.0005, 0.0005, threads).vmax2; });
+  time_pass(state, n, threads, [&] { return joined_kicks(sys, buf, Kernel{true, true, false}, 0.0005, 0.0005, threads).vmax2; });
 }
 
 void kick_case(benchmark::State& state, std::size_t n, int threads) {

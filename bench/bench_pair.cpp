@@ -1,23 +1,23 @@
-// The pair kernel: imd::compute_forces<Friction, Guard> on a fixed neighbour list (built once, skin
+// The pair kernel: imd::compute_forces on a fixed neighbour list (built once, skin
 // 0.3, storage sorted by cell), for the frictional kernel (forces + torques + dissipation) and
 // the frictionless one (forces only). Counters:
 //   ns_per_particle, ns_per_pair (pairs in the half list), ns_per_contact (pairs within the shell)
 //   pairs_per_particle (half list), contacts_per_particle (ForceTally::contacts / N).
-// "forces/friction_guard" adds the step guard's rates (compute_forces<true, true>).
+// "forces/friction_guard" adds the step guard's rates (Kernel{true, true, true}).
 // "forces/friction_unbooked" leaves out the energy books' frictional forces
-// (compute_forces<true, false, false>).
+// (Kernel{true, false, false}).
 // "forces_unsorted" runs the same kernel with the grains stored in id order (spatially random),
 // which is what locality-sorting buys.
 // "forces_pruned" walks the pruned list (PrunedList, inner skin 0.025, the default) instead of
 // the Verlet list: the same bits; ns_per_pair still counts the Verlet list's pairs, and
 // pruned_fraction says what share of them the pruned list keeps. "prune" times the pruning.
-// "forces_full" is the alternative to per-thread accumulators (full_list.hpp): a full list, each
-// pair computed from both sides, each thread writing only its own rows, no slices or reduction
-// (ns_per_pair counts the half list's pairs, as above, so the columns compare).
+// "forces_full" is the alternative to per-thread accumulators (tests/support/full_list.hpp): a
+// full list, each pair computed from both sides, each thread writing only its own rows, no slices
+// or reduction (ns_per_pair counts the half list's pairs, as above, so the columns compare).
 #include "fixtures.hpp"
 #include "intrudermd/forces.hpp"
-#include "intrudermd/full_list.hpp"
 #include "intrudermd/pruned_list.hpp"
+#include "support/full_list.hpp"
 #include "intrudermd/simulation.hpp"
 
 namespace imd::bench {
@@ -42,14 +42,14 @@ const PairFixture& pair_fixture(std::size_t n, bool sorted) {
   return *slot;
 }
 
-// Times kernel() (one force evaluation, warmed once) and sets the counters every force case
+// Times evaluate() (one force evaluation, warmed once) and sets the counters every force case
 // has; `pairs` is the Verlet list's count. Returns the last evaluation's tally.
-template <class Kernel>
-ForceTally time_forces(benchmark::State& state, std::size_t n, int threads, double pairs, Kernel&& kernel) {
-  ForceTally tally = kernel();  // warm the buffers
+template <class Evaluate>
+ForceTally time_forces(benchmark::State& state, std::size_t n, int threads, double pairs, Evaluate&& evaluate) {
+  ForceTally tally = evaluate();  // warm the buffers
   const LoopClock clock;
   for (auto _ : state) {
-    tally = kernel();
+    tally = evaluate();
     benchmark::DoNotOptimize(tally);
     benchmark::ClobberMemory();
   }
@@ -63,14 +63,14 @@ ForceTally time_forces(benchmark::State& state, std::size_t n, int threads, doub
   return tally;
 }
 
-template <bool Friction, bool Guarded = false, bool Books = true>
+template <bool Friction, bool Books = true, bool Guarded = false>
 void forces_case(benchmark::State& state, std::size_t n, int threads, bool sorted) {
   const PairFixture& fx = pair_fixture(n, sorted);
   System sys = fx.sys;  // the kernel writes forces: work on a private copy of the fixture
   const NeighbourList& nl = fx.nl;
   ForceBuffers buf;
   const double pairs = static_cast<double>(nl.pair_count());
-  time_forces(state, n, threads, pairs, [&] { return compute_forces<Friction, Guarded, Books>(sys, nl, buf, threads); });
+  time_forces(state, n, threads, pairs, [&] { return compute_forces(sys, nl, buf, threads, Kernel{Friction, Books, Guarded}); });
   state.counters["pairs_per_particle"] = pairs / n;
   state.counters["intruder_list"] = static_cast<double>(nl.intruder.size());
 }
@@ -85,7 +85,7 @@ void forces_pruned_case(benchmark::State& state, std::size_t n, int threads, boo
   pl.prune(sys, nl, threads);
   ForceBuffers buf;
   const double pairs = static_cast<double>(nl.pair_count());
-  time_forces(state, n, threads, pairs, [&] { return compute_forces<Friction, false, true>(sys, nl, buf, threads, &pl); });
+  time_forces(state, n, threads, pairs, [&] { return compute_forces(sys, nl, buf, threads, Kernel{Friction, true, false}, &pl); });
   state.counters["pruned_fraction"] = static_cast<double>(pl.pair_count()) / pairs;
 }
 
@@ -113,7 +113,7 @@ void forces_full_case(benchmark::State& state, std::size_t n, int threads, bool 
   const FullList full = mirror(nl, sys.grains.size());
   ForceBuffers buf;
   time_forces(state, n, threads, static_cast<double>(nl.pair_count()),
-              [&] { return compute_forces_full<Friction>(sys, nl, full, buf, threads); });
+              [&] { return compute_forces_full(sys, nl, full, buf, threads, Kernel{Friction, true, false}); });
 }
 
 void add(const std::string& name, void (*fn)(benchmark::State&, std::size_t, int, bool),
@@ -139,7 +139,7 @@ void register_pair_benchmarks() {
     }
   // The step guard's extra work in the kernel (closing rates and stiffnesses), one thread.
   for (const std::size_t n : kGrainCounts)
-    add("forces/friction_guard", forces_case<true, true>, n, 1, true);
+    add("forces/friction_guard", forces_case<true, true, true>, n, 1, true);
   // Locality: the frictional kernel on unsorted storage, middle density only.
   for (const int t : kThreadCounts)
     add("forces_unsorted/friction", forces_case<true>, kGrainCounts[1], t, false);

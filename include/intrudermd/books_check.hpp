@@ -1,7 +1,7 @@
 #pragma once
 // The run-time check of the energy books: E - (E0 + W_F + Q_noise - D) must stay within the
 // integrator's expected error, or the run stops with a diagnosis. With friction booked exactly
-// (integrator.hpp, half_kick_booked) the residual is the conservative forces' Verlet error. It
+// (integrator.hpp, half_kick) the residual is the conservative forces' Verlet error. It
 // has two parts (docs/design/books.md):
 //   - the fluid's ordinary contacts, second order in dt: c (dt / 0.0005)^2 S + 1e-10 S,
 //     S = |E0| + |W_F| + Q_noise + D the energy that has passed through the books, c the scene

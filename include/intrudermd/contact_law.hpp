@@ -51,7 +51,7 @@ struct ContactLaw {
 };
 
 // What one pair contributes: the force on i (minus it on j), its frictional part, the torque on
-// each of i and j (the same vector) and the frictional power F_f . v_ij (<= 0); with Rates, also
+// each of i and j (the same vector) and the frictional power F_f . v_ij (<= 0); Guarded, also
 // what the step guard needs: how fast the pair closes its gap to the core, and how stiff the
 // contact is, from the same reciprocals.
 struct PairContribution {
@@ -59,15 +59,15 @@ struct PairContribution {
   double ffx, ffy, ffz;
   double tx, ty, tz;
   double power;
-  double closing;    // with Rates: closing speed / (r - R1), 1/time (0 when separating)
-  double stiffness;  // with Rates: -d|F_n|/dr
+  double closing;    // Guarded: closing speed / (r - R1), 1/time (0 when separating)
+  double stiffness;  // Guarded: -d|F_n|/dr
 };
 
 // d = r_i - r_j (minimum image) with core2 < r2 < shell2; dv = v_i - v_j; W = w_i + w_j.
 // (One division for the three reciprocals, 1/(r g |v_ij|) then products, measures no faster,
 // 0.94-1.07x of this form in the forces benchmark: the loop waits on its gathers, not on the
 // divider.)
-template <bool Friction, bool Rates = false>
+template <bool Friction, bool Guarded = false>
 inline PairContribution pair_contribution(const ContactLaw& c, double dx, double dy, double dz,
                                           double r2, double dvx, double dvy, double dvz,
                                           double Wx, double Wy, double Wz) {
@@ -101,7 +101,7 @@ inline PairContribution pair_contribution(const ContactLaw& c, double dx, double
     p.tz = -0.5 * (dx * ffy - dy * ffx);
     p.power = scale * u2;  // F_f . v_ij = -mu |F_n| |v_ij|
   }
-  if constexpr (Rates) {
+  if constexpr (Guarded) {
     // -d|F_n|/dr = a (g + 3 s) / g^4 (ContactLaw::stiffness).
     const double closing = -(dvx * dx + dvy * dy + dvz * dz) * inv_r * inv_gap;
     p.closing = closing > 0.0 ? closing : 0.0;

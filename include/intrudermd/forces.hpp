@@ -1,12 +1,13 @@
 #pragma once
 // Force evaluation: the grain-grain half-list loop, each thread writing its own chunk of grains
 // (pairs across chunks computed by both threads, each for its own grain: no atomics, no copies,
-// no reduction), then the intruder's pairs. A template over the friction switch, so a
-// frictionless scene carries no friction or torque code.
+// no reduction), then the intruder's pairs. The loops are templates over the kernel's features
+// (kernel_dispatch.hpp), so a frictionless scene carries no friction or torque code.
 #include <cstdint>
 #include <vector>
 
 #include "intrudermd/aligned.hpp"
+#include "intrudermd/kernel_dispatch.hpp"
 #include "intrudermd/neighbour_list.hpp"
 #include "intrudermd/pruned_list.hpp"
 #include "intrudermd/system.hpp"
@@ -31,7 +32,7 @@ struct ForceTally {
 };
 
 // The per-thread tallies, and the frictional part of the force per particle: the energy books
-// charge friction with the exact work of its two half kicks (integrator.hpp, half_kick_booked),
+// charge friction with the exact work of its two half kicks (integrator.hpp, half_kick),
 // which needs it apart from the total (the torque is friction only already). Every thread writes
 // the particle arrays themselves, each its own chunk of grains (NeighbourList::import_owner):
 // there are no per-thread copies of the forces.
@@ -43,21 +44,20 @@ struct ForceBuffers {
   void resize(int threads, std::size_t n);
 };
 
+// The kernel a system needs: friction where a contact law it uses has mu > 0 (the grains', or the
+// intruder's when there is one), with the guard's rates and the books as asked.
+Kernel kernel_for(const System& sys, bool guarded = false, bool books = true);
+
 // Overwrites the forces of grains and intruder (external force included) for the current
-// positions and velocities, and the torques when Friction, and the frictional forces
-// (buf.ffx...) when Friction and Books (otherwise they are left as they were: nothing reads them;
-// only the energy books do, and without Books the force loop skips their three accumulators).
-// Overlapping pairs are skipped and reported in the tally. With Guard, the tally also carries the
-// contacts' closing rates and stiffnesses. Books changes no force, torque or tally bit.
+// positions and velocities, and the torques with friction, and the frictional forces
+// (buf.ffx...) with friction and books (otherwise they are left as they were: nothing reads them;
+// only the energy books do, and without books the force loop skips their three accumulators).
+// Overlapping pairs are skipped and reported in the tally. Guarded, the tally also carries the
+// contacts' closing rates and stiffnesses. Books change no force, torque or tally bit.
 // With `inner` (usable for nl and threads: PrunedList::usable) the grain pairs come from it
 // instead of nl's rows: the same bits, fewer pairs.
-template <bool Friction, bool Guard = false, bool Books = true>
 ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
-                          const PrunedList* inner = nullptr);
-
-// Runtime-dispatched form for tests and tools; the time loop calls the template directly.
-ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
-                          bool guard = false);
+                          Kernel kernel, const PrunedList* inner = nullptr);
 
 // Total pair potential energy from the lists (pure: touches no forces).
 double potential_energy(const System& sys, const NeighbourList& nl, int threads);

@@ -1,7 +1,8 @@
 #pragma once
 // One trajectory: the system, its neighbour lists and force buffers, the time-step parameters,
-// and the energy books. advance() picks the kernel specialised to the scene's features once
-// (friction, noise, intruder) and runs the time loop without branches it does not need.
+// and the energy books. The time loop hands the scene's kernel (friction, books, guard:
+// kernel_dispatch.hpp) to the force loops and kicks, whose loops then carry no code the scene
+// does not need; the intruder and the noise are runtime tests once a step.
 #include <cstdint>
 #include <functional>
 
@@ -52,7 +53,7 @@ struct StepParams {
 
 // Energy books: E(t) - E(0) = work by F + noise input - frictional dissipation, up to the
 // conservative forces' integrator error. `dissipated` is minus the exact work friction does in
-// the half kicks (integrator.hpp, half_kick_booked).
+// the half kicks (integrator.hpp, half_kick).
 struct EnergyBooks {
   double initial = 0.0;
   double external_work = 0.0;
@@ -73,9 +74,11 @@ struct Features {
   bool intruder = false;
   bool guard = false;  // guard rates computed in the force loop (Check or Adapt)
   bool books = true;   // friction's work booked (StepParams::books); always true without friction
+  Kernel kernel() const { return Kernel{friction, books, guard}; }
 };
 
-// The features a system and step parameters switch on (what advance() dispatches on).
+// The features a system and step parameters switch on: the kernel the time loop runs and its
+// runtime tests (noise, intruder).
 Features features_of(const System& sys, const StepParams& p);
 
 // Grains as bytes (every per-particle array in storage order), for checkpoints.
@@ -134,23 +137,18 @@ class Simulation {
 
  private:
   Simulation() = default;
-  // Books: friction's work booked (only meaningful with Friction; the frictionless kernels are
-  // instantiated with Books = true).
-  template <bool Friction, bool Books, bool Noise, bool HasIntruder, bool Guarded>
-  void run(std::int64_t steps);
   // A step in parts: the opening half kick (unless `kicked`: done by close_and_open), drift,
   // lists and forces; the closing half kick; or the closing kick joined with the next step's
   // opening one (false when the guard then asks for sub-steps, which takes the opening back).
-  template <bool Friction, bool Books, bool HasIntruder, bool Guarded>
   void open_step(double h, bool kicked);
-  template <bool Friction, bool Books>
   void close_step(double h);
-  template <bool Friction, bool Books, bool Guarded>
   bool close_and_open(double h, double& rate_dt);
-  template <bool Friction, bool Books, bool HasIntruder, bool Guarded>
   void substep(double h);
-  template <bool Friction, bool Books, bool Guarded>
-  void evaluate_forces();
+  // The guard's sub-steps of one base step (Guard::Adapt, a step whose rate x dt is above 1).
+  void guarded_step();
+  void evaluate_forces(Kernel k);
+  // Friction's work booked in this step's kicks (friction with books on).
+  bool books_friction() const { return features_.friction && features_.books; }
   void check_tally(std::int64_t step) const;
   void check_rate(double rate_dt) const;  // rate_dt = guard_rate() dt
 

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <type_traits>
 
 #include "intrudermd/errors.hpp"
 #include "intrudermd/integrator.hpp"
@@ -27,7 +26,7 @@ bool guard_takes_up(const StepParams& p, double rate_dt) {
 Features features_of(const System& sys, const StepParams& p) {
   Features f;
   f.intruder = sys.intruder.present;
-  f.friction = sys.grain_law.mu > 0.0 || (f.intruder && sys.intruder_law.mu > 0.0);
+  f.friction = kernel_for(sys).friction;
   f.noise = p.xi > 0.0 && p.n_kick > 0;
   f.guard = p.guard != Guard::None;
   f.books = p.books || !f.friction;
@@ -46,12 +45,10 @@ void Simulation::reconfigure(const StepParams& p) {
   nl_.build(sys_, threads_);
   pruned_.skin = p.prune_skin;
   pruned_.invalidate();
-  if (features_.friction && features_.books)
-    evaluate_forces<true, true, true>();
-  else if (features_.friction)
-    evaluate_forces<true, false, true>();
-  else
-    evaluate_forces<false, true, true>();
+  // The guard's rates whatever the guard: the first step's guard reads them.
+  Kernel first = features_.kernel();
+  first.guarded = true;
+  evaluate_forces(first);
   check_tally(step_);
   vmax2_ = 0.0;
   for (std::size_t i = 0; i < sys_.grains.size(); ++i) {
@@ -62,10 +59,9 @@ void Simulation::reconfigure(const StepParams& p) {
   books_.initial = total_energy();
 }
 
-template <bool Friction, bool Books, bool Guarded>
-void Simulation::evaluate_forces() {
+void Simulation::evaluate_forces(Kernel k) {
   ScopedPhase timer(timers_, Phase::Force);
-  tally_ = compute_forces<Friction, Guarded, Books>(sys_, nl_, buf_, threads_, &pruned_);
+  tally_ = compute_forces(sys_, nl_, buf_, threads_, k, &pruned_);
 }
 
 double Simulation::guard_rate() const {
@@ -125,20 +121,18 @@ void Simulation::check_tally(std::int64_t step) const {
   throw SimulationError(msg.str());
 }
 
-template <bool Friction, bool Books, bool HasIntruder, bool Guarded>
 void Simulation::open_step(double h, bool kicked) {
   double dx_intruder;
   NeighbourList::Displacement moved;
   {
     ScopedPhase timer(timers_, Phase::Integrate);
     if (!kicked) {
-      if constexpr (Friction && Books) books_.dissipated -= half_kick_booked(sys_, buf_, h, threads_).friction_work;
-      else if constexpr (Friction) half_kick_spins(sys_, h, threads_);
-      else half_kick(sys_, h, threads_);
+      const BookedKick k = half_kick(sys_, buf_, features_.kernel(), h, threads_);
+      if (books_friction()) books_.dissipated -= k.friction_work;
     }
     dx_intruder = drift(sys_, h, threads_, nl_, moved);  // measures the rebuild criterion too
   }
-  if constexpr (HasIntruder) books_.external_work += sys_.external_force * dx_intruder;
+  if (features_.intruder) books_.external_work += sys_.external_force * dx_intruder;
   {
     ScopedPhase timer(timers_, Phase::Neighbour);
     if (nl_.needs_rebuild(sys_, moved)) nl_.build(sys_, threads_);
@@ -147,58 +141,81 @@ void Simulation::open_step(double h, bool kicked) {
       if (!pruned_.usable(nl_, threads_)) pruned_.prune(sys_, nl_, threads_);
     }
   }
-  evaluate_forces<Friction, Books, Guarded>();
+  evaluate_forces(features_.kernel());
   check_tally(step_ + 1);
 }
 
-template <bool Friction, bool Books>
 void Simulation::close_step(double h) {
   ScopedPhase timer(timers_, Phase::Integrate);
-  if constexpr (Friction && Books) {
-    const BookedKick k = half_kick_booked(sys_, buf_, h, threads_);
-    books_.dissipated -= k.friction_work;
-    vmax2_ = k.vmax2;
-  } else if constexpr (Friction) {
-    vmax2_ = half_kick_spins(sys_, h, threads_);
-  } else {
-    vmax2_ = half_kick(sys_, h, threads_);
-  }
+  const BookedKick k = half_kick(sys_, buf_, features_.kernel(), h, threads_);
+  if (books_friction()) books_.dissipated -= k.friction_work;
+  vmax2_ = k.vmax2;
 }
 
-template <bool Friction, bool Books, bool Guarded>
 bool Simulation::close_and_open(double h, double& rate_dt) {
   ScopedPhase timer(timers_, Phase::Integrate);
-  const ForceBuffers* books = Friction && Books ? &buf_ : nullptr;
-  const JoinedKick k = joined_kicks(sys_, books, Friction, h, h, threads_);
+  const Kernel kernel = features_.kernel();
+  const JoinedKick k = joined_kicks(sys_, buf_, kernel, h, h, threads_);
   double close = k.power_close, open = k.power_open;
-  intruder_half_kick(sys_, books, Friction, h, close);
-  if constexpr (Friction && Books) books_.dissipated -= 0.5 * h * close;
+  intruder_half_kick(sys_, buf_, kernel, h, close);
+  if (books_friction()) books_.dissipated -= 0.5 * h * close;
   vmax2_ = k.vmax2;
   // The velocities are those at the end of the step here (the intruder's too), as the guard reads
   // them after a plain closing kick. A next step the guard takes up (sub-steps, or stops with
-  // guard 1) starts from the grains' opening kick taken back (run() says why).
-  if constexpr (Guarded) {
+  // guard 1) starts from the grains' opening kick taken back (advance() says why).
+  if (features_.guard) {
     rate_dt = guard_rate() * p_.dt;
     if (guard_takes_up(p_, rate_dt)) {
-      unkick_grains(sys_, Friction, h, threads_);
+      unkick_grains(sys_, kernel, h, threads_);
       return false;
     }
   }
-  intruder_half_kick(sys_, books, Friction, h, open);
-  if constexpr (Friction && Books) books_.dissipated -= 0.5 * h * open;
+  intruder_half_kick(sys_, buf_, kernel, h, open);
+  if (books_friction()) books_.dissipated -= 0.5 * h * open;
   return true;
 }
 
-template <bool Friction, bool Books, bool HasIntruder, bool Guarded>
 void Simulation::substep(double h) {
-  open_step<Friction, Books, HasIntruder, Guarded>(h, false);
-  close_step<Friction, Books>(h);
+  open_step(h, false);
+  close_step(h);
 }
 
-template <bool Friction, bool Books, bool Noise, bool HasIntruder, bool Guarded>
-void Simulation::run(std::int64_t steps) {
+void Simulation::guarded_step() {
+  if (features_.books) take_snapshot(sys_, guard_snapshot_);
+  // Sub-steps that land exactly on the end of the base step; each re-reads the rate.
+  double remaining = p_.dt;
+  int taken = 0;
+  for (;;) {
+    const double n = std::ceil(remaining * guard_rate() * (1.0 - 1e-12));
+    if (n <= 1.0) {
+      substep(remaining);
+      if (features_.books) books_.guarded_turnover += turnover_since(sys_, guard_snapshot_);
+      ++taken;
+      break;
+    }
+    if (taken + n > p_.max_substeps) {
+      std::ostringstream msg;
+      msg << "at step " << step_ << " (t = " << time() << ") the step guard needs more than "
+          << p_.max_substeps << " sub-steps (closing rate " << tally_.closing
+          << ", contact frequency " << std::sqrt(tally_.omega2)
+          << "): the run has left the regime this model can integrate";
+      throw SimulationError(msg.str());
+    }
+    const double h = remaining / n;
+    substep(h);
+    if (features_.books) books_.guarded_turnover += turnover_since(sys_, guard_snapshot_);
+    remaining -= h;
+    ++taken;
+  }
+  guard_stats_.substeps += taken - 1;
+  ++guard_stats_.guarded_steps;
+  guard_stats_.max_substeps = std::max(guard_stats_.max_substeps, taken);
+}
+
+void Simulation::advance(std::int64_t steps) {
   const double dt = p_.dt;
-  const double amplitude = Noise ? kick_amplitude(p_.xi, p_.n_kick * dt) : 0.0;
+  const bool noise = features_.noise, guarded = features_.guard;
+  const double amplitude = noise ? kick_amplitude(p_.xi, p_.n_kick * dt) : 0.0;
   const bool adapt = p_.guard == Guard::Adapt;
   // Between two plain steps the closing half kick of one and the opening one of the next are one
   // pass (close_and_open); `opened` says the coming step's opening kick is done. A step is closed
@@ -214,48 +231,20 @@ void Simulation::run(std::int64_t steps) {
   // was), so the trajectory is a function of the state at a step boundary alone: advance(n) and n
   // calls of advance(1) give the same bits, and a checkpoint between any two steps resumes them.
   bool opened = false, taken_back = false;
-  double rate_dt = Guarded ? guard_rate() * dt : 0.0;
+  double rate_dt = guarded ? guard_rate() * dt : 0.0;
   for (std::int64_t s = 0; s < steps; ++s) {
-    const bool join = s + 1 < steps && !(Noise && (step_ + 1) % p_.n_kick == 0);
+    const bool join = s + 1 < steps && !(noise && (step_ + 1) % p_.n_kick == 0);
     bool plain = true;
-    if constexpr (Guarded) {
+    if (guarded) {
       guard_stats_.max_rate_dt = std::max(guard_stats_.max_rate_dt, rate_dt);
       if (guard_takes_up(p_, rate_dt) && !taken_back) {
         ScopedPhase timer(timers_, Phase::Integrate);
-        kick_and_take_back_grains(sys_, Friction, dt, threads_);
+        kick_and_take_back_grains(sys_, features_.kernel(), dt, threads_);
       }
       taken_back = false;
       if (adapt && rate_dt > 1.0) {
         plain = false;
-        if constexpr (Books) take_snapshot(sys_, guard_snapshot_);
-        // Sub-steps that land exactly on the end of the base step; each re-reads the rate.
-        double remaining = dt;
-        int taken = 0;
-        for (;;) {
-          const double n = std::ceil(remaining * guard_rate() * (1.0 - 1e-12));
-          if (n <= 1.0) {
-            substep<Friction, Books, HasIntruder, Guarded>(remaining);
-            if constexpr (Books) books_.guarded_turnover += turnover_since(sys_, guard_snapshot_);
-            ++taken;
-            break;
-          }
-          if (taken + n > p_.max_substeps) {
-            std::ostringstream msg;
-            msg << "at step " << step_ << " (t = " << time() << ") the step guard needs more than "
-                << p_.max_substeps << " sub-steps (closing rate " << tally_.closing
-                << ", contact frequency " << std::sqrt(tally_.omega2)
-                << "): the run has left the regime this model can integrate";
-            throw SimulationError(msg.str());
-          }
-          const double h = remaining / n;
-          substep<Friction, Books, HasIntruder, Guarded>(h);
-          if constexpr (Books) books_.guarded_turnover += turnover_since(sys_, guard_snapshot_);
-          remaining -= h;
-          ++taken;
-        }
-        guard_stats_.substeps += taken - 1;
-        ++guard_stats_.guarded_steps;
-        guard_stats_.max_substeps = std::max(guard_stats_.max_substeps, taken);
+        guarded_step();
         rate_dt = guard_rate() * dt;
       } else if (!adapt) {
         check_rate(rate_dt);
@@ -264,60 +253,27 @@ void Simulation::run(std::int64_t steps) {
     if (plain) {
       // A plain step near the guard's limit is booked in the guard's ledger too, weighted by
       // (rate x dt)^2, its error's share.
-      const double weight = Guarded && Books && rate_dt >= kBooksLedgerRate ? rate_dt * rate_dt : 0.0;
+      const double weight = guarded && features_.books && rate_dt >= kBooksLedgerRate ? rate_dt * rate_dt : 0.0;
       if (weight > 0.0) take_snapshot(sys_, guard_snapshot_);
-      open_step<Friction, Books, HasIntruder, Guarded>(dt, opened);
+      open_step(dt, opened);
       if (join) {
-        opened = close_and_open<Friction, Books, Guarded>(dt, rate_dt);
-        taken_back = Guarded && !opened;
+        opened = close_and_open(dt, rate_dt);
+        taken_back = guarded && !opened;
       } else {
-        close_step<Friction, Books>(dt);
+        close_step(dt);
         opened = false;
-        if constexpr (Guarded) rate_dt = guard_rate() * dt;
+        if (guarded) rate_dt = guard_rate() * dt;
       }
       if (weight > 0.0) books_.guarded_turnover += weight * turnover_since(sys_, guard_snapshot_);
     }
     ++step_;
-    if constexpr (Noise) {
-      if (step_ % p_.n_kick == 0) {
-        ScopedPhase timer(timers_, Phase::Noise);
-        const KickEnergy e = apply_kick(sys_.grains, p_.seed,
-                                        static_cast<std::uint64_t>(step_ / p_.n_kick), amplitude,
-                                        threads_);
-        books_.noise_input += e.translational + e.rotational;
-      }
+    if (noise && step_ % p_.n_kick == 0) {
+      ScopedPhase timer(timers_, Phase::Noise);
+      const KickEnergy e = apply_kick(sys_.grains, p_.seed, static_cast<std::uint64_t>(step_ / p_.n_kick),
+                                      amplitude, threads_);
+      books_.noise_input += e.translational + e.rotational;
     }
   }
-}
-
-namespace {
-
-// Calls f with std::true_type or std::false_type for a runtime flag (a feature's dispatch).
-template <class F>
-void with_flag(bool on, F&& f) {
-  if (on) f(std::true_type{});
-  else f(std::false_type{});
-}
-
-}  // namespace
-
-void Simulation::advance(std::int64_t steps) {
-  // One dispatch per call: the time loop below carries only the scene's features.
-  const Features f = features_;
-  with_flag(f.friction, [&](auto friction) {
-    with_flag(f.books, [&](auto books) {
-      with_flag(f.noise, [&](auto noise) {
-        with_flag(f.intruder, [&](auto intruder) {
-          with_flag(f.guard, [&](auto guard) {
-            // Without friction there is nothing to skip: only the booked kernels exist.
-            if constexpr (decltype(friction)::value || decltype(books)::value)
-              run<decltype(friction)::value, decltype(books)::value, decltype(noise)::value,
-                  decltype(intruder)::value, decltype(guard)::value>(steps);
-          });
-        });
-      });
-    });
-  });
 }
 
 double Simulation::potential_energy() { return imd::potential_energy(sys_, nl_, threads_); }

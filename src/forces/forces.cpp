@@ -1,14 +1,10 @@
 #include "intrudermd/forces.hpp"
 
-#include <omp.h>
-
-#include <algorithm>
 #include <cstring>
-#include <limits>
 
-#include "intrudermd/full_list.hpp"
 #include "intrudermd/parallel.hpp"
 #include "intruder_pairs.hpp"
+#include "pair_loop.hpp"
 
 namespace imd {
 
@@ -23,260 +19,11 @@ void ForceBuffers::resize(int nthreads, std::size_t n) {
 
 namespace {
 
-// The grain-grain loop runs over a thread's listed pairs flat (NeighbourList::owner gives each
-// pair's row), in blocks, in three passes, because only a fraction of the listed pairs are in
-// contact (6% / 8% / 22% of the Verlet list at phi = 0.10 / 0.30 / 0.465 with skin 0.3; 48% /
-// 42% / 44% of the pruned list, PrunedList, which the time loop hands in), and rows are short
-// (1-6 pairs): a loop per row mispredicts its exit about once a row, and a contact test inside the
-// force arithmetic is a branch the predictor cannot learn, which also keeps the arithmetic scalar.
-//   1. separations: each listed pair's separation and both grains' indices are written at the
-//      block's next free contact slot, which only a pair inside the shell advances (compaction
-//      without a branch), so the contacts end up packed in list order;
-//   2. contact arithmetic: the contacts' relative velocities and spin sums packed by scalar
-//      loads, then one loop over the packed contacts, no data-dependent branch, vectorised, all
-//      its inputs contiguous. It also finds core overlaps (r <= R1, which end the run): one
-//      compare a contact here, where pass 1 paid two compares and an or for every listed pair
-//      (forces benchmark 1.01-1.13x);
-//   3. accumulate: +F on i, -F on j, contact by contact in list order.
-// The additions happen in list order whatever the block size, so results depend on the thread
-// count (which pairs a thread computes for its grains alone, NeighbourList::import_owner) but not
-// on anything else.
-struct ContactBlock {
-  static constexpr std::size_t capacity = 512;  // listed pairs per block: 56 kB, L1/L2-resident
-  alignas(64) double dx[capacity], dy[capacity], dz[capacity], r2[capacity];
-  alignas(64) std::uint32_t i[capacity], j[capacity];  // the contacts' grains
-  alignas(64) double out[ForceBuffers::components][capacity];  // per contact: F, tau, F_f on i
-};
-
-struct Sinks {
-  double* __restrict fx;
-  double* __restrict fy;
-  double* __restrict fz;
-  double* __restrict tx;
-  double* __restrict ty;
-  double* __restrict tz;
-  double* __restrict ffx;
-  double* __restrict ffy;
-  double* __restrict ffz;
-};
-
-// Pass 2: the contact law over the picked contacts; returns how many are core overlaps (each
-// taken at the shell's edge, where the law gives zero force, and kept out of the guard's rates).
-// The reductions are in an order of the compiler's (vector lanes): the dissipation is a
-// diagnostic (the energy books use the per-particle frictional forces, stored only with Books),
-// and max is exact in any order. The loop vectorises only because the build has
-// -fno-math-errno: errno kept a scalar sqrt call in it. This file is compiled without FMA
-// contraction, so Books changes no other bit.
-template <bool Friction, bool Guard, bool Books>
-std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBlock& b,
-                               std::size_t n, double& dissipation, double& closing,
-                               double& stiffness) {
-  const double core2 = law.core2(), shell2 = law.shell2();
-  const double* __restrict vx = g.vx.data();
-  const double* __restrict vy = g.vy.data();
-  const double* __restrict vz = g.vz.data();
-  const double* __restrict wx = g.wx.data();
-  const double* __restrict wy = g.wy.data();
-  const double* __restrict wz = g.wz.data();
-  const std::uint32_t* __restrict is = b.i;
-  const std::uint32_t* __restrict js = b.j;
-  const double* __restrict dxs = b.dx;
-  const double* __restrict dys = b.dy;
-  const double* __restrict dzs = b.dz;
-  const double* __restrict r2s = b.r2;
-  double* __restrict o0 = b.out[0];
-  double* __restrict o1 = b.out[1];
-  double* __restrict o2 = b.out[2];
-  double* __restrict o3 = b.out[3];
-  double* __restrict o4 = b.out[4];
-  double* __restrict o5 = b.out[5];
-  double* __restrict o6 = b.out[6];
-  double* __restrict o7 = b.out[7];
-  double* __restrict o8 = b.out[8];
-  // The relative velocities and spin sums first, by scalar loads into the output slots that the
-  // arithmetic then overwrites: cheaper than the loop's own gathers (1.02-1.09x per step,
-  // bench/RESULTS.md).
-  if constexpr (Friction || Guard) {
-    for (std::size_t c = 0; c < n; ++c) {
-      const std::uint32_t i = is[c], j = js[c];
-      o6[c] = vx[i] - vx[j], o7[c] = vy[i] - vy[j], o8[c] = vz[i] - vz[j];
-      if constexpr (Friction) o3[c] = wx[i] + wx[j], o4[c] = wy[i] + wy[j], o5[c] = wz[i] + wz[j];
-    }
-  }
-  double lost = 0.0, cl = closing, st = stiffness;
-  double overlaps = 0.0;  // a count, as a double: an integer lane would halve the vector width
-#pragma omp simd reduction(+ : lost, overlaps) reduction(max : cl, st)
-  for (std::size_t c = 0; c < n; ++c) {
-    const double dx = dxs[c], dy = dys[c], dz = dzs[c];
-    // A core overlap is taken at the shell's edge, where the law gives no force (the run ends).
-    const bool hit = r2s[c] > core2;
-    double dvx = 0, dvy = 0, dvz = 0, Wx = 0, Wy = 0, Wz = 0;
-    if constexpr (Friction || Guard) dvx = o6[c], dvy = o7[c], dvz = o8[c];
-    if constexpr (Friction) Wx = o3[c], Wy = o4[c], Wz = o5[c];
-    const PairContribution p =
-        pair_contribution<Friction, Guard>(law, dx, dy, dz, hit ? r2s[c] : shell2, dvx, dvy, dvz, Wx, Wy, Wz);
-    o0[c] = p.fx;
-    o1[c] = p.fy;
-    o2[c] = p.fz;
-    if constexpr (Friction) {
-      o3[c] = p.tx;
-      o4[c] = p.ty;
-      o5[c] = p.tz;
-      if constexpr (Books) {
-        o6[c] = p.ffx;
-        o7[c] = p.ffy;
-        o8[c] = p.ffz;
-      }
-      lost -= p.power;
-    }
-    if constexpr (Guard) {
-      cl = hit && p.closing > cl ? p.closing : cl;
-      st = hit && p.stiffness > st ? p.stiffness : st;
-    }
-    overlaps += hit ? 0.0 : 1.0;
-  }
-  dissipation += lost;
-  closing = cl;
-  stiffness = st;
-  return static_cast<std::size_t>(overlaps);
-}
-
-// Pass 3: +F (and tau, with Books F_f) on i, and with Newton (a half list) -F (and +tau, -F_f)
-// on j if j is the thread's own (in `own`: else j's thread computes the pair for j), in list
-// order. The test on j is a branch the predictor learns: a thread's foreign partners come in
-// runs, from the rows next to its chunk's ends.
-template <bool Friction, bool Books, bool Newton, bool Split>
-void accumulate(const ContactBlock& b, std::size_t n, const Sinks& s, Range own) {
-  const std::size_t own_size = own.end - own.begin;
-  for (std::size_t c = 0; c < n; ++c) {
-    const std::uint32_t i = b.i[c], j = b.j[c];
-    const bool j_own = Newton && (!Split || static_cast<std::size_t>(j) - own.begin < own_size);
-    s.fx[i] += b.out[0][c];
-    s.fy[i] += b.out[1][c];
-    s.fz[i] += b.out[2][c];
-    if (j_own) {
-      s.fx[j] -= b.out[0][c];
-      s.fy[j] -= b.out[1][c];
-      s.fz[j] -= b.out[2][c];
-    }
-    if constexpr (Friction) {
-      s.tx[i] += b.out[3][c];
-      s.ty[i] += b.out[4][c];
-      s.tz[i] += b.out[5][c];
-      if (j_own) {
-        s.tx[j] += b.out[3][c];
-        s.ty[j] += b.out[4][c];
-        s.tz[j] += b.out[5][c];
-      }
-      if constexpr (Books) {
-        s.ffx[i] += b.out[6][c];
-        s.ffy[i] += b.out[7][c];
-        s.ffz[i] += b.out[8][c];
-        if (j_own) {
-          s.ffx[j] -= b.out[6][c];
-          s.ffy[j] -= b.out[7][c];
-          s.ffz[j] -= b.out[8][c];
-        }
-      }
-    }
-  }
-}
-
-// The pairs a force loop walks, flat: entries [begin, end) of a list's rows (half or full) or of
-// a thread's imports. With Image their separations take the minimum image; without, the raw
-// separation is the one (a half list's plain rows, NeighbourList).
-struct Pairs {
-  const std::uint32_t* owner;
-  const std::uint32_t* list;
-  std::size_t begin, end;
-};
-
-// One thread's pairs (Newton: a half list, both grains of a pair where the partner is in `own`;
-// otherwise the row grains only: a full list, or a thread's imports; without Split every grain
-// is the thread's own: one thread). Without `counted` (the imports, whose pairs the rows' threads
-// count) the contacts and dissipation are not tallied.
-template <bool Friction, bool Guard, bool Books, bool Image, bool Newton = true, bool Split = false>
-void grain_rows(const System& sys, const Pairs& nl, Range own, const Sinks& sinks,
-                ForceTally& tally, bool counted = true) {
-  const Grains& g = sys.grains;
-  const Box::Image box = sys.box.image();
-  const ContactLaw law = sys.grain_law;
-  const double shell2 = law.shell2(), core2 = law.core2();
-  const double* __restrict x = g.x.data();
-  const double* __restrict y = g.y.data();
-  const double* __restrict z = g.z.data();
-  double dissipation = 0.0, closing = 0.0, stiffness = 0.0;
-  std::uint64_t contacts = 0;
-  ContactBlock b;  // on the thread's stack, reused block after block
-  const std::size_t k_end = nl.end;
-  for (std::size_t k0 = nl.begin; k0 < k_end; k0 += ContactBlock::capacity) {
-    const std::size_t m = std::min(ContactBlock::capacity, k_end - k0);
-    const std::uint32_t* __restrict owner = nl.owner + k0;
-    const std::uint32_t* __restrict list = nl.list + k0;
-    double* __restrict bdx = b.dx;
-    double* __restrict bdy = b.dy;
-    double* __restrict bdz = b.dz;
-    double* __restrict br2 = b.r2;
-    std::uint32_t* __restrict bi = b.i;
-    std::uint32_t* __restrict bj = b.j;
-    // Every pair is written at slot n, only a pair inside the shell advances n: no branch on
-    // r2. Scalar on purpose: the stores go to a data-dependent slot. The minimum image is a
-    // third of this loop's instructions (1.09-1.18x in the forces benchmark without it): only
-    // the crossing rows take it.
-    std::size_t n = 0;
-    for (std::size_t c = 0; c < m; ++c) {
-      const std::uint32_t i = owner[c], j = list[c];
-      double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-      if constexpr (Image) dx = box(dx, 0), dy = box(dy, 1), dz = box(dz, 2);
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      bdx[n] = dx;
-      bdy[n] = dy;
-      bdz[n] = dz;
-      br2[n] = r2;
-      bi[n] = i;
-      bj[n] = j;
-      n += static_cast<std::size_t>(r2 < shell2);
-    }
-    const std::size_t overlaps = contact_arithmetic<Friction, Guard, Books>(g, law, b, n, dissipation, closing, stiffness);
-    contacts += n - overlaps;
-    if (overlaps > 0) [[unlikely]] {  // a core overlap ends the run: find the closest pair
-      for (std::size_t c = 0; c < n; ++c)
-        if (b.r2[c] <= core2) note_overlap(tally.overlap, b.i[c], b.j[c], b.r2[c], law.core);
-    }
-    accumulate<Friction, Books, Newton, Split>(b, n, sinks, own);
-  }
-  if (counted) {
-    tally.dissipation += dissipation;
-    tally.contacts += contacts;
-  }
-  if constexpr (Guard) {
-    const double m_red = 0.5 * g.mass;
-    tally.closing = std::max(tally.closing, closing);
-    tally.omega2 = std::max(tally.omega2, stiffness / m_red);
-  }
-}
-
-// The threads' tallies in thread order.
-ForceTally combined(const std::vector<ForceTally>& tallies, int threads) {
-  ForceTally total;
-  for (int t = 0; t < threads; ++t) {
-    const ForceTally& u = tallies[t];
-    total.dissipation += u.dissipation;
-    total.contacts += u.contacts;
-    total.closing = std::max(total.closing, u.closing);
-    total.omega2 = std::max(total.omega2, u.omega2);
-    if (u.overlap.found && (!total.overlap.found || u.overlap.r < total.overlap.r))
-      total.overlap = u.overlap;
-  }
-  return total;
-}
-
-}  // namespace
-
-template <bool Friction, bool Guard, bool Books>
-ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
-                          const PrunedList* inner) {
-  static_assert(Friction || Books, "a frictionless kernel has no books to skip: instantiate it with Books");
+// The half-list force loop of one kernel (compute_forces picks it).
+template <bool Friction, bool Books, bool Guarded>
+ForceTally half_list_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
+                            const PrunedList* inner) {
+  static_assert(Friction || Books, "a frictionless kernel has no books to skip: with_kernel runs it with Books");
   Grains& g = sys.grains;
   const std::size_t n = g.size();
   buf.resize(threads, n);
@@ -311,71 +58,36 @@ ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& bu
         imports = Pairs{p.owner.data(), p.list.data(), p.crossing, p.list.size()};
       }
       if (nt == 1) {
-        grain_rows<Friction, Guard, Books, false>(sys, rows, mine, sinks, tally);
-        grain_rows<Friction, Guard, Books, true>(sys, crossing, mine, sinks, tally);
+        grain_rows<Friction, Books, Guarded, false>(sys, rows, mine, sinks, tally);
+        grain_rows<Friction, Books, Guarded, true>(sys, crossing, mine, sinks, tally);
       } else {
-        grain_rows<Friction, Guard, Books, false, true, true>(sys, rows, mine, sinks, tally);
-        grain_rows<Friction, Guard, Books, true, true, true>(sys, crossing, mine, sinks, tally);
-        grain_rows<Friction, Guard, Books, true, false>(sys, imports, mine, sinks, tally, false);
+        grain_rows<Friction, Books, Guarded, false, true, true>(sys, rows, mine, sinks, tally);
+        grain_rows<Friction, Books, Guarded, true, true, true>(sys, crossing, mine, sinks, tally);
+        grain_rows<Friction, Books, Guarded, true, false>(sys, imports, mine, sinks, tally, false);
       }
     } else if (t == 0) {  // the runtime gave fewer threads than the list was split for
       for (int c = 0; c < ncomp; ++c) std::memset(own[c], 0, n * sizeof(double));
-      grain_rows<Friction, Guard, Books, true>(sys, Pairs{nl.owner.data(), nl.list.data(), 0, nl.list.size()},
-                                               Range{0, n}, sinks, tally);
+      grain_rows<Friction, Books, Guarded, true>(sys, Pairs{nl.owner.data(), nl.list.data(), 0, nl.list.size()},
+                                                 Range{0, n}, sinks, tally);
     }
   });
   ForceTally total = combined(buf.tally, ran);
-  if (sys.intruder.present) intruder_pairs<Friction, Guard, Books>(sys, nl, buf, total);
+  if (sys.intruder.present) intruder_pairs(KernelFlags<Friction, Books, Guarded>::runtime(), sys, nl, buf, total);
   return total;
 }
 
-template <bool Friction, bool Guard>
-ForceTally compute_forces_full(System& sys, const NeighbourList& half, const FullList& full,
-                               ForceBuffers& buf, int threads) {
-  Grains& g = sys.grains;
-  const std::size_t n = g.size();
-  buf.resize(threads, n);
-  constexpr int ncomp = Friction ? ForceBuffers::components : 3;
-  double* own[ForceBuffers::components] = {g.fx.data(),  g.fy.data(),  g.fz.data(),
-                                            g.tx.data(),  g.ty.data(),  g.tz.data(),
-                                            buf.ffx.data(), buf.ffy.data(), buf.ffz.data()};
-#pragma omp parallel num_threads(threads)
-  {
-    const int t = omp_get_thread_num();
-    const Range mine = static_chunk(n, t, omp_get_num_threads());
-    for (int c = 0; c < ncomp; ++c) std::memset(own[c] + mine.begin, 0, (mine.end - mine.begin) * sizeof(double));
-    ForceTally& tally = buf.tally[t];
-    tally = ForceTally{};
-    grain_rows<Friction, Guard, true, true, false>(
-        sys, Pairs{full.owner.data(), full.list.data(), full.offset[mine.begin], full.offset[mine.end]}, mine,
-        Sinks{own[0], own[1], own[2], own[3], own[4], own[5], own[6], own[7], own[8]}, tally);
-  }
-  ForceTally total = combined(buf.tally, threads);
-  total.dissipation *= 0.5;  // a full list meets every pair twice
-  total.contacts /= 2;
-  if (sys.intruder.present) intruder_pairs<Friction, Guard, true>(sys, half, buf, total);
-  return total;
-}
+}  // namespace
 
-template ForceTally compute_forces<true, false, true>(System&, const NeighbourList&, ForceBuffers&, int, const PrunedList*);
-template ForceTally compute_forces<false, false, true>(System&, const NeighbourList&, ForceBuffers&, int, const PrunedList*);
-template ForceTally compute_forces<true, true, true>(System&, const NeighbourList&, ForceBuffers&, int, const PrunedList*);
-template ForceTally compute_forces<false, true, true>(System&, const NeighbourList&, ForceBuffers&, int, const PrunedList*);
-template ForceTally compute_forces<true, false, false>(System&, const NeighbourList&, ForceBuffers&, int, const PrunedList*);
-template ForceTally compute_forces<true, true, false>(System&, const NeighbourList&, ForceBuffers&, int, const PrunedList*);
-template ForceTally compute_forces_full<true, false>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);
-template ForceTally compute_forces_full<false, false>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);
-template ForceTally compute_forces_full<true, true>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);
-template ForceTally compute_forces_full<false, true>(System&, const NeighbourList&, const FullList&, ForceBuffers&, int);
+Kernel kernel_for(const System& sys, bool guarded, bool books) {
+  const bool friction = sys.grain_law.mu > 0.0 || (sys.intruder.present && sys.intruder_law.mu > 0.0);
+  return Kernel{friction, books, guarded}.normalised();
+}
 
 ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
-                          bool guard) {
-  const bool friction = sys.grain_law.mu > 0.0 || (sys.intruder.present && sys.intruder_law.mu > 0.0);
-  if (guard)
-    return friction ? compute_forces<true, true>(sys, nl, buf, threads)
-                    : compute_forces<false, true>(sys, nl, buf, threads);
-  return friction ? compute_forces<true, false>(sys, nl, buf, threads)
-                  : compute_forces<false, false>(sys, nl, buf, threads);
+                          Kernel kernel, const PrunedList* inner) {
+  return with_kernel(kernel, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
+    return half_list_forces<Friction, Books, Guarded>(sys, nl, buf, threads, inner);
+  });
 }
 
 double potential_energy(const System& sys, const NeighbourList& nl, int threads) {

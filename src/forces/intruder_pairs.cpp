@@ -5,8 +5,10 @@
 
 namespace imd {
 
-template <bool Friction, bool Guard, bool Books>
-void intruder_pairs(System& sys, const NeighbourList& nl, ForceBuffers& buf, ForceTally& tally) {
+namespace {
+
+template <bool Friction, bool Books, bool Guarded>
+void pairs_of_intruder(System& sys, const NeighbourList& nl, ForceBuffers& buf, ForceTally& tally) {
   Grains& g = sys.grains;
   Intruder& in = sys.intruder;
   const Box& box = sys.box;
@@ -24,10 +26,10 @@ void intruder_pairs(System& sys, const NeighbourList& nl, ForceBuffers& buf, For
       continue;
     }
     ++tally.contacts;
-    const PairContribution p = pair_contribution<Friction, Guard>(
+    const PairContribution p = pair_contribution<Friction, Guarded>(
         law, dx, dy, dz, r2, in.v[0] - g.vx[j], in.v[1] - g.vy[j], in.v[2] - g.vz[j],
         in.w[0] + g.wx[j], in.w[1] + g.wy[j], in.w[2] + g.wz[j]);
-    if constexpr (Guard) {
+    if constexpr (Guarded) {
       const double m_red = in.mass * g.mass / (in.mass + g.mass);
       tally.closing = std::max(tally.closing, p.closing);
       tally.omega2 = std::max(tally.omega2, p.stiffness / m_red);
@@ -61,11 +63,12 @@ void intruder_pairs(System& sys, const NeighbourList& nl, ForceBuffers& buf, For
   if constexpr (Friction && Books) buf.intruder_ff = ff;
 }
 
-template void intruder_pairs<true, false, true>(System&, const NeighbourList&, ForceBuffers&, ForceTally&);
-template void intruder_pairs<true, true, true>(System&, const NeighbourList&, ForceBuffers&, ForceTally&);
-template void intruder_pairs<false, false, true>(System&, const NeighbourList&, ForceBuffers&, ForceTally&);
-template void intruder_pairs<false, true, true>(System&, const NeighbourList&, ForceBuffers&, ForceTally&);
-template void intruder_pairs<true, false, false>(System&, const NeighbourList&, ForceBuffers&, ForceTally&);
-template void intruder_pairs<true, true, false>(System&, const NeighbourList&, ForceBuffers&, ForceTally&);
+}  // namespace
+
+void intruder_pairs(Kernel k, System& sys, const NeighbourList& nl, ForceBuffers& buf, ForceTally& tally) {
+  with_kernel(k, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
+    pairs_of_intruder<Friction, Books, Guarded>(sys, nl, buf, tally);
+  });
+}
 
 }  // namespace imd

@@ -15,7 +15,9 @@ inline void note_overlap(Overlap& o, std::uint32_t i, std::uint32_t j, double r2
   if (!o.found || r < o.r) o = Overlap{true, i, j, r, core};
 }
 
-template <bool Friction, bool Guard, bool Books>
-void intruder_pairs(System& sys, const NeighbourList& nl, ForceBuffers& buf, ForceTally& tally);
+// The intruder's pairs for kernel k (compute_forces' meaning of each feature): the intruder's force
+// (the external force included), torque and frictional force overwritten, each grain's added to,
+// the contacts, dissipation and guard's rates added to `tally`.
+void intruder_pairs(Kernel k, System& sys, const NeighbourList& nl, ForceBuffers& buf, ForceTally& tally);
 
 }  // namespace imd

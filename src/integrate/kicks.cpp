@@ -24,8 +24,9 @@ inline void add_in_lanes(const double* __restrict p, std::size_t len, double (&a
 
 // One thread's part of grain_kicks: grains `r`; out[0], out[1], out[2] = its closing and opening
 // powers and its largest speed squared. A function of its own, with its own restrict pointers to
-// the arrays (on_threads says why).
-template <bool Spins, bool Booked, bool Join>
+// the arrays (on_threads says why). The spins are kicked with Friction, friction's power summed
+// with Friction and Books (kernel_dispatch.hpp).
+template <bool Friction, bool Books, bool Join>
 void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_open, Range r, double* out) {
   const double ac = 0.5 * h_close / g.mass, ao = 0.5 * h_open / g.mass;
   const double bc = 0.5 * h_close / g.inertia, bo = 0.5 * h_open / g.inertia;
@@ -41,10 +42,10 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
   const double* __restrict tx = g.tx.data();
   const double* __restrict ty = g.ty.data();
   const double* __restrict tz = g.tz.data();
-  static_assert(Spins || !Booked, "friction's books need the spins");
-  const double* __restrict ffx = Booked ? buf->ffx.data() : nullptr;
-  const double* __restrict ffy = Booked ? buf->ffy.data() : nullptr;
-  const double* __restrict ffz = Booked ? buf->ffz.data() : nullptr;
+  constexpr bool booked = Friction && Books;
+  const double* __restrict ffx = booked ? buf->ffx.data() : nullptr;
+  const double* __restrict ffy = booked ? buf->ffy.data() : nullptr;
+  const double* __restrict ffz = booked ? buf->ffz.data() : nullptr;
   // The powers go to a block buffer, grain by grain, and are summed from it in kLanes running
   // sums (grain i of the chunk into lane i mod kLanes), then the lanes in order: an order of
   // our own. The vectoriser's own reduction split the joined and the separate kick's loops
@@ -52,7 +53,7 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
   alignas(64) double pc_of[kBlock], po_of[kBlock];
   double pc[kLanes] = {}, po[kLanes] = {};
   double m = 0.0;
-  const std::size_t block = Booked ? kBlock : r.end - r.begin + 1;  // unbooked: one loop
+  const std::size_t block = booked ? kBlock : r.end - r.begin + 1;  // unbooked: one loop
   for (std::size_t b0 = r.begin; b0 < r.end; b0 += block) {
     const std::size_t b1 = std::min(b0 + block, r.end);
 #pragma omp simd reduction(max : m)
@@ -63,11 +64,11 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
       double ux = vx[i], uy = vy[i], uz = vz[i];
       const double dvx = ac * fx[i], dvy = ac * fy[i], dvz = ac * fz[i];
       double sx = 0.0, sy = 0.0, sz = 0.0;
-      if constexpr (Spins) {
+      if constexpr (Friction) {
         sx = wx[i], sy = wy[i], sz = wz[i];
         const double dwx = bc * tx[i], dwy = bc * ty[i], dwz = bc * tz[i];
         // Mid-point velocities of the kick: old + half the change.
-        if constexpr (Booked)
+        if constexpr (booked)
           pc_of[i - b0] = ffx[i] * (ux + 0.5 * dvx) + ffy[i] * (uy + 0.5 * dvy) + ffz[i] * (uz + 0.5 * dvz) +
                    tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
         sx += dwx, sy += dwy, sz += dwz;
@@ -77,9 +78,9 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
       m = v2 > m ? v2 : m;
       if constexpr (Join) {
         const double ex = ao * fx[i], ey = ao * fy[i], ez = ao * fz[i];
-        if constexpr (Spins) {
+        if constexpr (Friction) {
           const double dwx = bo * tx[i], dwy = bo * ty[i], dwz = bo * tz[i];
-          if constexpr (Booked)
+          if constexpr (booked)
             po_of[i - b0] = ffx[i] * (ux + 0.5 * ex) + ffy[i] * (uy + 0.5 * ey) + ffz[i] * (uz + 0.5 * ez) +
                      tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
           sx += dwx, sy += dwy, sz += dwz;
@@ -87,9 +88,9 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
         ux += ex, uy += ey, uz += ez;
       }
       vx[i] = ux, vy[i] = uy, vz[i] = uz;
-      if constexpr (Spins) wx[i] = sx, wy[i] = sy, wz[i] = sz;
+      if constexpr (Friction) wx[i] = sx, wy[i] = sy, wz[i] = sz;
     }
-    if constexpr (Booked) {
+    if constexpr (booked) {
       add_in_lanes(pc_of, b1 - b0, pc);
       if constexpr (Join) add_in_lanes(po_of, b1 - b0, po);
     }
@@ -101,19 +102,20 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
   out[2] = m;
 }
 
-// The grains' half kicks, one pass: the closing kick v += F h_close/2m (with Spins the spins too,
-// with Booked also friction's power F_f . (u + F h/4m) + tau . (w + tau h/4I) summed), the largest
-// speed squared after it, and with Join the opening kick of the next step on the same values. The
+// The grains' half kicks, one pass: the closing kick v += F h_close/2m (with Friction the spins
+// too, with Friction and Books also friction's power F_f . (u + F h/4m) + tau . (w + tau h/4I)
+// summed), the largest speed squared after it, and with Join the opening kick of the next step on
+// the same values. The
 // sums are per thread over a static chunk and combined in thread order (an OpenMP reduction may
 // combine in any order, and the books must be bit-identical on a rerun). Booking changes no
 // velocity: the kick's additions are the same statements with or without it.
-template <bool Spins, bool Booked, bool Join>
+template <bool Friction, bool Books, bool Join>
 JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, double h_open, int threads) {
   const std::size_t n = g.size();
   constexpr int pad = 8;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
   on_threads(threads, [&](const int t, const int nt) {
-    kick_chunk<Spins, Booked, Join>(g, buf, h_close, h_open, static_chunk(n, t, nt), &part[t * pad]);
+    kick_chunk<Friction, Books, Join>(g, buf, h_close, h_open, static_chunk(n, t, nt), &part[t * pad]);
   });
   JoinedKick k;
   for (int t = 0; t < threads; ++t) {
@@ -126,53 +128,43 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
 
 }  // namespace
 
-double half_kick(System& sys, double dt, int threads) {
-  const JoinedKick k = grain_kicks<false, false, false>(sys.grains, nullptr, dt, 0.0, threads);
-  double unused = 0.0;
-  intruder_half_kick(sys, nullptr, false, dt, unused);
-  return k.vmax2;
+BookedKick half_kick(System& sys, const ForceBuffers& buf, Kernel k, double dt, int threads) {
+  return with_kernel(k, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
+    const JoinedKick grains = grain_kicks<Friction, Books, false>(sys.grains, &buf, dt, 0.0, threads);
+    double power = grains.power_close;
+    intruder_half_kick(sys, buf, k, dt, power);
+    return BookedKick{grains.vmax2, 0.5 * dt * power};
+  });
 }
 
-double half_kick_spins(System& sys, double dt, int threads) {
-  const JoinedKick k = grain_kicks<true, false, false>(sys.grains, nullptr, dt, 0.0, threads);
-  double unused = 0.0;
-  intruder_half_kick(sys, nullptr, true, dt, unused);
-  return k.vmax2;
+JoinedKick joined_kicks(System& sys, const ForceBuffers& buf, Kernel k, double h_close, double h_open,
+                        int threads) {
+  return with_kernel(k, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
+    return grain_kicks<Friction, Books, true>(sys.grains, &buf, h_close, h_open, threads);
+  });
 }
 
-BookedKick half_kick_booked(System& sys, const ForceBuffers& buf, double dt, int threads) {
-  const JoinedKick k = grain_kicks<true, true, false>(sys.grains, &buf, dt, 0.0, threads);
-  double power = k.power_close;
-  intruder_half_kick(sys, &buf, true, dt, power);
-  return {k.vmax2, 0.5 * dt * power};
-}
-
-JoinedKick joined_kicks(System& sys, const ForceBuffers* books, bool spins, double h_close,
-                        double h_open, int threads) {
-  if (books) return grain_kicks<true, true, true>(sys.grains, books, h_close, h_open, threads);
-  return spins ? grain_kicks<true, false, true>(sys.grains, nullptr, h_close, h_open, threads)
-               : grain_kicks<false, false, true>(sys.grains, nullptr, h_close, h_open, threads);
-}
-
-void intruder_half_kick(System& sys, const ForceBuffers* books, bool spins, double dt, double& power) {
+void intruder_half_kick(System& sys, const ForceBuffers& buf, Kernel k, double dt, double& power) {
   Intruder& in = sys.intruder;
   if (!in.present) return;
+  const bool booked = k.friction && k.books;
   for (int c = 0; c < 3; ++c) {
     const double dv = 0.5 * dt / in.mass * in.f[c];
-    if (spins || books) {
+    if (k.friction) {
       const double dw = 0.5 * dt / in.inertia * in.t[c];
-      if (books) power += books->intruder_ff[c] * (in.v[c] + 0.5 * dv) + in.t[c] * (in.w[c] + 0.5 * dw);
+      if (booked) power += buf.intruder_ff[c] * (in.v[c] + 0.5 * dv) + in.t[c] * (in.w[c] + 0.5 * dw);
       in.w[c] += dw;
     }
     in.v[c] += dv;
   }
 }
 
-void kick_and_take_back_grains(System& sys, bool spins, double h, int threads) {
+void kick_and_take_back_grains(System& sys, Kernel k, double h, int threads) {
   Grains& g = sys.grains;
   const std::size_t n = g.size();
   // The same products as kick_chunk's opening kick and unkick_grains (a = 0.5 h/m, e = a f), so
   // each grain ends with the bits of a joined kick taken back: (u + e) - e.
+  const bool spins = k.friction;
   const double a = 0.5 * h / g.mass, b = 0.5 * h / g.inertia;
 #pragma omp parallel for simd num_threads(threads) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -189,9 +181,10 @@ void kick_and_take_back_grains(System& sys, bool spins, double h, int threads) {
   }
 }
 
-void unkick_grains(System& sys, bool spins, double h, int threads) {
+void unkick_grains(System& sys, Kernel k, double h, int threads) {
   Grains& g = sys.grains;
   const std::size_t n = g.size();
+  const bool spins = k.friction;
   const double a = 0.5 * h / g.mass, b = 0.5 * h / g.inertia;
 #pragma omp parallel for simd num_threads(threads) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {

@@ -259,7 +259,7 @@ double friction_residual(const System& start, double dt, double t1, double* diss
 
 // With friction the forces see the half-step velocities v + F dt/2m, so the trajectory is only
 // first order in dt (docs/model.md), but the books charge friction with the exact work of the half
-// kicks that apply it (half_kick_booked): the residual E + dissipated - E(0) is then the
+// kicks that apply it (half_kick): the residual E + dissipated - E(0) is then the
 // conservative forces' Verlet error alone, second order. Over 5 seeds the orders (mean of the
 // two factor-2 steps) were 1.74..2.58, each step 1.35..3.2 (the max of a small cluster's
 // residual fluctuates, as in the elastic test); bounds: mean in [1.5, 3.0], each >= 1.2. The old

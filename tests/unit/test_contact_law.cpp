@@ -348,7 +348,7 @@ TEST(PairContribution, PairLoopAppliesThirdLawAndEqualTorques) {
       nl.sort_every = 0;  // keep storage order = the order set above
       nl.build(sys, threads);
       imd::ForceBuffers buf;
-      const imd::ForceTally tally = imd::compute_forces<true>(sys, nl, buf, threads);
+      const imd::ForceTally tally = imd::compute_forces(sys, nl, buf, threads, imd::Kernel{true, true, false});
       ASSERT_EQ(tally.contacts, 1u);
       ASSERT_FALSE(tally.overlap.found);
 

@@ -24,13 +24,13 @@
 #include "intrudermd/contact_law.hpp"
 #include "intrudermd/errors.hpp"
 #include "intrudermd/forces.hpp"
-#include "intrudermd/full_list.hpp"
 #include "intrudermd/neighbour_list.hpp"
 #include "intrudermd/parallel.hpp"
 #include "intrudermd/observables.hpp"
 #include "intrudermd/preparation.hpp"
 #include "intrudermd/system.hpp"
 #include "support.hpp"
+#include "support/full_list.hpp"
 
 namespace {
 
@@ -531,7 +531,7 @@ TEST_P(NeighbourForces, MatchBruteForceSum) {
           ASSERT_GT(crossing, 0u) << "no pair crosses the threads' chunks: the imports are untested";
         }
         imd::ForceBuffers buf;
-        const imd::ForceTally tally = imd::compute_forces(s, nl, buf, threads);
+        const imd::ForceTally tally = imd::compute_forces(s, nl, buf, threads, imd::kernel_for(s));
         expect_forces_match(s, ref, tally, friction);
         EXPECT_NEAR(imd::potential_energy(s, nl, threads), ref.potential,
                     component_tolerance(static_cast<int>(ref.contacts), ref.potential,
@@ -540,9 +540,9 @@ TEST_P(NeighbourForces, MatchBruteForceSum) {
   }
 }
 
-// The full-list alternative (full_list.hpp): every half pair in both rows; forces equal to the
-// direct sum; the same force bits at one and two threads (nothing is reduced); the tally as the
-// half list's.
+// The full-list alternative (tests/support/full_list.hpp): every half pair in both rows; forces
+// equal to the direct sum; the same force bits at one and two threads (nothing is reduced); the
+// tally as the half list's.
 TEST_P(NeighbourForces, FullListMatchesBruteForceAtAnyThreadCount) {
   const Scene sc = GetParam();
   Built b = make_scene(sc, 5151u + static_cast<std::uint32_t>(sc.phi * 100 + sc.k));
@@ -573,15 +573,13 @@ TEST_P(NeighbourForces, FullListMatchesBruteForceAtAnyThreadCount) {
 
     imd::ForceBuffers half_buf;
     System h = base;
-    const imd::ForceTally half_tally = imd::compute_forces(h, nl, half_buf, 1);
+    const imd::ForceTally half_tally = imd::compute_forces(h, nl, half_buf, 1, imd::kernel_for(h));
     System one = base, two = base;
     poison_forces(one, friction);
     poison_forces(two, friction);
     imd::ForceBuffers buf1, buf2;
-    const imd::ForceTally t1 = friction ? imd::compute_forces_full<true>(one, nl, full, buf1, 1)
-                                        : imd::compute_forces_full<false>(one, nl, full, buf1, 1);
-    const imd::ForceTally t2 = friction ? imd::compute_forces_full<true>(two, nl, full, buf2, 2)
-                                        : imd::compute_forces_full<false>(two, nl, full, buf2, 2);
+    const imd::ForceTally t1 = imd::compute_forces_full(one, nl, full, buf1, 1, imd::kernel_for(one));
+    const imd::ForceTally t2 = imd::compute_forces_full(two, nl, full, buf2, 2, imd::kernel_for(two));
     expect_forces_match(one, ref, t1, friction);
     EXPECT_EQ(t1.contacts, half_tally.contacts);
     EXPECT_NEAR(t1.dissipation, half_tally.dissipation, 1e-12 * (1.0 + std::abs(half_tally.dissipation)));
@@ -640,8 +638,8 @@ TEST(NeighbourForcesThreads, AListSplitForOtherThreadsRunsOnOne) {
   ASSERT_EQ(nl.import_threads, 2);
   System one = base, other = base;
   imd::ForceBuffers b1, b3;
-  const imd::ForceTally t1 = imd::compute_forces(one, nl, b1, 1);
-  const imd::ForceTally t3 = imd::compute_forces(other, nl, b3, 3);
+  const imd::ForceTally t1 = imd::compute_forces(one, nl, b1, 1, imd::kernel_for(one));
+  const imd::ForceTally t3 = imd::compute_forces(other, nl, b3, 3, imd::kernel_for(other));
   EXPECT_EQ(one.grains.fx, other.grains.fx);
   EXPECT_EQ(one.grains.ty, other.grains.ty);
   EXPECT_EQ(one.intruder.f, other.intruder.f);
@@ -670,7 +668,7 @@ TEST(ForceLoop, CoreOverlapsAreReportedAndAddNothing) {
     nl.sort_every = 0;  // keep the storage order: A..E are 0..4
     nl.build(s, threads);
     imd::ForceBuffers buf;
-    const imd::ForceTally tally = imd::compute_forces(s, nl, buf, threads, true);
+    const imd::ForceTally tally = imd::compute_forces(s, nl, buf, threads, imd::kernel_for(s, true));
     ASSERT_TRUE(tally.overlap.found);
     EXPECT_EQ(std::min(tally.overlap.i, tally.overlap.j), 3u);  // the deeper pair, D-E
     EXPECT_EQ(std::max(tally.overlap.i, tally.overlap.j), 4u);
@@ -894,7 +892,7 @@ TEST_P(RebuildCriterion, SmallMovesKeepListsComplete) {
       const Reference ref = brute_force(sf);
       ASSERT_EQ(ref.overlaps, 0);
       imd::ForceBuffers buf;
-      const imd::ForceTally tally = imd::compute_forces(sf, nl, buf, threads);
+      const imd::ForceTally tally = imd::compute_forces(sf, nl, buf, threads, imd::kernel_for(sf));
       SCOPED_TRACE(friction ? "stale list, friction" : "stale list, no friction");
       expect_forces_match(sf, ref, tally, friction);
     }

@@ -118,17 +118,9 @@ TEST(PrunedList, GivesTheVerletListsForcesBitForBit) {
       pl.prune(a, nl, threads);
       ASSERT_TRUE(pl.usable(nl, threads));
       ForceBuffers fa, fb;
-      ForceTally ta, tb;
-      if (guard && books) {
-        ta = compute_forces<true, true, true>(a, nl, fa, threads);
-        tb = compute_forces<true, true, true>(b, nl, fb, threads, &pl);
-      } else if (guard) {
-        ta = compute_forces<true, true, false>(a, nl, fa, threads);
-        tb = compute_forces<true, true, false>(b, nl, fb, threads, &pl);
-      } else {
-        ta = compute_forces<true, false, true>(a, nl, fa, threads);
-        tb = compute_forces<true, false, true>(b, nl, fb, threads, &pl);
-      }
+      const Kernel kernel{true, books, guard};
+      const ForceTally ta = compute_forces(a, nl, fa, threads, kernel);
+      const ForceTally tb = compute_forces(b, nl, fb, threads, kernel, &pl);
       std::size_t loaded = 0;
       for (std::size_t i = 0; i < a.grains.size(); ++i) {
         // Bits, not tolerances: the same contacts added in the same order.
@@ -179,8 +171,8 @@ TEST(PrunedList, IsGivenUpOnceGrainsMayHaveMovedHalfItsSkin) {
   // The force loop then walks the Verlet list: the same forces as without.
   System a = s;
   ForceBuffers fa, fb;
-  compute_forces<true, false, true>(a, nl, fa, 2);
-  compute_forces<true, false, true>(s, nl, fb, 2, &pl);
+  compute_forces(a, nl, fa, 2, Kernel{true, true, false});
+  compute_forces(s, nl, fb, 2, Kernel{true, true, false}, &pl);
   for (std::size_t i = 0; i < s.grains.size(); ++i) ASSERT_EQ(a.grains.fx[i], s.grains.fx[i]);
 }
 

@@ -92,18 +92,18 @@ TEST(Kicks, ReturnTheLargestSpeed) {
         for (std::size_t i = 0; i < n; ++i) m = std::max(m, speed2(s.grains, i));
         return m;
       };
-      const double plain = half_kick(s, 0.0005, threads);  // each before the loop that checks it
+      const double plain = half_kick(s, buf, Kernel{false, true, false}, 0.0005, threads).vmax2;  // each before the loop that checks it
       EXPECT_NEAR(plain, largest(), 1e-14 * plain);
-      const double spins = half_kick_spins(s, 0.0005, threads);
+      const double spins = half_kick(s, buf, Kernel{true, false, false}, 0.0005, threads).vmax2;
       EXPECT_NEAR(spins, largest(), 1e-14 * spins);
-      const double booked = half_kick_booked(s, buf, 0.0005, threads).vmax2;
+      const double booked = half_kick(s, buf, Kernel{true, true, false}, 0.0005, threads).vmax2;
       EXPECT_NEAR(booked, largest(), 1e-14 * booked);
       // The joined kicks return the speed between their two halves: the closing kick's.
       System t = s;
-      half_kick_spins(t, 0.0005, threads);
+      half_kick(t, buf, Kernel{true, false, false}, 0.0005, threads);
       double between = 0.0;
       for (std::size_t i = 0; i < n; ++i) between = std::max(between, speed2(t.grains, i));
-      const double joined = joined_kicks(s, &buf, true, 0.0005, 0.0005, threads).vmax2;
+      const double joined = joined_kicks(s, buf, Kernel{true, true, false}, 0.0005, 0.0005, threads).vmax2;
       EXPECT_NEAR(joined, between, 1e-14 * joined);
     }
   }

@@ -1,9 +1,9 @@
 #pragma once
-// The alternative to the half list with owner writes: a full neighbour list
-// (every pair in both grains' rows) and a force loop in which each thread writes only the rows it
-// owns. Each pair's force is computed twice and nothing is reduced, so the forces are the same bit
-// for bit at any thread count. Measured against the half list by the
-// "forces_full" benchmarks (bench/bench_pair.cpp); the time loop uses the half list
+// A reference for the tests and benchmarks, not part of the engine: a full neighbour list (every
+// pair in both grains' rows) and a force loop in which each thread writes only the rows it owns.
+// Each pair's force is computed twice and nothing is reduced, so the forces are the same bit for
+// bit at any thread count. Measured against the half list by the "forces_full" benchmarks
+// (bench/bench_pair.cpp); the time loop uses the half list
 // (docs/design/threads-own-their-grains.md says why).
 #include <cstdint>
 #include <vector>
@@ -26,9 +26,9 @@ FullList mirror(const NeighbourList& half, std::size_t grains);
 
 // compute_forces over a full list: the same forces, torques, frictional forces and tally
 // (dissipation counted once per pair), every pair computed from both sides (the half list
-// computes only the pairs across the threads' chunks twice).
-template <bool Friction, bool Guard = false>
+// computes only the pairs across the threads' chunks twice). The intruder's pairs come from the
+// half list's intruder list, as in compute_forces.
 ForceTally compute_forces_full(System& sys, const NeighbourList& half, const FullList& full,
-                               ForceBuffers& buf, int threads);
+                               ForceBuffers& buf, int threads, Kernel kernel);
 
 }  // namespace imd
