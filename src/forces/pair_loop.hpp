@@ -38,7 +38,13 @@ struct ContactBlock {
   static constexpr std::size_t capacity = 512;  // listed pairs per block: 56 kB, L1/L2-resident
   alignas(64) double dx[capacity], dy[capacity], dz[capacity], r2[capacity];
   alignas(64) std::uint32_t i[capacity], j[capacity];  // the contacts' grains
-  alignas(64) double out[ForceBuffers::components][capacity];  // per contact: F, tau, F_f on i
+  // Per contact, what the contact law puts on grain i: the force, the torque and the frictional
+  // force. The torque and frictional-force slots carry the law's inputs in first: the gather of
+  // pass 2 writes the spin sums w_i + w_j and the relative velocities v_i - v_j there, and each
+  // contact's arithmetic reads them and overwrites them with its outputs.
+  alignas(64) double force[3][capacity];
+  alignas(64) double torque[3][capacity];
+  alignas(64) double friction[3][capacity];
 };
 
 // Where a thread's pair loop adds its contacts: the particle arrays of forces, torques and
@@ -79,23 +85,31 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
   const double* __restrict dys = b.dy;
   const double* __restrict dzs = b.dz;
   const double* __restrict r2s = b.r2;
-  double* __restrict o0 = b.out[0];
-  double* __restrict o1 = b.out[1];
-  double* __restrict o2 = b.out[2];
-  double* __restrict o3 = b.out[3];
-  double* __restrict o4 = b.out[4];
-  double* __restrict o5 = b.out[5];
-  double* __restrict o6 = b.out[6];
-  double* __restrict o7 = b.out[7];
-  double* __restrict o8 = b.out[8];
+  double* __restrict force_x = b.force[0];
+  double* __restrict force_y = b.force[1];
+  double* __restrict force_z = b.force[2];
+  // Each in/out slot under both its names: a reference names the same restrict pointer.
+  double* __restrict spin_sum_x = b.torque[0];
+  double* __restrict spin_sum_y = b.torque[1];
+  double* __restrict spin_sum_z = b.torque[2];
+  double* __restrict& torque_x = spin_sum_x;
+  double* __restrict& torque_y = spin_sum_y;
+  double* __restrict& torque_z = spin_sum_z;
+  double* __restrict velocity_x = b.friction[0];  // v_i - v_j
+  double* __restrict velocity_y = b.friction[1];
+  double* __restrict velocity_z = b.friction[2];
+  double* __restrict& friction_x = velocity_x;
+  double* __restrict& friction_y = velocity_y;
+  double* __restrict& friction_z = velocity_z;
   // The relative velocities and spin sums first, by scalar loads into the output slots that the
   // arithmetic then overwrites: cheaper than the loop's own gathers (1.02-1.09x per step,
   // bench/RESULTS.md).
   if constexpr (Friction || Guarded) {
     for (std::size_t c = 0; c < n; ++c) {
       const std::uint32_t i = is[c], j = js[c];
-      o6[c] = vx[i] - vx[j], o7[c] = vy[i] - vy[j], o8[c] = vz[i] - vz[j];
-      if constexpr (Friction) o3[c] = wx[i] + wx[j], o4[c] = wy[i] + wy[j], o5[c] = wz[i] + wz[j];
+      velocity_x[c] = vx[i] - vx[j], velocity_y[c] = vy[i] - vy[j], velocity_z[c] = vz[i] - vz[j];
+      if constexpr (Friction)
+        spin_sum_x[c] = wx[i] + wx[j], spin_sum_y[c] = wy[i] + wy[j], spin_sum_z[c] = wz[i] + wz[j];
     }
   }
   double lost = 0.0, cl = closing, st = stiffness;
@@ -106,21 +120,21 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
     // A core overlap is taken at the shell's edge, where the law gives no force (the run ends).
     const bool hit = r2s[c] > core2;
     double dvx = 0, dvy = 0, dvz = 0, Wx = 0, Wy = 0, Wz = 0;
-    if constexpr (Friction || Guarded) dvx = o6[c], dvy = o7[c], dvz = o8[c];
-    if constexpr (Friction) Wx = o3[c], Wy = o4[c], Wz = o5[c];
+    if constexpr (Friction || Guarded) dvx = velocity_x[c], dvy = velocity_y[c], dvz = velocity_z[c];
+    if constexpr (Friction) Wx = spin_sum_x[c], Wy = spin_sum_y[c], Wz = spin_sum_z[c];
     const PairContribution p =
         pair_contribution<Friction, Guarded>(law, dx, dy, dz, hit ? r2s[c] : shell2, dvx, dvy, dvz, Wx, Wy, Wz);
-    o0[c] = p.fx;
-    o1[c] = p.fy;
-    o2[c] = p.fz;
+    force_x[c] = p.fx;
+    force_y[c] = p.fy;
+    force_z[c] = p.fz;
     if constexpr (Friction) {
-      o3[c] = p.tx;
-      o4[c] = p.ty;
-      o5[c] = p.tz;
+      torque_x[c] = p.tx;
+      torque_y[c] = p.ty;
+      torque_z[c] = p.tz;
       if constexpr (Books) {
-        o6[c] = p.ffx;
-        o7[c] = p.ffy;
-        o8[c] = p.ffz;
+        friction_x[c] = p.ffx;
+        friction_y[c] = p.ffy;
+        friction_z[c] = p.ffz;
       }
       lost -= p.power;
     }
@@ -146,31 +160,31 @@ void accumulate(const ContactBlock& b, std::size_t n, const Sinks& s, Range own)
   for (std::size_t c = 0; c < n; ++c) {
     const std::uint32_t i = b.i[c], j = b.j[c];
     const bool j_own = Newton && (!Split || static_cast<std::size_t>(j) - own.begin < own_size);
-    s.fx[i] += b.out[0][c];
-    s.fy[i] += b.out[1][c];
-    s.fz[i] += b.out[2][c];
+    s.fx[i] += b.force[0][c];
+    s.fy[i] += b.force[1][c];
+    s.fz[i] += b.force[2][c];
     if (j_own) {
-      s.fx[j] -= b.out[0][c];
-      s.fy[j] -= b.out[1][c];
-      s.fz[j] -= b.out[2][c];
+      s.fx[j] -= b.force[0][c];
+      s.fy[j] -= b.force[1][c];
+      s.fz[j] -= b.force[2][c];
     }
     if constexpr (Friction) {
-      s.tx[i] += b.out[3][c];
-      s.ty[i] += b.out[4][c];
-      s.tz[i] += b.out[5][c];
+      s.tx[i] += b.torque[0][c];
+      s.ty[i] += b.torque[1][c];
+      s.tz[i] += b.torque[2][c];
       if (j_own) {
-        s.tx[j] += b.out[3][c];
-        s.ty[j] += b.out[4][c];
-        s.tz[j] += b.out[5][c];
+        s.tx[j] += b.torque[0][c];
+        s.ty[j] += b.torque[1][c];
+        s.tz[j] += b.torque[2][c];
       }
       if constexpr (Books) {
-        s.ffx[i] += b.out[6][c];
-        s.ffy[i] += b.out[7][c];
-        s.ffz[i] += b.out[8][c];
+        s.ffx[i] += b.friction[0][c];
+        s.ffy[i] += b.friction[1][c];
+        s.ffz[i] += b.friction[2][c];
         if (j_own) {
-          s.ffx[j] -= b.out[6][c];
-          s.ffy[j] -= b.out[7][c];
-          s.ffz[j] -= b.out[8][c];
+          s.ffx[j] -= b.friction[0][c];
+          s.ffy[j] -= b.friction[1][c];
+          s.ffz[j] -= b.friction[2][c];
         }
       }
     }
