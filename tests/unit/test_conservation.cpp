@@ -36,7 +36,7 @@ bool verbose() { return std::getenv("IMD_TEST_VERBOSE") != nullptr; }
 
 // A fixed thread count makes every run bit-reproducible (forces are summed in thread order).
 // One thread for the long convergence runs: thread counts are compared in
-// test_neighbour_forces, and on a shared, oversubscribed machine every OpenMP barrier of a
+// test_pair_forces, and on a shared, oversubscribed machine every OpenMP barrier of a
 // 2-thread step can cost a time slice (measured: 3.5 min instead of 6 s for this file).
 StepParams params(double dt, double xi = 0.0, int n_kick = 200, int threads = 1) {
   StepParams p;
