@@ -91,8 +91,11 @@ struct SeedOutput {
   // Tests: stop as on a signal after this many steps of the elastic phase or of the run (-1: no).
   std::int64_t stop_after_prep_steps = -1;
   std::int64_t stop_after_run_steps = -1;
-  // One-line messages (a resume: from where, what is redone; a refused checkpoint).
+  // One-line notes (a resume: from where, what is redone); none under --quiet.
   std::function<void(const std::string&)> log;
+  // One-line warnings (a damaged checkpoint or cache entry set aside): printed even under --quiet;
+  // to stderr when not given.
+  std::function<void(const std::string&)> warn;
 };
 
 // Runs one seed: writes seed_NNN.csv as it goes, snapshots, the final state and the velocity

@@ -11,6 +11,8 @@ namespace imd {
 
 // The file every run directory gets when the program creates it.
 inline constexpr const char* kRunMarker = ".intrudermd-run";
+// The file a process writing a run directory holds its lock on (task_lock.hpp).
+inline constexpr const char* kRunLock = ".intrudermd-lock";
 
 // A scene or sweep name that may become runs/<name>: not empty, no '/', no "..", printable
 // characters other than quotes and backslashes. Throws InputError naming `where` (file: key).

@@ -618,6 +618,17 @@ void fig_velocity(Writer& w, const std::vector<RunData>& runs, const std::vector
 
 }  // namespace
 
+namespace {
+
+// Single-quoted for sh: a figure directory with spaces, quotes or $ is one word, never a command.
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
 bool gnuplot_available(const std::string& gnuplot) {
   const std::string cmd = gnuplot + " -e \"set terminal pngcairo\" > /dev/null 2>&1";
   return std::system(cmd.c_str()) == 0;
@@ -647,10 +658,12 @@ FiguresResult make_figures(const std::vector<std::string>& args, const FiguresOp
     const fs::path log = fs::path(o.out) / (f.name + ".log");
     fs::remove(png);
     // Scripts name their tables relative to the figure directory.
-    const std::string cmd = "cd '" + o.out + "' && " + o.gnuplot + " '" + f.name + ".gp' > '" + f.name + ".log' 2>&1";
+    const std::string cmd = "cd " + shell_quote(o.out) + " && " + o.gnuplot + " " + shell_quote(f.name + ".gp") + " > " +
+                            shell_quote(f.name + ".log") + " 2>&1";
     const int rc = std::system(cmd.c_str());
     f.rendered = rc == 0 && fs::exists(png) && fs::file_size(png) > 0;
     if (!f.rendered) {
+      fs::remove(png);  // what a failing gnuplot left is not the figure
       std::ifstream in(log);
       std::stringstream ss;
       ss << in.rdbuf();

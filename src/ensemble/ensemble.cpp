@@ -14,6 +14,7 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -28,6 +29,7 @@
 #include "intrudermd/scene.hpp"
 #include "intrudermd/state_file.hpp"
 #include "intrudermd/resources.hpp"
+#include "intrudermd/task_lock.hpp"
 #include "intrudermd/version.hpp"
 
 namespace fs = std::filesystem;
@@ -142,6 +144,13 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   // that the old run survives anything that goes wrong before the new one is complete.
   std::string dir = opt.out;
   bool staged = false;
+  // One process at a time writes a run directory; --force does not replace one that another
+  // process is writing (a directory of an older version has no lock file: nothing to ask).
+  std::optional<TaskLock> lock, old_lock;
+  const auto take_lock = [](std::optional<TaskLock>& l, const std::string& run, bool writer) {
+    l.emplace((fs::path(run) / kRunLock).string(), "this run directory",
+              "one process at a time writes a run (wait for it to end, or stop it, then --resume)", writer);
+  };
   if (opt.resume && exists) {
     if (!is_run_directory(opt.out) && !fs::exists(fs::path(opt.out) / "scene.toml"))
       throw InputError(opt.out + ": --resume needs a run directory of intrudermd (no scene.toml here)");
@@ -152,17 +161,28 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
     if (!in || was.str() != scene_text)
       throw InputError(scene_file.string() + ": --resume needs the scene this directory was run with (it differs; "
                        "compare with `intrudermd scene`), or a new --out");
+    take_lock(lock, opt.out, true);
   } else if (exists) {
     if (!opt.force) throw InputError(opt.out + ": output directory exists; choose another --out, pass --force, or --resume");
     check_replaceable(opt.out, {s.source, opt.cache, opt.init});
+    if (fs::exists(fs::path(opt.out) / kRunLock)) take_lock(old_lock, opt.out, false);
     dir = staging_directory(opt.out);
     staged = true;
     fs::remove_all(dir, ec);  // a staging directory of this host and pid: an earlier attempt's
   }
+  const bool created = !fs::exists(dir, ec);
   try {
     fs::create_directories(dir);
   } catch (const fs::filesystem_error& e) {
     throw IoError(opt.out + ": cannot create the output directory (" + e.code().message() + ")");
+  }
+  try {
+    if (!lock) take_lock(lock, dir, true);
+  } catch (const std::exception&) {
+    // Nothing of this run is in it yet: the directory goes again if it is ours and empty (one
+    // another process is starting in holds that process's lock file, so it stays).
+    if (created) fs::remove(dir, ec);
+    throw;
   }
   const fs::path out_dir(dir);
   // What the user is told about the old run when the new one does not complete.
@@ -196,7 +216,9 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   std::mutex error_lock;
   auto worker = [&]() {
     while (!failed && !interrupted) {
-      // A stop request is honoured between seeds too: the seeds not started stay to do.
+      // A stop request is honoured between seeds too: the seeds not started stay to do. With
+      // none left to start, a stop changes nothing: the ensemble files take milliseconds.
+      if (next >= seeds) return;
       if (stop_requested()) {
         interrupted = true;
         return;
@@ -214,10 +236,11 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
         out.checkpoint_wall = opt.checkpoint_wall;
         out.resume = opt.resume;
         out.progress = [&progress, i](double t) { progress.update(i, t); };
-        out.log = [&error_lock](const std::string& m) {
+        out.warn = [&error_lock](const std::string& m) {
           std::lock_guard<std::mutex> lock(error_lock);
           std::fprintf(stderr, "[intrudermd] %s\n", m.c_str());
         };
+        if (!opt.quiet) out.log = out.warn;
         results[i] = run_seed(s, i, out);
         progress.done(i);
       } catch (const Interrupted& e) {

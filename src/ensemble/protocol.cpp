@@ -131,13 +131,26 @@ struct SeedCheckpointing {
 
   enum Phase : std::uint32_t { Prep = 1, Run = 2 };
 
-  // Steps to advance before the next poll from `step` of `phase` (bounded so that stop requests
-  // are answered within a short wall time).
-  std::int64_t until_poll(Phase phase, std::int64_t step, std::int64_t limit) const {
-    std::int64_t n = std::min<std::int64_t>(limit, kPoll);
+  // Steps to advance before the next poll from `step` of `phase`, at most `limit`: about
+  // kPollSeconds of wall time at the rate the chunks before ran, so that a stop request waits
+  // that long (or one step, when a step takes longer) whatever a step costs. Every step boundary
+  // is a checkpoint boundary, so the chunks' lengths do not change the trajectory.
+  std::int64_t until_poll(Phase phase, std::int64_t step, std::int64_t limit) {
+    const auto now = std::chrono::steady_clock::now();
+    if (chunk_steps > 0) {
+      const double per_step = std::chrono::duration<double>(now - chunk_start).count() / chunk_steps;
+      const double fit = per_step > 0.0 ? kPollSeconds / per_step : 2.0 * pace;
+      // Grows at most twofold per chunk: one fast chunk (a cache-warm step) cannot make the next
+      // one long.
+      pace = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::min(fit, 2.0 * pace)), 1, kMaxChunk);
+    }
+    std::int64_t n = std::min(limit, pace);
     const std::int64_t stop = phase == Prep ? stop_prep : stop_run;
     if (stop > step) n = std::min(n, stop - step);
-    return std::max<std::int64_t>(1, n);
+    n = std::max<std::int64_t>(1, n);
+    chunk_start = now;
+    chunk_steps = n;
+    return n;
   }
   bool stop_now(Phase phase, std::int64_t step) const {
     return stop_requested() || step == (phase == Prep ? stop_prep : stop_run);
@@ -163,7 +176,11 @@ struct SeedCheckpointing {
                       (sig ? "by signal " + std::to_string(sig) : std::string("as asked")) + " at t = " +
                       std::to_string(t) + "; checkpoint " + path + " written");
   }
-  static constexpr std::int64_t kPoll = 100;
+  static constexpr double kPollSeconds = 0.25;
+  static constexpr std::int64_t kMaxChunk = std::int64_t{1} << 20;
+  std::int64_t pace = 1;         // steps per chunk; the first chunk measures the rate
+  std::int64_t chunk_steps = 0;  // the chunk being run (0: none yet)
+  std::chrono::steady_clock::time_point chunk_start;
 };
 
 namespace {
@@ -221,7 +238,9 @@ System finish_preparation(const Scene& s, Simulation& sim, const Grains& start, 
   fill_report(report, out);
   const std::string cached = cache_entry_path(cache_dir, report.key);
   if (!cached.empty()) {
-    std::filesystem::create_directories(cache_dir);
+    std::error_code ec;
+    std::filesystem::create_directories(cache_dir, ec);
+    if (ec) throw IoError(cache_dir + ": cannot create the cache directory (" + ec.message() + ")");
     write_cache_entry(cached, out,
                       {{"prep_key", report.key}, {"Time", "0"}, {"msd", exact(report.msd)},
                        {"fluid", report.fluid ? "T" : "F"}});
@@ -232,7 +251,7 @@ System finish_preparation(const Scene& s, Simulation& sim, const Grains& start, 
 
 System prepare_seed(const Scene& s, std::uint32_t seed, int threads, const std::string& cache_dir,
                     PreparationReport& report, const std::function<void(double)>& progress,
-                    SeedCheckpointing* ck, const std::function<void(const std::string&)>& log) {
+                    SeedCheckpointing* ck, const std::function<void(const std::string&)>& warn) {
   const auto t0 = std::chrono::steady_clock::now();
   report.key = preparation_key(s, seed, threads);
   System sys = make_system(s);
@@ -253,10 +272,23 @@ System prepare_seed(const Scene& s, std::uint32_t seed, int threads, const std::
     }
     // A damaged entry (or the same hash for other parameters): recomputed and overwritten.
     const std::string line = cached + ": prepared state not used (" + why + "); recomputing it";
-    if (log) log(line);
+    if (warn) warn(line);
     else std::fprintf(stderr, "[intrudermd] %s\n", line.c_str());
   }
-  place_random(sys, s.grain_count(), seed, s.placement_distance);
+  if (ck) {
+    // A large placement takes seconds: a stop during it leaves nothing worth a checkpoint (the
+    // placement is a function of the seed), so the seed starts afresh on --resume.
+    try {
+      place_random(sys, s.grain_count(), seed, s.placement_distance, [] { return stop_requested(); });
+    } catch (const Interrupted& e) {
+      const int sig = stop_signal();
+      throw Interrupted("seed " + std::to_string(ck->index) + " " + e.what() +
+                        (sig ? " (signal " + std::to_string(sig) + ")" : std::string()) +
+                        "; nothing to checkpoint: it starts afresh on --resume");
+    }
+  } else {
+    place_random(sys, s.grain_count(), seed, s.placement_distance);
+  }
   assign_equal_speeds(sys, s.initial_speed, seed);
   const Grains start = sys.grains;
   Simulation sim(std::move(sys), step_params(s, seed, threads, false));
@@ -367,7 +399,11 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
   if (out.resume) {
     std::string note;
     if (read_latest_checkpoint(ck.path, "seed", saved, note)) {
-      if (!note.empty() && out.log) out.log("seed " + std::to_string(index) + ": " + note);
+      if (!note.empty()) {
+        const std::string line = "seed " + std::to_string(index) + ": " + note;
+        if (out.warn) out.warn(line);
+        else std::fprintf(stderr, "[intrudermd] %s\n", line.c_str());
+      }
       phase = saved.get<std::uint32_t>();
       std::string fingerprint;
       saved.get(fingerprint);
@@ -422,7 +458,7 @@ SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
     ck.last_step = st.done;
   } else if (out.init.empty()) {
     report_start(-s.prep_duration);
-    sys = prepare_seed(s, r.seed, out.threads, out.cache, r.prep, out.progress, &ck, out.log);
+    sys = prepare_seed(s, r.seed, out.threads, out.cache, r.prep, out.progress, &ck, out.warn);
   } else {
     sys = out.init_state ? *out.init_state : read_initial_state(s, out.init);
     fill_report(r.prep, sys);

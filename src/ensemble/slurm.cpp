@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "intrudermd/errors.hpp"
+#include "intrudermd/output_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,14 +23,14 @@ std::string quote(const std::string& s) {
 
 std::string absolute(const std::string& p) { return fs::absolute(p).lexically_normal().string(); }
 
+// Whole or not at all (a script cut short by a full disk would still run); checked.
 void write_file(const fs::path& p, const std::string& text, bool executable) {
-  std::ofstream f(p);
-  if (!f) throw IoError(p.string() + ": cannot write");
-  f << text;
-  f.close();
+  write_file_atomically(p.string(), text);
+  std::error_code ec;
   if (executable)
     fs::permissions(p, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
-                    fs::perm_options::add);
+                    fs::perm_options::add, ec);
+  if (ec) throw IoError(p.string() + ": cannot make it executable (" + ec.message() + ")");
 }
 
 }  // namespace
@@ -46,18 +47,35 @@ std::string array_ranges(const std::vector<std::size_t>& tasks) {
   return out;
 }
 
+namespace {
+
+// A value as an error message shows it: in quotes, control characters escaped, so that the
+// message stays one line whatever was given.
+std::string shown(const std::string& v) {
+  std::string o = "'";
+  for (unsigned char c : v) {
+    if (c == '\n') o += "\\n";
+    else if (c == '\t') o += "\\t";
+    else if (c < 0x20 || c == 0x7f) o += format_text("\\x%02x", c);
+    else o += static_cast<char>(c);
+  }
+  return o + "'";
+}
+
+}  // namespace
+
 void check_slurm_time(const std::string& flag, const std::string& t) {
   // sbatch --time forms: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S.
   static const std::regex form(R"(^(\d+|\d+:\d{1,2}|\d+:\d{1,2}:\d{1,2}|\d+-\d+(:\d{1,2}){0,2})$)");
   if (!std::regex_match(t, form))
-    throw InputError(flag + " " + t + ": expected a Slurm time limit (minutes, MM:SS, HH:MM:SS or D-HH[:MM[:SS]])");
+    throw InputError(flag + " " + shown(t) + ": expected a Slurm time limit (minutes, MM:SS, HH:MM:SS or D-HH[:MM[:SS]])");
 }
 
 void check_slurm_name(const std::string& flag, const std::string& v) {
   // Partition and account names (a comma-separated list of partitions is allowed).
   static const std::regex form(R"(^[A-Za-z0-9_.+-]+(,[A-Za-z0-9_.+-]+)*$)");
   if (!std::regex_match(v, form) || v.size() > 200)
-    throw InputError(flag + " '" + v + "': expected a Slurm name (letters, digits and _ . + -; partitions "
+    throw InputError(flag + " " + shown(v) + ": expected a Slurm name (letters, digits and _ . + -; partitions "
                      "separated by commas), nothing else: it is written into #SBATCH lines");
 }
 
@@ -67,7 +85,7 @@ namespace {
 void check_no_control(const std::string& what, const std::string& v) {
   for (unsigned char c : v)
     if (c < 0x20 || c == 0x7f)
-      throw InputError(what + " '" + v + "': contains a control character (newline, tab, ...), which "
+      throw InputError(what + " " + shown(v) + ": contains a control character (newline, tab, ...), which "
                        "cannot go into a job script");
 }
 
@@ -77,7 +95,7 @@ void check_no_control(const std::string& what, const std::string& v) {
 void check_directive_path(const std::string& what, const std::string& v) {
   check_no_control(what, v);
   if (v.find_first_of("\"\\%") != std::string::npos)
-    throw InputError(what + " '" + v + "': Slurm reads this path from an #SBATCH line, where \", \\ and % "
+    throw InputError(what + " " + shown(v) + ": Slurm reads this path from an #SBATCH line, where \", \\ and % "
                      "have meanings of their own: use a directory without them");
 }
 

@@ -349,7 +349,8 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) 
   out.checkpoint_every = opt.ensemble.checkpoint_every;
   out.checkpoint_wall = opt.ensemble.checkpoint_wall;
   out.resume = true;  // a task always continues what an earlier attempt left
-  out.log = [](const std::string& m) { std::fprintf(stderr, "[intrudermd] %s\n", m.c_str()); };
+  out.warn = [](const std::string& m) { std::fprintf(stderr, "[intrudermd] %s\n", m.c_str()); };
+  if (!opt.ensemble.quiet) out.log = out.warn;
   // A task run on its own (a Slurm array element) has a progress line of its own, a full line
   // every progress_every seconds in its log.
   std::optional<Progress> own;
@@ -370,9 +371,16 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) 
                  p.label.c_str(), t.seed, e.what());
     return kExitInterrupted;
   } catch (const std::exception& e) {
-    // The task's own marker: --list-tasks shows it failed, --pending lists it again.
-    std::ofstream(failed) << task_context(sw, t) << e.what() << "\n";
-    rethrow_with_context(std::current_exception(), task_context(sw, t));
+    // The task's own marker: --list-tasks shows it failed, --pending lists it again. Written
+    // whole or not at all; a marker that cannot be written (the disk that made the task fail may
+    // be full) is said so and never hides the failure.
+    std::string marker;
+    try {
+      write_file_atomically(failed, task_context(sw, t) + e.what() + "\n");
+    } catch (const IoError& m) {
+      marker = std::string("; the task's .failed marker could not be written either: ") + m.what();
+    }
+    rethrow_with_context(std::current_exception(), task_context(sw, t), marker);
   }
   if (!opt.ensemble.quiet)
     std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) done in %.1f s\n", sw.name.c_str(), index,
@@ -514,7 +522,9 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& comma
   std::mutex error_lock, merge_lock;
   auto worker = [&]() {
     while (!failed && !stopped) {
-      // Between tasks too: a stop request leaves the tasks not started to do.
+      // Between tasks too: a stop request leaves the tasks not started to do (with none left,
+      // the merge goes on: it takes moments).
+      if (next >= todo.size()) return;
       if (stop_requested()) {
         stopped = true;
         return;

@@ -11,9 +11,9 @@
 
 namespace imd {
 
-TaskLock::TaskLock(const std::string& path) {
+TaskLock::TaskLock(const std::string& path, const std::string& what, const std::string& advice, bool name_holder) {
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw IoError(path + ": cannot open the task's lock file (" + std::strerror(errno) + ")");
+  if (fd_ < 0) throw IoError(path + ": cannot open the lock file (" + std::strerror(errno) + ")");
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
     char holder[128] = {0};
@@ -23,11 +23,11 @@ TaskLock::TaskLock(const std::string& path) {
     if (err == EWOULDBLOCK) {
       std::string who = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : std::string("another process");
       while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
-      throw IoError(path + ": this task is being run by " + who +
-                    "; one task runs once at a time (wait for it to end, or stop it, then rerun)");
+      throw IoError(path + ": " + what + " is being run by " + who + "; " + advice);
     }
-    throw IoError(path + ": cannot lock the task (" + std::strerror(err) + ")");
+    throw IoError(path + ": cannot lock " + what + " (" + std::strerror(err) + ")");
   }
+  if (!name_holder) return;
   char host[64] = {0};
   ::gethostname(host, sizeof host - 1);
   const std::string me = "pid " + std::to_string(::getpid()) + " on " + host + "\n";

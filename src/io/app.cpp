@@ -45,10 +45,11 @@ int run_command(const RunArgs& a, const std::string& cmd) {
   install_stop_handlers();
   EnsembleOptions opt = a.opt;
   if (opt.out.empty()) opt.out = default_run_directory(s.name, (s.source.empty() ? "scene" : s.source) + ": name");
-  std::fprintf(stderr, "[intrudermd] scene %s: N = %zu grains, phi = %.4f (%s), k = %g, F = %g, %lld seeds -> %s\n",
-               s.name.c_str(), s.grain_count(), s.actual_phi(),
-               s.phi_given() ? "as given" : "from the grain count", s.k, s.force,
-               static_cast<long long>(s.seeds), opt.out.c_str());
+  if (!opt.quiet)
+    std::fprintf(stderr, "[intrudermd] scene %s: N = %zu grains, phi = %.4f (%s), k = %g, F = %g, %lld seeds -> %s\n",
+                 s.name.c_str(), s.grain_count(), s.actual_phi(),
+                 s.phi_given() ? "as given" : "from the grain count", s.k, s.force,
+                 static_cast<long long>(s.seeds), opt.out.c_str());
   const EnsembleSummary r = run_ensemble(s, opt, cmd);
   std::printf("V_s = %.5g +- %.2g (standard error over %zu seeds), T_s = %.4g +- %.2g, a2 = %.3g\n",
               r.vs, r.vs_se, r.seeds, r.T_s, r.T_s_se, r.a2);

@@ -29,7 +29,7 @@ Vec3 random_unit(std::uint32_t seed, std::uint32_t id, RngPurpose purpose, std::
 // The intruder stays put. Returns whether every overlap fell below a tenth of the margin.
 // Measured on phi = 0.465 (N = 76126, 2 threads): 30 s without momentum, 5 s at 0.8, 9 s at 0.95.
 constexpr double kMomentum = 0.8;
-bool relax_overlaps(System& sys, double factor, int max_sweeps, double& worst) {
+bool relax_overlaps(System& sys, double factor, int max_sweeps, double& worst, const std::function<bool()>& stop) {
   Grains& g = sys.grains;
   const Box& box = sys.box;
   const Intruder& in = sys.intruder;
@@ -43,6 +43,7 @@ bool relax_overlaps(System& sys, double factor, int max_sweeps, double& worst) {
   const double beta = kMomentum;
   worst = 0.0;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    if (stop && stop()) throw Interrupted("stopped during the random placement of the grains");
     cells.bin(g);
     if (sweep % 50 == 0) {  // keep neighbours close in memory
       g.permute(cells.order);
@@ -118,7 +119,8 @@ bool relax_overlaps(System& sys, double factor, int max_sweeps, double& worst) {
 
 }  // namespace
 
-double place_random(System& sys, std::size_t n, std::uint32_t seed, double min_distance) {
+double place_random(System& sys, std::size_t n, std::uint32_t seed, double min_distance,
+                    const std::function<bool()>& stop) {
   Grains& g = sys.grains;
   const Box& box = sys.box;
   g.resize(n);
@@ -146,7 +148,7 @@ double place_random(System& sys, std::size_t n, std::uint32_t seed, double min_d
   double factor = std::min(min_distance, std::cbrt(0.58 / phi));
   factor = std::max(factor, 1.005);
   for (;;) {
-    if (relax_overlaps(sys, factor, 4000, worst)) break;
+    if (relax_overlaps(sys, factor, 4000, worst, stop)) break;
     const double next = 1.0 + 0.7 * (factor - 1.0);
     if (next < 1.005) {
       std::ostringstream msg;

@@ -34,7 +34,7 @@ expect "unknown command" "$bin" walk
 printf '[box]\nlengths = [12.0, 8.0, 8.0]\n[grains]\nphi = 0.2\n[seeds]\ncount = 2\n' > small.toml
 printf 'scene = "small.toml"\n[vary]\n"drive.force" = [1.0, 2.0]\n' > sw.toml
 expect "sw.toml has 4 tasks (0 to 3)" "$bin" sweep sw.toml --task 4 --out o7
-expect "--time 2h: expected a Slurm time limit" "$bin" sweep sw.toml --emit-slurm --time 2h --out o8
+expect "--time '2h': expected a Slurm time limit" "$bin" sweep sw.toml --emit-slurm --time 2h --out o8
 expect "go with --emit-slurm" "$bin" sweep sw.toml --partition long --out o9
 expect "cannot be combined" "$bin" sweep sw.toml --merge --task 0 --out o10
 expect "the sweep changed since its Slurm scripts were written" "$bin" sweep sw.toml --task 0 --fingerprint 0123456789abcdef --out o11

@@ -11,6 +11,10 @@
 #       change at all). PATTERN is a grep -E pattern the one error line must match.
 #   faults_end                        prints the tally; returns non-zero when a case failed
 #
+# For a failing call the test runs itself (one stopped by a signal, one whose message is not an
+# error line), the same rule on the tree:
+#   state=$(faults_state OWN); ...the call...; faults_unchanged "$state" OWN "what"
+#
 # Checks of their own use faults_fail "why" and faults_pass.
 
 faults_fails=0
@@ -54,6 +58,24 @@ faults_summaries() {
   find "$work" -name summary.json -print 2> /dev/null | sort | while IFS= read -r f; do
     echo "$f $(sha256sum < "$f" | cut -c1-16)"
   done
+}
+
+# The tree outside OWN and every summary.json, as faults_unchanged compares them.
+faults_state() {
+  faults_tree "$1"
+  echo "summary.json files:"
+  faults_summaries
+}
+
+# Fails the case (and returns 1) when the tree outside OWN changed or a summary.json was written
+# or changed since `state` was taken.
+faults_unchanged() {
+  local before=$1 own=$2 what=$3 after
+  after=$(faults_state "$own")
+  [ "$before" = "$after" ] && return 0
+  faults_fail "$what: changed the tree outside its own directory, or wrote a summary.json:"
+  diff <(echo "$before") <(echo "$after") | sed 's/^/    /' | head -20
+  return 1
 }
 
 expect_fault() {
