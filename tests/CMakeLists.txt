@@ -63,10 +63,17 @@ set_tests_properties(cli_faults PROPERTIES LABELS cli)
 add_test(NAME cli_exit_codes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_exit_codes.sh $<TARGET_FILE:intrudermd>)
 set_tests_properties(cli_exit_codes PROPERTIES LABELS cli)
 
-# SIGTERM between short seeds, in a short phase and between sweep tasks; resumed = uninterrupted.
+# SIGTERM between short seeds, in a short phase, between sweep tasks and after the last seed;
+# resumed = uninterrupted.
 add_test(NAME cli_signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_signals.sh $<TARGET_FILE:intrudermd>)
 set_tests_properties(cli_signals PROPERTIES LABELS cli)
 
-# Sweep tasks: two processes on one task, failed and corrupted tasks, Slurm injection.
+# Sweep tasks and run directories: two processes on one task or one run, failed and corrupted
+# tasks, Slurm injection.
 add_test(NAME cli_tasks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_tasks.sh $<TARGET_FILE:intrudermd>)
 set_tests_properties(cli_tasks PROPERTIES LABELS cli)
+
+# SIGTERM in the placement, the elastic phase and the run of a 131k-grain scene (100 steps take
+# seconds): answered in well under that, resumed = uninterrupted byte for byte.
+add_test(NAME cli_stop_latency COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_stop_latency.sh $<TARGET_FILE:intrudermd>)
+set_tests_properties(cli_stop_latency PROPERTIES LABELS cli)

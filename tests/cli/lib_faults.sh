@@ -67,12 +67,12 @@ faults_state() {
   faults_summaries
 }
 
-# Fails the case (and returns 1) when the tree outside OWN changed or a summary.json was written
-# or changed since `state` was taken.
+# Passes the case, or fails it (and returns 1) when the tree outside OWN changed or a
+# summary.json was written or changed since `state` was taken.
 faults_unchanged() {
   local before=$1 own=$2 what=$3 after
   after=$(faults_state "$own")
-  [ "$before" = "$after" ] && return 0
+  if [ "$before" = "$after" ]; then faults_pass; return 0; fi
   faults_fail "$what: changed the tree outside its own directory, or wrote a summary.json:"
   diff <(echo "$before") <(echo "$after") | sed 's/^/    /' | head -20
   return 1
