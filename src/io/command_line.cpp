@@ -97,7 +97,7 @@ void add_parallel_options(CLI::App* c, EnsembleOptions& e) {
       ->type_name("J")
       ->check(integer_in(1, 4096));
   c->add_option("--cache", e.cache, "prepared t = 0 states, or none (default runs/prepared)")->type_name("DIR|none");
-  c->add_flag("--quiet", e.quiet, "no progress on stderr");
+  c->add_flag("--quiet", e.quiet, "on stderr only errors and warnings (no progress, no notes)");
   c->add_flag("--oversubscribe", e.oversubscribe,
               "run more threads (threads x jobs) than this process has cores; refused otherwise (the thread "
               "count is never changed for you)");

@@ -301,6 +301,7 @@ TEST_F(SeedRestart, AfterACrashTheSeriesIsCutBackToTheCheckpointAndATornFileIsRe
   o.checkpoint_every = 0.0;
   std::vector<std::string> said;
   o.log = [&](const std::string& m) { said.push_back(m); };
+  o.warn = o.log;  // the torn checkpoint is a warning, the rest are notes: one list, in order
   const imd::SeedResult r = imd::run_seed(scene, 0, o);
   expect_same_result(r, ref);
   EXPECT_EQ(outputs(dir), outputs(root / "ref")) << "rows lost or duplicated by the restart";
