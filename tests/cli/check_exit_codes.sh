@@ -53,13 +53,30 @@ expect_fault 5 "cannot create the output directory" "" -- "$bin" run "${tiny[@]}
 mkdir -p io/blocked && mkdir io/blocked/seed_000.csv && cp ok/scene.toml io/blocked/
 expect_fault 5 "I/O error: seed 0: .*seed_000.csv: opening failed" "$work/cwd/io/blocked" -- "$bin" run "${tiny[@]}" "${one[@]}" --out io/blocked --resume
 # figures: gnuplot found but failing to render is an I/O failure (the PNGs were not written).
-mkdir -p fake && printf '#!/bin/sh\ncase "$*" in *-e*) exit 0;; esac\necho "fake gnuplot: cannot render" >&2\nexit 1\n' > fake/gnuplot
+# The program probes gnuplot with -e alone and renders with `-e "fmt=...; out=..." NAME.gp`.
+mkdir -p fake && cat > fake/gnuplot <<'FAKE'
+#!/bin/sh
+for a in "$@"; do case "$a" in *.gp) echo "fake gnuplot: cannot render" >&2; exit 1;; esac; done
+exit 0
+FAKE
 chmod +x fake/gnuplot
 expect_fault 5 "figures could not be rendered by gnuplot" "$work/cwd/figs" -- env PATH="$work/cwd/fake:$PATH" "$bin" figures ok --out figs
 # Stand-ins for gnuplot: each writes (the start of) the PNG its script names, then fails or not.
 fake_gnuplot() {  # fake_gnuplot DIR EXIT
   mkdir -p "$1"
-  printf '#!/bin/sh\ncase "$*" in *-e*) exit 0;; esac\nout=$(sed -n "s/^set output .\\(.*\\).$/\\1/p" "$1")\nprintf PNG > "$out"\nexit %s\n' "$2" > "$1/gnuplot"
+  cat > "$1/gnuplot" <<FAKE
+#!/bin/sh
+script=; out=
+for a in "\$@"; do
+  case "\$a" in
+    *.gp) script=\$a ;;
+    *out=*) out=\$(printf '%s' "\$a" | sed -n "s/.*out='\\([^']*\\)'.*/\\1/p") ;;
+  esac
+done
+[ -n "\$script" ] || exit 0
+printf PNG > "\$out"
+exit $2
+FAKE
   chmod +x "$1/gnuplot"
 }
 # A gnuplot that writes half a PNG and fails: no PNG is left to look like the figure.

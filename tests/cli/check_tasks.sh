@@ -48,7 +48,7 @@ rm sw/drive.force=2.0/summary.json
 printf 'garbage' | dd of=sw/drive.force=2.0/seed_000.result bs=1 seek=200 conv=notrunc status=none
 "$bin" sweep "${common[@]}" --list-tasks | grep -q "^2 1 0 drive.force=2.0 corrupt$" || fail "the corrupted result is not listed corrupt"
 [ "$("$bin" sweep "${common[@]}" --pending)" = "2" ] || fail "--pending does not list the corrupted task"
-own="$work/cwd/sw/sweep.csv:$work/cwd/sw/analysis.*:$work/cwd/merge.log"
+own="$work/cwd/sw/sweep.csv:$work/cwd/sw/sweep.json:$work/cwd/sw/analysis.*:$work/cwd/merge.log"
 state=$(faults_state "$own")
 "$bin" sweep "${common[@]}" --merge > /dev/null 2> merge.log; rc=$?
 [ $rc -eq 3 ] || fail "--merge with a corrupted result exited $rc, expected 3"
