@@ -37,7 +37,7 @@ struct FitOptions {
   bool absolute_sigma = true;
 };
 
-// --- straight line y = a + b x and weighted mean (closed forms) ----------------------------------
+// --- straight line y = a + b x and weighted mean (linear least squares by QR) --------------------
 struct LineFit {
   bool ok = false;
   Estimate intercept, slope;

@@ -1,5 +1,6 @@
-// Weighted fits with standard errors and confidence intervals: power law, crossover, mobility,
-// divergence. The least squares machinery is in least_squares.cpp.
+// Weighted fits with standard errors and confidence intervals: line, mean, power law, crossover,
+// mobility, divergence. The least squares machinery is in least_squares.cpp (nonlinear) and
+// linear_least_squares.cpp.
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -24,15 +25,12 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, con
   if (x.size() < 2) return out;
   std::vector<double> w;
   for (double s : sig) w.push_back(1.0 / (s * s));
-  double S = 0, Sx = 0, Sxx = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) S += w[i], Sx += w[i] * x[i], Sxx += w[i] * x[i] * x[i];
   const Line l = weighted_line(x, y, w);
   if (!std::isfinite(l.b)) return out;
   const int dof = static_cast<int>(x.size()) - 2;
-  const double D = S * Sxx - Sx * Sx;
-  const double c = scaled ? (dof > 0 ? l.chi2 / dof : kNaN) : 1.0;
+  const double c = cov_scale(l.chi2, dof, scaled);
   const double z = quantile(o.level, dof, scaled);
-  const double sa = std::sqrt(Sxx / D * c), sb = std::sqrt(S / D * c);
+  const double sa = std::sqrt(l.var_a * c), sb = std::sqrt(l.var_b * c);
   out.intercept = Estimate{l.a, sa, l.a - z * sa, l.a + z * sa};
   out.slope = Estimate{l.b, sb, l.b - z * sb, l.b + z * sb};
   out.q = quality(l.chi2, dof);
@@ -45,16 +43,16 @@ MeanFit weighted_mean(const std::vector<double>& y, const std::vector<double>& s
   const std::vector<double> sig = sigmas(y, se, scaled, o);
   MeanFit out;
   if (y.empty()) return out;
-  double sw = 0, swy = 0;
-  for (std::size_t i = 0; i < y.size(); ++i) sw += 1.0 / (sig[i] * sig[i]), swy += y[i] / (sig[i] * sig[i]);
-  const double m = swy / sw;
-  double chi2 = 0;
-  for (std::size_t i = 0; i < y.size(); ++i) chi2 += (y[i] - m) * (y[i] - m) / (sig[i] * sig[i]);
+  const auto n = static_cast<Eigen::Index>(y.size());
+  const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(sig.data(), n).array().square().inverse();
+  const LinearLsq f = linear_lsq(Eigen::MatrixXd::Ones(n, 1), Eigen::Map<const Eigen::VectorXd>(y.data(), n), w);
+  if (!f.ok) return out;
+  const double m = f.c(0);
   const int dof = static_cast<int>(y.size()) - 1;
-  const double c = scaled ? (dof > 0 ? chi2 / dof : kNaN) : 1.0;
-  const double s = std::sqrt(c / sw), z = quantile(o.level, dof, scaled);
+  const double c = cov_scale(f.chi2, dof, scaled);
+  const double s = std::sqrt(c * f.cov(0, 0)), z = quantile(o.level, dof, scaled);
   out.mean = Estimate{m, s, m - z * s, m + z * s};
-  out.q = quality(chi2, dof);
+  out.q = quality(f.chi2, dof);
   out.ok = std::isfinite(s);
   return out;
 }
@@ -162,18 +160,16 @@ CrossoverFit fit_crossover(const std::vector<double>& F, const std::vector<doubl
     out.small_exponent = param(r, 2, z, scaled);
     out.large_exponent = param(r, 3, z, scaled);
   }
-  // Prefactors c = Vc Fc^(-a): ln c = p1 - a p0, error by the delta method over the covariance.
+  // Prefactors c = Vc Fc^(-a): ln c = p1 - a p0, error by the delta method over the covariance,
+  // var ln c = g^T C g with g its gradient in the parameters.
   {
-    const std::size_t n = r.p.size();
-    const double cscale = scaled ? (r.dof > 0 ? r.chi2 / r.dof : kNaN) : 1.0;
-    auto prefactor = [&](std::size_t ia, double a) {
-      std::vector<double> gr(n, 0.0);
-      gr[0] = -a;
-      gr[1] = 1.0;
-      if (!o.fix_exponents) gr[ia] = -r.p[0];
-      double var = 0;
-      for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j = 0; j < n; ++j) var += gr[i] * r.cov[i * n + j] * gr[j];
+    const double cscale = cov_scale(r.chi2, r.dof, scaled);
+    auto prefactor = [&](Eigen::Index ia, double a) {
+      Eigen::VectorXd gr = Eigen::VectorXd::Zero(r.cov.rows());
+      gr(0) = -a;
+      gr(1) = 1.0;
+      if (!o.fix_exponents) gr(ia) = -r.p[0];
+      const double var = gr.dot(r.cov * gr);
       Estimate l;
       l.value = r.p[1] - a * r.p[0];
       l.se = std::sqrt(var * cscale);
@@ -226,8 +222,7 @@ MobilityFit fit_mobility(const std::vector<double>& F, const std::vector<double>
     out.F_max_linear = F[idx[m - 1]];
     out.slope = slope;
     out.q = q;
-    double var = line.var_mu;
-    if (scaled) var *= dof > 0 ? chi2 / dof : kNaN;
+    const double var = line.var_mu * cov_scale(chi2, dof, scaled);
     const double z = quantile(o.level, dof, scaled);
     out.mu.value = mu;
     out.mu.se = std::sqrt(var);
@@ -300,7 +295,7 @@ DivergenceFit fit_divergence(const std::vector<double>& phi, const std::vector<d
   if (out.phi_J_fixed) out.phi_J = Estimate{pj0, 0.0, pj0, pj0};
   else {
     out.phi_J = param(r, 2, z, scaled);
-    out.cov_gamma_phi_J = r.cov[1 * 3 + 2] * (scaled ? (r.dof > 0 ? r.chi2 / r.dof : kNaN) : 1.0);
+    out.cov_gamma_phi_J = r.cov(1, 2) * cov_scale(r.chi2, r.dof, scaled);
   }
   out.q = quality(r.chi2, r.dof);
   out.ok = std::isfinite(out.gamma.se) && std::isfinite(out.phi_J.se);

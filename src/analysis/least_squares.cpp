@@ -63,17 +63,19 @@ Nls nls(const Model& f, const std::vector<double>& x, const std::vector<double>&
   double chi2 = 0.0;
   gsl_blas_ddot(r, r, &chi2);
   out.p.resize(np);
-  out.cov.resize(np * np);
+  const auto m = static_cast<Eigen::Index>(np);
+  out.cov.resize(m, m);
   for (std::size_t j = 0; j < np; ++j) {
     out.p[j] = gsl_vector_get(gsl_multifit_nlinear_position(w), j);
-    for (std::size_t k = 0; k < np; ++k) out.cov[j * np + k] = gsl_matrix_get(cov, j, k);
+    for (std::size_t k = 0; k < np; ++k)
+      out.cov(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(k)) = gsl_matrix_get(cov, j, k);
   }
   out.chi2 = chi2;
   out.dof = static_cast<int>(n) - static_cast<int>(np);
   // GSL_ENOPROG: no further reduction possible, as at a minimum reached within round-off.
   out.ok = (status == GSL_SUCCESS || status == GSL_EMAXITER || status == GSL_ENOPROG) &&
            std::isfinite(chi2) && chi2 < 1e150;
-  for (double c : out.cov) out.ok = out.ok && std::isfinite(c);
+  out.ok = out.ok && out.cov.allFinite();
   gsl_matrix_free(cov);
   gsl_multifit_nlinear_free(w);
   return out;
@@ -104,10 +106,14 @@ FitQuality quality(double chi2, int dof) {
   return q;
 }
 
+double cov_scale(double chi2, int dof, bool scaled) {
+  if (!scaled) return 1.0;
+  return dof > 0 ? chi2 / dof : kNaN;
+}
+
 Estimate param(const Nls& r, std::size_t j, double z, bool scaled) {
-  const std::size_t np = r.p.size();
-  double var = r.cov[j * np + j];
-  if (scaled) var *= r.dof > 0 ? r.chi2 / r.dof : kNaN;
+  const auto k = static_cast<Eigen::Index>(j);
+  const double var = r.cov(k, k) * cov_scale(r.chi2, r.dof, scaled);
   Estimate e;
   e.value = r.p[j];
   e.se = std::sqrt(var);
@@ -129,74 +135,6 @@ void check_sizes(const std::vector<double>& x, const std::vector<double>& y, con
   if (x.size() != y.size())
     throw InputError(std::string(what) + ": " + std::to_string(x.size()) + " x values for " +
                      std::to_string(y.size()) + " y values");
-}
-
-Line weighted_line(const std::vector<double>& x, const std::vector<double>& y,
-                   const std::vector<double>& w) {
-  double S = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    S += w[i];
-    Sx += w[i] * x[i];
-    Sy += w[i] * y[i];
-    Sxx += w[i] * x[i] * x[i];
-    Sxy += w[i] * x[i] * y[i];
-  }
-  Line l;
-  const double D = S * Sxx - Sx * Sx;
-  if (!(D > 0.0)) return l;
-  l.b = (S * Sxy - Sx * Sy) / D;
-  l.a = (Sy - l.b * Sx) / S;
-  l.var_b = S / D;
-  l.chi2 = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double r = y[i] - l.a - l.b * x[i];
-    l.chi2 += w[i] * r * r;
-  }
-  return l;
-}
-
-OriginLine origin_line(const std::vector<double>& F, const std::vector<double>& V, const std::vector<double>& sig,
-                       const std::vector<std::size_t>& idx, std::size_t m) {
-  double sFF = 0, sFV = 0;
-  for (std::size_t j = 0; j < m; ++j) {
-    const std::size_t i = idx[j];
-    const double w = 1.0 / (sig[i] * sig[i]);
-    sFF += w * F[i] * F[i];
-    sFV += w * F[i] * V[i];
-  }
-  OriginLine out;
-  out.mu = sFV / sFF;
-  out.var_mu = 1.0 / sFF;
-  out.chi2 = 0.0;
-  for (std::size_t j = 0; j < m; ++j) {
-    const std::size_t i = idx[j];
-    const double r = (V[i] - out.mu * F[i]) / sig[i];
-    out.chi2 += r * r;
-  }
-  return out;
-}
-
-Slope ols_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  const std::size_t n = x.size();
-  Slope s;
-  if (n < 2) return s;
-  double mx = 0, my = 0;
-  for (std::size_t i = 0; i < n; ++i) mx += x[i], my += y[i];
-  mx /= n;
-  my /= n;
-  double sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < n; ++i) sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
-  if (!(sxx > 0)) return s;
-  s.b = sxy / sxx;
-  if (n > 2) {
-    double rss = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double r = y[i] - my - s.b * (x[i] - mx);
-      rss += r * r;
-    }
-    s.se = std::sqrt(rss / (n - 2) / sxx);
-  }
-  return s;
 }
 
 }  // namespace imd::analysis::detail

@@ -1,7 +1,8 @@
 #pragma once
-// Internal to src/analysis: the weighted nonlinear least squares (GSL trust region) and the small
-// pieces every fit shares, so that each fit (fits.cpp, critical.cpp) only states its model and its
-// start.
+// Internal to src/analysis: the weighted least squares, nonlinear (GSL trust region,
+// least_squares.cpp) and linear (Eigen QR, linear_least_squares.cpp), and the small pieces every
+// fit shares, so that each fit (fits.cpp, critical.cpp) only states its model and its start.
+#include "eigen.hpp"
 #include <cstddef>
 #include <functional>
 #include <vector>
@@ -15,7 +16,7 @@ using Model = std::function<double(double x, const std::vector<double>& p)>;
 struct Nls {
   bool ok = false;
   std::vector<double> p;
-  std::vector<double> cov;  // row-major, unscaled (J^T W J)^-1
+  Eigen::MatrixXd cov;  // unscaled (J^T W J)^-1
   double chi2 = kNaN;
   int dof = 0;
 };
@@ -36,9 +37,25 @@ Estimate param(const Nls& r, std::size_t j, double z, bool scaled);
 Estimate exp_of(const Estimate& l);
 void check_sizes(const std::vector<double>& x, const std::vector<double>& y, const char* what);
 
-// Weighted straight line y = a + b x (weights w = 1/sigma^2).
+// The covariance scale: chi2/dof when the errors are scaled by the scatter, 1 with absolute errors.
+double cov_scale(double chi2, int dof, bool scaled);
+
+// Weighted linear least squares: the c minimising sum_i w_i (y_i - X_i c)^2, from a column-pivoting
+// Householder QR of W^(1/2) X (the normal equations would square X's condition number), and its
+// unscaled covariance (X^T W X)^-1 = P R^-1 R^-T P^T. Not ok when X or w is not finite, a weight is
+// not positive, or X has fewer rows than columns or is rank deficient; a y that is not finite
+// gives coefficients and chi2 that are not finite.
+struct LinearLsq {
+  bool ok = false;
+  Eigen::VectorXd c;
+  Eigen::MatrixXd cov;
+  double chi2 = kNaN;
+};
+LinearLsq linear_lsq(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& w);
+
+// Weighted straight line y = a + b x (weights w = 1/sigma^2); var_a, var_b unscaled.
 struct Line {
-  double a = kNaN, b = kNaN, chi2 = kNaN, var_b = kNaN;
+  double a = kNaN, b = kNaN, chi2 = kNaN, var_a = kNaN, var_b = kNaN;
 };
 Line weighted_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& w);
 
