@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <numeric>
+#include <utility>
 
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/errors.hpp"
@@ -86,6 +87,56 @@ PowerLawFit fit_power_law(const std::vector<double>& x, const std::vector<double
   return out;
 }
 
+namespace {
+
+// Start of the crossover fit, (ln Fc, ln Vc): Fc on a grid over the data's range, exponents at
+// their nominal values, Vc from the weighted mean of the log ratio; the best chi2 wins.
+std::pair<double, double> crossover_start(const std::vector<double>& x, const std::vector<double>& y,
+                                          const std::vector<double>& s, const CrossoverOptions& o) {
+  const double sh = o.sharpness, a1f = o.small_exp, a2f = o.large_exp;
+  const double Fmin = *std::min_element(x.begin(), x.end()), Fmax = *std::max_element(x.begin(), x.end());
+  double best = INFINITY, lFc0 = 0.5 * (std::log(Fmin) + std::log(Fmax)), lVc0 = 0.0;
+  for (int g = 0; g <= 40; ++g) {
+    const double lFc = std::log(Fmin) - 1.0 + (std::log(Fmax) - std::log(Fmin) + 2.0) * g / 40.0;
+    double sw = 0, swr = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (!(y[i] > 0.0)) continue;
+      const double m = crossover_model(x[i], std::exp(lFc), 1.0, a1f, a2f, sh);
+      const double w = (y[i] / s[i]) * (y[i] / s[i]);
+      sw += w;
+      swr += w * std::log(y[i] / m);
+    }
+    if (!(sw > 0)) continue;
+    const double lVc = swr / sw;
+    double c2 = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double r = (crossover_model(x[i], std::exp(lFc), std::exp(lVc), a1f, a2f, sh) - y[i]) / s[i];
+      c2 += r * r;
+    }
+    if (c2 < best) best = c2, lFc0 = lFc, lVc0 = lVc;
+  }
+  return {lFc0, lVc0};
+}
+
+// A prefactor c = Vc Fc^(-a) of the crossover fit r in (ln Fc, ln Vc[, a1, a2]), a its exponent
+// (index ia among the parameters when they are free): ln c = p1 - a p0, its error by the delta
+// method over the covariance, var ln c = g^T C g with g its gradient in the parameters.
+Estimate prefactor(const Nls& r, Eigen::Index ia, double a, bool fixed_exponents, double z, bool scaled) {
+  Eigen::VectorXd gr = Eigen::VectorXd::Zero(r.cov.rows());
+  gr(0) = -a;
+  gr(1) = 1.0;
+  if (!fixed_exponents) gr(ia) = -r.p[0];
+  const double var = gr.dot(r.cov * gr);
+  Estimate l;
+  l.value = r.p[1] - a * r.p[0];
+  l.se = std::sqrt(var * cov_scale(r.chi2, r.dof, scaled));
+  l.lo = l.value - z * l.se;
+  l.hi = l.value + z * l.se;
+  return exp_of(l);
+}
+
+}  // namespace
+
 double crossover_model(double F, double Fc, double Vc, double a1, double a2, double s) {
   const double u = std::log(F / Fc);
   // log of (e^{-s a1 u} + e^{-s a2 u}), stable for large |u|
@@ -112,29 +163,8 @@ CrossoverFit fit_crossover(const std::vector<double>& F, const std::vector<doubl
   const std::size_t np = o.fix_exponents ? 2 : 4;
   if (x.size() < np + (o.fix_exponents ? 0 : 1)) return out;
   const double sh = o.sharpness, a1f = o.small_exp, a2f = o.large_exp;
-  // Start: Fc on a grid over the data's range, exponents at their nominal values, Vc from the
-  // weighted mean of the log ratio; the best chi2 wins.
   const double Fmin = *std::min_element(x.begin(), x.end()), Fmax = *std::max_element(x.begin(), x.end());
-  double best = INFINITY, lFc0 = 0.5 * (std::log(Fmin) + std::log(Fmax)), lVc0 = 0.0;
-  for (int g = 0; g <= 40; ++g) {
-    const double lFc = std::log(Fmin) - 1.0 + (std::log(Fmax) - std::log(Fmin) + 2.0) * g / 40.0;
-    double sw = 0, swr = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      if (!(y[i] > 0.0)) continue;
-      const double m = crossover_model(x[i], std::exp(lFc), 1.0, a1f, a2f, sh);
-      const double w = (y[i] / s[i]) * (y[i] / s[i]);
-      sw += w;
-      swr += w * std::log(y[i] / m);
-    }
-    if (!(sw > 0)) continue;
-    const double lVc = swr / sw;
-    double c2 = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      const double r = (crossover_model(x[i], std::exp(lFc), std::exp(lVc), a1f, a2f, sh) - y[i]) / s[i];
-      c2 += r * r;
-    }
-    if (c2 < best) best = c2, lFc0 = lFc, lVc0 = lVc;
-  }
+  const auto [lFc0, lVc0] = crossover_start(x, y, s, o);
   Model f;
   std::vector<double> p0;
   if (o.fix_exponents) {
@@ -160,26 +190,8 @@ CrossoverFit fit_crossover(const std::vector<double>& F, const std::vector<doubl
     out.small_exponent = param(r, 2, z, scaled);
     out.large_exponent = param(r, 3, z, scaled);
   }
-  // Prefactors c = Vc Fc^(-a): ln c = p1 - a p0, error by the delta method over the covariance,
-  // var ln c = g^T C g with g its gradient in the parameters.
-  {
-    const double cscale = cov_scale(r.chi2, r.dof, scaled);
-    auto prefactor = [&](Eigen::Index ia, double a) {
-      Eigen::VectorXd gr = Eigen::VectorXd::Zero(r.cov.rows());
-      gr(0) = -a;
-      gr(1) = 1.0;
-      if (!o.fix_exponents) gr(ia) = -r.p[0];
-      const double var = gr.dot(r.cov * gr);
-      Estimate l;
-      l.value = r.p[1] - a * r.p[0];
-      l.se = std::sqrt(var * cscale);
-      l.lo = l.value - z * l.se;
-      l.hi = l.value + z * l.se;
-      return exp_of(l);
-    };
-    out.small_prefactor = prefactor(2, out.small_exponent.value);
-    out.large_prefactor = prefactor(3, out.large_exponent.value);
-  }
+  out.small_prefactor = prefactor(r, 2, out.small_exponent.value, o.fix_exponents, z, scaled);
+  out.large_prefactor = prefactor(r, 3, out.large_exponent.value, o.fix_exponents, z, scaled);
   out.cross_in_range = out.F_cross.value >= Fmin && out.F_cross.value <= Fmax;
   out.q = quality(r.chi2, r.dof);
   out.ok = std::isfinite(out.F_cross.se) && std::isfinite(out.small_exponent.se) &&
