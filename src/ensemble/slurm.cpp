@@ -85,7 +85,10 @@ std::string directive_quote(const std::string& path) { return "\"" + path + "\""
 
 }  // namespace
 
-SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const SlurmOptions& so) {
+namespace {
+
+// Checks every value that reaches a script (a newline or a quote could add a command or a directive).
+void check_slurm_inputs(const Sweep& sw, const SweepOptions& opt, const SlurmOptions& so) {
   if (so.binary.empty()) throw InputError("--emit-slurm: the path of the intrudermd binary is unknown");
   if (so.cpus < 1) throw InputError("--cpus must be at least 1");
   check_slurm_time("--time", so.time);
@@ -96,44 +99,63 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
   check_no_control("--cache", opt.ensemble.cache);
   check_directive_path("the working directory", absolute(so.workdir.empty() ? "." : so.workdir));
   check_directive_path("--out", absolute(sweep_root(sw, opt)));
-  const std::size_t tasks = sweep_tasks(sw).size();
-  const std::string bin = quote(absolute(so.binary));
-  const std::string workdir = absolute(so.workdir.empty() ? "." : so.workdir);
-  const std::string root = absolute(sweep_root(sw, opt));
-  const std::string logs = root + "/slurm/logs";
-  const std::string sweep_file = quote(absolute(sw.source));
-  std::string common = " " + sweep_file + " --out " + quote(root) + " --fingerprint " + sweep_fingerprint(sw);
-  for (const std::string& o : sw.overrides) common += " --set " + quote(o);
-  std::string task_args = common;
-  task_args += " --cache " + (opt.ensemble.cache.empty() ? std::string("none") : quote(absolute(opt.ensemble.cache)));
-  auto number = [](double x) {
-    std::ostringstream o;
-    o.precision(17);
-    o << x;
-    return o.str();
-  };
-  if (so.checkpoint_every >= 0.0) task_args += " --checkpoint-every " + number(so.checkpoint_every);
-  if (so.checkpoint_wall >= 0.0) task_args += " --checkpoint-wall " + number(so.checkpoint_wall);
-  const std::string partition = (so.partition.empty() ? "" : "#SBATCH --partition=" + so.partition + "\n") +
-                                (so.account.empty() ? "" : "#SBATCH --account=" + so.account + "\n");
+}
 
-  SlurmScripts out;
+// A number as the command line reads it back exactly.
+std::string number(double x) {
+  std::ostringstream o;
+  o.precision(17);
+  o << x;
+  return o.str();
+}
+
+// What the three scripts share: the paths, the sweep's command-line arguments and the directives.
+struct JobParts {
+  std::size_t tasks = 0;
+  std::string bin, workdir, logs;
+  std::string common;      // the sweep file, --out, --fingerprint and the --set overrides
+  std::string task_args;   // common, with the cache and the checkpoint options of a task
+  std::string directives;  // the #SBATCH lines of the partition and the account, if given
+  std::string throttle;    // "%M" of --max-running, or ""
+};
+
+JobParts job_parts(const Sweep& sw, const SweepOptions& opt, const SlurmOptions& so) {
+  JobParts j;
+  j.tasks = sweep_tasks(sw).size();
+  j.bin = quote(absolute(so.binary));
+  j.workdir = absolute(so.workdir.empty() ? "." : so.workdir);
+  const std::string root = absolute(sweep_root(sw, opt));
+  j.logs = root + "/slurm/logs";
+  j.common = " " + quote(absolute(sw.source)) + " --out " + quote(root) + " --fingerprint " + sweep_fingerprint(sw);
+  for (const std::string& o : sw.overrides) j.common += " --set " + quote(o);
+  j.task_args = j.common;
+  j.task_args += " --cache " + (opt.ensemble.cache.empty() ? std::string("none") : quote(absolute(opt.ensemble.cache)));
+  if (so.checkpoint_every >= 0.0) j.task_args += " --checkpoint-every " + number(so.checkpoint_every);
+  if (so.checkpoint_wall >= 0.0) j.task_args += " --checkpoint-wall " + number(so.checkpoint_wall);
+  j.directives = (so.partition.empty() ? "" : "#SBATCH --partition=" + so.partition + "\n") +
+                 (so.account.empty() ? "" : "#SBATCH --account=" + so.account + "\n");
+  j.throttle = so.max_running > 0 ? "%" + std::to_string(so.max_running) : "";
+  return j;
+}
+
+// array.sbatch: one task per (point, seed), requeued after a SIGTERM that left a checkpoint.
+std::string array_script(const Sweep& sw, const SlurmOptions& so, const JobParts& j) {
   std::ostringstream a;
   a << "#!/bin/bash\n"
-    << "# IntruderMD sweep " << sw.name << ": one array task per (point, seed), " << tasks << " tasks.\n"
+    << "# IntruderMD sweep " << sw.name << ": one array task per (point, seed), " << j.tasks << " tasks.\n"
     << "# Written by `intrudermd sweep --emit-slurm`; submit with submit.sh next to this file (it\n"
     << "# submits only the tasks not done yet, then the merge after them).\n"
     << "#SBATCH --job-name=imd-" << sw.name << "\n"
-    << "#SBATCH --array=0-" << (tasks ? tasks - 1 : 0) << (so.max_running > 0 ? "%" + std::to_string(so.max_running) : "") << "\n"
+    << "#SBATCH --array=0-" << (j.tasks ? j.tasks - 1 : 0) << j.throttle << "\n"
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --cpus-per-task=" << so.cpus << "\n"
     << "#SBATCH --time=" << so.time << "\n"
-    << partition
+    << j.directives
     << "#SBATCH --requeue\n"
     << "#SBATCH --signal=TERM@" << so.signal_lead << "\n"
     << "#SBATCH --open-mode=append\n"
-    << "#SBATCH --output=" << directive_quote(logs + "/task_%a.log") << "\n"
-    << "#SBATCH --chdir=" << directive_quote(workdir) << "\n"
+    << "#SBATCH --output=" << directive_quote(j.logs + "/task_%a.log") << "\n"
+    << "#SBATCH --chdir=" << directive_quote(j.workdir) << "\n"
     << "\n"
     << "# Slurm sends SIGTERM to the step (--signal above: before the time limit; scancel --signal=TERM;\n"
     << "# preemption), intrudermd writes its checkpoint and exits 75. The batch shell traps TERM so that it\n"
@@ -143,7 +165,7 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
     << "echo \"[slurm] task $SLURM_ARRAY_TASK_ID (job ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}, id $SLURM_JOB_ID)"
        " start $((${SLURM_RESTART_COUNT:-0} + 1)) on $(hostname) at $(date -Is)\"\n"
     << "# Slurm 22.05's srun does not inherit --cpus-per-task from the batch job: say it again.\n"
-    << "srun --ntasks=1 --cpus-per-task=" << so.cpus << " " << bin << " sweep" << task_args
+    << "srun --ntasks=1 --cpus-per-task=" << so.cpus << " " << j.bin << " sweep" << j.task_args
     << " --threads " << so.cpus << " --progress-every " << number(so.progress_every)
     << " --task \"$SLURM_ARRAY_TASK_ID\"\n"
     << "rc=$?\n"
@@ -157,8 +179,11 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
     << "  echo \"[slurm] task $SLURM_ARRAY_TASK_ID: requeue refused; rerun submit.sh to resume it\"\n"
     << "fi\n"
     << "exit \"$rc\"\n";
-  out.array = a.str();
+  return a.str();
+}
 
+// merge.sbatch: the merge of every complete point and the sweep's analysis.
+std::string merge_script(const Sweep& sw, const SlurmOptions& so, const JobParts& j) {
   std::ostringstream m;
   m << "#!/bin/bash\n"
     << "# IntruderMD sweep " << sw.name << ": merges the per-seed results of every complete point into its\n"
@@ -167,15 +192,18 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --cpus-per-task=1\n"
     << "#SBATCH --time=01:00:00\n"
-    << partition
+    << j.directives
     << "#SBATCH --open-mode=append\n"
-    << "#SBATCH --output=" << directive_quote(logs + "/merge.log") << "\n"
-    << "#SBATCH --chdir=" << directive_quote(workdir) << "\n"
+    << "#SBATCH --output=" << directive_quote(j.logs + "/merge.log") << "\n"
+    << "#SBATCH --chdir=" << directive_quote(j.workdir) << "\n"
     << "\n"
     << "# --threads: what the tasks ran with, for run.json's cost per particle-step per core.\n"
-    << "srun --ntasks=1 " << bin << " sweep" << common << " --threads " << so.cpus << " --merge\n";
-  out.merge = m.str();
+    << "srun --ntasks=1 " << j.bin << " sweep" << j.common << " --threads " << so.cpus << " --merge\n";
+  return m.str();
+}
 
+// submit.sh: the pending tasks as one array, the merge after them.
+std::string submit_script(const Sweep& sw, const JobParts& j) {
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# Submits the tasks of sweep " << sw.name << " that are not done yet as one job array, and the merge\n"
@@ -183,18 +211,18 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
     << "# sweep: finished seeds are skipped, interrupted ones resume from their checkpoints.\n"
     << "set -euo pipefail\n"
     << "here=$(cd \"$(dirname \"$0\")\" && pwd)\n"
-    << "cd " << quote(workdir) << "\n"
-    << "mkdir -p " << quote(logs) << "\n"
+    << "cd " << quote(j.workdir) << "\n"
+    << "mkdir -p " << quote(j.logs) << "\n"
     << "# Two runs of one task at once would write the same files: resubmit only when none is left.\n"
     << "queued=$(squeue -h --me -n " << quote("imd-" + sw.name + ",imd-" + sw.name + "-merge") << " -o '%i %T' | head -3)\n"
     << "if [ -n \"$queued\" ]; then\n"
     << "  echo \"submit.sh: jobs of sweep " << sw.name << " are still queued or running (${queued//$'\\n'/, }); wait for them or scancel them first\" >&2\n"
     << "  exit 1\n"
     << "fi\n"
-    << "pending=$(" << bin << " sweep" << common << " --pending)\n"
+    << "pending=$(" << j.bin << " sweep" << j.common << " --pending)\n"
     << "dependency=\"\"\n"
     << "if [ -n \"$pending\" ]; then\n"
-    << "  array=$(sbatch --parsable --array=\"$pending" << (so.max_running > 0 ? "%" + std::to_string(so.max_running) : "")
+    << "  array=$(sbatch --parsable --array=\"$pending" << j.throttle
     << "\" \"$@\" \"$here/array.sbatch\")\n"
     << "  array=${array%%;*}\n"
     << "  dependency=\"--dependency=afterok:$array --kill-on-invalid-dep=yes\"\n"
@@ -203,7 +231,18 @@ SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const Slurm
     << "# Extra sbatch arguments (submit.sh --account=A ...) go to the array and the merge alike.\n"
     << "merge=$(sbatch --parsable $dependency \"$@\" \"$here/merge.sbatch\")\n"
     << "echo \"merge=${merge%%;*}\"\n";
-  out.submit = s.str();
+  return s.str();
+}
+
+}  // namespace
+
+SlurmScripts slurm_scripts(const Sweep& sw, const SweepOptions& opt, const SlurmOptions& so) {
+  check_slurm_inputs(sw, opt, so);
+  const JobParts j = job_parts(sw, opt, so);
+  SlurmScripts out;
+  out.array = array_script(sw, so, j);
+  out.merge = merge_script(sw, so, j);
+  out.submit = submit_script(sw, j);
   return out;
 }
 
