@@ -270,130 +270,148 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   return sum;
 }
 
-EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, const std::vector<SeedResult>& results,
-                                       int threads, int jobs, double wall, const std::string& command_line) {
-  if (results.empty()) throw InputError(dir + ": no seed results to write the ensemble outputs from");
-  const std::size_t seeds = results.size();
-  EnsembleOptions opt;
-  opt.out = dir;
-  opt.threads = threads;
-  opt.jobs = jobs;
-  EnsembleSummary sum;
-  sum.seeds = seeds;
-  sum.wall = wall;
+namespace {
+
+// What the seeds add up to: costs, guard and neighbour-list counts, the books' worst residuals.
+struct SeedTotals {
   std::vector<double> vs, Ts, a2;
-  double psteps = 0.0, seed_wall = 0.0;
+  double psteps = 0.0, seed_wall = 0.0;  // seed_wall: wall seconds times threads (core seconds)
   std::int64_t builds = 0, dangerous = 0, substeps = 0, guarded = 0;
   double books_max = 0.0, books_ratio = 0.0, books_final_max = 0.0;
-  // Without books (integration.books = 0) the residuals are empty in seeds.csv, null in JSON.
-  const bool booked = s.books != 0;
   int max_sub = 1;
   double max_rate_dt = 0.0;
   PhaseTimers phases;
+  bool all_fluid = true;
+};
+
+SeedTotals seed_totals(const std::vector<SeedResult>& results, int threads) {
+  SeedTotals t;
   for (const auto& r : results) {
-    for (std::size_t ph = 0; ph < phases.seconds.size(); ++ph) phases.seconds[ph] += r.timers.seconds[ph];
-    substeps += r.guard.substeps;
-    guarded += r.guard.guarded_steps;
-    max_sub = std::max(max_sub, r.guard.max_substeps);
-    max_rate_dt = std::max(max_rate_dt, r.guard.max_rate_dt);
-    books_max = std::max(books_max, r.books.max_abs_residual);
-    books_ratio = std::max(books_ratio, r.books.max_ratio);
-    books_final_max = std::max(books_final_max, std::abs(r.books.final_residual));
-    vs.push_back(r.vs);
-    Ts.push_back(r.T_s);
-    a2.push_back(r.a2);
-    psteps += r.particle_steps;
-    seed_wall += r.wall * opt.threads;
-    builds += r.builds;
-    dangerous += r.dangerous;
+    for (std::size_t ph = 0; ph < t.phases.seconds.size(); ++ph) t.phases.seconds[ph] += r.timers.seconds[ph];
+    t.substeps += r.guard.substeps;
+    t.guarded += r.guard.guarded_steps;
+    t.max_sub = std::max(t.max_sub, r.guard.max_substeps);
+    t.max_rate_dt = std::max(t.max_rate_dt, r.guard.max_rate_dt);
+    t.books_max = std::max(t.books_max, r.books.max_abs_residual);
+    t.books_ratio = std::max(t.books_ratio, r.books.max_ratio);
+    t.books_final_max = std::max(t.books_final_max, std::abs(r.books.final_residual));
+    t.vs.push_back(r.vs);
+    t.Ts.push_back(r.T_s);
+    t.a2.push_back(r.a2);
+    t.psteps += r.particle_steps;
+    t.seed_wall += r.wall * threads;
+    t.builds += r.builds;
+    t.dangerous += r.dangerous;
+    t.all_fluid = t.all_fluid && r.prep.fluid;
   }
-  const MeanSe mv = mean_se(vs), mT = mean_se(Ts), ma = mean_se(a2);
+  return t;
+}
+
+// seeds.csv: one row per seed. Without books (integration.books = 0) the residuals are empty.
+std::string seeds_csv_text(const std::vector<SeedResult>& results, bool booked) {
+  std::string text = std::string("index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_s,builds,dangerous,"
+                  "books_residual,books_residual_max,books_scale,books_ratio_max\n");
+  for (const auto& r : results) {
+    text += format_text("%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld,", r.index, r.seed,
+                 r.vs, r.T_s, r.a2, r.prep.temperature, r.prep.a2, r.prep.ks, r.prep.msd,
+                 r.prep.fluid ? 1 : 0, r.prep.q6, r.prep.solid_fraction, r.prep.from_cache ? 1 : 0, r.wall,
+                 static_cast<long long>(r.builds), static_cast<long long>(r.dangerous));
+    if (booked)
+      text += format_text("%.6g,%.6g,%.6g,%.4g\n", r.books.final_residual, r.books.max_abs_residual,
+                          r.books.final_scale, r.books.max_ratio);
+    else
+      text += ",,,\n";
+  }
+  return text;
+}
+
+// Without books (integration.books = 0) the residuals are null.
+Json booked_value(bool booked, double v) { return booked ? Json(v) : Json(nullptr); }
+
+// run.json: how the run was made (code, flags, command, threads) and what it cost.
+Json run_record(const Scene& s, const std::vector<SeedResult>& results, const SeedTotals& t,
+                const EnsembleSummary& sum, int threads, int jobs, const std::string& command_line) {
+  const bool booked = s.books != 0;
+  Json run = {{"code", "IntruderMD"},
+              {"git", git_version()},
+              {"compiler", std::string("g++ ") + __VERSION__},
+              {"flags", INTRUDERMD_CXX_FLAGS},
+              {"command", command_line},
+              {"threads_per_seed", threads},
+              {"jobs", jobs},
+              {"seeds", results.size()},
+              {"wall_s", sum.wall},
+              {"ns_per_particle_step_per_core", sum.ns_per_particle_step},
+              {"neighbour_builds", t.builds},
+              {"dangerous_builds", t.dangerous},
+              {"guard", s.guard},
+              {"guard_substeps", t.substeps},
+              {"guarded_steps", t.guarded},
+              {"guard_max_substeps", t.max_sub},
+              {"guard_max_rate_dt", t.max_rate_dt},
+              {"energy_books", booked},
+              {"energy_residual_max", booked_value(booked, t.books_max)},
+              {"energy_residual_ratio_max", booked_value(booked, t.books_ratio)},
+              {"energy_books_tolerance", s.books_tolerance}};
+  // Where the production steps spent their wall time, summed over seeds (phase timers).
+  Json& ph = run["phase_seconds"] = Json::object();
+  for (std::size_t i = 0; i < t.phases.seconds.size(); ++i) ph[std::string(kPhaseNames[i])] = t.phases.seconds[i];
+  run["units"] = run_units();
+  run["files"] = run_file_notes(s, results);
+  return run;
+}
+
+// summary.json: the scene's parameters and the ensemble's results.
+Json summary_record(const Scene& s, const SeedTotals& t, const EnsembleSummary& sum) {
+  const bool booked = s.books != 0;
+  return {{"scene", s.name},
+          {"grains", s.grain_count()},
+          {"intruder_k", s.k},
+          {"phi_given", s.phi_given() ? Json(s.phi) : Json(nullptr)},
+          {"phi", s.actual_phi()},
+          {"phi_note", s.phi_given() ? "phi as given" : "phi that the given grain count really gives"},
+          {"box", {s.box[0], s.box[1], s.box[2]}},
+          {"force", s.force},
+          {"seeds", sum.seeds},
+          {"steady_window", {s.steady_start, s.duration}},
+          {"V_s", sum.vs},
+          {"V_s_se", sum.vs_se},
+          {"T_s", sum.T_s},
+          {"T_s_se", sum.T_s_se},
+          {"a2", sum.a2},
+          {"prepared_state",
+           t.all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)"},
+          {"energy_books", booked},
+          {"energy_residual_max", booked_value(booked, t.books_max)},
+          {"energy_residual_final_max", booked_value(booked, t.books_final_max)},
+          {"energy_residual_ratio_max", booked_value(booked, t.books_ratio)},
+          {"energy_books_tolerance", s.books_tolerance}};
+}
+
+}  // namespace
+
+EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, const std::vector<SeedResult>& results,
+                                       int threads, int jobs, double wall, const std::string& command_line) {
+  if (results.empty()) throw InputError(dir + ": no seed results to write the ensemble outputs from");
+  const SeedTotals t = seed_totals(results, threads);
+  EnsembleSummary sum;
+  sum.seeds = results.size();
+  sum.wall = wall;
+  const MeanSe mv = mean_se(t.vs), mT = mean_se(t.Ts), ma = mean_se(t.a2);
   sum.vs = mv.mean, sum.vs_se = mv.se, sum.T_s = mT.mean, sum.T_s_se = mT.se, sum.a2 = ma.mean;
   // Cost per particle-step per core (production phase only).
-  sum.ns_per_particle_step = psteps > 0 ? seed_wall / psteps * 1e9 : 0.0;
+  sum.ns_per_particle_step = t.psteps > 0 ? t.seed_wall / t.psteps * 1e9 : 0.0;
 
   // A summary.json marks a complete result: the old one goes before any output is rewritten.
+  const fs::path out(dir);
   std::error_code gone;
-  fs::remove(fs::path(opt.out) / "summary.json", gone);
-  if (gone) throw IoError((fs::path(opt.out) / "summary.json").string() + ": cannot remove: " + gone.message());
-  write_ensemble_csv((fs::path(opt.out) / "ensemble.csv").string(), results);
-
-  {
-    std::string text = std::string("index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_s,builds,dangerous,"
-                    "books_residual,books_residual_max,books_scale,books_ratio_max\n");
-    for (const auto& r : results) {
-      text += format_text("%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld,", r.index, r.seed,
-                   r.vs, r.T_s, r.a2, r.prep.temperature, r.prep.a2, r.prep.ks, r.prep.msd,
-                   r.prep.fluid ? 1 : 0, r.prep.q6, r.prep.solid_fraction, r.prep.from_cache ? 1 : 0, r.wall,
-                   static_cast<long long>(r.builds), static_cast<long long>(r.dangerous));
-      if (booked)
-        text += format_text("%.6g,%.6g,%.6g,%.4g\n", r.books.final_residual, r.books.max_abs_residual,
-                            r.books.final_scale, r.books.max_ratio);
-      else
-        text += ",,,\n";
-    }
-    write_file_atomically((fs::path(opt.out) / "seeds.csv").string(), text);
-  }
-  bool all_fluid = true;
-  for (const auto& r : results) all_fluid = all_fluid && r.prep.fluid;
-  // Without books (integration.books = 0) the residuals are null.
-  auto booked_value = [&](double v) { return booked ? Json(v) : Json(nullptr); };
-  {
-    Json run = {{"code", "IntruderMD"},
-                {"git", git_version()},
-                {"compiler", std::string("g++ ") + __VERSION__},
-                {"flags", INTRUDERMD_CXX_FLAGS},
-                {"command", command_line},
-                {"threads_per_seed", opt.threads},
-                {"jobs", opt.jobs},
-                {"seeds", seeds},
-                {"wall_s", sum.wall},
-                {"ns_per_particle_step_per_core", sum.ns_per_particle_step},
-                {"neighbour_builds", builds},
-                {"dangerous_builds", dangerous},
-                {"guard", s.guard},
-                {"guard_substeps", substeps},
-                {"guarded_steps", guarded},
-                {"guard_max_substeps", max_sub},
-                {"guard_max_rate_dt", max_rate_dt},
-                {"energy_books", booked},
-                {"energy_residual_max", booked_value(books_max)},
-                {"energy_residual_ratio_max", booked_value(books_ratio)},
-                {"energy_books_tolerance", s.books_tolerance}};
-    // Where the production steps spent their wall time, summed over seeds (phase timers).
-    Json& ph = run["phase_seconds"] = Json::object();
-    for (std::size_t i = 0; i < phases.seconds.size(); ++i) ph[std::string(kPhaseNames[i])] = phases.seconds[i];
-    run["units"] = run_units();
-    run["files"] = run_file_notes(s, results);
-    write_json_file((fs::path(opt.out) / "run.json").string(), run);
-  }
-  {
-    // Last: a summary.json means the run is complete, its run.json beside it.
-    const Json summary = {
-        {"scene", s.name},
-        {"grains", s.grain_count()},
-        {"intruder_k", s.k},
-        {"phi_given", s.phi_given() ? Json(s.phi) : Json(nullptr)},
-        {"phi", s.actual_phi()},
-        {"phi_note", s.phi_given() ? "phi as given" : "phi that the given grain count really gives"},
-        {"box", {s.box[0], s.box[1], s.box[2]}},
-        {"force", s.force},
-        {"seeds", seeds},
-        {"steady_window", {s.steady_start, s.duration}},
-        {"V_s", sum.vs},
-        {"V_s_se", sum.vs_se},
-        {"T_s", sum.T_s},
-        {"T_s_se", sum.T_s_se},
-        {"a2", sum.a2},
-        {"prepared_state",
-         all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)"},
-        {"energy_books", booked},
-        {"energy_residual_max", booked_value(books_max)},
-        {"energy_residual_final_max", booked_value(books_final_max)},
-        {"energy_residual_ratio_max", booked_value(books_ratio)},
-        {"energy_books_tolerance", s.books_tolerance}};
-    write_json_file((fs::path(opt.out) / "summary.json").string(), summary);
-  }
+  fs::remove(out / "summary.json", gone);
+  if (gone) throw IoError((out / "summary.json").string() + ": cannot remove: " + gone.message());
+  write_ensemble_csv((out / "ensemble.csv").string(), results);
+  write_file_atomically((out / "seeds.csv").string(), seeds_csv_text(results, s.books != 0));
+  write_json_file((out / "run.json").string(), run_record(s, results, t, sum, threads, jobs, command_line));
+  // Last: a summary.json means the run is complete, its run.json beside it.
+  write_json_file((out / "summary.json").string(), summary_record(s, t, sum));
   return sum;
 }
 
