@@ -1,9 +1,11 @@
-// Weighted fits with standard errors and confidence intervals: power law, crossover, mobility,
-// divergence. The least squares machinery is in least_squares.cpp.
+// Weighted fits with standard errors and confidence intervals: line, mean, power law, crossover,
+// mobility, divergence. The least squares machinery is in least_squares.cpp (nonlinear) and
+// linear_least_squares.cpp.
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numeric>
+#include <utility>
 
 #include "intrudermd/analysis.hpp"
 #include "intrudermd/errors.hpp"
@@ -24,15 +26,12 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, con
   if (x.size() < 2) return out;
   std::vector<double> w;
   for (double s : sig) w.push_back(1.0 / (s * s));
-  double S = 0, Sx = 0, Sxx = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) S += w[i], Sx += w[i] * x[i], Sxx += w[i] * x[i] * x[i];
   const Line l = weighted_line(x, y, w);
   if (!std::isfinite(l.b)) return out;
   const int dof = static_cast<int>(x.size()) - 2;
-  const double D = S * Sxx - Sx * Sx;
-  const double c = scaled ? (dof > 0 ? l.chi2 / dof : kNaN) : 1.0;
+  const double c = cov_scale(l.chi2, dof, scaled);
   const double z = quantile(o.level, dof, scaled);
-  const double sa = std::sqrt(Sxx / D * c), sb = std::sqrt(S / D * c);
+  const double sa = std::sqrt(l.var_a * c), sb = std::sqrt(l.var_b * c);
   out.intercept = Estimate{l.a, sa, l.a - z * sa, l.a + z * sa};
   out.slope = Estimate{l.b, sb, l.b - z * sb, l.b + z * sb};
   out.q = quality(l.chi2, dof);
@@ -45,16 +44,16 @@ MeanFit weighted_mean(const std::vector<double>& y, const std::vector<double>& s
   const std::vector<double> sig = sigmas(y, se, scaled, o);
   MeanFit out;
   if (y.empty()) return out;
-  double sw = 0, swy = 0;
-  for (std::size_t i = 0; i < y.size(); ++i) sw += 1.0 / (sig[i] * sig[i]), swy += y[i] / (sig[i] * sig[i]);
-  const double m = swy / sw;
-  double chi2 = 0;
-  for (std::size_t i = 0; i < y.size(); ++i) chi2 += (y[i] - m) * (y[i] - m) / (sig[i] * sig[i]);
+  const auto n = static_cast<Eigen::Index>(y.size());
+  const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(sig.data(), n).array().square().inverse();
+  const LinearLsq f = linear_lsq(Eigen::MatrixXd::Ones(n, 1), Eigen::Map<const Eigen::VectorXd>(y.data(), n), w);
+  if (!f.ok) return out;
+  const double m = f.c(0);
   const int dof = static_cast<int>(y.size()) - 1;
-  const double c = scaled ? (dof > 0 ? chi2 / dof : kNaN) : 1.0;
-  const double s = std::sqrt(c / sw), z = quantile(o.level, dof, scaled);
+  const double c = cov_scale(f.chi2, dof, scaled);
+  const double s = std::sqrt(c * f.cov(0, 0)), z = quantile(o.level, dof, scaled);
   out.mean = Estimate{m, s, m - z * s, m + z * s};
-  out.q = quality(chi2, dof);
+  out.q = quality(f.chi2, dof);
   out.ok = std::isfinite(s);
   return out;
 }
@@ -88,6 +87,56 @@ PowerLawFit fit_power_law(const std::vector<double>& x, const std::vector<double
   return out;
 }
 
+namespace {
+
+// Start of the crossover fit, (ln Fc, ln Vc): Fc on a grid over the data's range, exponents at
+// their nominal values, Vc from the weighted mean of the log ratio; the best chi2 wins.
+std::pair<double, double> crossover_start(const std::vector<double>& x, const std::vector<double>& y,
+                                          const std::vector<double>& s, const CrossoverOptions& o) {
+  const double sh = o.sharpness, a1f = o.small_exp, a2f = o.large_exp;
+  const double Fmin = *std::min_element(x.begin(), x.end()), Fmax = *std::max_element(x.begin(), x.end());
+  double best = INFINITY, lFc0 = 0.5 * (std::log(Fmin) + std::log(Fmax)), lVc0 = 0.0;
+  for (int g = 0; g <= 40; ++g) {
+    const double lFc = std::log(Fmin) - 1.0 + (std::log(Fmax) - std::log(Fmin) + 2.0) * g / 40.0;
+    double sw = 0, swr = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (!(y[i] > 0.0)) continue;
+      const double m = crossover_model(x[i], std::exp(lFc), 1.0, a1f, a2f, sh);
+      const double w = (y[i] / s[i]) * (y[i] / s[i]);
+      sw += w;
+      swr += w * std::log(y[i] / m);
+    }
+    if (!(sw > 0)) continue;
+    const double lVc = swr / sw;
+    double c2 = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double r = (crossover_model(x[i], std::exp(lFc), std::exp(lVc), a1f, a2f, sh) - y[i]) / s[i];
+      c2 += r * r;
+    }
+    if (c2 < best) best = c2, lFc0 = lFc, lVc0 = lVc;
+  }
+  return {lFc0, lVc0};
+}
+
+// A prefactor c = Vc Fc^(-a) of the crossover fit r in (ln Fc, ln Vc[, a1, a2]), a its exponent
+// (index ia among the parameters when they are free): ln c = p1 - a p0, its error by the delta
+// method over the covariance, var ln c = g^T C g with g its gradient in the parameters.
+Estimate prefactor(const Nls& r, Eigen::Index ia, double a, bool fixed_exponents, double z, bool scaled) {
+  Eigen::VectorXd gr = Eigen::VectorXd::Zero(r.cov.rows());
+  gr(0) = -a;
+  gr(1) = 1.0;
+  if (!fixed_exponents) gr(ia) = -r.p[0];
+  const double var = gr.dot(r.cov * gr);
+  Estimate l;
+  l.value = r.p[1] - a * r.p[0];
+  l.se = std::sqrt(var * cov_scale(r.chi2, r.dof, scaled));
+  l.lo = l.value - z * l.se;
+  l.hi = l.value + z * l.se;
+  return exp_of(l);
+}
+
+}  // namespace
+
 double crossover_model(double F, double Fc, double Vc, double a1, double a2, double s) {
   const double u = std::log(F / Fc);
   // log of (e^{-s a1 u} + e^{-s a2 u}), stable for large |u|
@@ -114,29 +163,8 @@ CrossoverFit fit_crossover(const std::vector<double>& F, const std::vector<doubl
   const std::size_t np = o.fix_exponents ? 2 : 4;
   if (x.size() < np + (o.fix_exponents ? 0 : 1)) return out;
   const double sh = o.sharpness, a1f = o.small_exp, a2f = o.large_exp;
-  // Start: Fc on a grid over the data's range, exponents at their nominal values, Vc from the
-  // weighted mean of the log ratio; the best chi2 wins.
   const double Fmin = *std::min_element(x.begin(), x.end()), Fmax = *std::max_element(x.begin(), x.end());
-  double best = INFINITY, lFc0 = 0.5 * (std::log(Fmin) + std::log(Fmax)), lVc0 = 0.0;
-  for (int g = 0; g <= 40; ++g) {
-    const double lFc = std::log(Fmin) - 1.0 + (std::log(Fmax) - std::log(Fmin) + 2.0) * g / 40.0;
-    double sw = 0, swr = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      if (!(y[i] > 0.0)) continue;
-      const double m = crossover_model(x[i], std::exp(lFc), 1.0, a1f, a2f, sh);
-      const double w = (y[i] / s[i]) * (y[i] / s[i]);
-      sw += w;
-      swr += w * std::log(y[i] / m);
-    }
-    if (!(sw > 0)) continue;
-    const double lVc = swr / sw;
-    double c2 = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      const double r = (crossover_model(x[i], std::exp(lFc), std::exp(lVc), a1f, a2f, sh) - y[i]) / s[i];
-      c2 += r * r;
-    }
-    if (c2 < best) best = c2, lFc0 = lFc, lVc0 = lVc;
-  }
+  const auto [lFc0, lVc0] = crossover_start(x, y, s, o);
   Model f;
   std::vector<double> p0;
   if (o.fix_exponents) {
@@ -162,28 +190,8 @@ CrossoverFit fit_crossover(const std::vector<double>& F, const std::vector<doubl
     out.small_exponent = param(r, 2, z, scaled);
     out.large_exponent = param(r, 3, z, scaled);
   }
-  // Prefactors c = Vc Fc^(-a): ln c = p1 - a p0, error by the delta method over the covariance.
-  {
-    const std::size_t n = r.p.size();
-    const double cscale = scaled ? (r.dof > 0 ? r.chi2 / r.dof : kNaN) : 1.0;
-    auto prefactor = [&](std::size_t ia, double a) {
-      std::vector<double> gr(n, 0.0);
-      gr[0] = -a;
-      gr[1] = 1.0;
-      if (!o.fix_exponents) gr[ia] = -r.p[0];
-      double var = 0;
-      for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j = 0; j < n; ++j) var += gr[i] * r.cov[i * n + j] * gr[j];
-      Estimate l;
-      l.value = r.p[1] - a * r.p[0];
-      l.se = std::sqrt(var * cscale);
-      l.lo = l.value - z * l.se;
-      l.hi = l.value + z * l.se;
-      return exp_of(l);
-    };
-    out.small_prefactor = prefactor(2, out.small_exponent.value);
-    out.large_prefactor = prefactor(3, out.large_exponent.value);
-  }
+  out.small_prefactor = prefactor(r, 2, out.small_exponent.value, o.fix_exponents, z, scaled);
+  out.large_prefactor = prefactor(r, 3, out.large_exponent.value, o.fix_exponents, z, scaled);
   out.cross_in_range = out.F_cross.value >= Fmin && out.F_cross.value <= Fmax;
   out.q = quality(r.chi2, r.dof);
   out.ok = std::isfinite(out.F_cross.se) && std::isfinite(out.small_exponent.se) &&
@@ -226,8 +234,7 @@ MobilityFit fit_mobility(const std::vector<double>& F, const std::vector<double>
     out.F_max_linear = F[idx[m - 1]];
     out.slope = slope;
     out.q = q;
-    double var = line.var_mu;
-    if (scaled) var *= dof > 0 ? chi2 / dof : kNaN;
+    const double var = line.var_mu * cov_scale(chi2, dof, scaled);
     const double z = quantile(o.level, dof, scaled);
     out.mu.value = mu;
     out.mu.se = std::sqrt(var);
@@ -300,7 +307,7 @@ DivergenceFit fit_divergence(const std::vector<double>& phi, const std::vector<d
   if (out.phi_J_fixed) out.phi_J = Estimate{pj0, 0.0, pj0, pj0};
   else {
     out.phi_J = param(r, 2, z, scaled);
-    out.cov_gamma_phi_J = r.cov[1 * 3 + 2] * (scaled ? (r.dof > 0 ? r.chi2 / r.dof : kNaN) : 1.0);
+    out.cov_gamma_phi_J = r.cov(1, 2) * cov_scale(r.chi2, r.dof, scaled);
   }
   out.q = quality(r.chi2, r.dof);
   out.ok = std::isfinite(out.gamma.se) && std::isfinite(out.phi_J.se);
