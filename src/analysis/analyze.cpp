@@ -59,7 +59,16 @@ std::string json_critical(const CriticalForce& c) {
          std::to_string(c.q.dof) + "}";
 }
 
+// GCC 12 reports a bogus overlap (-Wrestrict) in std::string's insert when a literal is prepended to
+// a temporary string, as here: GCC bug 105329.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 std::string json_box(const Box& b) { return "[" + fmt(b[0]) + ", " + fmt(b[1]) + ", " + fmt(b[2]) + "]"; }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 std::string json_string(const std::string& s) {
   std::string o = "\"";

@@ -31,10 +31,19 @@ std::string box_text(const Box& b) {
   return edge(b[0]) + " x " + edge(b[1]) + " x " + edge(b[2]);
 }
 
+// GCC 12 reports a bogus overlap (-Wrestrict) in std::string's insert when a literal is prepended to
+// a temporary string, as here: GCC bug 105329.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 std::string box_tag(const Box& b) {
   if (!std::isfinite(b[0])) return "Lunknown";
   return "L" + edge(b[0]) + "x" + edge(b[1]) + "x" + edge(b[2]);
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs) {
   std::map<std::tuple<long, long, long, BoxKey>, ForceGroup> by;

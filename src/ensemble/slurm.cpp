@@ -34,6 +34,12 @@ void write_file(const fs::path& p, const std::string& text, bool executable) {
 
 }  // namespace
 
+// GCC 12 reports a bogus overlap (-Wrestrict) in std::string's insert when a literal is prepended to
+// a temporary string, as here: GCC bug 105329.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 std::string array_ranges(const std::vector<std::size_t>& tasks) {
   std::string out;
   for (std::size_t i = 0; i < tasks.size();) {
@@ -45,6 +51,9 @@ std::string array_ranges(const std::vector<std::size_t>& tasks) {
   }
   return out;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 void check_slurm_time(const std::string& flag, const std::string& t) {
   // sbatch --time forms: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S.

@@ -308,7 +308,9 @@ TEST(PairContribution, RatesAreTheStiffnessAndTheClosingRate) {
         const double closing_speed = -dot(dv, n);
         const double want = closing_speed > 0.0 ? closing_speed / g : 0.0;
         EXPECT_NEAR(p.closing, want, rel * (std::fabs(want) + norm(dv) / g)) << approach;
-        if (closing_speed <= 0.0) EXPECT_EQ(p.closing, 0.0);
+        if (closing_speed <= 0.0) {
+          EXPECT_EQ(p.closing, 0.0);
+        }
         const PairContribution q = contribution(c, d, dv, W);
         EXPECT_EQ(p.fx, q.fx);
         EXPECT_EQ(p.ty, q.ty);

@@ -218,6 +218,12 @@ void write_fake(const fs::path& d, const Fake& f, std::mt19937_64& rng, bool wit
   write_state((d / "seed_000_final.xyz").string(), sys, {{"Time", "100"}});
 }
 
+// GCC 12 reports a bogus overlap (-Wrestrict) in std::string's insert when a literal is prepended to
+// a temporary string, as here: GCC bug 105329.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 fs::path fake_sweep(const std::string& tag) {
   const fs::path root = test::scratch_dir(tag);
   fs::remove_all(root);
@@ -237,6 +243,9 @@ fs::path fake_sweep(const std::string& tag) {
                true);
   return root;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 std::vector<std::string> names(const FiguresResult& r) {
   std::vector<std::string> out;
