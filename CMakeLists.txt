@@ -8,19 +8,27 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-set(INTRUDERMD_OPTFLAGS "-O3" CACHE STRING "optimisation flags for Release builds")
+# The per-machine settings (Makefile.inc hands them over; docs/cluster.md shows them on a cluster).
+set(INTRUDERMD_OPTFLAGS "-O3" CACHE STRING "optimisation flags for Release and RelWithDebInfo builds")
 set(INTRUDERMD_ARCHFLAGS "-march=native" CACHE STRING "target architecture flags")
 set(INTRUDERMD_SANITIZE "" CACHE STRING "comma-separated sanitizers (address,undefined / thread)")
 option(INTRUDERMD_TIMERS "compile the phase timers in" ON)
 
+# Each find_package names the library it misses; the Debian package and the module to load on a
+# cluster are in docs/cluster.md.
 find_package(OpenMP REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
 find_package(GSL REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h DOC "directory holding the Random123 headers")
+if(NOT RANDOM123_INCLUDE_DIR)
+  message(FATAL_ERROR "Random123 headers not found (Random123/philox.h): install librandom123-dev, "
+                      "or pass -DRANDOM123_INCLUDE_DIR=<dir holding Random123/>")
+endif()
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 set(CMAKE_CXX_FLAGS_RELEASE "${INTRUDERMD_OPTFLAGS} -DNDEBUG")
@@ -49,13 +57,34 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DEFAULT_SCENE})
 file(READ ${DEFAULT_SCENE} DEFAULT_SCENE_TEXT)
 configure_file(src/io/default_scene.inc.in ${CMAKE_BINARY_DIR}/generated/default_scene.inc @ONLY)
 
-file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-list(REMOVE_ITEM CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
-add_library(intrudermd_core STATIC ${CORE_SOURCES} ${GIT_VERSION_CPP})
-add_dependencies(intrudermd_core git_version)
+# The layers, bottom up, each a static library over folders of src/: the one place to edit when
+# folders move. A layer links what it calls (its upward calls are named where they are linked).
+set(INTRUDERMD_PROGRAM_SOURCES io/app.cpp io/command_line.cpp)
+function(intrudermd_layer name)
+  cmake_parse_arguments(LAYER "" "" "DIRS;SOURCES;EXCLUDE" ${ARGN})
+  set(sources)
+  foreach(dir IN LISTS LAYER_DIRS)
+    file(GLOB found CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp)
+    list(APPEND sources ${found})
+  endforeach()
+  foreach(file IN LISTS LAYER_SOURCES)
+    list(APPEND sources ${CMAKE_SOURCE_DIR}/src/${file})
+  endforeach()
+  foreach(file IN LISTS LAYER_EXCLUDE)
+    list(REMOVE_ITEM sources ${CMAKE_SOURCE_DIR}/src/${file})
+  endforeach()
+  add_library(${name} STATIC ${sources})
+endfunction()
+
+intrudermd_layer(intrudermd_engine   DIRS core neighbour forces integrate noise observables)
+intrudermd_layer(intrudermd_io       DIRS io EXCLUDE ${INTRUDERMD_PROGRAM_SOURCES})
+intrudermd_layer(intrudermd_analysis DIRS analysis)
+intrudermd_layer(intrudermd_run      DIRS setup ensemble)
+intrudermd_layer(intrudermd_app      SOURCES ${INTRUDERMD_PROGRAM_SOURCES})
+
 # The kicks and the force loops round each product before its addition, whatever else uses it.
-# Contraction into FMAs is decided after vectorisation, separately for a loop's vector body and
-# its remainder, and from each product's other uses: with it, a pair's force would depend on its
+# Contraction into FMAs is decided after vectorisation, separately for a loop's vector body and its
+# remainder, and from each product's other uses: with it, a pair's force would depend on its
 # place in a block (so on the thread count even for the full list), and the step with the energy
 # books would differ from the one without, or a joined pair of kicks from two separate ones.
 # Measured: the step costs the same either way (docs/design/fp-contract.md). The engine's loop
@@ -65,24 +94,47 @@ add_dependencies(intrudermd_core git_version)
 set_source_files_properties(src/integrate/kicks.cpp src/forces/forces.cpp src/forces/intruder_pairs.cpp
                             src/core/simulation.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-target_include_directories(intrudermd_core PUBLIC include ${RANDOM123_INCLUDE_DIR}
-                           PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(intrudermd_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen GSL::gsl
-                      tomlplusplus::tomlplusplus)
-target_link_libraries(intrudermd_core PRIVATE CLI11::CLI11)
+
+# engine: particles, neighbour lists, forces, integrator, noise, observables, Simulation.
+target_include_directories(intrudermd_engine PUBLIC include ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(intrudermd_engine PUBLIC OpenMP::OpenMP_CXX)
+target_compile_definitions(intrudermd_engine PUBLIC $<$<BOOL:${INTRUDERMD_TIMERS}>:INTRUDERMD_TIMERS=1>)
+# Upward: the engine's checkpoints read through ByteReader, whose fail() lives in io/checkpoint.cpp.
+target_link_libraries(intrudermd_engine PRIVATE intrudermd_io)
+
+# io: scenes, state files, trajectories, checkpoints, the run directory, the checked writers.
+target_sources(intrudermd_io PRIVATE ${GIT_VERSION_CPP})
+add_dependencies(intrudermd_io git_version)
+target_include_directories(intrudermd_io PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(intrudermd_io PUBLIC intrudermd_engine
+                      PRIVATE tomlplusplus::tomlplusplus)
+
+# analysis: fits, statistics and figures over finished runs.
+target_link_libraries(intrudermd_analysis PUBLIC intrudermd_io
+                      PRIVATE GSL::gsl Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+# run: preparation, the per-seed run, ensembles, sweeps, Slurm.
+target_link_libraries(intrudermd_run PUBLIC intrudermd_io
+                      PRIVATE intrudermd_analysis OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus)
 # The installed data (scenes, sweeps): sweeps look for their scene there when it is not beside them.
 include(GNUInstallDirs)
-set(INTRUDERMD_DATA_DIR ${CMAKE_INSTALL_FULL_DATADIR}/intrudermd)
-set_property(SOURCE src/ensemble/sweep.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-             INTRUDERMD_DATA_DIR="${INTRUDERMD_DATA_DIR}")
-set_property(SOURCE src/io/command_line.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-             INTRUDERMD_VERSION="${PROJECT_VERSION}")
-target_compile_definitions(intrudermd_core PUBLIC
-  INTRUDERMD_CXX_FLAGS="${INTRUDERMD_OPTFLAGS} ${INTRUDERMD_ARCHFLAGS}"
-  $<$<BOOL:${INTRUDERMD_TIMERS}>:INTRUDERMD_TIMERS=1>)
+target_compile_definitions(intrudermd_run PRIVATE INTRUDERMD_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/intrudermd")
 
+# Compiler and flags, for the run records (run.json) and --version.
+foreach(layer intrudermd_run intrudermd_app)
+  target_compile_definitions(${layer} PRIVATE INTRUDERMD_CXX_FLAGS="${INTRUDERMD_OPTFLAGS} ${INTRUDERMD_ARCHFLAGS}")
+endforeach()
+
+# The program: the command line over the layers, behind a thin main.
+target_link_libraries(intrudermd_app PUBLIC intrudermd_run intrudermd_analysis intrudermd_io
+                      PRIVATE CLI11::CLI11)
+target_compile_definitions(intrudermd_app PRIVATE INTRUDERMD_VERSION="${PROJECT_VERSION}")
 add_executable(intrudermd src/main.cpp)
-target_link_libraries(intrudermd PRIVATE intrudermd_core)
+target_link_libraries(intrudermd PRIVATE intrudermd_app)
+
+# Every layer, for the tests and the benchmarks.
+add_library(intrudermd_libs INTERFACE)
+target_link_libraries(intrudermd_libs INTERFACE intrudermd_app)
 
 enable_testing()
 add_subdirectory(tests)
