@@ -30,18 +30,37 @@ endif()
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 
-add_compile_options(-Wall -Wextra)
-set(CMAKE_CXX_FLAGS_RELEASE "${INTRUDERMD_OPTFLAGS} -DNDEBUG")
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "${INTRUDERMD_OPTFLAGS} -g -DNDEBUG")
-add_compile_options(${INTRUDERMD_ARCHFLAGS})
-# Nothing here reads errno after a math call; with errno set, g++ keeps a scalar call to sqrt for
-# the error case inside every loop that takes a square root, and that alone keeps the contact
-# law's loop from vectorising (docs/design/smaller-choices.md).
-add_compile_options(-fno-math-errno)
+# The compile settings of every target (libraries, program, tests, benchmarks), which each links
+# privately. CMAKE_CXX_FLAGS_<CONFIG> stay the user's; the machine's flags come after them on the
+# command line, so they win.
+separate_arguments(intrudermd_optflags UNIX_COMMAND "${INTRUDERMD_OPTFLAGS}")
+separate_arguments(intrudermd_archflags UNIX_COMMAND "${INTRUDERMD_ARCHFLAGS}")
+add_library(intrudermd_options INTERFACE)
+target_compile_options(intrudermd_options INTERFACE
+  -Wall -Wextra $<$<CONFIG:Release,RelWithDebInfo>:${intrudermd_optflags}> ${intrudermd_archflags}
+  # Nothing here reads errno after a math call; with errno set, g++ keeps a scalar call to sqrt
+  # for the error case inside every loop that takes a square root, and that alone keeps the
+  # contact law's loop from vectorising (docs/design/smaller-choices.md).
+  -fno-math-errno)
 if(INTRUDERMD_SANITIZE)
-  add_compile_options(-fsanitize=${INTRUDERMD_SANITIZE} -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=${INTRUDERMD_SANITIZE})
+  target_compile_options(intrudermd_options INTERFACE -fsanitize=${INTRUDERMD_SANITIZE} -fno-omit-frame-pointer)
+  target_link_options(intrudermd_options INTERFACE -fsanitize=${INTRUDERMD_SANITIZE})
 endif()
+
+# No contraction of a * b + c into one FMA wherever a trajectory's arithmetic is computed (the
+# engine, and the layers that build a system and switch its drive on: io, run). Contraction is
+# decided after vectorisation, separately for a loop's vector body and its remainder, and from
+# each product's other uses: with it, a pair's force would depend on its place in a block (so on
+# the thread count even for the full list), the step with the energy books would differ from the
+# one without, and a joined pair of kicks from two separate ones. The step costs the same either
+# way (docs/design/fp-contract.md).
+add_library(intrudermd_exact_fp INTERFACE)
+target_compile_options(intrudermd_exact_fp INTERFACE -ffp-contract=off)
+# Two files keep the compiler's contraction until the next planned change of the reference bits
+# (docs/design/bit_identity.md): the reference trajectories were computed with their products
+# fused where the compiler chose, so switching it off there moves them by round-off (the drift:
+# the 2-thread runs; the preparation: the prepared state at any thread count).
+set(INTRUDERMD_CONTRACTED_SOURCES src/integrate/integrator.cpp src/setup/preparation.cpp)
 
 # Version stamp for the run records, refreshed at every build (cmake/write_git_version.cmake).
 set(GIT_VERSION_CPP ${CMAKE_BINARY_DIR}/generated/git_version.cpp)
@@ -74,6 +93,7 @@ function(intrudermd_layer name)
     list(REMOVE_ITEM sources ${CMAKE_SOURCE_DIR}/src/${file})
   endforeach()
   add_library(${name} STATIC ${sources})
+  target_link_libraries(${name} PRIVATE intrudermd_options)
 endfunction()
 
 intrudermd_layer(intrudermd_engine   DIRS core neighbour forces integrate noise observables)
@@ -81,23 +101,11 @@ intrudermd_layer(intrudermd_io       DIRS io EXCLUDE ${INTRUDERMD_PROGRAM_SOURCE
 intrudermd_layer(intrudermd_analysis DIRS analysis)
 intrudermd_layer(intrudermd_run      DIRS setup ensemble)
 intrudermd_layer(intrudermd_app      SOURCES ${INTRUDERMD_PROGRAM_SOURCES})
-
-# The kicks and the force loops round each product before its addition, whatever else uses it.
-# Contraction into FMAs is decided after vectorisation, separately for a loop's vector body and its
-# remainder, and from each product's other uses: with it, a pair's force would depend on its
-# place in a block (so on the thread count even for the full list), and the step with the energy
-# books would differ from the one without, or a joined pair of kicks from two separate ones.
-# Measured: the step costs the same either way (docs/design/fp-contract.md). The engine's loop
-# (simulation.cpp) too: it books the kicks' work as D -= h/2 P, which clang contracts into one
-# FMA on the joined path but not on the separate one (whose h/2 P comes rounded from kicks.cpp),
-# so D would differ by an ulp between them.
-set_source_files_properties(src/integrate/kicks.cpp src/forces/forces.cpp src/forces/intruder_pairs.cpp
-                            src/core/simulation.cpp
-                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(${INTRUDERMD_CONTRACTED_SOURCES} PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)
 
 # engine: particles, neighbour lists, forces, integrator, noise, observables, Simulation.
 target_include_directories(intrudermd_engine PUBLIC include ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(intrudermd_engine PUBLIC OpenMP::OpenMP_CXX)
+target_link_libraries(intrudermd_engine PUBLIC OpenMP::OpenMP_CXX PRIVATE intrudermd_exact_fp)
 target_compile_definitions(intrudermd_engine PUBLIC $<$<BOOL:${INTRUDERMD_TIMERS}>:INTRUDERMD_TIMERS=1>)
 # Upward: the engine's checkpoints read through ByteReader, whose fail() lives in io/checkpoint.cpp.
 target_link_libraries(intrudermd_engine PRIVATE intrudermd_io)
@@ -107,7 +115,7 @@ target_sources(intrudermd_io PRIVATE ${GIT_VERSION_CPP})
 add_dependencies(intrudermd_io git_version)
 target_include_directories(intrudermd_io PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(intrudermd_io PUBLIC intrudermd_engine
-                      PRIVATE tomlplusplus::tomlplusplus)
+                      PRIVATE intrudermd_exact_fp tomlplusplus::tomlplusplus)
 
 # analysis: fits, statistics and figures over finished runs.
 target_link_libraries(intrudermd_analysis PUBLIC intrudermd_io
@@ -115,7 +123,8 @@ target_link_libraries(intrudermd_analysis PUBLIC intrudermd_io
 
 # run: preparation, the per-seed run, ensembles, sweeps, Slurm.
 target_link_libraries(intrudermd_run PUBLIC intrudermd_io
-                      PRIVATE intrudermd_analysis OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus)
+                      PRIVATE intrudermd_analysis intrudermd_exact_fp OpenMP::OpenMP_CXX
+                              tomlplusplus::tomlplusplus)
 # The installed data (scenes, sweeps): sweeps look for their scene there when it is not beside them.
 include(GNUInstallDirs)
 target_compile_definitions(intrudermd_run PRIVATE INTRUDERMD_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/intrudermd")
@@ -130,7 +139,7 @@ target_link_libraries(intrudermd_app PUBLIC intrudermd_run intrudermd_analysis i
                       PRIVATE CLI11::CLI11)
 target_compile_definitions(intrudermd_app PRIVATE INTRUDERMD_VERSION="${PROJECT_VERSION}")
 add_executable(intrudermd src/main.cpp)
-target_link_libraries(intrudermd PRIVATE intrudermd_app)
+target_link_libraries(intrudermd PRIVATE intrudermd_app intrudermd_options)
 
 # Every layer, for the tests and the benchmarks.
 add_library(intrudermd_libs INTERFACE)

@@ -1,6 +1,6 @@
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
 if(BENCH_SOURCES)
   add_executable(intrudermd_bench ${BENCH_SOURCES})
-  target_link_libraries(intrudermd_bench PRIVATE intrudermd_libs benchmark::benchmark)
+  target_link_libraries(intrudermd_bench PRIVATE intrudermd_libs intrudermd_options benchmark::benchmark)
   target_compile_definitions(intrudermd_bench PRIVATE INTRUDERMD_CXX_FLAGS="${INTRUDERMD_OPTFLAGS} ${INTRUDERMD_ARCHFLAGS}")
 endif()
