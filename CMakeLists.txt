@@ -13,6 +13,8 @@ set(INTRUDERMD_OPTFLAGS "-O3" CACHE STRING "optimisation flags for Release and R
 set(INTRUDERMD_ARCHFLAGS "-march=native" CACHE STRING "target architecture flags")
 set(INTRUDERMD_SANITIZE "" CACHE STRING "comma-separated sanitizers (address,undefined / thread)")
 option(INTRUDERMD_TIMERS "compile the phase timers in" ON)
+option(INTRUDERMD_BUILD_TESTS "build the tests (needs GoogleTest)" ON)
+option(INTRUDERMD_BUILD_BENCHMARKS "build the benchmarks (needs Google Benchmark)" ON)
 
 # Each find_package names the library it misses; the Debian package and the module to load on a
 # cluster are in docs/cluster.md.
@@ -27,8 +29,12 @@ if(NOT RANDOM123_INCLUDE_DIR)
   message(FATAL_ERROR "Random123 headers not found (Random123/philox.h): install librandom123-dev, "
                       "or pass -DRANDOM123_INCLUDE_DIR=<dir holding Random123/>")
 endif()
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+if(INTRUDERMD_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(INTRUDERMD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
 
 # The compile settings of every target (libraries, program, tests, benchmarks), which each links
 # privately. CMAKE_CXX_FLAGS_<CONFIG> stay the user's; the machine's flags come after them on the
@@ -75,6 +81,14 @@ set(DEFAULT_SCENE ${CMAKE_SOURCE_DIR}/data/scenes/default.toml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DEFAULT_SCENE})
 file(READ ${DEFAULT_SCENE} DEFAULT_SCENE_TEXT)
 configure_file(src/io/default_scene.inc.in ${CMAKE_BINARY_DIR}/generated/default_scene.inc @ONLY)
+
+# Where `cmake --install build --prefix P` puts the program (P/bin), its scenes and sweeps
+# (P/share/intrudermd) and its documentation (P/share/doc/intrudermd: README.md, docs/).
+include(GNUInstallDirs)
+set(INTRUDERMD_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/intrudermd)
+set(INTRUDERMD_INSTALL_DOCDIR ${CMAKE_INSTALL_DATAROOTDIR}/doc/intrudermd)
+file(RELATIVE_PATH INTRUDERMD_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/intrudermd)
 
 # The layers, bottom up, each a static library over folders of src/: the one place to edit when
 # folders move. A layer links what it calls (its upward calls are named where they are linked).
@@ -125,9 +139,9 @@ target_link_libraries(intrudermd_analysis PUBLIC intrudermd_io
 target_link_libraries(intrudermd_run PUBLIC intrudermd_io
                       PRIVATE intrudermd_analysis intrudermd_exact_fp OpenMP::OpenMP_CXX
                               tomlplusplus::tomlplusplus)
-# The installed data (scenes, sweeps): sweeps look for their scene there when it is not beside them.
-include(GNUInstallDirs)
-target_compile_definitions(intrudermd_run PRIVATE INTRUDERMD_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/intrudermd")
+# Sweeps look for their scene in the installed data when it is not beside them: the path from the
+# installed program's directory to it, so that an install moved whole still finds it.
+target_compile_definitions(intrudermd_run PRIVATE INTRUDERMD_DATA_FROM_BIN="${INTRUDERMD_DATA_FROM_BIN}")
 
 # Compiler and flags, for the run records (run.json) and --version.
 foreach(layer intrudermd_run intrudermd_app)
@@ -145,6 +159,15 @@ target_link_libraries(intrudermd PRIVATE intrudermd_app intrudermd_options)
 add_library(intrudermd_libs INTERFACE)
 target_link_libraries(intrudermd_libs INTERFACE intrudermd_app)
 
-enable_testing()
-add_subdirectory(tests)
-add_subdirectory(bench)
+install(TARGETS intrudermd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY data/scenes data/sweeps DESTINATION ${INTRUDERMD_INSTALL_DATADIR})
+install(FILES README.md DESTINATION ${INTRUDERMD_INSTALL_DOCDIR})
+install(DIRECTORY docs DESTINATION ${INTRUDERMD_INSTALL_DOCDIR})
+
+if(INTRUDERMD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(INTRUDERMD_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

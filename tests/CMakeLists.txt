@@ -70,3 +70,8 @@ set_tests_properties(cli_signals PROPERTIES LABELS cli)
 # Sweep tasks: two processes on one task, failed and corrupted tasks, Slurm injection.
 add_test(NAME cli_tasks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_tasks.sh $<TARGET_FILE:intrudermd>)
 set_tests_properties(cli_tasks PROPERTIES LABELS cli)
+
+# The install: cmake --install of this build into a fresh prefix, then the installed program from
+# an unrelated directory (--version, a tiny run, a shortened installed sweep, the scene lookup).
+add_test(NAME cli_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_install.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR})
+set_tests_properties(cli_install PROPERTIES LABELS cli)

@@ -39,8 +39,8 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
 
 // The scene file a sweep names: next to the sweep file, then in scenes/ beside the sweep file's
 // directory (the layout of the repository's data/ and of the installed share/intrudermd/), then
-// in the installed scenes (share/intrudermd/scenes beside the program, then the directory fixed
-// at configure time). The error lists every place tried.
+// in the installed scenes (<program>/../share/intrudermd/scenes, the path from the installed
+// program's directory fixed at configure time). The error lists every place tried.
 std::string find_sweep_scene(const std::string& sweep_file, const std::string& scene);
 
 // The scene of one point (scene file, then [set], then the point's values).

@@ -87,8 +87,9 @@ std::string find_sweep_scene(const std::string& sweep_file, const std::string& s
   std::vector<fs::path> places = {dir / scene, dir / ".." / "scenes" / scene};
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) places.push_back(exe.parent_path() / ".." / "share" / "intrudermd" / "scenes" / scene);
-  places.push_back(fs::path(INTRUDERMD_DATA_DIR) / "scenes" / scene);
+  // The installed data directory, relative to the installed program: an install moved whole
+  // (cmake --install --prefix P, a module tree) keeps finding its scenes.
+  if (!ec) places.push_back(exe.parent_path() / INTRUDERMD_DATA_FROM_BIN / "scenes" / scene);
   std::string tried;
   for (const fs::path& p : places) {
     if (fs::is_regular_file(p, ec)) return p.lexically_normal().string();
