@@ -16,24 +16,36 @@ option(INTRUDERMD_TIMERS "compile the phase timers in" ON)
 option(INTRUDERMD_BUILD_TESTS "build the tests (needs GoogleTest)" ON)
 option(INTRUDERMD_BUILD_BENCHMARKS "build the benchmarks (needs Google Benchmark)" ON)
 
-# Each find_package names the library it misses; the Debian package and the module to load on a
-# cluster are in docs/cluster.md.
-find_package(OpenMP REQUIRED)
-find_package(GSL REQUIRED)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(tomlplusplus REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
+# The libraries. Every one that is missing is named at once, with the Debian package that has it
+# and the way to point CMake at an install of one's own (docs/cluster.md: building without root).
+set(intrudermd_missing "")
+macro(intrudermd_find package debian hint)
+  find_package(${package} ${ARGN} QUIET)
+  if(NOT ${package}_FOUND)
+    string(APPEND intrudermd_missing "\n  ${package} (Debian ${debian}): ${hint}")
+  endif()
+endmacro()
+set(intrudermd_config_hint "load its module, or add its prefix to CMAKE_PREFIX_PATH")
+intrudermd_find(OpenMP "g++ or libomp-dev" "a compiler with OpenMP (g++, or clang++ with libomp)")
+intrudermd_find(GSL libgsl-dev "load its module, or pass -DGSL_ROOT_DIR=<prefix>")
+intrudermd_find(Eigen3 libeigen3-dev "${intrudermd_config_hint}" 3.3 NO_MODULE)
+intrudermd_find(tomlplusplus libtomlplusplus-dev "${intrudermd_config_hint}")
+intrudermd_find(nlohmann_json nlohmann-json3-dev "${intrudermd_config_hint}" 3)
+intrudermd_find(CLI11 libcli11-dev "${intrudermd_config_hint}")
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h DOC "directory holding the Random123 headers")
 if(NOT RANDOM123_INCLUDE_DIR)
-  message(FATAL_ERROR "Random123 headers not found (Random123/philox.h): install librandom123-dev, "
-                      "or pass -DRANDOM123_INCLUDE_DIR=<dir holding Random123/>")
+  string(APPEND intrudermd_missing "\n  Random123 headers, Random123/philox.h (Debian librandom123-dev): "
+                                   "pass -DRANDOM123_INCLUDE_DIR=<directory holding Random123/>")
 endif()
 if(INTRUDERMD_BUILD_TESTS)
-  find_package(GTest REQUIRED)
+  intrudermd_find(GTest libgtest-dev "${intrudermd_config_hint}, or -DINTRUDERMD_BUILD_TESTS=OFF")
 endif()
 if(INTRUDERMD_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
+  intrudermd_find(benchmark libbenchmark-dev "${intrudermd_config_hint}, or -DINTRUDERMD_BUILD_BENCHMARKS=OFF")
+endif()
+if(intrudermd_missing)
+  message(FATAL_ERROR "IntruderMD: these libraries were not found:${intrudermd_missing}\n"
+                      "On Debian: tools/install_deps.sh (as root). Elsewhere: docs/cluster.md.")
 endif()
 
 # The compile settings of every target (libraries, program, tests, benchmarks), which each links

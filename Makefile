@@ -3,15 +3,18 @@ include Makefile.inc
 
 BUILD      ?= build
 CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
-              -DINTRUDERMD_OPTFLAGS="$(OPTFLAGS)" -DINTRUDERMD_ARCHFLAGS="$(ARCHFLAGS)"
+              -DINTRUDERMD_OPTFLAGS="$(OPTFLAGS)" -DINTRUDERMD_ARCHFLAGS="$(ARCHFLAGS)" \
+              -DINTRUDERMD_BUILD_TESTS=$(BUILD_TESTS) -DINTRUDERMD_BUILD_BENCHMARKS=$(BUILD_BENCHMARKS)
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
 .PHONY: all deps configure build test validate check-bits run figures results results-quick bench bench-lammps accuracy stability asan tsan clean slurm-test
 
 all: build
 
+# Best effort: without root or without Debian the installer says what is missing and the build
+# goes on with what the machine has; CMake names any library it then cannot find.
 deps:
-	@bash tools/install_deps.sh
+	@bash tools/install_deps.sh --best-effort
 
 configure: deps
 	@cmake -S . -B $(BUILD) $(CMAKE_ARGS) > /dev/null
@@ -20,6 +23,7 @@ build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
 # Unit tests: the physics guards, minutes not hours.
+test validate asan: BUILD_TESTS = ON
 test: build
 	@cd $(BUILD) && OMP_NUM_THREADS=$(NTHREADS) ctest --output-on-failure -LE validation
 
@@ -62,6 +66,7 @@ results: build
 results-quick:
 	@$(MAKE) --no-print-directory results RUNS=runs/quick RESULTS=data/results/quick
 
+bench: BUILD_BENCHMARKS = ON
 bench: build
 	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/bench/intrudermd_bench --benchmark_repetitions=5 \
 	    --benchmark_report_aggregates_only=true --benchmark_out=$(BUILD)/bench.json \

@@ -14,3 +14,7 @@ BUILD_TYPE = Release
 THREADS    = 0
 # Parallel compile jobs.
 JOBS       = 2
+# Build the tests (GoogleTest) and the benchmarks (Google Benchmark): ON or OFF. `make test` and
+# `make bench` turn theirs on; a cluster without these libraries sets OFF (docs/cluster.md).
+BUILD_TESTS      = ON
+BUILD_BENCHMARKS = ON
