@@ -15,6 +15,7 @@ set(INTRUDERMD_SANITIZE "" CACHE STRING "comma-separated sanitizers (address,und
 option(INTRUDERMD_TIMERS "compile the phase timers in" ON)
 option(INTRUDERMD_BUILD_TESTS "build the tests (needs GoogleTest)" ON)
 option(INTRUDERMD_BUILD_BENCHMARKS "build the benchmarks (needs Google Benchmark)" ON)
+option(INTRUDERMD_WERROR "treat compiler warnings as errors (make test turns it on)" OFF)
 
 # The libraries. Every one that is missing is named at once, with the Debian package that has it
 # and the way to point CMake at an install of one's own (docs/cluster.md: building without root).
@@ -55,7 +56,8 @@ separate_arguments(intrudermd_optflags UNIX_COMMAND "${INTRUDERMD_OPTFLAGS}")
 separate_arguments(intrudermd_archflags UNIX_COMMAND "${INTRUDERMD_ARCHFLAGS}")
 add_library(intrudermd_options INTERFACE)
 target_compile_options(intrudermd_options INTERFACE
-  -Wall -Wextra $<$<CONFIG:Release,RelWithDebInfo>:${intrudermd_optflags}> ${intrudermd_archflags}
+  -Wall -Wextra $<$<BOOL:${INTRUDERMD_WERROR}>:-Werror>
+  $<$<CONFIG:Release,RelWithDebInfo>:${intrudermd_optflags}> ${intrudermd_archflags}
   # Nothing here reads errno after a math call; with errno set, g++ keeps a scalar call to sqrt
   # for the error case inside every loop that takes a square root, and that alone keeps the
   # contact law's loop from vectorising (docs/design/smaller-choices.md).

@@ -4,7 +4,11 @@ include Makefile.inc
 BUILD      ?= build
 CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
               -DINTRUDERMD_OPTFLAGS="$(OPTFLAGS)" -DINTRUDERMD_ARCHFLAGS="$(ARCHFLAGS)" \
-              -DINTRUDERMD_BUILD_TESTS=$(BUILD_TESTS) -DINTRUDERMD_BUILD_BENCHMARKS=$(BUILD_BENCHMARKS)
+              -DINTRUDERMD_BUILD_TESTS=$(BUILD_TESTS) -DINTRUDERMD_BUILD_BENCHMARKS=$(BUILD_BENCHMARKS) \
+              -DINTRUDERMD_WERROR=$(WERROR)
+# Warnings are errors in `make test` (CI), not in a user's `make build`: another compiler may warn
+# about what this one does not, and that must not stop a build.
+WERROR     ?= OFF
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
 .PHONY: all deps configure build test validate check-bits run figures results results-quick bench bench-lammps accuracy stability asan tsan clean slurm-test
@@ -24,6 +28,7 @@ build: configure
 
 # Unit tests: the physics guards, minutes not hours.
 test validate asan: BUILD_TESTS = ON
+test: WERROR = ON
 test: build
 	@cd $(BUILD) && OMP_NUM_THREADS=$(NTHREADS) ctest --output-on-failure -LE validation
 
