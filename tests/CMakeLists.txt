@@ -13,7 +13,7 @@ foreach(src ${UNIT_TESTS})
   endif()
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE intrudermd_core intrudermd_support GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE intrudermd_libs intrudermd_support intrudermd_options GSL::gsl nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE INTRUDERMD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${labels})
 endforeach()
@@ -24,7 +24,7 @@ foreach(src ${VALIDATION_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE intrudermd_core GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE intrudermd_libs intrudermd_options GSL::gsl nlohmann_json::nlohmann_json GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation)
 endforeach()
 
@@ -83,3 +83,8 @@ set_tests_properties(cli_tasks PROPERTIES LABELS cli)
 # seconds): answered in well under that, resumed = uninterrupted byte for byte.
 add_test(NAME cli_stop_latency COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_stop_latency.sh $<TARGET_FILE:intrudermd>)
 set_tests_properties(cli_stop_latency PROPERTIES LABELS cli)
+
+# The install: cmake --install of this build into a fresh prefix, then the installed program from
+# an unrelated directory (--version, a tiny run, a shortened installed sweep, the scene lookup).
+add_test(NAME cli_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_install.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR})
+set_tests_properties(cli_install PROPERTIES LABELS cli)

@@ -202,7 +202,11 @@ void box_family_tables(const BoxComparison& c, std::FILE* md) {
     std::fprintf(md, "| F |%s longest - shortest (in combined se) |\n|---|%s---|\n", head.c_str(), rule.c_str());
     for (const BoxForceRow& br : c.rows) {
       std::string row = "| " + fmt(br.F, 6) + " |";
-      for (const RunData* r : br.at_length) row += r ? " " + md_pm(r->V_s, r->V_s_se) + " |" : std::string(" - |");
+      for (const RunData* r : br.at_length) {
+        row += ' ';
+        row += r ? md_pm(r->V_s, r->V_s_se) : std::string("-");
+        row += " |";
+      }
       std::fprintf(md, "%s %s |\n", row.c_str(), std::isfinite(br.z) ? fmt(br.z, 3).c_str() : "-");
     }
   }

@@ -4,5 +4,5 @@
 # (periodic_scenes.hpp, pair_reference.hpp) are the unit tests' own, header-only.
 add_library(intrudermd_support STATIC full_list.cpp)
 target_include_directories(intrudermd_support PUBLIC ${CMAKE_SOURCE_DIR}/tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(intrudermd_support PUBLIC intrudermd_core)
+target_link_libraries(intrudermd_support PUBLIC intrudermd_libs PRIVATE intrudermd_options)
 target_compile_options(intrudermd_support PRIVATE -ffp-contract=off)

@@ -56,6 +56,12 @@ void write_seed_series(const fs::path& d, std::mt19937_64& rng) {
 // field files; per-seed series at phi 0.4), k = 3 at phi 0.3 in a 30- and a 60-long box with two
 // V_s < 0 in the short one (Fig. 3 per box, the box comparison, the note), and four heated runs
 // with final states (T_s(xi), the velocity distribution).
+// GCC 12 reports a bogus overlap (-Wrestrict) in std::string's insert when a literal is prepended to
+// a temporary string, as in the directory names here: GCC bug 105329.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 fs::path fixture(const std::string& tag) {
   const fs::path root = test::scratch_dir(tag);
   fs::remove_all(root);
@@ -83,6 +89,9 @@ fs::path fixture(const std::string& tag) {
                      rng, true);
   return root;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 // What gnuplot shows for one of the script's strings: its lines, unquoted, with the
 // enhanced-text markup ({ } ^ _, a backslash escaping the next character) taken out.
@@ -298,8 +307,11 @@ void FigureFiles::PanelsKeepTheirOwnShortTitlesAndTsHasATickPerNoiseStrength() {
   const auto& t1 = texts("fig1_phi0.1_k5");
   ASSERT_EQ(std::count_if(t1.begin(), t1.end(), [](const std::string& s) { return s.rfind("(a) F = 10: ", 0) == 0; }), 1);
   ASSERT_EQ(std::count_if(t1.begin(), t1.end(), [](const std::string& s) { return s.rfind("(b) F = 316.228: ", 0) == 0; }), 1);
-  for (const auto& s : t1)
-    if (s.rfind("(a)", 0) == 0 || s.rfind("(b)", 0) == 0) EXPECT_LT(s.size(), 60u) << s;
+  for (const auto& s : t1) {
+    if (s.rfind("(a)", 0) == 0 || s.rfind("(b)", 0) == 0) {
+      EXPECT_LT(s.size(), 60u) << s;
+    }
+  }
   // T_s(xi): a tick label at each xi run, not the single decade tick of a short log axis.
   for (const char* tick : {"0.25", "0.5", "1", "2"}) EXPECT_TRUE(has_text(texts("ts_xi_phi0.3"), tick)) << tick;
   // Fig. 5: the bars where the per-seed series are, and a statement where they are not.

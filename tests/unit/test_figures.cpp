@@ -181,6 +181,12 @@ TEST(TemperatureGroups, GroupBySceneAndNeedThreeNoiseStrengths) {
 
 namespace {
 
+// GCC 12 reports a bogus overlap (-Wrestrict) in std::string's insert when a literal is prepended to
+// a temporary string, as here: GCC bug 105329.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 fs::path fake_sweep(const std::string& tag) {
   const fs::path root = test::scratch_dir(tag);
   fs::remove_all(root);
@@ -200,6 +206,9 @@ fs::path fake_sweep(const std::string& tag) {
                true);
   return root;
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 std::vector<std::string> names(const FiguresResult& r) {
   std::vector<std::string> out;
