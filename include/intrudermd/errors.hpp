@@ -62,4 +62,9 @@ struct Interrupted : std::runtime_error {
   }
 }
 
+// A checkpoint that cannot be used: wrong magic, version, kind, length or checksum.
+struct CheckpointError : IoError {
+  using IoError::IoError;
+};
+
 }  // namespace imd

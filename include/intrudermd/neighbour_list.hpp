@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "intrudermd/aligned.hpp"
-#include "intrudermd/checkpoint.hpp"
+#include "intrudermd/byte_io.hpp"
 #include "intrudermd/cell_grid.hpp"
 #include "intrudermd/parallel.hpp"
 #include "intrudermd/system.hpp"

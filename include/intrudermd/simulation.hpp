@@ -7,7 +7,7 @@
 #include <functional>
 
 #include "intrudermd/books_check.hpp"
-#include "intrudermd/checkpoint.hpp"
+#include "intrudermd/byte_io.hpp"
 #include "intrudermd/forces.hpp"
 #include "intrudermd/neighbour_list.hpp"
 #include "intrudermd/pruned_list.hpp"

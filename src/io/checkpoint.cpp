@@ -26,7 +26,6 @@ constexpr char kMagic[8] = {'I', 'M', 'D', 'C', 'K', 'P', 'T', '\n'};
 // 6: the books' guard ledger (EnergyBooks::guarded_turnover).
 constexpr std::uint32_t kVersion = 6;
 
-
 void fsync_path(const std::string& path, int flags) {
   const int fd = ::open(path.c_str(), flags);
   if (fd < 0) return;
@@ -34,24 +33,7 @@ void fsync_path(const std::string& path, int flags) {
   ::close(fd);
 }
 
-std::atomic<int> g_stop{0};
-
-extern "C" void on_stop_signal(int sig) { g_stop.store(sig); }
-
 }  // namespace
-
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-void ByteReader::fail(const std::string& why) const {
-  throw CheckpointError(source_ + ": unusable checkpoint (" + why + ")");
-}
 
 void write_checkpoint(const std::string& path, const std::string& kind, const std::string& payload) {
   ByteWriter head;
@@ -140,17 +122,5 @@ void remove_checkpoint(const std::string& path) {
     if (e.path().filename().string().rfind(prefix, 0) == 0) left.push_back(e.path());
   for (const auto& f : left) fs::remove(f, ec);
 }
-
-void install_stop_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGINT, &sa, nullptr);
-}
-
-bool stop_requested() { return g_stop.load(std::memory_order_relaxed) != 0; }
-int stop_signal() { return g_stop.load(); }
-void request_stop(int signal) { g_stop.store(signal); }
 
 }  // namespace imd
