@@ -80,7 +80,7 @@ target_compile_options(intrudermd_exact_fp INTERFACE -ffp-contract=off)
 # (docs/design/bit_identity.md): the reference trajectories were computed with their products
 # fused where the compiler chose, so switching it off there moves them by round-off (the drift:
 # the 2-thread runs; the preparation: the prepared state at any thread count).
-set(INTRUDERMD_CONTRACTED_SOURCES src/integrate/integrator.cpp src/setup/preparation.cpp)
+set(INTRUDERMD_CONTRACTED_SOURCES src/integrate/integrator.cpp src/protocol/preparation.cpp)
 
 # Version stamp for the run records, refreshed at every build (cmake/write_git_version.cmake).
 set(GIT_VERSION_CPP ${CMAKE_BINARY_DIR}/generated/git_version.cpp)
@@ -104,9 +104,8 @@ set(INTRUDERMD_INSTALL_DOCDIR ${CMAKE_INSTALL_DATAROOTDIR}/doc/intrudermd)
 file(RELATIVE_PATH INTRUDERMD_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_DATADIR}/intrudermd)
 
-# The layers, bottom up, each a static library over folders of src/: the one place to edit when
-# folders move. A layer links what it calls (its upward calls are named where they are linked).
-set(INTRUDERMD_PROGRAM_SOURCES io/app.cpp io/command_line.cpp)
+# The layers, bottom up (docs/design/layers.md), as static libraries over the folders of src/:
+# the one place to edit when folders move. Each links only the layers below it and what it calls.
 function(intrudermd_layer name)
   cmake_parse_arguments(LAYER "" "" "DIRS;SOURCES;EXCLUDE" ${ARGN})
   set(sources)
@@ -124,19 +123,18 @@ function(intrudermd_layer name)
   target_link_libraries(${name} PRIVATE intrudermd_options)
 endfunction()
 
-intrudermd_layer(intrudermd_engine   DIRS core neighbour forces integrate noise observables)
-intrudermd_layer(intrudermd_io       DIRS io EXCLUDE ${INTRUDERMD_PROGRAM_SOURCES})
+intrudermd_layer(intrudermd_engine   DIRS base neighbour forces integrate noise observables engine)
+intrudermd_layer(intrudermd_io       DIRS io)
 intrudermd_layer(intrudermd_analysis DIRS analysis)
-intrudermd_layer(intrudermd_run      DIRS setup ensemble)
-intrudermd_layer(intrudermd_app      SOURCES ${INTRUDERMD_PROGRAM_SOURCES})
+intrudermd_layer(intrudermd_run      DIRS protocol ensemble)
+intrudermd_layer(intrudermd_app      DIRS app EXCLUDE app/main.cpp)
 set_source_files_properties(${INTRUDERMD_CONTRACTED_SOURCES} PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)
 
-# engine: particles, neighbour lists, forces, integrator, noise, observables, Simulation.
+# engine (base, neighbour, forces, integrate, noise, observables, engine): the time loop and all
+# it calls, with OpenMP and nothing else.
 target_include_directories(intrudermd_engine PUBLIC include ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(intrudermd_engine PUBLIC OpenMP::OpenMP_CXX PRIVATE intrudermd_exact_fp)
 target_compile_definitions(intrudermd_engine PUBLIC $<$<BOOL:${INTRUDERMD_TIMERS}>:INTRUDERMD_TIMERS=1>)
-# Upward: the engine's checkpoints read through ByteReader, whose fail() lives in io/checkpoint.cpp.
-target_link_libraries(intrudermd_engine PRIVATE intrudermd_io)
 
 # io: scenes, state files, trajectories, checkpoints, the run directory, the checked writers.
 target_sources(intrudermd_io PRIVATE ${GIT_VERSION_CPP})
@@ -150,7 +148,7 @@ target_link_libraries(intrudermd_io PUBLIC intrudermd_engine nlohmann_json::nloh
 target_link_libraries(intrudermd_analysis PUBLIC intrudermd_io
                       PRIVATE GSL::gsl Eigen3::Eigen)
 
-# run: preparation, the per-seed run, ensembles, sweeps, Slurm.
+# run (protocol, ensemble): preparation, the per-seed run, ensembles, sweeps, Slurm.
 target_link_libraries(intrudermd_run PUBLIC intrudermd_io
                       PRIVATE intrudermd_analysis intrudermd_exact_fp OpenMP::OpenMP_CXX
                               tomlplusplus::tomlplusplus)
@@ -167,7 +165,7 @@ endforeach()
 target_link_libraries(intrudermd_app PUBLIC intrudermd_run intrudermd_analysis intrudermd_io
                       PRIVATE CLI11::CLI11)
 target_compile_definitions(intrudermd_app PRIVATE INTRUDERMD_VERSION="${PROJECT_VERSION}")
-add_executable(intrudermd src/main.cpp)
+add_executable(intrudermd src/app/main.cpp)
 target_link_libraries(intrudermd PRIVATE intrudermd_app intrudermd_options)
 
 # Every layer, for the tests and the benchmarks.

@@ -5,8 +5,8 @@
 // imd::apply_kick. Memory-bound loops over the grain arrays; their
 // cost per particle sets the floor under the whole step.
 #include "fixtures.hpp"
-#include "intrudermd/integrator.hpp"
-#include "intrudermd/noise.hpp"
+#include "intrudermd/integrate/integrator.hpp"
+#include "intrudermd/noise/noise.hpp"
 
 namespace imd::bench {
 

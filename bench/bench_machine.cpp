@@ -6,7 +6,7 @@
 #include <omp.h>
 
 #include "fixtures.hpp"
-#include "intrudermd/aligned.hpp"
+#include "intrudermd/base/aligned.hpp"
 
 namespace imd::bench {
 

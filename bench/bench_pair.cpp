@@ -15,10 +15,10 @@
 // full list, each pair computed from both sides, each thread writing only its own rows, no slices
 // or reduction (ns_per_pair counts the half list's pairs, as above, so the columns compare).
 #include "fixtures.hpp"
-#include "intrudermd/forces.hpp"
-#include "intrudermd/pruned_list.hpp"
+#include "intrudermd/forces/forces.hpp"
+#include "intrudermd/neighbour/pruned_list.hpp"
 #include "support/full_list.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/engine/simulation.hpp"
 
 namespace imd::bench {
 

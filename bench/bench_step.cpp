@@ -21,9 +21,9 @@
 // "step_prune" repeats the full model at one thread for other inner skins of the pruned list
 // (PrunedList; default 0.025, 0 = none): prunes_per_1000_steps, pruned_pairs_per_particle.
 #include "fixtures.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/memory.hpp"
-#include "intrudermd/timers.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/engine/memory.hpp"
+#include "intrudermd/base/timers.hpp"
 
 namespace imd::bench {
 

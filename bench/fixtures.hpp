@@ -22,11 +22,11 @@
 #include <string>
 #include <vector>
 
-#include "intrudermd/neighbour_list.hpp"
-#include "intrudermd/observables.hpp"
-#include "intrudermd/preparation.hpp"
-#include "intrudermd/simulation.hpp"
-#include "intrudermd/system.hpp"
+#include "intrudermd/neighbour/neighbour_list.hpp"
+#include "intrudermd/observables/observables.hpp"
+#include "intrudermd/protocol/preparation.hpp"
+#include "intrudermd/engine/simulation.hpp"
+#include "intrudermd/base/system.hpp"
 
 namespace imd::bench {
 
@@ -35,7 +35,7 @@ inline constexpr std::array<std::size_t, 3> kGrainCounts{12007, 36070, 55960};
 inline constexpr std::array<int, 2> kThreadCounts{1, 2};
 inline constexpr double kIntruderSize = 3.0;
 inline constexpr std::uint32_t kSeed = 20240;
-inline constexpr double kStartSpeed = 1.0;         // equal-speed start, as src/io/app.cpp
+inline constexpr double kStartSpeed = 1.0;         // equal-speed start, as src/app/app.cpp
 inline constexpr std::int64_t kElasticSteps = 1000;  // t = 0.5 of elastic relaxation
 
 // The full model's switches (docs/model.md): mu = 0.1, xi = 1, n_kick = 200, F = 100.

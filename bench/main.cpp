@@ -12,7 +12,7 @@
 #include <omp.h>
 
 #include "fixtures.hpp"
-#include "intrudermd/version.hpp"
+#include "intrudermd/base/version.hpp"
 
 int main(int argc, char** argv) {
   imd::bench::register_prepare_benchmarks();

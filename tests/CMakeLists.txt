@@ -88,3 +88,8 @@ set_tests_properties(cli_stop_latency PROPERTIES LABELS cli)
 # an unrelated directory (--version, a tiny run, a shortened installed sweep, the scene lookup).
 add_test(NAME cli_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_install.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR})
 set_tests_properties(cli_install PROPERTIES LABELS cli)
+
+# The layer rule (docs/design/layers.md): every #include of src/ and include/ reaches only its own
+# layer and the layers below it.
+add_test(NAME layers COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_SOURCE_DIR}/tools/check_layers.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(layers PROPERTIES LABELS unit)

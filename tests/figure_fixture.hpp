@@ -8,9 +8,9 @@
 #include <fstream>
 #include <random>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/scene.hpp"
-#include "intrudermd/state_file.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/io/scene.hpp"
+#include "intrudermd/io/state_file.hpp"
 #include "support.hpp"
 
 namespace imd::test {

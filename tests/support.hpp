@@ -13,9 +13,9 @@
 #include <utility>
 #include <vector>
 
-#include "intrudermd/preparation.hpp"
-#include "intrudermd/simulation.hpp"
-#include "intrudermd/system.hpp"
+#include "intrudermd/protocol/preparation.hpp"
+#include "intrudermd/engine/simulation.hpp"
+#include "intrudermd/base/system.hpp"
 
 namespace imd::test {
 

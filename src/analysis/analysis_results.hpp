@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/json_file.hpp"
-#include "intrudermd/seed_stats.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/io/json_file.hpp"
+#include "intrudermd/analysis/seed_stats.hpp"
 
 namespace imd::analysis::detail {
 

@@ -6,9 +6,9 @@
 #include <map>
 
 #include "analysis_results.hpp"
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/seed_stats.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/analysis/seed_stats.hpp"
 
 namespace imd::analysis {
 

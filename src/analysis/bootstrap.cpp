@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/errors.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/base/errors.hpp"
 #include "least_squares.hpp"
 
 namespace imd::analysis {

@@ -5,7 +5,7 @@
 #include <map>
 #include <tuple>
 
-#include "intrudermd/analysis.hpp"
+#include "intrudermd/analysis/analysis.hpp"
 #include "least_squares.hpp"
 
 namespace imd::analysis {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/errors.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/base/errors.hpp"
 #include "least_squares.hpp"
 
 namespace imd::analysis {

@@ -7,9 +7,9 @@
 
 #include <gsl/gsl_cdf.h>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/state_file.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/state_file.hpp"
 
 namespace imd::analysis {
 

@@ -16,7 +16,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "intrudermd/seed_stats.hpp"
+#include "intrudermd/analysis/seed_stats.hpp"
 
 namespace imd::analysis {
 

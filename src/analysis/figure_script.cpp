@@ -9,7 +9,7 @@
 #include <set>
 #include <sstream>
 
-#include "intrudermd/output_file.hpp"
+#include "intrudermd/io/output_file.hpp"
 
 namespace imd::analysis::figure {
 

@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/figures.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/analysis/figures.hpp"
 
 namespace imd::analysis::figure {
 

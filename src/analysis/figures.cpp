@@ -1,12 +1,12 @@
 // `intrudermd figures`: tables and gnuplot scripts for the paper's figures, rendered to PNG and
 // SVG when gnuplot is installed. Each figure is drawn in its own file (figures_*.cpp); the
 // formats, the script's preamble and the rendering are shared (figure_script.cpp).
-#include "intrudermd/figures.hpp"
+#include "intrudermd/analysis/figures.hpp"
 
 #include <cstdlib>
 
 #include "figure_script.hpp"
-#include "intrudermd/analysis.hpp"
+#include "intrudermd/analysis/analysis.hpp"
 
 namespace imd::analysis {
 

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "figure_script.hpp"
-#include "intrudermd/errors.hpp"
+#include "intrudermd/base/errors.hpp"
 
 namespace imd::analysis::figure {
 

@@ -7,8 +7,8 @@
 #include <numeric>
 #include <utility>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/errors.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/base/errors.hpp"
 #include "least_squares.hpp"
 
 namespace imd::analysis {

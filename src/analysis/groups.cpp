@@ -6,7 +6,7 @@
 #include <map>
 #include <tuple>
 
-#include "intrudermd/analysis.hpp"
+#include "intrudermd/analysis/analysis.hpp"
 
 namespace imd::analysis {
 

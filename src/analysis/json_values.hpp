@@ -1,8 +1,8 @@
 #pragma once
 // Internal to src/analysis: the JSON shape of the values analysis.json repeats (an estimate with
 // its interval, a box), so that every section writes them alike. NaN becomes null (json_text).
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/json_file.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/io/json_file.hpp"
 
 namespace imd::analysis::detail {
 

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <string>
 
-#include "intrudermd/errors.hpp"
+#include "intrudermd/base/errors.hpp"
 
 namespace imd::analysis::detail {
 

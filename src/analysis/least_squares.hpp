@@ -7,7 +7,7 @@
 #include <functional>
 #include <vector>
 
-#include "intrudermd/analysis.hpp"
+#include "intrudermd/analysis/analysis.hpp"
 
 namespace imd::analysis::detail {
 

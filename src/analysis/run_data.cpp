@@ -7,10 +7,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/json_file.hpp"
-#include "intrudermd/scene.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/json_file.hpp"
+#include "intrudermd/io/scene.hpp"
 
 namespace imd::analysis {
 

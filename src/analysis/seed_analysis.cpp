@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "intrudermd/seed_stats.hpp"
+#include "intrudermd/analysis/seed_stats.hpp"
 
 namespace imd::analysis {
 

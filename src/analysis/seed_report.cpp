@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <string>
 
-#include "intrudermd/seed_stats.hpp"
+#include "intrudermd/analysis/seed_stats.hpp"
 #include "json_values.hpp"
 
 namespace imd::analysis {

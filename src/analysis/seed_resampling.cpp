@@ -6,8 +6,8 @@
 #include <map>
 #include <random>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/seed_stats.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/analysis/seed_stats.hpp"
 
 namespace imd::analysis {
 

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/errors.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/base/errors.hpp"
 #include "least_squares.hpp"
 
 namespace imd::analysis {

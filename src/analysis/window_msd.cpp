@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/seed_stats.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/analysis/seed_stats.hpp"
 #include "least_squares.hpp"
 
 namespace imd::analysis {

@@ -1,4 +1,4 @@
-#include "intrudermd/ensemble.hpp"
+#include "intrudermd/ensemble/ensemble.hpp"
 
 #include <omp.h>
 #include <unistd.h>
@@ -20,20 +20,20 @@
 #include <thread>
 #include <vector>
 
-#include "intrudermd/checkpoint.hpp"
-#include "intrudermd/output_file.hpp"
-#include "intrudermd/run_directory.hpp"
-#include "intrudermd/run_inputs.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/file_notes.hpp"
-#include "intrudermd/json_file.hpp"
-#include "intrudermd/progress.hpp"
-#include "intrudermd/protocol.hpp"
-#include "intrudermd/scene.hpp"
-#include "intrudermd/state_file.hpp"
-#include "intrudermd/resources.hpp"
-#include "intrudermd/task_lock.hpp"
-#include "intrudermd/version.hpp"
+#include "intrudermd/io/checkpoint.hpp"
+#include "intrudermd/io/output_file.hpp"
+#include "intrudermd/io/run_directory.hpp"
+#include "intrudermd/protocol/run_inputs.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/ensemble/file_notes.hpp"
+#include "intrudermd/io/json_file.hpp"
+#include "intrudermd/ensemble/progress.hpp"
+#include "intrudermd/protocol/protocol.hpp"
+#include "intrudermd/io/scene.hpp"
+#include "intrudermd/io/state_file.hpp"
+#include "intrudermd/ensemble/resources.hpp"
+#include "intrudermd/ensemble/task_lock.hpp"
+#include "intrudermd/base/version.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,4 @@
-#include "intrudermd/file_notes.hpp"
+#include "intrudermd/ensemble/file_notes.hpp"
 
 #include <filesystem>
 

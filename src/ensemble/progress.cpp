@@ -1,4 +1,4 @@
-#include "intrudermd/progress.hpp"
+#include "intrudermd/ensemble/progress.hpp"
 
 #include <unistd.h>
 

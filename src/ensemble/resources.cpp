@@ -1,4 +1,4 @@
-#include "intrudermd/resources.hpp"
+#include "intrudermd/ensemble/resources.hpp"
 
 #include <sched.h>
 
@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "intrudermd/errors.hpp"
+#include "intrudermd/base/errors.hpp"
 
 namespace fs = std::filesystem;
 

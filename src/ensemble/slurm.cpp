@@ -1,12 +1,12 @@
-#include "intrudermd/slurm.hpp"
+#include "intrudermd/ensemble/slurm.hpp"
 
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/output_file.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/output_file.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,4 @@
-#include "intrudermd/sweep.hpp"
+#include "intrudermd/ensemble/sweep.hpp"
 
 #include <unistd.h>
 
@@ -19,19 +19,19 @@
 
 #include <toml++/toml.h>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/checkpoint.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/json_file.hpp"
-#include "intrudermd/output_file.hpp"
-#include "intrudermd/protocol.hpp"
-#include "intrudermd/run_directory.hpp"
-#include "intrudermd/run_inputs.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/io/checkpoint.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/json_file.hpp"
+#include "intrudermd/io/output_file.hpp"
+#include "intrudermd/protocol/protocol.hpp"
+#include "intrudermd/io/run_directory.hpp"
+#include "intrudermd/protocol/run_inputs.hpp"
 
-#include "intrudermd/progress.hpp"
-#include "intrudermd/protocol.hpp"
-#include "intrudermd/resources.hpp"
-#include "intrudermd/task_lock.hpp"
+#include "intrudermd/ensemble/progress.hpp"
+#include "intrudermd/protocol/protocol.hpp"
+#include "intrudermd/ensemble/resources.hpp"
+#include "intrudermd/ensemble/task_lock.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,4 @@
-#include "intrudermd/task_lock.hpp"
+#include "intrudermd/ensemble/task_lock.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "intrudermd/errors.hpp"
+#include "intrudermd/base/errors.hpp"
 
 namespace imd {
 

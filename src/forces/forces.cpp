@@ -1,8 +1,8 @@
-#include "intrudermd/forces.hpp"
+#include "intrudermd/forces/forces.hpp"
 
 #include <cstring>
 
-#include "intrudermd/parallel.hpp"
+#include "intrudermd/base/parallel.hpp"
 #include "intruder_pairs.hpp"
 #include "pair_loop.hpp"
 

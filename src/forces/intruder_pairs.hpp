@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "intrudermd/forces.hpp"
+#include "intrudermd/forces/forces.hpp"
 
 namespace imd {
 

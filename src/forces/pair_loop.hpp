@@ -26,9 +26,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "intrudermd/contact_law.hpp"
-#include "intrudermd/forces.hpp"
-#include "intrudermd/parallel.hpp"
+#include "intrudermd/base/contact_law.hpp"
+#include "intrudermd/forces/forces.hpp"
+#include "intrudermd/base/parallel.hpp"
 #include "intruder_pairs.hpp"
 
 namespace imd {

@@ -1,4 +1,4 @@
-#include "intrudermd/integrator.hpp"
+#include "intrudermd/integrate/integrator.hpp"
 
 #include <omp.h>
 
@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "intrudermd/parallel.hpp"
+#include "intrudermd/base/parallel.hpp"
 
 namespace imd {
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <vector>
 
-#include "intrudermd/integrator.hpp"
-#include "intrudermd/parallel.hpp"
+#include "intrudermd/integrate/integrator.hpp"
+#include "intrudermd/base/parallel.hpp"
 
 namespace imd {
 

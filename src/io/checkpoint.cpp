@@ -1,5 +1,5 @@
-#include "intrudermd/checkpoint.hpp"
-#include "intrudermd/output_file.hpp"
+#include "intrudermd/io/checkpoint.hpp"
+#include "intrudermd/io/output_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "intrudermd/json_file.hpp"
+#include "intrudermd/io/json_file.hpp"
 
 #include <fstream>
 #include <limits>
@@ -6,8 +6,8 @@
 #include <sstream>
 #include <vector>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/output_file.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/output_file.hpp"
 
 namespace imd {
 

@@ -1,4 +1,4 @@
-#include "intrudermd/output_file.hpp"
+#include "intrudermd/io/output_file.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "intrudermd/errors.hpp"
+#include "intrudermd/base/errors.hpp"
 
 namespace fs = std::filesystem;
 

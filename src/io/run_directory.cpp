@@ -1,4 +1,4 @@
-#include "intrudermd/run_directory.hpp"
+#include "intrudermd/io/run_directory.hpp"
 
 #include <unistd.h>
 
@@ -8,8 +8,8 @@
 #include <cstring>
 #include <filesystem>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/output_file.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/output_file.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,4 @@
-#include "intrudermd/scene.hpp"
+#include "intrudermd/io/scene.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -10,7 +10,7 @@
 
 #include <toml++/toml.h>
 
-#include "intrudermd/errors.hpp"
+#include "intrudermd/base/errors.hpp"
 
 namespace imd {
 

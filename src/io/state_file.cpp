@@ -1,4 +1,4 @@
-#include "intrudermd/state_file.hpp"
+#include "intrudermd/io/state_file.hpp"
 
 #include <unistd.h>
 
@@ -16,9 +16,9 @@
 #include <thread>
 #include <vector>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/observables.hpp"
-#include "intrudermd/output_file.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/observables/observables.hpp"
+#include "intrudermd/io/output_file.hpp"
 
 namespace imd {
 

@@ -1,11 +1,11 @@
-#include "intrudermd/trajectory.hpp"
+#include "intrudermd/io/trajectory.hpp"
 
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
-#include "intrudermd/checkpoint.hpp"
-#include "intrudermd/errors.hpp"
+#include "intrudermd/io/checkpoint.hpp"
+#include "intrudermd/base/errors.hpp"
 
 namespace imd {
 

@@ -1,4 +1,4 @@
-#include "intrudermd/cell_grid.hpp"
+#include "intrudermd/neighbour/cell_grid.hpp"
 
 #include <algorithm>
 #include <cmath>

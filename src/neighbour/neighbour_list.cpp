@@ -1,4 +1,4 @@
-#include "intrudermd/neighbour_list.hpp"
+#include "intrudermd/neighbour/neighbour_list.hpp"
 
 #include <omp.h>
 
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/parallel.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/base/parallel.hpp"
 
 namespace imd {
 

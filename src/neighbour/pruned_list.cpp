@@ -1,10 +1,10 @@
-#include "intrudermd/pruned_list.hpp"
+#include "intrudermd/neighbour/pruned_list.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
 
-#include "intrudermd/parallel.hpp"
+#include "intrudermd/base/parallel.hpp"
 
 namespace imd {
 

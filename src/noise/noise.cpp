@@ -1,11 +1,11 @@
-#include "intrudermd/noise.hpp"
+#include "intrudermd/noise/noise.hpp"
 
 #include <omp.h>
 
 #include <vector>
 
-#include "intrudermd/parallel.hpp"
-#include "intrudermd/rng.hpp"
+#include "intrudermd/base/parallel.hpp"
+#include "intrudermd/base/rng.hpp"
 
 namespace imd {
 

@@ -1,10 +1,10 @@
-#include "intrudermd/observables.hpp"
+#include "intrudermd/observables/observables.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "intrudermd/cell_grid.hpp"
+#include "intrudermd/neighbour/cell_grid.hpp"
 
 namespace imd {
 

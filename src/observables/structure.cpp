@@ -1,4 +1,4 @@
-#include "intrudermd/structure.hpp"
+#include "intrudermd/observables/structure.hpp"
 
 #include <algorithm>
 #include <array>
@@ -7,7 +7,7 @@
 #include <numbers>
 #include <vector>
 
-#include "intrudermd/cell_grid.hpp"
+#include "intrudermd/neighbour/cell_grid.hpp"
 
 namespace imd {
 

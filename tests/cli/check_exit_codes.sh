@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The exit code of each class of outcome (include/intrudermd/errors.hpp), one real process per
+# The exit code of each class of outcome (include/intrudermd/base/errors.hpp), one real process per
 # row: the code, the one-line message, and (the rule of lib_faults.sh) that a refused or failed
 # call changes nothing outside its own directory and leaves no result that looks complete.
 #   0 ok, 1 internal, 2 input, 3 incomplete, 4 simulation, 5 I/O, 75 interrupted

@@ -6,7 +6,7 @@
 
 #include "forces/intruder_pairs.hpp"
 #include "forces/pair_loop.hpp"
-#include "intrudermd/parallel.hpp"
+#include "intrudermd/base/parallel.hpp"
 
 namespace imd {
 

@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "intrudermd/forces.hpp"
-#include "intrudermd/neighbour_list.hpp"
-#include "intrudermd/system.hpp"
+#include "intrudermd/forces/forces.hpp"
+#include "intrudermd/neighbour/neighbour_list.hpp"
+#include "intrudermd/base/system.hpp"
 
 namespace imd {
 

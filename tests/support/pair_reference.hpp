@@ -12,9 +12,9 @@
 #include <limits>
 #include <vector>
 
-#include "intrudermd/contact_law.hpp"
-#include "intrudermd/forces.hpp"
-#include "intrudermd/system.hpp"
+#include "intrudermd/base/contact_law.hpp"
+#include "intrudermd/forces/forces.hpp"
+#include "intrudermd/base/system.hpp"
 #include "support/periodic_scenes.hpp"
 
 namespace imd::test {

@@ -16,9 +16,9 @@
 #include <utility>
 #include <vector>
 
-#include "intrudermd/neighbour_list.hpp"
-#include "intrudermd/preparation.hpp"
-#include "intrudermd/system.hpp"
+#include "intrudermd/neighbour/neighbour_list.hpp"
+#include "intrudermd/protocol/preparation.hpp"
+#include "intrudermd/base/system.hpp"
 #include "support.hpp"
 
 namespace imd::test {

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <random>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/errors.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/base/errors.hpp"
 
 using namespace imd::analysis;
 

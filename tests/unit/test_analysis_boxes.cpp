@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/scene.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/scene.hpp"
 #include "support.hpp"
 
 using namespace imd;

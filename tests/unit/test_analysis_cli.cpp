@@ -11,11 +11,11 @@
 
 #include <unistd.h>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/app.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/figures.hpp"
-#include "intrudermd/json_file.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/app/app.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/analysis/figures.hpp"
+#include "intrudermd/io/json_file.hpp"
 #include "support.hpp"
 
 using namespace imd::analysis;

@@ -12,7 +12,7 @@
 #include <random>
 #include <vector>
 
-#include "intrudermd/analysis.hpp"
+#include "intrudermd/analysis/analysis.hpp"
 
 using namespace imd::analysis;
 

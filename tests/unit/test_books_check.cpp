@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "intrudermd/books_check.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/noise.hpp"
-#include "intrudermd/observables.hpp"
-#include "intrudermd/protocol.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/engine/books_check.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/noise/noise.hpp"
+#include "intrudermd/observables/observables.hpp"
+#include "intrudermd/protocol/protocol.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 using namespace imd;

@@ -9,8 +9,8 @@
 #include <set>
 #include <vector>
 
-#include "intrudermd/box.hpp"
-#include "intrudermd/cell_grid.hpp"
+#include "intrudermd/base/box.hpp"
+#include "intrudermd/neighbour/cell_grid.hpp"
 
 namespace {
 

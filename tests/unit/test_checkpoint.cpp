@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "intrudermd/checkpoint.hpp"
-#include "intrudermd/preparation.hpp"
-#include "intrudermd/protocol.hpp"
-#include "intrudermd/scene.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/io/checkpoint.hpp"
+#include "intrudermd/protocol/preparation.hpp"
+#include "intrudermd/protocol/protocol.hpp"
+#include "intrudermd/io/scene.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 namespace {

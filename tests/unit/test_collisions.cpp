@@ -34,9 +34,9 @@
 #include <regex>
 #include <string>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/observables.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/observables/observables.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 namespace {

@@ -18,9 +18,9 @@
 #include <utility>
 #include <vector>
 
-#include "intrudermd/observables.hpp"
-#include "intrudermd/preparation.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/observables/observables.hpp"
+#include "intrudermd/protocol/preparation.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 namespace {

@@ -9,10 +9,10 @@
 #include <limits>
 #include <utility>
 
-#include "intrudermd/contact_law.hpp"
-#include "intrudermd/forces.hpp"
-#include "intrudermd/neighbour_list.hpp"
-#include "intrudermd/system.hpp"
+#include "intrudermd/base/contact_law.hpp"
+#include "intrudermd/forces/forces.hpp"
+#include "intrudermd/neighbour/neighbour_list.hpp"
+#include "intrudermd/base/system.hpp"
 #include "support.hpp"
 
 namespace {

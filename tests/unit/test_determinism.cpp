@@ -14,11 +14,11 @@
 #include <tuple>
 #include <vector>
 
-#include "intrudermd/noise.hpp"
-#include "intrudermd/observables.hpp"
-#include "intrudermd/preparation.hpp"
-#include "intrudermd/rng.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/noise/noise.hpp"
+#include "intrudermd/observables/observables.hpp"
+#include "intrudermd/protocol/preparation.hpp"
+#include "intrudermd/base/rng.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 namespace {

@@ -8,14 +8,14 @@
 
 #include <unistd.h>
 
-#include "intrudermd/ensemble.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/json_file.hpp"
+#include "intrudermd/ensemble/ensemble.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/json_file.hpp"
 #include "support.hpp"
-#include "intrudermd/protocol.hpp"
-#include "intrudermd/observables.hpp"
-#include "intrudermd/state_file.hpp"
-#include "intrudermd/scene.hpp"
+#include "intrudermd/protocol/protocol.hpp"
+#include "intrudermd/observables/observables.hpp"
+#include "intrudermd/io/state_file.hpp"
+#include "intrudermd/io/scene.hpp"
 #include <cmath>
 #include <numbers>
 

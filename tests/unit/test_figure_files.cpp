@@ -18,8 +18,8 @@
 #include <sstream>
 
 #include "figure_fixture.hpp"
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/figures.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/analysis/figures.hpp"
 #include "support.hpp"
 
 using namespace imd;

@@ -11,12 +11,12 @@
 #include <random>
 #include <sstream>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/figures.hpp"
-#include "intrudermd/scene.hpp"
-#include "intrudermd/state_file.hpp"
-#include "intrudermd/sweep.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/analysis/figures.hpp"
+#include "intrudermd/io/scene.hpp"
+#include "intrudermd/io/state_file.hpp"
+#include "intrudermd/ensemble/sweep.hpp"
 #include "figure_fixture.hpp"
 #include "support.hpp"
 

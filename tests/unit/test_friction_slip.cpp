@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 using namespace imd;

@@ -7,8 +7,8 @@
 #include <set>
 #include <utility>
 
-#include "intrudermd/forces.hpp"
-#include "intrudermd/neighbour_list.hpp"
+#include "intrudermd/forces/forces.hpp"
+#include "intrudermd/neighbour/neighbour_list.hpp"
 #include "support/full_list.hpp"
 #include "support/pair_reference.hpp"
 

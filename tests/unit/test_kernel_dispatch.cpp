@@ -4,9 +4,9 @@
 // run their code only when the scene has them.
 #include <gtest/gtest.h>
 
-#include "intrudermd/forces.hpp"
-#include "intrudermd/kernel_dispatch.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/forces/forces.hpp"
+#include "intrudermd/forces/kernel_dispatch.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 namespace {

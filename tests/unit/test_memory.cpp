@@ -2,8 +2,8 @@
 // only its imports (the pairs it computes for its own grains across the threads' boundary).
 #include <gtest/gtest.h>
 
-#include "intrudermd/memory.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/engine/memory.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 namespace {

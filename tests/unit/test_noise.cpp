@@ -15,9 +15,9 @@
 #include <limits>
 #include <vector>
 
-#include "intrudermd/noise.hpp"
-#include "intrudermd/particles.hpp"
-#include "intrudermd/rng.hpp"
+#include "intrudermd/noise/noise.hpp"
+#include "intrudermd/base/particles.hpp"
+#include "intrudermd/base/rng.hpp"
 
 namespace {
 

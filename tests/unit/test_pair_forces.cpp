@@ -11,10 +11,10 @@
 #include <utility>
 #include <vector>
 
-#include "intrudermd/forces.hpp"
-#include "intrudermd/neighbour_list.hpp"
-#include "intrudermd/observables.hpp"
-#include "intrudermd/parallel.hpp"
+#include "intrudermd/forces/forces.hpp"
+#include "intrudermd/neighbour/neighbour_list.hpp"
+#include "intrudermd/observables/observables.hpp"
+#include "intrudermd/base/parallel.hpp"
 #include "support/pair_reference.hpp"
 
 namespace {

@@ -9,8 +9,8 @@
 
 #include <unistd.h>
 
-#include "intrudermd/ensemble.hpp"
-#include "intrudermd/scene.hpp"
+#include "intrudermd/ensemble/ensemble.hpp"
+#include "intrudermd/io/scene.hpp"
 
 using namespace imd;
 namespace fs = std::filesystem;

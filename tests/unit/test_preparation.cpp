@@ -19,10 +19,10 @@
 #include <numbers>
 #include <vector>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/observables.hpp"
-#include "intrudermd/preparation.hpp"
-#include "intrudermd/structure.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/observables/observables.hpp"
+#include "intrudermd/protocol/preparation.hpp"
+#include "intrudermd/observables/structure.hpp"
 #include "support.hpp"
 
 namespace {

@@ -2,7 +2,7 @@
 // the work of this session (a resumed run must not claim the earlier session's work as speed).
 #include <gtest/gtest.h>
 
-#include "intrudermd/progress.hpp"
+#include "intrudermd/ensemble/progress.hpp"
 
 using namespace imd;
 

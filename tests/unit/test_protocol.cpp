@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "intrudermd/observables.hpp"
-#include "intrudermd/protocol.hpp"
-#include "intrudermd/structure.hpp"
+#include "intrudermd/observables/observables.hpp"
+#include "intrudermd/protocol/protocol.hpp"
+#include "intrudermd/observables/structure.hpp"
 
 using namespace imd;
 

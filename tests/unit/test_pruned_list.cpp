@@ -9,13 +9,13 @@
 #include <tuple>
 #include <vector>
 
-#include "intrudermd/forces.hpp"
-#include "intrudermd/integrator.hpp"
-#include "intrudermd/neighbour_list.hpp"
-#include "intrudermd/parallel.hpp"
-#include "intrudermd/preparation.hpp"
-#include "intrudermd/pruned_list.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/forces/forces.hpp"
+#include "intrudermd/integrate/integrator.hpp"
+#include "intrudermd/neighbour/neighbour_list.hpp"
+#include "intrudermd/base/parallel.hpp"
+#include "intrudermd/protocol/preparation.hpp"
+#include "intrudermd/neighbour/pruned_list.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 using namespace imd;

@@ -12,10 +12,10 @@
 #include <set>
 #include <string>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/forces.hpp"
-#include "intrudermd/neighbour_list.hpp"
-#include "intrudermd/observables.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/forces/forces.hpp"
+#include "intrudermd/neighbour/neighbour_list.hpp"
+#include "intrudermd/observables/observables.hpp"
 #include "support/pair_reference.hpp"
 
 namespace {

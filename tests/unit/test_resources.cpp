@@ -5,10 +5,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/resources.hpp"
-#include "intrudermd/scene.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/ensemble/resources.hpp"
+#include "intrudermd/io/scene.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 using namespace imd;

@@ -8,9 +8,9 @@
 #include <fstream>
 #include <string>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/output_file.hpp"
-#include "intrudermd/run_directory.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/output_file.hpp"
+#include "intrudermd/io/run_directory.hpp"
 #include "support.hpp"
 
 using namespace imd;

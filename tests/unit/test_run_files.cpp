@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "intrudermd/analysis.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/json_file.hpp"
+#include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/json_file.hpp"
 #include "support.hpp"
 
 using namespace imd;

@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/scene.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/scene.hpp"
 
 using namespace imd;
 

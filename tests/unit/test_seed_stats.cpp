@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "intrudermd/seed_stats.hpp"
+#include "intrudermd/analysis/seed_stats.hpp"
 
 using namespace imd::analysis;
 

@@ -12,8 +12,8 @@
 
 #include <unistd.h>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/state_file.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/state_file.hpp"
 #include "support.hpp"
 
 using namespace imd;

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "intrudermd/errors.hpp"
-#include "intrudermd/noise.hpp"
-#include "intrudermd/observables.hpp"
-#include "intrudermd/rng.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/noise/noise.hpp"
+#include "intrudermd/observables/observables.hpp"
+#include "intrudermd/base/rng.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 using namespace imd;

@@ -12,10 +12,10 @@
 #include <limits>
 #include <random>
 
-#include "intrudermd/forces.hpp"
-#include "intrudermd/integrator.hpp"
-#include "intrudermd/neighbour_list.hpp"
-#include "intrudermd/parallel.hpp"
+#include "intrudermd/forces/forces.hpp"
+#include "intrudermd/integrate/integrator.hpp"
+#include "intrudermd/neighbour/neighbour_list.hpp"
+#include "intrudermd/base/parallel.hpp"
 #include "support.hpp"
 
 using namespace imd;

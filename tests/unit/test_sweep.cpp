@@ -8,9 +8,9 @@
 
 #include <unistd.h>
 
-#include "intrudermd/errors.hpp"
+#include "intrudermd/base/errors.hpp"
 #include "support.hpp"
-#include "intrudermd/sweep.hpp"
+#include "intrudermd/ensemble/sweep.hpp"
 
 using namespace imd;
 namespace fs = std::filesystem;

@@ -10,12 +10,12 @@
 #include <sstream>
 #include <thread>
 
-#include "intrudermd/checkpoint.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/slurm.hpp"
-#include "intrudermd/state_file.hpp"
-#include "intrudermd/sweep.hpp"
-#include "intrudermd/task_lock.hpp"
+#include "intrudermd/io/checkpoint.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/ensemble/slurm.hpp"
+#include "intrudermd/io/state_file.hpp"
+#include "intrudermd/ensemble/sweep.hpp"
+#include "intrudermd/ensemble/task_lock.hpp"
 #include "support.hpp"
 
 using namespace imd;

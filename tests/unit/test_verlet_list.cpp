@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <set>
 
-#include "intrudermd/cell_grid.hpp"
-#include "intrudermd/neighbour_list.hpp"
+#include "intrudermd/neighbour/cell_grid.hpp"
+#include "intrudermd/neighbour/neighbour_list.hpp"
 #include "support/periodic_scenes.hpp"
 
 namespace {

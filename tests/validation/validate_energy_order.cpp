@@ -13,7 +13,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 using namespace imd;

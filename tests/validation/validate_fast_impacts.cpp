@@ -15,9 +15,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "intrudermd/books_check.hpp"
-#include "intrudermd/errors.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/engine/books_check.hpp"
+#include "intrudermd/base/errors.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 using namespace imd;

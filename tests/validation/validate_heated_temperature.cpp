@@ -18,8 +18,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "intrudermd/observables.hpp"
-#include "intrudermd/simulation.hpp"
+#include "intrudermd/observables/observables.hpp"
+#include "intrudermd/engine/simulation.hpp"
 #include "support.hpp"
 
 using namespace imd;

@@ -15,8 +15,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "intrudermd/noise.hpp"
-#include "intrudermd/particles.hpp"
+#include "intrudermd/noise/noise.hpp"
+#include "intrudermd/base/particles.hpp"
 
 using namespace imd;
 
