@@ -89,6 +89,11 @@ class ByteReader {
 // FNV-1a over 64 bits: detects torn and corrupted files (not tampering); also names cache files.
 std::uint64_t fnv1a(const std::string& s);
 
+// The header a checkpoint file of `kind` starts with (magic, format version, kind, the payload's
+// length and checksum); the payload follows it. For files written whole by other writers (a
+// seed's result file) that read_checkpoint reads back.
+std::string checkpoint_header(const std::string& kind, const std::string& payload);
+
 // Writes `payload` as a checkpoint of `kind` (e.g. "seed") atomically; the file it replaces
 // becomes `<path>.prev`.
 void write_checkpoint(const std::string& path, const std::string& kind, const std::string& payload);

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "intrudermd/books_check.hpp"
 #include "intrudermd/scene.hpp"
+#include "intrudermd/seed_result.hpp"
 #include "intrudermd/simulation.hpp"
 #include "intrudermd/system.hpp"
 
@@ -18,19 +18,11 @@ namespace imd {
 // Seed of run `index` of an ensemble: a Philox hash of (base, index), so runs never share noise.
 std::uint32_t derive_seed(std::uint64_t base, std::size_t index);
 
-struct PreparationReport {
-  bool from_cache = false;
-  std::string key;          // the parameters the cached state is keyed by
-  double temperature = 0.0; // translational grain temperature at t = 0
-  double a2 = 0.0;          // Sonine coefficient at t = 0
-  double ks = 0.0;          // Kolmogorov-Smirnov distance of velocity components from N(0, T)
-  double msd = 0.0;         // grains' mean-square displacement over the elastic phase
-  bool fluid = true;        // msd above one core diameter squared
-  double q6 = 0.0;          // global bond order (neighbours within 1.3 R1): amorphous ~0.02, fcc 0.57
-  double solid_fraction = 0.0;
-  double phi = 0.0;
-  double wall = 0.0;
-};
+// The step parameters of a seed's elastic phase (no noise) or of its production run.
+StepParams step_params(const Scene& s, std::uint32_t seed, int threads, bool production);
+
+// The report's measurements of a t = 0 state: temperature, a2, the KS distance, bond order, phi.
+void fill_report(PreparationReport& r, const System& sys);
 
 // Every parameter the prepared state depends on, canonically printed. Threads are part of it:
 // the elastic phase sums forces in a thread-count dependent order.
@@ -42,42 +34,29 @@ std::string preparation_key(const Scene& s, std::uint32_t seed, int threads);
 System prepare(const Scene& s, std::uint32_t seed, int threads, const std::string& cache_dir,
                PreparationReport& report, const std::function<void(double)>& progress = {});
 
-struct SeedCheckpointing;  // run_seed's checkpoints, for prepare()'s elastic phase (protocol.cpp)
+class ByteReader;
+struct SeedCheckpointing;  // run_seed's checkpoints and stops (seed_checkpointing.hpp)
 
-// One row of a seed's time series.
-struct SeriesRow {
-  double t;
-  double vx, vy, vz;      // intruder velocity in the grains' centre-of-mass frame
-  double dy, dz;          // unwrapped transverse displacement of the intruder since t = 0
-  double T_trans, T_rot;  // grain temperatures (COM frame)
-  double energy;          // total energy
-  double residual;        // energy books: E - (E0 + W_F + Q_noise - D)
-};
-
-// What run.json says of a seed's field file (seed_NNN_field.csv): when it was taken and the lab
-// velocity of the grains' centre of mass that was subtracted from its velocities.
-struct FieldRecord {
-  bool written = false;
-  double t = 0.0, radius = 0.0;
-  Vec3 lab_com_velocity{};
-};
-
-struct SeedResult {
-  std::size_t index = 0;
+// What the elastic phase of a seed needs besides the scene. run_seed passes its checkpoints (the
+// phase then checkpoints when one is due and stops when asked); prepare() passes none.
+struct PreparationSetup {
   std::uint32_t seed = 0;
-  PreparationReport prep;
-  std::vector<SeriesRow> rows;
-  double vs = 0.0;        // time average of V_x over the steady window
-  double T_s = 0.0;       // time average of the grain temperature over the steady window
-  double a2 = 0.0;        // Sonine a2 averaged over the steady window's rows
-  double wall = 0.0;      // seconds for this seed (production only)
-  double particle_steps = 0.0;
-  std::int64_t builds = 0, dangerous = 0;
-  GuardStats guard;
-  BooksRecord books;      // the energy books' worst and final residual
-  PhaseTimers timers;     // wall seconds per phase of the production steps
-  FieldRecord field;      // the field file's time and frame (not written: none, or a result of an older version)
+  int threads = 1;
+  std::string cache_dir;
+  std::function<void(double)> progress;
+  SeedCheckpointing* checkpoints = nullptr;
+  // A damaged cache entry set aside (to stderr when not given).
+  std::function<void(const std::string&)> warn;
 };
+
+// The t = 0 state as prepare() makes it, with the setup's checkpoints.
+System prepare_seed(const Scene& s, const PreparationSetup& p, PreparationReport& report);
+
+// The elastic phase continued from its checkpoint (`saved`, read past the phase and the
+// fingerprint) to t = 0; `restored` is called with the time the checkpoint holds before the phase
+// goes on (progress, the note of the resume).
+System resume_preparation(const Scene& s, const PreparationSetup& p, ByteReader& saved, PreparationReport& report,
+                          const std::function<void(double)>& restored);
 
 struct SeedOutput {
   std::string dir;       // where per-seed files go
@@ -109,12 +88,9 @@ struct SeedOutput {
 
 // Runs one seed: writes seed_NNN.csv as it goes, snapshots, the final state and the velocity
 // field around the intruder, then seed_NNN.result (the returned steady-state averages and series,
-// for a later merge); checkpoints as asked.
+// for a later merge; seed_outputs.hpp reads it back); checkpoints as asked (seed_run.hpp).
 SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out);
 
-// The per-seed result file: versioned and checksummed like a checkpoint, numbers bit-exact.
-void write_seed_result(const std::string& path, const SeedResult& r);
-SeedResult read_seed_result(const std::string& path);
 // <dir>/seed_NNN plus `suffix` (".csv", ".result", ".ckpt", ...).
 std::string seed_path(const std::string& dir, std::size_t index, const std::string& suffix);
 

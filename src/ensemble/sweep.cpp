@@ -24,13 +24,12 @@
 #include "intrudermd/errors.hpp"
 #include "intrudermd/json_file.hpp"
 #include "intrudermd/output_file.hpp"
-#include "intrudermd/protocol.hpp"
-#include "intrudermd/run_directory.hpp"
-#include "intrudermd/run_inputs.hpp"
-
 #include "intrudermd/progress.hpp"
 #include "intrudermd/protocol.hpp"
 #include "intrudermd/resources.hpp"
+#include "intrudermd/run_directory.hpp"
+#include "intrudermd/run_inputs.hpp"
+#include "intrudermd/seed_outputs.hpp"
 #include "intrudermd/task_lock.hpp"
 
 namespace fs = std::filesystem;

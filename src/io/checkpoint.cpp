@@ -53,19 +53,24 @@ void ByteReader::fail(const std::string& why) const {
   throw CheckpointError(source_ + ": unusable checkpoint (" + why + ")");
 }
 
-void write_checkpoint(const std::string& path, const std::string& kind, const std::string& payload) {
+std::string checkpoint_header(const std::string& kind, const std::string& payload) {
   ByteWriter head;
   head.put(kMagic);
   head.put(kVersion);
   head.put(kind);
   head.put<std::uint64_t>(payload.size());
   head.put(fnv1a(payload));
+  return head.bytes();
+}
+
+void write_checkpoint(const std::string& path, const std::string& kind, const std::string& payload) {
+  const std::string head = checkpoint_header(kind, payload);
   const std::string tmp = private_temporary(path);
   {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) throw IoError(path + ": cannot write the checkpoint: " + std::strerror(errno));
     errno = 0;
-    bool ok = std::fwrite(head.bytes().data(), 1, head.bytes().size(), f) == head.bytes().size() &&
+    bool ok = std::fwrite(head.data(), 1, head.size(), f) == head.size() &&
               std::fwrite(payload.data(), 1, payload.size(), f) == payload.size() &&
               std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
     const int err = errno;
