@@ -129,6 +129,179 @@ std::string write_marker(const fs::path& dir, const char* name, const std::strin
   }
 }
 
+// The directory a run writes, held for as long as the run goes on.
+struct RunPlace {
+  // Where the seeds write: --out itself, or for --force a new sibling swapped in at the end, so
+  // that the old run survives anything that goes wrong before the new one is complete.
+  std::string dir;
+  bool staged = false;
+  // One process at a time writes a run directory; --force does not replace one that another
+  // process is writing (a directory of an older version has no lock file: nothing to ask).
+  std::optional<TaskLock> lock, old_lock;
+  // What the user is told about the old run when the new one does not complete.
+  std::string where;
+};
+
+void take_lock(std::optional<TaskLock>& l, const std::string& run, bool writer) {
+  l.emplace((fs::path(run) / kRunLock).string(), "this run directory",
+            "one process at a time writes a run (wait for it to end, or stop it, then --resume)", writer);
+}
+
+// --resume continues a run directory of this scene only.
+void check_resumable(const EnsembleOptions& opt, const std::string& scene_text) {
+  if (!is_run_directory(opt.out) && !fs::exists(fs::path(opt.out) / "scene.toml"))
+    throw InputError(opt.out + ": --resume needs a run directory of intrudermd (no scene.toml here)");
+  const fs::path scene_file = fs::path(opt.out) / "scene.toml";
+  std::ifstream in(scene_file);
+  std::stringstream was;
+  was << in.rdbuf();
+  if (!in || was.str() != scene_text)
+    throw InputError(scene_file.string() + ": --resume needs the scene this directory was run with (it differs; "
+                     "compare with `intrudermd scene`), or a new --out");
+}
+
+// Chooses, creates and locks the run's directory (see RunPlace).
+void open_run_place(RunPlace& place, const Scene& s, const EnsembleOptions& opt, const std::string& scene_text) {
+  std::error_code ec;
+  const bool exists = fs::exists(fs::symlink_status(opt.out, ec));
+  place.dir = opt.out;
+  if (opt.resume && exists) {
+    check_resumable(opt, scene_text);
+    take_lock(place.lock, opt.out, true);
+  } else if (exists) {
+    if (!opt.force) throw InputError(opt.out + ": output directory exists; choose another --out, pass --force, or --resume");
+    check_replaceable(opt.out, {s.source, opt.cache, opt.init});
+    if (fs::exists(fs::path(opt.out) / kRunLock)) take_lock(place.old_lock, opt.out, false);
+    place.dir = staging_directory(opt.out);
+    place.staged = true;
+    fs::remove_all(place.dir, ec);  // a staging directory of this host and pid: an earlier attempt's
+  }
+  const bool created = !fs::exists(place.dir, ec);
+  try {
+    fs::create_directories(place.dir);
+  } catch (const fs::filesystem_error& e) {
+    throw IoError(opt.out + ": cannot create the output directory (" + e.code().message() + ")");
+  }
+  try {
+    if (!place.lock) take_lock(place.lock, place.dir, true);
+  } catch (const std::exception&) {
+    // Nothing of this run is in it yet: the directory goes again if it is ours and empty (one
+    // another process is starting in holds that process's lock file, so it stays).
+    if (created) fs::remove(place.dir, ec);
+    throw;
+  }
+  place.where = place.staged ? " (partial outputs kept in " + place.dir + ", marked FAILED; " + opt.out +
+                                   " is unchanged)"
+                             : " (partial outputs kept in " + opt.out + ", marked FAILED)";
+}
+
+// The run's marker, its scene, no leftovers of a killed earlier session, and RUNNING.
+void start_run_place(const RunPlace& place, const EnsembleOptions& opt, const std::string& scene_text,
+                     const std::string& command_line) {
+  const fs::path out_dir(place.dir);
+  try {
+    mark_run_directory(place.dir);
+    write_file_atomically((out_dir / "scene.toml").string(), scene_text);
+    remove_stale_temporaries(place.dir);
+    if (!opt.cache.empty()) remove_stale_temporaries(opt.cache);
+    fs::remove(out_dir / "INTERRUPTED");
+    fs::remove(out_dir / "FAILED");
+    write_file_atomically((out_dir / "RUNNING").string(), command_line + "\n");
+  } catch (const std::exception& e) {
+    const std::string marker = write_marker(out_dir, "FAILED", e.what());
+    rethrow_with_context(std::current_exception(), "", place.where + marker);
+  }
+}
+
+// What the seeds' workers bring back: the results, or the first failure, or the stops.
+struct SeedsOutcome {
+  std::vector<SeedResult> results;
+  std::atomic<bool> failed{false}, interrupted{false};
+  std::string error, stopped;
+  std::exception_ptr first_failure;
+  std::string failed_seed;
+  std::mutex lock;  // guards the strings, the failure and stderr
+};
+
+// What seed i of the run needs: where it writes, how it starts, its checkpoints and reports.
+SeedOutput seed_output(const EnsembleOptions& opt, const std::string& dir,
+                       const std::shared_ptr<const System>& init_state, Progress& progress, std::size_t i,
+                       std::mutex& stderr_lock) {
+  SeedOutput out;
+  out.dir = dir;
+  out.cache = opt.cache;
+  out.init = opt.init;
+  out.init_state = init_state;
+  out.threads = opt.threads;
+  out.checkpoint_every = opt.checkpoint_every;
+  out.checkpoint_wall = opt.checkpoint_wall;
+  out.resume = opt.resume;
+  out.progress = [&progress, i](double t) { progress.update(i, t); };
+  out.warn = [&stderr_lock](const std::string& m) {
+    std::lock_guard<std::mutex> lock(stderr_lock);
+    std::fprintf(stderr, "[intrudermd] %s\n", m.c_str());
+  };
+  if (!opt.quiet) out.log = out.warn;
+  return out;
+}
+
+// Runs the seeds, opt.jobs at a time, each taking the next seed not started until none is left,
+// one fails or a stop is asked for.
+void run_seeds(const Scene& s, const EnsembleOptions& opt, const std::string& dir,
+               const std::shared_ptr<const System>& init_state, Progress& progress, SeedsOutcome& o) {
+  const std::size_t seeds = o.results.size();
+  std::atomic<std::size_t> next{0};
+  auto worker = [&]() {
+    while (!o.failed && !o.interrupted) {
+      // A stop request is honoured between seeds too: the seeds not started stay to do. With
+      // none left to start, a stop changes nothing: the ensemble files take milliseconds.
+      if (next >= seeds) return;
+      if (stop_requested()) {
+        o.interrupted = true;
+        return;
+      }
+      const std::size_t i = next++;
+      if (i >= seeds) return;
+      try {
+        o.results[i] = run_seed(s, i, seed_output(opt, dir, init_state, progress, i, o.lock));
+        progress.done(i);
+      } catch (const Interrupted& e) {
+        std::lock_guard<std::mutex> lock(o.lock);
+        o.stopped += std::string(o.stopped.empty() ? "" : "; ") + e.what();
+        o.interrupted = true;
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(o.lock);
+        if (!o.failed) {
+          o.failed_seed = "seed " + std::to_string(i) + ": ";
+          o.error = o.failed_seed + e.what();
+          o.first_failure = std::current_exception();
+        }
+        o.failed = true;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < opt.jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+}
+
+// A run that did not complete: a failure rethrown with its class, the directory marked FAILED; a
+// stop as Interrupted, the directory marked INTERRUPTED. Returns when the run completed.
+void end_if_incomplete(SeedsOutcome& o, const RunPlace& place, const EnsembleOptions& opt) {
+  const fs::path out_dir(place.dir);
+  if (o.failed) {
+    const std::string marker = write_marker(out_dir, "FAILED", o.error);
+    rethrow_with_context(o.first_failure, o.failed_seed, place.where + marker);
+  }
+  if (!o.interrupted) return;
+  if (o.stopped.empty()) o.stopped = "stopped by signal " + std::to_string(stop_signal()) + " between seeds";
+  // The user asked for the old run to be replaced: the stopped new run takes its place, so that
+  // --resume continues it where --out says.
+  if (place.staged) replace_directory(opt.out, place.dir);
+  const std::string marker = write_marker(opt.out, "INTERRUPTED", o.stopped);
+  throw Interrupted(o.stopped + ". Continue with the same command plus --resume (outputs in " + opt.out + ")" + marker);
+}
+
 }  // namespace
 
 EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::string& command_line) {
@@ -144,152 +317,32 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   choose_parallelism(particles, seeds, cores, opt.threads, opt.jobs);
   check_resources({s}, opt.threads, opt.jobs, cores, opt.oversubscribe, memory_limit());
   const std::string scene_text = to_toml(s);
-  std::error_code ec;
-  const bool exists = fs::exists(fs::symlink_status(opt.out, ec));
-  // Where the seeds write: --out itself, or for --force a new sibling swapped in at the end, so
-  // that the old run survives anything that goes wrong before the new one is complete.
-  std::string dir = opt.out;
-  bool staged = false;
-  // One process at a time writes a run directory; --force does not replace one that another
-  // process is writing (a directory of an older version has no lock file: nothing to ask).
-  std::optional<TaskLock> lock, old_lock;
-  const auto take_lock = [](std::optional<TaskLock>& l, const std::string& run, bool writer) {
-    l.emplace((fs::path(run) / kRunLock).string(), "this run directory",
-              "one process at a time writes a run (wait for it to end, or stop it, then --resume)", writer);
-  };
-  if (opt.resume && exists) {
-    if (!is_run_directory(opt.out) && !fs::exists(fs::path(opt.out) / "scene.toml"))
-      throw InputError(opt.out + ": --resume needs a run directory of intrudermd (no scene.toml here)");
-    const fs::path scene_file = fs::path(opt.out) / "scene.toml";
-    std::ifstream in(scene_file);
-    std::stringstream was;
-    was << in.rdbuf();
-    if (!in || was.str() != scene_text)
-      throw InputError(scene_file.string() + ": --resume needs the scene this directory was run with (it differs; "
-                       "compare with `intrudermd scene`), or a new --out");
-    take_lock(lock, opt.out, true);
-  } else if (exists) {
-    if (!opt.force) throw InputError(opt.out + ": output directory exists; choose another --out, pass --force, or --resume");
-    check_replaceable(opt.out, {s.source, opt.cache, opt.init});
-    if (fs::exists(fs::path(opt.out) / kRunLock)) take_lock(old_lock, opt.out, false);
-    dir = staging_directory(opt.out);
-    staged = true;
-    fs::remove_all(dir, ec);  // a staging directory of this host and pid: an earlier attempt's
-  }
-  const bool created = !fs::exists(dir, ec);
-  try {
-    fs::create_directories(dir);
-  } catch (const fs::filesystem_error& e) {
-    throw IoError(opt.out + ": cannot create the output directory (" + e.code().message() + ")");
-  }
-  try {
-    if (!lock) take_lock(lock, dir, true);
-  } catch (const std::exception&) {
-    // Nothing of this run is in it yet: the directory goes again if it is ours and empty (one
-    // another process is starting in holds that process's lock file, so it stays).
-    if (created) fs::remove(dir, ec);
-    throw;
-  }
-  const fs::path out_dir(dir);
-  // What the user is told about the old run when the new one does not complete.
-  const std::string where = staged ? " (partial outputs kept in " + dir + ", marked FAILED; " + opt.out +
-                                         " is unchanged)"
-                                   : " (partial outputs kept in " + opt.out + ", marked FAILED)";
-  try {
-    mark_run_directory(dir);
-    write_file_atomically((out_dir / "scene.toml").string(), scene_text);
-    remove_stale_temporaries(dir);
-    if (!opt.cache.empty()) remove_stale_temporaries(opt.cache);
-    fs::remove(out_dir / "INTERRUPTED");
-    fs::remove(out_dir / "FAILED");
-    write_file_atomically((out_dir / "RUNNING").string(), command_line + "\n");
-  } catch (const std::exception& e) {
-    const std::string marker = write_marker(out_dir, "FAILED", e.what());
-    rethrow_with_context(std::current_exception(), "", where + marker);
-  }
+  RunPlace place;
+  open_run_place(place, s, opt, scene_text);
+  start_run_place(place, opt, scene_text, command_line);
 
   const auto t0 = std::chrono::steady_clock::now();
   // Progress counts the elastic phase too (simulated time from -preparation.duration).
   const double offset = opt.init.empty() ? s.prep_duration : 0.0;
   const ProgressUnit unit{-offset, s.duration, s.dt, static_cast<double>(particles)};
   Progress progress("seeds", std::vector<ProgressUnit>(seeds, unit), opt.progress_every, opt.quiet);
-  std::vector<SeedResult> results(seeds);
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false}, interrupted{false};
-  std::string error, stopped;
-  std::exception_ptr first_failure;
-  std::string failed_seed;
-  std::mutex error_lock;
-  auto worker = [&]() {
-    while (!failed && !interrupted) {
-      // A stop request is honoured between seeds too: the seeds not started stay to do. With
-      // none left to start, a stop changes nothing: the ensemble files take milliseconds.
-      if (next >= seeds) return;
-      if (stop_requested()) {
-        interrupted = true;
-        return;
-      }
-      const std::size_t i = next++;
-      if (i >= seeds) return;
-      try {
-        SeedOutput out;
-        out.dir = dir;
-        out.cache = opt.cache;
-        out.init = opt.init;
-        out.init_state = init_state;
-        out.threads = opt.threads;
-        out.checkpoint_every = opt.checkpoint_every;
-        out.checkpoint_wall = opt.checkpoint_wall;
-        out.resume = opt.resume;
-        out.progress = [&progress, i](double t) { progress.update(i, t); };
-        out.warn = [&error_lock](const std::string& m) {
-          std::lock_guard<std::mutex> lock(error_lock);
-          std::fprintf(stderr, "[intrudermd] %s\n", m.c_str());
-        };
-        if (!opt.quiet) out.log = out.warn;
-        results[i] = run_seed(s, i, out);
-        progress.done(i);
-      } catch (const Interrupted& e) {
-        std::lock_guard<std::mutex> lock(error_lock);
-        stopped += std::string(stopped.empty() ? "" : "; ") + e.what();
-        interrupted = true;
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(error_lock);
-        if (!failed) {
-          failed_seed = "seed " + std::to_string(i) + ": ";
-          error = failed_seed + e.what();
-          first_failure = std::current_exception();
-        }
-        failed = true;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < opt.jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  SeedsOutcome outcome;
+  outcome.results.resize(seeds);
+  run_seeds(s, opt, place.dir, init_state, progress, outcome);
   progress.finish();
-  fs::remove(out_dir / "RUNNING", ec);
-  if (failed) {
-    const std::string marker = write_marker(out_dir, "FAILED", error);
-    rethrow_with_context(first_failure, failed_seed, where + marker);
-  }
-  if (interrupted) {
-    if (stopped.empty()) stopped = "stopped by signal " + std::to_string(stop_signal()) + " between seeds";
-    // The user asked for the old run to be replaced: the stopped new run takes its place, so that
-    // --resume continues it where --out says.
-    if (staged) replace_directory(opt.out, dir);
-    const std::string marker = write_marker(opt.out, "INTERRUPTED", stopped);
-    throw Interrupted(stopped + ". Continue with the same command plus --resume (outputs in " + opt.out + ")" + marker);
-  }
+  std::error_code ec;
+  fs::remove(fs::path(place.dir) / "RUNNING", ec);
+  end_if_incomplete(outcome, place, opt);
+
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EnsembleSummary sum;
   try {
-    sum = write_ensemble_outputs(s, dir, results, opt.threads, opt.jobs, wall, command_line);
+    sum = write_ensemble_outputs(s, place.dir, outcome.results, opt.threads, opt.jobs, wall, command_line);
   } catch (const std::exception& e) {
-    const std::string marker = write_marker(out_dir, "FAILED", e.what());
-    rethrow_with_context(std::current_exception(), "", where + marker);
+    const std::string marker = write_marker(fs::path(place.dir), "FAILED", e.what());
+    rethrow_with_context(std::current_exception(), "", place.where + marker);
   }
-  if (staged) replace_directory(opt.out, dir);
+  if (place.staged) replace_directory(opt.out, place.dir);
   return sum;
 }
 
