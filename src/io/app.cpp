@@ -94,6 +94,60 @@ int figures_command(const FiguresArgs& a) {
   return 0;
 }
 
+namespace {
+
+// sweep --list-tasks: every task with its point, seed and state.
+int list_sweep_tasks(const Sweep& sw, const SweepOptions& o, const std::string& root) {
+  std::printf("# task point seed label state (sweep %s, %s)\n", sw.name.c_str(), root.c_str());
+  for (const SweepTask& t : sweep_tasks(sw))
+    std::printf("%zu %zu %zu %s %s\n", t.index, t.point, t.seed, sw.points[t.point].label.c_str(),
+                task_state_name(task_state(sw, o, t)));
+  return 0;
+}
+
+// sweep --pending: the tasks not done, as array ranges (what submit.sh resubmits).
+int print_pending_tasks(const Sweep& sw, const SweepOptions& o) {
+  std::vector<std::size_t> pending;
+  for (const SweepTask& t : sweep_tasks(sw))
+    if (task_state(sw, o, t) != TaskState::Done) pending.push_back(t.index);
+  std::printf("%s\n", array_ranges(pending).c_str());
+  return 0;
+}
+
+// sweep --merge: exit 3 (incomplete) while points are still missing seeds.
+int merge_sweep_points(const Sweep& sw, const SweepOptions& o, const std::string& root, const std::string& cmd) {
+  const std::size_t n = merge_sweep(sw, o, cmd);
+  std::printf("sweep %s: %zu of %zu points complete and merged; analysis in %s/analysis.md\n", sw.name.c_str(), n,
+              sw.points.size(), root.c_str());
+  return n == sw.points.size() ? 0 : kExitIncomplete;
+}
+
+// sweep --emit-slurm: the array scripts; the tasks run this program (or --binary) in the working
+// directory.
+int emit_slurm_scripts(const Sweep& sw, const SweepOptions& o, SlurmOptions so) {
+  if (so.binary.empty()) so.binary = std::filesystem::read_symlink("/proc/self/exe").string();
+  so.workdir = std::filesystem::current_path().string();
+  const std::string dir = write_slurm_scripts(sw, o, so);
+  std::printf("sweep %s: %zu tasks; Slurm scripts in %s/ (submit with: bash %s/submit.sh)\n", sw.name.c_str(),
+              sweep_tasks(sw).size(), dir.c_str(), dir.c_str());
+  return 0;
+}
+
+// sweep (the default): every task here, the points merged as they complete.
+int run_sweep_here(const Sweep& sw, const SweepOptions& o, const std::string& root, const std::string& cmd) {
+  install_stop_handlers();
+  const int ran = run_sweep(sw, o, cmd);
+  if (ran < 0) {
+    std::fprintf(stderr, "[intrudermd] sweep %s stopped by a signal; checkpoints written, rerun to resume\n", sw.name.c_str());
+    return kExitInterrupted;
+  }
+  std::printf("sweep %s: %zu points, %d run now; outputs in %s/\n", sw.name.c_str(), sw.points.size(), ran,
+              root.c_str());
+  return 0;
+}
+
+}  // namespace
+
 // `sweep` and its modes: run locally (default), one task, the task list, merge, Slurm scripts.
 int sweep_command(const SweepArgs& a, const std::string& cmd) {
   std::vector<std::string> sets = a.sets;
@@ -105,48 +159,14 @@ int sweep_command(const SweepArgs& a, const std::string& cmd) {
                      ", now " + sweep_fingerprint(sw) + "); its task numbers may have moved: emit the scripts again");
   const std::string root = sweep_root(sw, o);
   switch (a.mode) {
-    case SweepMode::List:
-      std::printf("# task point seed label state (sweep %s, %s)\n", sw.name.c_str(), root.c_str());
-      for (const SweepTask& t : sweep_tasks(sw))
-        std::printf("%zu %zu %zu %s %s\n", t.index, t.point, t.seed, sw.points[t.point].label.c_str(),
-                    task_state_name(task_state(sw, o, t)));
-      return 0;
-    case SweepMode::Pending: {
-      std::vector<std::size_t> pending;
-      for (const SweepTask& t : sweep_tasks(sw))
-        if (task_state(sw, o, t) != TaskState::Done) pending.push_back(t.index);
-      std::printf("%s\n", array_ranges(pending).c_str());
-      return 0;
-    }
+    case SweepMode::List: return list_sweep_tasks(sw, o, root);
+    case SweepMode::Pending: return print_pending_tasks(sw, o);
     case SweepMode::Task:
       install_stop_handlers();
       return run_sweep_task(sw, o, a.task);
-    case SweepMode::Merge: {
-      const std::size_t n = merge_sweep(sw, o, cmd);
-      std::printf("sweep %s: %zu of %zu points complete and merged; analysis in %s/analysis.md\n", sw.name.c_str(), n,
-                  sw.points.size(), root.c_str());
-      return n == sw.points.size() ? 0 : kExitIncomplete;
-    }
-    case SweepMode::Slurm: {
-      SlurmOptions so = a.slurm;
-      if (so.binary.empty()) so.binary = std::filesystem::read_symlink("/proc/self/exe").string();
-      so.workdir = std::filesystem::current_path().string();
-      const std::string dir = write_slurm_scripts(sw, o, so);
-      std::printf("sweep %s: %zu tasks; Slurm scripts in %s/ (submit with: bash %s/submit.sh)\n", sw.name.c_str(),
-                  sweep_tasks(sw).size(), dir.c_str(), dir.c_str());
-      return 0;
-    }
-    case SweepMode::Run: {
-      install_stop_handlers();
-      const int ran = run_sweep(sw, o, cmd);
-      if (ran < 0) {
-        std::fprintf(stderr, "[intrudermd] sweep %s stopped by a signal; checkpoints written, rerun to resume\n", sw.name.c_str());
-        return kExitInterrupted;
-      }
-      std::printf("sweep %s: %zu points, %d run now; outputs in %s/\n", sw.name.c_str(), sw.points.size(), ran,
-                  root.c_str());
-      return 0;
-    }
+    case SweepMode::Merge: return merge_sweep_points(sw, o, root, cmd);
+    case SweepMode::Slurm: return emit_slurm_scripts(sw, o, a.slurm);
+    case SweepMode::Run: return run_sweep_here(sw, o, root, cmd);
   }
   return 0;
 }
