@@ -24,13 +24,12 @@
 #include "intrudermd/base/errors.hpp"
 #include "intrudermd/io/json_file.hpp"
 #include "intrudermd/io/output_file.hpp"
-#include "intrudermd/protocol/protocol.hpp"
-#include "intrudermd/io/run_directory.hpp"
-#include "intrudermd/protocol/run_inputs.hpp"
-
 #include "intrudermd/ensemble/progress.hpp"
 #include "intrudermd/protocol/protocol.hpp"
 #include "intrudermd/ensemble/resources.hpp"
+#include "intrudermd/io/run_directory.hpp"
+#include "intrudermd/protocol/run_inputs.hpp"
+#include "intrudermd/io/seed_outputs.hpp"
 #include "intrudermd/ensemble/task_lock.hpp"
 
 namespace fs = std::filesystem;

@@ -71,7 +71,9 @@ for f in ensemble.csv summary.json seed_000.csv seed_000_final.xyz; do
 done
 
 # 3. A sweep of 2 points x 6 short seeds: SIGTERM between tasks, then the rerun resumes.
-printf '[box]\nlengths = [12.0, 8.0, 8.0]\n[grains]\nphi = 0.2\n[preparation]\nduration = 0.02\n[run]\nduration = 0.03\nsteady_start = 0.0\n[output]\nseries_interval = 0.03\n[seeds]\ncount = 6\n' > short.toml
+#    Each seed takes about 0.1 s (2000 grains, 2000 steps): long against the 10 ms the test
+#    needs to send the signal once seed 2 is done, so the first point cannot finish meanwhile.
+printf '[box]\nlengths = [24.0, 12.0, 12.0]\n[grains]\nphi = 0.3\n[preparation]\nduration = 0.02\n[run]\nduration = 1.0\nsteady_start = 0.0\n[output]\nseries_interval = 0.5\n[seeds]\ncount = 6\n' > short.toml
 printf 'scene = "short.toml"\n[vary]\n"drive.force" = [1.0, 2.0]\n' > sw.toml
 "$bin" sweep sw.toml --out swref --threads 1 --jobs 1 --cache none --quiet > /dev/null 2>&1 || fail "reference sweep"
 own="$work/cwd/swb:$work/cwd/sw.log"
