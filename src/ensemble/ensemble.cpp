@@ -97,17 +97,21 @@ std::string result_line(const EnsembleSummary& r) {
          format_text(", T_s = %.4g", r.T_s) + pm(r.T_s_se, "%.2g") + format_text(", a2 = %.3g", r.a2);
 }
 
-void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, int& threads, int& jobs) {
+void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, double seed_bytes, double memory_bytes,
+                        int& threads, int& jobs) {
   cores = std::max(1, cores);
   if (threads <= 0 && jobs <= 0) {
-    // Small systems scale better as independent seeds than as threads of one seed.
-    if (particles < 20000 && seeds >= static_cast<std::size_t>(cores)) {
-      threads = 1;
-      jobs = cores;
-    } else {
-      threads = cores;
-      jobs = 1;
-    }
+    // Seeds side by side, one thread each, as many as fit: independent seeds share nothing, so
+    // they scale where the threads of one seed do not (docs/performance.md, "Seeds or threads":
+    // 4 paper-size seeds on 2 cores run 1.85x and 1.96x faster as 2 jobs than on 1 thread at
+    // phi 0.10 and 0.30, where 2 threads give 0.95x and 1.02x; at phi 0.465 both give 1.41x).
+    // Memory caps the count: seeds that would not fit side by side get the cores as threads.
+    jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(cores), std::max<std::size_t>(seeds, 1)));
+    while (jobs > 1 && memory_bytes > 0.0 && seed_bytes * jobs > memory_bytes) --jobs;
+    threads = std::max(1, cores / jobs);
+    // Cores left over by too few seeds go to threads only where a seed is large enough for them
+    // not to lose: at 12000 grains two threads are slower than one (the same table).
+    if (jobs == 1 && particles < 20000) threads = 1;
   } else if (threads <= 0) {
     threads = std::max(1, cores / jobs);
   } else if (jobs <= 0) {
@@ -314,8 +318,13 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   const std::size_t seeds = static_cast<std::size_t>(s.seeds);
   const std::size_t particles = s.grain_count() + (s.k > 0.0 ? 1 : 0);
   const int cores = available_cores();
-  choose_parallelism(particles, seeds, cores, opt.threads, opt.jobs);
-  check_resources({s}, opt.threads, opt.jobs, cores, opt.oversubscribe, memory_limit());
+  const MemoryLimit limit = memory_limit();
+  const bool chosen = opt.threads <= 0 || opt.jobs <= 0;
+  choose_parallelism(particles, seeds, cores, seed_memory_bytes(s, 1), limit.bytes, opt.threads, opt.jobs);
+  check_resources({s}, opt.threads, opt.jobs, cores, opt.oversubscribe, limit);
+  if (!opt.quiet)
+    std::fprintf(stderr, "[intrudermd] %zu seeds, %d at a time with %d thread%s each (%s)\n", seeds, opt.jobs,
+                 opt.threads, opt.threads == 1 ? "" : "s", chosen ? "chosen for throughput: --jobs/--threads to set" : "as asked");
   const std::string scene_text = to_toml(s);
   RunPlace place;
   open_run_place(place, s, opt, scene_text);

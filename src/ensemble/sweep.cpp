@@ -509,12 +509,17 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& comma
   int threads = opt.ensemble.threads, jobs = opt.ensemble.jobs;
   if (!todo.empty()) {
     std::size_t largest = 0;
-    for (const Scene& s : scenes) largest = std::max(largest, s.grain_count() + 1);
+    double largest_bytes = 0.0;
+    for (const Scene& s : scenes) {
+      largest = std::max(largest, s.grain_count() + 1);
+      largest_bytes = std::max(largest_bytes, seed_memory_bytes(s, 1));
+    }
     const int cores = available_cores();
-    choose_parallelism(largest, todo.size(), cores, threads, jobs);
+    const MemoryLimit limit = memory_limit();
+    choose_parallelism(largest, todo.size(), cores, largest_bytes, limit.bytes, threads, jobs);
     std::vector<Scene> pending;
     for (std::size_t i : todo) pending.push_back(scenes[all_tasks[i].point]);
-    check_resources(pending, threads, jobs, cores, opt.ensemble.oversubscribe, memory_limit());
+    check_resources(pending, threads, jobs, cores, opt.ensemble.oversubscribe, limit);
   }
   SweepOptions o = opt;
   o.ensemble.threads = threads;

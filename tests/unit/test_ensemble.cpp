@@ -271,15 +271,31 @@ TEST(Ensemble, SeedsAreDistinctAndDeterministic) {
 
 TEST(Ensemble, ParallelismDefaults) {
   int t = 0, j = 0;
-  choose_parallelism(2000, 25, 2, t, j);
-  EXPECT_EQ(t * j, 2);
-  EXPECT_EQ(j, 2);  // small systems: seeds side by side
+  choose_parallelism(2000, 25, 2, 1e8, 0.0, t, j);
+  EXPECT_EQ(j, 2);  // seeds side by side
+  EXPECT_EQ(t, 1);
   t = j = 0;
-  choose_parallelism(56000, 25, 2, t, j);
+  choose_parallelism(56000, 25, 2, 1e8, 0.0, t, j);
+  EXPECT_EQ(j, 2);  // paper-size seeds too: jobs beat threads at every N measured
+  EXPECT_EQ(t, 1);
+  t = j = 0;
+  choose_parallelism(56000, 25, 8, 1e9, 3.5e9, t, j);
+  EXPECT_EQ(j, 3);  // as many as fit in memory, the rest of the cores as threads
   EXPECT_EQ(t, 2);
-  EXPECT_EQ(j, 1);
+  t = j = 0;
+  choose_parallelism(56000, 25, 2, 1e9, 0.5e9, t, j);
+  EXPECT_EQ(j, 1);  // one that does not fit is left to check_resources
+  EXPECT_EQ(t, 2);
+  t = j = 0;
+  choose_parallelism(56000, 1, 2, 1e8, 0.0, t, j);
+  EXPECT_EQ(j, 1);  // one large seed: the cores as its threads
+  EXPECT_EQ(t, 2);
+  t = j = 0;
+  choose_parallelism(12000, 1, 2, 1e8, 0.0, t, j);
+  EXPECT_EQ(j, 1);  // one small seed: two threads would be slower than one
+  EXPECT_EQ(t, 1);
   t = 0, j = 4;
-  choose_parallelism(2000, 2, 8, t, j);
+  choose_parallelism(2000, 2, 8, 1e8, 0.0, t, j);
   EXPECT_EQ(j, 2);  // never more jobs than seeds
 }
 

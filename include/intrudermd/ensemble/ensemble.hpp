@@ -42,7 +42,11 @@ struct EnsembleSummary {
 // the errors "n/a" for one seed.
 std::string result_line(const EnsembleSummary& r);
 
-void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, int& threads, int& jobs);
+// Threads and jobs for `seeds` seeds of `particles` on `cores` cores, where the user gave neither
+// (<= 0): as many seeds side by side as there are cores, seeds and memory for (`seed_bytes` each
+// against `memory_bytes`, 0 when unknown), the cores left over as threads of large seeds.
+void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, double seed_bytes, double memory_bytes,
+                        int& threads, int& jobs);
 
 // Runs the seeds into opt.out and writes the ensemble outputs. Throws Interrupted (after every
 // running seed wrote its checkpoint, the directory marked INTERRUPTED) on a stop request.
