@@ -2,20 +2,11 @@
 // fitted phi range (seed_stats.hpp).
 #include <gsl/gsl_cdf.h>
 
-// GCC 12 with AVX-512 reports the deliberately undefined operand of an intrinsic that Eigen's
-// reductions use (_mm512_extractf64x4_pd) as maybe uninitialized: GCC bug 105593. Off for Eigen alone.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#include <Eigen/Eigenvalues>
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
+#include "eigen.hpp"
 #include "intrudermd/analysis/seed_stats.hpp"
 
 namespace imd::analysis {
