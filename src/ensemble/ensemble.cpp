@@ -105,13 +105,14 @@ void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, dou
     // they scale where the threads of one seed do not (docs/performance.md, "Seeds or threads":
     // 4 paper-size seeds on 2 cores run 1.85x and 1.96x faster as 2 jobs than on 1 thread at
     // phi 0.10 and 0.30, where 2 threads give 0.95x and 1.02x; at phi 0.465 both give 1.41x).
-    // Memory caps the count: seeds that would not fit side by side get the cores as threads.
     jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(cores), std::max<std::size_t>(seeds, 1)));
-    while (jobs > 1 && memory_bytes > 0.0 && seed_bytes * jobs > memory_bytes) --jobs;
     threads = std::max(1, cores / jobs);
     // Cores left over by too few seeds go to threads only where a seed is large enough for them
     // not to lose: at 12000 grains two threads are slower than one (the same table).
     if (jobs == 1 && particles < 20000) threads = 1;
+    // Memory caps the seeds at a time, never the threads: the thread count is part of a result's
+    // identity, so it must not depend on the memory free when a run starts or resumes.
+    while (jobs > 1 && memory_bytes > 0.0 && seed_bytes * jobs > memory_bytes) --jobs;
   } else if (threads <= 0) {
     threads = std::max(1, cores / jobs);
   } else if (jobs <= 0) {

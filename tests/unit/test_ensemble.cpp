@@ -280,12 +280,12 @@ TEST(Ensemble, ParallelismDefaults) {
   EXPECT_EQ(t, 1);
   t = j = 0;
   choose_parallelism(56000, 25, 8, 1e9, 3.5e9, t, j);
-  EXPECT_EQ(j, 3);  // as many as fit in memory, the rest of the cores as threads
-  EXPECT_EQ(t, 2);
+  EXPECT_EQ(j, 3);  // as many as fit in memory
+  EXPECT_EQ(t, 1);  // and the thread count as without the limit: it is part of the result
   t = j = 0;
   choose_parallelism(56000, 25, 2, 1e9, 0.5e9, t, j);
   EXPECT_EQ(j, 1);  // one that does not fit is left to check_resources
-  EXPECT_EQ(t, 2);
+  EXPECT_EQ(t, 1);
   t = j = 0;
   choose_parallelism(56000, 1, 2, 1e8, 0.0, t, j);
   EXPECT_EQ(j, 1);  // one large seed: the cores as its threads

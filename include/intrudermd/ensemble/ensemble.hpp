@@ -43,8 +43,9 @@ struct EnsembleSummary {
 std::string result_line(const EnsembleSummary& r);
 
 // Threads and jobs for `seeds` seeds of `particles` on `cores` cores, where the user gave neither
-// (<= 0): as many seeds side by side as there are cores, seeds and memory for (`seed_bytes` each
-// against `memory_bytes`, 0 when unknown), the cores left over as threads of large seeds.
+// (<= 0): as many seeds side by side as there are cores and seeds, the cores left over as threads
+// of large seeds, then fewer seeds at a time where memory asks (`seed_bytes` each against
+// `memory_bytes`, 0 when unknown); the thread count never depends on the memory.
 void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, double seed_bytes, double memory_bytes,
                         int& threads, int& jobs);
 
