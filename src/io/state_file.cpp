@@ -272,23 +272,24 @@ void write_state(const std::string& path, const System& sys, const StateInfo& in
   write_file_atomically(path, state_text(sys, info));
 }
 
-StateFrame read_state_frame(const std::string& spec) {
-  StateFrame out;
-  long long want = -1;
-  bool chosen = false;
-  split_spec(spec, out.path, want, chosen);
-  const std::string& path = out.path;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the state file");
-  // Where each complete frame starts (byte offset and line number).
-  struct Start {
-    std::streamoff offset;
-    std::size_t line;
-  };
-  std::vector<Start> starts;
+namespace {
+
+// Where each complete frame of a state file starts, and how an incomplete last frame ends.
+struct FrameStart {
+  std::streamoff offset;  // byte offset of its count line
+  std::size_t line;       // line number of its count line
+};
+struct FrameIndex {
+  std::vector<FrameStart> starts;
+  std::string torn;  // empty, or what is missing from a torn last frame
+};
+
+// Reads the count line of each frame and skips its rows, without parsing them.
+FrameIndex index_frames(std::ifstream& in, const std::string& path) {
+  FrameIndex index;
+  std::vector<FrameStart>& starts = index.starts;
   std::string line;
   std::size_t lineno = 0;
-  std::string torn;
   while (true) {
     const std::streamoff offset = in.tellg();
     if (!std::getline(in, line)) break;
@@ -304,132 +305,251 @@ StateFrame read_state_frame(const std::string& spec) {
     std::size_t got = 0;  // the comment line and the particle rows
     while (got < n + 1 && std::getline(in, line)) ++got;
     if (got < n + 1) {
-      torn = "frame " + std::to_string(starts.size()) + " (line " + std::to_string(lineno) + ") ends after " +
-             std::to_string(got == 0 ? 0 : got - 1) + " of " + std::to_string(n) + " particles";
+      index.torn = "frame " + std::to_string(starts.size()) + " (line " + std::to_string(lineno) + ") ends after " +
+                   std::to_string(got == 0 ? 0 : got - 1) + " of " + std::to_string(n) + " particles";
       break;
     }
     starts.push_back({offset, lineno});
     lineno += n + 1;
   }
-  out.frames = starts.size();
-  if (!torn.empty() && (!chosen || want < 0 || want >= static_cast<long long>(starts.size())))
-    throw InputError(path + ": " + torn + (starts.empty() ? "" : "; choose a complete frame with " + path + "@K, K from 0 to " +
-                                                                     std::to_string(starts.size() - 1)));
+  return index;
+}
+
+// The index of the frame `want` (negative counts from the end) among the complete ones; a torn
+// last frame is an error unless a complete frame is chosen explicitly.
+std::size_t choose_frame(const FrameIndex& index, long long want, bool chosen, const std::string& path,
+                         const std::string& spec) {
+  const std::vector<FrameStart>& starts = index.starts;
+  if (!index.torn.empty() && (!chosen || want < 0 || want >= static_cast<long long>(starts.size())))
+    throw InputError(path + ": " + index.torn + (starts.empty() ? "" : "; choose a complete frame with " + path + "@K, K from 0 to " +
+                                                                           std::to_string(starts.size() - 1)));
   if (starts.empty()) throw InputError(path + ": no frame in the file");
   const long long count = static_cast<long long>(starts.size());
   const long long k = want < 0 ? count + want : want;
   if (k < 0 || k >= count)
     throw InputError(spec + ": frame " + std::to_string(want) + " does not exist; the file has " +
                      std::to_string(count) + " (0 to " + std::to_string(count - 1) + ", or -1 for the last)");
-  out.frame = static_cast<std::size_t>(k);
+  return static_cast<std::size_t>(k);
+}
+
+void read_lattice(const std::string& text, const std::string& where, double (&lattice)[9]) {
+  const auto f = fields(text);
+  bool ok = f.size() == 9;
+  for (std::size_t i = 0; ok && i < 9; ++i) {
+    const auto r = std::from_chars(f[i].data(), f[i].data() + f[i].size(), lattice[i]);
+    ok = r.ec == std::errc() && r.ptr == f[i].data() + f[i].size() && std::isfinite(lattice[i]);
+  }
+  if (!ok) throw InputError(where + ": Lattice must hold 9 finite numbers (got '" + text + "')");
+}
+
+void check_pbc(const std::string& text, const std::string& where) {
+  const auto f = fields(text);
+  for (std::size_t a = 0; a < 3; ++a)
+    if (f.size() != 3 || (f[a] != "T" && f[a] != "1" && f[a] != "True" && f[a] != "true"))
+      throw InputError(where + ": pbc must be \"T T T\" (the box is periodic in x, y and z; got '" + text + "')");
+}
+
+// Reads the comment line: the lattice, the periodicity and the run's keys into `out`, and
+// returns the columns of the Properties header.
+std::vector<Column> read_comment_line(const std::string& line, const std::string& where, StateFrame& out) {
+  auto header = parse_header(line);
+  if (!header.count("Properties")) throw InputError(where + ": no Properties= on the comment line");
+  if (!header.count("Lattice")) throw InputError(where + ": no Lattice= on the comment line");
+  std::vector<Column> cols = parse_properties(header["Properties"], where);
+  read_lattice(header["Lattice"], where, out.lattice);
+  if (header.count("pbc")) check_pbc(header["pbc"], where);
+  for (auto& [key, value] : header)
+    if (key != "Lattice" && key != "Properties" && key != "pbc") out.info[key] = value;
+  return cols;
+}
+
+bool read_species(std::string_view s, const std::string& cell) {
+  if (s == kGrainSpecies || s == "G") return false;
+  if (s == kIntruderSpecies) return true;
+  throw InputError(cell + ": species '" + std::string(s) + "' is neither " + kGrainSpecies + " (a grain) nor " +
+                   kIntruderSpecies + " (the intruder)");
+}
+
+// Component `a` of an integer column (the id or the image counts).
+void read_whole_field(std::string_view t, const Column& c, int a, const std::string& cell, StateRow& p) {
+  long long v = 0;
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (r.ec != std::errc() || r.ptr != t.data() + t.size())
+    throw InputError(cell + ": '" + std::string(t) + "' is not a whole number");
+  if (c.role == Role::Id) {
+    if (v < 0 || v > 0xffffffffLL) throw InputError(cell + ": id " + std::string(t) + " is outside 0..2^32-1");
+    p.id = static_cast<std::uint32_t>(v);
+  } else {
+    if (v < -(1LL << 40) || v > (1LL << 40)) throw InputError(cell + ": image count " + std::string(t) + " is absurd");
+    p.image[a] = v;
+  }
+}
+
+// Component `a` of a real column.
+void read_real_field(std::string_view t, const Column& c, int a, const std::string& cell, StateRow& p) {
+  double v = 0.0;
+  // from_chars does not take a leading '+'; some writers put one.
+  const char* b = t.data() + (t.size() > 1 && t[0] == '+' ? 1 : 0);
+  const auto r = std::from_chars(b, t.data() + t.size(), v);
+  if (r.ec != std::errc() || r.ptr != t.data() + t.size())
+    throw InputError(cell + ": '" + std::string(t) + "' is not a number");
+  if (!std::isfinite(v)) throw InputError(cell + ": " + std::string(t) + " is not a finite number");
+  switch (c.role) {
+    case Role::Position: p.x[a] = v; break;
+    case Role::Velocity: p.v[a] = v; break;
+    case Role::Spin: p.w[a] = v; break;
+    case Role::Radius: p.radius = v; break;
+    case Role::Mass: p.mass = v; break;
+    case Role::AseMass: p.ase_mass = v; break;
+    default: break;
+  }
+}
+
+// One particle row, on line `lineno` of `path`.
+void read_row(const std::string& line, const std::vector<Column>& cols, std::size_t width, const std::string& path,
+              std::size_t lineno, StateRow& p) {
+  const auto f = fields(line);
+  if (f.size() != width)
+    throw InputError(at_line(path, lineno) + ": " + std::to_string(f.size()) + " fields, the Properties header declares " +
+                     std::to_string(width));
+  p.line = lineno;
+  for (const Column& c : cols) {
+    if (c.role == Role::Skip) continue;
+    const std::string cell = at_line(path, lineno) + ": column " + c.name;
+    if (c.role == Role::Species) {
+      p.intruder = read_species(f[c.first], cell);
+      continue;
+    }
+    for (int a = 0; a < c.width; ++a) {
+      const std::string_view t = f[c.first + static_cast<std::size_t>(a)];
+      if (c.type == 'I') read_whole_field(t, c, a, cell, p);
+      else read_real_field(t, c, a, cell, p);
+    }
+  }
+}
+
+}  // namespace
+
+StateFrame read_state_frame(const std::string& spec) {
+  StateFrame out;
+  long long want = -1;
+  bool chosen = false;
+  split_spec(spec, out.path, want, chosen);
+  const std::string& path = out.path;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the state file");
+  const FrameIndex index = index_frames(in, path);
+  out.frames = index.starts.size();
+  out.frame = choose_frame(index, want, chosen, path, spec);
   in.clear();
-  in.seekg(starts[out.frame].offset);
-  lineno = starts[out.frame].line;
+  in.seekg(index.starts[out.frame].offset);
+  std::size_t lineno = index.starts[out.frame].line;
+  std::string line;
   std::getline(in, line);
   const std::size_t n = std::stoull(line);
   std::getline(in, line);
   ++lineno;
-  const std::string where = at_line(path, lineno);
-  auto header = parse_header(line);
-  if (!header.count("Properties")) throw InputError(where + ": no Properties= on the comment line");
-  if (!header.count("Lattice")) throw InputError(where + ": no Lattice= on the comment line");
-  const std::vector<Column> cols = parse_properties(header["Properties"], where);
+  const std::vector<Column> cols = read_comment_line(line, at_line(path, lineno), out);
   const std::size_t width = cols.back().first + static_cast<std::size_t>(cols.back().width);
-  {
-    const auto f = fields(header["Lattice"]);
-    bool ok = f.size() == 9;
-    for (std::size_t i = 0; ok && i < 9; ++i) {
-      const auto r = std::from_chars(f[i].data(), f[i].data() + f[i].size(), out.lattice[i]);
-      ok = r.ec == std::errc() && r.ptr == f[i].data() + f[i].size() && std::isfinite(out.lattice[i]);
-    }
-    if (!ok) throw InputError(where + ": Lattice must hold 9 finite numbers (got '" + header["Lattice"] + "')");
-  }
-  if (header.count("pbc")) {
-    const auto f = fields(header["pbc"]);
-    for (std::size_t a = 0; a < 3; ++a)
-      if (f.size() != 3 || (f[a] != "T" && f[a] != "1" && f[a] != "True" && f[a] != "true"))
-        throw InputError(where + ": pbc must be \"T T T\" (the box is periodic in x, y and z; got '" + header["pbc"] + "')");
-  }
-  for (auto& [key, value] : header)
-    if (key != "Lattice" && key != "Properties" && key != "pbc") out.info[key] = value;
-
   out.rows.resize(n);
   for (std::size_t row = 0; row < n; ++row) {
     std::getline(in, line);
     ++lineno;
-    const auto f = fields(line);
-    if (f.size() != width)
-      throw InputError(at_line(path, lineno) + ": " + std::to_string(f.size()) + " fields, the Properties header declares " +
-                       std::to_string(width));
-    StateRow& p = out.rows[row];
-    p.line = lineno;
-    for (const Column& c : cols) {
-      if (c.role == Role::Skip) continue;
-      const std::string cell = at_line(path, lineno) + ": column " + c.name;
-      if (c.role == Role::Species) {
-        const std::string_view s = f[c.first];
-        if (s == kGrainSpecies || s == "G") p.intruder = false;
-        else if (s == kIntruderSpecies) p.intruder = true;
-        else
-          throw InputError(cell + ": species '" + std::string(s) + "' is neither " + kGrainSpecies + " (a grain) nor " +
-                           kIntruderSpecies + " (the intruder)");
-        continue;
-      }
-      for (int a = 0; a < c.width; ++a) {
-        const std::string_view t = f[c.first + static_cast<std::size_t>(a)];
-        if (c.type == 'I') {
-          long long v = 0;
-          const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-          if (r.ec != std::errc() || r.ptr != t.data() + t.size())
-            throw InputError(cell + ": '" + std::string(t) + "' is not a whole number");
-          if (c.role == Role::Id) {
-            if (v < 0 || v > 0xffffffffLL) throw InputError(cell + ": id " + std::string(t) + " is outside 0..2^32-1");
-            p.id = static_cast<std::uint32_t>(v);
-          } else {
-            if (v < -(1LL << 40) || v > (1LL << 40)) throw InputError(cell + ": image count " + std::string(t) + " is absurd");
-            p.image[a] = v;
-          }
-          continue;
-        }
-        double v = 0.0;
-        // from_chars does not take a leading '+'; some writers put one.
-        const char* b = t.data() + (t.size() > 1 && t[0] == '+' ? 1 : 0);
-        const auto r = std::from_chars(b, t.data() + t.size(), v);
-        if (r.ec != std::errc() || r.ptr != t.data() + t.size())
-          throw InputError(cell + ": '" + std::string(t) + "' is not a number");
-        if (!std::isfinite(v)) throw InputError(cell + ": " + std::string(t) + " is not a finite number");
-        switch (c.role) {
-          case Role::Position: p.x[a] = v; break;
-          case Role::Velocity: p.v[a] = v; break;
-          case Role::Spin: p.w[a] = v; break;
-          case Role::Radius: p.radius = v; break;
-          case Role::Mass: p.mass = v; break;
-          case Role::AseMass: p.ase_mass = v; break;
-          default: break;
-        }
-      }
-    }
+    read_row(line, cols, width, path, lineno, out.rows[row]);
   }
   return out;
 }
 
-StateInfo read_state(const std::string& spec, System& sys, std::size_t grain_count) {
-  const StateFrame frame = read_state_frame(spec);
-  const std::string& path = frame.path;
+namespace {
+
+void check_particle_count(const StateFrame& frame, const System& sys, std::size_t grain_count) {
   const std::size_t n = grain_count + (sys.intruder.present ? 1 : 0);
   if (frame.rows.size() != n)
-    throw InputError(path + ": " + std::to_string(frame.rows.size()) + " particles, the scene needs " + std::to_string(n) +
-                     " (" + std::to_string(grain_count) + " grains" + (sys.intruder.present ? " and the intruder)" : ")"));
+    throw InputError(frame.path + ": " + std::to_string(frame.rows.size()) + " particles, the scene needs " +
+                     std::to_string(n) + " (" + std::to_string(grain_count) + " grains" +
+                     (sys.intruder.present ? " and the intruder)" : ")"));
+}
+
+void check_lattice(const StateFrame& frame, const System& sys) {
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) {
       const double L = frame.lattice[3 * a + b], want = a == b ? sys.box.L[a] : 0.0;
       if (std::abs(L - want) > 1e-9 * sys.box.L[a])
-        throw InputError(path + ": Lattice entry " + std::to_string(3 * a + b + 1) + " is " + exact_number(L) +
+        throw InputError(frame.path + ": Lattice entry " + std::to_string(3 * a + b + 1) + " is " + exact_number(L) +
                          ", the scene's box needs " + exact_number(want) + " (box " + exact_number(sys.box.L[0]) + " x " +
                          exact_number(sys.box.L[1]) + " x " + exact_number(sys.box.L[2]) + ")");
     }
+}
+
+// Checks that row `p` is the scene's intruder: allowed, the only one, with id grain_count.
+void check_intruder_row(const StateRow& p, const StateRow* first, const System& sys, std::size_t grain_count,
+                        const std::string& at) {
+  if (!sys.intruder.present)
+    throw InputError(at + ": an intruder row (species " + std::string(kIntruderSpecies) + "), the scene has none (k = 0)");
+  if (first) throw InputError(at + ": a second intruder row (the first is on line " + std::to_string(first->line) + ")");
+  if (p.id != grain_count)
+    throw InputError(at + ": column id: the intruder's id is " + std::to_string(p.id) + ", must be " + std::to_string(grain_count) +
+                     " (grains are 0.." + std::to_string(grain_count - 1) + ")");
+}
+
+// Checks that grain row `p`, the (gi+1)-th, fits the scene and has an id not seen before.
+void check_grain_row(const StateRow& p, std::size_t gi, const std::vector<char>& seen, const System& sys,
+                     std::size_t grain_count, const std::string& at) {
+  if (gi >= grain_count)
+    throw InputError(at + ": more than the scene's " + std::to_string(grain_count) + " grains" +
+                     (sys.intruder.present ? " (the intruder row is missing)" : ""));
+  if (p.id >= grain_count || seen[p.id])
+    throw InputError(at + ": column id: grain id " + std::to_string(p.id) +
+                     (p.id >= grain_count ? " is outside 0.." + std::to_string(grain_count - 1) : " appears twice") +
+                     " (grain ids are 0.." + std::to_string(grain_count - 1) + ", each once)");
+}
+
+// Checks the row's position, radius and masses against the box and the scene's particles.
+void check_row_against_scene(const StateRow& p, const System& sys, const std::string& at) {
   const double radius[2] = {0.5 * sys.grain_law.core, 0.5 * sys.intruder.diameter};
   const double mass[2] = {sys.grains.mass, sys.intruder.mass};
+  const int kind = p.intruder ? 1 : 0;
+  for (int a = 0; a < 3; ++a)
+    if (!(p.x[a] >= 0.0 && p.x[a] < sys.box.L[a]))
+      throw InputError(at + ": column pos: " + exact_number(p.x[a]) + " is outside the box [0, " + exact_number(sys.box.L[a]) +
+                       "); positions are written wrapped into the box, the crossings in map_shift");
+  if (p.radius != 0.0 && std::abs(p.radius - radius[kind]) > 1e-6 * radius[kind])
+    throw InputError(at + ": column radius: " + exact_number(p.radius) + ", the scene's " + (p.intruder ? "intruder" : "grains") +
+                     " have " + exact_number(radius[kind]) + " (half the core diameter)");
+  for (const auto& [m, column] : {std::pair{p.mass, "mass"}, std::pair{p.ase_mass, "masses"}})
+    if (m != 0.0 && std::abs(m - mass[kind]) > 1e-6 * mass[kind])
+      throw InputError(at + ": column " + column + ": " + exact_number(m) + ", the scene's " +
+                       (p.intruder ? "intruder" : "grains") + " have " + exact_number(mass[kind]));
+}
+
+void store_grain(const StateRow& p, std::size_t gi, Grains& g, const std::string& at) {
+  g.id[gi] = p.id;
+  g.x[gi] = p.x[0], g.y[gi] = p.x[1], g.z[gi] = p.x[2];
+  g.vx[gi] = p.v[0], g.vy[gi] = p.v[1], g.vz[gi] = p.v[2];
+  g.wx[gi] = p.w[0], g.wy[gi] = p.w[1], g.wz[gi] = p.w[2];
+  for (int a = 0; a < 3; ++a)
+    if (p.image[a] < INT32_MIN || p.image[a] > INT32_MAX)
+      throw InputError(at + ": column map_shift: a grain's image count must fit 32 bits");
+  g.ix[gi] = static_cast<std::int32_t>(p.image[0]);
+  g.iy[gi] = static_cast<std::int32_t>(p.image[1]);
+  g.iz[gi] = static_cast<std::int32_t>(p.image[2]);
+}
+
+void store_intruder(const StateRow& p, Intruder& it) {
+  it.id = p.id;
+  it.x = {p.x[0], p.x[1], p.x[2]};
+  it.v = {p.v[0], p.v[1], p.v[2]};
+  it.w = {p.w[0], p.w[1], p.w[2]};
+  it.image = {p.image[0], p.image[1], p.image[2]};
+}
+
+}  // namespace
+
+StateInfo read_state(const std::string& spec, System& sys, std::size_t grain_count) {
+  const StateFrame frame = read_state_frame(spec);
+  const std::string& path = frame.path;
+  check_particle_count(frame, sys, grain_count);
+  check_lattice(frame, sys);
   Grains& g = sys.grains;
   const double gmass = g.mass, inertia = g.inertia;
   g.resize(grain_count);
@@ -440,59 +560,21 @@ StateInfo read_state(const std::string& spec, System& sys, std::size_t grain_cou
   std::vector<char> seen(grain_count, 0);
   for (const StateRow& p : frame.rows) {
     const std::string at = at_line(path, p.line);
-    const int kind = p.intruder ? 1 : 0;
     if (p.intruder) {
-      if (!sys.intruder.present)
-        throw InputError(at + ": an intruder row (species " + std::string(kIntruderSpecies) + "), the scene has none (k = 0)");
-      if (intruder) throw InputError(at + ": a second intruder row (the first is on line " + std::to_string(intruder->line) + ")");
-      if (p.id != grain_count)
-        throw InputError(at + ": column id: the intruder's id is " + std::to_string(p.id) + ", must be " + std::to_string(grain_count) +
-                         " (grains are 0.." + std::to_string(grain_count - 1) + ")");
+      check_intruder_row(p, intruder, sys, grain_count, at);
       intruder = &p;
     } else {
-      if (gi >= grain_count)
-        throw InputError(at + ": more than the scene's " + std::to_string(grain_count) + " grains" +
-                         (sys.intruder.present ? " (the intruder row is missing)" : ""));
-      if (p.id >= grain_count || seen[p.id])
-        throw InputError(at + ": column id: grain id " + std::to_string(p.id) +
-                         (p.id >= grain_count ? " is outside 0.." + std::to_string(grain_count - 1) : " appears twice") +
-                         " (grain ids are 0.." + std::to_string(grain_count - 1) + ", each once)");
+      check_grain_row(p, gi, seen, sys, grain_count, at);
       seen[p.id] = 1;
     }
-    for (int a = 0; a < 3; ++a)
-      if (!(p.x[a] >= 0.0 && p.x[a] < sys.box.L[a]))
-        throw InputError(at + ": column pos: " + exact_number(p.x[a]) + " is outside the box [0, " + exact_number(sys.box.L[a]) +
-                         "); positions are written wrapped into the box, the crossings in map_shift");
-    if (p.radius != 0.0 && std::abs(p.radius - radius[kind]) > 1e-6 * radius[kind])
-      throw InputError(at + ": column radius: " + exact_number(p.radius) + ", the scene's " + (p.intruder ? "intruder" : "grains") +
-                       " have " + exact_number(radius[kind]) + " (half the core diameter)");
-    for (const auto& [m, column] : {std::pair{p.mass, "mass"}, std::pair{p.ase_mass, "masses"}})
-      if (m != 0.0 && std::abs(m - mass[kind]) > 1e-6 * mass[kind])
-        throw InputError(at + ": column " + column + ": " + exact_number(m) + ", the scene's " +
-                         (p.intruder ? "intruder" : "grains") + " have " + exact_number(mass[kind]));
+    check_row_against_scene(p, sys, at);
     if (p.intruder) continue;
-    g.id[gi] = p.id;
-    g.x[gi] = p.x[0], g.y[gi] = p.x[1], g.z[gi] = p.x[2];
-    g.vx[gi] = p.v[0], g.vy[gi] = p.v[1], g.vz[gi] = p.v[2];
-    g.wx[gi] = p.w[0], g.wy[gi] = p.w[1], g.wz[gi] = p.w[2];
-    for (int a = 0; a < 3; ++a)
-      if (p.image[a] < INT32_MIN || p.image[a] > INT32_MAX)
-        throw InputError(at + ": column map_shift: a grain's image count must fit 32 bits");
-    g.ix[gi] = static_cast<std::int32_t>(p.image[0]);
-    g.iy[gi] = static_cast<std::int32_t>(p.image[1]);
-    g.iz[gi] = static_cast<std::int32_t>(p.image[2]);
+    store_grain(p, gi, g, at);
     ++gi;
   }
   if (sys.intruder.present && !intruder)
     throw InputError(path + ": no intruder row (species " + std::string(kIntruderSpecies) + "); the scene has one (k > 0)");
-  if (intruder) {
-    Intruder& it = sys.intruder;
-    it.id = intruder->id;
-    it.x = {intruder->x[0], intruder->x[1], intruder->x[2]};
-    it.v = {intruder->v[0], intruder->v[1], intruder->v[2]};
-    it.w = {intruder->w[0], intruder->w[1], intruder->w[2]};
-    it.image = {intruder->image[0], intruder->image[1], intruder->image[2]};
-  }
+  if (intruder) store_intruder(*intruder, sys.intruder);
   const double gap = min_core_gap(sys);
   if (!(gap > 0.0))
     throw InputError(path + ": particles overlap their cores (smallest gap " + std::to_string(gap) + ")");
