@@ -98,20 +98,52 @@ std::string find_sweep_scene(const std::string& sweep_file, const std::string& s
   throw InputError(sweep_file + ": scene file " + scene + " not found (looked for " + tried + ")");
 }
 
-Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides) {
-  Sweep sw;
-  sw.source = path;
-  toml::table root;
+namespace {
+
+using SweepAxis = std::pair<std::string, std::vector<std::string>>;
+
+toml::table parse_sweep_file(const std::string& path) {
   try {
-    root = toml::parse_file(path);
+    return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     std::ostringstream o;
     o << path << ":" << e.source().begin.line << ":" << e.source().begin.column
       << ": malformed TOML: " << e.description();
     throw InputError(o.str());
   }
-  sw.name = fs::path(path).stem().string();
-  std::vector<std::pair<std::string, std::vector<std::string>>> axes;
+}
+
+// The values of one [vary] key, each different from the others.
+std::vector<std::string> vary_values(const toml::node& value, const std::string& where) {
+  const toml::array* a = value.as_array();
+  if (!a || a->empty()) throw InputError(where + " must be a non-empty array of values");
+  std::vector<std::string> values;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    values.push_back(value_text(*a->get(i), where));
+    // Two equal values would be two points in one directory, counted twice by the fits.
+    for (std::size_t j = 0; j + 1 < values.size(); ++j)
+      if (value_numbers(values[j]) == value_numbers(values.back()))
+        throw InputError(where + ": the value " + values.back() + " is listed twice (entries " +
+                         std::to_string(j + 1) + " and " + std::to_string(i + 1) +
+                         "); every value of a [vary] list must differ");
+  }
+  return values;
+}
+
+// Reads the table [set] or [vary] (`key`) into the sweep's fixed keys or its axes.
+void read_keys_table(const std::string& key, const toml::node& node, const std::string& path, Sweep& sw,
+                     std::vector<SweepAxis>& axes) {
+  const toml::table* t = node.as_table();
+  if (!t) throw InputError(path + ": [" + key + "] must be a table of \"section.key\" = value");
+  for (const auto& [name, value] : *t) {
+    const std::string where = path + ": " + key + "." + std::string(name.str());
+    if (key == "set") sw.fixed.emplace_back(std::string(name.str()), value_text(value, where));
+    else axes.emplace_back(std::string(name.str()), vary_values(value, where));
+  }
+}
+
+// Reads the sweep file's top-level keys into `sw` and `axes`.
+void read_sweep_keys(const toml::table& root, const std::string& path, Sweep& sw, std::vector<SweepAxis>& axes) {
   for (const auto& [k, node] : root) {
     const std::string key(k.str());
     if (key == "name") {
@@ -124,53 +156,40 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
       if (!v) throw InputError(path + ": scene must be a path string");
       sw.scene_file = find_sweep_scene(path, *v);
     } else if (key == "set" || key == "vary") {
-      const toml::table* t = node.as_table();
-      if (!t) throw InputError(path + ": [" + key + "] must be a table of \"section.key\" = value");
-      for (const auto& [name, value] : *t) {
-        const std::string where = path + ": " + key + "." + std::string(name.str());
-        if (key == "set") {
-          sw.fixed.emplace_back(std::string(name.str()), value_text(value, where));
-        } else {
-          const toml::array* a = value.as_array();
-          if (!a || a->empty()) throw InputError(where + " must be a non-empty array of values");
-          std::vector<std::string> values;
-          for (std::size_t i = 0; i < a->size(); ++i) {
-            values.push_back(value_text(*a->get(i), where));
-            // Two equal values would be two points in one directory, counted twice by the fits.
-            for (std::size_t j = 0; j + 1 < values.size(); ++j)
-              if (value_numbers(values[j]) == value_numbers(values.back()))
-                throw InputError(where + ": the value " + values.back() + " is listed twice (entries " +
-                                 std::to_string(j + 1) + " and " + std::to_string(i + 1) +
-                                 "); every value of a [vary] list must differ");
-          }
-          axes.emplace_back(std::string(name.str()), values);
-        }
-      }
+      read_keys_table(key, node, path, sw, axes);
     } else {
       throw InputError(path + ": unknown key '" + key + "'; a sweep has name, scene, [set] and [vary]");
     }
   }
+}
+
+void check_sweep_name(const Sweep& sw, const std::string& path) {
   // The name becomes a directory, a Slurm job name and text in the emitted scripts.
   static const std::regex safe_name(R"(^[A-Za-z0-9][A-Za-z0-9_.+=-]*$)");
   if (!std::regex_match(sw.name, safe_name) || sw.name.size() > 200)
     throw InputError(path + ": name \"" + sw.name + "\" must be 1 to 200 letters, digits and _ . + = - (no spaces, "
                      "slashes or other characters), starting with a letter or digit");
-  if (sw.scene_file.empty()) throw InputError(path + ": scene is missing");
-  if (axes.empty()) throw InputError(path + ": [vary] is missing or empty");
+}
+
+// Each --set must name a key the sweep does not vary and apply to its scene.
+void check_overrides(const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes,
+                     const std::string& scene_file, const std::string& path) {
   for (const std::string& o : overrides) {
     const std::string key = o.substr(0, o.find('='));
     for (const auto& axis : axes)
       if (axis.first == key)
         throw InputError("--set " + o + ": " + path + " varies " + key + " ([vary]); a varied key cannot be set for every point");
-    Scene s = load_scene(sw.scene_file);
+    Scene s = load_scene(scene_file);
     try {
       apply_override(s, o);
     } catch (const InputError& e) {
       throw InputError("--set " + o + ": " + e.what());
     }
   }
-  sw.overrides = overrides;
-  // Cartesian product, first axis slowest.
+}
+
+// The Cartesian product of the axes, first axis slowest.
+std::vector<SweepPoint> sweep_points(const std::vector<SweepAxis>& axes) {
   std::vector<SweepPoint> points(1);
   for (const auto& [key, values] : axes) {
     std::vector<SweepPoint> next;
@@ -183,7 +202,24 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
       }
     points.swap(next);
   }
-  sw.points = points;
+  return points;
+}
+
+}  // namespace
+
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& overrides) {
+  Sweep sw;
+  sw.source = path;
+  const toml::table root = parse_sweep_file(path);
+  sw.name = fs::path(path).stem().string();
+  std::vector<SweepAxis> axes;
+  read_sweep_keys(root, path, sw, axes);
+  check_sweep_name(sw, path);
+  if (sw.scene_file.empty()) throw InputError(path + ": scene is missing");
+  if (axes.empty()) throw InputError(path + ": [vary] is missing or empty");
+  check_overrides(overrides, axes, sw.scene_file, path);
+  sw.overrides = overrides;
+  sw.points = sweep_points(axes);
   // Check every key and value now: a typo must not surface hours into a sweep.
   for (const SweepPoint& p : sw.points) {
     try {
@@ -301,12 +337,77 @@ std::string task_context(const Sweep& sw, const SweepTask& t) {
          std::to_string(t.index) + "): ";
 }
 
-int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) {
-  const std::vector<SweepTask> tasks = sweep_tasks(sw);
+namespace {
+
+const SweepTask& task_at(const Sweep& sw, const std::vector<SweepTask>& tasks, std::size_t index) {
   if (index >= tasks.size())
     throw InputError("--task " + std::to_string(index) + ": " + sw.source + " has " + std::to_string(tasks.size()) +
                      " tasks (0 to " + std::to_string(tasks.size() - 1) + ")");
-  const SweepTask& t = tasks[index];
+  return tasks[index];
+}
+
+// Under the task's lock: true when an earlier attempt finished it; a result that does not read
+// back is kept for inspection beside the rerun, never counted.
+bool finished_meanwhile(const Sweep& sw, const SweepOptions& opt, const SweepTask& t, const fs::path& dir) {
+  switch (task_state(sw, opt, t)) {
+    case TaskState::Done:
+      return true;
+    case TaskState::Corrupt: {
+      const std::string result = seed_path(dir.string(), t.seed, ".result");
+      fs::rename(result, result + ".corrupt");
+      std::fprintf(stderr, "[intrudermd] %s%s is unreadable (torn or edited): moved to %s.corrupt, the seed is rerun\n",
+                   task_context(sw, t).c_str(), result.c_str(), result.c_str());
+      return false;
+    }
+    default:
+      return false;
+  }
+}
+
+SeedOutput task_output(const SweepOptions& opt, const fs::path& dir) {
+  SeedOutput out;
+  out.dir = dir.string();
+  out.cache = opt.ensemble.cache;
+  out.threads = opt.ensemble.threads > 0 ? opt.ensemble.threads : 1;
+  out.checkpoint_every = opt.ensemble.checkpoint_every;
+  out.checkpoint_wall = opt.ensemble.checkpoint_wall;
+  out.resume = true;  // a task always continues what an earlier attempt left
+  out.warn = [](const std::string& m) { std::fprintf(stderr, "[intrudermd] %s\n", m.c_str()); };
+  if (!opt.ensemble.quiet) out.log = out.warn;
+  return out;
+}
+
+// Runs the task's seed; a failure leaves the task's .failed marker and is rethrown with the
+// task named.
+int run_task_seed(const Sweep& sw, const SweepTask& t, const Scene& s, const SeedOutput& out,
+                  std::optional<Progress>& own, const std::string& failed) {
+  try {
+    run_seed(s, t.seed, out);  // writes seed_NNN.result, which the merge reads
+    if (own) own->done(0), own->finish();
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) stopped: %s\n", sw.name.c_str(), t.index,
+                 sw.points[t.point].label.c_str(), t.seed, e.what());
+    return kExitInterrupted;
+  } catch (const std::exception& e) {
+    // The task's own marker: --list-tasks shows it failed, --pending lists it again. Written
+    // whole or not at all; a marker that cannot be written (the disk that made the task fail may
+    // be full) is said so and never hides the failure.
+    std::string marker;
+    try {
+      write_file_atomically(failed, task_context(sw, t) + e.what() + "\n");
+    } catch (const IoError& m) {
+      marker = std::string("; the task's .failed marker could not be written either: ") + m.what();
+    }
+    rethrow_with_context(std::current_exception(), task_context(sw, t), marker);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) {
+  const std::vector<SweepTask> tasks = sweep_tasks(sw);
+  const SweepTask& t = task_at(sw, tasks, index);
   const SweepPoint& p = sw.points[t.point];
   const Scene s = point_scene(sw, p);
   const fs::path dir = fs::path(sweep_root(sw, opt)) / p.label;
@@ -327,31 +428,10 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) 
   // again under the lock (it may have finished meanwhile).
   const TaskLock lock(seed_path(dir.string(), t.seed, ".lock"));
   const std::string failed = seed_path(dir.string(), t.seed, ".failed");
-  switch (task_state(sw, opt, t)) {
-    case TaskState::Done:
-      return 0;
-    case TaskState::Corrupt: {
-      // Kept for inspection beside the rerun, never counted.
-      const std::string result = seed_path(dir.string(), t.seed, ".result");
-      fs::rename(result, result + ".corrupt");
-      std::fprintf(stderr, "[intrudermd] %s%s is unreadable (torn or edited): moved to %s.corrupt, the seed is rerun\n",
-                   task_context(sw, t).c_str(), result.c_str(), result.c_str());
-      break;
-    }
-    default:
-      break;
-  }
+  if (finished_meanwhile(sw, opt, t, dir)) return 0;
   fs::remove(failed);
   write_point_scene(dir, s);
-  SeedOutput out;
-  out.dir = dir.string();
-  out.cache = opt.ensemble.cache;
-  out.threads = opt.ensemble.threads > 0 ? opt.ensemble.threads : 1;
-  out.checkpoint_every = opt.ensemble.checkpoint_every;
-  out.checkpoint_wall = opt.ensemble.checkpoint_wall;
-  out.resume = true;  // a task always continues what an earlier attempt left
-  out.warn = [](const std::string& m) { std::fprintf(stderr, "[intrudermd] %s\n", m.c_str()); };
-  if (!opt.ensemble.quiet) out.log = out.warn;
+  SeedOutput out = task_output(opt, dir);
   // A task run on its own (a Slurm array element) has a progress line of its own, a full line
   // every progress_every seconds in its log.
   std::optional<Progress> own;
@@ -364,25 +444,7 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) 
     out.progress = [&](double time) { own->update(0, time); };
   }
   const auto t0 = std::chrono::steady_clock::now();
-  try {
-    run_seed(s, t.seed, out);  // writes seed_NNN.result, which the merge reads
-    if (own) own->done(0), own->finish();
-  } catch (const Interrupted& e) {
-    std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) stopped: %s\n", sw.name.c_str(), index,
-                 p.label.c_str(), t.seed, e.what());
-    return kExitInterrupted;
-  } catch (const std::exception& e) {
-    // The task's own marker: --list-tasks shows it failed, --pending lists it again. Written
-    // whole or not at all; a marker that cannot be written (the disk that made the task fail may
-    // be full) is said so and never hides the failure.
-    std::string marker;
-    try {
-      write_file_atomically(failed, task_context(sw, t) + e.what() + "\n");
-    } catch (const IoError& m) {
-      marker = std::string("; the task's .failed marker could not be written either: ") + m.what();
-    }
-    rethrow_with_context(std::current_exception(), task_context(sw, t), marker);
-  }
+  if (run_task_seed(sw, t, s, out, own, failed) == kExitInterrupted) return kExitInterrupted;
   if (!opt.ensemble.quiet)
     std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) done in %.1f s\n", sw.name.c_str(), index,
                  p.label.c_str(), t.seed,
@@ -494,47 +556,30 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
   return complete;
 }
 
-int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& command_line) {
-  check_cache_directory(opt.ensemble.cache);
+namespace {
 
-  const std::vector<SweepTask> all_tasks = sweep_tasks(sw);
-  std::vector<std::size_t> todo;
-  std::vector<ProgressUnit> units;
-  std::vector<Scene> scenes;
-  for (const SweepPoint& p : sw.points) scenes.push_back(point_scene(sw, p));
-  for (const SweepTask& t : all_tasks) {
-    units.push_back(progress_unit(scenes[t.point]));
-    if (task_state(sw, opt, t) != TaskState::Done) todo.push_back(t.index);
+// Threads per task and tasks at a time for the tasks still to run (threads and jobs hold what
+// the options asked for, 0 for a choice), checked against the machine's cores and memory.
+void choose_sweep_parallelism(const std::vector<Scene>& scenes, const std::vector<SweepTask>& all_tasks,
+                              const std::vector<std::size_t>& todo, const SweepOptions& opt, int& threads, int& jobs) {
+  std::size_t largest = 0;
+  double largest_bytes = 0.0;
+  for (const Scene& s : scenes) {
+    largest = std::max(largest, s.grain_count() + 1);
+    largest_bytes = std::max(largest_bytes, seed_memory_bytes(s, 1));
   }
-  int threads = opt.ensemble.threads, jobs = opt.ensemble.jobs;
-  if (!todo.empty()) {
-    std::size_t largest = 0;
-    double largest_bytes = 0.0;
-    for (const Scene& s : scenes) {
-      largest = std::max(largest, s.grain_count() + 1);
-      largest_bytes = std::max(largest_bytes, seed_memory_bytes(s, 1));
-    }
-    const int cores = available_cores();
-    const MemoryLimit limit = memory_limit();
-    choose_parallelism(largest, todo.size(), cores, largest_bytes, limit.bytes, threads, jobs);
-    std::vector<Scene> pending;
-    for (std::size_t i : todo) pending.push_back(scenes[all_tasks[i].point]);
-    check_resources(pending, threads, jobs, cores, opt.ensemble.oversubscribe, limit);
-  }
-  SweepOptions o = opt;
-  o.ensemble.threads = threads;
-  if (!opt.ensemble.quiet)
-    std::fprintf(stderr, "[intrudermd] sweep %s: %zu of %zu tasks to run, %d at a time with %d threads each\n",
-                 sw.name.c_str(), todo.size(), all_tasks.size(), jobs, threads);
-  // One progress line over the whole sweep; the tasks done before count as done, not as speed.
-  Progress progress("sweep " + sw.name + ": tasks", units, opt.ensemble.progress_every, opt.ensemble.quiet);
-  {
-    std::vector<bool> pending(all_tasks.size(), false);
-    for (std::size_t i : todo) pending[i] = true;
-    for (std::size_t i = 0; i < all_tasks.size(); ++i)
-      if (!pending[i]) progress.done(i);
-  }
-  o.progress = [&progress](std::size_t task, double t) { progress.update(task, t); };
+  const int cores = available_cores();
+  const MemoryLimit limit = memory_limit();
+  choose_parallelism(largest, todo.size(), cores, largest_bytes, limit.bytes, threads, jobs);
+  std::vector<Scene> pending;
+  for (std::size_t i : todo) pending.push_back(scenes[all_tasks[i].point]);
+  check_resources(pending, threads, jobs, cores, opt.ensemble.oversubscribe, limit);
+}
+
+// Runs the tasks `todo` on `jobs` workers, merging each point as its last seed is done; false
+// when a stop was requested. The first failure is rethrown once every worker has returned.
+bool run_task_pool(const Sweep& sw, const SweepOptions& o, const std::vector<SweepTask>& all_tasks,
+                   const std::vector<std::size_t>& todo, int jobs, Progress& progress, const std::string& command_line) {
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false}, stopped{false};
   std::exception_ptr failure;  // the first, rethrown with its class (its exit code)
@@ -572,7 +617,40 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& comma
   for (auto& t : pool) t.join();
   progress.finish();
   if (failed) std::rethrow_exception(failure);  // the task already named itself
-  if (stopped) return -1;
+  return !stopped;
+}
+
+}  // namespace
+
+int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& command_line) {
+  check_cache_directory(opt.ensemble.cache);
+
+  const std::vector<SweepTask> all_tasks = sweep_tasks(sw);
+  std::vector<std::size_t> todo;
+  std::vector<ProgressUnit> units;
+  std::vector<Scene> scenes;
+  for (const SweepPoint& p : sw.points) scenes.push_back(point_scene(sw, p));
+  for (const SweepTask& t : all_tasks) {
+    units.push_back(progress_unit(scenes[t.point]));
+    if (task_state(sw, opt, t) != TaskState::Done) todo.push_back(t.index);
+  }
+  int threads = opt.ensemble.threads, jobs = opt.ensemble.jobs;
+  if (!todo.empty()) choose_sweep_parallelism(scenes, all_tasks, todo, opt, threads, jobs);
+  SweepOptions o = opt;
+  o.ensemble.threads = threads;
+  if (!opt.ensemble.quiet)
+    std::fprintf(stderr, "[intrudermd] sweep %s: %zu of %zu tasks to run, %d at a time with %d threads each\n",
+                 sw.name.c_str(), todo.size(), all_tasks.size(), jobs, threads);
+  // One progress line over the whole sweep; the tasks done before count as done, not as speed.
+  Progress progress("sweep " + sw.name + ": tasks", units, opt.ensemble.progress_every, opt.ensemble.quiet);
+  {
+    std::vector<bool> pending(all_tasks.size(), false);
+    for (std::size_t i : todo) pending[i] = true;
+    for (std::size_t i = 0; i < all_tasks.size(); ++i)
+      if (!pending[i]) progress.done(i);
+  }
+  o.progress = [&progress](std::size_t task, double t) { progress.update(task, t); };
+  if (!run_task_pool(sw, o, all_tasks, todo, jobs, progress, command_line)) return -1;
   merge_sweep(sw, opt, command_line);
   std::vector<bool> touched(sw.points.size(), false);
   for (std::size_t i : todo) touched[all_tasks[i].point] = true;
