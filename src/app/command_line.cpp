@@ -160,10 +160,8 @@ void refuse_leftovers(const CLI::App& app, const CLI::App* command) {
   throw InputError("unexpected argument '" + arg + "'" + hint);
 }
 
-}  // namespace
-
-int app_main(int argc, char** argv) {
-  const std::string command_line = joined(argc, argv);
+// The first argument is a command, -h/--help or -V/--version.
+void check_first_argument(int argc, char** argv) {
   if (argc < 2) throw InputError("no command given; the commands are run, scene, keys, sweep, analyze, figures (see intrudermd --help)");
   const std::string first = argv[1];
   const std::string first_name = first.substr(0, first.find('='));
@@ -174,73 +172,74 @@ int app_main(int argc, char** argv) {
   for (const auto& c : kCommands) known = known || first == c;
   if (!known)
     throw InputError("unknown command '" + first + "'; the commands are run, scene, keys, sweep, analyze, figures (see intrudermd --help)");
+}
 
-  CLI::App app{"IntruderMD: an intruder pulled through a driven, frictional granular fluid (molecular dynamics).",
-               "intrudermd"};
-  app.set_version_flag("-V,--version", version_text(), "print the version, the git commit and the compiler, and exit");
-  app.require_subcommand(1);
-  app.footer(exit_codes_text());
-  app.get_formatter()->column_width(34);
-
-  RunArgs run_args;
-  run_args.opt.cache = "runs/prepared";
+CLI::App* add_run_command(CLI::App& app, RunArgs& a) {
+  a.opt.cache = "runs/prepared";
   CLI::App* run = app.add_subcommand("run", "run an ensemble of seeds of a scene (default: the built-in scene)");
-  run->add_option("SCENE", run_args.scene_file, "scene file (TOML); `intrudermd keys` lists its keys")->type_name("FILE");
-  add_scene_options(run, run_args.sets, run_args.seeds, "");
-  add_parallel_options(run, run_args.opt);
-  run->add_option("--out", run_args.opt.out, "output directory (default runs/<scene name>); must not exist")->type_name("DIR");
-  run->add_flag("--force", run_args.opt.force, "replace an existing output directory");
-  run->add_option("--init", run_args.opt.init,
+  run->add_option("SCENE", a.scene_file, "scene file (TOML); `intrudermd keys` lists its keys")->type_name("FILE");
+  add_scene_options(run, a.sets, a.seeds, "");
+  add_parallel_options(run, a.opt);
+  run->add_option("--out", a.opt.out, "output directory (default runs/<scene name>); must not exist")->type_name("DIR");
+  run->add_flag("--force", a.opt.force, "replace an existing output directory");
+  run->add_option("--init", a.opt.init,
                   "start every seed from this extended-XYZ state (skips preparation): its last frame, or frame K "
                   "(from 0; -1 the last) of a trajectory with FILE@K")
       ->type_name("FILE[@K]");
-  run->add_flag("--resume", run_args.opt.resume,
+  run->add_flag("--resume", a.opt.resume,
                 "continue the run in --out: finished seeds are kept, the others go on from their checkpoints (same "
                 "scene and --threads), the rest start");
-  add_checkpoint_options(run, run_args.opt.checkpoint_every, run_args.opt.checkpoint_wall);
+  add_checkpoint_options(run, a.opt.checkpoint_every, a.opt.checkpoint_wall);
   run->footer("On SIGTERM or SIGINT every running seed writes its checkpoint and intrudermd exits with code " +
               std::to_string(kExitInterrupted) +
               "; rerun the same command with --resume to continue. Checkpoints never change the trajectory.\n\n" +
               exit_codes_text());
+  return run;
+}
 
-  RunArgs scene_args;
+CLI::App* add_scene_command(CLI::App& app, RunArgs& a) {
   CLI::App* scene = app.add_subcommand("scene", "print the resolved scene: every key, defaults filled in (TOML)");
-  scene->add_option("SCENE", scene_args.scene_file, "scene file (TOML; default: the built-in scene)")->type_name("FILE");
-  add_scene_options(scene, scene_args.sets, scene_args.seeds, "");
+  scene->add_option("SCENE", a.scene_file, "scene file (TOML; default: the built-in scene)")->type_name("FILE");
+  add_scene_options(scene, a.sets, a.seeds, "");
   scene->footer(exit_codes_text());
+  return scene;
+}
 
-  CLI::App* keys = app.add_subcommand("keys", "print the table of scene keys: default, range, meaning (Markdown)");
-  keys->footer(exit_codes_text());
-
-  SweepArgs sw;
-  sw.opt.ensemble.cache = "runs/prepared";
-  CLI::App* sweep = app.add_subcommand(
-      "sweep",
-      "run every seed of every point of a sweep not done yet (J at a time), then merge each point into its ensemble "
-      "outputs; or, with one of the modes, list, run or merge its tasks, or write Slurm scripts");
-  sweep->add_option("SWEEP", sw.file, "sweep file (TOML: scene, [set], [vary]); its scene is looked for next to it, "
-                                      "in ../scenes/ beside it, then in the installed scenes")->type_name("FILE");
-  add_scene_options(sweep, sw.sets, sw.seeds, " at every point");
-  add_parallel_options(sweep, sw.opt.ensemble);
-  sweep->add_option("--out", sw.opt.out, "sweep directory (default runs/<sweep name>)")->type_name("DIR");
-  add_checkpoint_options(sweep, sw.opt.ensemble.checkpoint_every, sw.opt.ensemble.checkpoint_wall);
-  const std::string modes = "Modes (at most one)";
+// The sweep command's arguments with the options that choose its mode, read after parsing.
+struct SweepCommandLine {
+  SweepArgs args;
+  CLI::App* command = nullptr;
   bool flag_list = false, flag_pending = false, flag_merge = false, flag_slurm = false;
+  std::vector<std::pair<CLI::Option*, SweepMode>> mode_options;
+  std::vector<CLI::Option*> slurm_options;
+};
+
+void add_sweep_modes(SweepCommandLine& s) {
+  const std::string modes = "Modes (at most one)";
+  CLI::App* sweep = s.command;
+  SweepArgs& sw = s.args;
   CLI::Option* task = sweep->add_option("--task", sw.task, "run task I alone (one seed of one point), resuming its checkpoint")
                           ->type_name("I")
                           ->check(integer_in(0, 100000000))
                           ->group(modes);
-  CLI::Option* list = sweep->add_flag("--list-tasks", flag_list, "print the task list: one line per point and seed, with its state")
+  CLI::Option* list = sweep->add_flag("--list-tasks", s.flag_list, "print the task list: one line per point and seed, with its state")
                           ->group(modes);
-  CLI::Option* pending = sweep->add_flag("--pending", flag_pending, "print the tasks not done yet as an --array list")->group(modes);
-  CLI::Option* merge = sweep->add_flag("--merge", flag_merge, "merge every complete point into its ensemble outputs; exit " +
+  CLI::Option* pending = sweep->add_flag("--pending", s.flag_pending, "print the tasks not done yet as an --array list")->group(modes);
+  CLI::Option* merge = sweep->add_flag("--merge", s.flag_merge, "merge every complete point into its ensemble outputs; exit " +
                                                       std::to_string(kExitIncomplete) + " if some are not done")
                            ->group(modes);
-  CLI::Option* slurm = sweep->add_flag("--emit-slurm", flag_slurm, "write a Slurm job array (one task per seed, requeued after "
+  CLI::Option* slurm = sweep->add_flag("--emit-slurm", s.flag_slurm, "write a Slurm job array (one task per seed, requeued after "
                                                        "SIGTERM), a merge job and submit.sh into <out>/slurm/")
                            ->group(modes);
+  s.mode_options = {{task, SweepMode::Task}, {list, SweepMode::List}, {pending, SweepMode::Pending},
+                    {merge, SweepMode::Merge}, {slurm, SweepMode::Slurm}};
+}
+
+void add_slurm_options(SweepCommandLine& s) {
   const std::string slurm_group = "Slurm options (with --emit-slurm)";
-  std::vector<CLI::Option*> slurm_opts = {
+  CLI::App* sweep = s.command;
+  SweepArgs& sw = s.args;
+  s.slurm_options = {
       sweep->add_option("--partition", sw.slurm.partition, "partition (default: the cluster's default)")
           ->type_name("P")
           ->group(slurm_group),
@@ -261,11 +260,30 @@ int app_main(int argc, char** argv) {
       sweep->add_option("--binary", sw.slurm.binary, "path of intrudermd on the compute nodes (default: this program)")
           ->type_name("PATH")
           ->group(slurm_group)};
+}
+
+void add_sweep_command(CLI::App& app, SweepCommandLine& s) {
+  SweepArgs& sw = s.args;
+  sw.opt.ensemble.cache = "runs/prepared";
+  CLI::App* sweep = app.add_subcommand(
+      "sweep",
+      "run every seed of every point of a sweep not done yet (J at a time), then merge each point into its ensemble "
+      "outputs; or, with one of the modes, list, run or merge its tasks, or write Slurm scripts");
+  s.command = sweep;
+  sweep->add_option("SWEEP", sw.file, "sweep file (TOML: scene, [set], [vary]); its scene is looked for next to it, "
+                                      "in ../scenes/ beside it, then in the installed scenes")->type_name("FILE");
+  add_scene_options(sweep, sw.sets, sw.seeds, " at every point");
+  add_parallel_options(sweep, sw.opt.ensemble);
+  sweep->add_option("--out", sw.opt.out, "sweep directory (default runs/<sweep name>)")->type_name("DIR");
+  add_checkpoint_options(sweep, sw.opt.ensemble.checkpoint_every, sw.opt.ensemble.checkpoint_wall);
+  add_sweep_modes(s);
+  add_slurm_options(s);
   // Written into the Slurm scripts by --emit-slurm; not for users.
   sweep->add_option("--fingerprint", sw.fingerprint, "")->group("");
   sweep->footer(exit_codes_text());
+}
 
-  AnalyzeArgs an;
+CLI::App* add_analyze_command(CLI::App& app, AnalyzeArgs& an) {
   CLI::App* analyze = app.add_subcommand(
       "analyze", "fit V_s(F) (exponents, crossover, mobility), the steady-state start and the time-averaged V of each "
                  "run; Markdown on stdout, JSON in --out");
@@ -275,9 +293,10 @@ int app_main(int argc, char** argv) {
       ->type_name("X")
       ->check(number_in(0.0, 1.0, true));
   analyze->footer(exit_codes_text());
+  return analyze;
+}
 
-  FiguresArgs fig;
-  bool no_render = false;
+CLI::App* add_figures_command(CLI::App& app, FiguresArgs& fig, bool& no_render) {
   CLI::App* figures = app.add_subcommand(
       "figures", "the paper's figures: a data table (.dat) and a gnuplot script (.gp) per figure, rendered to PNG "
                  "when gnuplot is installed (tools/install_deps.sh figures)");
@@ -288,8 +307,61 @@ int app_main(int argc, char** argv) {
       ->check(number_in(0.0, 1.0, true));
   figures->add_flag("--no-render", no_render, "write the tables and scripts only");
   figures->footer(exit_codes_text());
+  return figures;
+}
 
-  for (CLI::App* c : {run, scene, keys, sweep, analyze, figures}) c->allow_extras();
+// After parsing: the one mode chosen, the Slurm options only with --emit-slurm, the cache and
+// the intervals the Slurm tasks inherit; then runs the command.
+int sweep_from_command_line(SweepCommandLine& s, const std::string& command_line) {
+  SweepArgs& sw = s.args;
+  CLI::App* sweep = s.command;
+  if (sw.file.empty()) throw InputError("sweep: no sweep file given (intrudermd sweep --help)");
+  for (const auto& [flag, mode] : s.mode_options) {
+    if (flag->count() == 0) continue;
+    if (sw.mode != SweepMode::Run)
+      throw InputError("sweep: " + flag->get_name() +
+                       " cannot be combined with another of --task, --list-tasks, --pending, --merge, --emit-slurm");
+    sw.mode = mode;
+  }
+  for (const CLI::Option* o : s.slurm_options)
+    if (o->count() > 0 && sw.mode != SweepMode::Slurm)
+      throw InputError("sweep: " + o->get_name() + " is a Slurm option: --partition, --account, --time, --cpus, "
+                       "--max-running and --binary go with --emit-slurm");
+  if (sw.opt.ensemble.cache == "none") sw.opt.ensemble.cache.clear();
+  // The Slurm tasks get the checkpoint intervals only when given here.
+  if (sweep->get_option("--checkpoint-every")->count() > 0) sw.slurm.checkpoint_every = sw.opt.ensemble.checkpoint_every;
+  if (sweep->get_option("--checkpoint-wall")->count() > 0) sw.slurm.checkpoint_wall = sw.opt.ensemble.checkpoint_wall;
+  if (sweep->get_option("--progress-every")->count() > 0) sw.slurm.progress_every = sw.opt.ensemble.progress_every;
+  return sweep_command(sw, command_line);
+}
+
+}  // namespace
+
+int app_main(int argc, char** argv) {
+  const std::string command_line = joined(argc, argv);
+  check_first_argument(argc, argv);
+
+  CLI::App app{"IntruderMD: an intruder pulled through a driven, frictional granular fluid (molecular dynamics).",
+               "intrudermd"};
+  app.set_version_flag("-V,--version", version_text(), "print the version, the git commit and the compiler, and exit");
+  app.require_subcommand(1);
+  app.footer(exit_codes_text());
+  app.get_formatter()->column_width(34);
+
+  RunArgs run_args, scene_args;
+  CLI::App* run = add_run_command(app, run_args);
+  CLI::App* scene = add_scene_command(app, scene_args);
+  CLI::App* keys = app.add_subcommand("keys", "print the table of scene keys: default, range, meaning (Markdown)");
+  keys->footer(exit_codes_text());
+  SweepCommandLine sw;
+  add_sweep_command(app, sw);
+  AnalyzeArgs an;
+  CLI::App* analyze = add_analyze_command(app, an);
+  FiguresArgs fig;
+  bool no_render = false;
+  CLI::App* figures = add_figures_command(app, fig, no_render);
+
+  for (CLI::App* c : {run, scene, keys, sw.command, analyze, figures}) c->allow_extras();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -305,29 +377,7 @@ int app_main(int argc, char** argv) {
   }
   if (scene->parsed()) return scene_command(scene_args);
   if (keys->parsed()) return keys_command();
-  if (sweep->parsed()) {
-    if (sw.file.empty()) throw InputError("sweep: no sweep file given (intrudermd sweep --help)");
-    const std::vector<std::pair<CLI::Option*, SweepMode>> mode_flags = {
-        {task, SweepMode::Task}, {list, SweepMode::List}, {pending, SweepMode::Pending},
-        {merge, SweepMode::Merge}, {slurm, SweepMode::Slurm}};
-    for (const auto& [flag, mode] : mode_flags) {
-      if (flag->count() == 0) continue;
-      if (sw.mode != SweepMode::Run)
-        throw InputError("sweep: " + flag->get_name() +
-                         " cannot be combined with another of --task, --list-tasks, --pending, --merge, --emit-slurm");
-      sw.mode = mode;
-    }
-    for (const CLI::Option* o : slurm_opts)
-      if (o->count() > 0 && sw.mode != SweepMode::Slurm)
-        throw InputError("sweep: " + o->get_name() + " is a Slurm option: --partition, --account, --time, --cpus, "
-                         "--max-running and --binary go with --emit-slurm");
-    if (sw.opt.ensemble.cache == "none") sw.opt.ensemble.cache.clear();
-    // The Slurm tasks get the checkpoint intervals only when given here.
-    if (sweep->get_option("--checkpoint-every")->count() > 0) sw.slurm.checkpoint_every = sw.opt.ensemble.checkpoint_every;
-    if (sweep->get_option("--checkpoint-wall")->count() > 0) sw.slurm.checkpoint_wall = sw.opt.ensemble.checkpoint_wall;
-    if (sweep->get_option("--progress-every")->count() > 0) sw.slurm.progress_every = sw.opt.ensemble.progress_every;
-    return sweep_command(sw, command_line);
-  }
+  if (sw.command->parsed()) return sweep_from_command_line(sw, command_line);
   if (analyze->parsed()) {
     if (an.dirs.empty()) throw InputError("analyze: no run directories given (intrudermd analyze --help)");
     return analyze_command(an);
