@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
 #include <sstream>
 
@@ -22,6 +23,32 @@ Vec3 random_unit(std::uint32_t seed, std::uint32_t id, RngPurpose purpose, std::
   const double phi = 2.0 * std::numbers::pi * u[1];
   const double s = std::sqrt(std::max(0.0, 1.0 - cz * cz));
   return {s * std::cos(phi), s * std::sin(phi), cz};
+}
+
+// Puts the grains (and the steps that go with them) in cell order, so that neighbours sit close
+// in memory, and bins them again.
+void resort(Grains& g, CellGrid& cells, std::initializer_list<Array*> steps) {
+  const std::size_t n = g.size();
+  g.permute(cells.order);
+  std::vector<std::uint32_t> order(cells.order.begin(), cells.order.end());
+  for (Array* a : steps) {
+    Array t(n);
+    for (std::size_t k = 0; k < n; ++k) t[k] = (*a)[order[k]];
+    a->swap(t);
+  }
+  cells.bin(g);
+}
+
+// Moves every grain by its step and wraps it back into the box.
+void move_by(Grains& g, const Box& box, const Array& sx, const Array& sy, const Array& sz) {
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.x[i] += sx[i];
+    g.y[i] += sy[i];
+    g.z[i] += sz[i];
+    box.wrap(g.x[i], 0);
+    box.wrap(g.y[i], 1);
+    box.wrap(g.z[i], 2);
+  }
 }
 
 // Overlap removal at distance factor * core: every pair closer than that is pushed apart by a
@@ -45,16 +72,7 @@ bool relax_overlaps(System& sys, double factor, int max_sweeps, double& worst, c
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     if (stop && stop()) throw Interrupted("stopped during the random placement of the grains");
     cells.bin(g);
-    if (sweep % 50 == 0) {  // keep neighbours close in memory
-      g.permute(cells.order);
-      std::vector<std::uint32_t> order(cells.order.begin(), cells.order.end());
-      for (Array* a : {&sx, &sy, &sz}) {
-        Array t(n);
-        for (std::size_t k = 0; k < n; ++k) t[k] = (*a)[order[k]];
-        a->swap(t);
-      }
-      cells.bin(g);
-    }
+    if (sweep % 50 == 0) resort(g, cells, {&sx, &sy, &sz});
     worst = 0.0;
 #pragma omp parallel for reduction(max : worst) schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
@@ -105,14 +123,7 @@ bool relax_overlaps(System& sys, double factor, int max_sweeps, double& worst, c
       sz[i] = mz * scale + beta * sz[i];
     }
     if (worst < done) return true;
-    for (std::size_t i = 0; i < n; ++i) {
-      g.x[i] += sx[i];
-      g.y[i] += sy[i];
-      g.z[i] += sz[i];
-      box.wrap(g.x[i], 0);
-      box.wrap(g.y[i], 1);
-      box.wrap(g.z[i], 2);
-    }
+    move_by(g, box, sx, sy, sz);
   }
   return worst < done;
 }
