@@ -15,8 +15,8 @@ namespace {
 System streaming_system(std::size_t n) {
   System sys = full_model_system(n);
   // Zero forces: repeated half kicks then leave the velocities alone (same arithmetic cost).
-  for (Array* a : {&sys.grains.fx, &sys.grains.fy, &sys.grains.fz, &sys.grains.tx, &sys.grains.ty,
-                   &sys.grains.tz})
+  for (Array* a :
+       {&sys.grains.fx, &sys.grains.fy, &sys.grains.fz, &sys.grains.tx, &sys.grains.ty, &sys.grains.tz})
     std::fill(a->begin(), a->end(), 0.0);
   sys.intruder.f = sys.intruder.t = Vec3{};
   return sys;
@@ -80,18 +80,20 @@ void joined_kicks_case(benchmark::State& state, std::size_t n, int threads) {
   System sys = streaming_system(n);
   ForceBuffers buf;
   buf.resize(threads, n);
-  time_pass(state, n, threads, [&] { return joined_kicks(sys, buf, Kernel{true, true, false}, 0.0005, 0.0005, threads).vmax2; });
+  time_pass(state, n, threads, [&] {
+    return joined_kicks(sys, buf, Kernel{true, true, false}, 0.0005, 0.0005, threads).vmax2;
+  });
 }
 
 void kick_case(benchmark::State& state, std::size_t n, int threads) {
   System sys = streaming_system(n);
   const double amplitude = kick_amplitude(kXi, kNKick * 0.0005);
   std::uint64_t k = 0;
-  time_pass(state, n, threads, [&] { return apply_kick(sys.grains, kSeed, ++k, amplitude, threads).translational; });
+  time_pass(state, n, threads,
+            [&] { return apply_kick(sys.grains, kSeed, ++k, amplitude, threads).translational; });
 }
 
-void add(const std::string& name, void (*fn)(benchmark::State&, std::size_t, int), std::size_t n,
-         int t) {
+void add(const std::string& name, void (*fn)(benchmark::State&, std::size_t, int), std::size_t n, int t) {
   benchmark::RegisterBenchmark(case_name(name, n, t).c_str(), fn, n, t)
       ->MeasureProcessCPUTime()
       ->UseRealTime()

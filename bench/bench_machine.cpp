@@ -48,8 +48,8 @@ void fma_case(benchmark::State& state, int threads) {
     }
   }
   benchmark::DoNotOptimize(sink);
-  state.counters["flops_per_s"] = benchmark::Counter(2.0 * lanes * reps * threads,
-                                                     benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["flops_per_s"] =
+      benchmark::Counter(2.0 * lanes * reps * threads, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 }  // namespace

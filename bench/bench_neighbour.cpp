@@ -48,8 +48,8 @@ void register_neighbour_benchmarks() {
     for (const int t : kThreadCounts)
       for (const int s : {1, 0})
         benchmark::RegisterBenchmark(
-            case_name("neighbour_build/sort_every:" + std::to_string(s), n, t).c_str(), build_case,
-            n, t, s, true)
+            case_name("neighbour_build/sort_every:" + std::to_string(s), n, t).c_str(), build_case, n, t, s,
+            true)
             ->MeasureProcessCPUTime()
             ->UseRealTime()
             ->Unit(benchmark::kMillisecond)
@@ -64,8 +64,7 @@ void register_neighbour_benchmarks() {
         ->MinTime(0.3);
   for (const std::size_t n : kGrainCounts)
     for (const int t : kThreadCounts)
-      benchmark::RegisterBenchmark(case_name("needs_rebuild", n, t).c_str(), needs_rebuild_case, n,
-                                   t)
+      benchmark::RegisterBenchmark(case_name("needs_rebuild", n, t).c_str(), needs_rebuild_case, n, t)
           ->MeasureProcessCPUTime()
           ->UseRealTime()
           ->Unit(benchmark::kMicrosecond)

@@ -45,7 +45,8 @@ const PairFixture& pair_fixture(std::size_t n, bool sorted) {
 // Times evaluate() (one force evaluation, warmed once) and sets the counters every force case
 // has; `pairs` is the Verlet list's count. Returns the last evaluation's tally.
 template <class Evaluate>
-ForceTally time_forces(benchmark::State& state, std::size_t n, int threads, double pairs, Evaluate&& evaluate) {
+ForceTally time_forces(benchmark::State& state, std::size_t n, int threads, double pairs,
+                       Evaluate&& evaluate) {
   ForceTally tally = evaluate();  // warm the buffers
   const LoopClock clock;
   for (auto _ : state) {
@@ -70,7 +71,9 @@ void forces_case(benchmark::State& state, std::size_t n, int threads, bool sorte
   const NeighbourList& nl = fx.nl;
   ForceBuffers buf;
   const double pairs = static_cast<double>(nl.pair_count());
-  time_forces(state, n, threads, pairs, [&] { return compute_forces(sys, nl, buf, threads, Kernel{Friction, Books, Guarded}); });
+  time_forces(state, n, threads, pairs, [&] {
+    return compute_forces(sys, nl, buf, threads, Kernel{Friction, Books, Guarded});
+  });
   state.counters["pairs_per_particle"] = pairs / n;
   state.counters["intruder_list"] = static_cast<double>(nl.intruder.size());
 }
@@ -85,7 +88,9 @@ void forces_pruned_case(benchmark::State& state, std::size_t n, int threads, boo
   pl.prune(sys, nl, threads);
   ForceBuffers buf;
   const double pairs = static_cast<double>(nl.pair_count());
-  time_forces(state, n, threads, pairs, [&] { return compute_forces(sys, nl, buf, threads, Kernel{Friction, true, false}, &pl); });
+  time_forces(state, n, threads, pairs, [&] {
+    return compute_forces(sys, nl, buf, threads, Kernel{Friction, true, false}, &pl);
+  });
   state.counters["pruned_fraction"] = static_cast<double>(pl.pair_count()) / pairs;
 }
 
@@ -112,12 +117,13 @@ void forces_full_case(benchmark::State& state, std::size_t n, int threads, bool 
   const NeighbourList& nl = fx.nl;
   const FullList full = mirror(nl, sys.grains.size());
   ForceBuffers buf;
-  time_forces(state, n, threads, static_cast<double>(nl.pair_count()),
-              [&] { return compute_forces_full(sys, nl, full, buf, threads, Kernel{Friction, true, false}); });
+  time_forces(state, n, threads, static_cast<double>(nl.pair_count()), [&] {
+    return compute_forces_full(sys, nl, full, buf, threads, Kernel{Friction, true, false});
+  });
 }
 
-void add(const std::string& name, void (*fn)(benchmark::State&, std::size_t, int, bool),
-         std::size_t n, int threads, bool sorted) {
+void add(const std::string& name, void (*fn)(benchmark::State&, std::size_t, int, bool), std::size_t n,
+         int threads, bool sorted) {
   benchmark::RegisterBenchmark(case_name(name, n, threads).c_str(), fn, n, threads, sorted)
       ->MeasureProcessCPUTime()
       ->UseRealTime()

@@ -37,8 +37,8 @@ benchmark::IterationCount step_iterations(std::size_t n) {
   return static_cast<benchmark::IterationCount>(200000 / n + 1);
 }
 
-void step_case(benchmark::State& state, std::size_t n, int threads, bool full, double skin,
-               Guard guard, bool books, double prune_skin) {
+void step_case(benchmark::State& state, std::size_t n, int threads, bool full, double skin, Guard guard,
+               bool books, double prune_skin) {
   StepParams p;
   p.prune_skin = prune_skin;
   p.guard = guard;
@@ -66,7 +66,8 @@ void step_case(benchmark::State& state, std::size_t n, int threads, bool full, d
   clock.report(state, "particle_step", kStepsPerIteration * static_cast<double>(n), threads);
   state.counters["builds_per_1000_steps"] =
       1000.0 * static_cast<double>(sim.neighbours().builds - builds0) / steps;
-  state.counters["prunes_per_1000_steps"] = 1000.0 * static_cast<double>(sim.pruned().prunes - prunes0) / steps;
+  state.counters["prunes_per_1000_steps"] =
+      1000.0 * static_cast<double>(sim.pruned().prunes - prunes0) / steps;
   state.counters["pruned_pairs_per_particle"] =
       static_cast<double>(sim.pruned().pair_count()) / static_cast<double>(n);
   state.counters["dangerous_builds"] = static_cast<double>(sim.neighbours().dangerous - dangerous0);
@@ -91,8 +92,8 @@ void register_step_benchmarks() {
   for (const bool full : {true, false})
     for (const std::size_t n : kGrainCounts)
       for (const int t : kThreadCounts)
-        benchmark::RegisterBenchmark(case_name(full ? "step/full" : "step/elastic", n, t).c_str(),
-                                     step_case, n, t, full, 0.3, Guard::Adapt, true, kPrune)
+        benchmark::RegisterBenchmark(case_name(full ? "step/full" : "step/elastic", n, t).c_str(), step_case,
+                                     n, t, full, 0.3, Guard::Adapt, true, kPrune)
             ->MeasureProcessCPUTime()
             ->UseRealTime()
             ->Unit(benchmark::kMillisecond)
@@ -100,16 +101,16 @@ void register_step_benchmarks() {
   // What the energy books cost: the full model without them (the same trajectory).
   for (const std::size_t n : kGrainCounts)
     for (const int t : kThreadCounts)
-      benchmark::RegisterBenchmark(case_name("step_unbooked/full", n, t).c_str(), step_case, n, t,
-                                   true, 0.3, Guard::Adapt, false, kPrune)
+      benchmark::RegisterBenchmark(case_name("step_unbooked/full", n, t).c_str(), step_case, n, t, true, 0.3,
+                                   Guard::Adapt, false, kPrune)
           ->MeasureProcessCPUTime()
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond)
           ->Iterations(step_iterations(n));
   // What the step guard costs: the full model at one thread with Guard::None.
   for (const std::size_t n : kGrainCounts)
-    benchmark::RegisterBenchmark(case_name("step_unguarded/full", n, 1).c_str(), step_case, n, 1,
-                                 true, 0.3, Guard::None, true, kPrune)
+    benchmark::RegisterBenchmark(case_name("step_unguarded/full", n, 1).c_str(), step_case, n, 1, true, 0.3,
+                                 Guard::None, true, kPrune)
         ->MeasureProcessCPUTime()
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond)
@@ -119,8 +120,8 @@ void register_step_benchmarks() {
     for (const double skin : {0.15, 0.2, 0.4, 0.5}) {
       char tag[32];
       std::snprintf(tag, sizeof tag, "step_skin/full/skin:%.2f", skin);
-      benchmark::RegisterBenchmark(case_name(tag, n, 1).c_str(), step_case, n, 1, true, skin,
-                                   Guard::Adapt, true, kPrune)
+      benchmark::RegisterBenchmark(case_name(tag, n, 1).c_str(), step_case, n, 1, true, skin, Guard::Adapt,
+                                   true, kPrune)
           ->MeasureProcessCPUTime()
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond)
@@ -132,8 +133,8 @@ void register_step_benchmarks() {
     for (const double prune : {0.0, 0.01, 0.015, 0.025, 0.05, 0.1}) {
       char tag[40];
       std::snprintf(tag, sizeof tag, "step_prune/full/prune:%.3f", prune);
-      benchmark::RegisterBenchmark(case_name(tag, n, 1).c_str(), step_case, n, 1, true, 0.3,
-                                   Guard::Adapt, true, prune)
+      benchmark::RegisterBenchmark(case_name(tag, n, 1).c_str(), step_case, n, 1, true, 0.3, Guard::Adapt,
+                                   true, prune)
           ->MeasureProcessCPUTime()
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond)

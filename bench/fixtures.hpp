@@ -35,7 +35,7 @@ inline constexpr std::array<std::size_t, 3> kGrainCounts{12007, 36070, 55960};
 inline constexpr std::array<int, 2> kThreadCounts{1, 2};
 inline constexpr double kIntruderSize = 3.0;
 inline constexpr std::uint32_t kSeed = 20240;
-inline constexpr double kStartSpeed = 1.0;         // equal-speed start, as src/app/app.cpp
+inline constexpr double kStartSpeed = 1.0;           // equal-speed start, as src/app/app.cpp
 inline constexpr std::int64_t kElasticSteps = 1000;  // t = 0.5 of elastic relaxation
 
 // The full model's switches (docs/model.md): mu = 0.1, xi = 1, n_kick = 200, F = 100.
@@ -45,8 +45,8 @@ inline constexpr int kNKick = 200;
 inline constexpr double kForce = 100.0;
 
 struct Prepared {
-  System fluid;        // elastic fluid after kElasticSteps (mu = 0), storage sorted by cell
-  double phi = 0.0;    // core volume fraction, intruder included
+  System fluid;                 // elastic fluid after kElasticSteps (mu = 0), storage sorted by cell
+  double phi = 0.0;             // core volume fraction, intruder included
   double place_distance = 0.0;  // distance factor place_random reached (asked: the scenes' 1.1)
   double place_seconds = 0.0;
   double equilibrate_seconds = 0.0;
@@ -91,8 +91,7 @@ inline std::unique_ptr<Prepared> prepare_fresh(std::size_t n) {
   std::fprintf(stderr,
                "# prepared N = %zu (phi = %.4f): placement %.2f s (distance %.4f), elastic %lld "
                "steps %.2f s, T = %.3f, %lld builds\n",
-               n, p->phi, p->place_seconds, p->place_distance,
-               static_cast<long long>(kElasticSteps),
+               n, p->phi, p->place_seconds, p->place_distance, static_cast<long long>(kElasticSteps),
                p->equilibrate_seconds, p->temperature, static_cast<long long>(p->builds));
   return p;
 }
@@ -111,8 +110,8 @@ namespace disk {
 inline std::string path(std::size_t n) {
   const char* dir = std::getenv("INTRUDERMD_BENCH_CACHE");
   if (!dir || !*dir) return {};
-  return std::string(dir) + "/fluid_N" + std::to_string(n) + "_seed" + std::to_string(kSeed) +
-         "_steps" + std::to_string(kElasticSteps) + "_v3.bin";
+  return std::string(dir) + "/fluid_N" + std::to_string(n) + "_seed" + std::to_string(kSeed) + "_steps" +
+         std::to_string(kElasticSteps) + "_v3.bin";
 }
 
 template <class T>
@@ -137,8 +136,8 @@ inline bool transfer(Prepared& p, std::fstream& f, bool write) {
   Grains& g = s.grains;
   std::size_t n = g.size();
   io(f, n, write);
-  for (Array* a : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy,
-                   &g.fz, &g.tx, &g.ty, &g.tz})
+  for (Array* a :
+       {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz, &g.tx, &g.ty, &g.tz})
     io_vector(f, *a, n, write);
   io_vector(f, g.ix, n, write);
   io_vector(f, g.iy, n, write);
@@ -205,8 +204,7 @@ inline System full_model_system(std::size_t n) {
 // so this order is spatially random: what the kernels see if storage is never sorted.
 inline System unsorted(System s) {
   std::vector<std::uint32_t> order(s.grains.size());
-  for (std::size_t i = 0; i < order.size(); ++i)
-    order[s.grains.id[i]] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < order.size(); ++i) order[s.grains.id[i]] = static_cast<std::uint32_t>(i);
   s.grains.permute(order);
   return s;
 }

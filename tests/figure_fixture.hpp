@@ -31,8 +31,10 @@ inline void write_fake(const fs::path& d, const Fake& f, std::mt19937_64& rng, b
   std::ofstream(d / "scene.toml") << to_toml(s);
   char b[1024];
   std::snprintf(b, sizeof b,
-                "{\n  \"scene\": \"fake\",\n  \"intruder_k\": %g,\n  \"phi\": %.6f,\n  \"force\": %.9g,\n  \"seeds\": 8,\n"
-                "  \"steady_window\": [50, 100],\n  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": %.9g,\n  \"T_s_se\": %.6g,\n"
+                "{\n  \"scene\": \"fake\",\n  \"intruder_k\": %g,\n  \"phi\": %.6f,\n  \"force\": %.9g,\n  "
+                "\"seeds\": 8,\n"
+                "  \"steady_window\": [50, 100],\n  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": %.9g,\n  "
+                "\"T_s_se\": %.6g,\n"
                 "  \"a2\": 0.01\n}\n",
                 f.k, f.phi, f.F, f.Vs, 0.01 * std::fabs(f.Vs), f.Ts, 0.01 * f.Ts);
   std::ofstream(d / "summary.json") << b;
@@ -41,7 +43,8 @@ inline void write_fake(const fs::path& d, const Fake& f, std::mt19937_64& rng, b
   e << "# fake\nt,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n";
   for (int i = 0; i <= 200; ++i) {
     const double t = 0.5 * i;
-    e << t << ',' << f.Vs * (1 - std::exp(-t / 3)) << ',' << 0.02 * f.Vs << ',' << 0.3 * std::sqrt(t) << ",0.01,1,0.01,8\n";
+    e << t << ',' << f.Vs * (1 - std::exp(-t / 3)) << ',' << 0.02 * f.Vs << ',' << 0.3 * std::sqrt(t)
+      << ",0.01,1,0.01,8\n";
   }
   if (!with_states) return;
   std::ofstream fld(d / "seed_000_field.csv");

@@ -116,8 +116,9 @@ inline std::string tiny_scene_toml(double run_duration, double steady_start, con
   std::ostringstream o;
   o << std::fixed << std::setprecision(4);  // TOML floats need their decimal point
   o << "[box]\nlengths = [12.0, 8.0, 8.0]\n[grains]\nphi = 0.2\n[intruder]\nk = 3.0\n"
-    << "[preparation]\nduration = 0.3\n[run]\nduration = " << run_duration << "\nsteady_start = " << steady_start
-    << "\n[output]\nseries_interval = 0.05\n[seeds]\ncount = 2\n" << extra;
+    << "[preparation]\nduration = 0.3\n[run]\nduration = " << run_duration
+    << "\nsteady_start = " << steady_start << "\n[output]\nseries_interval = 0.05\n[seeds]\ncount = 2\n"
+    << extra;
   return o.str();
 }
 

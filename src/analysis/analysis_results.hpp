@@ -53,8 +53,8 @@ struct CrossoverTrend {
 // into each other, so the results move but do not copy.
 struct AnalysisResults {
   std::vector<RunData> runs;
-  std::vector<RunAnalysis> per_run;     // in the order of runs
-  std::vector<ForceGroup> groups;       // all of them; the reports show those of 2 or more forces
+  std::vector<RunAnalysis> per_run;  // in the order of runs
+  std::vector<ForceGroup> groups;    // all of them; the reports show those of 2 or more forces
   std::vector<BoxFamily> families;
   std::vector<BoxComparison> box_comparisons;  // one per family, same order
   std::vector<CrossoverTrend> crossover_vs_phi;

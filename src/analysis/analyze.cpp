@@ -89,7 +89,8 @@ std::vector<CrossoverTrend> crossover_trends(const std::vector<ForceGroup>& grou
     if (cs.size() < 2) continue;
     std::vector<double> p, V, Vs, F, Fs;
     for (const auto& c : cs)
-      p.push_back(c.phi), V.push_back(c.V.value), Vs.push_back(c.V.se), F.push_back(c.F.value), Fs.push_back(c.F.se);
+      p.push_back(c.phi), V.push_back(c.V.value), Vs.push_back(c.V.se), F.push_back(c.F.value),
+          Fs.push_back(c.F.se);
     out.push_back({cs.front().k, cs.front().box, cs.size(), weighted_mean(V, Vs), fit_line(p, F, Fs)});
   }
   return out;

@@ -50,7 +50,8 @@ double late_slope(const std::vector<double>& log_t, const std::vector<std::vecto
 
 }  // namespace
 
-BootstrapExponent bootstrap_late_exponent(const std::vector<double>& t, const std::vector<std::vector<double>>& r2,
+BootstrapExponent bootstrap_late_exponent(const std::vector<double>& t,
+                                          const std::vector<std::vector<double>>& r2,
                                           std::optional<double> t_from, const BootstrapOptions& o) {
   BootstrapExponent out;
   const std::size_t n = r2.size();

@@ -15,7 +15,9 @@ namespace {
 long key_of(double v, double scale) { return std::isfinite(v) ? std::lround(v * scale) : -1; }
 
 // Forces of two runs are one force when they agree to well below any sweep's spacing.
-bool same_force(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b)); }
+bool same_force(double a, double b) {
+  return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b));
+}
 
 }  // namespace
 
@@ -53,7 +55,8 @@ std::vector<BoxFamily> box_families(const std::vector<ForceGroup>& groups, doubl
   std::vector<BoxFamily> out;
   for (auto& [key, f] : by) {
     if (f.lengths.size() < 2) continue;
-    std::sort(f.lengths.begin(), f.lengths.end(), [](const BoxLength& a, const BoxLength& b) { return a.Lx < b.Lx; });
+    std::sort(f.lengths.begin(), f.lengths.end(),
+              [](const BoxLength& a, const BoxLength& b) { return a.Lx < b.Lx; });
     // (force, length index): a group may hold one force twice (two sweeps of one box), so the
     // lengths that have a force are counted, not its runs.
     std::vector<std::pair<double, std::size_t>> all;

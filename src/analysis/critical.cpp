@@ -60,7 +60,8 @@ CriticalForce fit_critical_force(const std::vector<double>& F, const std::vector
 
   if (out.moving < 3) return out;
   std::vector<double> x, y, s;
-  for (std::size_t j = first_moving; j < n; ++j) x.push_back(F[idx[j]]), y.push_back(V[idx[j]]), s.push_back(sig[idx[j]]);
+  for (std::size_t j = first_moving; j < n; ++j)
+    x.push_back(F[idx[j]]), y.push_back(V[idx[j]]), s.push_back(sig[idx[j]]);
   // Start: for F_c on a grid below the smallest moving force (denser near it, down to -F_min),
   // a weighted line of ln V on ln(F - F_c); the smallest chi2 of the lines wins.
   const double Fmin = x.front();
@@ -77,7 +78,9 @@ CriticalForce fit_critical_force(const std::vector<double>& F, const std::vector
     if (std::isfinite(l.chi2) && l.chi2 < best) best = l.chi2, Fc0 = Fc, beta0 = l.b, lA0 = l.a;
   }
   if (!std::isfinite(Fc0)) return out;
-  const Model f = [](double xx, const std::vector<double>& p) { return creep_model(xx, p[0], std::exp(p[2]), p[1]); };
+  const Model f = [](double xx, const std::vector<double>& p) {
+    return creep_model(xx, p[0], std::exp(p[2]), p[1]);
+  };
   const Nls r = nls(f, x, y, s, {Fc0, beta0, lA0});
   if (!r.ok) return out;
   const double zq = quantile(o.level, r.dof, scaled);

@@ -8,7 +8,8 @@
 namespace imd::analysis {
 
 std::vector<double> asymptote_crossover(const std::vector<double>& F, const std::vector<double>& V,
-                                        const std::vector<double>& se, std::size_t n_small, std::size_t n_large) {
+                                        const std::vector<double>& se, std::size_t n_small,
+                                        std::size_t n_large) {
   const std::vector<double> none{kNaN, kNaN};
   const std::size_t n = F.size();
   if (n_small < 1 || n_large < 1 || n_small + n_large > n) return none;
@@ -29,7 +30,8 @@ std::vector<double> asymptote_crossover(const std::vector<double>& F, const std:
   return {2.0 * std::log(b / mu), std::log(b * b / mu)};
 }
 
-std::vector<double> slope_crossover(const std::vector<double>& F, const std::vector<double>& V, double slope) {
+std::vector<double> slope_crossover(const std::vector<double>& F, const std::vector<double>& V,
+                                    double slope) {
   const std::vector<double> none{kNaN, kNaN};
   const std::size_t n = F.size();
   if (n < 3) return none;
@@ -59,8 +61,8 @@ bool positive(const std::vector<double>& se) {
 }
 
 // A crossover definition resampled over the seeds: F, V on the log, t intervals.
-CrossoverDefinition resampled_definition(const std::string& name, const SeedBlocks& b, const SeedEstimator& est,
-                                         const ResampleOptions& o) {
+CrossoverDefinition resampled_definition(const std::string& name, const SeedBlocks& b,
+                                         const SeedEstimator& est, const ResampleOptions& o) {
   CrossoverDefinition d;
   d.name = name;
   const Resampled r = resample_seeds(b, est, o);
@@ -80,7 +82,8 @@ CrossoverDefinition resampled_definition(const std::string& name, const SeedBloc
 
 // The fitted form at sharpness s: resampled when the fit stands, scaled errors when it is rejected.
 CrossoverDefinition fitted_definition(double s, const std::vector<double>& F, const std::vector<double>& se,
-                                      const SeedBlocks& b, const std::vector<double>& V, const ResampleOptions& o) {
+                                      const SeedBlocks& b, const std::vector<double>& V,
+                                      const ResampleOptions& o) {
   CrossoverOptions co;
   co.fix_exponents = true;
   co.sharpness = s;
@@ -95,12 +98,15 @@ CrossoverDefinition fitted_definition(double s, const std::vector<double>& F, co
     d = CrossoverDefinition{name, sc.F_cross, sc.V_cross, full.q, true};
     return d;
   }
-  d = resampled_definition(name, b, [&](const SeedSample& m) {
-    if (!positive(m.se)) return std::vector<double>{kNaN, kNaN};
-    const CrossoverFit c = fit_crossover(F, m.mean, m.se, co);
-    if (!c.ok) return std::vector<double>{kNaN, kNaN};
-    return std::vector<double>{std::log(c.F_cross.value), std::log(c.V_cross.value)};
-  }, o);
+  d = resampled_definition(
+      name, b,
+      [&](const SeedSample& m) {
+        if (!positive(m.se)) return std::vector<double>{kNaN, kNaN};
+        const CrossoverFit c = fit_crossover(F, m.mean, m.se, co);
+        if (!c.ok) return std::vector<double>{kNaN, kNaN};
+        return std::vector<double>{std::log(c.F_cross.value), std::log(c.V_cross.value)};
+      },
+      o);
   d.q = full.q;
   return d;
 }
@@ -128,8 +134,8 @@ SeedGroupStats seed_group_stats(const ForceGroup& g, const ResampleOptions& o) {
   const SeedBlocks b = seed_blocks(g.runs);
   s.seeds = b.ids.size();
   s.shared_seeds = s.seeds > 0 && std::all_of(b.values.begin(), b.values.end(), [](const auto& row) {
-    return std::all_of(row.begin(), row.end(), [](double v) { return std::isfinite(v); });
-  });
+                     return std::all_of(row.begin(), row.end(), [](double v) { return std::isfinite(v); });
+                   });
   s.method = s.seeds >= o.min_bootstrap ? "bootstrap" : "jackknife";
   const std::size_t n = g.runs.size();
   if (s.seeds < 2 || n < 2) return s;
@@ -138,21 +144,27 @@ SeedGroupStats seed_group_stats(const ForceGroup& g, const ResampleOptions& o) {
   if (std::any_of(se.begin(), se.end(), [](double e) { return !(e > 0.0); })) return s;
   s.top_F_lo = F[n - 2], s.top_F_hi = F[n - 1];
   const double lr = std::log(F[n - 1] / F[n - 2]);
-  const Resampled top = resample_seeds(b, [&](const SeedSample& ss) {
-    const std::vector<double>& m = ss.mean;
-    return std::vector<double>{m[n - 1] > 0.0 && m[n - 2] > 0.0 ? std::log(m[n - 1] / m[n - 2]) / lr : kNaN};
-  }, o);
+  const Resampled top = resample_seeds(
+      b,
+      [&](const SeedSample& ss) {
+        const std::vector<double>& m = ss.mean;
+        return std::vector<double>{m[n - 1] > 0.0 && m[n - 2] > 0.0 ? std::log(m[n - 1] / m[n - 2]) / lr
+                                                                    : kNaN};
+      },
+      o);
   if (top.ok) s.top_slope = top.params[0];
   if (n < 3 || g.critical.creep) return s;  // a threshold curve has no Stokes-to-F^(1/2) crossover
   const MobilityFit mob = fit_mobility(F, V, se);
   const std::size_t n_small = std::min(n - 2, std::max<std::size_t>(2, mob.found ? mob.n_linear : 2));
-  s.crossovers.push_back(resampled_definition("asymptotes", b, [&](const SeedSample& m) {
-    if (!positive(m.se)) return std::vector<double>{kNaN, kNaN};
-    return asymptote_crossover(F, m.mean, m.se, n_small, 2);
-  }, o));
-  s.crossovers.push_back(resampled_definition("slope 3/4", b, [&](const SeedSample& m) {
-    return slope_crossover(F, m.mean);
-  }, o));
+  s.crossovers.push_back(resampled_definition(
+      "asymptotes", b,
+      [&](const SeedSample& m) {
+        if (!positive(m.se)) return std::vector<double>{kNaN, kNaN};
+        return asymptote_crossover(F, m.mean, m.se, n_small, 2);
+      },
+      o));
+  s.crossovers.push_back(resampled_definition(
+      "slope 3/4", b, [&](const SeedSample& m) { return slope_crossover(F, m.mean); }, o));
   for (double sh : {1.0, 2.0, 4.0}) s.crossovers.push_back(fitted_definition(sh, F, se, b, V, o));
   spread_of(s);
   return s;

@@ -42,7 +42,8 @@ VelocityDistribution velocity_distribution(const std::vector<Velocities>& states
     for (double& x : c) x /= static_cast<double>(v.size());
     double s2 = 0.0, s4 = 0.0;
     for (const auto& u : v) {
-      const double q = (u[0] - c[0]) * (u[0] - c[0]) + (u[1] - c[1]) * (u[1] - c[1]) + (u[2] - c[2]) * (u[2] - c[2]);
+      const double q =
+          (u[0] - c[0]) * (u[0] - c[0]) + (u[1] - c[1]) * (u[1] - c[1]) + (u[2] - c[2]) * (u[2] - c[2]);
       s2 += q;
       s4 += q * q;
     }

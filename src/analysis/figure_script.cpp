@@ -39,7 +39,8 @@ std::vector<std::string> file_names(const std::vector<std::pair<std::string, Box
   std::map<std::string, std::set<std::string>> boxes;
   for (const auto& [base, box] : items) boxes[base].insert(box_tag(box));
   std::vector<std::string> out;
-  for (const auto& [base, box] : items) out.push_back(boxes[base].size() > 1 ? base + "_" + box_tag(box) : base);
+  for (const auto& [base, box] : items)
+    out.push_back(boxes[base].size() > 1 ? base + "_" + box_tag(box) : base);
   return out;
 }
 
@@ -79,9 +80,12 @@ std::string literal(const std::string& text) {
 std::string quoted_lines(const std::string& text) {
   std::string out = "\"";
   for (char c : text) {
-    if (c == '\n') out += "\\n";
-    else if (c == '"' || c == '\\') out += std::string("\\") + c;
-    else out += c;
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '"' || c == '\\')
+      out += std::string("\\") + c;
+    else
+      out += c;
   }
   return out + "\"";
 }
@@ -94,8 +98,8 @@ std::string hidden_points_note(const std::string& series, const std::string& qua
   if (at.empty()) return "";
   std::string list;
   for (std::size_t i = 0; i < at.size(); ++i) list += (i ? ", " : "") + at[i];
-  return std::to_string(at.size()) + (at.size() == 1 ? " point" : " points") + (series.empty() ? "" : " of " + series) +
-         " with " + quantity + " ≤ 0 (F = " + list + ")";
+  return std::to_string(at.size()) + (at.size() == 1 ? " point" : " points") +
+         (series.empty() ? "" : " of " + series) + " with " + quantity + " ≤ 0 (F = " + list + ")";
 }
 
 std::string hidden_points_line(const std::vector<std::string>& notes) {
@@ -116,16 +120,22 @@ std::string panel_margins(int title_lines, std::size_t key_rows) {
 
 std::string preamble(const std::string& name, const std::string& caption, const Canvas& canvas) {
   const std::string size = std::to_string(canvas.width) + "," + std::to_string(canvas.height);
-  return "# " + name + ": " + caption + "\n" +
-         "# gnuplot " + name + ".gp writes " + name + ".png; gnuplot -e \"fmt='svg'\" " + name + ".gp writes " + name +
+  return "# " + name + ": " + caption + "\n" + "# gnuplot " + name + ".gp writes " + name +
+         ".png; gnuplot -e \"fmt='svg'\" " + name + ".gp writes " + name +
          ".svg\n"
          "if (!exists(\"fmt\")) fmt = 'png'\n"
-         "if (!exists(\"out\")) out = '" + name + ".'.fmt\n"
+         "if (!exists(\"out\")) out = '" +
+         name +
+         ".'.fmt\n"
          "set encoding utf8\n"
          "if (fmt eq 'svg') {\n"
-         "  set terminal svg size " + size + " dynamic enhanced font 'DejaVu Sans,12' background '#ffffff'\n"
+         "  set terminal svg size " +
+         size +
+         " dynamic enhanced font 'DejaVu Sans,12' background '#ffffff'\n"
          "} else {\n"
-         "  set terminal pngcairo size " + size + " enhanced font 'DejaVu Sans,12'\n"
+         "  set terminal pngcairo size " +
+         size +
+         " enhanced font 'DejaVu Sans,12'\n"
          "}\n"
          "set output out\n"
          "set key box opaque\n"
@@ -140,7 +150,8 @@ void Writer::table(Figure& f, const std::string& file, const std::string& text) 
 }
 
 void Writer::script(Figure& f, const std::string& body, const Canvas& canvas) {
-  write_file_atomically((fs::path(o_.out) / (f.name + ".gp")).string(), preamble(f.name, f.caption, canvas) + body);
+  write_file_atomically((fs::path(o_.out) / (f.name + ".gp")).string(),
+                        preamble(f.name, f.caption, canvas) + body);
   figures.push_back(f);
 }
 
@@ -178,7 +189,8 @@ std::string render_one(const Figure& f, const std::string& fmt, const FiguresOpt
   fs::remove(tmp, ec);
   std::string messages = slurp(log);
   fs::remove(log, ec);
-  if (!ok && messages.empty()) messages = "gnuplot exit status " + std::to_string(rc) + ", no " + fmt + " written";
+  if (!ok && messages.empty())
+    messages = "gnuplot exit status " + std::to_string(rc) + ", no " + fmt + " written";
   return messages;
 }
 
@@ -191,8 +203,10 @@ void render(std::vector<Figure>& figures, const FiguresOptions& o) {
       bool ok = false;
       const std::string messages = render_one(f, fmt, o, ok);
       f.rendered = f.rendered && ok;
-      if (!ok) f.error += fmt + ": " + messages;
-      else if (!messages.empty()) f.warnings += fmt + ": " + messages;
+      if (!ok)
+        f.error += fmt + ": " + messages;
+      else if (!messages.empty())
+        f.warnings += fmt + ": " + messages;
     }
   }
 }

@@ -69,8 +69,8 @@ std::vector<FieldRow> read_field(const std::string& path, FieldCount& n) {
       continue;
     }
     double v[8];
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6],
-                    &v[7]) != 8)
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5],
+                    &v[6], &v[7]) != 8)
       throw InputError(path + ":" + std::to_string(lineno) + ": expected 8 numbers");
     const double ux = v[4] - com[0], uy = v[5] - com[1], uz = v[6] - com[2];
     const double s = std::sqrt(ux * ux + uy * uy + uz * uz);
@@ -113,18 +113,21 @@ std::string panel(Writer& w, Figure& f, const RunData& r, char letter, bool& com
   std::ostringstream t;
   t << "# " << r.dir << "/" << fs::path(r.fields[0]).filename().string()
     << ": relative position x y, unit velocity projected ux uy, aligned (1: within 0.2 pi of +x)\n"
-    << "# velocities in the " << (com ? "grains' COM frame (COM from the final states)" : "LAB frame (final states missing)")
+    << "# velocities in the "
+    << (com ? "grains' COM frame (COM from the final states)" : "LAB frame (final states missing)")
     << "\n# aligned over all " << r.fields.size() << " seeds: " << n.aligned << " of " << n.total
     << "; in the lab frame: " << n.aligned_lab << "\n";
   for (const auto& row : rows)
-    t << num(row.rx) << ' ' << num(row.ry) << ' ' << num(row.ux) << ' ' << num(row.uy) << ' ' << row.aligned << '\n';
+    t << num(row.rx) << ' ' << num(row.ry) << ' ' << num(row.ux) << ' ' << num(row.uy) << ' ' << row.aligned
+      << '\n';
   const std::string file = f.name + "_F" + tag(r.force) + ".dat";
   w.table(f, file, t.str());
   char title[256];
-  std::snprintf(title, sizeof title, "(%c) F = %g: %zu of %zu aligned (%.1f%%, %zu seeds)", letter, r.force, n.aligned,
-                n.total, n.total ? 100.0 * n.aligned / n.total : 0.0, r.fields.size());
+  std::snprintf(title, sizeof title, "(%c) F = %g: %zu of %zu aligned (%.1f%%, %zu seeds)", letter, r.force,
+                n.aligned, n.total, n.total ? 100.0 * n.aligned / n.total : 0.0, r.fields.size());
   return "set title " + quoted(title) + "\nplot " + quoted(file) +
-         " u 1:2:($5 < 0.5 ? 0.8*$3 : 1/0):(0.8*$4) w vectors head size 0.25,20 lc rgb '#bbbbbb' t 'not aligned', \\\n"
+         " u 1:2:($5 < 0.5 ? 0.8*$3 : 1/0):(0.8*$4) w vectors head size 0.25,20 lc rgb '#bbbbbb' t 'not "
+         "aligned', \\\n"
          "     '' u 1:2:($5 > 0.5 ? 0.8*$3 : 1/0):(0.8*$4) w vectors head size 0.25,20 lw 2 lc rgb '#d62728' "
          "t 'aligned: angle with +x < 0.2π'\n";
 }
@@ -139,7 +142,9 @@ void fig1(Writer& w, const std::vector<ForceGroup>& groups) {
     if (pick.empty()) continue;
     Figure f;
     f.name = names[gi];
-    f.caption = "Fig. 1: unit grain velocities within the field radius, x-y projection, aligned (< 0.2π of +x) in red";
+    f.caption =
+        "Fig. 1: unit grain velocities within the field radius, x-y projection, aligned (< 0.2π of +x) in "
+        "red";
     std::string panels;
     bool all_com = true;
     for (std::size_t i = 0; i < pick.size(); ++i) {

@@ -17,7 +17,8 @@ std::string crossover_expr(const CrossoverFit& c) {
   // V = Vc [(F/Fc)^(-s a1) + (F/Fc)^(-s a2)]^(-1/s)
   const std::string Fc = num(c.F_cross.value), Vc = num(c.V_cross.value), s = num(c.sharpness),
                     a1 = num(c.small_exponent.value), a2 = num(c.large_exponent.value);
-  return Vc + "*((x/" + Fc + ")**(-" + s + "*" + a1 + ") + (x/" + Fc + ")**(-" + s + "*" + a2 + "))**(-1.0/" + s + ")";
+  return Vc + "*((x/" + Fc + ")**(-" + s + "*" + a1 + ") + (x/" + Fc + ")**(-" + s + "*" + a2 + "))**(-1.0/" +
+         s + ")";
 }
 
 // The x range of a V_s(F) figure: the forces run, a factor 2 either side, so that fitted lines
@@ -45,14 +46,16 @@ bool any_positive_vs(const ForceGroup& g) {
 
 // Whether a length has a slope to draw (gnuplot warns about an empty block).
 bool any_slope(const BoxLength& l) {
-  return std::any_of(l.slopes.begin(), l.slopes.end(), [](const LocalSlope& s) { return std::isfinite(s.slope.value); });
+  return std::any_of(l.slopes.begin(), l.slopes.end(),
+                     [](const LocalSlope& s) { return std::isfinite(s.slope.value); });
 }
 
 // The V_s(F) table of one group: F V_s V_s_se seeds. A one-seed point has no standard error
 // (NaN); the scripts draw it without a bar (the table writes it as NaN) instead of dropping it.
 std::string vs_rows(const ForceGroup& g) {
   std::ostringstream t;
-  for (auto* r : g.runs) t << num(r->force) << ' ' << num(r->V_s) << ' ' << num(r->V_s_se) << ' ' << r->seeds << '\n';
+  for (auto* r : g.runs)
+    t << num(r->force) << ' ' << num(r->V_s) << ' ' << num(r->V_s_se) << ' ' << r->seeds << '\n';
   return t.str();
 }
 
@@ -69,14 +72,17 @@ std::string fig3_fits(Writer& w, Figure& f, const ForceGroup& g, const char* c) 
     // the eye to see where it misses. 1e-3, not the creep test's 0.05: only a clear misfit is
     // called one on a figure.
     const bool rejected = cr.q.p_value < 1e-3;
-    std::snprintf(label, sizeof label, "k = %g, creep fit: F_c = %.3g(%.2g), β = %.2f(%.0f)%s", g.k, cr.F_c.value,
-                  cr.F_c.se, cr.beta.value, 100 * cr.beta.se, rejected ? ", rejected by χ²" : "");
-    return ", \\\n     (x > " + num(cr.F_c.value) + " ? " + num(cr.A.value) + "*(x - " + num(cr.F_c.value) + ")**" +
-           num(cr.beta.value) + " : 1/0) w l lw 2 " + (rejected ? "dt 2 " : "") + "lc rgb '" + c + "' t " + quoted(label);
+    std::snprintf(label, sizeof label, "k = %g, creep fit: F_c = %.3g(%.2g), β = %.2f(%.0f)%s", g.k,
+                  cr.F_c.value, cr.F_c.se, cr.beta.value, 100 * cr.beta.se,
+                  rejected ? ", rejected by χ²" : "");
+    return ", \\\n     (x > " + num(cr.F_c.value) + " ? " + num(cr.A.value) + "*(x - " + num(cr.F_c.value) +
+           ")**" + num(cr.beta.value) + " : 1/0) w l lw 2 " + (rejected ? "dt 2 " : "") + "lc rgb '" + c +
+           "' t " + quoted(label);
   }
   if (g.free.ok) {
-    std::snprintf(label, sizeof label, "k = %g, fit: a_1 = %.2f(%.0f), a_2 = %.2f(%.0f)", g.k, g.free.small_exponent.value,
-                  100 * g.free.small_exponent.se, g.free.large_exponent.value, 100 * g.free.large_exponent.se);
+    std::snprintf(label, sizeof label, "k = %g, fit: a_1 = %.2f(%.0f), a_2 = %.2f(%.0f)", g.k,
+                  g.free.small_exponent.value, 100 * g.free.small_exponent.se, g.free.large_exponent.value,
+                  100 * g.free.large_exponent.se);
     fits += ", \\\n     " + crossover_expr(g.free) + " w l lw 2 lc rgb '" + c + "' t " + quoted(label);
   }
   // A fixed-exponent crossover outside the forces run (a curve with no linear branch, such as phi
@@ -85,16 +91,17 @@ std::string fig3_fits(Writer& w, Figure& f, const ForceGroup& g, const char* c) 
   if (g.fixed.ok && g.fixed.cross_in_range) {
     const CrossoverFit& x = g.fixed;
     const std::string k = "k = " + tag(g.k) + ", ";
-    fits += ", \\\n     " + num(x.small_prefactor.value) + "*x w l dt 2 lc rgb '" + c + "' t " + quoted(k + "V = c_1 F") +
-            ", " + num(x.large_prefactor.value) + "*x**0.5 w l dt 4 lc rgb '" + c + "' t " + quoted(k + "V = c_2 F^{1/2}");
+    fits += ", \\\n     " + num(x.small_prefactor.value) + "*x w l dt 2 lc rgb '" + c + "' t " +
+            quoted(k + "V = c_1 F") + ", " + num(x.large_prefactor.value) + "*x**0.5 w l dt 4 lc rgb '" + c +
+            "' t " + quoted(k + "V = c_2 F^{1/2}");
     std::ostringstream cp;
     cp << "# crossover (exponents fixed at 1 and 1/2), k = " << num(g.k) << ": F_cross V_cross F_se V_se\n"
-       << num(x.F_cross.value) << ' ' << num(x.V_cross.value) << ' ' << num(x.F_cross.se) << ' ' << num(x.V_cross.se)
-       << '\n';
+       << num(x.F_cross.value) << ' ' << num(x.V_cross.value) << ' ' << num(x.F_cross.se) << ' '
+       << num(x.V_cross.se) << '\n';
     const std::string cf = f.name + "_cross_k" + tag(g.k) + ".dat";
     w.table(f, cf, cp.str());
-    std::snprintf(label, sizeof label, "k = %g, crossover: F_{cross} = %.3g, V_{cross} = %.3g", g.k, x.F_cross.value,
-                  x.V_cross.value);
+    std::snprintf(label, sizeof label, "k = %g, crossover: F_{cross} = %.3g, V_{cross} = %.3g", g.k,
+                  x.F_cross.value, x.V_cross.value);
     fits += ", \\\n     " + quoted(cf) + " u 1:2 w p pt 4 ps 2.5 lw 2 lc rgb '" + c + "' t " + quoted(label);
   }
   return fits;
@@ -108,7 +115,8 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
   for (const auto& g : groups)
     if (g.runs.size() >= 3) byphi[{std::lround(g.phi * 1e4), box_tag(g.box)}].push_back(&g);
   std::vector<std::pair<std::string, Box>> items;
-  for (const auto& [key, gs] : byphi) items.push_back({"fig3_phi" + phi_tag(gs.front()->phi), gs.front()->box});
+  for (const auto& [key, gs] : byphi)
+    items.push_back({"fig3_phi" + phi_tag(gs.front()->phi), gs.front()->box});
   const std::vector<std::string> names = file_names(items);
   std::size_t fi = 0;
   for (const auto& [key, gs] : byphi) {
@@ -123,23 +131,27 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
       t << "# k = " << num(g.k) << "\n# F V_s V_s_se seeds\n" << vs_rows(g) << "\n\n";
       const char* c = colour(idx);
       if (any_positive_vs(g))
-        plot += (plot.empty() ? "" : ", \\\n     ") + quoted(f.name + ".dat") + " index " + std::to_string(idx) +
-                " u 1:2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 ps 1.2 lc rgb '" + c + "' t 'k = " + tag(g.k) + "'";
+        plot += (plot.empty() ? "" : ", \\\n     ") + quoted(f.name + ".dat") + " index " +
+                std::to_string(idx) +
+                " u 1:2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 ps 1.2 lc rgb '" + c +
+                "' t 'k = " + tag(g.k) + "'";
       fits += fig3_fits(w, f, g, c);
       hidden.push_back(hidden_vs(g, "k = " + tag(g.k)));
     }
     if (plot.empty()) continue;  // no V_s > 0: nothing a log axis can show
     const std::string note = hidden_points_line(hidden);
-    f.caption = "Fig. 3: V_s(F) log-log (error bars: s.e. over seeds), crossover fit (solid), asymptotes F and F^{1/2} "
-                "(dashed), crossover (open square); for a creeping group the fit V = A (F - F_c)^β instead" +
-                (note.empty() ? "" : "; " + note);
+    f.caption =
+        "Fig. 3: V_s(F) log-log (error bars: s.e. over seeds), crossover fit (solid), asymptotes F and "
+        "F^{1/2} "
+        "(dashed), crossover (open square); for a creeping group the fit V = A (F - F_c)^β instead" +
+        (note.empty() ? "" : "; " + note);
     std::ostringstream gp;
     gp << xrange_of_forces(gs) << "set title "
-       << quoted_lines("φ = " + phi_tag(gs.front()->phi) + box_title(gs.front()->box) + ": steady intruder velocity" +
-                       (note.empty() ? "" : "\n" + note))
+       << quoted_lines("φ = " + phi_tag(gs.front()->phi) + box_title(gs.front()->box) +
+                       ": steady intruder velocity" + (note.empty() ? "" : "\n" + note))
        << "\nset logscale xy\nset format x '10^{%T}'\nset format y '10^{%T}'\nset xlabel 'F  (u / R_1)'\n"
-       << "set ylabel 'V_s  (R_1 per unit time)'\nset key below vertical Left reverse maxrows 4\nplot " << plot << fits
-       << '\n';
+       << "set ylabel 'V_s  (R_1 per unit time)'\nset key below vertical Left reverse maxrows 4\nplot "
+       << plot << fits << '\n';
     w.table(f, f.name + ".dat", t.str());
     w.script(f, gp.str(), {1000, 800});
   }
@@ -170,8 +182,8 @@ std::string half_power_reference(const BoxFamily& fam) {
     for (auto r = l->group->runs.rbegin(); r != l->group->runs.rend(); ++r)
       if ((*r)->V_s > 0.0 && (*r)->force > 0.0)
         return ", \\\n     " + num((*r)->V_s / std::sqrt((*r)->force)) +
-               "*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 'F^{1/2} (through L_x = " + tag(l->Lx) + ", F = " +
-               tag((*r)->force) + ")'";
+               "*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 'F^{1/2} (through L_x = " + tag(l->Lx) +
+               ", F = " + tag((*r)->force) + ")'";
   return "";
 }
 
@@ -185,7 +197,8 @@ std::vector<std::string> family_names(const std::vector<BoxFamily>& fams) {
     ++uses[names.back()];
   }
   for (std::size_t i = 0; i < fams.size(); ++i)
-    if (uses[names[i]] > 1) names[i] += "_xi" + tag(fams[i].xi) + "_" + tag(fams[i].Ly) + "x" + tag(fams[i].Lz);
+    if (uses[names[i]] > 1)
+      names[i] += "_xi" + tag(fams[i].xi) + "_" + tag(fams[i].Ly) + "x" + tag(fams[i].Lz);
   return names;
 }
 
@@ -204,11 +217,14 @@ void fig3_boxes(Writer& w, const std::vector<ForceGroup>& groups) {
     f.name = names[fi];
     const std::string vfile = f.name + ".dat", sfile = f.name + "_slope.dat";
     std::ostringstream t, s;
-    t << "# V_s against F per box length Lx, mean and standard error over seeds; one block per Lx (ascending)\n"
+    t << "# V_s against F per box length Lx, mean and standard error over seeds; one block per Lx "
+         "(ascending)\n"
       << "# phi " << num(fam.phi) << ", k " << num(fam.k) << ", xi " << num(fam.xi) << ", cross-section "
       << num(fam.Ly) << " x " << num(fam.Lz) << "\n";
-    s << "# local slope s = ln(V2/V1) / ln(F2/F1) between consecutive forces of one box, at F_mid = (F1 F2)^(1/2);\n"
-      << "# se = [(se1/V1)^2 + (se2/V2)^2]^(1/2) / ln(F2/F1), [lo, hi] its normal 95% interval; one block per Lx\n";
+    s << "# local slope s = ln(V2/V1) / ln(F2/F1) between consecutive forces of one box, at F_mid = (F1 "
+         "F2)^(1/2);\n"
+      << "# se = [(se1/V1)^2 + (se2/V2)^2]^(1/2) / ln(F2/F1), [lo, hi] its normal 95% interval; one block "
+         "per Lx\n";
     const std::size_t n = fam.lengths.size();
     std::size_t slope_blocks = 0;
     std::string a, b;
@@ -220,41 +236,50 @@ void fig3_boxes(Writer& w, const std::vector<ForceGroup>& groups) {
       // gnuplot counts only blocks with rows: a length without slopes is a comment in the block
       // before, and the next length's index is the next block's.
       if (any_slope(l))
-        s << "# Lx = " << num(l.Lx) << "\n# F_mid slope slope_se F_lo F_hi slope_lo slope_hi\n" << slope_rows(l) << "\n\n";
+        s << "# Lx = " << num(l.Lx) << "\n# F_mid slope slope_se F_lo F_hi slope_lo slope_hi\n"
+          << slope_rows(l) << "\n\n";
       else
         s << "# Lx = " << num(l.Lx) << ": no slope\n" << slope_rows(l);
       // The lengths share forces: a small log-spaced offset keeps their error bars apart (the
       // tables hold the true forces).
-      const std::string shift = num(std::pow(1.04, static_cast<double>(li) - 0.5 * static_cast<double>(n - 1)));
+      const std::string shift =
+          num(std::pow(1.04, static_cast<double>(li) - 0.5 * static_cast<double>(n - 1)));
       const std::string c = colour(li), label = "L_x = " + tag(l.Lx), i = std::to_string(li);
       if (any_positive_vs(*l.group))
         a += (a.empty() ? "" : ", \\\n     ") + quoted(vfile) + " index " + i + " u ($1*" + shift +
-             "):2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 ps 1.2 lc rgb '" + c + "' t '" + label + "', '' index " + i + " u ($1*" + shift +
-             "):2 w l lw 1 lc rgb '" + c + "' notitle";
+             "):2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 ps 1.2 lc rgb '" + c + "' t '" + label +
+             "', '' index " + i + " u ($1*" + shift + "):2 w l lw 1 lc rgb '" + c + "' notitle";
       if (any_slope(l)) {
         const std::string si = std::to_string(slope_blocks++);
-        b += ", \\\n     " + quoted(sfile) + " index " + si + " u ($1*" + shift + "):2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 ps 1.2 lc rgb '" +
-             c + "' notitle, '' index " + si + " u ($1*" + shift + "):2 w l lw 1 lc rgb '" + c + "' notitle";
+        b += ", \\\n     " + quoted(sfile) + " index " + si + " u ($1*" + shift +
+             "):2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 ps 1.2 lc rgb '" + c +
+             "' notitle, '' index " + si + " u ($1*" + shift + "):2 w l lw 1 lc rgb '" + c + "' notitle";
       }
       hidden.push_back(hidden_vs(*l.group, label));
     }
     if (a.empty()) continue;  // no V_s > 0 in any box: nothing a log axis can show
     const std::string note = hidden_points_line(hidden);
-    f.caption = "Fig. 3 against the box length Lx (same φ, k, ξ, cross-section): V_s(F) log-log with F^{1/2}, and the local "
-                "slope d ln V_s / d ln F between consecutive forces with 1 and 1/2 (error bars: s.e.)" +
-                (note.empty() ? "" : "; " + note);
+    f.caption =
+        "Fig. 3 against the box length Lx (same φ, k, ξ, cross-section): V_s(F) log-log with F^{1/2}, and "
+        "the local "
+        "slope d ln V_s / d ln F between consecutive forces with 1 and 1/2 (error bars: s.e.)" +
+        (note.empty() ? "" : "; " + note);
     std::ostringstream gp;
     gp << "set multiplot layout 1,2 title "
-       << quoted("φ = " + phi_tag(fam.phi) + ", k = " + tag(fam.k) + ", cross-section " + tag(fam.Ly) + " × " + tag(fam.Lz) +
-                 ": V_s(F) against the box length L_x")
-       << " font ',13'\n" << panel_margins(note.empty() ? 1 : 2, std::max<std::size_t>(n + 1, 2)) << "set title "
+       << quoted("φ = " + phi_tag(fam.phi) + ", k = " + tag(fam.k) + ", cross-section " + tag(fam.Ly) +
+                 " × " + tag(fam.Lz) + ": V_s(F) against the box length L_x")
+       << " font ',13'\n"
+       << panel_margins(note.empty() ? 1 : 2, std::max<std::size_t>(n + 1, 2)) << "set title "
        << quoted_lines("(a) V_s(F)" + (note.empty() ? "" : "\n" + note)) << " font ',10'\n"
        << "set logscale xy\nset format x '10^{%T}'\nset format y '10^{%T}'\nset xlabel 'F  (u / R_1)'\n"
        << "set ylabel 'V_s  (R_1 per unit time)'\nset key below vertical Left reverse font ',10'\nplot " << a
        << half_power_reference(fam) << '\n'
-       << "set title '(b) local slope between consecutive forces, colours as in (a)' font ',10'\nunset logscale\n"
-       << "set logscale x\nset format y '%g'\nset xlabel 'F_{mid} = (F_1 F_2)^{1/2}'\nset ylabel 'd ln V_s / d ln F'\n"
-       << "set key below vertical Left reverse font ',10'\nplot 1 w l lw 2 dt 2 lc rgb '#000000' t 'slope 1 (V = c_1 F)', "
+       << "set title '(b) local slope between consecutive forces, colours as in (a)' font ',10'\nunset "
+          "logscale\n"
+       << "set logscale x\nset format y '%g'\nset xlabel 'F_{mid} = (F_1 F_2)^{1/2}'\nset ylabel 'd ln V_s / "
+          "d ln F'\n"
+       << "set key below vertical Left reverse font ',10'\nplot 1 w l lw 2 dt 2 lc rgb '#000000' t 'slope 1 "
+          "(V = c_1 F)', "
           "0.5 w l lw 2 dt 4 lc rgb '#000000' t 'slope 1/2 (V = c_2 F^{1/2})'"
        << b << "\nunset multiplot\n";
     w.table(f, vfile, t.str());
@@ -287,26 +312,30 @@ void fig4(Writer& w, const std::vector<ForceGroup>& groups, double phi_J) {
     auto curve = [](const DivergenceFit& x, const std::string& var) {
       return num(x.C.value) + "*(" + num(x.phi_J.value) + " - " + var + ")**(-" + num(x.gamma.value) + ")";
     };
-    gp << "set multiplot layout 1,2 title " << quoted("k = " + tag(d.k) + box_title(d.box) + ": inverse mobility 1/μ_m")
-       << " font ',13'" << (note.empty() ? "" : "\nset label 1 " + quoted(note) + " at screen 0.5,0.03 center font ',10'")
+    gp << "set multiplot layout 1,2 title "
+       << quoted("k = " + tag(d.k) + box_title(d.box) + ": inverse mobility 1/μ_m") << " font ',13'"
+       << (note.empty() ? "" : "\nset label 1 " + quoted(note) + " at screen 0.5,0.03 center font ',10'")
        << "\nset logscale y\nset xlabel 'φ'\nset ylabel '1/μ_m  (F per V)'\n"
-       << "set title '(a) against φ'\nset xrange [0:*]\nset samples 400\nset key top left\nplot " << quoted(file)
+       << "set title '(a) against φ'\nset xrange [0:*]\nset samples 400\nset key top left\nplot "
+       << quoted(file)
        << " u 1:2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 lc rgb '#1f77b4' t 'measured'";
     char label[256];
     if (d.free.ok) {
-      std::snprintf(label, sizeof label, "φ_J = %.3f(%.0f), γ = %.2f(%.0f) free", d.free.phi_J.value, 1000 * d.free.phi_J.se,
-                    d.free.gamma.value, 100 * d.free.gamma.se);
-      gp << ", \\\n     (x < " << num(d.free.phi_J.value) << " ? " << curve(d.free, "x") << " : 1/0) w l lw 2 lc rgb '#d62728' t "
-         << quoted(label);
+      std::snprintf(label, sizeof label, "φ_J = %.3f(%.0f), γ = %.2f(%.0f) free", d.free.phi_J.value,
+                    1000 * d.free.phi_J.se, d.free.gamma.value, 100 * d.free.gamma.se);
+      gp << ", \\\n     (x < " << num(d.free.phi_J.value) << " ? " << curve(d.free, "x")
+         << " : 1/0) w l lw 2 lc rgb '#d62728' t " << quoted(label);
     }
     if (d.fixed.ok) {
-      std::snprintf(label, sizeof label, "φ_J = %.2f fixed, γ = %.2f(%.0f)", d.fixed.phi_J.value, d.fixed.gamma.value,
-                    100 * d.fixed.gamma.se);
-      gp << ", \\\n     (x < " << num(phi_J) << " ? " << curve(d.fixed, "x") << " : 1/0) w l lw 2 dt 2 lc rgb '#2ca02c' t "
-         << quoted(label);
+      std::snprintf(label, sizeof label, "φ_J = %.2f fixed, γ = %.2f(%.0f)", d.fixed.phi_J.value,
+                    d.fixed.gamma.value, 100 * d.fixed.gamma.se);
+      gp << ", \\\n     (x < " << num(phi_J) << " ? " << curve(d.fixed, "x")
+         << " : 1/0) w l lw 2 dt 2 lc rgb '#2ca02c' t " << quoted(label);
     }
-    gp << "\nset title '(b) against φ_J - φ, φ_J = " << tag(phi_J) << " fixed'\nset logscale xy\nset xrange [*:*]\n"
-       << "set xlabel '" << tag(phi_J) << " - φ'\nset key top right\nplot " << quoted(file) << " u (" << num(phi_J)
+    gp << "\nset title '(b) against φ_J - φ, φ_J = " << tag(phi_J)
+       << " fixed'\nset logscale xy\nset xrange [*:*]\n"
+       << "set xlabel '" << tag(phi_J) << " - φ'\nset key top right\nplot " << quoted(file) << " u ("
+       << num(phi_J)
        << "-$1):2:(strcol(3) eq 'NaN' ? 0 : $3) w yerrorbars pt 7 lc rgb '#1f77b4' t 'measured'";
     if (d.fixed.ok)
       gp << ", \\\n     " << num(d.fixed.C.value) << "*x**(-" << num(d.fixed.gamma.value)

@@ -30,7 +30,8 @@ void fig2(Writer& w, const std::vector<ForceGroup>& groups) {
       t << "\n\n";
       gp << (i ? ", \\\n     " : "") << quoted(file) << " index " << i
          << " u 1:($2-$3):($2+$3) w filledcurves fs transparent solid 0.2 noborder lc rgb '" << colour(i)
-         << "' notitle, '' index " << i << " u 1:2 w l lw 1.5 lc rgb '" << colour(i) << "' t 'F = " << tag(r.force) << "'";
+         << "' notitle, '' index " << i << " u 1:2 w l lw 1.5 lc rgb '" << colour(i)
+         << "' t 'F = " << tag(r.force) << "'";
     }
     gp << '\n';
     w.table(f, file, t.str());
@@ -50,12 +51,17 @@ struct Fig5 {
 
 void fig5_headers(Fig5& x) {
   x.d << "# d_rms(t) = <dy^2 + dz^2>^(1/2) relative to the grains' COM, over seeds; one block per force\n";
-  x.e << "# local exponent d ln d_rms / d ln t (4 windows per decade) of the seed-averaged curve; one block per force.\n"
+  x.e << "# local exponent d ln d_rms / d ln t (4 windows per decade) of the seed-averaged curve; one block "
+         "per force.\n"
       << "# se is the regression's along one curve, whose points are correlated: far too small, not drawn\n";
-  x.late << "# late-time exponent of d_rms over [t_from, t_to], bootstrap over seeds (" << BootstrapOptions{}.resamples
-         << " resamples): median, 95% percentile and expanded (small-n corrected) 95% intervals; one row per force\n"
-         << "# F t_from t_to seeds all_seeds median percentile_lo percentile_hi expanded_lo expanded_hi t_plot\n"
-         << "# (t_plot: where the bar is drawn, the forces spread over the late window so that their bars do not overlap)\n";
+  x.late
+      << "# late-time exponent of d_rms over [t_from, t_to], bootstrap over seeds ("
+      << BootstrapOptions{}.resamples
+      << " resamples): median, 95% percentile and expanded (small-n corrected) 95% intervals; one row per "
+         "force\n"
+      << "# F t_from t_to seeds all_seeds median percentile_lo percentile_hi expanded_lo expanded_hi t_plot\n"
+      << "# (t_plot: where the bar is drawn, the forces spread over the late window so that their bars do "
+         "not overlap)\n";
 }
 
 // One force: its rows of the three tables and its curves in both panels.
@@ -65,7 +71,8 @@ void fig5_force(Fig5& x, const std::string& name, const RunData& r, std::size_t 
     if (r.t[j] > 0 && r.d[j] > 0) x.d << num(r.t[j]) << ' ' << num(r.d[j]) << ' ' << num(r.d_se[j]) << '\n';
   x.d << "\n\n";
   x.e << "# F = " << num(r.force) << "\n# t exponent se\n";
-  for (const auto& le : local_exponents(r.t, r.d)) x.e << num(le.t) << ' ' << num(le.exponent) << ' ' << num(le.se) << '\n';
+  for (const auto& le : local_exponents(r.t, r.d))
+    x.e << num(le.t) << ' ' << num(le.exponent) << ' ' << num(le.se) << '\n';
   x.e << "\n\n";
   if (!r.t.empty() && r.d.back() > 0 && !std::isfinite(x.t_ref)) x.t_ref = r.t.back(), x.d_ref = r.d.back();
   // The legend carries the late-time exponent with its error from the seeds (bootstrap, expanded
@@ -74,26 +81,28 @@ void fig5_force(Fig5& x, const std::string& name, const RunData& r, std::size_t 
   const BootstrapExponent bx = bootstrap_late_exponent(r.t, r.seed_r2);
   char label[160];
   if (bx.ok)
-    std::snprintf(label, sizeof label, "F = %g: %.2f [%.2f, %.2f] (%s)", r.force, bx.percentile.value, bx.expanded.lo,
-                  bx.expanded.hi, bx.label.c_str());
+    std::snprintf(label, sizeof label, "F = %g: %.2f [%.2f, %.2f] (%s)", r.force, bx.percentile.value,
+                  bx.expanded.lo, bx.expanded.hi, bx.label.c_str());
   else
     std::snprintf(label, sizeof label, "F = %g (%s)", r.force, classify_transverse(r.t, r.d).label.c_str());
   const std::string c = colour(i);
-  x.a += (i ? ", \\\n     " : "") + quoted(name + ".dat") + " index " + std::to_string(i) + " u 1:2 w l lw 1.5 lc rgb '" +
-         c + "' t " + quoted(label);
+  x.a += (i ? ", \\\n     " : "") + quoted(name + ".dat") + " index " + std::to_string(i) +
+         " u 1:2 w l lw 1.5 lc rgb '" + c + "' t " + quoted(label);
   // Panel (b) takes the colours of (a)'s legend: its own names only the reference lines and bars.
-  x.b += ", \\\n     " + quoted(name + "_exponent.dat") + " index " + std::to_string(i) + " u 1:2 w lp pt 7 ps 0.7 lc rgb '" +
-         c + "' notitle";
+  x.b += ", \\\n     " + quoted(name + "_exponent.dat") + " index " + std::to_string(i) +
+         " u 1:2 w lp pt 7 ps 0.7 lc rgb '" + c + "' notitle";
   if (!bx.ok) return;
   // One bar per force inside the late window (log-spaced by force index): the median and the
   // expanded interval, the error from the seeds, not from the one averaged curve.
   const double t_plot = bx.t_from * std::pow(r.t.back() / bx.t_from, (i + 0.5) / static_cast<double>(n));
-  x.late << num(r.force) << ' ' << num(bx.t_from) << ' ' << num(r.t.back()) << ' ' << bx.seeds << ' ' << num(bx.full) << ' '
-         << num(bx.percentile.value) << ' ' << num(bx.percentile.lo) << ' ' << num(bx.percentile.hi) << ' '
-         << num(bx.expanded.lo) << ' ' << num(bx.expanded.hi) << ' ' << num(t_plot) << '\n';
+  x.late << num(r.force) << ' ' << num(bx.t_from) << ' ' << num(r.t.back()) << ' ' << bx.seeds << ' '
+         << num(bx.full) << ' ' << num(bx.percentile.value) << ' ' << num(bx.percentile.lo) << ' '
+         << num(bx.percentile.hi) << ' ' << num(bx.expanded.lo) << ' ' << num(bx.expanded.hi) << ' '
+         << num(t_plot) << '\n';
   const std::string row = "every ::" + std::to_string(x.late_rows) + "::" + std::to_string(x.late_rows);
-  x.b += ", \\\n     " + quoted(name + "_late.dat") + " " + row + " u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '" +
-         c + "' " + (x.late_rows ? "notitle" : "t 'late t ≥ " + tag(bx.t_from) + ": bootstrap median, expanded 95%'");
+  x.b += ", \\\n     " + quoted(name + "_late.dat") + " " + row +
+         " u 11:6:9:10 w yerrorbars pt 5 ps 1.3 lw 2 lc rgb '" + c + "' " +
+         (x.late_rows ? "notitle" : "t 'late t ≥ " + tag(bx.t_from) + ": bootstrap median, expanded 95%'");
   ++x.late_rows;
 }
 
@@ -120,25 +129,35 @@ void fig5(Writer& w, const std::vector<ForceGroup>& groups) {
     fig5_headers(x);
     for (std::size_t i = 0; i < runs.size(); ++i) fig5_force(x, f.name, *runs[i], i, runs.size());
     if (std::isfinite(x.t_ref))
-      x.a += ", \\\n     " + num(x.d_ref / std::sqrt(x.t_ref)) + "*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'";
+      x.a += ", \\\n     " + num(x.d_ref / std::sqrt(x.t_ref)) +
+             "*x**0.5 w l lw 2 dt 2 lc rgb '#000000' t 't^{1/2}'";
     // The bars need the per-seed series (seed_NNN.csv); without them the figure says so rather
     // than promise what it cannot draw.
     const std::string bars = x.late_rows ? "bars: late-time bootstrap over seeds"
                                          : "no late-time error bars: no per-seed series (seed_NNN.csv)";
-    f.caption = "Fig. 5: transverse d_rms(t) log-log with t^{1/2}, and its local exponent (lines: the seed-averaged curve; " +
-                bars + (x.late_rows ? ", median and expanded 95% interval)" : ")");
+    f.caption =
+        "Fig. 5: transverse d_rms(t) log-log with t^{1/2}, and its local exponent (lines: the seed-averaged "
+        "curve; " +
+        bars + (x.late_rows ? ", median and expanded 95% interval)" : ")");
     // Both keys below; the panels share margins that fit the longer one.
-    const std::string margins = panel_margins(2, std::max(runs.size() + 1, std::size_t{3} + (x.late_rows ? 1 : 0)));
+    const std::string margins =
+        panel_margins(2, std::max(runs.size() + 1, std::size_t{3} + (x.late_rows ? 1 : 0)));
     std::ostringstream gp;
-    gp << "set multiplot layout 1,2 title " << quoted("φ = " + phi_tag(g.phi) + ", k = " + tag(g.k) + box_title(g.box) +
-                                                      ": transverse displacement of the intruder") << " font ',13'\n"
-       << margins << "set title " << quoted_lines("(a) d_{rms}(t)\nlegend: late-time exponent [expanded 95%] (regime)") << "\n"
-       << "set logscale xy\nset format x '10^{%T}'\nset format y '10^{%T}'\nset xlabel 't'\nset ylabel 'd_{rms}  (R_1)'\n"
+    gp << "set multiplot layout 1,2 title "
+       << quoted("φ = " + phi_tag(g.phi) + ", k = " + tag(g.k) + box_title(g.box) +
+                 ": transverse displacement of the intruder")
+       << " font ',13'\n"
+       << margins << "set title "
+       << quoted_lines("(a) d_{rms}(t)\nlegend: late-time exponent [expanded 95%] (regime)") << "\n"
+       << "set logscale xy\nset format x '10^{%T}'\nset format y '10^{%T}'\nset xlabel 't'\nset ylabel "
+          "'d_{rms}  (R_1)'\n"
        << "set key below vertical Left reverse font ',10'\nplot " << x.a << '\n'
        << "set title " << quoted_lines("(b) local exponent, colours as in (a)\n" + literal(bars)) << "\n"
-       << "unset logscale\nset logscale x\nset format y '%g'\nset ylabel 'd ln d_{rms} / d ln t'\nset yrange [-0.2:1.6]\n"
+       << "unset logscale\nset logscale x\nset format y '%g'\nset ylabel 'd ln d_{rms} / d ln t'\nset yrange "
+          "[-0.2:1.6]\n"
        << "set key below vertical Left reverse font ',10'\n"
-       << "plot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive: 1/2', 0.15 w l dt 3 lc rgb '#7f7f7f' t 'trapped: < 0.15', "
+       << "plot 0.5 w l lw 2 lc rgb '#000000' t 'diffusive: 1/2', 0.15 w l dt 3 lc rgb '#7f7f7f' t 'trapped: "
+          "< 0.15', "
           "0.35 w l dt 2 lc rgb '#7f7f7f' t 'subdiffusive: < 0.35'"
        << x.b << "\nunset multiplot\n";
     w.table(f, f.name + ".dat", x.d.str());

@@ -46,7 +46,8 @@ MeanFit weighted_mean(const std::vector<double>& y, const std::vector<double>& s
   if (y.empty()) return out;
   const auto n = static_cast<Eigen::Index>(y.size());
   const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(sig.data(), n).array().square().inverse();
-  const LinearLsq f = linear_lsq(Eigen::MatrixXd::Ones(n, 1), Eigen::Map<const Eigen::VectorXd>(y.data(), n), w);
+  const LinearLsq f =
+      linear_lsq(Eigen::MatrixXd::Ones(n, 1), Eigen::Map<const Eigen::VectorXd>(y.data(), n), w);
   if (!f.ok) return out;
   const double m = f.c(0);
   const int dof = static_cast<int>(y.size()) - 1;
@@ -291,20 +292,23 @@ DivergenceFit fit_divergence(const std::vector<double>& phi, const std::vector<d
   Nls r;
   if (out.phi_J_fixed) {
     const double pj = pj0;
-    r = nls([pj](double xx, const std::vector<double>& p) { return std::exp(p[0]) * std::pow(pj - xx, -p[1]); },
-            x, y, s, {l0.a, -l0.b});
+    r = nls(
+        [pj](double xx, const std::vector<double>& p) { return std::exp(p[0]) * std::pow(pj - xx, -p[1]); },
+        x, y, s, {l0.a, -l0.b});
   } else {
-    r = nls([](double xx, const std::vector<double>& p) {
-              const double d = p[2] - xx;
-              return d > 0.0 ? std::exp(p[0]) * std::pow(d, -p[1]) : 1e100;
-            },
-            x, y, s, {l0.a, -l0.b, pj0});
+    r = nls(
+        [](double xx, const std::vector<double>& p) {
+          const double d = p[2] - xx;
+          return d > 0.0 ? std::exp(p[0]) * std::pow(d, -p[1]) : 1e100;
+        },
+        x, y, s, {l0.a, -l0.b, pj0});
   }
   if (!r.ok) return out;
   const double z = quantile(o.level, r.dof, scaled);
   out.C = exp_of(param(r, 0, z, scaled));
   out.gamma = param(r, 1, z, scaled);
-  if (out.phi_J_fixed) out.phi_J = Estimate{pj0, 0.0, pj0, pj0};
+  if (out.phi_J_fixed)
+    out.phi_J = Estimate{pj0, 0.0, pj0, pj0};
   else {
     out.phi_J = param(r, 2, z, scaled);
     out.cov_gamma_phi_J = r.cov(1, 2) * cov_scale(r.chi2, r.dof, scaled);

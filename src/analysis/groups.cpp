@@ -55,7 +55,8 @@ std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs) {
   std::map<std::tuple<long, long, long, BoxKey, long>, ForceGroup> by;
   for (const auto& r : runs) {
     if (!(r.k > 0.0)) continue;  // no intruder: nothing is pulled
-    ForceGroup& g = by[{key_of(r.phi, 1e4), key_of(r.k, 1e3), key_of(r.xi, 1e4), box_key(r.box), dt_key(r.dt)}];
+    ForceGroup& g =
+        by[{key_of(r.phi, 1e4), key_of(r.k, 1e3), key_of(r.xi, 1e4), box_key(r.box), dt_key(r.dt)}];
     g.phi = r.phi, g.k = r.k, g.xi = r.xi, g.box = r.box, g.dt = r.dt;
     g.runs.push_back(&r);
   }

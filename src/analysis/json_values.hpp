@@ -6,7 +6,9 @@
 
 namespace imd::analysis::detail {
 
-inline Json estimate_json(const Estimate& e) { return {{"value", e.value}, {"se", e.se}, {"ci", {e.lo, e.hi}}}; }
+inline Json estimate_json(const Estimate& e) {
+  return {{"value", e.value}, {"se", e.se}, {"ci", {e.lo, e.hi}}};
+}
 inline Json box_json(const Box& b) { return Json::array({b[0], b[1], b[2]}); }
 
 }  // namespace imd::analysis::detail

@@ -51,8 +51,7 @@ Nls nls(const Model& f, const std::vector<double>& x, const std::vector<double>&
   fdf.p = np;
   fdf.params = &data;
   gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
-  gsl_multifit_nlinear_workspace* w =
-      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, n, np);
+  gsl_multifit_nlinear_workspace* w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, n, np);
   gsl_vector_const_view v0 = gsl_vector_const_view_array(p0.data(), np);
   gsl_multifit_nlinear_init(&v0.vector, &fdf, w);
   int info = 0;
@@ -85,8 +84,9 @@ std::vector<double> sigmas(const std::vector<double>& y, const std::vector<doubl
                            const FitOptions& o) {
   scaled = !o.absolute_sigma || se.empty();
   if (se.empty()) return std::vector<double>(y.size(), 1.0);
-  if (se.size() != y.size()) throw InputError("fit: se has " + std::to_string(se.size()) +
-                                              " entries for " + std::to_string(y.size()) + " points");
+  if (se.size() != y.size())
+    throw InputError("fit: se has " + std::to_string(se.size()) + " entries for " + std::to_string(y.size()) +
+                     " points");
   for (double s : se)
     if (!(s > 0.0)) throw InputError("fit: standard errors must be positive");
   return se;

@@ -22,8 +22,8 @@ struct Nls {
 };
 // Minimises sum ((f(x_i; p) - y_i) / sig_i)^2 from p0 (finite-difference Jacobian). A model value
 // that is not finite counts as a large finite residual, so a model may refuse a parameter region.
-Nls nls(const Model& f, const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sig,
-        const std::vector<double>& p0);
+Nls nls(const Model& f, const std::vector<double>& x, const std::vector<double>& y,
+        const std::vector<double>& sig, const std::vector<double>& p0);
 
 // Sigmas to use (unit if none given) and whether the covariance is to be scaled by chi2/dof.
 std::vector<double> sigmas(const std::vector<double>& y, const std::vector<double>& se, bool& scaled,
@@ -64,8 +64,8 @@ Line weighted_line(const std::vector<double>& x, const std::vector<double>& y, c
 struct OriginLine {
   double mu = kNaN, chi2 = kNaN, var_mu = kNaN;  // var_mu = 1 / sum w F^2 (unscaled)
 };
-OriginLine origin_line(const std::vector<double>& F, const std::vector<double>& V, const std::vector<double>& sig,
-                       const std::vector<std::size_t>& idx, std::size_t m);
+OriginLine origin_line(const std::vector<double>& F, const std::vector<double>& V,
+                       const std::vector<double>& sig, const std::vector<std::size_t>& idx, std::size_t m);
 
 // Unweighted least-squares slope of y on x; its standard error is NaN below 3 points.
 struct Slope {

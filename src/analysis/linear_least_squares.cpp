@@ -52,8 +52,8 @@ Line weighted_line(const std::vector<double>& x, const std::vector<double>& y, c
   return l;
 }
 
-OriginLine origin_line(const std::vector<double>& F, const std::vector<double>& V, const std::vector<double>& sig,
-                       const std::vector<std::size_t>& idx, std::size_t m) {
+OriginLine origin_line(const std::vector<double>& F, const std::vector<double>& V,
+                       const std::vector<double>& sig, const std::vector<std::size_t>& idx, std::size_t m) {
   const auto rows = static_cast<Eigen::Index>(m);
   Eigen::MatrixXd X(rows, 1);
   Eigen::VectorXd y(rows), w(rows);
@@ -76,7 +76,8 @@ Slope ols_slope(const std::vector<double>& x, const std::vector<double>& y) {
   const std::size_t n = x.size();
   Slope s;
   if (n < 2) return s;
-  const LinearLsq f = linear_lsq(line_design(x), column(y), Eigen::VectorXd::Ones(static_cast<Eigen::Index>(n)));
+  const LinearLsq f =
+      linear_lsq(line_design(x), column(y), Eigen::VectorXd::Ones(static_cast<Eigen::Index>(n)));
   if (!f.ok) return s;
   s.b = f.c(1);
   if (n > 2) s.se = std::sqrt(f.chi2 / static_cast<double>(n - 2) * f.cov(1, 1));

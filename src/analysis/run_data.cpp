@@ -33,7 +33,8 @@ std::vector<double> json_numbers(const Json& j, const std::string& key, const st
   if (it == j.end()) return {};
   std::vector<double> out;
   for (const Json& v : it->is_array() ? *it : Json::array({*it})) {
-    if (!v.is_number() && !v.is_null()) throw InputError(file + ": key \"" + key + "\" holds " + v.dump() + ", not a number");
+    if (!v.is_number() && !v.is_null())
+      throw InputError(file + ": key \"" + key + "\" holds " + v.dump() + ", not a number");
     out.push_back(v.is_null() ? kNaN : v.get<double>());
   }
   return out;
@@ -56,15 +57,18 @@ std::vector<std::string> seed_files(const fs::path& dir, const std::string& suff
 std::vector<std::string> split_fields(const std::string& line) {
   std::vector<std::string> f(1);
   for (char c : line) {
-    if (c == ',') f.emplace_back();
-    else f.back().push_back(c);
+    if (c == ',')
+      f.emplace_back();
+    else
+      f.back().push_back(c);
   }
   return f;
 }
 
 // One field as a number: empty (a value the run does not know, such as the standard error of one
 // seed) and nan are NaN.
-double csv_number(const std::string& field, const fs::path& p, std::size_t lineno, const std::string& column) {
+double csv_number(const std::string& field, const fs::path& p, std::size_t lineno,
+                  const std::string& column) {
   if (field.empty()) return kNaN;
   char* end = nullptr;
   const double v = std::strtod(field.c_str(), &end);
@@ -89,7 +93,8 @@ std::vector<std::vector<double>> csv_columns(const fs::path& p, const std::vecto
   std::vector<std::size_t> at;
   for (const auto& name : names) {
     const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw InputError(p.string() + ":" + std::to_string(lineno) + ": no column " + name);
+    if (it == header.end())
+      throw InputError(p.string() + ":" + std::to_string(lineno) + ": no column " + name);
     at.push_back(static_cast<std::size_t>(it - header.begin()));
   }
   std::vector<std::vector<double>> out(names.size());
@@ -129,9 +134,11 @@ RunData read_run(const std::string& dir) {
     if (fs::exists(fs::path(dir) / marker))
       throw InputError(dir + ": not a complete result (" + marker + " is there: " +
                        (std::string(marker) == "RUNNING" ? "the run is going on, or was killed; resume it"
-                                                         : "rerun it, or resume it") + ")");
+                                                         : "rerun it, or resume it") +
+                       ")");
   if (!fs::exists(fs::path(dir) / "run.json"))
-    throw InputError(dir + ": not a complete result (summary.json without its run.json: the run did not finish "
+    throw InputError(dir +
+                     ": not a complete result (summary.json without its run.json: the run did not finish "
                      "writing its outputs)");
   const fs::path sp = fs::path(dir) / "summary.json";
   const std::string sf = sp.string();
@@ -231,7 +238,8 @@ std::vector<std::string> expand_run_dirs(const std::vector<std::string>& args) {
     for (const auto& e : fs::directory_iterator(p))
       if (e.is_directory() && fs::exists(e.path() / "summary.json")) points.push_back(e.path().string());
     if (points.empty())
-      throw InputError(a + ": neither a run directory (no summary.json) nor a sweep directory (no point with one)");
+      throw InputError(
+          a + ": neither a run directory (no summary.json) nor a sweep directory (no point with one)");
     std::sort(points.begin(), points.end());
     for (const auto& d : points) add(d);
   }

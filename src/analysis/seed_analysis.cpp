@@ -19,7 +19,8 @@ std::vector<SeedAnalysis::Ratio> ratios_of(const std::vector<SeedGroupStats>& gs
   for (const auto& a : gs)
     for (const auto& b : gs) {
       const ForceGroup &ga = *a.group, &gb = *b.group;
-      if (!(ga.phi < gb.phi) || !same(ga.k, gb.k) || !same_xi(ga.xi, gb.xi) || !same_box(ga.box, gb.box)) continue;
+      if (!(ga.phi < gb.phi) || !same(ga.k, gb.k) || !same_xi(ga.xi, gb.xi) || !same_box(ga.box, gb.box))
+        continue;
       if (a.crossovers.empty() || b.crossovers.empty()) continue;
       SeedAnalysis::Ratio r{&a, &b, crossover_ratios(a, b, level)};
       for (const auto& c : r.ratios) {

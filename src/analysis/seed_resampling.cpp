@@ -94,7 +94,8 @@ bool all_finite(const std::vector<double>& v) {
 }
 
 // Standard deviations of the rows of `draws` (each a parameter vector) per parameter.
-std::vector<double> spread(const std::vector<std::vector<double>>& draws, std::size_t np, std::vector<double>& mean) {
+std::vector<double> spread(const std::vector<std::vector<double>>& draws, std::size_t np,
+                           std::vector<double>& mean) {
   mean.assign(np, 0.0);
   for (const auto& d : draws)
     for (std::size_t k = 0; k < np; ++k) mean[k] += d[k];

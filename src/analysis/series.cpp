@@ -134,16 +134,15 @@ SteadyState detect_steady_state(const std::vector<double>& t, const std::vector<
     out.t_start = t[cand[c]];
     out.z = z[c];
     out.block = block_average(std::vector<double>(V.begin() + cand[c], V.end()));
-    const double q = out.block.blocks > 1
-                         ? gsl_cdf_tdist_Pinv(0.5 * (1.0 + o.level), static_cast<double>(out.block.blocks - 1))
-                         : kNaN;
+    const double q = out.block.blocks > 1 ? gsl_cdf_tdist_Pinv(0.5 * (1.0 + o.level),
+                                                               static_cast<double>(out.block.blocks - 1))
+                                          : kNaN;
     out.mean = Estimate{out.block.mean, out.block.se, out.block.mean - q * out.block.se,
                         out.block.mean + q * out.block.se};
     return out;
   }
   return out;
 }
-
 
 std::vector<LocalExponent> local_exponents(const std::vector<double>& t, const std::vector<double>& d,
                                            double windows_per_decade, std::size_t min_points) {

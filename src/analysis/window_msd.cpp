@@ -42,13 +42,14 @@ std::vector<double> seed_msd(const std::vector<double>& y, const std::vector<dou
 }  // namespace
 
 WindowMsd window_msd(const std::vector<double>& t, const std::vector<std::vector<double>>& dy,
-                     const std::vector<std::vector<double>>& dz, double t_from, double t_to, double lags_per_decade,
-                     const ResampleOptions& o) {
+                     const std::vector<std::vector<double>>& dz, double t_from, double t_to,
+                     double lags_per_decade, const ResampleOptions& o) {
   WindowMsd w;
   w.t_from = t_from, w.t_to = t_to;
   w.seeds = dy.size();
-  if (dz.size() != dy.size()) throw InputError("window msd: dy has " + std::to_string(dy.size()) + " seeds, dz " +
-                                               std::to_string(dz.size()));
+  if (dz.size() != dy.size())
+    throw InputError("window msd: dy has " + std::to_string(dy.size()) + " seeds, dz " +
+                     std::to_string(dz.size()));
   const auto i0 = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t_from) - t.begin());
   const auto end = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t_to) - t.begin());
   if (w.seeds < 2 || end < i0 + 8) return w;
@@ -79,19 +80,23 @@ WindowMsd window_msd(const std::vector<double>& t, const std::vector<std::vector
   // Late fit: the last decade of lags, or the last half of them if they span less.
   std::size_t first = lags.size() / 2;
   if (lags.back() >= 10 * lags.front())
-    first = static_cast<std::size_t>(std::find_if(lags.begin(), lags.end(), [&](std::size_t l) {
-                                       return 10 * l >= lags.back();
-                                     }) - lags.begin());
+    first = static_cast<std::size_t>(
+        std::find_if(lags.begin(), lags.end(), [&](std::size_t l) { return 10 * l >= lags.back(); }) -
+        lags.begin());
   first = std::min(first, lags.size() - 3);  // three lags at least
   w.late_from = w.points[first].tau;
   std::vector<double> lt;
   for (std::size_t k = first; k < lags.size(); ++k) lt.push_back(std::log(double(lags[k])));
-  const Resampled r = resample_seeds(b, [&](const SeedSample& ss) {
-    const std::vector<double>& mm = ss.mean;
-    std::vector<double> ly;
-    for (std::size_t k = first; k < lags.size(); ++k) ly.push_back(mm[k] > 0.0 ? 0.5 * std::log(mm[k]) : kNaN);
-    return std::vector<double>{detail::ols_slope(lt, ly).b};
-  }, o);
+  const Resampled r = resample_seeds(
+      b,
+      [&](const SeedSample& ss) {
+        const std::vector<double>& mm = ss.mean;
+        std::vector<double> ly;
+        for (std::size_t k = first; k < lags.size(); ++k)
+          ly.push_back(mm[k] > 0.0 ? 0.5 * std::log(mm[k]) : kNaN);
+        return std::vector<double>{detail::ols_slope(lt, ly).b};
+      },
+      o);
   w.method = r.method;
   if (r.ok) w.late_exponent = r.params[0];
   w.caged = w.points.back().d_rms.value < 1.0;  // lengths are in grain diameters

@@ -41,15 +41,17 @@ int scene_command(const RunArgs& a) {
 
 int run_command(const RunArgs& a, const std::string& cmd) {
   const Scene s = resolve(a);
-  if (a.opt.resume && a.opt.force) throw InputError("--resume and --force contradict each other: keep or replace --out?");
+  if (a.opt.resume && a.opt.force)
+    throw InputError("--resume and --force contradict each other: keep or replace --out?");
   install_stop_handlers();
   EnsembleOptions opt = a.opt;
-  if (opt.out.empty()) opt.out = default_run_directory(s.name, (s.source.empty() ? "scene" : s.source) + ": name");
+  if (opt.out.empty())
+    opt.out = default_run_directory(s.name, (s.source.empty() ? "scene" : s.source) + ": name");
   if (!opt.quiet)
-    std::fprintf(stderr, "[intrudermd] scene %s: N = %zu grains, phi = %.4f (%s), k = %g, F = %g, %lld seeds -> %s\n",
-                 s.name.c_str(), s.grain_count(), s.actual_phi(),
-                 s.phi_given() ? "as given" : "from the grain count", s.k, s.force,
-                 static_cast<long long>(s.seeds), opt.out.c_str());
+    std::fprintf(
+        stderr, "[intrudermd] scene %s: N = %zu grains, phi = %.4f (%s), k = %g, F = %g, %lld seeds -> %s\n",
+        s.name.c_str(), s.grain_count(), s.actual_phi(), s.phi_given() ? "as given" : "from the grain count",
+        s.k, s.force, static_cast<long long>(s.seeds), opt.out.c_str());
   const EnsembleSummary r = run_ensemble(s, opt, cmd);
   std::printf("%s\n", result_line(r).c_str());
   std::printf("wall %.1f s, %.3g ns per particle-step per core; outputs in %s/\n", r.wall,
@@ -82,15 +84,20 @@ int figures_command(const FiguresArgs& a) {
     std::fprintf(stderr, "[intrudermd] %zu figures: tables and scripts in %s/ (not rendered: --no-render)\n",
                  r.figures.size(), o.out.c_str());
   else if (!r.gnuplot_found)
-    std::fprintf(stderr, "[intrudermd] gnuplot (with pngcairo and svg) not found: %zu figures written as tables and "
-                 "scripts only, in %s/. Install it with `tools/install_deps.sh figures` (Debian gnuplot-nox), "
-                 "then rerun, or run `cd %s && gnuplot *.gp`.\n", r.figures.size(), o.out.c_str(), o.out.c_str());
+    std::fprintf(
+        stderr,
+        "[intrudermd] gnuplot (with pngcairo and svg) not found: %zu figures written as tables and "
+        "scripts only, in %s/. Install it with `tools/install_deps.sh figures` (Debian gnuplot-nox), "
+        "then rerun, or run `cd %s && gnuplot *.gp`.\n",
+        r.figures.size(), o.out.c_str(), o.out.c_str());
   else
-    std::fprintf(stderr, "[intrudermd] %zu figures in %s/, %d failed\n", r.figures.size(), o.out.c_str(), failed);
+    std::fprintf(stderr, "[intrudermd] %zu figures in %s/, %d failed\n", r.figures.size(), o.out.c_str(),
+                 failed);
   if (failed)
-    throw IoError(std::to_string(failed) + " of " + std::to_string(r.figures.size()) +
-                  " figures could not be rendered by gnuplot (its messages above); their tables and scripts are in " +
-                  a.opt.out + "/");
+    throw IoError(
+        std::to_string(failed) + " of " + std::to_string(r.figures.size()) +
+        " figures could not be rendered by gnuplot (its messages above); their tables and scripts are in " +
+        a.opt.out + "/");
   return 0;
 }
 
@@ -115,10 +122,11 @@ int print_pending_tasks(const Sweep& sw, const SweepOptions& o) {
 }
 
 // sweep --merge: exit 3 (incomplete) while points are still missing seeds.
-int merge_sweep_points(const Sweep& sw, const SweepOptions& o, const std::string& root, const std::string& cmd) {
+int merge_sweep_points(const Sweep& sw, const SweepOptions& o, const std::string& root,
+                       const std::string& cmd) {
   const std::size_t n = merge_sweep(sw, o, cmd);
-  std::printf("sweep %s: %zu of %zu points complete and merged; analysis in %s/analysis.md\n", sw.name.c_str(), n,
-              sw.points.size(), root.c_str());
+  std::printf("sweep %s: %zu of %zu points complete and merged; analysis in %s/analysis.md\n",
+              sw.name.c_str(), n, sw.points.size(), root.c_str());
   return n == sw.points.size() ? 0 : kExitIncomplete;
 }
 
@@ -138,7 +146,8 @@ int run_sweep_here(const Sweep& sw, const SweepOptions& o, const std::string& ro
   install_stop_handlers();
   const int ran = run_sweep(sw, o, cmd);
   if (ran < 0) {
-    std::fprintf(stderr, "[intrudermd] sweep %s stopped by a signal; checkpoints written, rerun to resume\n", sw.name.c_str());
+    std::fprintf(stderr, "[intrudermd] sweep %s stopped by a signal; checkpoints written, rerun to resume\n",
+                 sw.name.c_str());
     return kExitInterrupted;
   }
   std::printf("sweep %s: %zu points, %d run now; outputs in %s/\n", sw.name.c_str(), sw.points.size(), ran,
@@ -155,18 +164,24 @@ int sweep_command(const SweepArgs& a, const std::string& cmd) {
   const Sweep sw = load_sweep(a.file, sets);
   const SweepOptions& o = a.opt;
   if (!a.fingerprint.empty() && a.fingerprint != sweep_fingerprint(sw))
-    throw InputError(a.file + ": the sweep changed since its Slurm scripts were written (fingerprint " + a.fingerprint +
-                     ", now " + sweep_fingerprint(sw) + "); its task numbers may have moved: emit the scripts again");
+    throw InputError(a.file + ": the sweep changed since its Slurm scripts were written (fingerprint " +
+                     a.fingerprint + ", now " + sweep_fingerprint(sw) +
+                     "); its task numbers may have moved: emit the scripts again");
   const std::string root = sweep_root(sw, o);
   switch (a.mode) {
-    case SweepMode::List: return list_sweep_tasks(sw, o, root);
-    case SweepMode::Pending: return print_pending_tasks(sw, o);
+    case SweepMode::List:
+      return list_sweep_tasks(sw, o, root);
+    case SweepMode::Pending:
+      return print_pending_tasks(sw, o);
     case SweepMode::Task:
       install_stop_handlers();
       return run_sweep_task(sw, o, a.task);
-    case SweepMode::Merge: return merge_sweep_points(sw, o, root, cmd);
-    case SweepMode::Slurm: return emit_slurm_scripts(sw, o, a.slurm);
-    case SweepMode::Run: return run_sweep_here(sw, o, root, cmd);
+    case SweepMode::Merge:
+      return merge_sweep_points(sw, o, root, cmd);
+    case SweepMode::Slurm:
+      return emit_slurm_scripts(sw, o, a.slurm);
+    case SweepMode::Run:
+      return run_sweep_here(sw, o, root, cmd);
   }
   return 0;
 }

@@ -28,8 +28,8 @@ struct SweepArgs {
   std::vector<std::string> sets;  // applied to every point, after the sweep's [set]
   long seeds = 0;                 // 0 = the scene's seeds.count
   SweepMode mode = SweepMode::Run;
-  std::size_t task = 0;           // with SweepMode::Task
-  std::string fingerprint;        // "" = not checked
+  std::size_t task = 0;     // with SweepMode::Task
+  std::string fingerprint;  // "" = not checked
   SweepOptions opt;
   SlurmOptions slurm;
 };

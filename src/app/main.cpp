@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "intrudermd: I/O error: %s\n", e.what());
     return imd::kExitIo;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "intrudermd: internal error: out of memory (the memory estimate did not foresee this)\n");
+    std::fprintf(stderr,
+                 "intrudermd: internal error: out of memory (the memory estimate did not foresee this)\n");
     return imd::kExitInternal;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "intrudermd: internal error: %s\n", e.what());

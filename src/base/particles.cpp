@@ -14,8 +14,7 @@ void apply(V& v, const std::vector<std::uint32_t>& order, V& scratch) {
 }  // namespace
 
 void Grains::resize(std::size_t n) {
-  for (Array* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz})
-    a->assign(n, 0.0);
+  for (Array* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz}) a->assign(n, 0.0);
   ix.assign(n, 0);
   iy.assign(n, 0);
   iz.assign(n, 0);

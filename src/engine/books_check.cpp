@@ -58,8 +58,8 @@ BooksCheck check_books(const Simulation& sim, double energy, double c) {
   const StepParams& p = sim.params();
   BooksCheck b;
   b.residual = k.residual(energy);
-  b.scale = std::abs(k.initial) + std::abs(k.external_work) + std::abs(k.noise_input) +
-            std::abs(k.dissipated);
+  b.scale =
+      std::abs(k.initial) + std::abs(k.external_work) + std::abs(k.noise_input) + std::abs(k.dissipated);
   if (p.guard != Guard::None) {
     // The guard keeps every contact's step within theta = the larger guard fraction of its gap
     // and of its period, whatever dt: the Verlet error of a contact is then about
@@ -74,8 +74,8 @@ BooksCheck check_books(const Simulation& sim, double energy, double c) {
   const double q = p.dt / kBooksDtRef;
   const double excess = std::max(0.0, std::abs(b.residual) - b.guard_allowance);
   b.ratio = b.scale > 0.0 ? excess / (b.scale * q * q) : 0.0;
-  b.tolerance = c > 0.0 ? (c * q * q + 1e-10) * b.scale + b.guard_allowance
-                        : std::numeric_limits<double>::infinity();
+  b.tolerance =
+      c > 0.0 ? (c * q * q + 1e-10) * b.scale + b.guard_allowance : std::numeric_limits<double>::infinity();
   return b;
 }
 
@@ -89,10 +89,12 @@ std::string advice(const StepParams& p, bool noise) {
             : "a smaller integration.dt";
   if (p.guard != Guard::Adapt)
     return "Impacts too fast for the fixed step leave exactly this signature: set integration.guard = 2 "
-           "(adaptive sub-steps), or use " + smaller_dt;
+           "(adaptive sub-steps), or use " +
+           smaller_dt;
   return "The adaptive guard is on and already resolves fast impacts (its error is in the "
          "bound), so look for energy entering outside the equations of motion; if the scene is "
-         "right, use " + smaller_dt + ", or raise integration.books_tolerance";
+         "right, use " +
+         smaller_dt + ", or raise integration.books_tolerance";
 }
 
 }  // namespace

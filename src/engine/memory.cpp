@@ -6,8 +6,8 @@ namespace imd {
 
 std::size_t heap_bytes(const Grains& g) {
   std::size_t b = 0;
-  for (const Array* a : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy,
-                         &g.fz, &g.tx, &g.ty, &g.tz})
+  for (const Array* a :
+       {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz, &g.tx, &g.ty, &g.tz})
     b += capacity_bytes(*a);
   return b + capacity_bytes(g.ix) + capacity_bytes(g.iy) + capacity_bytes(g.iz) + capacity_bytes(g.id);
 }
@@ -19,8 +19,9 @@ std::size_t heap_bytes(const CellGrid& c) {
 }
 
 std::size_t heap_bytes(const NeighbourList& nl) {
-  std::size_t b = capacity_bytes(nl.offset) + capacity_bytes(nl.cross_offset) + capacity_bytes(nl.list) + capacity_bytes(nl.owner) +
-                  capacity_bytes(nl.intruder) + capacity_bytes(nl.import_offset) + capacity_bytes(nl.import_owner) + capacity_bytes(nl.import_list) + capacity_bytes(nl.x0) +
+  std::size_t b = capacity_bytes(nl.offset) + capacity_bytes(nl.cross_offset) + capacity_bytes(nl.list) +
+                  capacity_bytes(nl.owner) + capacity_bytes(nl.intruder) + capacity_bytes(nl.import_offset) +
+                  capacity_bytes(nl.import_owner) + capacity_bytes(nl.import_list) + capacity_bytes(nl.x0) +
                   capacity_bytes(nl.y0) + capacity_bytes(nl.z0) + heap_bytes(nl.cells) +
                   capacity_bytes(nl.scratch);
   for (const auto& rows : nl.scratch) b += capacity_bytes(rows);
@@ -30,8 +31,7 @@ std::size_t heap_bytes(const NeighbourList& nl) {
 }
 
 std::size_t heap_bytes(const ForceBuffers& f) {
-  return capacity_bytes(f.tally) + capacity_bytes(f.ffx) + capacity_bytes(f.ffy) +
-         capacity_bytes(f.ffz);
+  return capacity_bytes(f.tally) + capacity_bytes(f.ffx) + capacity_bytes(f.ffy) + capacity_bytes(f.ffz);
 }
 
 std::size_t Simulation::heap_bytes() const {

@@ -75,18 +75,19 @@ double Simulation::guard_rate() const {
     const double vi = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     enter = std::max(enter, (vi + vmax) / (sys_.intruder_law.shell - sys_.intruder_law.core));
   }
-  return std::max({tally_.closing / p_.gap_fraction, enter / p_.entry_fraction,
-                   std::sqrt(tally_.omega2) / p_.omega_dt});
+  return std::max(
+      {tally_.closing / p_.gap_fraction, enter / p_.entry_fraction, std::sqrt(tally_.omega2) / p_.omega_dt});
 }
 
 void Simulation::check_rate(double rate_dt) const {
   if (rate_dt <= 1.5) return;
   std::ostringstream msg;
   msg.precision(4);
-  msg << "at step " << step_ << " (t = " << time() << ") a contact is too fast or too stiff for the fixed time step "
-      << p_.dt << ": it needs dt <= " << p_.dt / rate_dt << " (closing rate " << tally_.closing
-      << ", contact frequency " << std::sqrt(tally_.omega2) << ", fastest grain "
-      << std::sqrt(vmax2_) << "); impacts this fast leave with wrong speeds without crossing a core. "
+  msg << "at step " << step_ << " (t = " << time()
+      << ") a contact is too fast or too stiff for the fixed time step " << p_.dt
+      << ": it needs dt <= " << p_.dt / rate_dt << " (closing rate " << tally_.closing
+      << ", contact frequency " << std::sqrt(tally_.omega2) << ", fastest grain " << std::sqrt(vmax2_)
+      << "); impacts this fast leave with wrong speeds without crossing a core. "
       << "Use integration.guard = 2 (adaptive sub-steps) or a smaller dt";
   throw SimulationError(msg.str());
 }
@@ -113,11 +114,11 @@ void Simulation::check_tally(std::int64_t step) const {
   std::ostringstream msg;
   msg.precision(6);
   msg << "core overlap at step " << step << " (t = " << time_origin_ + step * p_.dt << "): grain " << g.id[i]
-      << " and " << (with_intruder ? "the intruder (id " + std::to_string(sys_.intruder.id) + ")"
-                                   : "grain " + std::to_string(g.id[o.j]))
-      << " at distance " << o.r << " < core " << o.core << ", relative speed " << speed
-      << " (closing " << approach << "); the time step " << p_.dt
-      << " is too large for this impact";
+      << " and "
+      << (with_intruder ? "the intruder (id " + std::to_string(sys_.intruder.id) + ")"
+                        : "grain " + std::to_string(g.id[o.j]))
+      << " at distance " << o.r << " < core " << o.core << ", relative speed " << speed << " (closing "
+      << approach << "); the time step " << p_.dt << " is too large for this impact";
   throw SimulationError(msg.str());
 }
 
@@ -196,9 +197,8 @@ void Simulation::guarded_step() {
     if (taken + n > p_.max_substeps) {
       std::ostringstream msg;
       msg << "at step " << step_ << " (t = " << time() << ") the step guard needs more than "
-          << p_.max_substeps << " sub-steps (closing rate " << tally_.closing
-          << ", contact frequency " << std::sqrt(tally_.omega2)
-          << "): the run has left the regime this model can integrate";
+          << p_.max_substeps << " sub-steps (closing rate " << tally_.closing << ", contact frequency "
+          << std::sqrt(tally_.omega2) << "): the run has left the regime this model can integrate";
       throw SimulationError(msg.str());
     }
     const double h = remaining / n;
@@ -253,7 +253,8 @@ void Simulation::advance(std::int64_t steps) {
     if (plain) {
       // A plain step near the guard's limit is booked in the guard's ledger too, weighted by
       // (rate x dt)^2, its error's share.
-      const double weight = guarded && features_.books && rate_dt >= kBooksLedgerRate ? rate_dt * rate_dt : 0.0;
+      const double weight =
+          guarded && features_.books && rate_dt >= kBooksLedgerRate ? rate_dt * rate_dt : 0.0;
       if (weight > 0.0) take_snapshot(sys_, guard_snapshot_);
       open_step(dt, opened);
       if (join) {

@@ -12,16 +12,16 @@
 namespace imd {
 
 void save(ByteWriter& out, const Grains& g) {
-  for (const Array* a : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz,
-                         &g.tx, &g.ty, &g.tz})
+  for (const Array* a :
+       {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz, &g.tx, &g.ty, &g.tz})
     out.put(*a);
   out.put(g.ix), out.put(g.iy), out.put(g.iz), out.put(g.id);
   out.put(g.mass), out.put(g.inertia);
 }
 
 void load(ByteReader& in, Grains& g) {
-  for (Array* a : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz,
-                   &g.tx, &g.ty, &g.tz})
+  for (Array* a :
+       {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz, &g.tx, &g.ty, &g.tz})
     in.get(*a);
   in.get(g.ix), in.get(g.iy), in.get(g.iz), in.get(g.id);
   in.get(g.mass), in.get(g.inertia);
@@ -37,7 +37,8 @@ void check_params(const ByteReader& in, const StepParams& saved, const StepParam
   std::ostringstream why;
   why.precision(17);
   auto differ = [&](const char* name, auto a, auto b) {
-    if (a != b) why << (why.tellp() > 0 ? ", " : "") << name << " " << a << " (checkpoint) vs " << b << " (now)";
+    if (a != b)
+      why << (why.tellp() > 0 ? ", " : "") << name << " " << a << " (checkpoint) vs " << b << " (now)";
   };
   differ("dt", saved.dt, p.dt);
   differ("guard", static_cast<int>(saved.guard), static_cast<int>(p.guard));
@@ -76,11 +77,11 @@ void NeighbourList::load(ByteReader& in) {
       (import_threads == 0 ? import_offset.empty()
                            : import_offset.size() == static_cast<std::size_t>(import_threads) + 1 &&
                                  import_offset.back() == import_owner.size());
-  if (!imports_ok)
-    in.fail("the neighbour list's thread imports do not match their offsets");
+  if (!imports_ok) in.fail("the neighbour list's thread imports do not match their offsets");
   if (offset.empty() || offset.front() != 0 || cross_offset.size() != offset.size() ||
       cross_offset.front() != offset.back() || cross_offset.back() != list.size() ||
-      !std::is_sorted(offset.begin(), offset.end()) || !std::is_sorted(cross_offset.begin(), cross_offset.end()))
+      !std::is_sorted(offset.begin(), offset.end()) ||
+      !std::is_sorted(cross_offset.begin(), cross_offset.end()))
     in.fail("the neighbour list's row offsets do not match its length");
   owner.resize(list.size());
   fill_owner({0, offset.size() - 1});

@@ -77,9 +77,10 @@ void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& 
     }
     const MeanSe mv = mean_se(v), md = mean_se(d2), mT = mean_se(T);
     const double drms = std::sqrt(md.mean);
-    const double drms_se = drms > 0.0 ? md.se / (2.0 * drms) : (std::isnan(md.se) ? md.se : 0.0);  // delta method
-    text += format_text("%s,%.9g,%s,%.9g,%s,%.9g,%s,%zu\n", exact_number(runs.front().rows[k].t).c_str(), mv.mean,
-                        error_field(mv.se).c_str(), drms, error_field(drms_se).c_str(), mT.mean,
+    const double drms_se =
+        drms > 0.0 ? md.se / (2.0 * drms) : (std::isnan(md.se) ? md.se : 0.0);  // delta method
+    text += format_text("%s,%.9g,%s,%.9g,%s,%.9g,%s,%zu\n", exact_number(runs.front().rows[k].t).c_str(),
+                        mv.mean, error_field(mv.se).c_str(), drms, error_field(drms_se).c_str(), mT.mean,
                         error_field(mT.se).c_str(), runs.size());
   }
   write_file_atomically(path, text);
@@ -97,15 +98,16 @@ std::string result_line(const EnsembleSummary& r) {
          format_text(", T_s = %.4g", r.T_s) + pm(r.T_s_se, "%.2g") + format_text(", a2 = %.3g", r.a2);
 }
 
-void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, double seed_bytes, double memory_bytes,
-                        int& threads, int& jobs) {
+void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, double seed_bytes,
+                        double memory_bytes, int& threads, int& jobs) {
   cores = std::max(1, cores);
   if (threads <= 0 && jobs <= 0) {
     // Seeds side by side, one thread each, as many as fit: independent seeds share nothing, so
     // they scale where the threads of one seed do not (docs/performance.md, "Seeds or threads":
     // 4 paper-size seeds on 2 cores run 1.85x and 1.96x faster as 2 jobs than on 1 thread at
     // phi 0.10 and 0.30, where 2 threads give 0.95x and 1.02x; at phi 0.465 both give 1.41x).
-    jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(cores), std::max<std::size_t>(seeds, 1)));
+    jobs = static_cast<int>(
+        std::min<std::size_t>(static_cast<std::size_t>(cores), std::max<std::size_t>(seeds, 1)));
     threads = std::max(1, cores / jobs);
     // Cores left over by too few seeds go to threads only where a seed is large enough for them
     // not to lose: at 12000 grains two threads are slower than one (the same table).
@@ -161,12 +163,14 @@ void check_resumable(const EnsembleOptions& opt, const std::string& scene_text) 
   std::stringstream was;
   was << in.rdbuf();
   if (!in || was.str() != scene_text)
-    throw InputError(scene_file.string() + ": --resume needs the scene this directory was run with (it differs; "
+    throw InputError(scene_file.string() +
+                     ": --resume needs the scene this directory was run with (it differs; "
                      "compare with `intrudermd scene`), or a new --out");
 }
 
 // Chooses, creates and locks the run's directory (see RunPlace).
-void open_run_place(RunPlace& place, const Scene& s, const EnsembleOptions& opt, const std::string& scene_text) {
+void open_run_place(RunPlace& place, const Scene& s, const EnsembleOptions& opt,
+                    const std::string& scene_text) {
   std::error_code ec;
   const bool exists = fs::exists(fs::symlink_status(opt.out, ec));
   place.dir = opt.out;
@@ -174,7 +178,9 @@ void open_run_place(RunPlace& place, const Scene& s, const EnsembleOptions& opt,
     check_resumable(opt, scene_text);
     take_lock(place.lock, opt.out, true);
   } else if (exists) {
-    if (!opt.force) throw InputError(opt.out + ": output directory exists; choose another --out, pass --force, or --resume");
+    if (!opt.force)
+      throw InputError(opt.out +
+                       ": output directory exists; choose another --out, pass --force, or --resume");
     check_replaceable(opt.out, {s.source, opt.cache, opt.init});
     if (fs::exists(fs::path(opt.out) / kRunLock)) take_lock(place.old_lock, opt.out, false);
     place.dir = staging_directory(opt.out);
@@ -304,7 +310,8 @@ void end_if_incomplete(SeedsOutcome& o, const RunPlace& place, const EnsembleOpt
   // --resume continues it where --out says.
   if (place.staged) replace_directory(opt.out, place.dir);
   const std::string marker = write_marker(opt.out, "INTERRUPTED", o.stopped);
-  throw Interrupted(o.stopped + ". Continue with the same command plus --resume (outputs in " + opt.out + ")" + marker);
+  throw Interrupted(o.stopped + ". Continue with the same command plus --resume (outputs in " + opt.out +
+                    ")" + marker);
 }
 
 }  // namespace
@@ -325,7 +332,8 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   check_resources({s}, opt.threads, opt.jobs, cores, opt.oversubscribe, limit);
   if (!opt.quiet)
     std::fprintf(stderr, "[intrudermd] %zu seeds, %d at a time with %d thread%s each (%s)\n", seeds, opt.jobs,
-                 opt.threads, opt.threads == 1 ? "" : "s", chosen ? "chosen for throughput: --jobs/--threads to set" : "as asked");
+                 opt.threads, opt.threads == 1 ? "" : "s",
+                 chosen ? "chosen for throughput: --jobs/--threads to set" : "as asked");
   const std::string scene_text = to_toml(s);
   RunPlace place;
   open_run_place(place, s, opt, scene_text);
@@ -395,13 +403,15 @@ SeedTotals seed_totals(const std::vector<SeedResult>& results, int threads) {
 
 // seeds.csv: one row per seed. Without books (integration.books = 0) the residuals are empty.
 std::string seeds_csv_text(const std::vector<SeedResult>& results, bool booked) {
-  std::string text = std::string("index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_s,builds,dangerous,"
-                  "books_residual,books_residual_max,books_scale,books_ratio_max\n");
+  std::string text = std::string(
+      "index,seed,V_s,T_s,a2,prep_T,prep_a2,prep_ks,prep_msd,prep_fluid,prep_q6,prep_solid,prep_cached,wall_"
+      "s,builds,dangerous,"
+      "books_residual,books_residual_max,books_scale,books_ratio_max\n");
   for (const auto& r : results) {
-    text += format_text("%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld,", r.index, r.seed,
-                 r.vs, r.T_s, r.a2, r.prep.temperature, r.prep.a2, r.prep.ks, r.prep.msd,
-                 r.prep.fluid ? 1 : 0, r.prep.q6, r.prep.solid_fraction, r.prep.from_cache ? 1 : 0, r.wall,
-                 static_cast<long long>(r.builds), static_cast<long long>(r.dangerous));
+    text += format_text("%zu,%u,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%d,%.4f,%.4f,%d,%.3f,%lld,%lld,", r.index,
+                        r.seed, r.vs, r.T_s, r.a2, r.prep.temperature, r.prep.a2, r.prep.ks, r.prep.msd,
+                        r.prep.fluid ? 1 : 0, r.prep.q6, r.prep.solid_fraction, r.prep.from_cache ? 1 : 0,
+                        r.wall, static_cast<long long>(r.builds), static_cast<long long>(r.dangerous));
     if (booked)
       text += format_text("%.6g,%.6g,%.6g,%.4g\n", r.books.final_residual, r.books.max_abs_residual,
                           r.books.final_scale, r.books.max_ratio);
@@ -441,7 +451,8 @@ Json run_record(const Scene& s, const std::vector<SeedResult>& results, const Se
               {"energy_books_tolerance", s.books_tolerance}};
   // Where the production steps spent their wall time, summed over seeds (phase timers).
   Json& ph = run["phase_seconds"] = Json::object();
-  for (std::size_t i = 0; i < t.phases.seconds.size(); ++i) ph[std::string(kPhaseNames[i])] = t.phases.seconds[i];
+  for (std::size_t i = 0; i < t.phases.seconds.size(); ++i)
+    ph[std::string(kPhaseNames[i])] = t.phases.seconds[i];
   run["units"] = run_units();
   run["files"] = run_file_notes(s, results);
   return run;
@@ -466,7 +477,8 @@ Json summary_record(const Scene& s, const SeedTotals& t, const EnsembleSummary& 
           {"T_s_se", sum.T_s_se},
           {"a2", sum.a2},
           {"prepared_state",
-           t.all_fluid ? "fluid" : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)"},
+           t.all_fluid ? "fluid"
+                       : "glassy (grain msd over the elastic phase below one diameter^2 in some seeds)"},
           {"energy_books", booked},
           {"energy_residual_max", booked_value(booked, t.books_max)},
           {"energy_residual_final_max", booked_value(booked, t.books_final_max)},
@@ -476,8 +488,9 @@ Json summary_record(const Scene& s, const SeedTotals& t, const EnsembleSummary& 
 
 }  // namespace
 
-EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, const std::vector<SeedResult>& results,
-                                       int threads, int jobs, double wall, const std::string& command_line) {
+EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir,
+                                       const std::vector<SeedResult>& results, int threads, int jobs,
+                                       double wall, const std::string& command_line) {
   if (results.empty()) throw InputError(dir + ": no seed results to write the ensemble outputs from");
   const SeedTotals t = seed_totals(results, threads);
   EnsembleSummary sum;

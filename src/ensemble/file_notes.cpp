@@ -23,8 +23,10 @@ Json run_file_notes(const Scene& s, const std::vector<SeedResult>& results) {
   Json notes = {
       {"seed_NNN.csv",
        {{"rows", "one per output.series_interval from t = 0, written as the run goes"},
-        {"frame", "V_x, V_y, V_z, dy, dz: the intruder's velocity and transverse displacement (unwrapped, since t = 0) "
-                  "relative to the grains' centre of mass"},
+        {"frame",
+         "V_x, V_y, V_z, dy, dz: the intruder's velocity and transverse displacement (unwrapped, since t = "
+         "0) "
+         "relative to the grains' centre of mass"},
         {"seeds", series_seeds}}},
       {"ensemble.csv",
        {{"rows", "one per series time that every seed has"},
@@ -41,8 +43,9 @@ Json run_file_notes(const Scene& s, const std::vector<SeedResult>& results) {
     notes["seed_NNN_field.csv"] = {
         {"rows", "the grains within radius of the intruder at the end of the run"},
         {"radius", s.field_radius},
-        {"frame", "rx, ry, rz: minimum-image position relative to the intruder; vx, vy, vz: velocity in the grains' "
-                  "centre-of-mass frame (lab velocity minus lab_com_velocity)"},
+        {"frame",
+         "rx, ry, rz: minimum-image position relative to the intruder; vx, vy, vz: velocity in the grains' "
+         "centre-of-mass frame (lab velocity minus lab_com_velocity)"},
         {"aligned", "1 where the velocity is within 0.2 pi of +x"},
         {"files", fields}};
   return notes;

@@ -14,9 +14,15 @@ constexpr double kNotReported = -std::numeric_limits<double>::infinity();
 }
 
 Progress::Progress(std::string what, std::vector<ProgressUnit> units, double interval, bool quiet)
-    : what_(std::move(what)), units_(std::move(units)), reached_(units_.size(), kNotReported),
-      baseline_(units_.size(), kNotReported), done_(units_.size(), false), interval_(interval), quiet_(quiet),
-      tty_(isatty(STDERR_FILENO)), t0_(std::chrono::steady_clock::now()) {}
+    : what_(std::move(what)),
+      units_(std::move(units)),
+      reached_(units_.size(), kNotReported),
+      baseline_(units_.size(), kNotReported),
+      done_(units_.size(), false),
+      interval_(interval),
+      quiet_(quiet),
+      tty_(isatty(STDERR_FILENO)),
+      t0_(std::chrono::steady_clock::now()) {}
 
 void Progress::update(std::size_t unit, double t) {
   std::lock_guard<std::mutex> lock(m_);
@@ -69,9 +75,13 @@ void Progress::print(bool force) {
   const double wall = std::chrono::duration<double>(now - t0_).count();
   const Figures f = figures(wall);
   char eta[32];
-  if (f.eta >= 0.0) std::snprintf(eta, sizeof eta, "%.0f s", f.eta);
-  else std::snprintf(eta, sizeof eta, "unknown");
-  std::fprintf(stderr, "%s[intrudermd] %s %zu/%zu done, %.0f%% of the simulated time, %.3g particle-steps/s, ETA %s (%.0f s so far)%s",
+  if (f.eta >= 0.0)
+    std::snprintf(eta, sizeof eta, "%.0f s", f.eta);
+  else
+    std::snprintf(eta, sizeof eta, "unknown");
+  std::fprintf(stderr,
+               "%s[intrudermd] %s %zu/%zu done, %.0f%% of the simulated time, %.3g particle-steps/s, ETA %s "
+               "(%.0f s so far)%s",
                tty_ ? "\r" : "", what_.c_str(), f.done, f.units, 100.0 * f.fraction, f.rate, eta, wall,
                tty_ ? "   " : "\n");
   std::fflush(stderr);

@@ -68,9 +68,12 @@ double env_number(const char* name) {
 
 std::string gigabytes(double b) {
   char t[32];
-  if (b < 1e9) std::snprintf(t, sizeof t, "%.0f MB", b / 1e6);
-  else if (b < 1e12) std::snprintf(t, sizeof t, "%.1f GB", b / 1e9);
-  else std::snprintf(t, sizeof t, "%.3g TB", b / 1e12);
+  if (b < 1e9)
+    std::snprintf(t, sizeof t, "%.0f MB", b / 1e6);
+  else if (b < 1e12)
+    std::snprintf(t, sizeof t, "%.1f GB", b / 1e9);
+  else
+    std::snprintf(t, sizeof t, "%.3g TB", b / 1e12);
   return t;
 }
 
@@ -89,7 +92,8 @@ MemoryLimit memory_limit() {
   }
   // Slurm gives megabytes (its default unit).
   if (const double mb = env_number("SLURM_MEM_PER_NODE"); mb > 0.0)
-    consider(mb * 1048576.0, "the Slurm job's SLURM_MEM_PER_NODE (" + std::to_string(static_cast<long long>(mb)) + " MB)");
+    consider(mb * 1048576.0,
+             "the Slurm job's SLURM_MEM_PER_NODE (" + std::to_string(static_cast<long long>(mb)) + " MB)");
   if (const double mb = env_number("SLURM_MEM_PER_CPU"); mb > 0.0) {
     double cpus = env_number("SLURM_CPUS_ON_NODE");
     if (cpus <= 0.0) cpus = std::max(1.0, env_number("SLURM_CPUS_PER_TASK"));
@@ -103,7 +107,8 @@ MemoryLimit memory_limit() {
     double kb = 0.0;
     std::string unit;
     while (in >> key >> kb >> unit)
-      if (key == "MemAvailable:") consider(kb * 1024.0, "the machine's available memory (MemAvailable in /proc/meminfo)");
+      if (key == "MemAvailable:")
+        consider(kb * 1024.0, "the machine's available memory (MemAvailable in /proc/meminfo)");
   }
   return best;
 }
@@ -138,11 +143,13 @@ int available_cores() {
     } else if (controllers.find("cpu") != std::string::npos) {
       for (const char* mount : {"/sys/fs/cgroup/cpu", "/sys/fs/cgroup/cpu,cpuacct"}) {
         const fs::path dir = fs::path(mount) / fs::path(path).relative_path();
-        if (read_number(dir / "cpu.cfs_quota_us", quota) && read_number(dir / "cpu.cfs_period_us", period)) break;
+        if (read_number(dir / "cpu.cfs_quota_us", quota) && read_number(dir / "cpu.cfs_period_us", period))
+          break;
         quota = 0.0;
       }
     }
-    if (quota > 0.0 && period > 0.0) cores = std::min(cores, std::max(1, static_cast<int>(std::ceil(quota / period))));
+    if (quota > 0.0 && period > 0.0)
+      cores = std::min(cores, std::max(1, static_cast<int>(std::ceil(quota / period))));
   }
   return std::max(1, cores);
 }
@@ -154,7 +161,8 @@ void check_resources(const std::vector<Scene>& scenes, int threads, int jobs, in
   if (!oversubscribe && static_cast<long long>(threads) * jobs > cores)
     throw InputError("--threads " + std::to_string(threads) + " x --jobs " + std::to_string(jobs) + " = " +
                      std::to_string(static_cast<long long>(threads) * jobs) + " threads exceed the " +
-                     std::to_string(cores) + " cores this process may use; lower them, or pass --oversubscribe "
+                     std::to_string(cores) +
+                     " cores this process may use; lower them, or pass --oversubscribe "
                      "to run them anyway (slower; the thread count is part of the result's identity and is "
                      "never changed for you)");
   if (limit.bytes <= 0.0 || scenes.empty()) return;
@@ -165,9 +173,9 @@ void check_resources(const std::vector<Scene>& scenes, int threads, int jobs, in
     const Scene& s = *std::max_element(scenes.begin(), scenes.end(), [&](const Scene& a, const Scene& b) {
       return seed_memory_bytes(a, threads) < seed_memory_bytes(b, threads);
     });
-    throw InputError("the run needs about " + gigabytes(need) + " of memory (" + std::to_string(jobs) + " seed(s) at a time of " +
-                     std::to_string(s.grain_count()) + " grains, " + gigabytes(largest) + " each) but " +
-                     limit.source + " allows " + gigabytes(limit.bytes) +
+    throw InputError("the run needs about " + gigabytes(need) + " of memory (" + std::to_string(jobs) +
+                     " seed(s) at a time of " + std::to_string(s.grain_count()) + " grains, " +
+                     gigabytes(largest) + " each) but " + limit.source + " allows " + gigabytes(limit.bytes) +
                      "; run fewer seeds at a time (--jobs), or a smaller box or grains.phi");
   }
 }

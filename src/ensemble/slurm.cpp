@@ -63,10 +63,14 @@ namespace {
 std::string shown(const std::string& v) {
   std::string o = "'";
   for (unsigned char c : v) {
-    if (c == '\n') o += "\\n";
-    else if (c == '\t') o += "\\t";
-    else if (c < 0x20 || c == 0x7f) o += format_text("\\x%02x", c);
-    else o += static_cast<char>(c);
+    if (c == '\n')
+      o += "\\n";
+    else if (c == '\t')
+      o += "\\t";
+    else if (c < 0x20 || c == 0x7f)
+      o += format_text("\\x%02x", c);
+    else
+      o += static_cast<char>(c);
   }
   return o + "'";
 }
@@ -77,14 +81,16 @@ void check_slurm_time(const std::string& flag, const std::string& t) {
   // sbatch --time forms: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S.
   static const std::regex form(R"(^(\d+|\d+:\d{1,2}|\d+:\d{1,2}:\d{1,2}|\d+-\d+(:\d{1,2}){0,2})$)");
   if (!std::regex_match(t, form))
-    throw InputError(flag + " " + shown(t) + ": expected a Slurm time limit (minutes, MM:SS, HH:MM:SS or D-HH[:MM[:SS]])");
+    throw InputError(flag + " " + shown(t) +
+                     ": expected a Slurm time limit (minutes, MM:SS, HH:MM:SS or D-HH[:MM[:SS]])");
 }
 
 void check_slurm_name(const std::string& flag, const std::string& v) {
   // Partition and account names (a comma-separated list of partitions is allowed).
   static const std::regex form(R"(^[A-Za-z0-9_.+-]+(,[A-Za-z0-9_.+-]+)*$)");
   if (!std::regex_match(v, form) || v.size() > 200)
-    throw InputError(flag + " " + shown(v) + ": expected a Slurm name (letters, digits and _ . + -; partitions "
+    throw InputError(flag + " " + shown(v) +
+                     ": expected a Slurm name (letters, digits and _ . + -; partitions "
                      "separated by commas), nothing else: it is written into #SBATCH lines");
 }
 
@@ -94,7 +100,8 @@ namespace {
 void check_no_control(const std::string& what, const std::string& v) {
   for (unsigned char c : v)
     if (c < 0x20 || c == 0x7f)
-      throw InputError(what + " " + shown(v) + ": contains a control character (newline, tab, ...), which "
+      throw InputError(what + " " + shown(v) +
+                       ": contains a control character (newline, tab, ...), which "
                        "cannot go into a job script");
 }
 
@@ -104,7 +111,8 @@ void check_no_control(const std::string& what, const std::string& v) {
 void check_directive_path(const std::string& what, const std::string& v) {
   check_no_control(what, v);
   if (v.find_first_of("\"\\%") != std::string::npos)
-    throw InputError(what + " " + shown(v) + ": Slurm reads this path from an #SBATCH line, where \", \\ and % "
+    throw InputError(what + " " + shown(v) +
+                     ": Slurm reads this path from an #SBATCH line, where \", \\ and % "
                      "have meanings of their own: use a directory without them");
 }
 
@@ -153,10 +161,12 @@ JobParts job_parts(const Sweep& sw, const SweepOptions& opt, const SlurmOptions&
   j.workdir = absolute(so.workdir.empty() ? "." : so.workdir);
   const std::string root = absolute(sweep_root(sw, opt));
   j.logs = root + "/slurm/logs";
-  j.common = " " + quote(absolute(sw.source)) + " --out " + quote(root) + " --fingerprint " + sweep_fingerprint(sw);
+  j.common =
+      " " + quote(absolute(sw.source)) + " --out " + quote(root) + " --fingerprint " + sweep_fingerprint(sw);
   for (const std::string& o : sw.overrides) j.common += " --set " + quote(o);
   j.task_args = j.common;
-  j.task_args += " --cache " + (opt.ensemble.cache.empty() ? std::string("none") : quote(absolute(opt.ensemble.cache)));
+  j.task_args +=
+      " --cache " + (opt.ensemble.cache.empty() ? std::string("none") : quote(absolute(opt.ensemble.cache)));
   if (so.checkpoint_every >= 0.0) j.task_args += " --checkpoint-every " + number(so.checkpoint_every);
   if (so.checkpoint_wall >= 0.0) j.task_args += " --checkpoint-wall " + number(so.checkpoint_wall);
   j.directives = (so.partition.empty() ? "" : "#SBATCH --partition=" + so.partition + "\n") +
@@ -177,8 +187,7 @@ std::string array_script(const Sweep& sw, const SlurmOptions& so, const JobParts
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --cpus-per-task=" << so.cpus << "\n"
     << "#SBATCH --time=" << so.time << "\n"
-    << j.directives
-    << "#SBATCH --requeue\n"
+    << j.directives << "#SBATCH --requeue\n"
     << "#SBATCH --signal=TERM@" << so.signal_lead << "\n"
     << "#SBATCH --open-mode=append\n"
     << "#SBATCH --output=" << directive_quote(j.logs + "/task_%a.log") << "\n"
@@ -189,7 +198,8 @@ std::string array_script(const Sweep& sw, const SlurmOptions& so, const JobParts
     << "# lives on to requeue the task, which then resumes from the checkpoint.\n"
     << "trap 'echo \"[slurm] task $SLURM_ARRAY_TASK_ID: batch shell got SIGTERM\"' TERM\n"
     << "export OMP_NUM_THREADS=" << so.cpus << "\n"
-    << "echo \"[slurm] task $SLURM_ARRAY_TASK_ID (job ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}, id $SLURM_JOB_ID)"
+    << "echo \"[slurm] task $SLURM_ARRAY_TASK_ID (job ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}, id "
+       "$SLURM_JOB_ID)"
        " start $((${SLURM_RESTART_COUNT:-0} + 1)) on $(hostname) at $(date -Is)\"\n"
     << "# Slurm 22.05's srun does not inherit --cpus-per-task from the batch job: say it again.\n"
     << "srun --ntasks=1 --cpus-per-task=" << so.cpus << " " << j.bin << " sweep" << j.task_args
@@ -219,8 +229,7 @@ std::string merge_script(const Sweep& sw, const SlurmOptions& so, const JobParts
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --cpus-per-task=1\n"
     << "#SBATCH --time=01:00:00\n"
-    << j.directives
-    << "#SBATCH --open-mode=append\n"
+    << j.directives << "#SBATCH --open-mode=append\n"
     << "#SBATCH --output=" << directive_quote(j.logs + "/merge.log") << "\n"
     << "#SBATCH --chdir=" << directive_quote(j.workdir) << "\n"
     << "\n"
@@ -233,7 +242,8 @@ std::string merge_script(const Sweep& sw, const SlurmOptions& so, const JobParts
 std::string submit_script(const Sweep& sw, const JobParts& j) {
   std::ostringstream s;
   s << "#!/bin/bash\n"
-    << "# Submits the tasks of sweep " << sw.name << " that are not done yet as one job array, and the merge\n"
+    << "# Submits the tasks of sweep " << sw.name
+    << " that are not done yet as one job array, and the merge\n"
     << "# job after it (afterok: only when every task succeeded). Rerun it to resume a partially failed\n"
     << "# sweep: finished seeds are skipped, interrupted ones resume from their checkpoints.\n"
     << "set -euo pipefail\n"
@@ -241,16 +251,17 @@ std::string submit_script(const Sweep& sw, const JobParts& j) {
     << "cd " << quote(j.workdir) << "\n"
     << "mkdir -p " << quote(j.logs) << "\n"
     << "# Two runs of one task at once would write the same files: resubmit only when none is left.\n"
-    << "queued=$(squeue -h --me -n " << quote("imd-" + sw.name + ",imd-" + sw.name + "-merge") << " -o '%i %T' | head -3)\n"
+    << "queued=$(squeue -h --me -n " << quote("imd-" + sw.name + ",imd-" + sw.name + "-merge")
+    << " -o '%i %T' | head -3)\n"
     << "if [ -n \"$queued\" ]; then\n"
-    << "  echo \"submit.sh: jobs of sweep " << sw.name << " are still queued or running (${queued//$'\\n'/, }); wait for them or scancel them first\" >&2\n"
+    << "  echo \"submit.sh: jobs of sweep " << sw.name
+    << " are still queued or running (${queued//$'\\n'/, }); wait for them or scancel them first\" >&2\n"
     << "  exit 1\n"
     << "fi\n"
     << "pending=$(" << j.bin << " sweep" << j.common << " --pending)\n"
     << "dependency=\"\"\n"
     << "if [ -n \"$pending\" ]; then\n"
-    << "  array=$(sbatch --parsable --array=\"$pending" << j.throttle
-    << "\" \"$@\" \"$here/array.sbatch\")\n"
+    << "  array=$(sbatch --parsable --array=\"$pending" << j.throttle << "\" \"$@\" \"$here/array.sbatch\")\n"
     << "  array=${array%%;*}\n"
     << "  dependency=\"--dependency=afterok:$array --kill-on-invalid-dep=yes\"\n"
     << "  echo \"array=$array tasks=$pending\"\n"

@@ -137,13 +137,16 @@ void read_keys_table(const std::string& key, const toml::node& node, const std::
   if (!t) throw InputError(path + ": [" + key + "] must be a table of \"section.key\" = value");
   for (const auto& [name, value] : *t) {
     const std::string where = path + ": " + key + "." + std::string(name.str());
-    if (key == "set") sw.fixed.emplace_back(std::string(name.str()), value_text(value, where));
-    else axes.emplace_back(std::string(name.str()), vary_values(value, where));
+    if (key == "set")
+      sw.fixed.emplace_back(std::string(name.str()), value_text(value, where));
+    else
+      axes.emplace_back(std::string(name.str()), vary_values(value, where));
   }
 }
 
 // Reads the sweep file's top-level keys into `sw` and `axes`.
-void read_sweep_keys(const toml::table& root, const std::string& path, Sweep& sw, std::vector<SweepAxis>& axes) {
+void read_sweep_keys(const toml::table& root, const std::string& path, Sweep& sw,
+                     std::vector<SweepAxis>& axes) {
   for (const auto& [k, node] : root) {
     const std::string key(k.str());
     if (key == "name") {
@@ -167,7 +170,8 @@ void check_sweep_name(const Sweep& sw, const std::string& path) {
   // The name becomes a directory, a Slurm job name and text in the emitted scripts.
   static const std::regex safe_name(R"(^[A-Za-z0-9][A-Za-z0-9_.+=-]*$)");
   if (!std::regex_match(sw.name, safe_name) || sw.name.size() > 200)
-    throw InputError(path + ": name \"" + sw.name + "\" must be 1 to 200 letters, digits and _ . + = - (no spaces, "
+    throw InputError(path + ": name \"" + sw.name +
+                     "\" must be 1 to 200 letters, digits and _ . + = - (no spaces, "
                      "slashes or other characters), starting with a letter or digit");
 }
 
@@ -178,13 +182,12 @@ void check_overrides(const std::vector<std::string>& overrides, const std::vecto
     const std::string key = o.substr(0, o.find('='));
     for (const auto& axis : axes)
       if (axis.first == key)
-        throw InputError("--set " + o + ": " + path + " varies " + key + " ([vary]); a varied key cannot be set for every point");
+        throw InputError("--set " + o + ": " + path + " varies " + key +
+                         " ([vary]); a varied key cannot be set for every point");
     Scene s = load_scene(scene_file);
     try {
       apply_override(s, o);
-    } catch (const InputError& e) {
-      throw InputError("--set " + o + ": " + e.what());
-    }
+    } catch (const InputError& e) { throw InputError("--set " + o + ": " + e.what()); }
   }
 }
 
@@ -224,9 +227,7 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& overri
   for (const SweepPoint& p : sw.points) {
     try {
       point_scene(sw, p);
-    } catch (const InputError& e) {
-      throw InputError(path + ": point " + p.label + ": " + e.what());
-    }
+    } catch (const InputError& e) { throw InputError(path + ": point " + p.label + ": " + e.what()); }
   }
   return sw;
 }
@@ -268,11 +269,16 @@ std::string sweep_fingerprint(const Sweep& sw) {
 
 const char* task_state_name(TaskState s) {
   switch (s) {
-    case TaskState::Pending: return "pending";
-    case TaskState::Partial: return "partial";
-    case TaskState::Failed: return "failed";
-    case TaskState::Corrupt: return "corrupt";
-    case TaskState::Done: return "done";
+    case TaskState::Pending:
+      return "pending";
+    case TaskState::Partial:
+      return "partial";
+    case TaskState::Failed:
+      return "failed";
+    case TaskState::Corrupt:
+      return "corrupt";
+    case TaskState::Done:
+      return "done";
   }
   return "?";
 }
@@ -291,9 +297,7 @@ TaskState task_state(const Sweep& sw, const SweepOptions& opt, const SweepTask& 
     try {
       const SeedResult r = read_seed_result(result);
       return r.index == t.seed ? TaskState::Done : TaskState::Corrupt;
-    } catch (const IoError&) {
-      return TaskState::Corrupt;
-    }
+    } catch (const IoError&) { return TaskState::Corrupt; }
   }
   if (fs::exists(seed_path(dir.string(), t.seed, ".failed"))) return TaskState::Failed;
   if (fs::exists(seed_path(dir.string(), t.seed, ".ckpt"))) return TaskState::Partial;
@@ -311,7 +315,8 @@ void check_point_scene(const fs::path& dir, const Scene& s) {
   std::stringstream was;
   was << in.rdbuf();
   if (was.str() != to_toml(s))
-    throw InputError(file.string() + ": this point was run with another scene than the sweep file now gives (compare "
+    throw InputError(file.string() +
+                     ": this point was run with another scene than the sweep file now gives (compare "
                      "with `intrudermd scene`); restore the sweep file or choose another --out");
 }
 
@@ -333,16 +338,16 @@ ProgressUnit progress_unit(const Scene& s) {
 }  // namespace
 
 std::string task_context(const Sweep& sw, const SweepTask& t) {
-  return "sweep " + sw.name + ", point " + sw.points[t.point].label + ", seed " + std::to_string(t.seed) + " (task " +
-         std::to_string(t.index) + "): ";
+  return "sweep " + sw.name + ", point " + sw.points[t.point].label + ", seed " + std::to_string(t.seed) +
+         " (task " + std::to_string(t.index) + "): ";
 }
 
 namespace {
 
 const SweepTask& task_at(const Sweep& sw, const std::vector<SweepTask>& tasks, std::size_t index) {
   if (index >= tasks.size())
-    throw InputError("--task " + std::to_string(index) + ": " + sw.source + " has " + std::to_string(tasks.size()) +
-                     " tasks (0 to " + std::to_string(tasks.size() - 1) + ")");
+    throw InputError("--task " + std::to_string(index) + ": " + sw.source + " has " +
+                     std::to_string(tasks.size()) + " tasks (0 to " + std::to_string(tasks.size() - 1) + ")");
   return tasks[index];
 }
 
@@ -355,8 +360,10 @@ bool finished_meanwhile(const Sweep& sw, const SweepOptions& opt, const SweepTas
     case TaskState::Corrupt: {
       const std::string result = seed_path(dir.string(), t.seed, ".result");
       fs::rename(result, result + ".corrupt");
-      std::fprintf(stderr, "[intrudermd] %s%s is unreadable (torn or edited): moved to %s.corrupt, the seed is rerun\n",
-                   task_context(sw, t).c_str(), result.c_str(), result.c_str());
+      std::fprintf(
+          stderr,
+          "[intrudermd] %s%s is unreadable (torn or edited): moved to %s.corrupt, the seed is rerun\n",
+          task_context(sw, t).c_str(), result.c_str(), result.c_str());
       return false;
     }
     default:
@@ -385,8 +392,8 @@ int run_task_seed(const Sweep& sw, const SweepTask& t, const Scene& s, const See
     run_seed(s, t.seed, out);  // writes seed_NNN.result, which the merge reads
     if (own) own->done(0), own->finish();
   } catch (const Interrupted& e) {
-    std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) stopped: %s\n", sw.name.c_str(), t.index,
-                 sw.points[t.point].label.c_str(), t.seed, e.what());
+    std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) stopped: %s\n", sw.name.c_str(),
+                 t.index, sw.points[t.point].label.c_str(), t.seed, e.what());
     return kExitInterrupted;
   } catch (const std::exception& e) {
     // The task's own marker: --list-tasks shows it failed, --pending lists it again. Written
@@ -414,13 +421,14 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) 
   check_point_scene(dir, s);
   if (task_state(sw, opt, t) == TaskState::Done) {
     if (!opt.ensemble.quiet)
-      std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) already done\n", sw.name.c_str(), index,
-                   p.label.c_str(), t.seed);
+      std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) already done\n", sw.name.c_str(),
+                   index, p.label.c_str(), t.seed);
     return 0;
   }
   if (stop_requested()) return kExitInterrupted;  // nothing started, nothing to checkpoint
   if (!opt.progress)  // run alone (--task): its own threads and memory; run_sweep checked its whole pool
-    check_resources({s}, opt.ensemble.threads, 1, available_cores(), opt.ensemble.oversubscribe, memory_limit());
+    check_resources({s}, opt.ensemble.threads, 1, available_cores(), opt.ensemble.oversubscribe,
+                    memory_limit());
   check_cache_directory(opt.ensemble.cache);
   fs::create_directories(dir);
   if (!fs::exists(dir / kRunMarker)) mark_run_directory(dir.string());
@@ -446,8 +454,8 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) 
   const auto t0 = std::chrono::steady_clock::now();
   if (run_task_seed(sw, t, s, out, own, failed) == kExitInterrupted) return kExitInterrupted;
   if (!opt.ensemble.quiet)
-    std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) done in %.1f s\n", sw.name.c_str(), index,
-                 p.label.c_str(), t.seed,
+    std::fprintf(stderr, "[intrudermd] sweep %s: task %zu (%s, seed %zu) done in %.1f s\n", sw.name.c_str(),
+                 index, p.label.c_str(), t.seed,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return 0;
 }
@@ -455,8 +463,8 @@ int run_sweep_task(const Sweep& sw, const SweepOptions& opt, std::size_t index) 
 namespace {
 
 // Merges point pi when every one of its seeds has its result file; true when it did.
-bool merge_point(const Sweep& sw, const SweepOptions& opt, const std::vector<SweepTask>& tasks, std::size_t pi,
-                 const std::string& command_line) {
+bool merge_point(const Sweep& sw, const SweepOptions& opt, const std::vector<SweepTask>& tasks,
+                 std::size_t pi, const std::string& command_line) {
   const SweepPoint& p = sw.points[pi];
   const fs::path dir = fs::path(sweep_root(sw, opt)) / p.label;
   std::vector<const SweepTask*> seeds;
@@ -503,8 +511,8 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
       std::size_t have = 0, want = 0;
       for (const SweepTask& t : tasks)
         if (t.point == pi) ++want, have += task_state(sw, opt, t) == TaskState::Done;
-      std::fprintf(stderr, "[intrudermd] sweep %s: point %s has %zu of %zu seeds, not merged\n", sw.name.c_str(),
-                   p.label.c_str(), have, want);
+      std::fprintf(stderr, "[intrudermd] sweep %s: point %s has %zu of %zu seeds, not merged\n",
+                   sw.name.c_str(), p.label.c_str(), have, want);
     }
   }
   // The index of points, for the analysis: its header is the first line, the sweep it indexes is
@@ -528,8 +536,9 @@ std::size_t merge_sweep(const Sweep& sw, const SweepOptions& opt, const std::str
                         {"complete", complete},
                         {"files",
                          {{"sweep.csv",
-                           {{"rows", "one per point: its directory, the values of the varied keys, complete (1 when "
-                                     "the point's summary.json is there)"},
+                           {{"rows",
+                             "one per point: its directory, the values of the varied keys, complete (1 when "
+                             "the point's summary.json is there)"},
                             {"varied", varied}}}}}};
     write_json_file((root / "sweep.json").string(), index);
   }
@@ -561,7 +570,8 @@ namespace {
 // Threads per task and tasks at a time for the tasks still to run (threads and jobs hold what
 // the options asked for, 0 for a choice), checked against the machine's cores and memory.
 void choose_sweep_parallelism(const std::vector<Scene>& scenes, const std::vector<SweepTask>& all_tasks,
-                              const std::vector<std::size_t>& todo, const SweepOptions& opt, int& threads, int& jobs) {
+                              const std::vector<std::size_t>& todo, const SweepOptions& opt, int& threads,
+                              int& jobs) {
   std::size_t largest = 0;
   double largest_bytes = 0.0;
   for (const Scene& s : scenes) {
@@ -579,7 +589,8 @@ void choose_sweep_parallelism(const std::vector<Scene>& scenes, const std::vecto
 // Runs the tasks `todo` on `jobs` workers, merging each point as its last seed is done; false
 // when a stop was requested. The first failure is rethrown once every worker has returned.
 bool run_task_pool(const Sweep& sw, const SweepOptions& o, const std::vector<SweepTask>& all_tasks,
-                   const std::vector<std::size_t>& todo, int jobs, Progress& progress, const std::string& command_line) {
+                   const std::vector<std::size_t>& todo, int jobs, Progress& progress,
+                   const std::string& command_line) {
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false}, stopped{false};
   std::exception_ptr failure;  // the first, rethrown with its class (its exit code)
@@ -639,7 +650,8 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& comma
   SweepOptions o = opt;
   o.ensemble.threads = threads;
   if (!opt.ensemble.quiet)
-    std::fprintf(stderr, "[intrudermd] sweep %s: %zu of %zu tasks to run, %d at a time with %d threads each\n",
+    std::fprintf(stderr,
+                 "[intrudermd] sweep %s: %zu of %zu tasks to run, %d at a time with %d threads each\n",
                  sw.name.c_str(), todo.size(), all_tasks.size(), jobs, threads);
   // One progress line over the whole sweep; the tasks done before count as done, not as speed.
   Progress progress("sweep " + sw.name + ": tasks", units, opt.ensemble.progress_every, opt.ensemble.quiet);

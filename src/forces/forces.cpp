@@ -23,14 +23,15 @@ namespace {
 template <bool Friction, bool Books, bool Guarded>
 ForceTally half_list_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
                             const PrunedList* inner) {
-  static_assert(Friction || Books, "a frictionless kernel has no books to skip: with_kernel runs it with Books");
+  static_assert(Friction || Books,
+                "a frictionless kernel has no books to skip: with_kernel runs it with Books");
   Grains& g = sys.grains;
   const std::size_t n = g.size();
   buf.resize(threads, n);
   constexpr int ncomp = Friction ? (Books ? ForceBuffers::components : 6) : 3;
-  double* own[ForceBuffers::components] = {g.fx.data(),  g.fy.data(),  g.fz.data(),
-                                            g.tx.data(),  g.ty.data(),  g.tz.data(),
-                                            buf.ffx.data(), buf.ffy.data(), buf.ffz.data()};
+  double* own[ForceBuffers::components] = {g.fx.data(),    g.fy.data(),    g.fz.data(),
+                                           g.tx.data(),    g.ty.data(),    g.tz.data(),
+                                           buf.ffx.data(), buf.ffy.data(), buf.ffz.data()};
   const Sinks sinks{own[0], own[1], own[2], own[3], own[4], own[5], own[6], own[7], own[8]};
   // Each thread writes only its own chunk of grains: its rows' pairs (both grains where the
   // partner is its own too) and its imports (the pairs of other threads' rows with a partner in
@@ -67,12 +68,13 @@ ForceTally half_list_forces(System& sys, const NeighbourList& nl, ForceBuffers& 
       }
     } else if (t == 0) {  // the runtime gave fewer threads than the list was split for
       for (int c = 0; c < ncomp; ++c) std::memset(own[c], 0, n * sizeof(double));
-      grain_rows<Friction, Books, Guarded, true>(sys, Pairs{nl.owner.data(), nl.list.data(), 0, nl.list.size()},
-                                                 Range{0, n}, sinks, tally);
+      grain_rows<Friction, Books, Guarded, true>(
+          sys, Pairs{nl.owner.data(), nl.list.data(), 0, nl.list.size()}, Range{0, n}, sinks, tally);
     }
   });
   ForceTally total = combined(buf.tally, ran);
-  if (sys.intruder.present) intruder_pairs(KernelFlags<Friction, Books, Guarded>::runtime(), sys, nl, buf, total);
+  if (sys.intruder.present)
+    intruder_pairs(KernelFlags<Friction, Books, Guarded>::runtime(), sys, nl, buf, total);
   return total;
 }
 
@@ -83,11 +85,12 @@ Kernel kernel_for(const System& sys, bool guarded, bool books) {
   return Kernel{friction, books, guarded}.normalised();
 }
 
-ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
-                          Kernel kernel, const PrunedList* inner) {
-  return with_kernel(kernel, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
-    return half_list_forces<Friction, Books, Guarded>(sys, nl, buf, threads, inner);
-  });
+ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads, Kernel kernel,
+                          const PrunedList* inner) {
+  return with_kernel(kernel,
+                     [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
+                       return half_list_forces<Friction, Books, Guarded>(sys, nl, buf, threads, inner);
+                     });
 }
 
 double potential_energy(const System& sys, const NeighbourList& nl, int threads) {

@@ -27,8 +27,8 @@ void pairs_of_intruder(System& sys, const NeighbourList& nl, ForceBuffers& buf, 
     }
     ++tally.contacts;
     const PairContribution p = pair_contribution<Friction, Guarded>(
-        law, dx, dy, dz, r2, in.v[0] - g.vx[j], in.v[1] - g.vy[j], in.v[2] - g.vz[j],
-        in.w[0] + g.wx[j], in.w[1] + g.wy[j], in.w[2] + g.wz[j]);
+        law, dx, dy, dz, r2, in.v[0] - g.vx[j], in.v[1] - g.vy[j], in.v[2] - g.vz[j], in.w[0] + g.wx[j],
+        in.w[1] + g.wy[j], in.w[2] + g.wz[j]);
     if constexpr (Guarded) {
       const double m_red = in.mass * g.mass / (in.mass + g.mass);
       tally.closing = std::max(tally.closing, p.closing);

@@ -69,9 +69,8 @@ struct Sinks {
 // -fno-math-errno: errno kept a scalar sqrt call in it. The kernels are compiled without FMA
 // contraction, so Books changes no other bit.
 template <bool Friction, bool Books, bool Guarded>
-std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBlock& b,
-                               std::size_t n, double& dissipation, double& closing,
-                               double& stiffness) {
+std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBlock& b, std::size_t n,
+                               double& dissipation, double& closing, double& stiffness) {
   const double core2 = law.core2(), shell2 = law.shell2();
   const double* __restrict vx = g.vx.data();
   const double* __restrict vy = g.vy.data();
@@ -122,8 +121,8 @@ std::size_t contact_arithmetic(const Grains& g, const ContactLaw& law, ContactBl
     double dvx = 0, dvy = 0, dvz = 0, Wx = 0, Wy = 0, Wz = 0;
     if constexpr (Friction || Guarded) dvx = velocity_x[c], dvy = velocity_y[c], dvz = velocity_z[c];
     if constexpr (Friction) Wx = spin_sum_x[c], Wy = spin_sum_y[c], Wz = spin_sum_z[c];
-    const PairContribution p =
-        pair_contribution<Friction, Guarded>(law, dx, dy, dz, hit ? r2s[c] : shell2, dvx, dvy, dvz, Wx, Wy, Wz);
+    const PairContribution p = pair_contribution<Friction, Guarded>(law, dx, dy, dz, hit ? r2s[c] : shell2,
+                                                                    dvx, dvy, dvz, Wx, Wy, Wz);
     force_x[c] = p.fx;
     force_y[c] = p.fy;
     force_z[c] = p.fz;
@@ -205,8 +204,8 @@ struct Pairs {
 // is the thread's own: one thread). Without `counted` (the imports, whose pairs the rows' threads
 // count) the contacts and dissipation are not tallied.
 template <bool Friction, bool Books, bool Guarded, bool Image, bool Newton = true, bool Split = false>
-void grain_rows(const System& sys, const Pairs& nl, Range own, const Sinks& sinks,
-                ForceTally& tally, bool counted = true) {
+void grain_rows(const System& sys, const Pairs& nl, Range own, const Sinks& sinks, ForceTally& tally,
+                bool counted = true) {
   const Grains& g = sys.grains;
   const Box::Image box = sys.box.image();
   const ContactLaw law = sys.grain_law;
@@ -246,7 +245,8 @@ void grain_rows(const System& sys, const Pairs& nl, Range own, const Sinks& sink
       bj[n] = j;
       n += static_cast<std::size_t>(r2 < shell2);
     }
-    const std::size_t overlaps = contact_arithmetic<Friction, Books, Guarded>(g, law, b, n, dissipation, closing, stiffness);
+    const std::size_t overlaps =
+        contact_arithmetic<Friction, Books, Guarded>(g, law, b, n, dissipation, closing, stiffness);
     contacts += n - overlaps;
     if (overlaps > 0) [[unlikely]] {  // a core overlap ends the run: find the closest pair
       for (std::size_t c = 0; c < n; ++c)
@@ -274,8 +274,7 @@ inline ForceTally combined(const std::vector<ForceTally>& tallies, int threads) 
     total.contacts += u.contacts;
     total.closing = std::max(total.closing, u.closing);
     total.omega2 = std::max(total.omega2, u.omega2);
-    if (u.overlap.found && (!total.overlap.found || u.overlap.r < total.overlap.r))
-      total.overlap = u.overlap;
+    if (u.overlap.found && (!total.overlap.found || u.overlap.r < total.overlap.r)) total.overlap = u.overlap;
   }
   return total;
 }

@@ -70,7 +70,7 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
         // Mid-point velocities of the kick: old + half the change.
         if constexpr (booked)
           pc_of[i - b0] = ffx[i] * (ux + 0.5 * dvx) + ffy[i] * (uy + 0.5 * dvy) + ffz[i] * (uz + 0.5 * dvz) +
-                   tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
+                          tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
         sx += dwx, sy += dwy, sz += dwz;
       }
       ux += dvx, uy += dvy, uz += dvz;
@@ -82,7 +82,7 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
           const double dwx = bo * tx[i], dwy = bo * ty[i], dwz = bo * tz[i];
           if constexpr (booked)
             po_of[i - b0] = ffx[i] * (ux + 0.5 * ex) + ffy[i] * (uy + 0.5 * ey) + ffz[i] * (uz + 0.5 * ez) +
-                     tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
+                            tx[i] * (sx + 0.5 * dwx) + ty[i] * (sy + 0.5 * dwy) + tz[i] * (sz + 0.5 * dwz);
           sx += dwx, sy += dwy, sz += dwz;
         }
         ux += ex, uy += ey, uz += ez;

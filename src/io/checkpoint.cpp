@@ -53,8 +53,8 @@ void write_checkpoint(const std::string& path, const std::string& kind, const st
     if (!f) throw IoError(path + ": cannot write the checkpoint: " + std::strerror(errno));
     errno = 0;
     bool ok = std::fwrite(head.data(), 1, head.size(), f) == head.size() &&
-              std::fwrite(payload.data(), 1, payload.size(), f) == payload.size() &&
-              std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
+              std::fwrite(payload.data(), 1, payload.size(), f) == payload.size() && std::fflush(f) == 0 &&
+              ::fsync(fileno(f)) == 0;
     const int err = errno;
     ok = std::fclose(f) == 0 && ok;
     if (!ok) {
@@ -89,7 +89,8 @@ ByteReader read_checkpoint(const std::string& path, const std::string& kind) {
   const auto size = r.get<std::uint64_t>();
   const auto sum = r.get<std::uint64_t>();
   const std::size_t left = r.remaining();
-  if (left < size) r.fail("truncated: " + std::to_string(left) + " of " + std::to_string(size) + " payload bytes");
+  if (left < size)
+    r.fail("truncated: " + std::to_string(left) + " of " + std::to_string(size) + " payload bytes");
   if (left > size) r.fail("longer than its header says");
   std::string payload = all.str().substr(all.str().size() - size);
   if (fnv1a(payload) != sum) r.fail("checksum mismatch: corrupted");

@@ -11,9 +11,7 @@
 
 namespace imd {
 
-std::string json_text(const Json& j) {
-  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
-}
+std::string json_text(const Json& j) { return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n"; }
 
 void write_json_file(const std::string& path, const Json& j) { write_file_atomically(path, json_text(j)); }
 
@@ -28,15 +26,14 @@ Json parse_json(const std::string& text, const std::string& file) {
       open.pop_back();
     } else if (event == Json::parse_event_t::key) {
       const std::string key = parsed.get<std::string>();
-      if (!open.back().insert(key).second) throw InputError(file + ": key \"" + key + "\" appears twice in one object");
+      if (!open.back().insert(key).second)
+        throw InputError(file + ": key \"" + key + "\" appears twice in one object");
     }
     return true;
   };
   try {
     return Json::parse(text, check);
-  } catch (const Json::parse_error& e) {
-    throw InputError(file + ": not valid JSON (" + e.what() + ")");
-  }
+  } catch (const Json::parse_error& e) { throw InputError(file + ": not valid JSON (" + e.what() + ")"); }
 }
 
 Json read_json_file(const std::string& path) {

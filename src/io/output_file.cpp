@@ -100,7 +100,8 @@ std::size_t remove_stale_temporaries(const std::string& dir) {
     const std::string rest = name.substr(at + mark.size());
     const std::size_t dot = rest.find('.');
     if (dot == std::string::npos || dot == 0 || dot + 1 == rest.size()) continue;
-    if (rest.find_first_not_of("0123456789.") != std::string::npos || rest.find('.', dot + 1) != std::string::npos)
+    if (rest.find_first_not_of("0123456789.") != std::string::npos ||
+        rest.find('.', dot + 1) != std::string::npos)
       continue;
     const long pid = std::strtol(rest.substr(0, dot).c_str(), nullptr, 10);
     if (pid <= 0 || pid == ::getpid()) continue;

@@ -37,9 +37,10 @@ fs::path resolved(const std::string& p) {
 
 void check_run_name(const std::string& name, const std::string& where) {
   auto fail = [&](const std::string& why) {
-    throw InputError(where + " = \"" + name + "\" " + why +
-                     "; a name becomes the directory runs/<name>: not empty, without '/', '..', quotes, backslashes or "
-                     "control characters");
+    throw InputError(
+        where + " = \"" + name + "\" " + why +
+        "; a name becomes the directory runs/<name>: not empty, without '/', '..', quotes, backslashes or "
+        "control characters");
   };
   if (name.empty()) fail("is empty");
   if (name.find('/') != std::string::npos) fail("contains '/'");
@@ -81,9 +82,11 @@ void check_replaceable(const std::string& out, const std::vector<std::string>& k
   if (const char* home = std::getenv("HOME"); home && *home && contains(dir, resolved(home)))
     refuse(dir == resolved(home) ? "it is $HOME" : "it holds $HOME");
   const fs::path cwd = resolved(".");
-  if (contains(dir, cwd)) refuse(dir == cwd ? "it is the working directory" : "it holds the working directory");
+  if (contains(dir, cwd))
+    refuse(dir == cwd ? "it is the working directory" : "it holds the working directory");
   for (const std::string& k : kept)
-    if (!k.empty() && contains(dir, resolved(k))) refuse("it holds " + k + ", which this run reads or writes");
+    if (!k.empty() && contains(dir, resolved(k)))
+      refuse("it holds " + k + ", which this run reads or writes");
   if (!is_run_directory(out))
     refuse("intrudermd did not create it (no " + std::string(kRunMarker) +
            " marker, and not an older run with scene.toml and run.json)");
@@ -114,7 +117,8 @@ void replace_directory(const std::string& out, const std::string& staged) {
   std::error_code ec;
   fs::remove_all(aside, ec);
   if (ec)
-    throw IoError(aside + ": removing the replaced run failed: " + ec.message() + "; the new run is complete in " + out);
+    throw IoError(aside + ": removing the replaced run failed: " + ec.message() +
+                  "; the new run is complete in " + out);
 }
 
 }  // namespace imd

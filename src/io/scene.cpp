@@ -43,21 +43,40 @@ const std::vector<Key>& keys() {
       {"drive", "n_kick", &Scene::n_kick, 1, 1e9, "steps between noise kicks"},
       {"integration", "dt", &Scene::dt, 1e-7, 0.01, "time step"},
       {"integration", "skin", &Scene::skin, 0.01, 5.0, "Verlet skin"},
-      {"integration", "prune_skin", &Scene::prune_skin, 0.0, 5.0, "inner skin of the pruned pair list the force loop walks, re-picked from the Verlet list whenever grains may have moved half of it (0: the Verlet list itself); below integration.skin; changes the cost, not the trajectory"},
-      {"integration", "sort_every", &Scene::sort_every, 0, 1e6, "re-sort storage by cell every this many list builds (0: never)"},
-      {"integration", "guard", &Scene::guard, 0, 2, "collision guard: 0 none (core crossing only), 1 stop when a contact is too fast for dt, 2 sub-step such contacts"},
-      {"integration", "books", &Scene::books, 0, 1, "energy books: 1 kept every step (friction's exact work) and checked; 0 off, no residual and no check: a frictional step skips the per-particle frictional forces, the same trajectory for less work"},
-      {"integration", "books_tolerance", &Scene::books_tolerance, 0.0, 1.0, "energy books: stop when abs(E - (E0 + W_F + Q - D)) > c (dt/0.0005)^2 S + the guard's share, S = abs(E0) + abs(W_F) + Q + D (docs/design/books.md; 0: no check)"},
-      {"preparation", "duration", &Scene::prep_duration, 0.0, 1e6, "elastic relaxation time before t = 0 (paper: 50)"},
-      {"preparation", "initial_speed", &Scene::initial_speed, 0.0, 100.0, "equal initial grain speed (T = m v^2/3)"},
-      {"preparation", "placement_distance", &Scene::placement_distance, 1.0, 2.0, "closest start distance in units of the pair's core (lowered automatically where phi cannot reach it)"},
+      {"integration", "prune_skin", &Scene::prune_skin, 0.0, 5.0,
+       "inner skin of the pruned pair list the force loop walks, re-picked from the Verlet list whenever "
+       "grains may have moved half of it (0: the Verlet list itself); below integration.skin; changes the "
+       "cost, not the trajectory"},
+      {"integration", "sort_every", &Scene::sort_every, 0, 1e6,
+       "re-sort storage by cell every this many list builds (0: never)"},
+      {"integration", "guard", &Scene::guard, 0, 2,
+       "collision guard: 0 none (core crossing only), 1 stop when a contact is too fast for dt, 2 sub-step "
+       "such contacts"},
+      {"integration", "books", &Scene::books, 0, 1,
+       "energy books: 1 kept every step (friction's exact work) and checked; 0 off, no residual and no "
+       "check: a frictional step skips the per-particle frictional forces, the same trajectory for less "
+       "work"},
+      {"integration", "books_tolerance", &Scene::books_tolerance, 0.0, 1.0,
+       "energy books: stop when abs(E - (E0 + W_F + Q - D)) > c (dt/0.0005)^2 S + the guard's share, S = "
+       "abs(E0) + abs(W_F) + Q + D (docs/design/books.md; 0: no check)"},
+      {"preparation", "duration", &Scene::prep_duration, 0.0, 1e6,
+       "elastic relaxation time before t = 0 (paper: 50)"},
+      {"preparation", "initial_speed", &Scene::initial_speed, 0.0, 100.0,
+       "equal initial grain speed (T = m v^2/3)"},
+      {"preparation", "placement_distance", &Scene::placement_distance, 1.0, 2.0,
+       "closest start distance in units of the pair's core (lowered automatically where phi cannot reach "
+       "it)"},
       {"run", "duration", &Scene::duration, 0.0, 1e7, "run length after t = 0"},
       {"run", "steady_start", &Scene::steady_start, 0.0, 1e7, "start of the steady-state averaging window"},
-      {"output", "series_interval", &Scene::series_interval, 1e-6, 1e6, "time between rows of the time series"},
-      {"output", "snapshot_interval", &Scene::snapshot_interval, 0.0, 1e7, "time between extended-XYZ snapshots (0: final state only)"},
-      {"output", "field_radius", &Scene::field_radius, 0.0, 1e3, "radius of the velocity field written around the intruder"},
+      {"output", "series_interval", &Scene::series_interval, 1e-6, 1e6,
+       "time between rows of the time series"},
+      {"output", "snapshot_interval", &Scene::snapshot_interval, 0.0, 1e7,
+       "time between extended-XYZ snapshots (0: final state only)"},
+      {"output", "field_radius", &Scene::field_radius, 0.0, 1e3,
+       "radius of the velocity field written around the intruder"},
       {"seeds", "count", &Scene::seeds, 1, 100000, "independent runs in the ensemble"},
-      {"seeds", "base", &Scene::base_seed, 0, 4294967295.0, "base seed; run i uses a seed derived from (base, i)"},
+      {"seeds", "base", &Scene::base_seed, 0, 4294967295.0,
+       "base seed; run i uses a seed derived from (base, i)"},
   };
   return table;
 }
@@ -71,9 +90,7 @@ std::string shortest(double v) {
   return t;
 }
 
-std::string where(const Scene& s, const Key& k) {
-  return s.source + ": " + k.section + "." + k.name;
-}
+std::string where(const Scene& s, const Key& k) { return s.source + ": " + k.section + "." + k.name; }
 
 std::string range_text(const Key& k) {
   std::ostringstream o;
@@ -148,10 +165,16 @@ void read_table(Scene& s, const toml::table& root) {
       continue;
     }
     const toml::table* t = node.as_table();
-    if (!t) throw InputError(s.source + ": unknown top-level key '" + section + "'; sections are box, grains, intruder, drive, integration, preparation, run, output, seeds (and name)");
+    if (!t)
+      throw InputError(s.source + ": unknown top-level key '" + section +
+                       "'; sections are box, grains, intruder, drive, integration, preparation, run, output, "
+                       "seeds (and name)");
     bool any = false;
     for (const Key& k : keys()) any = any || section == k.section;
-    if (!any) throw InputError(s.source + ": unknown section [" + section + "]; sections are box, grains, intruder, drive, integration, preparation, run, output, seeds");
+    if (!any)
+      throw InputError(
+          s.source + ": unknown section [" + section +
+          "]; sections are box, grains, intruder, drive, integration, preparation, run, output, seeds");
     for (const auto& [name, value] : *t) {
       const Key* k = find_key(section, std::string(name.str()));
       if (!k)
@@ -220,7 +243,9 @@ void apply_override(Scene& s, const std::string& assignment) {
   const std::string name = assignment.substr(dot + 1, eq - dot - 1);
   const std::string value = assignment.substr(eq + 1);
   const Key* k = find_key(section, name);
-  if (!k) throw InputError("--set " + assignment + ": unknown key " + section + "." + name + "; known: " + known_keys(""));
+  if (!k)
+    throw InputError("--set " + assignment + ": unknown key " + section + "." + name +
+                     "; known: " + known_keys(""));
   const std::string text = "v = " + value;
   toml::table t;
   try {
@@ -244,8 +269,8 @@ void validate(const Scene& s) {
     byphi.count = 0;
     if (byphi.grain_count() != static_cast<std::size_t>(s.count))
       fail("grains.phi/grains.count", "are inconsistent: phi = " + std::to_string(s.phi) +
-           " gives N = " + std::to_string(byphi.grain_count()) + ", count = " +
-           std::to_string(s.count) + "; give only one");
+                                          " gives N = " + std::to_string(byphi.grain_count()) +
+                                          ", count = " + std::to_string(s.count) + "; give only one");
   }
   if (s.phi <= 0.0 && s.count <= 0) fail("grains.phi", "or grains.count must be given (phi in (0, 0.55])");
   if (!(s.shell > s.core)) fail("grains.shell", "must exceed grains.core (R2 > R1)");
@@ -262,20 +287,25 @@ void validate(const Scene& s) {
   if (s.prune_skin >= s.skin && s.prune_skin > 0.0)
     fail("integration.prune_skin", "must be 0 (off) or below integration.skin (" + shortest(s.skin) + ")");
   if (s.grain_count() > 100000000)
-    fail("grains.phi", "= " + shortest(s.phi) + " gives N = " + std::to_string(s.grain_count()) +
-         " grains in this box with grains.core = " + shortest(s.core) +
-         ", above the limit of 1e8 grains (grains.count's range); use a smaller box or a larger core");
+    fail("grains.phi",
+         "= " + shortest(s.phi) + " gives N = " + std::to_string(s.grain_count()) +
+             " grains in this box with grains.core = " + shortest(s.core) +
+             ", above the limit of 1e8 grains (grains.count's range); use a smaller box or a larger core");
   if (s.grain_count() < 2) fail("grains.phi", "gives fewer than 2 grains");
-  if (s.actual_phi() > 0.55) fail("grains.count", "gives phi = " + std::to_string(s.actual_phi()) + " above 0.55, beyond what the placement can reach");
+  if (s.actual_phi() > 0.55)
+    fail("grains.count", "gives phi = " + std::to_string(s.actual_phi()) +
+                             " above 0.55, beyond what the placement can reach");
   if (s.steady_start > s.duration) fail("run.steady_start", "must lie within [0, run.duration]");
   const double steps_per_row = s.series_interval / s.dt;
   if (std::abs(steps_per_row - std::round(steps_per_row)) > 1e-6 * steps_per_row)
     fail("output.series_interval", "must be a whole number of time steps (integration.dt)");
   const double steps_per_frame = s.snapshot_interval / s.dt;
   if (s.snapshot_interval > 0.0 &&
-      (steps_per_frame < 0.5 || std::abs(steps_per_frame - std::round(steps_per_frame)) > 1e-6 * steps_per_frame))
-    fail("output.snapshot_interval", "must be 0 (no trajectory) or a whole number of time steps (integration.dt = " +
-                                         shortest(s.dt) + "); frames are written at exactly its multiples");
+      (steps_per_frame < 0.5 ||
+       std::abs(steps_per_frame - std::round(steps_per_frame)) > 1e-6 * steps_per_frame))
+    fail("output.snapshot_interval",
+         "must be 0 (no trajectory) or a whole number of time steps (integration.dt = " + shortest(s.dt) +
+             "); frames are written at exactly its multiples");
 }
 
 std::string to_toml(const Scene& s) {

@@ -23,7 +23,8 @@ SeedTrajectory SeedTrajectory::resume(const std::string& path, std::int64_t ever
   t.every_ = every;
   t.seed_ = seed;
   // The frames of steps 0, every, 2 every, ... up to `step`.
-  if (every > 0) t.file_.emplace(Trajectory::resume(path, step, static_cast<std::size_t>(step / every) + 1, note));
+  if (every > 0)
+    t.file_.emplace(Trajectory::resume(path, step, static_cast<std::size_t>(step / every) + 1, note));
   return t;
 }
 
@@ -46,8 +47,7 @@ void write_final_state(const std::string& path, const System& sys, double t, std
 void write_failed_state(const std::string& path, const System& sys, double t) noexcept {
   try {
     write_state(path, sys, {{"Time", exact_number(t)}});
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
 }
 
 void write_field_file(const std::string& path, const System& sys, double radius, const Vec3& com_velocity) {
@@ -64,7 +64,8 @@ void write_field_file(const std::string& path, const System& sys, double radius,
     const double ux = g.vx[i] - c[0], uy = g.vy[i] - c[1], uz = g.vz[i] - c[2];
     const double v = std::sqrt(ux * ux + uy * uy + uz * uz);
     const bool aligned = v > 0.0 && ux / v > std::cos(0.2 * std::numbers::pi);
-    text += format_text("%u,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n", g.id[i], rx, ry, rz, ux, uy, uz, aligned ? 1 : 0);
+    text += format_text("%u,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n", g.id[i], rx, ry, rz, ux, uy, uz,
+                        aligned ? 1 : 0);
   }
   write_file_atomically(path, text);
 }
@@ -100,7 +101,8 @@ SeedResult read_seed_result(const std::string& path) {
   in.get(r.vs), in.get(r.T_s), in.get(r.a2), in.get(r.wall), in.get(r.particle_steps);
   in.get(r.builds), in.get(r.dangerous), in.get(r.guard), in.get(r.timers), in.get(r.books);
   // A result of an earlier version ends here (its field files carry their time in a first line).
-  if (!in.done()) in.get(r.field.written), in.get(r.field.t), in.get(r.field.radius), in.get(r.field.lab_com_velocity);
+  if (!in.done())
+    in.get(r.field.written), in.get(r.field.t), in.get(r.field.radius), in.get(r.field.lab_com_velocity);
   if (!in.done()) in.fail("trailing bytes");
   return r;
 }

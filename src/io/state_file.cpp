@@ -128,17 +128,23 @@ constexpr KnownColumn kKnown[] = {
     {"species", 'S', 1, Role::Species}, {"pos", 'R', 3, Role::Position},  {"velo", 'R', 3, Role::Velocity},
     {"omega", 'R', 3, Role::Spin},      {"id", 'I', 1, Role::Id},         {"map_shift", 'I', 3, Role::Image},
     {"image", 'I', 3, Role::Image},     {"radius", 'R', 1, Role::Radius}, {"mass", 'R', 1, Role::Mass},
-    {"masses", 'R', 1, Role::AseMass},     {"momenta", 'R', 3, Role::Skip},
+    {"masses", 'R', 1, Role::AseMass},  {"momenta", 'R', 3, Role::Skip},
 };
 
 const char* role_name(Role r) {
   switch (r) {
-    case Role::Species: return "species:S:1";
-    case Role::Position: return "pos:R:3";
-    case Role::Velocity: return "velo:R:3";
-    case Role::Spin: return "omega:R:3";
-    case Role::Id: return "id:I:1";
-    default: return "";
+    case Role::Species:
+      return "species:S:1";
+    case Role::Position:
+      return "pos:R:3";
+    case Role::Velocity:
+      return "velo:R:3";
+    case Role::Spin:
+      return "omega:R:3";
+    case Role::Id:
+      return "id:I:1";
+    default:
+      return "";
   }
 }
 
@@ -161,15 +167,16 @@ std::vector<Column> parse_properties(const std::string& props, const std::string
       throw InputError(where + ": column " + spec + ": the type must be S, R, I or L");
     c.type = parts[i + 1][0];
     const auto r = std::from_chars(parts[i + 2].data(), parts[i + 2].data() + parts[i + 2].size(), c.width);
-    if (r.ec != std::errc() || r.ptr != parts[i + 2].data() + parts[i + 2].size() || c.width < 1 || c.width > 1000)
+    if (r.ec != std::errc() || r.ptr != parts[i + 2].data() + parts[i + 2].size() || c.width < 1 ||
+        c.width > 1000)
       throw InputError(where + ": column " + spec + ": the count must be a whole number from 1 to 1000");
     c.first = first;
     first += static_cast<std::size_t>(c.width);
     for (const KnownColumn& k : kKnown) {
       if (c.name != k.name) continue;
       if (c.type != k.type || c.width != k.width)
-        throw InputError(where + ": column " + spec + ": cannot map it, " + k.name + " must be " + k.name + ":" +
-                         std::string(1, k.type) + ":" + std::to_string(k.width));
+        throw InputError(where + ": column " + spec + ": cannot map it, " + k.name + " must be " + k.name +
+                         ":" + std::string(1, k.type) + ":" + std::to_string(k.width));
       c.role = k.role;
       const auto slot = static_cast<std::size_t>(k.role);
       if (k.role != Role::Skip && seen[slot])
@@ -180,7 +187,8 @@ std::vector<Column> parse_properties(const std::string& props, const std::string
   }
   for (Role r : {Role::Species, Role::Position, Role::Velocity, Role::Spin, Role::Id})
     if (!seen[static_cast<std::size_t>(r)])
-      throw InputError(where + ": no column " + std::string(role_name(r)) + " in Properties (got '" + props + "')");
+      throw InputError(where + ": no column " + std::string(role_name(r)) + " in Properties (got '" + props +
+                       "')");
   return cols;
 }
 
@@ -221,7 +229,8 @@ void write_frame(std::FILE* f, const std::string& path, const System& sys, const
   s += kProperties;
   s += " pbc=\"T T T\"";
   for (const auto& [k, v] : info) {
-    if (v.find_first_of("\"\n") != std::string::npos) throw std::logic_error("state header value with a quote: " + k);
+    if (v.find_first_of("\"\n") != std::string::npos)
+      throw std::logic_error("state header value with a quote: " + k);
     s += ' ' + k + (v.empty() || v.find(' ') != std::string::npos ? "=\"" + v + "\"" : "=" + v);
   }
   s += '\n';
@@ -245,7 +254,8 @@ void write_frame(std::FILE* f, const std::string& path, const System& sys, const
     const Intruder& in = sys.intruder;
     const long long im[3] = {static_cast<long long>(in.image[0]), static_cast<long long>(in.image[1]),
                              static_cast<long long>(in.image[2])};
-    put_row(s, {kIntruderSpecies, in.x.data(), in.v.data(), in.w.data(), in.id, 0.5 * in.diameter, in.mass, im});
+    put_row(s,
+            {kIntruderSpecies, in.x.data(), in.v.data(), in.w.data(), in.id, 0.5 * in.diameter, in.mass, im});
   }
   flush();
 }
@@ -294,7 +304,8 @@ FrameIndex index_frames(std::ifstream& in, const std::string& path) {
     const std::streamoff offset = in.tellg();
     if (!std::getline(in, line)) break;
     ++lineno;
-    if (line.find_first_not_of(" \t\r") == std::string::npos && in.peek() == EOF) break;  // a final empty line
+    if (line.find_first_not_of(" \t\r") == std::string::npos && in.peek() == EOF)
+      break;  // a final empty line
     std::size_t n = 0;
     const auto f = fields(line);
     const auto r = f.size() == 1 ? std::from_chars(f[0].data(), f[0].data() + f[0].size(), n)
@@ -305,8 +316,9 @@ FrameIndex index_frames(std::ifstream& in, const std::string& path) {
     std::size_t got = 0;  // the comment line and the particle rows
     while (got < n + 1 && std::getline(in, line)) ++got;
     if (got < n + 1) {
-      index.torn = "frame " + std::to_string(starts.size()) + " (line " + std::to_string(lineno) + ") ends after " +
-                   std::to_string(got == 0 ? 0 : got - 1) + " of " + std::to_string(n) + " particles";
+      index.torn = "frame " + std::to_string(starts.size()) + " (line " + std::to_string(lineno) +
+                   ") ends after " + std::to_string(got == 0 ? 0 : got - 1) + " of " + std::to_string(n) +
+                   " particles";
       break;
     }
     starts.push_back({offset, lineno});
@@ -321,8 +333,10 @@ std::size_t choose_frame(const FrameIndex& index, long long want, bool chosen, c
                          const std::string& spec) {
   const std::vector<FrameStart>& starts = index.starts;
   if (!index.torn.empty() && (!chosen || want < 0 || want >= static_cast<long long>(starts.size())))
-    throw InputError(path + ": " + index.torn + (starts.empty() ? "" : "; choose a complete frame with " + path + "@K, K from 0 to " +
-                                                                           std::to_string(starts.size() - 1)));
+    throw InputError(path + ": " + index.torn +
+                     (starts.empty() ? ""
+                                     : "; choose a complete frame with " + path + "@K, K from 0 to " +
+                                           std::to_string(starts.size() - 1)));
   if (starts.empty()) throw InputError(path + ": no frame in the file");
   const long long count = static_cast<long long>(starts.size());
   const long long k = want < 0 ? count + want : want;
@@ -346,7 +360,8 @@ void check_pbc(const std::string& text, const std::string& where) {
   const auto f = fields(text);
   for (std::size_t a = 0; a < 3; ++a)
     if (f.size() != 3 || (f[a] != "T" && f[a] != "1" && f[a] != "True" && f[a] != "true"))
-      throw InputError(where + ": pbc must be \"T T T\" (the box is periodic in x, y and z; got '" + text + "')");
+      throw InputError(where + ": pbc must be \"T T T\" (the box is periodic in x, y and z; got '" + text +
+                       "')");
 }
 
 // Reads the comment line: the lattice, the periodicity and the run's keys into `out`, and
@@ -366,8 +381,8 @@ std::vector<Column> read_comment_line(const std::string& line, const std::string
 bool read_species(std::string_view s, const std::string& cell) {
   if (s == kGrainSpecies || s == "G") return false;
   if (s == kIntruderSpecies) return true;
-  throw InputError(cell + ": species '" + std::string(s) + "' is neither " + kGrainSpecies + " (a grain) nor " +
-                   kIntruderSpecies + " (the intruder)");
+  throw InputError(cell + ": species '" + std::string(s) + "' is neither " + kGrainSpecies +
+                   " (a grain) nor " + kIntruderSpecies + " (the intruder)");
 }
 
 // Component `a` of an integer column (the id or the image counts).
@@ -377,10 +392,12 @@ void read_whole_field(std::string_view t, const Column& c, int a, const std::str
   if (r.ec != std::errc() || r.ptr != t.data() + t.size())
     throw InputError(cell + ": '" + std::string(t) + "' is not a whole number");
   if (c.role == Role::Id) {
-    if (v < 0 || v > 0xffffffffLL) throw InputError(cell + ": id " + std::string(t) + " is outside 0..2^32-1");
+    if (v < 0 || v > 0xffffffffLL)
+      throw InputError(cell + ": id " + std::string(t) + " is outside 0..2^32-1");
     p.id = static_cast<std::uint32_t>(v);
   } else {
-    if (v < -(1LL << 40) || v > (1LL << 40)) throw InputError(cell + ": image count " + std::string(t) + " is absurd");
+    if (v < -(1LL << 40) || v > (1LL << 40))
+      throw InputError(cell + ": image count " + std::string(t) + " is absurd");
     p.image[a] = v;
   }
 }
@@ -395,23 +412,36 @@ void read_real_field(std::string_view t, const Column& c, int a, const std::stri
     throw InputError(cell + ": '" + std::string(t) + "' is not a number");
   if (!std::isfinite(v)) throw InputError(cell + ": " + std::string(t) + " is not a finite number");
   switch (c.role) {
-    case Role::Position: p.x[a] = v; break;
-    case Role::Velocity: p.v[a] = v; break;
-    case Role::Spin: p.w[a] = v; break;
-    case Role::Radius: p.radius = v; break;
-    case Role::Mass: p.mass = v; break;
-    case Role::AseMass: p.ase_mass = v; break;
-    default: break;
+    case Role::Position:
+      p.x[a] = v;
+      break;
+    case Role::Velocity:
+      p.v[a] = v;
+      break;
+    case Role::Spin:
+      p.w[a] = v;
+      break;
+    case Role::Radius:
+      p.radius = v;
+      break;
+    case Role::Mass:
+      p.mass = v;
+      break;
+    case Role::AseMass:
+      p.ase_mass = v;
+      break;
+    default:
+      break;
   }
 }
 
 // One particle row, on line `lineno` of `path`.
-void read_row(const std::string& line, const std::vector<Column>& cols, std::size_t width, const std::string& path,
-              std::size_t lineno, StateRow& p) {
+void read_row(const std::string& line, const std::vector<Column>& cols, std::size_t width,
+              const std::string& path, std::size_t lineno, StateRow& p) {
   const auto f = fields(line);
   if (f.size() != width)
-    throw InputError(at_line(path, lineno) + ": " + std::to_string(f.size()) + " fields, the Properties header declares " +
-                     std::to_string(width));
+    throw InputError(at_line(path, lineno) + ": " + std::to_string(f.size()) +
+                     " fields, the Properties header declares " + std::to_string(width));
   p.line = lineno;
   for (const Column& c : cols) {
     if (c.role == Role::Skip) continue;
@@ -422,8 +452,10 @@ void read_row(const std::string& line, const std::vector<Column>& cols, std::siz
     }
     for (int a = 0; a < c.width; ++a) {
       const std::string_view t = f[c.first + static_cast<std::size_t>(a)];
-      if (c.type == 'I') read_whole_field(t, c, a, cell, p);
-      else read_real_field(t, c, a, cell, p);
+      if (c.type == 'I')
+        read_whole_field(t, c, a, cell, p);
+      else
+        read_real_field(t, c, a, cell, p);
     }
   }
 }
@@ -475,9 +507,10 @@ void check_lattice(const StateFrame& frame, const System& sys) {
     for (int b = 0; b < 3; ++b) {
       const double L = frame.lattice[3 * a + b], want = a == b ? sys.box.L[a] : 0.0;
       if (std::abs(L - want) > 1e-9 * sys.box.L[a])
-        throw InputError(frame.path + ": Lattice entry " + std::to_string(3 * a + b + 1) + " is " + exact_number(L) +
-                         ", the scene's box needs " + exact_number(want) + " (box " + exact_number(sys.box.L[0]) + " x " +
-                         exact_number(sys.box.L[1]) + " x " + exact_number(sys.box.L[2]) + ")");
+        throw InputError(frame.path + ": Lattice entry " + std::to_string(3 * a + b + 1) + " is " +
+                         exact_number(L) + ", the scene's box needs " + exact_number(want) + " (box " +
+                         exact_number(sys.box.L[0]) + " x " + exact_number(sys.box.L[1]) + " x " +
+                         exact_number(sys.box.L[2]) + ")");
     }
 }
 
@@ -485,11 +518,15 @@ void check_lattice(const StateFrame& frame, const System& sys) {
 void check_intruder_row(const StateRow& p, const StateRow* first, const System& sys, std::size_t grain_count,
                         const std::string& at) {
   if (!sys.intruder.present)
-    throw InputError(at + ": an intruder row (species " + std::string(kIntruderSpecies) + "), the scene has none (k = 0)");
-  if (first) throw InputError(at + ": a second intruder row (the first is on line " + std::to_string(first->line) + ")");
+    throw InputError(at + ": an intruder row (species " + std::string(kIntruderSpecies) +
+                     "), the scene has none (k = 0)");
+  if (first)
+    throw InputError(at + ": a second intruder row (the first is on line " + std::to_string(first->line) +
+                     ")");
   if (p.id != grain_count)
-    throw InputError(at + ": column id: the intruder's id is " + std::to_string(p.id) + ", must be " + std::to_string(grain_count) +
-                     " (grains are 0.." + std::to_string(grain_count - 1) + ")");
+    throw InputError(at + ": column id: the intruder's id is " + std::to_string(p.id) + ", must be " +
+                     std::to_string(grain_count) + " (grains are 0.." + std::to_string(grain_count - 1) +
+                     ")");
 }
 
 // Checks that grain row `p`, the (gi+1)-th, fits the scene and has an id not seen before.
@@ -499,9 +536,10 @@ void check_grain_row(const StateRow& p, std::size_t gi, const std::vector<char>&
     throw InputError(at + ": more than the scene's " + std::to_string(grain_count) + " grains" +
                      (sys.intruder.present ? " (the intruder row is missing)" : ""));
   if (p.id >= grain_count || seen[p.id])
-    throw InputError(at + ": column id: grain id " + std::to_string(p.id) +
-                     (p.id >= grain_count ? " is outside 0.." + std::to_string(grain_count - 1) : " appears twice") +
-                     " (grain ids are 0.." + std::to_string(grain_count - 1) + ", each once)");
+    throw InputError(
+        at + ": column id: grain id " + std::to_string(p.id) +
+        (p.id >= grain_count ? " is outside 0.." + std::to_string(grain_count - 1) : " appears twice") +
+        " (grain ids are 0.." + std::to_string(grain_count - 1) + ", each once)");
 }
 
 // Checks the row's position, radius and masses against the box and the scene's particles.
@@ -511,11 +549,13 @@ void check_row_against_scene(const StateRow& p, const System& sys, const std::st
   const int kind = p.intruder ? 1 : 0;
   for (int a = 0; a < 3; ++a)
     if (!(p.x[a] >= 0.0 && p.x[a] < sys.box.L[a]))
-      throw InputError(at + ": column pos: " + exact_number(p.x[a]) + " is outside the box [0, " + exact_number(sys.box.L[a]) +
+      throw InputError(at + ": column pos: " + exact_number(p.x[a]) + " is outside the box [0, " +
+                       exact_number(sys.box.L[a]) +
                        "); positions are written wrapped into the box, the crossings in map_shift");
   if (p.radius != 0.0 && std::abs(p.radius - radius[kind]) > 1e-6 * radius[kind])
-    throw InputError(at + ": column radius: " + exact_number(p.radius) + ", the scene's " + (p.intruder ? "intruder" : "grains") +
-                     " have " + exact_number(radius[kind]) + " (half the core diameter)");
+    throw InputError(at + ": column radius: " + exact_number(p.radius) + ", the scene's " +
+                     (p.intruder ? "intruder" : "grains") + " have " + exact_number(radius[kind]) +
+                     " (half the core diameter)");
   for (const auto& [m, column] : {std::pair{p.mass, "mass"}, std::pair{p.ase_mass, "masses"}})
     if (m != 0.0 && std::abs(m - mass[kind]) > 1e-6 * mass[kind])
       throw InputError(at + ": column " + column + ": " + exact_number(m) + ", the scene's " +
@@ -573,7 +613,8 @@ StateInfo read_state(const std::string& spec, System& sys, std::size_t grain_cou
     ++gi;
   }
   if (sys.intruder.present && !intruder)
-    throw InputError(path + ": no intruder row (species " + std::string(kIntruderSpecies) + "); the scene has one (k > 0)");
+    throw InputError(path + ": no intruder row (species " + std::string(kIntruderSpecies) +
+                     "); the scene has one (k > 0)");
   if (intruder) store_intruder(*intruder, sys.intruder);
   const double gap = min_core_gap(sys);
   if (!(gap > 0.0))

@@ -34,7 +34,8 @@ Trajectory Trajectory::create(const std::string& path) {
   return t;
 }
 
-Trajectory Trajectory::resume(const std::string& path, std::int64_t step, std::size_t expected, std::string& note) {
+Trajectory Trajectory::resume(const std::string& path, std::int64_t step, std::size_t expected,
+                              std::string& note) {
   if (!std::filesystem::exists(path))
     throw CheckpointError(path + ": missing, but the checkpoint has " + std::to_string(expected) +
                           " frames in it; rerun this seed");
@@ -64,14 +65,16 @@ Trajectory Trajectory::resume(const std::string& path, std::int64_t step, std::s
     }
   }
   if (kept != expected)
-    throw CheckpointError(path + ": holds " + std::to_string(kept) + " frame(s) up to the checkpoint's step " +
-                          std::to_string(step) + ", the checkpoint expects " + std::to_string(expected) +
+    throw CheckpointError(path + ": holds " + std::to_string(kept) +
+                          " frame(s) up to the checkpoint's step " + std::to_string(step) +
+                          ", the checkpoint expects " + std::to_string(expected) +
                           ": the trajectory was truncated or replaced; rerun this seed");
   std::error_code ec;
   std::filesystem::resize_file(path, keep, ec);
   if (ec) throw IoError(path + ": cannot cut the frames after the checkpoint: " + ec.message());
-  note = cut == 0 ? "" : cut == 1 ? "1 trajectory frame written after it is redone"
-                                 : std::to_string(cut) + " trajectory frames written after it are redone";
+  note = cut == 0   ? ""
+         : cut == 1 ? "1 trajectory frame written after it is redone"
+                    : std::to_string(cut) + " trajectory frames written after it are redone";
   Trajectory t;
   t.path_ = path;
   t.f_ = std::fopen(path.c_str(), "a");

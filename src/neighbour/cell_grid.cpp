@@ -67,7 +67,8 @@ void CellGrid::resize(const Box& box, double min_size) {
     for (int cy = 0; cy < n[1]; ++cy)
       for (int cx = 0; cx < n[0]; ++cx) at[index(cx, cy, cz)] = {cx, cy, cz};
   for (int c = 0; c < count(); ++c) {
-    const auto ax = axis_cells(at[c][0], 1, 0), ay = axis_cells(at[c][1], 1, 1), az = axis_cells(at[c][2], 1, 2);
+    const auto ax = axis_cells(at[c][0], 1, 0), ay = axis_cells(at[c][1], 1, 1),
+               az = axis_cells(at[c][2], 1, 2);
     for (int z : az)
       for (int y : ay)
         for (int x : ax) stencil.push_back(static_cast<std::uint32_t>(index(x, y, z)));
@@ -78,7 +79,8 @@ void CellGrid::resize(const Box& box, double min_size) {
     for (std::uint32_t s = stencil_start[c]; s < stencil_start[c + 1]; ++s)
       if (stencil[s] >= static_cast<std::uint32_t>(c)) {
         std::uint8_t code = 0;
-        for (int a = 0; a < 3; ++a) code |= static_cast<std::uint8_t>(image_code(at[c][a], at[stencil[s]][a], n[a]) << (2 * a));
+        for (int a = 0; a < 3; ++a)
+          code |= static_cast<std::uint8_t>(image_code(at[c][a], at[stencil[s]][a], n[a]) << (2 * a));
         up.emplace_back(stencil[s], code);
       }
     std::sort(up.begin(), up.end());

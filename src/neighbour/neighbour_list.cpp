@@ -242,7 +242,8 @@ void build_intruder_list(const System& sys, NeighbourList& nl, double range) {
 void NeighbourList::fill_owner(Range rows) {
   for (std::size_t i = rows.begin; i < rows.end; ++i) {
     std::fill(owner.begin() + offset[i], owner.begin() + offset[i + 1], static_cast<std::uint32_t>(i));
-    std::fill(owner.begin() + cross_offset[i], owner.begin() + cross_offset[i + 1], static_cast<std::uint32_t>(i));
+    std::fill(owner.begin() + cross_offset[i], owner.begin() + cross_offset[i + 1],
+              static_cast<std::uint32_t>(i));
   }
 }
 
@@ -328,9 +329,8 @@ bool NeighbourList::needs_rebuild(const System& sys, const Displacement& d) cons
   if (d.first_bad != Displacement::none) {
     const std::size_t i = d.first_bad;
     std::ostringstream msg;
-    msg << "grain " << g.id[i] << " has a non-finite position (" << g.x[i] << ", " << g.y[i]
-        << ", " << g.z[i] << ") or velocity (" << g.vx[i] << ", " << g.vy[i] << ", " << g.vz[i]
-        << ")";
+    msg << "grain " << g.id[i] << " has a non-finite position (" << g.x[i] << ", " << g.y[i] << ", " << g.z[i]
+        << ") or velocity (" << g.vx[i] << ", " << g.vy[i] << ", " << g.vz[i] << ")";
     throw SimulationError(msg.str());
   }
   checked_max2_ = d.max2;

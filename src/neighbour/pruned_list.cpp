@@ -16,8 +16,8 @@ namespace {
 // separation pass: every pair written at the next free slot, only a kept pair advances it.
 template <bool Image>
 void keep_close(const System& sys, const std::uint32_t* __restrict owner,
-                const std::uint32_t* __restrict list, std::size_t k0, std::size_t k1,
-                double reach2, PrunedList::Part& p) {
+                const std::uint32_t* __restrict list, std::size_t k0, std::size_t k1, double reach2,
+                PrunedList::Part& p) {
   const Grains& g = sys.grains;
   const Box::Image box = sys.box.image();
   const double* __restrict x = g.x.data();
@@ -62,7 +62,8 @@ void PrunedList::prune(const System& sys, const NeighbourList& nl, int nthreads)
       Part& p = parts[t];
       p.owner.clear();
       p.list.clear();
-      keep_close<false>(sys, nl.owner.data(), nl.list.data(), nl.offset[mine.begin], nl.offset[mine.end], reach2, p);
+      keep_close<false>(sys, nl.owner.data(), nl.list.data(), nl.offset[mine.begin], nl.offset[mine.end],
+                        reach2, p);
       p.plain = p.list.size();
       keep_close<true>(sys, nl.owner.data(), nl.list.data(), nl.cross_offset[mine.begin],
                        nl.cross_offset[mine.end], reach2, p);
@@ -80,7 +81,8 @@ void PrunedList::prune(const System& sys, const NeighbourList& nl, int nthreads)
 bool PrunedList::usable(const NeighbourList& nl, int nthreads) const {
   // Strictly inside the inner skin, with room for the round-off of positions that a drift step's
   // |v| h does not see (x + v h is rounded to the positions' ulp, about 1e-14 here).
-  return skin > 0.0 && build == nl.builds && parts.size() == static_cast<std::size_t>(force_team(nl, nthreads)) && 2.0 * moved < skin - 1e-9;
+  return skin > 0.0 && build == nl.builds &&
+         parts.size() == static_cast<std::size_t>(force_team(nl, nthreads)) && 2.0 * moved < skin - 1e-9;
 }
 
 std::size_t PrunedList::pair_count() const {

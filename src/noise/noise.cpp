@@ -9,8 +9,7 @@
 
 namespace imd {
 
-KickEnergy apply_kick(Grains& g, std::uint32_t seed, std::uint64_t kick, double amplitude,
-                      int threads) {
+KickEnergy apply_kick(Grains& g, std::uint32_t seed, std::uint64_t kick, double amplitude, int threads) {
   const std::size_t n = g.size();
   constexpr int pad = 8;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
@@ -25,10 +24,10 @@ KickEnergy apply_kick(Grains& g, std::uint32_t seed, std::uint64_t kick, double 
       const auto b = uniform_symmetric4(seed, g.id[i], RngPurpose::Kick, kick, 1);
       const double dv[3] = {amplitude * a[0], amplitude * a[1], amplitude * a[2]};
       const double dw[3] = {amplitude * a[3], amplitude * b[0], amplitude * b[1]};
-      et += dv[0] * (g.vx[i] + 0.5 * dv[0]) + dv[1] * (g.vy[i] + 0.5 * dv[1]) +
-            dv[2] * (g.vz[i] + 0.5 * dv[2]);
-      er += dw[0] * (g.wx[i] + 0.5 * dw[0]) + dw[1] * (g.wy[i] + 0.5 * dw[1]) +
-            dw[2] * (g.wz[i] + 0.5 * dw[2]);
+      et +=
+          dv[0] * (g.vx[i] + 0.5 * dv[0]) + dv[1] * (g.vy[i] + 0.5 * dv[1]) + dv[2] * (g.vz[i] + 0.5 * dv[2]);
+      er +=
+          dw[0] * (g.wx[i] + 0.5 * dw[0]) + dw[1] * (g.wy[i] + 0.5 * dw[1]) + dw[2] * (g.wz[i] + 0.5 * dw[2]);
       g.vx[i] += dv[0];
       g.vy[i] += dv[1];
       g.vz[i] += dv[2];

@@ -70,7 +70,8 @@ BondOrder bond_order(const System& sys, double rc) {
   std::size_t solid = 0;
   for (std::size_t i = 0; i < n; ++i) {
     int links = 0;
-    for (const std::uint32_t j : adj[i]) links += dot(q[i], q[j]) / std::sqrt(norm2(q[i]) * norm2(q[j])) > 0.7;
+    for (const std::uint32_t j : adj[i])
+      links += dot(q[i], q[j]) / std::sqrt(norm2(q[i]) * norm2(q[j])) > 0.7;
     solid += links >= 7;
   }
   out.solid_fraction = static_cast<double>(solid) / n;

@@ -56,7 +56,8 @@ void move_by(Grains& g, const Box& box, const Array& sx, const Array& sy, const 
 // The intruder stays put. Returns whether every overlap fell below a tenth of the margin.
 // Measured on phi = 0.465 (N = 76126, 2 threads): 30 s without momentum, 5 s at 0.8, 9 s at 0.95.
 constexpr double kMomentum = 0.8;
-bool relax_overlaps(System& sys, double factor, int max_sweeps, double& worst, const std::function<bool()>& stop) {
+bool relax_overlaps(System& sys, double factor, int max_sweeps, double& worst,
+                    const std::function<bool()>& stop) {
   Grains& g = sys.grains;
   const Box& box = sys.box;
   const Intruder& in = sys.intruder;
@@ -171,7 +172,8 @@ double place_random(System& sys, std::size_t n, std::uint32_t seed, double min_d
     factor = next;
   }
   const double gap = min_core_gap(sys);
-  if (!(gap > 0.0)) throw InputError("random placement left a core overlap (gap " + std::to_string(gap) + ")");
+  if (!(gap > 0.0))
+    throw InputError("random placement left a core overlap (gap " + std::to_string(gap) + ")");
   return factor;
 }
 

@@ -104,10 +104,10 @@ std::string preparation_key(const Scene& s, std::uint32_t seed, int threads) {
   std::ostringstream o;
   o.precision(17);
   o << "v1 box=" << s.box[0] << "," << s.box[1] << "," << s.box[2] << " N=" << s.grain_count()
-    << " core=" << s.core << " shell=" << s.shell << " v0=" << s.v0 << " mass=" << s.mass
-    << " k=" << s.k << " dt=" << s.dt << " skin=" << s.skin << " sort=" << s.sort_every
-    << " prep=" << s.prep_duration << " speed=" << s.initial_speed
-    << " place=" << s.placement_distance << " seed=" << seed << " threads=" << threads;
+    << " core=" << s.core << " shell=" << s.shell << " v0=" << s.v0 << " mass=" << s.mass << " k=" << s.k
+    << " dt=" << s.dt << " skin=" << s.skin << " sort=" << s.sort_every << " prep=" << s.prep_duration
+    << " speed=" << s.initial_speed << " place=" << s.placement_distance << " seed=" << seed
+    << " threads=" << threads;
   return o.str();
 }
 
@@ -160,7 +160,9 @@ System finish_preparation(const Scene& s, Simulation& sim, const Grains& start, 
     std::filesystem::create_directories(cache_dir, ec);
     if (ec) throw IoError(cache_dir + ": cannot create the cache directory (" + ec.message() + ")");
     write_cache_entry(cached, out,
-                      {{"prep_key", report.key}, {"Time", "0"}, {"msd", exact(report.msd)},
+                      {{"prep_key", report.key},
+                       {"Time", "0"},
+                       {"msd", exact(report.msd)},
                        {"fluid", report.fluid ? "T" : "F"}});
   }
   report.wall += seconds_since(t0);
@@ -190,8 +192,10 @@ System prepare_seed(const Scene& s, const PreparationSetup& p, PreparationReport
     }
     // A damaged entry (or the same hash for other parameters): recomputed and overwritten.
     const std::string line = cached + ": prepared state not used (" + why + "); recomputing it";
-    if (p.warn) p.warn(line);
-    else std::fprintf(stderr, "[intrudermd] %s\n", line.c_str());
+    if (p.warn)
+      p.warn(line);
+    else
+      std::fprintf(stderr, "[intrudermd] %s\n", line.c_str());
   }
   if (p.checkpoints) {
     // A large placement takes seconds: a stop during it leaves nothing worth a checkpoint (the
@@ -214,8 +218,8 @@ System prepare_seed(const Scene& s, const PreparationSetup& p, PreparationReport
   return finish_preparation(s, sim, start, 0, p.cache_dir, report, p.progress, p.checkpoints, t0);
 }
 
-System resume_preparation(const Scene& s, const PreparationSetup& p, ByteReader& saved, PreparationReport& report,
-                          const std::function<void(double)>& restored) {
+System resume_preparation(const Scene& s, const PreparationSetup& p, ByteReader& saved,
+                          PreparationReport& report, const std::function<void(double)>& restored) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto done = saved.get<std::int64_t>();
   load_report(saved, report);
@@ -238,6 +242,8 @@ std::string seed_path(const std::string& dir, std::size_t index, const std::stri
   return (std::filesystem::path(dir) / name).string() + suffix;
 }
 
-SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) { return SeedRun(s, index, out).run(); }
+SeedResult run_seed(const Scene& s, std::size_t index, const SeedOutput& out) {
+  return SeedRun(s, index, out).run();
+}
 
 }  // namespace imd

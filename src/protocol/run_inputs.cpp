@@ -23,7 +23,8 @@ void check_cache_directory(const std::string& dir) {
   std::error_code ec;
   fs::path p(dir);
   if (fs::exists(p, ec)) {
-    if (!fs::is_directory(p, ec)) throw InputError(dir + ": --cache must be a directory (this is a file); or --cache none");
+    if (!fs::is_directory(p, ec))
+      throw InputError(dir + ": --cache must be a directory (this is a file); or --cache none");
     if (::access(p.c_str(), W_OK | X_OK) != 0)
       throw InputError(dir + ": --cache directory is not writable; choose another or --cache none");
     return;
@@ -32,9 +33,11 @@ void check_cache_directory(const std::string& dir) {
   fs::path up = fs::absolute(p, ec).parent_path();
   while (!up.empty() && !fs::exists(up, ec) && up != up.root_path()) up = up.parent_path();
   if (!fs::is_directory(up, ec))
-    throw InputError(dir + ": --cache cannot be created (" + up.string() + " is not a directory); or --cache none");
+    throw InputError(dir + ": --cache cannot be created (" + up.string() +
+                     " is not a directory); or --cache none");
   if (::access(up.c_str(), W_OK | X_OK) != 0)
-    throw InputError(dir + ": --cache cannot be created (" + up.string() + " is not writable); or --cache none");
+    throw InputError(dir + ": --cache cannot be created (" + up.string() +
+                     " is not writable); or --cache none");
 }
 
 }  // namespace imd

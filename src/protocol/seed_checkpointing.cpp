@@ -57,8 +57,8 @@ void SeedCheckpointing::write(const ByteWriter& w, std::int64_t step) {
 void SeedCheckpointing::interrupted(double t) const {
   const int sig = stop_signal();
   throw Interrupted("seed " + std::to_string(index) + " stopped " +
-                    (sig ? "by signal " + std::to_string(sig) : std::string("as asked")) + " at t = " +
-                    std::to_string(t) + "; checkpoint " + path + " written");
+                    (sig ? "by signal " + std::to_string(sig) : std::string("as asked")) +
+                    " at t = " + std::to_string(t) + "; checkpoint " + path + " written");
 }
 
 }  // namespace imd

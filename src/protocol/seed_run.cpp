@@ -32,13 +32,15 @@ SeedRun::SeedRun(const Scene& s, std::size_t index, const SeedOutput& out)
       per_row_(std::llround(s.series_interval / s.dt)),
       total_(std::llround(s.duration / s.dt)),
       // Frames every snapshot_interval exactly (the scene check makes it a whole number of steps).
-      per_frame_(s.snapshot_interval > 0.0 ? std::max<std::int64_t>(1, std::llround(s.snapshot_interval / s.dt)) : 0) {
+      per_frame_(s.snapshot_interval > 0.0
+                     ? std::max<std::int64_t>(1, std::llround(s.snapshot_interval / s.dt))
+                     : 0) {
   result_.index = index;
   result_.seed = derive_seed(static_cast<std::uint64_t>(s.base_seed), index);
   ck_.path = path(".ckpt");
   ck_.index = index;
-  ck_.fingerprint = to_toml(s) + "\nindex=" + std::to_string(index) + " threads=" + std::to_string(out.threads) +
-                    " init=" + out.init;
+  ck_.fingerprint = to_toml(s) + "\nindex=" + std::to_string(index) +
+                    " threads=" + std::to_string(out.threads) + " init=" + out.init;
   ck_.every_steps =
       out.checkpoint_every > 0.0 ? std::max<std::int64_t>(1, std::llround(out.checkpoint_every / s.dt)) : 0;
   ck_.every_wall = out.checkpoint_wall;
@@ -56,9 +58,7 @@ SeedResult SeedRun::run() {
       if (state_.done == total_) break;
       poll();
     }
-  } catch (const Interrupted&) {
-    throw;
-  } catch (...) {
+  } catch (const Interrupted&) { throw; } catch (...) {
     series_->abandon();
     write_failed_state(path("_failed.xyz"), sim_->system(), sim_->time());
     throw;
@@ -101,8 +101,9 @@ std::uint32_t SeedRun::open_checkpoint(ByteReader& saved) const {
   std::string fingerprint;
   saved.get(fingerprint);
   if (fingerprint != ck_.fingerprint)
-    saved.fail("it belongs to another scene, seed or thread count; remove it or resume with the scene, "
-               "--threads and --init it was made with");
+    saved.fail(
+        "it belongs to another scene, seed or thread count; remove it or resume with the scene, "
+        "--threads and --init it was made with");
   if (phase != SeedCheckpointing::Prep && phase != SeedCheckpointing::Run) saved.fail("unknown phase");
   return phase;
 }
@@ -129,9 +130,11 @@ System SeedRun::resume_elastic_phase(ByteReader& saved) {
     if (!out_.log) return;
     // A kill after this checkpoint: the production rows already written are redone.
     const std::string reached = last_series_time(path(".csv"));
-    const std::string lost =
-        reached.empty() ? std::string() : "; the production run had reached t = " + reached + " and is redone";
-    out_.log("seed " + std::to_string(index_) + ": resumed the elastic phase at t = " + std::to_string(t) + lost);
+    const std::string lost = reached.empty()
+                                 ? std::string()
+                                 : "; the production run had reached t = " + reached + " and is redone";
+    out_.log("seed " + std::to_string(index_) + ": resumed the elastic phase at t = " + std::to_string(t) +
+             lost);
   });
 }
 
@@ -200,8 +203,8 @@ void SeedRun::advance_chunk() {
 void SeedRun::record_row() {
   const SeriesRow row = measure_series_row(*sim_, state_.com0, state_.start, booked_);
   if (!std::isfinite(row.energy))
-    throw SimulationError("seed " + std::to_string(index_) + ": total energy is not finite at t = " +
-                          std::to_string(row.t));
+    throw SimulationError("seed " + std::to_string(index_) +
+                          ": total energy is not finite at t = " + std::to_string(row.t));
   BooksCheck books;
   if (booked_) {
     books = check_books(*sim_, row.energy, scene_.books_tolerance);
@@ -285,8 +288,10 @@ void SeedRun::note(const std::string& line) const {
 }
 
 void SeedRun::warn(const std::string& line) const {
-  if (out_.warn) out_.warn(line);
-  else std::fprintf(stderr, "[intrudermd] %s\n", line.c_str());
+  if (out_.warn)
+    out_.warn(line);
+  else
+    std::fprintf(stderr, "[intrudermd] %s\n", line.c_str());
 }
 
 }  // namespace imd

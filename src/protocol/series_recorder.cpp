@@ -82,8 +82,8 @@ SeriesRecorder::SeriesRecorder(const std::string& path, std::vector<SeriesRow> r
 }
 
 void SeriesRecorder::append(const SeriesRow& row) {
-  csv_->print("%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g,%.6g\n", exact_number(row.t).c_str(), row.vx, row.vy,
-              row.vz, row.dy, row.dz, row.T_trans, row.T_rot, row.energy, row.residual);
+  csv_->print("%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g,%.6g\n", exact_number(row.t).c_str(), row.vx,
+              row.vy, row.vz, row.dy, row.dz, row.T_trans, row.T_rot, row.energy, row.residual);
   csv_->flush();
   rows_.push_back(row);
 }

@@ -38,21 +38,22 @@ FullList mirror(const NeighbourList& half, std::size_t grains) {
 namespace {
 
 template <bool Friction, bool Books, bool Guarded>
-ForceTally full_list_forces(System& sys, const NeighbourList& half, const FullList& full,
-                            ForceBuffers& buf, int threads) {
+ForceTally full_list_forces(System& sys, const NeighbourList& half, const FullList& full, ForceBuffers& buf,
+                            int threads) {
   Grains& g = sys.grains;
   const std::size_t n = g.size();
   buf.resize(threads, n);
   constexpr int ncomp = Friction ? (Books ? ForceBuffers::components : 6) : 3;
-  double* own[ForceBuffers::components] = {g.fx.data(),  g.fy.data(),  g.fz.data(),
-                                            g.tx.data(),  g.ty.data(),  g.tz.data(),
-                                            buf.ffx.data(), buf.ffy.data(), buf.ffz.data()};
+  double* own[ForceBuffers::components] = {g.fx.data(),    g.fy.data(),    g.fz.data(),
+                                           g.tx.data(),    g.ty.data(),    g.tz.data(),
+                                           buf.ffx.data(), buf.ffy.data(), buf.ffz.data()};
   const Sinks sinks{own[0], own[1], own[2], own[3], own[4], own[5], own[6], own[7], own[8]};
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     const Range mine = static_chunk(n, t, omp_get_num_threads());
-    for (int c = 0; c < ncomp; ++c) std::memset(own[c] + mine.begin, 0, (mine.end - mine.begin) * sizeof(double));
+    for (int c = 0; c < ncomp; ++c)
+      std::memset(own[c] + mine.begin, 0, (mine.end - mine.begin) * sizeof(double));
     ForceTally& tally = buf.tally[t];
     tally = ForceTally{};
     // Newton off: each pair adds to its row's grain only (the other row has the pair too).
@@ -63,7 +64,8 @@ ForceTally full_list_forces(System& sys, const NeighbourList& half, const FullLi
   ForceTally total = combined(buf.tally, threads);
   total.dissipation *= 0.5;  // a full list meets every pair twice
   total.contacts /= 2;
-  if (sys.intruder.present) intruder_pairs(KernelFlags<Friction, Books, Guarded>::runtime(), sys, half, buf, total);
+  if (sys.intruder.present)
+    intruder_pairs(KernelFlags<Friction, Books, Guarded>::runtime(), sys, half, buf, total);
   return total;
 }
 
@@ -71,9 +73,10 @@ ForceTally full_list_forces(System& sys, const NeighbourList& half, const FullLi
 
 ForceTally compute_forces_full(System& sys, const NeighbourList& half, const FullList& full,
                                ForceBuffers& buf, int threads, Kernel kernel) {
-  return with_kernel(kernel, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
-    return full_list_forces<Friction, Books, Guarded>(sys, half, full, buf, threads);
-  });
+  return with_kernel(kernel,
+                     [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
+                       return full_list_forces<Friction, Books, Guarded>(sys, half, full, buf, threads);
+                     });
 }
 
 }  // namespace imd

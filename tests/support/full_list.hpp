@@ -17,7 +17,7 @@ namespace imd {
 struct FullList {
   std::vector<std::uint32_t> offset;  // row i: list[offset[i] .. offset[i+1])
   std::vector<std::uint32_t> list;
-  std::vector<std::uint32_t> owner;   // the row of each entry, as NeighbourList::owner
+  std::vector<std::uint32_t> owner;  // the row of each entry, as NeighbourList::owner
 };
 
 // Both directions of the half list's pairs: row i holds its partners j < i in increasing j, then

@@ -41,10 +41,10 @@ namespace imd::test {
 
 struct Accumulated {
   Vec3 f{}, t{};
-  int terms = 0;             // pair contributions summed into this particle
-  double abs_f = 0.0;        // sum over terms of |F_n| + |F_f|
-  double sigma_f = 0.0;      // sum over terms of the per-component evaluation error bound
-  double abs_t = 0.0;        // sum over terms of |d||F_f|/2
+  int terms = 0;         // pair contributions summed into this particle
+  double abs_f = 0.0;    // sum over terms of |F_n| + |F_f|
+  double sigma_f = 0.0;  // sum over terms of the per-component evaluation error bound
+  double abs_t = 0.0;    // sum over terms of |d||F_f|/2
   double sigma_t = 0.0;
 };
 
@@ -69,7 +69,7 @@ inline double friction_conditioning(const Vec3& d, const Vec3& dv, const Vec3& W
 }
 
 inline void add_term(Accumulated& a, const imd::PairContribution& p, double sign, double abs_f,
-              double sigma_f, double abs_t, double sigma_t) {
+                     double sigma_f, double abs_t, double sigma_t) {
   a.f[0] += sign * p.fx;
   a.f[1] += sign * p.fy;
   a.f[2] += sign * p.fz;
@@ -84,7 +84,7 @@ inline void add_term(Accumulated& a, const imd::PairContribution& p, double sign
 }
 
 inline void pair_into(Reference& ref, const ContactLaw& law, bool friction, const Vec3& d, const Vec3& dv,
-               const Vec3& W, Accumulated& ai, Accumulated& aj) {
+                      const Vec3& W, Accumulated& ai, Accumulated& aj) {
   const double r2 = norm2(d);
   if (r2 >= law.shell2()) return;
   if (r2 <= law.core2()) {
@@ -102,9 +102,9 @@ inline void pair_into(Reference& ref, const ContactLaw& law, bool friction, cons
   ref.sigma_potential += 2.0 * vpot * (2.0 * u * r / g + 3.0 * u) + 4.0 * u * r * law.v0 * sh / (g * g);
 
   const imd::PairContribution p =
-      friction ? imd::pair_contribution<true>(law, d[0], d[1], d[2], r2, dv[0], dv[1], dv[2], W[0],
-                                              W[1], W[2])
-               : imd::pair_contribution<false>(law, d[0], d[1], d[2], r2, 0, 0, 0, 0, 0, 0);
+      friction
+          ? imd::pair_contribution<true>(law, d[0], d[1], d[2], r2, dv[0], dv[1], dv[2], W[0], W[1], W[2])
+          : imd::pair_contribution<false>(law, d[0], d[1], d[2], r2, 0, 0, 0, 0, 0, 0);
   double abs_f = fn, sigma_f = d_fn + 3.0 * u * fn, abs_t = 0.0, sigma_t = 0.0;
   if (friction) {
     const double kappa = friction_conditioning(d, dv, W);
@@ -133,8 +133,8 @@ inline Reference brute_force(const System& s) {
     for (std::size_t j = i + 1; j < n; ++j) {
       const Vec3 vi = grain_v(s, i), vj = grain_v(s, j), wi = grain_w(s, i), wj = grain_w(s, j);
       pair_into(ref, s.grain_law, friction, separation(s.box, grain_x(s, i), grain_x(s, j)),
-                {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]},
-                {wi[0] + wj[0], wi[1] + wj[1], wi[2] + wj[2]}, ref.grain[g.id[i]], ref.grain[g.id[j]]);
+                {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]}, {wi[0] + wj[0], wi[1] + wj[1], wi[2] + wj[2]},
+                ref.grain[g.id[i]], ref.grain[g.id[j]]);
     }
   if (s.intruder.present) {
     const imd::Intruder& in = s.intruder;
@@ -163,13 +163,13 @@ inline void poison_forces(System& s, bool torques) {
 }
 // Engine forces (after build and compute_forces on `s`) against the reference, by id.
 inline void expect_forces_match(const System& s, const Reference& ref, const imd::ForceTally& tally,
-                         bool friction) {
+                                bool friction) {
   const imd::Grains& g = s.grains;
   ASSERT_EQ(g.size(), ref.grain.size());
   std::size_t bad = 0;
-  double worst = 0.0;       // largest error in units of its tolerance, for the message
-  double loosest = 0.0;     // largest force tolerance
-  double scale = 0.0;       // mean over grains of sum |F| of their terms: the force scale
+  double worst = 0.0;    // largest error in units of its tolerance, for the message
+  double loosest = 0.0;  // largest force tolerance
+  double scale = 0.0;    // mean over grains of sum |F| of their terms: the force scale
   for (const Accumulated& r : ref.grain) scale += r.abs_f / ref.grain.size();
   auto check = [&](const Accumulated& r, const Vec3& f, const Vec3& t, const char* who) {
     const double tf = component_tolerance(r.terms, r.abs_f, r.sigma_f);
@@ -194,8 +194,8 @@ inline void expect_forces_match(const System& s, const Reference& ref, const imd
   check(ref.intruder, s.intruder.f, s.intruder.t, "intruder");
   loosest /= scale;
   if (std::getenv("IMD_TEST_VERBOSE"))
-    std::printf("force check: worst error %.3g of tolerance, loosest tolerance %.3g of scale\n",
-                worst, loosest);
+    std::printf("force check: worst error %.3g of tolerance, loosest tolerance %.3g of scale\n", worst,
+                loosest);
   EXPECT_EQ(bad, 0u) << "list-based forces differ from the O(N^2) sum (worst error " << worst
                      << " of its tolerance)";
   // The bound must stay tight, or the comparison would not see a lost pair: measured <= 8e-13 of

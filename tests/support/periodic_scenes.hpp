@@ -28,15 +28,18 @@ inline constexpr double kSkin = 0.3;
 inline constexpr double kExternalForce = 0.7;  // nonzero, so a lost external force shows
 
 inline Vec3 separation(const Box& box, const Vec3& a, const Vec3& b) {
-  return {box.min_image(a[0] - b[0], 0), box.min_image(a[1] - b[1], 1),
-          box.min_image(a[2] - b[2], 2)};
+  return {box.min_image(a[0] - b[0], 0), box.min_image(a[1] - b[1], 1), box.min_image(a[2] - b[2], 2)};
 }
 inline double norm2(const Vec3& d) { return d[0] * d[0] + d[1] * d[1] + d[2] * d[2]; }
 inline double norm(const Vec3& d) { return std::sqrt(norm2(d)); }
 
 inline Vec3 grain_x(const System& s, std::size_t i) { return {s.grains.x[i], s.grains.y[i], s.grains.z[i]}; }
-inline Vec3 grain_v(const System& s, std::size_t i) { return {s.grains.vx[i], s.grains.vy[i], s.grains.vz[i]}; }
-inline Vec3 grain_w(const System& s, std::size_t i) { return {s.grains.wx[i], s.grains.wy[i], s.grains.wz[i]}; }
+inline Vec3 grain_v(const System& s, std::size_t i) {
+  return {s.grains.vx[i], s.grains.vy[i], s.grains.vz[i]};
+}
+inline Vec3 grain_w(const System& s, std::size_t i) {
+  return {s.grains.wx[i], s.grains.wy[i], s.grains.wz[i]};
+}
 
 inline void set_mu(System& s, double mu) {
   s.grain_law.mu = mu;
@@ -70,7 +73,7 @@ struct Built {
 // diagonals) and the corner (body diagonal), all at distances in (R1, R2) = (1, 1.1), placed
 // away from the intruder at the centre.
 inline void constructed_pairs(const Vec3& L, std::vector<std::pair<Vec3, Vec3>>& out,
-                       std::vector<std::array<bool, 3>>& axes) {
+                              std::vector<std::array<bool, 3>>& axes) {
   for (int a = 0; a < 3; ++a) {
     const int b = (a + 1) % 3, c = (a + 2) % 3;
     for (int side = 0; side < 2; ++side) {
@@ -178,14 +181,13 @@ inline Built make_scene(const Scene& sc, std::uint32_t seed) {
 // The scenes every list and force test runs on: dense random fluids with an intruder, at the
 // centre with hand-built pairs across every face, edge and the corner, or at a corner.
 inline std::vector<Scene> test_scenes() {
-  return {Scene{{8, 8, 8}, 0.30, 3, false}, Scene{{8, 8, 8}, 0.45, 5, false},
-          Scene{{8, 8, 8}, 0.30, 5, true}, Scene{{8, 8, 8}, 0.45, 3, true},
-          Scene{{12, 7, 9}, 0.30, 5, false}, Scene{{12, 7, 9}, 0.45, 3, false},
-          Scene{{12, 7, 9}, 0.45, 5, true}, Scene{{12, 7, 9}, 0.30, 3, true},
-          // Three cells across y and z, where the half stencil's merged index
-          // runs wrap around (too narrow for the hand-built face pairs).
-          Scene{{9, 5, 5}, 0.30, 3, true}, Scene{{9, 5, 5}, 0.45, 3, true},
-          Scene{{16, 12, 12}, 0.30, 3, false}};
+  return {
+      Scene{{8, 8, 8}, 0.30, 3, false}, Scene{{8, 8, 8}, 0.45, 5, false}, Scene{{8, 8, 8}, 0.30, 5, true},
+      Scene{{8, 8, 8}, 0.45, 3, true}, Scene{{12, 7, 9}, 0.30, 5, false}, Scene{{12, 7, 9}, 0.45, 3, false},
+      Scene{{12, 7, 9}, 0.45, 5, true}, Scene{{12, 7, 9}, 0.30, 3, true},
+      // Three cells across y and z, where the half stencil's merged index
+      // runs wrap around (too narrow for the hand-built face pairs).
+      Scene{{9, 5, 5}, 0.30, 3, true}, Scene{{9, 5, 5}, 0.45, 3, true}, Scene{{16, 12, 12}, 0.30, 3, false}};
 }
 
 inline std::string scene_name(const ::testing::TestParamInfo<Scene>& info) { return info.param.name(); }
@@ -209,8 +211,7 @@ inline PairSet brute_pairs(const System& s, double range) {
 inline std::set<std::uint32_t> brute_intruder(const System& s, double range) {
   std::set<std::uint32_t> out;
   for (std::size_t j = 0; j < s.grains.size(); ++j)
-    if (norm2(separation(s.box, s.intruder.x, grain_x(s, j))) < range * range)
-      out.insert(s.grains.id[j]);
+    if (norm2(separation(s.box, s.intruder.x, grain_x(s, j))) < range * range) out.insert(s.grains.id[j]);
   return out;
 }
 
@@ -230,7 +231,8 @@ inline PairSet listed_pairs(const System& s, const NeighbourList& nl) {
     nl.for_each_partner(i, [&](std::uint32_t j, std::uint32_t k) {
       if (j <= i) ++wrong_order;
       if (nl.owner[k] != i) ++wrong_owner;
-      const Vec3 raw{s.grains.x[i] - s.grains.x[j], s.grains.y[i] - s.grains.y[j], s.grains.z[i] - s.grains.z[j]};
+      const Vec3 raw{s.grains.x[i] - s.grains.x[j], s.grains.y[i] - s.grains.y[j],
+                     s.grains.z[i] - s.grains.z[j]};
       const Vec3 image = separation(s.box, grain_x(s, i), grain_x(s, j));
       const bool is_crossing = raw != image;
       const bool filed_crossing = k >= nl.cross_offset.front();

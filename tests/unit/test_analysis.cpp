@@ -279,8 +279,9 @@ TEST(AnalysisBlockAverage, AR1ErrorCloseToTheTrueOne) {
     hit += std::abs(b.mean) <= 1.96 * b.se;
   }
   const double mean_se = sum_se / trials, rms = std::sqrt(sum_m2 / trials);
-  std::printf("[block] AR(1) rho 0.9: true se %.4g, mean block se %.4g, rms of means %.4g, tau_int true %.3g\n",
-              truth, mean_se, rms, 0.5 * (1 + rho) / (1 - rho));
+  std::printf(
+      "[block] AR(1) rho 0.9: true se %.4g, mean block se %.4g, rms of means %.4g, tau_int true %.3g\n",
+      truth, mean_se, rms, 0.5 * (1 + rho) / (1 - rho));
   EXPECT_NEAR(mean_se / truth, 1.0, 0.1);
   EXPECT_NEAR(rms / truth, 1.0, 0.2);
   expect_coverage(hit, trials, "block-averaged 95% interval of an AR(1) mean (normal quantile)", 0.88, 0.99);

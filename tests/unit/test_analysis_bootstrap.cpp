@@ -120,8 +120,9 @@ TEST(AnalysisBootstrap, RandomWalksCoverOneHalfAndAreWiderThanTheRegression) {
   BootstrapOptions bo;
   bo.resamples = 2000;
   const Tally tl = run_trials(11, 8, 0.0, 0.5, bo);
-  std::printf("[coverage] random walks, 8 seeds: percentile %d / %d, expanded %d / %d; width / naive: median %.1f\n",
-              tl.pct, kTrials, tl.exp, kTrials, tl.width_ratio[kTrials / 2]);
+  std::printf(
+      "[coverage] random walks, 8 seeds: percentile %d / %d, expanded %d / %d; width / naive: median %.1f\n",
+      tl.pct, kTrials, tl.exp, kTrials, tl.width_ratio[kTrials / 2]);
   // The expanded interval's coverage, measured over 1000 such ensembles: 0.937 (random walks),
   // 0.937 (trapped), a little below 0.95 with 8 seeds; [0.88, 0.99] is 3 binomial sd for 200.
   EXPECT_GE(tl.exp, 0.88 * kTrials);
@@ -138,8 +139,9 @@ TEST(AnalysisBootstrap, TrappedEnsemblesCoverZeroAndAreClassedTrapped) {
   BootstrapOptions bo;
   bo.resamples = 2000;
   const Tally tl = run_trials(12, 8, 1.0, 0.0, bo);
-  std::printf("[coverage] trapped, 8 seeds: percentile %d / %d, expanded %d / %d; width / naive: median %.2f\n",
-              tl.pct, kTrials, tl.exp, kTrials, tl.width_ratio[kTrials / 2]);
+  std::printf(
+      "[coverage] trapped, 8 seeds: percentile %d / %d, expanded %d / %d; width / naive: median %.2f\n",
+      tl.pct, kTrials, tl.exp, kTrials, tl.width_ratio[kTrials / 2]);
   EXPECT_GE(tl.exp, 0.88 * kTrials);
   EXPECT_LE(tl.exp, 0.99 * kTrials);
   std::mt19937_64 rng(5);

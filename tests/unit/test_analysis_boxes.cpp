@@ -251,8 +251,9 @@ fs::path run_dir(const std::string& tag, const analysis::Box* scene_box, const s
     std::ofstream(d / "scene.toml") << to_toml(s);
   }
   std::ofstream(d / "run.json") << "{}\n";  // a complete result has its run.json
-  std::ofstream(d / "summary.json") << "{\n  \"intruder_k\": 3,\n  \"phi\": 0.3,\n" << summary_box
-                                   << "  \"force\": 10,\n  \"seeds\": 4,\n  \"V_s\": 1.0,\n  \"V_s_se\": 0.01\n}\n";
+  std::ofstream(d / "summary.json")
+      << "{\n  \"intruder_k\": 3,\n  \"phi\": 0.3,\n"
+      << summary_box << "  \"force\": 10,\n  \"seeds\": 4,\n  \"V_s\": 1.0,\n  \"V_s_se\": 0.01\n}\n";
   std::ofstream e(d / "ensemble.csv");
   e << "t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n0,0,0,0,0,1,0,4\n0.5,1,0.1,0.1,0.01,1,0,4\n";
   return d;
@@ -280,9 +281,7 @@ TEST(BoxReader, BoxFromTheSceneElseTheSummaryElseAnError) {
   auto error_of = [](const fs::path& d) -> std::string {
     try {
       read_run(d.string());
-    } catch (const InputError& e) {
-      return e.what();
-    }
+    } catch (const InputError& e) { return e.what(); }
     return "";
   };
   {
@@ -296,7 +295,8 @@ TEST(BoxReader, BoxFromTheSceneElseTheSummaryElseAnError) {
   for (const char* bad : {"  \"box\": [60, 15],\n", "  \"box\": [60, -15, 15],\n", "  \"box\": null,\n"}) {
     const fs::path d = run_dir("box_bad", nullptr, bad);
     const std::string e = error_of(d);
-    EXPECT_NE(e.find("summary.json: key \"box\" must be three positive edges"), std::string::npos) << bad << e;
+    EXPECT_NE(e.find("summary.json: key \"box\" must be three positive edges"), std::string::npos)
+        << bad << e;
     fs::remove_all(d);
   }
 }

@@ -41,18 +41,21 @@ std::string write_run(const fs::path& root, double phi, double F, std::mt19937_6
                       double Fc_scale = 1.0) {
   const double Fc = Fc_scale * kVc / mobility(phi);
   const double Vs = crossover_model(F, Fc, kVc, 1.0, 0.5, 2.0);
-  const fs::path d = root / ("L" + std::to_string(Lx) + "_phi" + std::to_string(phi) + "_F" + std::to_string(F));
+  const fs::path d =
+      root / ("L" + std::to_string(Lx) + "_phi" + std::to_string(phi) + "_F" + std::to_string(F));
   fs::create_directories(d);
   {
     std::ofstream(d / "run.json") << "{}\n";  // a complete result has its run.json
     std::ofstream f(d / "summary.json");
     char b[1024];
-    std::snprintf(b, sizeof b,
-                  "{\n  \"scene\": \"fake\",\n  \"grains\": 1000,\n  \"intruder_k\": 5,\n  \"phi_given\": %s,\n"
-                  "  \"phi\": %.6f,\n  \"phi_note\": \"x\",\n  \"box\": [%g, 15, 15],\n  \"force\": %.9g,\n  \"seeds\": 25,\n"
-                  "  \"steady_window\": [100, 200],\n  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": 1,\n"
-                  "  \"T_s_se\": 0.01,\n  \"a2\": 0.01,\n  \"prepared_state\": \"fluid\"\n}\n",
-                  phi < 0.15 ? "null" : "0.2", phi, Lx, F, Vs, 0.01 * Vs);
+    std::snprintf(
+        b, sizeof b,
+        "{\n  \"scene\": \"fake\",\n  \"grains\": 1000,\n  \"intruder_k\": 5,\n  \"phi_given\": %s,\n"
+        "  \"phi\": %.6f,\n  \"phi_note\": \"x\",\n  \"box\": [%g, 15, 15],\n  \"force\": %.9g,\n  "
+        "\"seeds\": 25,\n"
+        "  \"steady_window\": [100, 200],\n  \"V_s\": %.9g,\n  \"V_s_se\": %.6g,\n  \"T_s\": 1,\n"
+        "  \"T_s_se\": 0.01,\n  \"a2\": 0.01,\n  \"prepared_state\": \"fluid\"\n}\n",
+        phi < 0.15 ? "null" : "0.2", phi, Lx, F, Vs, 0.01 * Vs);
     f << b;
   }
   {
@@ -151,8 +154,10 @@ TEST(AnalysisCli, FitsEachPhiAndTheDivergence) {
   // The divergence: phi_J fixed at 0.48 and free (4 points, 1 dof).
   ASSERT_EQ(j["divergence"].size(), 2u);
   for (const json& d : j["divergence"]) {
-    if (d["phi_J_fixed"].get<bool>()) EXPECT_NEAR(value(d["gamma"]), kGamma, 0.05);
-    else EXPECT_NEAR(value(d["phi_J"]), kPhiJ, 0.02);
+    if (d["phi_J_fixed"].get<bool>())
+      EXPECT_NEAR(value(d["gamma"]), kGamma, 0.05);
+    else
+      EXPECT_NEAR(value(d["phi_J"]), kPhiJ, 0.02);
   }
   EXPECT_NE(j["divergence"][0]["phi_J_fixed"], j["divergence"][1]["phi_J_fixed"]);
   fs::remove_all(root);
@@ -166,8 +171,10 @@ TEST(AnalysisCli, Fig3DrawsTheFixedCrossoverOnlyWithinTheForcesRun) {
   std::mt19937_64 rng(23);
   std::vector<std::string> dirs;
   const double Fc01 = kVc / mobility(0.1), Fc03 = kVc / mobility(0.3);
-  for (int i = 0; i < 9; ++i) dirs.push_back(write_run(root, 0.1, Fc01 * std::pow(10.0, -2.0 + 0.5 * i), rng));
-  for (int i = 0; i < 9; ++i) dirs.push_back(write_run(root, 0.3, Fc03 * std::pow(10.0, -5.5 + 0.5 * i), rng));
+  for (int i = 0; i < 9; ++i)
+    dirs.push_back(write_run(root, 0.1, Fc01 * std::pow(10.0, -2.0 + 0.5 * i), rng));
+  for (int i = 0; i < 9; ++i)
+    dirs.push_back(write_run(root, 0.3, Fc03 * std::pow(10.0, -5.5 + 0.5 * i), rng));
   AnalyzeOptions o;
   o.out = (root / "analysis.json").string();
   std::string js;
@@ -175,7 +182,8 @@ TEST(AnalysisCli, Fig3DrawsTheFixedCrossoverOnlyWithinTheForcesRun) {
   int outside = 0;  // phi 0.3: free and fixed fits
   const json j = json::parse(js);
   for (const json& g : j["groups"])
-    outside += !g["crossover_free"]["cross_in_range"].get<bool>() + !g["crossover_fixed_exponents"]["cross_in_range"].get<bool>();
+    outside += !g["crossover_free"]["cross_in_range"].get<bool>() +
+               !g["crossover_fixed_exponents"]["cross_in_range"].get<bool>();
   EXPECT_EQ(outside, 2) << js;
   FiguresOptions fo;
   fo.out = (root / "figs").string();
@@ -234,8 +242,8 @@ namespace {
 // A fake run at phi = 0.465 whose V_s(F) has a threshold at F = F_c (V = 0.02 (F - F_c)^0.6
 // above it, and V = 0 at F <= held_below whatever the law says; `lift` multiplies V), with `seeds`
 // per-seed series (seed_NNN.csv: random-walk dy, dz) and the ensemble.csv they give.
-std::string write_creep_run(const fs::path& root, double F, int seeds, std::mt19937_64& rng, double F_c = 40.0,
-                            double held_below = 0.0, double lift = 1.0) {
+std::string write_creep_run(const fs::path& root, double F, int seeds, std::mt19937_64& rng,
+                            double F_c = 40.0, double held_below = 0.0, double lift = 1.0) {
   const double Vs = F <= held_below ? 0.0 : lift * creep_model(F, F_c, 0.02, 0.6), se = 0.002 + 0.03 * Vs;
   const fs::path d = root / ("Fc" + std::to_string(F_c) + "_F" + std::to_string(F));
   fs::create_directories(d);
@@ -244,7 +252,8 @@ std::string write_creep_run(const fs::path& root, double F, int seeds, std::mt19
     std::ofstream f(d / "summary.json");
     char b[512];
     std::snprintf(b, sizeof b,
-                  "{\n  \"intruder_k\": 5,\n  \"phi\": 0.465,\n  \"box\": [30, 15, 15],\n  \"force\": %.9g,\n  \"seeds\": %d,\n"
+                  "{\n  \"intruder_k\": 5,\n  \"phi\": 0.465,\n  \"box\": [30, 15, 15],\n  \"force\": "
+                  "%.9g,\n  \"seeds\": %d,\n"
                   "  \"steady_window\": [50, 100],\n  \"V_s\": %.9g,\n  \"V_s_se\": %.6g\n}\n",
                   F, seeds, Vs, se);
     f << b;
@@ -270,8 +279,8 @@ std::string write_creep_run(const fs::path& root, double F, int seeds, std::mt19
   f << "t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds\n";
   for (int i = 0; i < rows; ++i) {
     char b[256];
-    std::snprintf(b, sizeof b, "%.6f,%.9g,%.4g,%.9g,0.01,1,0.01,%d\n", 0.5 * i, Vs, se, std::sqrt(r2sum[i] / seeds),
-                  seeds);
+    std::snprintf(b, sizeof b, "%.6f,%.9g,%.4g,%.9g,0.01,1,0.01,%d\n", 0.5 * i, Vs, se,
+                  std::sqrt(r2sum[i] / seeds), seeds);
     f << b;
   }
   return d.string();
@@ -283,7 +292,8 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
   const fs::path root = scratch();
   std::mt19937_64 rng(465);
   std::vector<std::string> dirs;
-  for (double F : {1.0, 3.0, 10.0, 30.0, 50.0, 100.0, 300.0, 1000.0}) dirs.push_back(write_creep_run(root, F, 6, rng));
+  for (double F : {1.0, 3.0, 10.0, 30.0, 50.0, 100.0, 300.0, 1000.0})
+    dirs.push_back(write_creep_run(root, F, 6, rng));
   // Two phi with the crossover form (same k = 5), so that the comparison across phi runs.
   for (double phi : {0.1, 0.2})
     for (int i = 0; i < 8; ++i) dirs.push_back(write_run(root, phi, 0.1 * std::pow(1e5, i / 7.0), rng));
@@ -349,14 +359,17 @@ TEST(AnalysisCli, CreepBracketAndBootstrapExponentsInTheReport) {
     // intervals, and the script draws it.
     EXPECT_NE(g5.find("fig5_phi0.465_k5_late.dat"), std::string::npos) << g5;
     EXPECT_EQ(g5.find("w yerrorlines"), std::string::npos) << g5;
-    EXPECT_NE(g5.find("fig5_phi0.465_k5_late.dat' every ::7::7 u 11:6:9:10 w yerrorbars"), std::string::npos) << g5;
+    EXPECT_NE(g5.find("fig5_phi0.465_k5_late.dat' every ::7::7 u 11:6:9:10 w yerrorbars"), std::string::npos)
+        << g5;
     std::istringstream late(imd::test::slurp(root / "figs" / "fig5_phi0.465_k5_late.dat"));
     int row = 0;
     for (std::string line; std::getline(late, line);) {
       if (line.empty() || line[0] == '#') continue;
       double v[11];
-      ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4],
-                            &v[5], &v[6], &v[7], &v[8], &v[9], &v[10]), 11) << line;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2],
+                            &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &v[10]),
+                11)
+          << line;
       ASSERT_LT(static_cast<std::size_t>(row), booted.size()) << row;
       const json& jr = booted[row];
       const json& jb = jr["d_rms_bootstrap"];
@@ -422,7 +435,8 @@ TEST(AnalysisCli, CreepFitOutsideItsBracketIsLabelled) {
   // The same law with its threshold inside the bracket (F_c = 40) carries no such label.
   const fs::path inside = root / "inside";
   std::vector<std::string> in_dirs;
-  for (double F : {1.0, 3.0, 10.0, 30.0, 50.0, 100.0, 300.0, 1000.0}) in_dirs.push_back(write_creep_run(inside, F, 2, rng));
+  for (double F : {1.0, 3.0, 10.0, 30.0, 50.0, 100.0, 300.0, 1000.0})
+    in_dirs.push_back(write_creep_run(inside, F, 2, rng));
   o.out = (root / "inside.json").string();
   std::string js_in;
   const std::string table_in = analyze_report(in_dirs, o, js_in);
@@ -484,7 +498,8 @@ TEST(AnalysisCli, BoxLengthsKeptApartInTheReportAndTheFigures) {
     EXPECT_EQ(g["forces"], 8);
     if (g["box"] == json({120, 15, 15})) {
       ++long_boxes;
-      EXPECT_NEAR(value(g["crossover_free"]["F_cross"]), 3.0 * kVc / mobility(0.3), 1e-3 * 3.0 * kVc / mobility(0.3));
+      EXPECT_NEAR(value(g["crossover_free"]["F_cross"]), 3.0 * kVc / mobility(0.3),
+                  1e-3 * 3.0 * kVc / mobility(0.3));
     }
     short_boxes += g["box"] == json({30, 15, 15});
   }
@@ -500,7 +515,9 @@ TEST(AnalysisCli, BoxLengthsKeptApartInTheReportAndTheFigures) {
 
   // The box-length comparison: phi = 0.3 only, two lengths, every force in both.
   EXPECT_NE(table.find("## V_s(F) against the box length Lx"), std::string::npos) << table;
-  EXPECT_NE(table.find("### phi = 0.3, k = 5, xi = unknown, cross-section 15 x 15: Lx = 30, 120"), std::string::npos) << table;
+  EXPECT_NE(table.find("### phi = 0.3, k = 5, xi = unknown, cross-section 15 x 15: Lx = 30, 120"),
+            std::string::npos)
+      << table;
   ASSERT_EQ(j["box_lengths"].size(), 1u);
   const json& bl = j["box_lengths"][0];
   EXPECT_EQ(bl["cross_section"], json({15, 15}));
@@ -508,10 +525,12 @@ TEST(AnalysisCli, BoxLengthsKeptApartInTheReportAndTheFigures) {
   // Its local exponents are those of the runs written: between the two largest forces of the
   // 120-long box, ln(V2/V1)/ln(F2/F1) of the crossover form.
   const double Fc = 3.0 * kVc / mobility(0.3);
-  const double V1 = crossover_model(forces[6], Fc, kVc, 1.0, 0.5, 2.0), V2 = crossover_model(forces[7], Fc, kVc, 1.0, 0.5, 2.0);
+  const double V1 = crossover_model(forces[6], Fc, kVc, 1.0, 0.5, 2.0),
+               V2 = crossover_model(forces[7], Fc, kVc, 1.0, 0.5, 2.0);
   const json& l120 = bl["lengths"][1];
   EXPECT_EQ(l120["Lx"], 120);
-  EXPECT_NEAR(value(l120["local_slopes"].at(6)["slope"]), std::log(V2 / V1) / std::log(forces[7] / forces[6]), 1e-6);
+  EXPECT_NEAR(value(l120["local_slopes"].at(6)["slope"]), std::log(V2 / V1) / std::log(forces[7] / forces[6]),
+              1e-6);
   EXPECT_NEAR(value(l120["local_slopes"].at(6)["slope"]), 0.5, 0.1);
   for (double F : forces) {
     char want[64];

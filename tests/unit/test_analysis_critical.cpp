@@ -122,8 +122,9 @@ TEST(AnalysisCritical, NoisySweepsRecoverFcAndBetaWithinTheirIntervals) {
     hit_beta += c.beta.contains(kBeta);
     hit_a += c.A.contains(kA);
   }
-  std::printf("[coverage] creep found in %d / %d, %d fits; F_c %d, beta %d, A %d covered; bracket holds F_c in %d\n",
-              creep, trials, fit, hit_fc, hit_beta, hit_a, bracket);
+  std::printf(
+      "[coverage] creep found in %d / %d, %d fits; F_c %d, beta %d, A %d covered; bracket holds F_c in %d\n",
+      creep, trials, fit, hit_fc, hit_beta, hit_a, bracket);
   // Creep is missed when noise lifts V(30) = 0 above 2 se (2.3%) and a line through the origin
   // then fits the points up to 30 (the linear test has little to reject).
   EXPECT_GE(creep, 0.95 * trials);

@@ -81,9 +81,9 @@ LineData line_data(double x0, double span, int n, std::mt19937_64& rng) {
 }
 
 // The covariance (J^T W J)^-1 of the nonlinear fit f(x; p) at p, J by central differences.
-std::vector<std::vector<double>> nonlinear_cov(const std::function<double(double, const std::vector<double>&)>& f,
-                                               const std::vector<double>& x, const std::vector<double>& se,
-                                               const std::vector<double>& p) {
+std::vector<std::vector<double>> nonlinear_cov(
+    const std::function<double(double, const std::vector<double>&)>& f, const std::vector<double>& x,
+    const std::vector<double>& se, const std::vector<double>& p) {
   std::vector<std::vector<double>> J(x.size(), std::vector<double>(p.size()));
   for (std::size_t j = 0; j < p.size(); ++j) {
     const double h = 1e-5 * std::max(1.0, std::fabs(p[j]));
@@ -193,7 +193,8 @@ TEST(LeastSquaresNonlinear, PowerLawCovarianceIsTheInverseOfJtWJ) {
   // At the optimum the weighted residuals are orthogonal to the Jacobian's columns.
   for (std::size_t j = 0; j < 2; ++j) {
     double grad = 0.0, scale = 0.0;
-    for (std::size_t i = 0; i < x.size(); ++i) grad += J[i][j] * w[i] * r[i], scale += std::fabs(J[i][j] * w[i] * r[i]);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      grad += J[i][j] * w[i] * r[i], scale += std::fabs(J[i][j] * w[i] * r[i]);
     EXPECT_LE(std::fabs(grad), 1e-8 * scale) << "gradient " << j;
   }
   const GslFit c = gsl_wlinear(J, std::vector<double>(x.size(), 0.0), w);
@@ -235,8 +236,10 @@ TEST(LeastSquaresNonlinear, CrossoverPrefactorErrorIsTheDeltaMethodOverTheCovari
       for (std::size_t j = 0; j < 4; ++j) v += gr[i] * C[i][j] * gr[j];
     return v;
   };
-  expect_rel(c.small_prefactor.se / c.small_prefactor.value, std::sqrt(var_ln_c(2, p[2])), tol, "se of ln c1");
-  expect_rel(c.large_prefactor.se / c.large_prefactor.value, std::sqrt(var_ln_c(3, p[3])), tol, "se of ln c2");
+  expect_rel(c.small_prefactor.se / c.small_prefactor.value, std::sqrt(var_ln_c(2, p[2])), tol,
+             "se of ln c1");
+  expect_rel(c.large_prefactor.se / c.large_prefactor.value, std::sqrt(var_ln_c(3, p[3])), tol,
+             "se of ln c2");
   expect_rel(c.small_prefactor.value, std::exp(p[1] - p[2] * p[0]), 1e-12, "c1");
 }
 
@@ -254,7 +257,9 @@ TEST(LeastSquaresNonlinear, DivergenceCovarianceOfGammaAndPhiJ) {
   }
   const DivergenceFit f = fit_divergence(phi, y, se);
   ASSERT_TRUE(f.ok);
-  const auto model = [](double x, const std::vector<double>& q) { return std::exp(q[0]) * std::pow(q[2] - x, -q[1]); };
+  const auto model = [](double x, const std::vector<double>& q) {
+    return std::exp(q[0]) * std::pow(q[2] - x, -q[1]);
+  };
   const auto C = nonlinear_cov(model, phi, se, {std::log(f.C.value), f.gamma.value, f.phi_J.value});
   const double tol = 1e-5;
   expect_rel(f.gamma.se, std::sqrt(C[1][1]), tol, "se of gamma");

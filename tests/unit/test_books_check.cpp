@@ -41,9 +41,9 @@ Simulation driven(double dt, Guard guard, double speed = 1.2, std::uint32_t seed
 // A head-on grain pair at speed u (test::head_on_pair, mu = 0.1), the books checked after every
 // step; returns the worst |residual| / tolerance and, through `message`, the first failure's error.
 struct PairRun {
-  double worst = 0.0;     // max over steps of |residual| / tolerance
+  double worst = 0.0;        // max over steps of |residual| / tolerance
   double restitution = 0.0;  // outgoing relative speed / (e u)
-  std::string message;    // enforce_books's error at the first failing step ("" if none)
+  std::string message;       // enforce_books's error at the first failing step ("" if none)
 };
 PairRun checked_pair(double u, double phase, double dt, Guard guard) {
   StepParams p;
@@ -60,9 +60,7 @@ PairRun checked_pair(double u, double phase, double dt, Guard guard) {
     if (!b.ok() && r.message.empty()) {
       try {
         enforce_books(sim, b, "pair");
-      } catch (const SimulationError& e) {
-        r.message = e.what();
-      }
+      } catch (const SimulationError& e) { r.message = e.what(); }
     }
   }
   const Grains& g = sim.system().grains;
@@ -178,7 +176,8 @@ series_interval = 0.1
 field_radius = 0
 [seeds]
 count = 1
-)", "books");
+)",
+                        "books");
   const std::filesystem::path dir = test::scratch_dir("books");
   SeedOutput out;
   out.dir = dir.string();
@@ -240,9 +239,7 @@ TEST(BooksCheck, AdviceFitsTheSettings) {
   std::string m;
   try {
     enforce_books(sim, b, "seed 1");
-  } catch (const SimulationError& e) {
-    m = e.what();
-  }
+  } catch (const SimulationError& e) { m = e.what(); }
   EXPECT_FALSE(says(m, "guard = 2")) << m;
   EXPECT_TRUE(says(m, "already resolves fast impacts")) << m;
   EXPECT_TRUE(says(m, "smaller integration.dt with drive.n_kick scaled up by the same factor")) << m;
@@ -266,8 +263,8 @@ TEST(BooksCheck, StrongNoiseResidualIsTheGuardsAndPasses) {
     for (int k = 0; k < 5; ++k) {
       sim.advance(chunk);
       const BooksCheck b = check_books(sim, sim.total_energy(), kC);
-      EXPECT_TRUE(b.ok()) << "dt " << dt << " t " << sim.time() << ": |residual| " << b.residual
-                          << " bound " << b.tolerance;
+      EXPECT_TRUE(b.ok()) << "dt " << dt << " t " << sim.time() << ": |residual| " << b.residual << " bound "
+                          << b.tolerance;
       if (k == 4) relative.push_back(std::abs(b.residual) / b.scale);
     }
     EXPECT_GT(sim.guard_stats().guarded_steps, sim.step() / 2);

@@ -38,8 +38,9 @@ TEST(CellGrid, PositionsJustOutsideTheBoxFallInThePeriodicCell) {
 // cell (fewer where the grid is under three wide), and whose upper runs hold exactly the stencil
 // cells at or above it, each once.
 TEST(CellGrid, NumberingsGiveTheSameStencils) {
-  for (const std::array<double, 3> L : {std::array<double, 3>{22.4, 9.8, 12.6}, std::array<double, 3>{9.0, 4.2, 4.2},
-                                        std::array<double, 3>{9.0, 2.8, 1.5}}) {  // 3, 2 and 1 cells across
+  for (const std::array<double, 3> L :
+       {std::array<double, 3>{22.4, 9.8, 12.6}, std::array<double, 3>{9.0, 4.2, 4.2},
+        std::array<double, 3>{9.0, 2.8, 1.5}}) {  // 3, 2 and 1 cells across
     imd::Box box;
     box.L = L;
     std::map<std::array<int, 3>, std::set<std::array<int, 3>>> stencil_of[2];
@@ -85,7 +86,8 @@ TEST(CellGrid, NumberingsGiveTheSameStencils) {
             int code = 0;
             for (int a = 0; a < 3; ++a) {
               const int here = at[c][a], there = at[k][a], m = cg.n[a];
-              const int axis = m <= 2 ? 3 : (here == m - 1 && there == 0 ? 1 : (here == 0 && there == m - 1 ? 2 : 0));
+              const int axis =
+                  m <= 2 ? 3 : (here == m - 1 && there == 0 ? 1 : (here == 0 && there == m - 1 ? 2 : 0));
               code |= axis << (2 * a);
             }
             EXPECT_EQ(cg.upper_image[u], code) << "cell " << c << ", run cell " << k;

@@ -30,7 +30,8 @@ std::string bytes_of(const System& s) {
   // The whole dynamical state, as bytes: equal strings mean bit-identical states.
   ByteWriter w;
   const imd::Grains& g = s.grains;
-  for (const imd::Array* a : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz})
+  for (const imd::Array* a :
+       {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz})
     w.put(*a);
   w.put(g.ix), w.put(g.id);
   // Field by field: the struct's padding bytes are not part of the state.
@@ -143,7 +144,8 @@ TEST(CheckpointFile, RefusesNeighbourListWithBadOffsets) {
 }
 
 TEST(CheckpointSimulation, RestoreContinuesBitwiseOneThread) {
-  for (std::int64_t stop : {1, 137, 1410}) expect_restore_continues_bitwise(1, stop);  // 137, 1410: between kicks
+  for (std::int64_t stop : {1, 137, 1410})
+    expect_restore_continues_bitwise(1, stop);  // 137, 1410: between kicks
 }
 
 TEST(CheckpointSimulation, RestoreContinuesBitwiseTwoThreads) { expect_restore_continues_bitwise(2, 777); }
@@ -184,7 +186,8 @@ TEST(CheckpointSimulation, RestoreBeforeASubSteppedStepContinuesBitwise) {
       ByteReader r(w.bytes(), "memory");
       Simulation second = Simulation::restore(r, params(threads));
       second.advance(total - stop);
-      EXPECT_EQ(bytes_of(second.system()), bytes_of(ref.system())) << threads << " thread(s), stop at " << stop;
+      EXPECT_EQ(bytes_of(second.system()), bytes_of(ref.system()))
+          << threads << " thread(s), stop at " << stop;
       EXPECT_EQ(std::memcmp(&second.books(), &ref.books(), sizeof(imd::EnergyBooks)), 0);
       EXPECT_EQ(second.guard_stats().substeps, ref.guard_stats().substeps);
     }
@@ -213,9 +216,9 @@ TEST(CheckpointSimulation, RefusesOtherStepParameters) {
 // One seed of a small scene through the whole protocol (elastic phase and production run).
 imd::Scene small_scene() {
   imd::Scene s = imd::default_scene();
-  for (const char* set : {"box.lengths=[10.0,8.0,8.0]", "preparation.duration=2.0", "run.duration=4.0",
-                          "run.steady_start=1.0", "drive.force=50.0", "output.series_interval=0.25",
-                          "output.snapshot_interval=0.75"})
+  for (const char* set :
+       {"box.lengths=[10.0,8.0,8.0]", "preparation.duration=2.0", "run.duration=4.0", "run.steady_start=1.0",
+        "drive.force=50.0", "output.series_interval=0.25", "output.snapshot_interval=0.75"})
     imd::apply_override(s, set);
   return s;
 }
@@ -291,8 +294,8 @@ TEST_F(SeedRestart, AfterACrashTheSeriesIsCutBackToTheCheckpointAndATornFileIsRe
   const fs::path dir = root / "crashed";
   fs::create_directories(dir);
   imd::SeedOutput o = seed_output(dir);
-  o.checkpoint_every = 1.0;        // every 2000 steps
-  o.stop_after_run_steps = 5100;   // newest checkpoint at 5100, the one before at 4000
+  o.checkpoint_every = 1.0;       // every 2000 steps
+  o.stop_after_run_steps = 5100;  // newest checkpoint at 5100, the one before at 4000
   EXPECT_THROW(imd::run_seed(scene, 0, o), imd::Interrupted);
   ASSERT_TRUE(fs::exists(dir / "seed_000.ckpt.prev"));
   // A crash while writing the newest checkpoint: it is torn; rows up to t = 2.5 are in the series.
@@ -309,7 +312,8 @@ TEST_F(SeedRestart, AfterACrashTheSeriesIsCutBackToTheCheckpointAndATornFileIsRe
   EXPECT_NE(said[0].find("truncated"), std::string::npos) << said[0];
   EXPECT_NE(said[1].find("at t = 2;"), std::string::npos) << said[1];
   EXPECT_NE(said[1].find("2 series rows"), std::string::npos) << said[1];  // t = 2.25 and 2.5 redone
-  EXPECT_NE(said[2].find("1 trajectory frame written after it is redone"), std::string::npos) << said[2];  // t = 2.25
+  EXPECT_NE(said[2].find("1 trajectory frame written after it is redone"), std::string::npos)
+      << said[2];  // t = 2.25
 }
 
 // The trajectory on disk must hold the frames the checkpoint counts (t = 0, 0.75 and 1.5 before
@@ -328,8 +332,9 @@ TEST_F(SeedRestart, ATrajectoryShorterThanItsCheckpointIsRefused) {
     imd::run_seed(scene, 0, o);
     FAIL() << "resumed with a frame missing";
   } catch (const imd::CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("seed_000_traj.xyz: holds 2 frame(s) up to the checkpoint's step 3100, the "
-                                         "checkpoint expects 3"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "seed_000_traj.xyz: holds 2 frame(s) up to the checkpoint's step 3100, the "
+                  "checkpoint expects 3"),
               std::string::npos)
         << e.what();
   }

@@ -179,17 +179,17 @@ Bounds bounds(const ContactLaw& law, double m, double u, double mu, double dt) {
 // ---------------------------------------------------------------- head-on impacts
 
 struct HeadOn {
-  double k;   // 0: two grains
+  double k;  // 0: two grains
   double mu;
-  double u;   // relative speed
+  double u;       // relative speed
   double offset;  // shifts the step phase at which the shell is entered
 };
 
 // Head-on along x in the lab frame, with a non-zero total momentum (so that "exchange" and
 // momentum conservation are not satisfied by symmetry alone).
 void check_head_on(const HeadOn& c) {
-  SCOPED_TRACE("k=" + std::to_string(c.k) + " mu=" + std::to_string(c.mu) +
-               " u=" + std::to_string(c.u) + " offset=" + std::to_string(c.offset));
+  SCOPED_TRACE("k=" + std::to_string(c.k) + " mu=" + std::to_string(c.mu) + " u=" + std::to_string(c.u) +
+               " offset=" + std::to_string(c.offset));
   const ContactLaw base{1.0, 1.1, 10.0, c.mu};
   const ContactLaw law = c.k > 0.0 ? base.scaled(c.k) : base;
   const double ma = 1.0, mb = c.k > 0.0 ? c.k * c.k * c.k : 1.0;
@@ -299,8 +299,7 @@ Oblique run_oblique(double k, double dt, int threads) {
 
   // Round-off budget per step: a few ulps of the largest momentum and angular-momentum terms.
   const double p_scale = s0.mass_a * norm(s0.a.v) + s0.mass_b * norm(s0.b.v);
-  const double l_scale = s0.mass_a * norm(s0.a.x) * norm(s0.a.v) +
-                         s0.mass_b * norm(s0.b.x) * norm(s0.b.v) +
+  const double l_scale = s0.mass_a * norm(s0.a.x) * norm(s0.a.v) + s0.mass_b * norm(s0.b.x) * norm(s0.b.v) +
                          s0.inertia_a * norm(s0.a.w) + s0.inertia_b * norm(s0.b.w);
   const V P1 = imd::total_momentum(sim.system());
   const V L1 = imd::total_angular_momentum(sim.system());
@@ -423,14 +422,10 @@ void check_guard(double k, double u, double d0) {
   EXPECT_NEAR(number_after(t.message, "relative speed"), t.speed, 1e-5 * t.speed) << t.message;
   std::smatch m;
   if (k > 0.0) {
-    EXPECT_TRUE(std::regex_search(t.message, m, std::regex(R"(grain (\d+) and the intruder)")))
-        << t.message;
-    if (!m.empty()) {
-      EXPECT_EQ(std::stoul(m[1].str()), kIdA) << t.message;
-    }
+    EXPECT_TRUE(std::regex_search(t.message, m, std::regex(R"(grain (\d+) and the intruder)"))) << t.message;
+    if (!m.empty()) { EXPECT_EQ(std::stoul(m[1].str()), kIdA) << t.message; }
   } else {
-    EXPECT_TRUE(std::regex_search(t.message, m, std::regex(R"(grain (\d+) and grain (\d+))")))
-        << t.message;
+    EXPECT_TRUE(std::regex_search(t.message, m, std::regex(R"(grain (\d+) and grain (\d+))"))) << t.message;
     if (!m.empty()) {
       const unsigned long i = std::stoul(m[1].str()), j = std::stoul(m[2].str());
       EXPECT_TRUE((i == kIdA && j == kIdB) || (i == kIdB && j == kIdA)) << t.message;

@@ -144,9 +144,8 @@ TEST(ElasticEnergy, ConservedToSecondOrderInDt) {
     for (int k = 0; k < 3; ++k)
       std::printf("  dt %.5f: rms increment %.3e, max |E(t)-E(0)| %.3e (t = 2..5)\n", dts[k],
                   tr[k].rms_increment, tr[k].max_drift);
-    std::printf("  orders: fluctuation %.3f %.3f (x4: %.3f), drift x4 %.3f (halvings %.3f %.3f)\n",
-                f1, f2, f4, d4, order(tr[0].max_drift, tr[1].max_drift),
-                order(tr[1].max_drift, tr[2].max_drift));
+    std::printf("  orders: fluctuation %.3f %.3f (x4: %.3f), drift x4 %.3f (halvings %.3f %.3f)\n", f1, f2,
+                f4, d4, order(tr[0].max_drift, tr[1].max_drift), order(tr[1].max_drift, tr[2].max_drift));
   }
   EXPECT_GE(f4, 1.7);
   EXPECT_LE(f4, 2.3);
@@ -237,10 +236,11 @@ TEST(FrictionCluster, MomentaConservedToRoundOff) {
     // The run must have exercised friction: a good share of the energy dissipated.
     EXPECT_GT(sim.books().dissipated, 0.05 * sim.books().initial);
     if (verbose())
-      std::printf("cluster N = %zu, %d threads, t = %.1f: |dP| <= %.2e of bound (scale %.3g), "
-                  "|dL| <= %.2e of bound (scale %.3g), dissipated %.4g of E0 = %.4g\n",
-                  n - 1, threads, steps * 0.0005, worst_p, scale_p, worst_l, scale_l,
-                  sim.books().dissipated, sim.books().initial);
+      std::printf(
+          "cluster N = %zu, %d threads, t = %.1f: |dP| <= %.2e of bound (scale %.3g), "
+          "|dL| <= %.2e of bound (scale %.3g), dissipated %.4g of E0 = %.4g\n",
+          n - 1, threads, steps * 0.0005, worst_p, scale_p, worst_l, scale_l, sim.books().dissipated,
+          sim.books().initial);
   }
 }
 
@@ -274,8 +274,8 @@ TEST(FrictionCluster, EnergyBooksCloseToSecondOrder) {
   const double o1 = order(res[0], res[1]), o2 = order(res[1], res[2]);
   if (verbose()) {
     for (int k = 0; k < 3; ++k)
-      std::printf("cluster dt %.5f: max |residual| %.4e, dissipated %.4f (t = 0..2)\n", dts[k],
-                  res[k], diss[k]);
+      std::printf("cluster dt %.5f: max |residual| %.4e, dissipated %.4f (t = 0..2)\n", dts[k], res[k],
+                  diss[k]);
     std::printf("  orders %.3f %.3f\n", o1, o2);
   }
   EXPECT_GE(0.5 * (o1 + o2), 1.5);
@@ -339,8 +339,8 @@ TEST(ExternalForce, MomentumGrowsAsFtAndBooksClose) {
   if (verbose()) {
     std::printf("external force F = %g on N = %zu, t = 0..3\n", F, start.grains.size());
     for (int k = 0; k < 3; ++k)
-      std::printf("  dt %.5f: work %.3f, rms increment of residual %.3e, max |residual| %.3e\n",
-                  dts[k], work[k], inc[k], res[k]);
+      std::printf("  dt %.5f: work %.3f, rms increment of residual %.3e, max |residual| %.3e\n", dts[k],
+                  work[k], inc[k], res[k]);
     std::printf("  orders: fluctuation %.3f %.3f (x4: %.3f), drift x4 %.3f\n", order(inc[0], inc[1]),
                 order(inc[1], inc[2]), o, d);
   }
@@ -387,8 +387,8 @@ TEST(NoisyFriction, AllBooksClose) {
   const double o1 = order(res[0], res[1]), o2 = order(res[1], res[2]);
   if (verbose()) {
     for (int k = 0; k < 3; ++k)
-      std::printf("noisy dt %.5f: max |residual| %.4e, noise %.3f, dissipated %.3f, work %.3f\n",
-                  dts[k], res[k], noise[k], diss[k], work[k]);
+      std::printf("noisy dt %.5f: max |residual| %.4e, noise %.3f, dissipated %.3f, work %.3f\n", dts[k],
+                  res[k], noise[k], diss[k], work[k]);
     std::printf("  orders %.3f %.3f\n", o1, o2);
   }
   EXPECT_GT(noise[1], 0.0);

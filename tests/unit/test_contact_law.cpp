@@ -36,8 +36,7 @@ V cross(V a, V b) {
 ContactLaw paper_law() { return ContactLaw{1.0, 1.1, 10.0, 0.1}; }
 
 PairContribution contribution(const ContactLaw& c, V d, V dv, V W) {
-  return imd::pair_contribution<true>(c, d[0], d[1], d[2], dot(d, d), dv[0], dv[1], dv[2], W[0],
-                                      W[1], W[2]);
+  return imd::pair_contribution<true>(c, d[0], d[1], d[2], dot(d, d), dv[0], dv[1], dv[2], W[0], W[1], W[2]);
 }
 
 // ---------------------------------------------------------------- normal force and potential
@@ -187,8 +186,7 @@ TEST(PairContribution, FrictionHasNormalAndTangentialParts) {
   const Hand h = by_hand(c, s);
   const PairContribution pf = contribution(c, s.d(), sub(s.vi, s.vj), add(s.wi, s.wj));
   const V d = s.d();
-  const PairContribution pn =
-      imd::pair_contribution<false>(c, d[0], d[1], d[2], dot(d, d), 0, 0, 0, 0, 0, 0);
+  const PairContribution pn = imd::pair_contribution<false>(c, d[0], d[1], d[2], dot(d, d), 0, 0, 0, 0, 0, 0);
   const V ff = sub({pf.fx, pf.fy, pf.fz}, {pn.fx, pn.fy, pn.fz});
   const V n = scale(1.0 / norm(d), d);
   const double along = dot(ff, n);
@@ -256,8 +254,7 @@ TEST(PairContribution, ZeroRelativeVelocityGivesNoFriction) {
   const V d{1.05, 0.0, 0.0};
   const V W{0.0, 0.0, 2.0};
   const V rolling_dv{0.0, 1.05, 0.0};  // 0.5 * (2 * 1.05) == 1.05 exactly
-  const PairContribution pn =
-      imd::pair_contribution<false>(c, d[0], d[1], d[2], dot(d, d), 0, 0, 0, 0, 0, 0);
+  const PairContribution pn = imd::pair_contribution<false>(c, d[0], d[1], d[2], dot(d, d), 0, 0, 0, 0, 0, 0);
   for (const auto& [dv, w] : {std::pair<V, V>{V{0, 0, 0}, V{0, 0, 0}}, {rolling_dv, W}}) {
     const PairContribution a = contribution(c, d, dv, w);
     const PairContribution b = contribution(c, d, dv, w);
@@ -292,8 +289,8 @@ TEST(PairContribution, RatesAreTheStiffnessAndTheClosingRate) {
       for (double approach : {-2.0, 0.7}) {  // dv . n < 0: closing
         const V dv = add(scale(approach, n), {0.4, 0.1, -0.2});
         const V W{0.3, -1.2, 0.5};
-        const auto p = imd::pair_contribution<true, true>(c, d[0], d[1], d[2], dot(d, d), dv[0],
-                                                          dv[1], dv[2], W[0], W[1], W[2]);
+        const auto p = imd::pair_contribution<true, true>(c, d[0], d[1], d[2], dot(d, d), dv[0], dv[1], dv[2],
+                                                          W[0], W[1], W[2]);
         const double h = 1e-5 * (r - c.core);
         const double numeric = -(c.normal_force(r + h) - c.normal_force(r - h)) / (2.0 * h);
         // Truncation ~ (h/g)^2 times the stiffness, with factors from the 1/g^4 (20 h^2/g^2 is
@@ -308,9 +305,7 @@ TEST(PairContribution, RatesAreTheStiffnessAndTheClosingRate) {
         const double closing_speed = -dot(dv, n);
         const double want = closing_speed > 0.0 ? closing_speed / g : 0.0;
         EXPECT_NEAR(p.closing, want, rel * (std::fabs(want) + norm(dv) / g)) << approach;
-        if (closing_speed <= 0.0) {
-          EXPECT_EQ(p.closing, 0.0);
-        }
+        if (closing_speed <= 0.0) { EXPECT_EQ(p.closing, 0.0); }
         const PairContribution q = contribution(c, d, dv, W);
         EXPECT_EQ(p.fx, q.fx);
         EXPECT_EQ(p.ty, q.ty);
@@ -350,7 +345,8 @@ TEST(PairContribution, PairLoopAppliesThirdLawAndEqualTorques) {
       nl.sort_every = 0;  // keep storage order = the order set above
       nl.build(sys, threads);
       imd::ForceBuffers buf;
-      const imd::ForceTally tally = imd::compute_forces(sys, nl, buf, threads, imd::Kernel{true, true, false});
+      const imd::ForceTally tally =
+          imd::compute_forces(sys, nl, buf, threads, imd::Kernel{true, true, false});
       ASSERT_EQ(tally.contacts, 1u);
       ASSERT_FALSE(tally.overlap.found);
 

@@ -79,7 +79,9 @@ Snapshot snapshot(const Simulation& sim) {
   return out;
 }
 
-bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 // Number of differing bit patterns (0 = bit-identical trajectories). The books are sums over
 // particles in storage order, so they are compared only where that order is the same.
@@ -93,8 +95,10 @@ std::size_t bit_differences(const Snapshot& a, const Snapshot& b, bool with_book
   for (int c = 0; c < 9; ++c) n += !same_bits(a.intruder[c], b.intruder[c]);
   n += a.intruder_image != b.intruder_image;
   if (with_books)
-    n += !same_bits(a.books.initial, b.books.initial) + !same_bits(a.books.external_work, b.books.external_work) +
-       !same_bits(a.books.noise_input, b.books.noise_input) + !same_bits(a.books.dissipated, b.books.dissipated);
+    n += !same_bits(a.books.initial, b.books.initial) +
+         !same_bits(a.books.external_work, b.books.external_work) +
+         !same_bits(a.books.noise_input, b.books.noise_input) +
+         !same_bits(a.books.dissipated, b.books.dissipated);
   return n;
 }
 
@@ -165,9 +169,7 @@ TEST(Determinism, JoinedHalfKicksGiveTheBitsOfSeparateOnes) {
       joined.advance(600);
       for (int s = 0; s < 600; ++s) apart.advance(1);
       EXPECT_EQ(bit_differences(snapshot(joined), snapshot(apart)), 0u);
-      if (mu > 0) {
-        EXPECT_GT(joined.books().dissipated, 0.0);
-      }
+      if (mu > 0) { EXPECT_GT(joined.books().dissipated, 0.0); }
     }
   }
 }
@@ -188,8 +190,8 @@ TEST_P(AdvanceInPieces, GivesTheBitsOfOneCall) {
   const PiecesCase c = GetParam();
   // Dense and pulled hard: the guard switches between plain and sub-stepped steps; or the
   // brief's scene, where it never sub-steps.
-  System start = c.substeps ? imd::test::random_fluid(0.45, {16.0, 11.0, 11.0}, 0.1, 11, 3.0, 1.5)
-                            : frictional_scene(7);
+  System start =
+      c.substeps ? imd::test::random_fluid(0.45, {16.0, 11.0, 11.0}, 0.1, 11, 3.0, 1.5) : frictional_scene(7);
   start.external_force = c.substeps ? 5000.0 : 20.0;
   StepParams p = scene_params(c.threads);
   p.books = c.books;
@@ -198,7 +200,8 @@ TEST_P(AdvanceInPieces, GivesTheBitsOfOneCall) {
   whole.advance(300);
   for (int s = 0; s < 300; ++s) pieces.advance(1);
   if (c.substeps) {
-    ASSERT_GT(whole.guard_stats().guarded_steps, 20) << "the scene must switch between plain and sub-stepped steps";
+    ASSERT_GT(whole.guard_stats().guarded_steps, 20)
+        << "the scene must switch between plain and sub-stepped steps";
     ASSERT_LT(whole.guard_stats().guarded_steps, 280);
   } else {
     ASSERT_EQ(whole.guard_stats().guarded_steps, 0);
@@ -327,9 +330,8 @@ TEST(Determinism, KicksInsideTheSimulationAreAFunctionOfSeedIdAndKickIndex) {
   const std::int64_t steps = 200;
   const StepParams p = scene_params(1, 1);
   std::vector<Snapshot> runs;
-  for (const auto& [sys, threads, sort] :
-       {std::tuple{&base, 1, 1}, std::tuple{&base, 2, 0}, std::tuple{&shuffled, 1, 0},
-        std::tuple{&shuffled, 2, 1}}) {
+  for (const auto& [sys, threads, sort] : {std::tuple{&base, 1, 1}, std::tuple{&base, 2, 0},
+                                           std::tuple{&shuffled, 1, 0}, std::tuple{&shuffled, 2, 1}}) {
     Simulation sim(*sys, scene_params(threads, sort));
     sim.advance(steps);
     EXPECT_EQ(sim.last_tally().contacts, 0u);
@@ -339,7 +341,8 @@ TEST(Determinism, KicksInsideTheSimulationAreAFunctionOfSeedIdAndKickIndex) {
     EXPECT_EQ(bit_differences(runs[0], runs[r], false), 0u) << "run " << r;
     // Books: the same terms summed in another order, each sum exact to ~N u of its size.
     EXPECT_NEAR(runs[r].books.noise_input, runs[0].books.noise_input, 1e-12 * runs[0].books.noise_input);
-    EXPECT_NEAR(runs[r].books.external_work, runs[0].books.external_work, 1e-12 * runs[0].books.external_work);
+    EXPECT_NEAR(runs[r].books.external_work, runs[0].books.external_work,
+                1e-12 * runs[0].books.external_work);
   }
 
   // The velocities are the kicks' running sums (the zero forces add exactly +0 in the

@@ -46,7 +46,8 @@ steady_start = 0.25
 series_interval = 0.05
 [seeds]
 count = 2
-)", "tiny");
+)",
+                        "tiny");
   return s;
 }
 
@@ -69,8 +70,8 @@ TEST(Ensemble, WritesEveryOutputWithHeaders) {
   fs::remove_all(d);
   const EnsembleSummary r = run_ensemble(tiny(), options(d, ""), "test");
   EXPECT_EQ(r.seeds, 2u);
-  for (const char* f : {"scene.toml", "run.json", "summary.json", "ensemble.csv", "seeds.csv",
-                        "seed_000.csv", "seed_001.csv", "seed_000_final.xyz", "seed_000_field.csv"})
+  for (const char* f : {"scene.toml", "run.json", "summary.json", "ensemble.csv", "seeds.csv", "seed_000.csv",
+                        "seed_001.csv", "seed_000_final.xyz", "seed_000_field.csv"})
     EXPECT_TRUE(fs::exists(d / f)) << f;
   EXPECT_FALSE(fs::exists(d / "RUNNING"));
   // Every CSV starts with its header line (what else a column needs is in run.json).
@@ -83,7 +84,8 @@ TEST(Ensemble, WritesEveryOutputWithHeaders) {
   EXPECT_EQ(first_line(d / "ensemble.csv"), "t,V_mean,V_se,d_rms,d_rms_se,T_mean,T_se,seeds");
   EXPECT_EQ(first_line(d / "seed_000.csv"), "t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual");
   EXPECT_EQ(first_line(d / "seed_000_field.csv"), "id,rx,ry,rz,vx,vy,vz,aligned");
-  EXPECT_EQ(first_line(d / "seeds.csv").rfind("index,seed,V_s,T_s,a2,", 0), 0u) << first_line(d / "seeds.csv");
+  EXPECT_EQ(first_line(d / "seeds.csv").rfind("index,seed,V_s,T_s,a2,", 0), 0u)
+      << first_line(d / "seeds.csv");
   const Json run = read_json_file((d / "run.json").string());
   EXPECT_EQ(run["units"]["time"], "sqrt(m R1^2 / u)");
   for (const char* f : {"seed_NNN.csv", "ensemble.csv", "seeds.csv", "seed_NNN_field.csv"})
@@ -155,8 +157,10 @@ TEST(Ensemble, OneSeedHasNoStandardError) {
     // t,V_mean,(V_se),d_rms,(d_rms_se),T_mean,(T_se),1
     std::vector<std::string> f(1);
     for (char c : line) {
-      if (c == ',') f.emplace_back();
-      else f.back().push_back(c);
+      if (c == ',')
+        f.emplace_back();
+      else
+        f.back().push_back(c);
     }
     ASSERT_EQ(f.size(), 8u) << line;
     EXPECT_EQ(f[2] + f[4] + f[6], "") << line;
@@ -170,7 +174,8 @@ TEST(Ensemble, OneSeedHasNoStandardError) {
   // Two seeds: numbers.
   EnsembleSummary two = r;
   two.seeds = 2, two.vs_se = 0.25, two.T_s_se = 0.125;
-  EXPECT_NE(result_line(two).find("+- 0.25 (standard error over 2 seeds), T_s = "), std::string::npos) << result_line(two);
+  EXPECT_NE(result_line(two).find("+- 0.25 (standard error over 2 seeds), T_s = "), std::string::npos)
+      << result_line(two);
 }
 
 TEST(Ensemble, RefusesAnExistingDirectoryUnlessForced) {
@@ -333,7 +338,9 @@ TEST(Ensemble, FieldAroundTheIntruderIsInTheGrainsComFrame) {
     unsigned id;
     double rx, ry, rz, vx, vy, vz;
     int aligned;
-    ASSERT_EQ(std::sscanf(line.c_str(), "%u,%lf,%lf,%lf,%lf,%lf,%lf,%d", &id, &rx, &ry, &rz, &vx, &vy, &vz, &aligned), 8);
+    ASSERT_EQ(std::sscanf(line.c_str(), "%u,%lf,%lf,%lf,%lf,%lf,%lf,%d", &id, &rx, &ry, &rz, &vx, &vy, &vz,
+                          &aligned),
+              8);
     const std::size_t i = at[id];
     EXPECT_NEAR(vx, sys.grains.vx[i] - c[0], 1e-5 * (1 + std::abs(vx)));
     EXPECT_NEAR(vy, sys.grains.vy[i] - c[1], 1e-5 * (1 + std::abs(vy)));

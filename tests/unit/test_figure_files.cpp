@@ -85,8 +85,8 @@ fs::path fixture(const std::string& tag) {
                        {0.3, 3.0, F, 1.0, V, 1.0, {Lx, 15.0, 15.0}}, rng, false);
     }
   for (double xi : {0.25, 0.5, 1.0, 2.0})
-    test::write_fake(root / "heated" / ("x" + std::to_string(xi)), {0.3, 0.0, 0.0, xi, 0.0, 0.7 * std::pow(xi, 4.0 / 3.0)},
-                     rng, true);
+    test::write_fake(root / "heated" / ("x" + std::to_string(xi)),
+                     {0.3, 0.0, 0.0, xi, 0.0, 0.7 * std::pow(xi, 4.0 / 3.0)}, rng, true);
   return root;
 }
 #if defined(__GNUC__) && !defined(__clang__)
@@ -99,16 +99,24 @@ std::vector<std::string> shown_lines(const std::string& quoted) {
   std::string s;
   const char q = quoted.front();
   for (std::size_t i = 1; i + 1 < quoted.size(); ++i) {
-    if (q == '\'' && quoted[i] == '\'' && quoted[i + 1] == '\'') ++i;           // '' in '...'
-    else if (q == '"' && quoted[i] == '\\' && quoted[i + 1] == 'n') { s += '\n'; ++i; continue; }
-    else if (q == '"' && quoted[i] == '\\') ++i;                                 // \\ and \" in "..."
+    if (q == '\'' && quoted[i] == '\'' && quoted[i + 1] == '\'')
+      ++i;  // '' in '...'
+    else if (q == '"' && quoted[i] == '\\' && quoted[i + 1] == 'n') {
+      s += '\n';
+      ++i;
+      continue;
+    } else if (q == '"' && quoted[i] == '\\')
+      ++i;  // \\ and \" in "..."
     s += quoted[i];
   }
   std::vector<std::string> lines(1);
   for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '\\' && i + 1 < s.size()) lines.back() += s[++i];
-    else if (s[i] == '\n') lines.emplace_back();
-    else if (std::string("{}^_").find(s[i]) == std::string::npos) lines.back() += s[i];
+    if (s[i] == '\\' && i + 1 < s.size())
+      lines.back() += s[++i];
+    else if (s[i] == '\n')
+      lines.emplace_back();
+    else if (std::string("{}^_").find(s[i]) == std::string::npos)
+      lines.back() += s[i];
   }
   return lines;
 }
@@ -184,8 +192,8 @@ class FigureFiles : public ::testing::Test {
     o.out = (*root_ / "figs").string();
     result_ = new FiguresResult(make_figures(
         {(*root_ / "pulled").string(), (*root_ / "boxes").string(), (*root_ / "heated").string()}, o));
-    std::string cmd = std::string(kPython) + " '" + INTRUDERMD_SOURCE_DIR + "/tests/python/svg_texts.py' '" + o.out +
-                      "/texts.json'";
+    std::string cmd = std::string(kPython) + " '" + INTRUDERMD_SOURCE_DIR + "/tests/python/svg_texts.py' '" +
+                      o.out + "/texts.json'";
     for (const auto& f : result_->figures) cmd += " '" + o.out + "/" + f.name + ".svg'";
     svg_status_ = std::system((cmd + " 2> '" + o.out + "/svg_texts.err'").c_str());
     std::ifstream in(fs::path(o.out) / "texts.json");
@@ -228,9 +236,10 @@ class FigureFiles : public ::testing::Test {
 void FigureFiles::EveryFigureOfTheFixtureIsDrawn() {
   std::vector<std::string> names;
   for (const auto& f : result_->figures) names.push_back(f.name);
-  for (const char* want : {"fig1_phi0.1_k5", "fig2_phi0.1_k5", "fig2_phi0.3_k3_L30x15x15", "fig3_phi0.1",
-                           "fig3_phi0.3_L30x15x15", "fig3_phi0.3_L60x15x15", "fig3_boxes_phi0.3_k3", "fig4_k5",
-                           "fig5_phi0.1_k5", "fig5_phi0.4_k5", "ts_xi_phi0.3", "velocity_distribution"})
+  for (const char* want :
+       {"fig1_phi0.1_k5", "fig2_phi0.1_k5", "fig2_phi0.3_k3_L30x15x15", "fig3_phi0.1",
+        "fig3_phi0.3_L30x15x15", "fig3_phi0.3_L60x15x15", "fig3_boxes_phi0.3_k3", "fig4_k5", "fig5_phi0.1_k5",
+        "fig5_phi0.4_k5", "ts_xi_phi0.3", "velocity_distribution"})
     EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
 }
 
@@ -256,7 +265,8 @@ void FigureFiles::EverySvgParsesAndShowsTheScriptsTitlesLabelsAndLegend() {
     const std::string gp = test::slurp(out() / (f.name + ".gp"));
     const std::vector<std::string> want = shown_strings(gp);
     EXPECT_GE(want.size(), 4u) << f.name << ": a title, two axis labels and a legend entry at least";
-    for (const auto& s : want) EXPECT_TRUE(has_text(texts(f.name), s)) << f.name << ": no text \"" << s << "\"";
+    for (const auto& s : want)
+      EXPECT_TRUE(has_text(texts(f.name), s)) << f.name << ": no text \"" << s << "\"";
     for (const auto& s : texts(f.name)) {
       // Greek letters and ± are characters, not spelled out or in a Symbol font.
       for (const char* spelled : {"phi", "+-", "/Symbol", "beta", "gamma", "chi2"})
@@ -281,8 +291,9 @@ TEST_F(FigureFiles, EachScriptRunsOnItsOwnWithoutWarnings) {
     for (const std::string fmt : {"png", "svg"}) {
       const fs::path image = out() / (f.name + "." + fmt), err = out() / (f.name + ".err");
       fs::remove(image);
-      const std::string cmd = "cd '" + out().string() + "' && gnuplot " + (fmt == "svg" ? "-e \"fmt='svg'\" " : "") + "'" +
-                              f.name + ".gp' 2> '" + err.string() + "'";
+      const std::string cmd = "cd '" + out().string() + "' && gnuplot " +
+                              (fmt == "svg" ? "-e \"fmt='svg'\" " : "") + "'" + f.name + ".gp' 2> '" +
+                              err.string() + "'";
       EXPECT_EQ(std::system(cmd.c_str()), 0) << f.name;
       EXPECT_EQ(test::slurp(err), "") << f.name << " " << fmt;
       EXPECT_TRUE(fs::exists(image) && fs::file_size(image) > 1000u) << image;
@@ -292,9 +303,11 @@ TEST_F(FigureFiles, EachScriptRunsOnItsOwnWithoutWarnings) {
 
 void FigureFiles::PointsALogAxisCannotShowAreCountedOnTheFigure() {
   const std::string note = "not shown on the log axes: 2 points of k = 3 with V_s ≤ 0 (F = 1, 3)";
-  EXPECT_TRUE(has_text(texts("fig3_phi0.3_L30x15x15"), "not shown on the log axes: 2 points of k = 3 with Vs ≤ 0 (F = 1, 3)"));
+  EXPECT_TRUE(has_text(texts("fig3_phi0.3_L30x15x15"),
+                       "not shown on the log axes: 2 points of k = 3 with Vs ≤ 0 (F = 1, 3)"));
   EXPECT_NE(figure("fig3_phi0.3_L30x15x15").caption.find(note), std::string::npos);
-  EXPECT_TRUE(has_text(texts("fig3_boxes_phi0.3_k3"), "not shown on the log axes: 2 points of Lx = 30 with Vs ≤ 0 (F = 1, 3)"));
+  EXPECT_TRUE(has_text(texts("fig3_boxes_phi0.3_k3"),
+                       "not shown on the log axes: 2 points of Lx = 30 with Vs ≤ 0 (F = 1, 3)"));
   // Where every V_s is positive there is no note.
   for (const char* name : {"fig3_phi0.3_L60x15x15", "fig3_phi0.1"}) {
     EXPECT_EQ(figure(name).caption.find("not shown"), std::string::npos) << name;
@@ -305,18 +318,22 @@ void FigureFiles::PointsALogAxisCannotShowAreCountedOnTheFigure() {
 void FigureFiles::PanelsKeepTheirOwnShortTitlesAndTsHasATickPerNoiseStrength() {
   // Fig. 1: the shared part is the figure's title, each panel names only its force.
   const auto& t1 = texts("fig1_phi0.1_k5");
-  ASSERT_EQ(std::count_if(t1.begin(), t1.end(), [](const std::string& s) { return s.rfind("(a) F = 10: ", 0) == 0; }), 1);
-  ASSERT_EQ(std::count_if(t1.begin(), t1.end(), [](const std::string& s) { return s.rfind("(b) F = 316.228: ", 0) == 0; }), 1);
+  ASSERT_EQ(std::count_if(t1.begin(), t1.end(),
+                          [](const std::string& s) { return s.rfind("(a) F = 10: ", 0) == 0; }),
+            1);
+  ASSERT_EQ(std::count_if(t1.begin(), t1.end(),
+                          [](const std::string& s) { return s.rfind("(b) F = 316.228: ", 0) == 0; }),
+            1);
   for (const auto& s : t1) {
-    if (s.rfind("(a)", 0) == 0 || s.rfind("(b)", 0) == 0) {
-      EXPECT_LT(s.size(), 60u) << s;
-    }
+    if (s.rfind("(a)", 0) == 0 || s.rfind("(b)", 0) == 0) { EXPECT_LT(s.size(), 60u) << s; }
   }
   // T_s(xi): a tick label at each xi run, not the single decade tick of a short log axis.
-  for (const char* tick : {"0.25", "0.5", "1", "2"}) EXPECT_TRUE(has_text(texts("ts_xi_phi0.3"), tick)) << tick;
+  for (const char* tick : {"0.25", "0.5", "1", "2"})
+    EXPECT_TRUE(has_text(texts("ts_xi_phi0.3"), tick)) << tick;
   // Fig. 5: the bars where the per-seed series are, and a statement where they are not.
   EXPECT_TRUE(has_text(texts("fig5_phi0.4_k5"), "late t ≥ 10: bootstrap median, expanded 95%"));
-  EXPECT_TRUE(has_text(texts("fig5_phi0.1_k5"), "no late-time error bars: no per-seed series (seed_NNN.csv)"));
+  EXPECT_TRUE(
+      has_text(texts("fig5_phi0.1_k5"), "no late-time error bars: no per-seed series (seed_NNN.csv)"));
   EXPECT_NE(figure("fig5_phi0.1_k5").caption.find("no late-time error bars"), std::string::npos);
 }
 

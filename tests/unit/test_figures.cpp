@@ -29,7 +29,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Unit-variance components from a known distribution, with a common drift the COM frame removes.
-std::vector<Velocities> states(std::size_t n_states, std::size_t grains, bool gaussian, std::mt19937_64& rng) {
+std::vector<Velocities> states(std::size_t n_states, std::size_t grains, bool gaussian,
+                               std::mt19937_64& rng) {
   std::normal_distribution<double> g(0.0, 1.0);
   std::uniform_real_distribution<double> u(-std::sqrt(3.0), std::sqrt(3.0));
   std::vector<Velocities> out(n_states);
@@ -202,8 +203,8 @@ fs::path fake_sweep(const std::string& tag) {
     }
   }
   for (double xi : {0.25, 0.5, 1.0, 2.0})
-    write_fake(root / "heated" / ("x" + std::to_string(xi)), {0.3, 0.0, 0.0, xi, 0.0, 0.7 * std::pow(xi, 4.0 / 3.0)}, rng,
-               true);
+    write_fake(root / "heated" / ("x" + std::to_string(xi)),
+               {0.3, 0.0, 0.0, xi, 0.0, 0.7 * std::pow(xi, 4.0 / 3.0)}, rng, true);
   return root;
 }
 #if defined(__GNUC__) && !defined(__clang__)
@@ -222,7 +223,9 @@ std::string tag_of(double v) {
   return b;
 }
 
-bool has(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+bool has(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
 
 }  // namespace
 
@@ -259,7 +262,8 @@ TEST(Figures, EveryFigureFromFakeRunsWithTablesScriptsAndPngs) {
   EXPECT_NE(ts.find("x**(4.0/3)"), std::string::npos);
   if (!gnuplot_available()) {
     EXPECT_FALSE(r.gnuplot_found);
-    GTEST_SKIP() << "gnuplot with pngcairo not installed (tools/install_deps.sh figures): tables and scripts checked only";
+    GTEST_SKIP() << "gnuplot with pngcairo not installed (tools/install_deps.sh figures): tables and scripts "
+                    "checked only";
   }
   ASSERT_TRUE(r.gnuplot_found);
   for (const auto& f : r.figures) {
@@ -291,8 +295,9 @@ TEST(Figures, TinySweepEndToEnd) {
   fs::remove_all(d);
   fs::create_directories(d);
   std::ofstream(d / "tiny.toml") << test::tiny_scene_toml(2.0, 1.0);
-  std::ofstream(d / "sweep.toml") << "name = \"tiny\"\nscene = \"tiny.toml\"\n[set]\n\"drive.n_kick\" = 50\n[vary]\n"
-                                  << "\"drive.force\" = [2.0, 20.0, 200.0]\n";
+  std::ofstream(d / "sweep.toml")
+      << "name = \"tiny\"\nscene = \"tiny.toml\"\n[set]\n\"drive.n_kick\" = 50\n[vary]\n"
+      << "\"drive.force\" = [2.0, 20.0, 200.0]\n";
   SweepOptions so;
   so.out = (d / "out").string();
   so.ensemble.cache = (d / "cache").string();
@@ -304,7 +309,8 @@ TEST(Figures, TinySweepEndToEnd) {
   o.out = (d / "figs").string();
   const FiguresResult r = make_figures({so.out}, o);
   const auto n = names(r);
-  for (const char* want : {"fig1_phi0.2_k3", "fig2_phi0.2_k3", "fig3_phi0.2", "fig5_phi0.2_k3", "velocity_distribution"})
+  for (const char* want :
+       {"fig1_phi0.2_k3", "fig2_phi0.2_k3", "fig3_phi0.2", "fig5_phi0.2_k3", "velocity_distribution"})
     EXPECT_TRUE(has(n, want)) << want;
   // Fig. 2's table has a block per force with every row of the ensemble series.
   const std::string t2 = test::slurp(fs::path(o.out) / "fig2_phi0.2_k3.dat");
@@ -343,8 +349,8 @@ TEST(Figures, FieldIsDrawnInTheGrainsComFrame) {
   std::size_t aligned = 0, total = 0, lab = 0;
   const std::size_t p = t.find("# aligned over all 1 seeds: ");
   ASSERT_NE(p, std::string::npos);
-  ASSERT_EQ(std::sscanf(t.c_str() + p, "# aligned over all 1 seeds: %zu of %zu; in the lab frame: %zu", &aligned, &total,
-                        &lab),
+  ASSERT_EQ(std::sscanf(t.c_str() + p, "# aligned over all 1 seeds: %zu of %zu; in the lab frame: %zu",
+                        &aligned, &total, &lab),
             3);
   EXPECT_EQ(total, sys.grains.size());
   EXPECT_EQ(lab, total);
@@ -386,7 +392,9 @@ TEST(Figures, BoxLengthsSideBySideWithTheSyntheticValuesAndSlopes) {
   fs::remove_all(root);
   std::mt19937_64 rng(13);
   const std::vector<double> forces{10, 30, 100, 300, 1000};
-  struct Law { double Lx, A, b; };
+  struct Law {
+    double Lx, A, b;
+  };
   const Law laws[] = {{120.0, 1.5, 0.5}, {30.0, 0.8, 0.9}};  // written long box first: the figure sorts by Lx
   std::vector<std::string> dirs, short_only;
   for (const Law& law : laws)
@@ -401,8 +409,10 @@ TEST(Figures, BoxLengthsSideBySideWithTheSyntheticValuesAndSlopes) {
   const FiguresResult r = make_figures(dirs, o);
   const auto n = names(r);
   ASSERT_TRUE(has(n, "fig3_boxes_phi0.3_k3"));
-  const Figure& f = *std::find_if(r.figures.begin(), r.figures.end(), [](auto& x) { return x.name == "fig3_boxes_phi0.3_k3"; });
-  EXPECT_EQ(f.tables, (std::vector<std::string>{"fig3_boxes_phi0.3_k3.dat", "fig3_boxes_phi0.3_k3_slope.dat"}));
+  const Figure& f = *std::find_if(r.figures.begin(), r.figures.end(),
+                                  [](auto& x) { return x.name == "fig3_boxes_phi0.3_k3"; });
+  EXPECT_EQ(f.tables,
+            (std::vector<std::string>{"fig3_boxes_phi0.3_k3.dat", "fig3_boxes_phi0.3_k3_slope.dat"}));
 
   const auto v = blocks(fs::path(o.out) / "fig3_boxes_phi0.3_k3.dat");
   const auto sl = blocks(fs::path(o.out) / "fig3_boxes_phi0.3_k3_slope.dat");
@@ -436,8 +446,8 @@ TEST(Figures, BoxLengthsSideBySideWithTheSyntheticValuesAndSlopes) {
   // The script draws both lengths in both panels, the F^(1/2) line through the longest box's last
   // point (1.5 F^0.5: prefactor 1.5), and the paper's exponents.
   const std::string gp = test::slurp(fs::path(o.out) / "fig3_boxes_phi0.3_k3.gp");
-  for (const char* want : {"L_x = 30", "L_x = 120", "1.5*x**0.5", "plot 1 w l", "0.5 w l", "cross-section 15 × 15",
-                           "φ = 0.3, k = 3", "_slope.dat' index 1"})
+  for (const char* want : {"L_x = 30", "L_x = 120", "1.5*x**0.5", "plot 1 w l", "0.5 w l",
+                           "cross-section 15 × 15", "φ = 0.3, k = 3", "_slope.dat' index 1"})
     EXPECT_NE(gp.find(want), std::string::npos) << want;
   if (r.gnuplot_found) {
     EXPECT_TRUE(f.rendered) << f.error;

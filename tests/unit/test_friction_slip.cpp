@@ -76,7 +76,8 @@ TEST(FrictionSlip, StopsAsPredictedThenChattersWithoutInjectingEnergy) {
   // F_n oscillates about m_g a by a few % (the start is not exactly at rest in the accelerating
   // frame), so the decay rate is known to that accuracy.
   EXPECT_NEAR(mid.tangential, 0.5 * s0, 0.05 * s0) << "rate " << rate << " t_stop " << t_stop;
-  std::printf("  slip at t_stop/2: %.5f (Coulomb: %.5f); t_stop = %.3f; dissipated %.4g work %.4g\n", mid.tangential, 0.5 * s0, t_stop, sim.books().dissipated, sim.books().external_work);
+  std::printf("  slip at t_stop/2: %.5f (Coulomb: %.5f); t_stop = %.3f; dissipated %.4g work %.4g\n",
+              mid.tangential, 0.5 * s0, t_stop, sim.books().dissipated, sim.books().external_work);
 
   // Past the stop: the chatter scale is one step's friction impulse on the slip, rate * dt.
   sim.advance(std::llround(0.7 * t_stop / dt));
@@ -91,8 +92,8 @@ TEST(FrictionSlip, StopsAsPredictedThenChattersWithoutInjectingEnergy) {
     worst = std::max(worst, sl.tangential);
     mean += sl.tangential / samples;
   }
-  std::printf("  after the stop: slip mean %.3g, max %.3g; one step's friction impulse %.3g\n", mean,
-              worst, rate * dt);
+  std::printf("  after the stop: slip mean %.3g, max %.3g; one step's friction impulse %.3g\n", mean, worst,
+              rate * dt);
   // No spurious sticking at a finite slip and no runaway: the slip stays within a few impulses.
   EXPECT_LT(worst, 4.0 * rate * dt);
   // During chatter the true energy changes by the work of F and, to within 1e-6 of it, nothing

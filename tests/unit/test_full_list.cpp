@@ -39,7 +39,8 @@ TEST_P(NeighbourForces, FullListMatchesBruteForceAtAnyThreadCount) {
     ASSERT_EQ(full.list.size(), 2 * nl.pair_count());
     std::set<std::pair<std::uint32_t, std::uint32_t>> half_pairs, full_pairs;
     for (std::size_t i = 0; i < base.grains.size(); ++i) {
-      nl.for_each_partner(i, [&](std::uint32_t j, std::uint32_t) { half_pairs.emplace(static_cast<std::uint32_t>(i), j); });
+      nl.for_each_partner(
+          i, [&](std::uint32_t j, std::uint32_t) { half_pairs.emplace(static_cast<std::uint32_t>(i), j); });
       for (std::uint32_t k = full.offset[i]; k < full.offset[i + 1]; ++k) {
         EXPECT_EQ(full.owner[k], i);
         full_pairs.emplace(static_cast<std::uint32_t>(i), full.list[k]);

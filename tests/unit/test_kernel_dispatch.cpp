@@ -18,7 +18,8 @@ TEST(KernelDispatch, RunsTheTemplateOfEachFeatureSet) {
   for (const bool friction : {false, true})
     for (const bool books : {false, true})
       for (const bool guarded : {false, true}) {
-        SCOPED_TRACE(::testing::Message() << "friction " << friction << ", books " << books << ", guarded " << guarded);
+        SCOPED_TRACE(::testing::Message()
+                     << "friction " << friction << ", books " << books << ", guarded " << guarded);
         const Kernel asked{friction, books, guarded};
         const Kernel ran = imd::with_kernel(asked, []<bool F, bool B, bool G>(KernelFlags<F, B, G>) {
           return KernelFlags<F, B, G>::runtime();
@@ -32,10 +33,11 @@ TEST(KernelDispatch, RunsTheTemplateOfEachFeatureSet) {
 
 TEST(KernelDispatch, HandsBackTheCallablesResult) {
   int calls = 0;
-  const double r = imd::with_kernel(Kernel{true, false, true}, [&]<bool F, bool B, bool G>(KernelFlags<F, B, G>) {
-    ++calls;
-    return F && !B && G ? 2.5 : -1.0;
-  });
+  const double r =
+      imd::with_kernel(Kernel{true, false, true}, [&]<bool F, bool B, bool G>(KernelFlags<F, B, G>) {
+        ++calls;
+        return F && !B && G ? 2.5 : -1.0;
+      });
   EXPECT_EQ(calls, 1);
   EXPECT_EQ(r, 2.5);
 }
@@ -98,8 +100,10 @@ TEST(StepLoop, SkipsTheNoiseAndTheIntruderWhereTheSceneHasNone) {
         EXPECT_EQ(noise_seconds, 0.0);
         EXPECT_EQ(sim.books().noise_input, 0.0);
       }
-      if (k > 0.0) EXPECT_GT(sim.books().external_work, 0.0) << "the intruder is pulled along +x";
-      else EXPECT_EQ(sim.books().external_work, 0.0);
+      if (k > 0.0)
+        EXPECT_GT(sim.books().external_work, 0.0) << "the intruder is pulled along +x";
+      else
+        EXPECT_EQ(sim.books().external_work, 0.0);
     }
 }
 

@@ -46,8 +46,8 @@ TEST(Memory, PerParticleBytesAndOnlyAccumulatorsPerThread) {
   EXPECT_GE(extra, 8.0 * imports);
   EXPECT_LE(extra, 32.0 * imports + 1024.0);
   EXPECT_LT(imports, 0.25 * static_cast<double>(two.list_entries));
-  std::printf("  a second thread: %.1f bytes/grain, %.0f imports (%.1f%% of the pairs)\n", extra / n,
-              imports, 100.0 * imports / static_cast<double>(two.list_entries));
+  std::printf("  a second thread: %.1f bytes/grain, %.0f imports (%.1f%% of the pairs)\n", extra / n, imports,
+              100.0 * imports / static_cast<double>(two.list_entries));
   // The candidate rows are split between the threads, not copied: the two threads' rows hold
   // about what one thread's did (each row buffer is sized for its thread's candidates).
   EXPECT_GE(one.scratch_entries, one.list_entries);

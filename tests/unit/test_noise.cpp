@@ -45,14 +45,17 @@ std::array<const imd::Array*, 6> components(const Grains& g) {
   return {&g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz};
 }
 
-bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 // A deterministic, non-random starting velocity field of order one (distinct for every
 // component), to show that a kick adds to whatever is there.
 void set_pattern(Grains& g) {
   auto c = components(g);
   for (std::size_t i = 0; i < g.size(); ++i)
-    for (int a = 0; a < 6; ++a) (*c[a])[i] = 0.8 * std::sin(0.37 * static_cast<double>(i) + 1.1 * a) + 0.05 * a;
+    for (int a = 0; a < 6; ++a)
+      (*c[a])[i] = 0.8 * std::sin(0.37 * static_cast<double>(i) + 1.1 * a) + 0.05 * a;
 }
 
 // sqrt(N) times the sample correlation of two zero-mean series is N(0, 1) when they are
@@ -87,14 +90,14 @@ TEST(Philox, WordsFollowTheDocumentedLayout) {
             (Words{0xd16cfe09, 0x94fdcceb, 0x5001e420, 0x24126ea1}));
   EXPECT_EQ(imd::philox_words(0, 0, static_cast<RngPurpose>(0), 0, 0),
             (Words{0x6627e8d5, 0xe169c58d, 0xbc57ac4c, 0x9b00dbd8}));
-  EXPECT_EQ(imd::philox_words(0xffffffff, 0xffffffff, static_cast<RngPurpose>(0xffffffff),
-                              ~std::uint64_t{0}, 0xffffffff),
+  EXPECT_EQ(imd::philox_words(0xffffffff, 0xffffffff, static_cast<RngPurpose>(0xffffffff), ~std::uint64_t{0},
+                              0xffffffff),
             (Words{0x408f276d, 0x41c83b0e, 0xa20bc7c6, 0x6d5451fd}));
   // And for the real purposes, over a spread of arguments.
-  for (const RngPurpose p : {RngPurpose::Placement, RngPurpose::InitialVelocity,
-                             RngPurpose::AngularVelocity, RngPurpose::Kick, RngPurpose::Seed})
-    for (const std::uint64_t counter : {std::uint64_t{0}, std::uint64_t{7}, std::uint64_t{1} << 32,
-                                        (std::uint64_t{5} << 32) | 0x9e3779b9})
+  for (const RngPurpose p : {RngPurpose::Placement, RngPurpose::InitialVelocity, RngPurpose::AngularVelocity,
+                             RngPurpose::Kick, RngPurpose::Seed})
+    for (const std::uint64_t counter :
+         {std::uint64_t{0}, std::uint64_t{7}, std::uint64_t{1} << 32, (std::uint64_t{5} << 32) | 0x9e3779b9})
       for (const std::uint32_t draw : {0u, 1u, 12345u}) {
         const std::uint32_t seed = 17, id = 123456;
         EXPECT_EQ(imd::philox_words(seed, id, p, counter, draw),
@@ -106,10 +109,11 @@ TEST(Philox, WordsFollowTheDocumentedLayout) {
 
 TEST(Philox, PurposesAreDistinct) {
   // Two purposes sharing a value would reuse the same random numbers for two uses.
-  const std::vector<std::uint32_t> v = {
-      static_cast<std::uint32_t>(RngPurpose::Placement), static_cast<std::uint32_t>(RngPurpose::InitialVelocity),
-      static_cast<std::uint32_t>(RngPurpose::AngularVelocity), static_cast<std::uint32_t>(RngPurpose::Kick),
-      static_cast<std::uint32_t>(RngPurpose::Seed)};
+  const std::vector<std::uint32_t> v = {static_cast<std::uint32_t>(RngPurpose::Placement),
+                                        static_cast<std::uint32_t>(RngPurpose::InitialVelocity),
+                                        static_cast<std::uint32_t>(RngPurpose::AngularVelocity),
+                                        static_cast<std::uint32_t>(RngPurpose::Kick),
+                                        static_cast<std::uint32_t>(RngPurpose::Seed)};
   for (std::size_t a = 0; a < v.size(); ++a)
     for (std::size_t b = a + 1; b < v.size(); ++b) EXPECT_NE(v[a], v[b]);
 }
@@ -171,8 +175,8 @@ TEST(Kick, FromRestMeanZeroVarianceGrowsLinearly) {
       const double z_mean = mean / std::sqrt(k * s2 / N);
       const double z_var = (msq - k * s2) / std::sqrt((2.0 * k * k - 1.2 * k) * s2 * s2 / N);
       EXPECT_LT(std::abs(z_mean), kZ) << "kick " << k << " component " << a << " mean " << mean;
-      EXPECT_LT(std::abs(z_var), kZ) << "kick " << k << " component " << a << " <x^2> " << msq
-                                     << " expected " << k * s2;
+      EXPECT_LT(std::abs(z_var), kZ) << "kick " << k << " component " << a << " <x^2> " << msq << " expected "
+                                     << k * s2;
     }
   }
 }
@@ -274,7 +278,8 @@ TEST(Kick, AddsToExistingVelocities) {
     for (std::size_t i = 0; i < N; ++i) {
       const double x0 = (*v0[a])[i], x1 = (*v1[a])[i], di = (*d[a])[i];
       // x1 = fl(x0 + d) and one more rounding in the subtraction: |error| <= u(|x0| + 2|d|).
-      worst = std::max(worst, std::abs((x1 - x0) - di) / (kUnit * (std::abs(x0) + 2 * std::abs(di)) + 1e-300));
+      worst =
+          std::max(worst, std::abs((x1 - x0) - di) / (kUnit * (std::abs(x0) + 2 * std::abs(di)) + 1e-300));
       sum_dv += x1 - x0;
       sum_de += static_cast<long double>(x1) * x1 - static_cast<long double>(x0) * x0;
       // Var(2 x0 d + d^2) = 4 x0^2 s2 + (4/5) s2^2 (the third moment of d vanishes).

@@ -65,8 +65,8 @@ TEST_P(NeighbourForces, MatchBruteForceSum) {
     ASSERT_GT(ref.contacts, base.grains.size() / 4) << "scene is not dense";
     for (const int threads : {1, 2, 3})
       for (const int sort_every : {0, 1}) {
-        SCOPED_TRACE(::testing::Message() << "friction " << friction << ", threads " << threads
-                                          << ", sort_every " << sort_every);
+        SCOPED_TRACE(::testing::Message()
+                     << "friction " << friction << ", threads " << threads << ", sort_every " << sort_every);
         System s = base;
         poison_forces(s, friction);
         NeighbourList nl;
@@ -103,8 +103,7 @@ TEST_P(NeighbourForces, MatchBruteForceSum) {
         const imd::ForceTally tally = imd::compute_forces(s, nl, buf, threads, imd::kernel_for(s));
         expect_forces_match(s, ref, tally, friction);
         EXPECT_NEAR(imd::potential_energy(s, nl, threads), ref.potential,
-                    component_tolerance(static_cast<int>(ref.contacts), ref.potential,
-                                        ref.sigma_potential));
+                    component_tolerance(static_cast<int>(ref.contacts), ref.potential, ref.sigma_potential));
       }
   }
 }
@@ -137,7 +136,8 @@ TEST(ForceLoop, CoreOverlapsAreReportedAndAddNothing) {
     SCOPED_TRACE(::testing::Message() << threads << " thread(s)");
     System s = imd::test::make_system({9.0, 9.0, 9.0}, 0.2);
     s.grains.resize(5);
-    const Vec3 at[5] = {{4.0, 4.0, 4.0}, {4.93, 4.0, 4.0}, {4.0, 5.05, 4.0}, {0.3, 7.0, 7.0}, {8.4, 7.0, 7.0}};
+    const Vec3 at[5] = {
+        {4.0, 4.0, 4.0}, {4.93, 4.0, 4.0}, {4.0, 5.05, 4.0}, {0.3, 7.0, 7.0}, {8.4, 7.0, 7.0}};
     for (std::size_t i = 0; i < 5; ++i) {
       s.grains.x[i] = at[i][0], s.grains.y[i] = at[i][1], s.grains.z[i] = at[i][2];
       s.grains.vx[i] = 0.1 * i, s.grains.vy[i] = -0.2, s.grains.vz[i] = 0.3;

@@ -34,7 +34,9 @@ constexpr double kAlpha = 1e-6;
 const double kZ = gsl_cdf_ugaussian_Qinv(0.5 * kAlpha);  // two-sided normal quantile
 constexpr double kUnit = 0.5 * std::numeric_limits<double>::epsilon();
 
-bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 using imd::test::random_permutation;
 
@@ -46,7 +48,8 @@ double min_image_distance(const imd::Box& box, const Vec3& a, const Vec3& b) {
 
 std::vector<Vec3> grain_positions(const System& s) {
   std::vector<Vec3> p(s.grains.size());
-  for (std::size_t i = 0; i < p.size(); ++i) p[s.grains.id[i]] = {s.grains.x[i], s.grains.y[i], s.grains.z[i]};
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p[s.grains.id[i]] = {s.grains.x[i], s.grains.y[i], s.grains.z[i]};
   return p;
 }
 
@@ -155,9 +158,7 @@ void expect_placement_contract(const System& s, double phi, double min_distance)
     EXPECT_FALSE(seen[g.id[i]]);
     seen[g.id[i]] = true;
   }
-  if (s.intruder.present) {
-    EXPECT_EQ(s.intruder.id, n);
-  }
+  if (s.intruder.present) { EXPECT_EQ(s.intruder.id, n); }
 
   std::size_t outside = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -175,18 +176,19 @@ void expect_placement_contract(const System& s, double phi, double min_distance)
   double rmin = std::numeric_limits<double>::infinity(), rmin_intruder = rmin;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 pi{g.x[i], g.y[i], g.z[i]};
-    for (std::size_t j = i + 1; j < n; ++j) rmin = std::min(rmin, min_image_distance(box, pi, {g.x[j], g.y[j], g.z[j]}));
-    if (s.intruder.present) rmin_intruder = std::min(rmin_intruder, min_image_distance(box, pi, s.intruder.x));
+    for (std::size_t j = i + 1; j < n; ++j)
+      rmin = std::min(rmin, min_image_distance(box, pi, {g.x[j], g.y[j], g.z[j]}));
+    if (s.intruder.present)
+      rmin_intruder = std::min(rmin_intruder, min_image_distance(box, pi, s.intruder.x));
   }
   // The stopping test compares d - r with the slack in double: a few u of d at most.
   const double fuzz = 8 * kUnit * min_distance * s.intruder_law.core;
   EXPECT_GT(rmin, min_distance * core - slack - fuzz);
-  if (s.intruder.present) {
-    EXPECT_GT(rmin_intruder, min_distance * s.intruder_law.core - slack - fuzz);
-  }
-  std::printf("    N = %zu, phi = %.4f: closest pair %.5f (bound %.5f), closest to intruder %.5f (bound %.5f)\n",
-              n, s.core_volume_fraction(), rmin, min_distance * core - slack, rmin_intruder,
-              s.intruder.present ? min_distance * s.intruder_law.core - slack : 0.0);
+  if (s.intruder.present) { EXPECT_GT(rmin_intruder, min_distance * s.intruder_law.core - slack - fuzz); }
+  std::printf(
+      "    N = %zu, phi = %.4f: closest pair %.5f (bound %.5f), closest to intruder %.5f (bound %.5f)\n", n,
+      s.core_volume_fraction(), rmin, min_distance * core - slack, rmin_intruder,
+      s.intruder.present ? min_distance * s.intruder_law.core - slack : 0.0);
 }
 
 TEST(PlaceRandom, NoOverlapInsideTheBoxAtAllDensities) {
@@ -241,9 +243,9 @@ TEST(PlaceRandom, IsAmorphous) {
     SCOPED_TRACE(testing::Message() << "phi " << sc.phi << ", k " << sc.k);
     const System s = placed(sc, 31);
     const imd::BondOrder b = bond_order(grain_positions(s), s.box, 1.3);
-    std::printf("  phi %.3f: Q6 = %.4f over %zu bonds (1/sqrt(N_b) = %.4f), %.2f neighbours, solid-like %.4f\n",
-                sc.phi, b.q6, b.bonds, 1.0 / std::sqrt(static_cast<double>(b.bonds)), b.neighbours,
-                b.solid_fraction);
+    std::printf(
+        "  phi %.3f: Q6 = %.4f over %zu bonds (1/sqrt(N_b) = %.4f), %.2f neighbours, solid-like %.4f\n",
+        sc.phi, b.q6, b.bonds, 1.0 / std::sqrt(static_cast<double>(b.bonds)), b.neighbours, b.solid_fraction);
     EXPECT_LT(b.q6, 0.1);
     EXPECT_LT(b.solid_fraction, 0.05);
   }
@@ -292,7 +294,8 @@ TEST(EqualSpeeds, ExactSpeedAndZeroMomentumForEvenAndOddCounts) {
       worst = std::max(worst, std::abs(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / speed - 1.0));
       for (int a = 0; a < 3; ++a) {
         const long double t = p[a] + v[a];
-        comp[a] += std::abs(p[a]) >= std::abs(static_cast<long double>(v[a])) ? (p[a] - t) + v[a] : (v[a] - t) + p[a];
+        comp[a] += std::abs(p[a]) >= std::abs(static_cast<long double>(v[a])) ? (p[a] - t) + v[a]
+                                                                              : (v[a] - t) + p[a];
         p[a] = t;
       }
       EXPECT_EQ(g.wx[i], 0.0);
@@ -371,7 +374,8 @@ void expect_gaussian_components(const std::vector<std::array<double, 3>>& w, dou
     const double z4 = (static_cast<double>(m4 / n) - 3.0 * s2 * s2) / std::sqrt(96.0 * s2 * s2 * s2 * s2 / n);
     const double zc = static_cast<double>(c / n) / (s2 / std::sqrt(n));
     EXPECT_LT(std::abs(z1), kZ) << "component " << a << " mean";
-    EXPECT_LT(std::abs(z2), kZ) << "component " << a << " variance " << static_cast<double>(m2 / n) << " vs " << s2;
+    EXPECT_LT(std::abs(z2), kZ) << "component " << a << " variance " << static_cast<double>(m2 / n) << " vs "
+                                << s2;
     EXPECT_LT(std::abs(z4), kZ) << "component " << a << " fourth moment";
     EXPECT_LT(std::abs(zc), kZ) << "components " << a << ", " << (a + 1) % 3;
   }

@@ -11,16 +11,16 @@ TEST(Progress, ResumedWorkCountsAsDoneButNotAsSpeed) {
   const ProgressUnit u{-1.0, 1.0, 0.01, 5000.0};
   ASSERT_DOUBLE_EQ(u.work(), 1e6);
   Progress p("test", {u, u, u, u}, 30.0, true);
-  p.done(0);           // finished in an earlier session
-  p.update(1, 0.0);    // resumed from its checkpoint at t = 0 (half done before)
-  p.update(1, 0.5);    // a quarter of it done now
-  p.update(2, -1.0);   // starts afresh
-  p.update(2, 0.0);    // half of it done now
+  p.done(0);          // finished in an earlier session
+  p.update(1, 0.0);   // resumed from its checkpoint at t = 0 (half done before)
+  p.update(1, 0.5);   // a quarter of it done now
+  p.update(2, -1.0);  // starts afresh
+  p.update(2, 0.0);   // half of it done now
   Progress::Figures f = p.figures(10.0);
   EXPECT_EQ(f.done, 1u);
   EXPECT_EQ(f.units, 4u);
   EXPECT_DOUBLE_EQ(f.fraction, (1.0 + 0.75 + 0.5) / 4.0);
-  EXPECT_DOUBLE_EQ(f.rate, (0.25e6 + 0.5e6) / 10.0);                 // this session only
+  EXPECT_DOUBLE_EQ(f.rate, (0.25e6 + 0.5e6) / 10.0);                    // this session only
   EXPECT_DOUBLE_EQ(f.eta, (4e6 - 2.25e6) / ((0.25e6 + 0.5e6) / 10.0));  // the work left at that rate
   p.done(1);
   f = p.figures(10.0);

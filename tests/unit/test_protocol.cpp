@@ -16,7 +16,8 @@ namespace {
 
 // A reduced box at the paper's densities, k = 3, the paper's 50 time units of elastic evolution.
 Scene reduced(double phi) {
-  Scene s = parse_scene("[box]\nlengths = [14.0, 11.0, 11.0]\n[intruder]\nk = 3.0\n[grains]\nphi = 0.1\n", "reduced");
+  Scene s = parse_scene("[box]\nlengths = [14.0, 11.0, 11.0]\n[intruder]\nk = 3.0\n[grains]\nphi = 0.1\n",
+                        "reduced");
   s.phi = phi;
   validate(s);
   return s;

@@ -84,8 +84,8 @@ TEST(PrunedList, HoldsExactlyTheListedPairsWithinReachInListOrder) {
     for (int t = 0; t < threads; ++t) {
       const Range mine = static_chunk(s.grains.size(), t, threads);
       const PrunedList::Part& p = pl.parts[t];
-      EXPECT_EQ(part_pairs(p, 0, p.plain),
-                close_pairs(s, nl.owner.data(), nl.list.data(), nl.offset[mine.begin], nl.offset[mine.end], reach));
+      EXPECT_EQ(part_pairs(p, 0, p.plain), close_pairs(s, nl.owner.data(), nl.list.data(),
+                                                       nl.offset[mine.begin], nl.offset[mine.end], reach));
       EXPECT_EQ(part_pairs(p, p.plain, p.crossing),
                 close_pairs(s, nl.owner.data(), nl.list.data(), nl.cross_offset[mine.begin],
                             nl.cross_offset[mine.end], reach));
@@ -108,7 +108,8 @@ TEST(PrunedList, HoldsExactlyTheListedPairsWithinReachInListOrder) {
 
 TEST(PrunedList, GivesTheVerletListsForcesBitForBit) {
   for (const int threads : {1, 2, 3}) {
-    for (const auto& [guard, books] : {std::pair{false, true}, std::pair{true, true}, std::pair{true, false}}) {
+    for (const auto& [guard, books] :
+         {std::pair{false, true}, std::pair{true, true}, std::pair{true, false}}) {
       SCOPED_TRACE(::testing::Message() << threads << " thread(s), guard " << guard << ", books " << books);
       NeighbourList nl;
       System a = stale_fluid(12u, nl, threads);

@@ -19,9 +19,7 @@ std::string refusal(const std::vector<Scene>& scenes, int threads, int jobs, int
                     const MemoryLimit& limit) {
   try {
     check_resources(scenes, threads, jobs, cores, over, limit);
-  } catch (const InputError& e) {
-    return e.what();
-  }
+  } catch (const InputError& e) { return e.what(); }
   return "";
 }
 
@@ -49,7 +47,9 @@ TEST(Resources, MemoryBeyondTheLimitIsRefusedNamingBoth) {
   EXPECT_EQ(refusal({s}, 1, 3, 8, false, limit), "");
   const std::string m = refusal({s}, 1, 4, 8, false, limit);
   EXPECT_NE(m.find("the run needs about "), std::string::npos) << m;
-  EXPECT_NE(m.find("4 seed(s) at a time of " + std::to_string(s.grain_count()) + " grains"), std::string::npos) << m;
+  EXPECT_NE(m.find("4 seed(s) at a time of " + std::to_string(s.grain_count()) + " grains"),
+            std::string::npos)
+      << m;
   EXPECT_NE(m.find("the test's limit allows"), std::string::npos) << m;
   // The largest scene of a sweep decides.
   Scene big = s;

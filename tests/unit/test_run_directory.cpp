@@ -27,9 +27,7 @@ fs::path scratch() {
 std::string refusal(const std::string& out, const std::vector<std::string>& kept = {}) {
   try {
     check_replaceable(out, kept);
-  } catch (const InputError& e) {
-    return e.what();
-  }
+  } catch (const InputError& e) { return e.what(); }
   return "";
 }
 
@@ -116,7 +114,8 @@ TEST(OutputFile, AStreamOnAFullDiskFailsAtTheWrite) {
     s.flush();
     ADD_FAILURE() << "a write to /dev/full succeeded";
   } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("/dev/full: writing failed: No space left on device"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("/dev/full: writing failed: No space left on device"),
+              std::string::npos)
         << e.what();
   }
 }

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kCommitted = fs::path(INTRUDERMD_SOURCE_DIR) / "data/results/fig3_phi030_k3_reduced/drive.force=1000.0";
+const fs::path kCommitted =
+    fs::path(INTRUDERMD_SOURCE_DIR) / "data/results/fig3_phi030_k3_reduced/drive.force=1000.0";
 
 // A run directory with the given ensemble.csv and seeds.csv text.
 fs::path run_dir(const std::string& tag, const std::string& ensemble, const std::string& seeds) {
@@ -26,8 +27,9 @@ fs::path run_dir(const std::string& tag, const std::string& ensemble, const std:
   fs::remove_all(d);
   fs::create_directories(d);
   std::ofstream(d / "run.json") << "{}\n";
-  std::ofstream(d / "summary.json") << "{\"phi\": 0.3, \"force\": 10, \"V_s\": 1.5, \"V_s_se\": null, \"seeds\": 1, "
-                                       "\"box\": [30, 15, 15]}\n";
+  std::ofstream(d / "summary.json")
+      << "{\"phi\": 0.3, \"force\": 10, \"V_s\": 1.5, \"V_s_se\": null, \"seeds\": 1, "
+         "\"box\": [30, 15, 15]}\n";
   std::ofstream(d / "ensemble.csv") << ensemble;
   if (!seeds.empty()) std::ofstream(d / "seeds.csv") << seeds;
   return d;
@@ -36,9 +38,7 @@ fs::path run_dir(const std::string& tag, const std::string& ensemble, const std:
 std::string error_of(const fs::path& d) {
   try {
     read_run(d.string());
-  } catch (const InputError& e) {
-    return e.what();
-  }
+  } catch (const InputError& e) { return e.what(); }
   return "";
 }
 
@@ -64,14 +64,15 @@ TEST(RunFiles, HeaderFirstAndEmptyFieldsUnknown) {
   const RunData r = read_run(d.string());
   ASSERT_EQ(r.t.size(), 2u);
   EXPECT_EQ(r.V[1], 0.75);
-  EXPECT_TRUE(std::isnan(r.V_se[0]));  // one seed: no standard error
-  EXPECT_TRUE(std::isnan(r.V_s_se));   // null in summary.json
+  EXPECT_TRUE(std::isnan(r.V_se[0]));             // one seed: no standard error
+  EXPECT_TRUE(std::isnan(r.V_s_se));              // null in summary.json
   EXPECT_EQ(r.seed_V, std::vector<double>{1.5});  // a trailing empty field is a field
   // A field file of this version starts with its header: its velocities are in the COM frame.
   std::ofstream(d / "seed_000_field.csv") << "id,rx,ry,rz,vx,vy,vz,aligned\n0,1,0,0,1,0,0,1\n";
   EXPECT_TRUE(field_in_com_frame((d / "seed_000_field.csv").string()));
-  std::ofstream(d / "seed_001_field.csv") << "# grains within 7.5 of the intruder at t = 100.000; velocities in the "
-                                             "grains' centre-of-mass frame\nid,rx,ry,rz,vx,vy,vz,aligned\n";
+  std::ofstream(d / "seed_001_field.csv")
+      << "# grains within 7.5 of the intruder at t = 100.000; velocities in the "
+         "grains' centre-of-mass frame\nid,rx,ry,rz,vx,vy,vz,aligned\n";
   EXPECT_TRUE(field_in_com_frame((d / "seed_001_field.csv").string()));
 }
 
@@ -90,17 +91,16 @@ TEST(RunFiles, RefusesWhatIsNotTheLayout) {
 
 TEST(RunFiles, JsonIsReadStrictly) {
   EXPECT_EQ(parse_json("{\"a\": [1, null, 2.5]}", "x.json")["a"][2], 2.5);
-  for (const char* bad : {"{\"a\": 1, \"a\": 2}", "{\"a\": {\"b\": 1, \"b\": 1}}", "{\"a\": NaN}", "{\"a\": 1,}",
-                          "{\"a\": 1", "{\"a\": Infinity}"}) {
+  for (const char* bad : {"{\"a\": 1, \"a\": 2}", "{\"a\": {\"b\": 1, \"b\": 1}}", "{\"a\": NaN}",
+                          "{\"a\": 1,}", "{\"a\": 1", "{\"a\": Infinity}"}) {
     try {
       parse_json(bad, "x.json");
       ADD_FAILURE() << "accepted " << bad;
-    } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()).rfind("x.json: ", 0), 0u) << e.what();
-    }
+    } catch (const InputError& e) { EXPECT_EQ(std::string(e.what()).rfind("x.json: ", 0), 0u) << e.what(); }
   }
   // The same key in two objects is not a repeat.
-  EXPECT_NO_THROW(parse_json("{\"a\": {\"k\": 1}, \"b\": {\"k\": 2}, \"c\": [{\"k\": 3}, {\"k\": 4}]}", "x.json"));
+  EXPECT_NO_THROW(
+      parse_json("{\"a\": {\"k\": 1}, \"b\": {\"k\": 2}, \"c\": [{\"k\": 3}, {\"k\": 4}]}", "x.json"));
   // Numbers round-trip, NaN is written as null.
   const double third = 1.0 / 3.0, tiny = 4.9406564584124654e-324;
   const Json back = parse_json(json_text(Json{{"x", third}, {"y", tiny}, {"z", std::nan("")}}), "x.json");

@@ -16,7 +16,8 @@ void expect_error(const std::string& text, std::initializer_list<std::string> pa
     parse_scene(text, "scene.toml");
     FAIL() << "no error for:\n" << text;
   } catch (const InputError& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
   }
 }
 
@@ -52,7 +53,8 @@ TEST(Scene, PaperGrainCountsGiveThePhiMODELmdStates) {
 }
 
 TEST(Scene, UnknownKeysAndSectionsAreErrors) {
-  expect_error(std::string(kMinimal) + "[drive]\nforse = 3.0\n", {"scene.toml", "drive.forse", "drive.force"});
+  expect_error(std::string(kMinimal) + "[drive]\nforse = 3.0\n",
+               {"scene.toml", "drive.forse", "drive.force"});
   expect_error(std::string(kMinimal) + "[drift]\nforce = 3.0\n", {"scene.toml", "[drift]"});
   expect_error(std::string(kMinimal) + "temperature = 3.0\n", {"scene.toml", "temperature"});
 }
@@ -71,8 +73,10 @@ TEST(Scene, OutOfRangeValuesNameTheKeyAndRange) {
   expect_error(std::string(kMinimal) + "[drive]\nmu = -0.1\n", {"drive.mu"});
   expect_error(std::string(kMinimal) + "[integration]\nbooks = 2\n", {"integration.books", "[0, 1]"});
   expect_error(std::string(kMinimal) + "[integration]\nguard = true\n", {"integration.guard", "integer"});
-  expect_error(std::string(kMinimal) + "[integration]\nprune_skin = 0.3\n", {"integration.prune_skin", "below integration.skin (0.3)"});
-  expect_error(std::string(kMinimal) + "[integration]\nprune_skin = -0.01\n", {"integration.prune_skin", "[0, 5]"});
+  expect_error(std::string(kMinimal) + "[integration]\nprune_skin = 0.3\n",
+               {"integration.prune_skin", "below integration.skin (0.3)"});
+  expect_error(std::string(kMinimal) + "[integration]\nprune_skin = -0.01\n",
+               {"integration.prune_skin", "[0, 5]"});
   // A switch takes true / false as well as 1 / 0.
   EXPECT_EQ(imd::parse_scene(std::string(kMinimal) + "[integration]\nbooks = false\n", "s.toml").books, 0);
   EXPECT_EQ(imd::parse_scene(std::string(kMinimal) + "[integration]\nbooks = true\n", "s.toml").books, 1);
@@ -85,7 +89,8 @@ TEST(Scene, CrossKeyChecks) {
   const Scene s = parse_scene("[grains]\nphi = 0.3\n", "s");
   EXPECT_NO_THROW(parse_scene("[grains]\nphi = 0.3\ncount = " + std::to_string(s.grain_count()) + "\n", "s"));
   // box smaller than twice the largest range plus skin: k = 5 gives 3.3 + 0.3
-  expect_error("[grains]\nphi = 0.1\n[box]\nlengths = [20.0, 7.0, 10.0]\n[intruder]\nk = 5.0\n", {"box.lengths", "7.2"});
+  expect_error("[grains]\nphi = 0.1\n[box]\nlengths = [20.0, 7.0, 10.0]\n[intruder]\nk = 5.0\n",
+               {"box.lengths", "7.2"});
   expect_error(std::string(kMinimal) + "[run]\nduration = 10.0\nsteady_start = 20.0\n", {"run.steady_start"});
   expect_error("[box]\nlengths = [20.0, 10.0, 10.0]\n", {"grains.phi"});
   expect_error(std::string(kMinimal) + "[grains]\nshell = 0.9\n", {});  // duplicate table: malformed
@@ -117,7 +122,8 @@ TEST(Scene, OverridesFromTheCommandLine) {
 }
 
 TEST(Scene, MakeSystemFollowsMODELmd) {
-  Scene s = parse_scene("[grains]\nphi = 0.1\n[box]\nlengths = [20.0, 10.0, 10.0]\n[intruder]\nk = 5.0\n", "s");
+  Scene s =
+      parse_scene("[grains]\nphi = 0.1\n[box]\nlengths = [20.0, 10.0, 10.0]\n[intruder]\nk = 5.0\n", "s");
   const System sys = make_system(s);
   EXPECT_DOUBLE_EQ(sys.intruder.mass, 125.0);
   EXPECT_DOUBLE_EQ(sys.intruder.inertia, 125.0 * 25.0 / 10.0);

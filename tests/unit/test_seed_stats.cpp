@@ -28,7 +28,8 @@ SeedBlocks sweep(std::mt19937_64& rng, std::size_t seeds, double sa, double sb, 
     const double a = sa * g(rng), c = sb * g(rng);
     std::vector<double> row;
     for (double F : kForces)
-      row.push_back(crossover_model(F, kFc, kVc, 1.0, 0.5, 2.0) * (1.0 + a + c * std::log(F / kFc) + se * g(rng)));
+      row.push_back(crossover_model(F, kFc, kVc, 1.0, 0.5, 2.0) *
+                    (1.0 + a + c * std::log(F / kFc) + se * g(rng)));
     b.ids.push_back(s);
     b.values.push_back(row);
   }
@@ -86,7 +87,8 @@ TEST(SeedStats, BootstrapOfAMeanIsTheStandardErrorAfterTheSmallSampleCorrection)
   for (std::size_t i = 0; i < 10; ++i) b.ids.push_back(i), b.values.push_back({g(rng)});
   ResampleOptions o;
   o.resamples = 40000;
-  const Resampled r = resample_seeds(b, [](const SeedSample& s) { return s.mean; }, o);
+  const Resampled r = resample_seeds(
+      b, [](const SeedSample& s) { return s.mean; }, o);
   ASSERT_TRUE(r.ok);
   EXPECT_EQ(r.method, "bootstrap");
   EXPECT_NEAR(r.params[0].se / column_se(b)[0], 1.0, 0.02);  // Monte Carlo error ~0.4%
@@ -121,8 +123,8 @@ TEST(SeedStats, SeedResampledIntervalsCoverTheTruthWhereIndependentForcesDoNot) 
     const int trials = 2000;
     for (int k = 0; k < trials; ++k) {
       const SeedBlocks b = sweep(rng, seeds, 0.03, 0.02, 0.01);
-      const Resampled r =
-          resample_seeds(b, [](const SeedSample& s) { return std::vector<double>{top_slope(s.mean)}; }, o);
+      const Resampled r = resample_seeds(
+          b, [](const SeedSample& s) { return std::vector<double>{top_slope(s.mean)}; }, o);
       ASSERT_TRUE(r.ok);
       cover += r.params[0].contains(truth);
       // Independent points: se of the slope from the two forces' own errors, normal quantile.
@@ -215,7 +217,8 @@ TEST(SeedStats, JointRegionIsTheDeltaChi2Contour) {
     }
     const double C = sxy / sxx;
     double c2 = 0;
-    for (std::size_t i = 0; i < phi.size(); ++i) c2 += std::pow((C * std::pow(pj - phi[i], -g) - y[i]) / se[i], 2);
+    for (std::size_t i = 0; i < phi.size(); ++i)
+      c2 += std::pow((C * std::pow(pj - phi[i], -g) - y[i]) / se[i], 2);
     return c2;
   };
   for (double sign : {-1.0, 1.0}) {
@@ -252,7 +255,8 @@ TEST(SeedStats, WindowDisplacementOfRandomWalksAndCagedWalkers) {
     // Free: d_rms = (4 D tau)^(1/2); caged: (4 D tau_c)^(1/2) at tau >> tau_c.
     const double expect = tau > 0 ? std::sqrt(4 * D * tau) : std::sqrt(4 * D * last.tau);
     EXPECT_NEAR(last.d_rms.value, expect, 3.0 * last.d_rms.se);
-    EXPECT_TRUE(w.late_exponent.contains(tau > 0 ? 0.0 : 0.5)) << w.late_exponent.lo << " " << w.late_exponent.hi;
+    EXPECT_TRUE(w.late_exponent.contains(tau > 0 ? 0.0 : 0.5))
+        << w.late_exponent.lo << " " << w.late_exponent.hi;
     EXPECT_EQ(w.caged, tau > 0);
   }
 }

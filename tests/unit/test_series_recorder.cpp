@@ -28,7 +28,8 @@ TEST(SeriesRow, TransverseDisplacementIsRelativeToTheGrainsCentreOfMass) {
   sys.intruder.x = {6.0, 6.3, 6.0};
   sys.intruder.v = {1.5, 0.0, 0.0};
   sys.grains.resize(2);
-  for (std::size_t i = 0; i < 2; ++i) sys.grains.x[i] = 1.0 + 9.0 * i, sys.grains.y[i] = 6.0, sys.grains.z[i] = 2.0;
+  for (std::size_t i = 0; i < 2; ++i)
+    sys.grains.x[i] = 1.0 + 9.0 * i, sys.grains.y[i] = 6.0, sys.grains.z[i] = 2.0;
   sys.grains.vx[0] = 1.0, sys.grains.vx[1] = 0.0;  // the grains' centre of mass moves at 0.5
   imd::StepParams p;
   p.threads = 1, p.xi = 0.0;
@@ -60,15 +61,17 @@ TEST(SeriesRecorder, ResumeCutsTheRowsAfterTheCheckpointAndWritesOnFromThere) {
   }
   const std::string whole = imd::test::slurp(path);
   EXPECT_EQ(whole.substr(0, whole.find('\n')), "t,V_x,V_y,V_z,dy,dz,T_trans,T_rot,E_total,E_residual");
-  EXPECT_EQ(whole.substr(whole.find("\n0.25,")), "\n0.25,0.5,0,0,0,0,0.8,0,100,1e-09\n0.5,0.5,0,0,0,0,0.8,0,100,1e-09\n"
-                                                  "0.75,0.5,0,0,0,0,0.8,0,100,1e-09\n");
+  EXPECT_EQ(whole.substr(whole.find("\n0.25,")),
+            "\n0.25,0.5,0,0,0,0,0.8,0,100,1e-09\n0.5,0.5,0,0,0,0,0.8,0,100,1e-09\n"
+            "0.75,0.5,0,0,0,0,0.8,0,100,1e-09\n");
   EXPECT_EQ(imd::last_series_time(path), "0.75");
   std::ofstream(path, std::ios::app) << "1,0.5,0";  // a row torn by a kill
   {
     std::string note;
     imd::SeriesRecorder s(path, {row_at(0.0), row_at(0.25)}, at_checkpoint, 0.25, note);
-    EXPECT_EQ(note, "resumed from its checkpoint at t = 0.25; 2 series rows written after it (up to t = 0.75, "
-                    "0.5 time units) are redone");
+    EXPECT_EQ(note,
+              "resumed from its checkpoint at t = 0.25; 2 series rows written after it (up to t = 0.75, "
+              "0.5 time units) are redone");
     EXPECT_EQ(fs::file_size(path), at_checkpoint);
     s.append(row_at(0.5));
     EXPECT_EQ(s.rows().size(), 3u);
@@ -82,7 +85,10 @@ TEST(SeriesRecorder, ResumeCutsTheRowsAfterTheCheckpointAndWritesOnFromThere) {
 TEST(SeriesRecorder, RefusesASeriesShorterThanItsCheckpointSays) {
   const fs::path dir = imd::test::scratch_dir("series_short");
   const std::string path = (dir / "seed_000.csv").string();
-  { imd::SeriesRecorder s(path); s.close(); }
+  {
+    imd::SeriesRecorder s(path);
+    s.close();
+  }
   std::string note;
   EXPECT_THROW(imd::SeriesRecorder(path, {}, fs::file_size(path) + 1, 0.0, note), imd::CheckpointError);
   fs::remove_all(dir);
@@ -92,7 +98,10 @@ TEST(SeriesRecorder, LastTimeOfASeriesWithoutRowsIsEmpty) {
   const fs::path dir = imd::test::scratch_dir("series_last");
   const std::string path = (dir / "seed_000.csv").string();
   EXPECT_EQ(imd::last_series_time(path), "");
-  { imd::SeriesRecorder s(path); s.close(); }
+  {
+    imd::SeriesRecorder s(path);
+    s.close();
+  }
   EXPECT_EQ(imd::last_series_time(path), "");
   fs::remove_all(dir);
 }

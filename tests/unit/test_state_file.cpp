@@ -51,7 +51,9 @@ std::string join(const std::vector<std::string>& f) {
   return s;
 }
 
-bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 // A k = 3 fluid in a 10 x 8 x 9 box with spins, images and awkward numbers.
 System awkward_fluid() {
@@ -68,15 +70,17 @@ System awkward_fluid() {
   return a;
 }
 
-System scene_like(const System& a) { return test::make_system(a.box.L, 0.1, a.intruder.present ? a.intruder.diameter : 0.0); }
+System scene_like(const System& a) {
+  return test::make_system(a.box.L, 0.1, a.intruder.present ? a.intruder.diameter : 0.0);
+}
 
 void expect_identical(const System& a, const System& b) {
   ASSERT_EQ(b.grains.size(), a.grains.size());
   for (std::size_t i = 0; i < a.grains.size(); ++i) {
     EXPECT_EQ(b.grains.id[i], a.grains.id[i]);
-    const double* pa[] = {&a.grains.x[i], &a.grains.y[i], &a.grains.z[i], &a.grains.vx[i], &a.grains.vy[i],
+    const double* pa[] = {&a.grains.x[i],  &a.grains.y[i],  &a.grains.z[i],  &a.grains.vx[i], &a.grains.vy[i],
                           &a.grains.vz[i], &a.grains.wx[i], &a.grains.wy[i], &a.grains.wz[i]};
-    const double* pb[] = {&b.grains.x[i], &b.grains.y[i], &b.grains.z[i], &b.grains.vx[i], &b.grains.vy[i],
+    const double* pb[] = {&b.grains.x[i],  &b.grains.y[i],  &b.grains.z[i],  &b.grains.vx[i], &b.grains.vy[i],
                           &b.grains.vz[i], &b.grains.wx[i], &b.grains.wy[i], &b.grains.wz[i]};
     for (int c = 0; c < 9; ++c) EXPECT_TRUE(same_bits(*pa[c], *pb[c])) << "grain " << i << " value " << c;
     EXPECT_EQ(b.grains.ix[i], a.grains.ix[i]);
@@ -97,9 +101,7 @@ std::string refusal(const std::string& path, const System& a, std::size_t grains
   System b = scene_like(a);
   try {
     read_state(path, b, grains);
-  } catch (const InputError& e) {
-    return e.what();
-  }
+  } catch (const InputError& e) { return e.what(); }
   return "(accepted)";
 }
 
@@ -138,9 +140,10 @@ TEST(StateFile, WritesTheColumnsAseAndOvitoMap) {
   EXPECT_EQ(l[0], std::to_string(a.grains.size() + 1));
   EXPECT_NE(l[1].find("Lattice=\"10 0 0 0 8 0 0 0 9\""), std::string::npos) << l[1];
   EXPECT_NE(l[1].find("pbc=\"T T T\""), std::string::npos);
-  EXPECT_NE(l[1].find("Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:id:I:1:radius:R:1:mass:R:1:masses:R:1:"
-                      "momenta:R:3:map_shift:I:3"),
-            std::string::npos)
+  EXPECT_NE(
+      l[1].find("Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:id:I:1:radius:R:1:mass:R:1:masses:R:1:"
+                "momenta:R:3:map_shift:I:3"),
+      std::string::npos)
       << l[1];
   const auto grain = split(l[2]), intruder = split(l.back());
   EXPECT_EQ(grain[kSpecies], "Ar");
@@ -183,8 +186,10 @@ TEST(StateFile, GrainsOutsideTheBoxAreWrittenWrapped) {
   for (std::size_t i = 0; i < a.grains.size(); ++i) {
     const bool inside = a.grains.x[i] >= 0.0 && a.grains.y[i] < a.box.L[1];
     for (int c = 0; c < 3; ++c) {
-      if (inside) EXPECT_EQ(unwrapped(b, i, c), unwrapped(a, i, c));  // untouched, bit for bit
-      else EXPECT_NEAR(unwrapped(b, i, c), unwrapped(a, i, c), 1e-12);
+      if (inside)
+        EXPECT_EQ(unwrapped(b, i, c), unwrapped(a, i, c));  // untouched, bit for bit
+      else
+        EXPECT_NEAR(unwrapped(b, i, c), unwrapped(a, i, c), 1e-12);
     }
   }
 }
@@ -196,12 +201,14 @@ TEST(StateFile, ReadsAnyColumnOrderAndSkipsExtraColumns) {
   write_state(good, a, {{"Time", "0"}});
   auto l = lines_of(good);
   // New order: id, extra real pair, pos, species, a text column, omega, map_shift, velo.
-  const std::string props = "Properties=id:I:1:colour:R:2:pos:R:3:species:S:1:tag:S:1:omega:R:3:map_shift:I:3:velo:R:3";
+  const std::string props =
+      "Properties=id:I:1:colour:R:2:pos:R:3:species:S:1:tag:S:1:omega:R:3:map_shift:I:3:velo:R:3";
   const std::size_t p = l[1].find("Properties=");
   l[1] = l[1].substr(0, p) + props + l[1].substr(l[1].find(' ', p));
   for (std::size_t r = 2; r < l.size(); ++r) {
     const auto f = split(l[r]);
-    l[r] = join({f[10], "0.25", "-1", f[1], f[2], f[3], f[0], "x", f[7], f[8], f[9], f[17], f[18], f[19], f[4], f[5], f[6]});
+    l[r] = join({f[10], "0.25", "-1", f[1], f[2], f[3], f[0], "x", f[7], f[8], f[9], f[17], f[18], f[19],
+                 f[4], f[5], f[6]});
   }
   const std::string path = temp_path("order.xyz");
   write_lines(path, l);
@@ -217,7 +224,8 @@ TEST(StateFile, ReadsTheEarlierFormat) {
     const std::string path = std::string(INTRUDERMD_SOURCE_DIR) + "/tests/data/" + name;
     const auto l = lines_of(path);
     ASSERT_GT(l.size(), 3u) << path;
-    ASSERT_NE(l[1].find("Properties=id:I:1:species:S:1:pos:R:3:velo:R:3:omega:R:3:image:I:3"), std::string::npos);
+    ASSERT_NE(l[1].find("Properties=id:I:1:species:S:1:pos:R:3:velo:R:3:omega:R:3:image:I:3"),
+              std::string::npos);
     System b = test::make_system({8.0, 7.0, 7.0}, 0.1, 3.0);
     b.intruder.mass = 27.0;
     const StateInfo info = read_state(path, b, 48);
@@ -256,14 +264,19 @@ TEST(StateFile, ChoosesAFrameOfATrajectory) {
     write_frame(f, path, a, {{"Time", exact_number(0.75 * k)}});
   }
   std::fclose(f);
-  for (const auto& [spec, k] : std::vector<std::pair<std::string, int>>{
-           {path, 2}, {path + "@0", 0}, {path + "@1", 1}, {path + "@2", 2}, {path + "@-1", 2}, {path + "@-3", 0}}) {
+  for (const auto& [spec, k] : std::vector<std::pair<std::string, int>>{{path, 2},
+                                                                        {path + "@0", 0},
+                                                                        {path + "@1", 1},
+                                                                        {path + "@2", 2},
+                                                                        {path + "@-1", 2},
+                                                                        {path + "@-3", 0}}) {
     System b = scene_like(a);
     const StateInfo info = read_state(spec, b, a.grains.size());
     EXPECT_EQ(info.at("Time"), exact_number(0.75 * k)) << spec;
     expect_identical(frames[static_cast<std::size_t>(k)], b);
   }
-  EXPECT_NE(refusal(path + "@3", a, a.grains.size()).find("frame 3 does not exist; the file has 3"), std::string::npos);
+  EXPECT_NE(refusal(path + "@3", a, a.grains.size()).find("frame 3 does not exist; the file has 3"),
+            std::string::npos);
   EXPECT_NE(refusal(path + "@-4", a, a.grains.size()).find("does not exist"), std::string::npos);
   // A torn last frame (a run killed while writing it): the default refuses and names the
   // complete frames; an earlier frame is still readable.
@@ -287,41 +300,57 @@ TEST(StateFile, RefusesWhatDoesNotFitTheScene) {
   write_state(good, a, {});
   ASSERT_EQ(refusal(good, a, n), "(accepted)");
   const auto has = [](const std::string& m, const std::string& what) {
-    return m.find(what) != std::string::npos ? ::testing::AssertionSuccess() : ::testing::AssertionFailure() << m;
+    return m.find(what) != std::string::npos ? ::testing::AssertionSuccess()
+                                             : ::testing::AssertionFailure() << m;
   };
   // Particle count against the scene's.
-  EXPECT_TRUE(has(refusal(good, a, n + 5), "good.xyz: " + std::to_string(n + 1) + " particles, the scene needs " +
-                                              std::to_string(n + 6) + " (" + std::to_string(n + 5) + " grains and the intruder)"));
+  EXPECT_TRUE(has(refusal(good, a, n + 5), "good.xyz: " + std::to_string(n + 1) +
+                                               " particles, the scene needs " + std::to_string(n + 6) + " (" +
+                                               std::to_string(n + 5) + " grains and the intruder)"));
   // Non-finite numbers, by column and line.
-  EXPECT_TRUE(has(refusal(with_field(good, "nan_v.xyz", 4, kVelo + 1, "nan"), a, n), "nan_v.xyz:7: column velo: nan is not a finite"));
-  EXPECT_TRUE(has(refusal(with_field(good, "inf_w.xyz", 0, kOmega + 2, "-inf"), a, n), "inf_w.xyz:3: column omega: -inf is not a finite"));
-  EXPECT_TRUE(has(refusal(with_field(good, "nan_x.xyz", 1, kPos, "NaN"), a, n), "nan_x.xyz:4: column pos: NaN is not a finite"));
-  EXPECT_TRUE(has(refusal(with_field(good, "word.xyz", 1, kVelo, "fast"), a, n), "word.xyz:4: column velo: 'fast' is not a number"));
+  EXPECT_TRUE(has(refusal(with_field(good, "nan_v.xyz", 4, kVelo + 1, "nan"), a, n),
+                  "nan_v.xyz:7: column velo: nan is not a finite"));
+  EXPECT_TRUE(has(refusal(with_field(good, "inf_w.xyz", 0, kOmega + 2, "-inf"), a, n),
+                  "inf_w.xyz:3: column omega: -inf is not a finite"));
+  EXPECT_TRUE(has(refusal(with_field(good, "nan_x.xyz", 1, kPos, "NaN"), a, n),
+                  "nan_x.xyz:4: column pos: NaN is not a finite"));
+  EXPECT_TRUE(has(refusal(with_field(good, "word.xyz", 1, kVelo, "fast"), a, n),
+                  "word.xyz:4: column velo: 'fast' is not a number"));
   // Outside the box.
-  EXPECT_TRUE(has(refusal(with_field(good, "out.xyz", 2, kPos + 1, "8"), a, n), "out.xyz:5: column pos: 8 is outside the box [0, 8)"));
-  EXPECT_TRUE(has(refusal(with_field(good, "neg.xyz", 2, kPos, "-0.5"), a, n), "neg.xyz:5: column pos: -0.5 is outside"));
+  EXPECT_TRUE(has(refusal(with_field(good, "out.xyz", 2, kPos + 1, "8"), a, n),
+                  "out.xyz:5: column pos: 8 is outside the box [0, 8)"));
+  EXPECT_TRUE(has(refusal(with_field(good, "neg.xyz", 2, kPos, "-0.5"), a, n),
+                  "neg.xyz:5: column pos: -0.5 is outside"));
   // Ids: a duplicate, one out of range, the intruder's.
-  EXPECT_TRUE(has(refusal(with_field(good, "dup.xyz", 1, kId, split(lines_of(good)[2])[kId]), a, n), "dup.xyz:4: column id: grain id"));
-  EXPECT_TRUE(has(refusal(with_field(good, "dup.xyz", 1, kId, split(lines_of(good)[2])[kId]), a, n), "appears twice"));
-  EXPECT_TRUE(has(refusal(with_field(good, "big_id.xyz", 0, kId, std::to_string(n + 7)), a, n), "is outside 0.."));
-  EXPECT_TRUE(has(refusal(with_field(good, "int_id.xyz", n, kId, "0"), a, n), "the intruder's id is 0, must be " + std::to_string(n)));
-  EXPECT_TRUE(has(refusal(with_field(good, "neg_id.xyz", 0, kId, "-1"), a, n), "column id: id -1 is outside"));
+  EXPECT_TRUE(has(refusal(with_field(good, "dup.xyz", 1, kId, split(lines_of(good)[2])[kId]), a, n),
+                  "dup.xyz:4: column id: grain id"));
+  EXPECT_TRUE(has(refusal(with_field(good, "dup.xyz", 1, kId, split(lines_of(good)[2])[kId]), a, n),
+                  "appears twice"));
+  EXPECT_TRUE(
+      has(refusal(with_field(good, "big_id.xyz", 0, kId, std::to_string(n + 7)), a, n), "is outside 0.."));
+  EXPECT_TRUE(has(refusal(with_field(good, "int_id.xyz", n, kId, "0"), a, n),
+                  "the intruder's id is 0, must be " + std::to_string(n)));
+  EXPECT_TRUE(
+      has(refusal(with_field(good, "neg_id.xyz", 0, kId, "-1"), a, n), "column id: id -1 is outside"));
   // Species: unknown, an intruder too many, none where the scene has one, one where it has none.
-  EXPECT_TRUE(has(refusal(with_field(good, "sp.xyz", 3, kSpecies, "X"), a, n), "sp.xyz:6: column species: species 'X' is neither Ar"));
+  EXPECT_TRUE(has(refusal(with_field(good, "sp.xyz", 3, kSpecies, "X"), a, n),
+                  "sp.xyz:6: column species: species 'X' is neither Ar"));
   {
     std::string two = good;
     for (const auto& [c, v] : std::vector<std::pair<std::size_t, std::string>>{
              {kSpecies, "I"}, {kId, std::to_string(n)}, {kRadius, "1.5"}, {kMass, "27"}, {kMass + 1, "27"}})
       two = with_field(two, "two_i.xyz", 3, c, v);
-    EXPECT_TRUE(has(refusal(two, a, n), "two_i.xyz:" + std::to_string(n + 3) + ": a second intruder row (the first is on line 6)"));
+    EXPECT_TRUE(has(refusal(two, a, n), "two_i.xyz:" + std::to_string(n + 3) +
+                                            ": a second intruder row (the first is on line 6)"));
   }
   {
     std::string as_grain = good;
     for (const auto& [c, v] : std::vector<std::pair<std::size_t, std::string>>{
              {kSpecies, "Ar"}, {kRadius, "0.5"}, {kMass, "1"}, {kMass + 1, "1"}})
       as_grain = with_field(as_grain, "as_grain.xyz", n, c, v);
-    EXPECT_TRUE(has(refusal(as_grain, a, n), "as_grain.xyz:" + std::to_string(n + 3) + ": more than the scene's " +
-                                                 std::to_string(n) + " grains (the intruder row is missing)"));
+    EXPECT_TRUE(has(refusal(as_grain, a, n), "as_grain.xyz:" + std::to_string(n + 3) +
+                                                 ": more than the scene's " + std::to_string(n) +
+                                                 " grains (the intruder row is missing)"));
     auto l = lines_of(good);
     l.pop_back();
     l[0] = std::to_string(n);
@@ -330,9 +359,7 @@ TEST(StateFile, RefusesWhatDoesNotFitTheScene) {
     try {
       read_state(temp_path("no_i.xyz"), b, n);
       ADD_FAILURE() << "accepted";
-    } catch (const InputError& e) {
-      EXPECT_TRUE(has(e.what(), "particles, the scene needs"));
-    }
+    } catch (const InputError& e) { EXPECT_TRUE(has(e.what(), "particles, the scene needs")); }
     System none = test::make_system(a.box.L, 0.1);
     try {
       read_state(good, none, n + 1);
@@ -350,7 +377,8 @@ TEST(StateFile, RefusesWhatDoesNotFitTheScene) {
     } catch (const InputError& e) {
       EXPECT_TRUE(has(e.what(), "column radius: 1.5, the scene's intruder have 2.5"));
     }
-    EXPECT_TRUE(has(refusal(with_field(good, "mass.xyz", 0, kMass, "2"), a, n), "mass.xyz:3: column mass: 2, the scene's grains have 1"));
+    EXPECT_TRUE(has(refusal(with_field(good, "mass.xyz", 0, kMass, "2"), a, n),
+                    "mass.xyz:3: column mass: 2, the scene's grains have 1"));
   }
   // The box.
   {
@@ -386,14 +414,16 @@ TEST(StateFile, RefusesRowsAndColumnsItCannotMap) {
   const std::string good = temp_path("good_cols.xyz");
   write_state(good, a, {});
   const auto has = [](const std::string& m, const std::string& what) {
-    return m.find(what) != std::string::npos ? ::testing::AssertionSuccess() : ::testing::AssertionFailure() << m;
+    return m.find(what) != std::string::npos ? ::testing::AssertionSuccess()
+                                             : ::testing::AssertionFailure() << m;
   };
   // A 23rd field on one row, and a row one short.
   {
     auto l = lines_of(good);
     l[5] += " 7";
     write_lines(temp_path("extra_field.xyz"), l);
-    EXPECT_TRUE(has(refusal(temp_path("extra_field.xyz"), a, n), "extra_field.xyz:6: 21 fields, the Properties header declares 20"));
+    EXPECT_TRUE(has(refusal(temp_path("extra_field.xyz"), a, n),
+                    "extra_field.xyz:6: 21 fields, the Properties header declares 20"));
     l = lines_of(good);
     l[3] = l[3].substr(0, l[3].rfind(' '));
     write_lines(temp_path("short_row.xyz"), l);
@@ -409,13 +439,18 @@ TEST(StateFile, RefusesRowsAndColumnsItCannotMap) {
   };
   EXPECT_TRUE(has(refusal(with_properties("pos2.xyz", "pos:R:3", "pos:R:2:foo:R:1"), a, n),
                   "pos2.xyz:2: column pos:R:2: cannot map it, pos must be pos:R:3"));
-  EXPECT_TRUE(has(refusal(with_properties("velS.xyz", "velo:R:3", "velo:S:3"), a, n), "column velo:S:3: cannot map it"));
-  EXPECT_TRUE(has(refusal(with_properties("novelo.xyz", "velo:R:3", "vvv:R:3"), a, n), "novelo.xyz:2: no column velo:R:3"));
+  EXPECT_TRUE(has(refusal(with_properties("velS.xyz", "velo:R:3", "velo:S:3"), a, n),
+                  "column velo:S:3: cannot map it"));
+  EXPECT_TRUE(has(refusal(with_properties("novelo.xyz", "velo:R:3", "vvv:R:3"), a, n),
+                  "novelo.xyz:2: no column velo:R:3"));
   EXPECT_TRUE(has(refusal(with_properties("noid.xyz", "id:I:1", "idx:I:1"), a, n), "no column id:I:1"));
-  EXPECT_TRUE(has(refusal(with_properties("twice.xyz", "masses:R:1", "radius:R:1"), a, n), "a second column for the same quantity"));
+  EXPECT_TRUE(has(refusal(with_properties("twice.xyz", "masses:R:1", "radius:R:1"), a, n),
+                  "a second column for the same quantity"));
   EXPECT_TRUE(has(refusal(with_properties("images.xyz", "map_shift:I:3", "image:I:3"), a, n), "(accepted)"));
-  EXPECT_TRUE(has(refusal(with_properties("type.xyz", "pos:R:3", "pos:Q:3"), a, n), "the type must be S, R, I or L"));
-  EXPECT_TRUE(has(refusal(with_properties("triplet.xyz", "pos:R:3:", "pos:R:"), a, n), "name:type:count triplets"));
+  EXPECT_TRUE(
+      has(refusal(with_properties("type.xyz", "pos:R:3", "pos:Q:3"), a, n), "the type must be S, R, I or L"));
+  EXPECT_TRUE(
+      has(refusal(with_properties("triplet.xyz", "pos:R:3:", "pos:R:"), a, n), "name:type:count triplets"));
   {
     auto l = lines_of(good);
     l[0] = "many";

@@ -48,9 +48,7 @@ Impact head_on(double k, double mu, double u, double phase, Guard guard) {
     const double v1 = k > 0.0 ? y.intruder.v[0] : y.grains.vx[1];
     out.out_speed = v1 - y.grains.vx[0];
     out.substeps = sim.guard_stats().substeps;
-  } catch (const SimulationError&) {
-    out.threw = true;
-  }
+  } catch (const SimulationError&) { out.threw = true; }
   return out;
 }
 
@@ -94,9 +92,7 @@ TEST_P(FastImpact, CheckingGuardIsRightOrStops) {
   const double e = std::sqrt((1.0 - mu) / (1.0 + mu));
   for (int m = 0; m < 8; ++m) {
     const Impact c = head_on(k, mu, u, m / 8.0, Guard::Check);
-    if (!c.threw) {
-      EXPECT_NEAR(c.out_speed / (e * u), 1.0, 0.01) << "silent error at u " << u;
-    }
+    if (!c.threw) { EXPECT_NEAR(c.out_speed / (e * u), 1.0, 0.01) << "silent error at u " << u; }
   }
 }
 
@@ -174,10 +170,11 @@ TEST(StepGuard, LargeForceDenseFluidRunsWithTheBooksClosed) {
   sim.advance(2000);  // t = 1: the intruder crosses the box about once
   const EnergyBooks& b = sim.books();
   const double res = sim.books().residual(sim.total_energy());
-  std::printf("  F = 5000: work %.4g, dissipated %.4g, noise %.4g, residual %.3g, substeps %lld in %lld steps, max rate*dt %.1f\n",
-              b.external_work, b.dissipated, b.noise_input, res,
-              static_cast<long long>(sim.guard_stats().substeps),
-              static_cast<long long>(sim.guard_stats().guarded_steps), sim.guard_stats().max_rate_dt);
+  std::printf(
+      "  F = 5000: work %.4g, dissipated %.4g, noise %.4g, residual %.3g, substeps %lld in %lld steps, max "
+      "rate*dt %.1f\n",
+      b.external_work, b.dissipated, b.noise_input, res, static_cast<long long>(sim.guard_stats().substeps),
+      static_cast<long long>(sim.guard_stats().guarded_steps), sim.guard_stats().max_rate_dt);
   EXPECT_GT(sim.guard_stats().substeps, 0);
   EXPECT_LT(std::abs(res), 1e-2 * b.external_work);
 }

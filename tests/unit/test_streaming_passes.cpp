@@ -45,7 +45,9 @@ std::vector<std::size_t> edge_grains(std::size_t n, int threads) {
   return out;
 }
 
-double speed2(const Grains& g, std::size_t i) { return g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]; }
+double speed2(const Grains& g, std::size_t i) {
+  return g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i];
+}
 
 }  // namespace
 
@@ -63,7 +65,8 @@ TEST(Drift, MeasuresTheLargestDisplacement) {
         drift(s, 0.001, threads, nl, moved);
         double want = 0.0;
         for (std::size_t i = 0; i < n; ++i) {
-          const double dx = s.grains.x[i] - nl.x0[i], dy = s.grains.y[i] - nl.y0[i], dz = s.grains.z[i] - nl.z0[i];
+          const double dx = s.grains.x[i] - nl.x0[i], dy = s.grains.y[i] - nl.y0[i],
+                       dz = s.grains.z[i] - nl.z0[i];
           want = std::max(want, dx * dx + dy * dy + dz * dz);
         }
         EXPECT_NEAR(moved.max2, want, 1e-14 * want) << "drift " << k;
@@ -92,7 +95,8 @@ TEST(Kicks, ReturnTheLargestSpeed) {
         for (std::size_t i = 0; i < n; ++i) m = std::max(m, speed2(s.grains, i));
         return m;
       };
-      const double plain = half_kick(s, buf, Kernel{false, true, false}, 0.0005, threads).vmax2;  // each before the loop that checks it
+      const double plain = half_kick(s, buf, Kernel{false, true, false}, 0.0005, threads)
+                               .vmax2;  // each before the loop that checks it
       EXPECT_NEAR(plain, largest(), 1e-14 * plain);
       const double spins = half_kick(s, buf, Kernel{true, false, false}, 0.0005, threads).vmax2;
       EXPECT_NEAR(spins, largest(), 1e-14 * spins);

@@ -23,7 +23,9 @@ using test::slurp;
 
 fs::path write_files(const fs::path& d, const std::string& vary) {
   std::ofstream(d / "tiny.toml") << test::tiny_scene_toml(0.3, 0.1);
-  std::ofstream(d / "sweep.toml") << "name = \"tiny\"\nscene = \"tiny.toml\"\n[set]\n\"drive.n_kick\" = 50\n[vary]\n" << vary;
+  std::ofstream(d / "sweep.toml")
+      << "name = \"tiny\"\nscene = \"tiny.toml\"\n[set]\n\"drive.n_kick\" = 50\n[vary]\n"
+      << vary;
   return d / "sweep.toml";
 }
 
@@ -77,7 +79,7 @@ TEST(Sweep, MergesEachPointWhenItsSeedsAreDone) {
   fs::create_directories(out / "drive.force=50.0");
   std::ofstream(out / "drive.force=50.0" / "scene.toml") << "# another scene\n";
   SweepOptions o = options(out, d / "cache");
-  o.ensemble.jobs = 1;  // point 0's seeds first, then point 1's
+  o.ensemble.jobs = 1;                                 // point 0's seeds first, then point 1's
   EXPECT_THROW(run_sweep(sw, o, "test"), InputError);  // the class of the point's own error
   EXPECT_TRUE(fs::exists(out / "drive.force=5.0" / "summary.json"));
   EXPECT_FALSE(fs::exists(out / "drive.force=50.0" / "summary.json"));
@@ -87,7 +89,8 @@ TEST(Sweep, CartesianProductAndUpFrontChecks) {
   const fs::path d = scratch() / "checks";
   fs::remove_all(d);
   fs::create_directories(d);
-  const Sweep sw = load_sweep(write_files(d, "\"drive.force\" = [1.0, 2.0]\n\"drive.xi\" = [0.5, 1.0, 2.0]\n").string());
+  const Sweep sw =
+      load_sweep(write_files(d, "\"drive.force\" = [1.0, 2.0]\n\"drive.xi\" = [0.5, 1.0, 2.0]\n").string());
   EXPECT_EQ(sw.points.size(), 6u);
   EXPECT_EQ(sw.points[5].label, "drive.force=2.0_drive.xi=2.0");
   EXPECT_EQ(point_scene(sw, sw.points[5]).xi, 2.0);

@@ -72,7 +72,8 @@ std::string without_wall(const std::string& csv) {
 
 TEST(SweepTasks, NumberedPointMajorWithEachPointsSeedCount) {
   const fs::path d = test::scratch_dir("tasks") / "numbering";
-  const Sweep sw = load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n\"seeds.count\" = [2, 3]\n").string());
+  const Sweep sw =
+      load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n\"seeds.count\" = [2, 3]\n").string());
   ASSERT_EQ(sw.points.size(), 4u);  // (5, 2), (5, 3), (50, 2), (50, 3)
   const std::vector<SweepTask> t = sweep_tasks(sw);
   ASSERT_EQ(t.size(), 2u + 3u + 2u + 3u);
@@ -95,7 +96,8 @@ TEST(SweepTasks, NumberedPointMajorWithEachPointsSeedCount) {
 
 TEST(SweepTasks, FingerprintFollowsTheResolvedScenes) {
   const fs::path d = test::scratch_dir("tasks") / "fingerprint";
-  const std::string a = sweep_fingerprint(load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n").string()));
+  const std::string a =
+      sweep_fingerprint(load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n").string()));
   EXPECT_EQ(a.size(), 16u);
   EXPECT_EQ(a, sweep_fingerprint(load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n").string())));
   EXPECT_NE(a, sweep_fingerprint(load_sweep(write_files(d, "\"drive.force\" = [5.0, 60.0]\n").string())));
@@ -199,9 +201,10 @@ TEST(SweepTasks, SlurmScriptsRunEveryTaskRequeueOnExit75AndMergeAfterOk) {
   has(s.array, "#SBATCH --signal=TERM@120\n");
   has(s.array, "#SBATCH --open-mode=append\n");
   has(s.array, "export OMP_NUM_THREADS=4\n");
-  has(s.array, "srun --ntasks=1 --cpus-per-task=4 '/opt/imd/bin/intrudermd' sweep '" + (d / "sweep.toml").string() +
-                   "' --out '" + (d / "out dir").string() + "' --fingerprint " + sweep_fingerprint(sw) + " --cache '" +
-                   (d / "cache").string() + "' --checkpoint-wall 900 --threads 4 --progress-every 60 --task \"$SLURM_ARRAY_TASK_ID\"");
+  has(s.array, "srun --ntasks=1 --cpus-per-task=4 '/opt/imd/bin/intrudermd' sweep '" +
+                   (d / "sweep.toml").string() + "' --out '" + (d / "out dir").string() + "' --fingerprint " +
+                   sweep_fingerprint(sw) + " --cache '" + (d / "cache").string() +
+                   "' --checkpoint-wall 900 --threads 4 --progress-every 60 --task \"$SLURM_ARRAY_TASK_ID\"");
   has(s.array, "trap '");
   has(s.array, "if [ \"$rc\" -eq 75 ]; then");
   has(s.array, "scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"");
@@ -236,9 +239,7 @@ TEST(SweepTasks, ConcurrentWritersOfOneStateFileDoNotCollide) {
     for (int i = 0; i < 200; ++i) {
       try {
         write_state(path, sys, {{"Time", "0"}});
-      } catch (const std::exception&) {
-        ++errors;
-      }
+      } catch (const std::exception&) { ++errors; }
     }
   };
   std::thread a(writer), b(writer);
@@ -262,7 +263,8 @@ TEST(SweepTasks, RefusesSeedsOfAnotherScene) {
   const Sweep before = load_sweep(file.string());
   EXPECT_EQ(run_sweep_task(before, o, 0), 0);
   EXPECT_EQ(run_sweep_task(before, o, 1), 0);
-  std::ofstream(file) << "name = \"tiny\"\nscene = \"tiny.toml\"\n[set]\n\"drive.xi\" = 2.0\n[vary]\n\"drive.force\" = [5.0]\n";
+  std::ofstream(file) << "name = \"tiny\"\nscene = \"tiny.toml\"\n[set]\n\"drive.xi\" = "
+                         "2.0\n[vary]\n\"drive.force\" = [5.0]\n";
   const Sweep after = load_sweep(file.string());
   ASSERT_EQ(after.points[0].label, before.points[0].label);
   for (std::size_t task : {0u, 1u}) {
@@ -270,7 +272,9 @@ TEST(SweepTasks, RefusesSeedsOfAnotherScene) {
       run_sweep_task(after, o, task);
       FAIL() << "task " << task << " ran against seeds of another scene";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("scene.toml: this point was run with another scene"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("scene.toml: this point was run with another scene"),
+                std::string::npos)
+          << e.what();
     }
   }
   EXPECT_THROW(merge_sweep(after, o, "test"), InputError);
@@ -292,7 +296,8 @@ TEST(SweepTasks, RefusesDuplicateValuesInAVaryList) {
       EXPECT_NE(m.find("is listed twice"), std::string::npos) << m;
     }
   }
-  EXPECT_NO_THROW(load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n\"seeds.count\" = [2, 3]\n").string()));
+  EXPECT_NO_THROW(
+      load_sweep(write_files(d, "\"drive.force\" = [5.0, 50.0]\n\"seeds.count\" = [2, 3]\n").string()));
 }
 
 // A seed that fails leaves seed_NNN.failed with the reason; the error names the sweep, point,
@@ -309,7 +314,8 @@ TEST(SweepTasks, FailedTaskLeavesAMarkerKeepsItsClassAndIsRerun) {
     run_sweep_task(sw, o, 1);
     FAIL() << "the task ran with its series file a directory";
   } catch (const IoError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("sweep tiny, point drive.force=5.0, seed 1 (task 1): ", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("sweep tiny, point drive.force=5.0, seed 1 (task 1): ", 0), 0u)
+        << e.what();
   }
   const fs::path marker = d / "out" / "drive.force=5.0" / "seed_001.failed";
   ASSERT_TRUE(fs::exists(marker));
@@ -336,8 +342,10 @@ TEST(SweepTasks, CorruptedOrTruncatedResultIsNeverCountedAsDone) {
   const std::string good = slurp(result);
   for (int fault = 0; fault < 2; ++fault) {
     std::string bad = good;
-    if (fault == 0) bad[bad.size() / 2] ^= 0x01;  // one bit of one number
-    else bad.resize(bad.size() - 9);              // cut short
+    if (fault == 0)
+      bad[bad.size() / 2] ^= 0x01;  // one bit of one number
+    else
+      bad.resize(bad.size() - 9);  // cut short
     std::ofstream(result, std::ios::binary | std::ios::trunc) << bad;
     fs::remove(dir / "summary.json");
     EXPECT_EQ(task_state(sw, o, sweep_tasks(sw)[1]), TaskState::Corrupt) << "fault " << fault;
@@ -365,7 +373,9 @@ TEST(SweepTasks, SecondRunOfATaskIsRefusedWhileTheFirstHoldsIt) {
       run_sweep_task(sw, o, 0);
       FAIL() << "the task ran while locked";
     } catch (const IoError& e) {
-      EXPECT_NE(std::string(e.what()).find("seed_000.lock: this task is being run by pid "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("seed_000.lock: this task is being run by pid "),
+                std::string::npos)
+          << e.what();
     }
     EXPECT_FALSE(fs::exists(dir / "seed_000.csv"));
     EXPECT_FALSE(fs::exists(dir / "seed_000.failed"));
@@ -420,7 +430,8 @@ TEST(SweepTasks, SlurmValuesCannotInjectCommands) {
   EXPECT_NE(s.array.find("#SBATCH --account=proj-1\n"), std::string::npos);
   EXPECT_NE(s.merge.find("#SBATCH --account=proj-1\n"), std::string::npos);
   // The extra sbatch arguments of submit.sh reach the merge job too.
-  EXPECT_NE(s.submit.find("merge=$(sbatch --parsable $dependency \"$@\" \"$here/merge.sbatch\")"), std::string::npos)
+  EXPECT_NE(s.submit.find("merge=$(sbatch --parsable $dependency \"$@\" \"$here/merge.sbatch\")"),
+            std::string::npos)
       << s.submit;
 }
 
@@ -429,7 +440,8 @@ TEST(SweepTasks, RefusesSweepNamesThatAreNotPlain) {
   const fs::path d = test::scratch_dir("tasks") / "names";
   for (const char* name : {"", "../up", "a b", "x\\ny", "$(id)", ".hidden"}) {
     const fs::path file = write_files(d, "\"drive.force\" = [5.0]\n");
-    std::ofstream(file) << "name = \"" << name << "\"\nscene = \"tiny.toml\"\n[vary]\n\"drive.force\" = [5.0]\n";
+    std::ofstream(file) << "name = \"" << name
+                        << "\"\nscene = \"tiny.toml\"\n[vary]\n\"drive.force\" = [5.0]\n";
     EXPECT_THROW(load_sweep(file.string()), InputError) << name;
   }
 }

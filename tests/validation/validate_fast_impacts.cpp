@@ -46,8 +46,9 @@ TEST(Validation, FastImpactsKeepTheExactRestitutionAtEveryPhaseAndSpeed) {
         EXPECT_LT(err, 0.01) << "k " << k << " u " << u << " phase " << m / 32.0;
       }
     }
-    std::printf("  k %.0f: worst restitution error %.3f%% (at u = %.0f), worst books |residual| / bound %.2f\n",
-                k, 100.0 * worst, worst_u, worst_books);
+    std::printf(
+        "  k %.0f: worst restitution error %.3f%% (at u = %.0f), worst books |residual| / bound %.2f\n", k,
+        100.0 * worst, worst_u, worst_books);
     EXPECT_LT(worst_books, 1.0) << "k " << k;
   }
 }

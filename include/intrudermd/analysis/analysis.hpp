@@ -81,7 +81,7 @@ struct CrossoverFit {
   // the delta method. With a1 = 1 (fixed), c1 = 1/a of V = F/a is the mobility seen by the
   // crossover form; with a2 = 1/2, c2 = b of V = b F^(1/2).
   Estimate small_prefactor, large_prefactor;
-  bool cross_in_range = false;    // Fc inside [min F, max F] of the data
+  bool cross_in_range = false;  // Fc inside [min F, max F] of the data
   FitQuality q;
 };
 CrossoverFit fit_crossover(const std::vector<double>& F, const std::vector<double>& V,
@@ -149,7 +149,7 @@ CriticalForce fit_critical_force(const std::vector<double>& F, const std::vector
 struct DivergenceFit {
   bool ok = false;
   bool phi_J_fixed = false;
-  Estimate C, gamma, phi_J;  // phi_J: se 0 and a point interval when fixed
+  Estimate C, gamma, phi_J;       // phi_J: se 0 and a point interval when fixed
   double cov_gamma_phi_J = kNaN;  // covariance of gamma and phi_J (free), scaled as their errors
   FitQuality q;
 };
@@ -165,7 +165,7 @@ struct BlockAverage {
   double se_naive = kNaN;
   std::size_t n = 0, block_size = 1;
   std::size_t blocks = 0;  // blocks at the chosen level: intervals use Student t with blocks - 1 dof
-  double tau_int = kNaN;  // integrated autocorrelation time in samples: (se/se_naive)^2 / 2
+  double tau_int = kNaN;   // integrated autocorrelation time in samples: (se/se_naive)^2 / 2
 };
 BlockAverage block_average(const std::vector<double>& x);
 
@@ -192,10 +192,10 @@ struct SteadyState {
   bool found = false;
   double t_start = kNaN;
   std::size_t i_start = 0;
-  double z = kNaN;        // Geweke z at t_start (t-rescaled, compare with z_crit)
-  double t_mser = kNaN;   // the MSER truncation (t_start >= t_mser)
+  double z = kNaN;       // Geweke z at t_start (t-rescaled, compare with z_crit)
+  double t_mser = kNaN;  // the MSER truncation (t_start >= t_mser)
   std::size_t i_mser = 0;
-  Estimate mean;          // time average over [t_start, end], block-averaged error
+  Estimate mean;  // time average over [t_start, end], block-averaged error
   BlockAverage block;
 };
 SteadyState detect_steady_state(const std::vector<double>& t, const std::vector<double>& V,
@@ -245,14 +245,15 @@ struct BootstrapOptions {
   double level = 0.95;
 };
 struct BootstrapExponent {
-  bool ok = false;  // 2 or more seeds and 3 or more late points
+  bool ok = false;                                   // 2 or more seeds and 3 or more late points
   std::size_t seeds = 0, resamples = 0, points = 0;  // points: late times in the fit
   double t_from = kNaN;
   double full = kNaN;  // the exponent of the full ensemble's d_rms (= classify_transverse's)
   Estimate percentile, expanded;
   std::string label = "undetermined";  // classify_exponent of the median
 };
-BootstrapExponent bootstrap_late_exponent(const std::vector<double>& t, const std::vector<std::vector<double>>& r2,
+BootstrapExponent bootstrap_late_exponent(const std::vector<double>& t,
+                                          const std::vector<std::vector<double>>& r2,
                                           std::optional<double> t_from = {}, const BootstrapOptions& o = {});
 
 // --- the grains' velocity distribution ------------------------------------------------------------
@@ -293,9 +294,9 @@ std::string box_tag(const Box& b);
 struct RunData {
   std::string dir;
   double force = kNaN, phi = kNaN, k = kNaN, V_s = kNaN, V_s_se = kNaN;
-  Box box = kNoBox;                              // scene.toml [box] lengths (or summary.json "box")
+  Box box = kNoBox;                             // scene.toml [box] lengths (or summary.json "box")
   double T_s = kNaN, T_s_se = kNaN, a2 = kNaN;  // summary.json (steady window)
-  double xi = kNaN, mu = kNaN, dt = kNaN;        // scene.toml, when present
+  double xi = kNaN, mu = kNaN, dt = kNaN;       // scene.toml, when present
   double steady_from = kNaN, steady_to = kNaN;
   std::size_t seeds = 0;
   std::vector<double> t, V, V_se, d, d_se;  // ensemble.csv
@@ -331,7 +332,7 @@ struct ForceGroup {
   Box box = kNoBox;
   std::vector<const RunData*> runs;
   std::vector<const RunData*> unweighted;  // runs without a standard error, not in the fits
-  CrossoverFit free, fixed;  // exponents free; fixed at 1 and 1/2
+  CrossoverFit free, fixed;                // exponents free; fixed at 1 and 1/2
   MobilityFit mobility;
   CriticalForce critical;  // 2 or more forces
 };
@@ -379,7 +380,8 @@ struct BoxFamily {
   std::vector<BoxLength> lengths;
   std::vector<double> forces;
 };
-LocalSlope local_slope(double F1, double V1, double se1, double F2, double V2, double se2, double level = 0.95);
+LocalSlope local_slope(double F1, double V1, double se1, double F2, double V2, double se2,
+                       double level = 0.95);
 std::vector<BoxFamily> box_families(const std::vector<ForceGroup>& groups, double level = 0.95);
 
 struct AnalyzeOptions {

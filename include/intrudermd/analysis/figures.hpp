@@ -12,9 +12,9 @@ namespace imd::analysis {
 
 struct FiguresOptions {
   std::string out = "figures";
-  bool render = true;            // run gnuplot when found
+  bool render = true;  // run gnuplot when found
   std::string gnuplot = "gnuplot";
-  double phi_J = 0.48;           // the fixed phi_J of Fig. 4
+  double phi_J = 0.48;  // the fixed phi_J of Fig. 4
 };
 
 struct Figure {

@@ -38,8 +38,8 @@ inline bool rejected(const FitQuality& q) { return q.dof > 0 && q.p_value < kRej
 // values[b][j]: seed b's value in column j (a run, a lag ...), NaN where seed b is absent.
 // A column's mean is over the seeds present in it.
 struct SeedBlocks {
-  std::vector<std::uint64_t> ids;             // seed ids, one per block
-  std::vector<std::vector<double>> values;    // [block][column]
+  std::vector<std::uint64_t> ids;           // seed ids, one per block
+  std::vector<std::vector<double>> values;  // [block][column]
   std::size_t columns = 0;
 };
 // The seeds of runs (RunData::seed_ids / seed_V), one block per distinct seed id, one column per
@@ -66,9 +66,9 @@ struct ResampleOptions {
 };
 struct Resampled {
   bool ok = false;
-  std::string method;      // "bootstrap" or "jackknife"
-  std::size_t seeds = 0;   // blocks
-  std::size_t used = 0;    // resamples (bootstrap) or leave-one-out fits (jackknife) that gave finite values
+  std::string method;     // "bootstrap" or "jackknife"
+  std::size_t seeds = 0;  // blocks
+  std::size_t used = 0;   // resamples (bootstrap) or leave-one-out fits (jackknife) that gave finite values
   std::vector<Estimate> params;  // value from all seeds, se from the resampling, t interval
 };
 // Applies `estimate` to all seeds and to the resamples. A bootstrap resample whose estimate is
@@ -89,8 +89,10 @@ Estimate exp_estimate(const Estimate& log_e);
 //                sharpness s (fit_crossover).
 // Each returns {ln F_x, ln V_x}, NaN where undefined.
 std::vector<double> asymptote_crossover(const std::vector<double>& F, const std::vector<double>& V,
-                                        const std::vector<double>& se, std::size_t n_small, std::size_t n_large = 2);
-std::vector<double> slope_crossover(const std::vector<double>& F, const std::vector<double>& V, double slope = 0.75);
+                                        const std::vector<double>& se, std::size_t n_small,
+                                        std::size_t n_large = 2);
+std::vector<double> slope_crossover(const std::vector<double>& F, const std::vector<double>& V,
+                                    double slope = 0.75);
 
 struct CrossoverDefinition {
   std::string name;
@@ -103,14 +105,14 @@ struct CrossoverDefinition {
 // from resampling the seeds the forces share.
 struct SeedGroupStats {
   const ForceGroup* group = nullptr;
-  std::size_t seeds = 0;       // distinct seed ids over the group
-  bool shared_seeds = false;   // every seed present at every force
+  std::size_t seeds = 0;      // distinct seed ids over the group
+  bool shared_seeds = false;  // every seed present at every force
   std::string method;
-  std::vector<Estimate> V;     // per run: V_s with its t interval (the run's own seeds)
+  std::vector<Estimate> V;  // per run: V_s with its t interval (the run's own seeds)
   std::vector<std::size_t> V_seeds;
   std::vector<CrossoverDefinition> crossovers;
   double V_cross_lo = kNaN, V_cross_hi = kNaN, F_cross_lo = kNaN, F_cross_hi = kNaN;  // over definitions
-  Estimate top_slope;          // d ln V / d ln F between the two largest forces
+  Estimate top_slope;  // d ln V / d ln F between the two largest forces
   double top_F_lo = kNaN, top_F_hi = kNaN;
 };
 SeedGroupStats seed_group_stats(const ForceGroup& g, const ResampleOptions& o = {});
@@ -121,7 +123,8 @@ struct CrossoverRatio {
   std::string name;
   Estimate ratio;
 };
-std::vector<CrossoverRatio> crossover_ratios(const SeedGroupStats& a, const SeedGroupStats& b, double level = 0.95);
+std::vector<CrossoverRatio> crossover_ratios(const SeedGroupStats& a, const SeedGroupStats& b,
+                                             double level = 0.95);
 
 // --- the divergence fit's joint (phi_J, gamma) region ---------------------------------------------
 // The covariance ellipse of (phi_J, gamma) at `level` joint coverage: delta chi2 = chi2_2 quantile
@@ -133,7 +136,8 @@ struct JointRegion {
   double phi_J = kNaN, gamma = kNaN;
   double var_phi_J = kNaN, var_gamma = kNaN, cov = kNaN, corr = kNaN;
   double delta_chi2 = kNaN;
-  double axis_major = kNaN, axis_minor = kNaN, angle = kNaN;  // angle of the major axis to the phi_J axis (rad)
+  double axis_major = kNaN, axis_minor = kNaN,
+         angle = kNaN;  // angle of the major axis to the phi_J axis (rad)
   double phi_J_lo = kNaN, phi_J_hi = kNaN, gamma_lo = kNaN, gamma_hi = kNaN;  // projections
 };
 JointRegion joint_region(const DivergenceFit& f, double level = 0.95);
@@ -143,7 +147,8 @@ struct RangeFit {
   DivergenceFit fit;
   JointRegion region;
 };
-std::vector<RangeFit> divergence_by_range(const DivergenceSet& d, std::size_t min_points = 4, double level = 0.95);
+std::vector<RangeFit> divergence_by_range(const DivergenceSet& d, std::size_t min_points = 4,
+                                          double level = 0.95);
 
 // --- multi-time-origin mean-square displacement over a window ---------------------------------
 // Per seed, msd(tau) = < (y(t0 + tau) - y(t0))^2 + (z(t0 + tau) - z(t0))^2 > over every origin t0
@@ -155,7 +160,7 @@ std::vector<RangeFit> divergence_by_range(const DivergenceSet& d, std::size_t mi
 // (an exponent of a sub-diameter displacement measures the cage, not diffusion).
 struct MsdPoint {
   double tau = kNaN;
-  Estimate d_rms;            // t interval over seeds
+  Estimate d_rms;                // t interval over seeds
   double local_exponent = kNaN;  // from the previous lag to this one
 };
 struct WindowMsd {
@@ -163,8 +168,8 @@ struct WindowMsd {
   double t_from = kNaN, t_to = kNaN;
   std::size_t seeds = 0;
   std::vector<MsdPoint> points;
-  Estimate late_exponent;    // seed-resampled, t interval
-  double late_from = kNaN;   // smallest lag in the late fit
+  Estimate late_exponent;   // seed-resampled, t interval
+  double late_from = kNaN;  // smallest lag in the late fit
   bool caged = false;
   std::string method;
 };
@@ -190,9 +195,9 @@ struct SeedAnalysis {
   struct Displacement {
     const RunData* run = nullptr;
     double t_end = kNaN;
-    Estimate d_end;            // ensemble d_rms at the last row (since t = 0), t interval
+    Estimate d_end;  // ensemble d_rms at the last row (since t = 0), t interval
     BootstrapExponent exponent;
-    WindowMsd window;          // with per-seed series only
+    WindowMsd window;  // with per-seed series only
   };
   std::vector<Displacement> displacements;
 };

@@ -49,7 +49,9 @@ class ByteReader {
     return v;
   }
   template <class T>
-  void get(T& v) { v = get<T>(); }
+  void get(T& v) {
+    v = get<T>();
+  }
   template <class T, class A>
   void get(std::vector<T, A>& v) {
     const auto n = get<std::uint64_t>();

@@ -68,9 +68,9 @@ struct PairContribution {
 // 0.94-1.07x of this form in the forces benchmark: the loop waits on its gathers, not on the
 // divider.)
 template <bool Friction, bool Guarded = false>
-inline PairContribution pair_contribution(const ContactLaw& c, double dx, double dy, double dz,
-                                          double r2, double dvx, double dvy, double dvz,
-                                          double Wx, double Wy, double Wz) {
+inline PairContribution pair_contribution(const ContactLaw& c, double dx, double dy, double dz, double r2,
+                                          double dvx, double dvy, double dvz, double Wx, double Wy,
+                                          double Wz) {
   PairContribution p{};
   const double r = std::sqrt(r2);
   const double gap = r - c.core;

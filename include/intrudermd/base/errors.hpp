@@ -11,12 +11,13 @@ namespace imd {
 
 // Exit codes, one per class of outcome (documented in every --help and in docs/).
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitInternal = 1;     // an unexpected failure: a bug, please report it
-inline constexpr int kExitInput = 2;        // bad input: command line, scene, sweep, state file, limits
-inline constexpr int kExitIncomplete = 3;   // sweep --merge: some points are not done yet
-inline constexpr int kExitSimulation = 4;   // a run went numerically wrong (diagnosis in the message)
-inline constexpr int kExitIo = 5;           // a file could not be read, written, renamed or removed
-inline constexpr int kExitInterrupted = 75; // stopped on request with checkpoints written: resume (EX_TEMPFAIL)
+inline constexpr int kExitInternal = 1;    // an unexpected failure: a bug, please report it
+inline constexpr int kExitInput = 2;       // bad input: command line, scene, sweep, state file, limits
+inline constexpr int kExitIncomplete = 3;  // sweep --merge: some points are not done yet
+inline constexpr int kExitSimulation = 4;  // a run went numerically wrong (diagnosis in the message)
+inline constexpr int kExitIo = 5;          // a file could not be read, written, renamed or removed
+inline constexpr int kExitInterrupted =
+    75;  // stopped on request with checkpoints written: resume (EX_TEMPFAIL)
 
 // A run that went numerically wrong: the message names the step, the particles and the numbers.
 struct SimulationError : std::runtime_error {
@@ -42,7 +43,7 @@ struct Interrupted : std::runtime_error {
 // message and `after` behind it, keeping its class (and so its exit code): a runner that catches a seed's failure
 // reports where it happened without turning an I/O error into a simulation error.
 [[noreturn]] inline void rethrow_with_context(const std::exception_ptr& e, const std::string& context,
-                                            const std::string& after = "") {
+                                              const std::string& after = "") {
   try {
     std::rethrow_exception(e);
   } catch (const Interrupted& x) {
@@ -55,9 +56,7 @@ struct Interrupted : std::runtime_error {
     throw IoError(context + x.what() + after);
   } catch (const std::filesystem::filesystem_error& x) {
     throw IoError(context + x.what() + after);
-  } catch (const std::bad_alloc&) {
-    throw;
-  } catch (const std::exception& x) {
+  } catch (const std::bad_alloc&) { throw; } catch (const std::exception& x) {
     throw std::runtime_error(context + x.what() + after);
   }
 }

@@ -11,11 +11,11 @@
 namespace imd {
 
 struct Grains {
-  Array x, y, z;     // position, wrapped into the box
-  Array vx, vy, vz;  // velocity
-  Array wx, wy, wz;  // angular velocity
-  Array fx, fy, fz;  // force
-  Array tx, ty, tz;  // torque
+  Array x, y, z;                         // position, wrapped into the box
+  Array vx, vy, vz;                      // velocity
+  Array wx, wy, wz;                      // angular velocity
+  Array fx, fy, fz;                      // force
+  Array tx, ty, tz;                      // torque
   std::vector<std::int32_t> ix, iy, iz;  // periodic images crossed, for unwrapped positions
   std::vector<std::uint32_t> id;
 

@@ -5,7 +5,7 @@ namespace imd {
 
 void install_stop_handlers();
 bool stop_requested();
-int stop_signal();             // the signal that asked (0: none)
+int stop_signal();              // the signal that asked (0: none)
 void request_stop(int signal);  // for tests and for the handlers
 
 }  // namespace imd

@@ -10,8 +10,8 @@ struct System {
   Box box;
   Grains grains;
   Intruder intruder;
-  ContactLaw grain_law;     // grain-grain
-  ContactLaw intruder_law;  // intruder-grain (grain_law scaled by the intruder size)
+  ContactLaw grain_law;         // grain-grain
+  ContactLaw intruder_law;      // intruder-grain (grain_law scaled by the intruder size)
   double external_force = 0.0;  // on the intruder, along +x
 
   std::size_t grain_count() const { return grains.size(); }

@@ -36,9 +36,9 @@ void take_snapshot(const System& sys, KineticSnapshot& snap);
 double turnover_since(const System& sys, KineticSnapshot& snap);
 
 struct BooksCheck {
-  double residual = 0.0;   // E - (E0 + W_F + Q - D)
-  double scale = 0.0;      // S
-  double tolerance = 0.0;  // the bound above (infinite when the check is off)
+  double residual = 0.0;         // E - (E0 + W_F + Q - D)
+  double scale = 0.0;            // S
+  double tolerance = 0.0;        // the bound above (infinite when the check is off)
   double guard_allowance = 0.0;  // the guard's term of the bound (0 without a guard)
   // (|residual| - guard_allowance, at least 0) / (S (dt / 0.0005)^2): what c must exceed.
   double ratio = 0.0;

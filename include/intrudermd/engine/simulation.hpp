@@ -36,19 +36,19 @@ struct StepParams {
   double omega_dt = 0.25;
   double entry_fraction = 0.5;
   int max_substeps = 4096;
-  int n_kick = 200;      // steps between noise kicks
-  double xi = 1.0;       // noise strength (0 = no noise)
+  int n_kick = 200;  // steps between noise kicks
+  double xi = 1.0;   // noise strength (0 = no noise)
   double skin = 0.3;
   // Inner skin of the pruned pair list the force loop walks (PrunedList; 0 = the Verlet list
   // itself). Changes no bit of the trajectory, only its cost.
   double prune_skin = 0.025;
-  int sort_every = 1;    // re-sort by cell every this many neighbour builds (0 = never)
+  int sort_every = 1;  // re-sort by cell every this many neighbour builds (0 = never)
   // Energy books kept (friction's exact work booked in every kick). Off, a frictional step skips
   // the per-particle frictional forces (three of the force loop's nine accumulators) and the
   // kicks' power sums; the trajectory is the same bits, but books().dissipated stays 0.
   bool books = true;
   std::uint32_t seed = 1;
-  int threads = 0;       // 0 = omp_get_max_threads()
+  int threads = 0;  // 0 = omp_get_max_threads()
 };
 
 // Energy books: E(t) - E(0) = work by F + noise input - frictional dissipation, up to the
@@ -87,10 +87,10 @@ void load(ByteReader& in, Grains& g);
 
 // What the guard did over a run.
 struct GuardStats {
-  std::int64_t substeps = 0;        // extra sub-steps taken beyond one per base step
-  std::int64_t guarded_steps = 0;   // base steps that were sub-stepped
-  int max_substeps = 1;             // most sub-steps in one base step
-  double max_rate_dt = 0.0;         // largest (rate x dt) seen: > 1 means the fixed step was unsafe
+  std::int64_t substeps = 0;       // extra sub-steps taken beyond one per base step
+  std::int64_t guarded_steps = 0;  // base steps that were sub-stepped
+  int max_substeps = 1;            // most sub-steps in one base step
+  double max_rate_dt = 0.0;        // largest (rate x dt) seen: > 1 means the fixed step was unsafe
 };
 
 class Simulation {
@@ -162,7 +162,7 @@ class Simulation {
   EnergyBooks books_;
   PhaseTimers timers_;
   GuardStats guard_stats_;
-  double vmax2_ = 0.0;  // largest grain speed squared after the last kick
+  double vmax2_ = 0.0;              // largest grain speed squared after the last kick
   KineticSnapshot guard_snapshot_;  // the guard's ledger: positions and forces at the last look
   std::int64_t step_ = 0;
   double time_origin_ = 0.0;

@@ -10,12 +10,12 @@
 namespace imd {
 
 struct EnsembleOptions {
-  std::string out;        // output directory (must not exist unless force)
-  std::string cache;      // preparation cache directory ("" = none)
-  std::string init;       // start every seed from this state file
-  int threads = 0;        // per seed (0 = choose)
-  int jobs = 0;           // seeds at a time (0 = choose)
-  bool force = false;     // overwrite an existing output directory
+  std::string out;     // output directory (must not exist unless force)
+  std::string cache;   // preparation cache directory ("" = none)
+  std::string init;    // start every seed from this state file
+  int threads = 0;     // per seed (0 = choose)
+  int jobs = 0;        // seeds at a time (0 = choose)
+  bool force = false;  // overwrite an existing output directory
   bool quiet = false;
   // Checkpoints per seed (SeedOutput): simulated-time and wall-time intervals (0: never); a stop
   // request always checkpoints. resume: continue an existing output directory (same scene).
@@ -46,8 +46,8 @@ std::string result_line(const EnsembleSummary& r);
 // (<= 0): as many seeds side by side as there are cores and seeds, the cores left over as threads
 // of large seeds, then fewer seeds at a time where memory asks (`seed_bytes` each against
 // `memory_bytes`, 0 when unknown); the thread count never depends on the memory.
-void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, double seed_bytes, double memory_bytes,
-                        int& threads, int& jobs);
+void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, double seed_bytes,
+                        double memory_bytes, int& threads, int& jobs);
 
 // Runs the seeds into opt.out and writes the ensemble outputs. Throws Interrupted (after every
 // running seed wrote its checkpoint, the directory marked INTERRUPTED) on a stop request.
@@ -55,7 +55,8 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
 
 // The ensemble outputs (ensemble.csv, seeds.csv, summary.json, run.json) from the seeds' results,
 // in seed order: the same code whether the seeds ran here or were merged from result files.
-EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir, const std::vector<SeedResult>& runs,
-                                       int threads, int jobs, double wall, const std::string& command_line);
+EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir,
+                                       const std::vector<SeedResult>& runs, int threads, int jobs,
+                                       double wall, const std::string& command_line);
 
 }  // namespace imd

@@ -10,14 +10,14 @@
 namespace imd {
 
 struct SlurmOptions {
-  std::string binary;        // absolute path of intrudermd as the compute nodes see it
-  std::string workdir;       // directory the jobs start in (the sweep file's paths are relative to it)
-  std::string partition;     // "" = the cluster's default
-  std::string account;       // "" = the user's default account
+  std::string binary;             // absolute path of intrudermd as the compute nodes see it
+  std::string workdir;            // directory the jobs start in (the sweep file's paths are relative to it)
+  std::string partition;          // "" = the cluster's default
+  std::string account;            // "" = the user's default account
   std::string time = "24:00:00";  // wall-time limit per array task (Slurm's [D-]HH:MM:SS)
-  int cpus = 1;              // CPUs per task = OpenMP threads of its seed
-  int max_running = 0;       // array throttle (%N); 0 = none
-  int signal_lead = 120;     // seconds before the time limit that the task gets SIGTERM
+  int cpus = 1;                   // CPUs per task = OpenMP threads of its seed
+  int max_running = 0;            // array throttle (%N); 0 = none
+  int signal_lead = 120;          // seconds before the time limit that the task gets SIGTERM
   // Passed to the tasks: checkpoint every this much simulated time / wall time (< 0: intrudermd's
   // defaults, which are off and 600 s).
   double checkpoint_every = -1.0;

@@ -20,8 +20,8 @@ struct SweepPoint {
 
 struct Sweep {
   std::string name;
-  std::string source;      // sweep file
-  std::string scene_file;  // resolved path of the scene
+  std::string source;                                      // sweep file
+  std::string scene_file;                                  // resolved path of the scene
   std::vector<std::pair<std::string, std::string>> fixed;  // [set] overrides for every point
   std::vector<std::string> overrides;  // "section.key=value" from the command line, after [set]
   std::vector<SweepPoint> points;
@@ -47,12 +47,11 @@ std::string find_sweep_scene(const std::string& sweep_file, const std::string& s
 Scene point_scene(const Sweep& sw, const SweepPoint& p);
 
 struct SweepOptions {
-  std::string out;   // sweep directory (default runs/<name>)
+  std::string out;           // sweep directory (default runs/<name>)
   EnsembleOptions ensemble;  // threads, jobs, cache, checkpoint intervals of the seeds
   // Called with (task index, simulated time reached) as a task runs (progress lines).
   std::function<void(std::size_t, double)> progress;
 };
-
 
 // The sweep's output directory (opt.out, default runs/<name>).
 std::string sweep_root(const Sweep& sw, const SweepOptions& opt);

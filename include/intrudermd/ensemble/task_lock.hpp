@@ -16,9 +16,10 @@ class TaskLock {
   // `advice` make the refusal: "<path>: <what> is being run by <holder>; <advice>". A holder
   // that only keeps others out while it looks (`name_holder` false) leaves the file's bytes as
   // they are.
-  explicit TaskLock(const std::string& path, const std::string& what = "this task",
-                    const std::string& advice = "one task runs once at a time (wait for it to end, or stop it, then rerun)",
-                    bool name_holder = true);
+  explicit TaskLock(
+      const std::string& path, const std::string& what = "this task",
+      const std::string& advice = "one task runs once at a time (wait for it to end, or stop it, then rerun)",
+      bool name_holder = true);
   ~TaskLock();
   TaskLock(const TaskLock&) = delete;
   TaskLock& operator=(const TaskLock&) = delete;

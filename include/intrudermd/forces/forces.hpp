@@ -38,8 +38,8 @@ struct ForceTally {
 // there are no per-thread copies of the forces.
 struct ForceBuffers {
   std::vector<ForceTally> tally;  // one per thread
-  Array ffx, ffy, ffz;     // frictional force on each grain (written only with friction and books)
-  Vec3 intruder_ff{};      // and on the intruder
+  Array ffx, ffy, ffz;            // frictional force on each grain (written only with friction and books)
+  Vec3 intruder_ff{};             // and on the intruder
   static constexpr int components = 9;  // force, torque, frictional force
   void resize(int threads, std::size_t n);
 };
@@ -56,8 +56,8 @@ Kernel kernel_for(const System& sys, bool guarded = false, bool books = true);
 // contacts' closing rates and stiffnesses. Books change no force, torque or tally bit.
 // With `inner` (usable for nl and threads: PrunedList::usable) the grain pairs come from it
 // instead of nl's rows: the same bits, fewer pairs.
-ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads,
-                          Kernel kernel, const PrunedList* inner = nullptr);
+ForceTally compute_forces(System& sys, const NeighbourList& nl, ForceBuffers& buf, int threads, Kernel kernel,
+                          const PrunedList* inner = nullptr);
 
 // Total pair potential energy from the lists (pure: touches no forces).
 double potential_energy(const System& sys, const NeighbourList& nl, int threads);

@@ -33,8 +33,8 @@ class OutputStream {
   OutputStream& operator=(const OutputStream&) = delete;
   void print(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
   void flush();
-  long tell();    // bytes written so far (the file's length after a flush)
-  void close();   // checked; the destructor closes unchecked only after an error elsewhere
+  long tell();   // bytes written so far (the file's length after a flush)
+  void close();  // checked; the destructor closes unchecked only after an error elsewhere
   const std::string& path() const { return path_; }
 
  private:

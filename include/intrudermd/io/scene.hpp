@@ -18,8 +18,8 @@ struct Scene {
   // [box]
   std::array<double, 3> box{70.0, 30.0, 30.0};
   // [grains]
-  double phi = 0.0;       // core volume fraction, intruder included (0 = use count)
-  std::int64_t count = 0; // grain count (0 = from phi)
+  double phi = 0.0;        // core volume fraction, intruder included (0 = use count)
+  std::int64_t count = 0;  // grain count (0 = from phi)
   double core = 1.0, shell = 1.1, v0 = 10.0, mass = 1.0;
   // [intruder]
   double k = 3.0;  // diameter in units of R1 (0 = no intruder)
@@ -29,7 +29,7 @@ struct Scene {
   // [integration]
   double dt = 0.0005, skin = 0.3, prune_skin = 0.025;
   std::int64_t sort_every = 1;
-  std::int64_t guard = 2;  // 0 none, 1 check, 2 adaptive sub-steps (imd::Guard)
+  std::int64_t guard = 2;         // 0 none, 1 check, 2 adaptive sub-steps (imd::Guard)
   double books_tolerance = 2e-3;  // c of books_check.hpp (0: no check)
   std::int64_t books = 1;         // 1: energy books kept (and checked); 0: not kept (StepParams::books)
   // [preparation]
@@ -42,8 +42,8 @@ struct Scene {
   std::int64_t seeds = 25, base_seed = 1;
 
   // Derived.
-  std::size_t grain_count() const;   // from count, or from phi
-  double actual_phi() const;         // phi the grain count really gives
+  std::size_t grain_count() const;  // from count, or from phi
+  double actual_phi() const;        // phi the grain count really gives
   bool phi_given() const { return phi > 0.0; }
 };
 

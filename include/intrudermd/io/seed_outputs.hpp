@@ -23,8 +23,8 @@ class SeedTrajectory {
   static SeedTrajectory create(const std::string& path, std::int64_t every, std::uint32_t seed);
   // The trajectory of a run resumed at production step `step`: the frames after it are cut
   // (Trajectory::resume); `note` says how many.
-  static SeedTrajectory resume(const std::string& path, std::int64_t every, std::uint32_t seed, std::int64_t step,
-                               std::string& note);
+  static SeedTrajectory resume(const std::string& path, std::int64_t every, std::uint32_t seed,
+                               std::int64_t step, std::string& note);
   // Steps from `step` to the next frame; `otherwise` when there is no trajectory.
   std::int64_t steps_to_frame(std::int64_t step, std::int64_t otherwise) const;
   // Appends the frame of `step` when a frame falls on it.

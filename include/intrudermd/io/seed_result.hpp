@@ -15,13 +15,13 @@ namespace imd {
 
 struct PreparationReport {
   bool from_cache = false;
-  std::string key;          // the parameters the cached state is keyed by
-  double temperature = 0.0; // translational grain temperature at t = 0
-  double a2 = 0.0;          // Sonine coefficient at t = 0
-  double ks = 0.0;          // Kolmogorov-Smirnov distance of velocity components from N(0, T)
-  double msd = 0.0;         // grains' mean-square displacement over the elastic phase
-  bool fluid = true;        // msd above one core diameter squared
-  double q6 = 0.0;          // global bond order (neighbours within 1.3 R1): amorphous ~0.02, fcc 0.57
+  std::string key;           // the parameters the cached state is keyed by
+  double temperature = 0.0;  // translational grain temperature at t = 0
+  double a2 = 0.0;           // Sonine coefficient at t = 0
+  double ks = 0.0;           // Kolmogorov-Smirnov distance of velocity components from N(0, T)
+  double msd = 0.0;          // grains' mean-square displacement over the elastic phase
+  bool fluid = true;         // msd above one core diameter squared
+  double q6 = 0.0;           // global bond order (neighbours within 1.3 R1): amorphous ~0.02, fcc 0.57
   double solid_fraction = 0.0;
   double phi = 0.0;
   double wall = 0.0;
@@ -50,16 +50,16 @@ struct SeedResult {
   std::uint32_t seed = 0;
   PreparationReport prep;
   std::vector<SeriesRow> rows;
-  double vs = 0.0;        // time average of V_x over the steady window
-  double T_s = 0.0;       // time average of the grain temperature over the steady window
-  double a2 = 0.0;        // Sonine a2 averaged over the steady window's rows
-  double wall = 0.0;      // seconds for this seed (production only)
+  double vs = 0.0;    // time average of V_x over the steady window
+  double T_s = 0.0;   // time average of the grain temperature over the steady window
+  double a2 = 0.0;    // Sonine a2 averaged over the steady window's rows
+  double wall = 0.0;  // seconds for this seed (production only)
   double particle_steps = 0.0;
   std::int64_t builds = 0, dangerous = 0;
   GuardStats guard;
-  BooksRecord books;      // the energy books' worst and final residual
-  PhaseTimers timers;     // wall seconds per phase of the production steps
-  FieldRecord field;      // the field file's time and frame (not written: none, or a result of an older version)
+  BooksRecord books;   // the energy books' worst and final residual
+  PhaseTimers timers;  // wall seconds per phase of the production steps
+  FieldRecord field;   // the field file's time and frame (not written: none, or a result of an older version)
 };
 
 }  // namespace imd

@@ -52,10 +52,10 @@ struct StateRow {
   double x[3]{}, v[3]{}, w[3]{};
   std::int64_t image[3]{};
   double radius = 0.0, mass = 0.0, ase_mass = 0.0;  // 0: the column is absent
-  std::size_t line = 0;             // line number in the file, for messages
+  std::size_t line = 0;                             // line number in the file, for messages
 };
 struct StateFrame {
-  std::string path;  // the file (without a frame suffix)
+  std::string path;                   // the file (without a frame suffix)
   std::size_t frame = 0, frames = 0;  // which frame of how many complete ones
   double lattice[9]{};
   StateInfo info;  // comment-line fields other than Lattice, Properties and pbc

@@ -26,7 +26,8 @@ class Trajectory {
   // keeps the frames written up to that step, cuts the frames after it (they are redone), and
   // checks that `expected` frames remain; CheckpointError when the file does not fit.
   // Returns in `note` what was cut.
-  static Trajectory resume(const std::string& path, std::int64_t step, std::size_t expected, std::string& note);
+  static Trajectory resume(const std::string& path, std::int64_t step, std::size_t expected,
+                           std::string& note);
 
   // Appends one frame (the header carries Time, step and `info`) and flushes it to the file.
   void write(const System& sys, double time, std::int64_t step, const StateInfo& info);

@@ -55,8 +55,10 @@ struct CellGrid {
   // The cell along axis a of a position within one box length of [0, L) (grains stand up to
   // half the skin outside the box between list builds), periodically.
   int coordinate(double x, int a) const {
-    if (x < 0.0) x += length[a];
-    else if (x >= length[a]) x -= length[a];
+    if (x < 0.0)
+      x += length[a];
+    else if (x >= length[a])
+      x -= length[a];
     const int c = static_cast<int>(x * inv_size[a]);
     return c >= n[a] ? n[a] - 1 : (c < 0 ? 0 : c);
   }

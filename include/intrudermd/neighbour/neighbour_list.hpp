@@ -34,9 +34,9 @@ struct NeighbourList {
   std::vector<std::uint32_t> offset;
   std::vector<std::uint32_t> cross_offset;
   std::vector<std::uint32_t> list;
-  std::vector<std::uint32_t> owner;       // the row of each entry (i of pair k): lets the force
-                                          // loop run over pairs flat, without a loop per row
-  std::vector<std::uint32_t> intruder;    // grains within the intruder's range + skin
+  std::vector<std::uint32_t> owner;     // the row of each entry (i of pair k): lets the force
+                                        // loop run over pairs flat, without a loop per row
+  std::vector<std::uint32_t> intruder;  // grains within the intruder's range + skin
   // The force loop's split between threads: thread t of import_threads writes only its static
   // chunk of grains. A pair of its rows whose partner j lies in a later thread's chunk is
   // computed by both threads, each for its own grain: here are, for thread t, the pairs
@@ -91,8 +91,8 @@ struct NeighbourList {
   void save(ByteWriter& out) const;
   void load(ByteReader& in);
 
-  std::vector<std::vector<std::uint32_t>> scratch;  // per-thread plain rows during a build
-  std::vector<std::vector<std::uint32_t>> cross_scratch;  // per-thread crossing rows
+  std::vector<std::vector<std::uint32_t>> scratch;         // per-thread plain rows during a build
+  std::vector<std::vector<std::uint32_t>> cross_scratch;   // per-thread crossing rows
   std::vector<std::vector<std::uint32_t>> import_scratch;  // per-thread imports during a build
 
   // Sets owner for the given grains' rows, plain and crossing (after a build's join, and after a

@@ -16,8 +16,7 @@ struct KickEnergy {
 };
 
 // amplitude = sqrt(Gamma dt_k) = sqrt(12 xi^2 n_kick dt).
-KickEnergy apply_kick(Grains& g, std::uint32_t seed, std::uint64_t kick, double amplitude,
-                      int threads);
+KickEnergy apply_kick(Grains& g, std::uint32_t seed, std::uint64_t kick, double amplitude, int threads);
 
 inline double kick_amplitude(double xi, double dt_kick) { return std::sqrt(12.0 * xi * xi * dt_kick); }
 

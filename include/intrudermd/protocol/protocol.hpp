@@ -55,13 +55,13 @@ System prepare_seed(const Scene& s, const PreparationSetup& p, PreparationReport
 // The elastic phase continued from its checkpoint (`saved`, read past the phase and the
 // fingerprint) to t = 0; `restored` is called with the time the checkpoint holds before the phase
 // goes on (progress, the note of the resume).
-System resume_preparation(const Scene& s, const PreparationSetup& p, ByteReader& saved, PreparationReport& report,
-                          const std::function<void(double)>& restored);
+System resume_preparation(const Scene& s, const PreparationSetup& p, ByteReader& saved,
+                          PreparationReport& report, const std::function<void(double)>& restored);
 
 struct SeedOutput {
-  std::string dir;       // where per-seed files go
-  std::string cache;     // preparation cache ("" = none)
-  std::string init;      // start from this state file instead of the protocol
+  std::string dir;    // where per-seed files go
+  std::string cache;  // preparation cache ("" = none)
+  std::string init;   // start from this state file instead of the protocol
   // The --init state, read and checked once before the run (read from `init` when not given).
   std::shared_ptr<const System> init_state;
   int threads = 1;

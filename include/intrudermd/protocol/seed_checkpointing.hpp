@@ -36,7 +36,8 @@ struct SeedCheckpointing {
   // Throws Interrupted saying at what time the seed stopped and where its checkpoint is.
   [[noreturn]] void interrupted(double t) const;
 
-  static constexpr double kPollSeconds = 0.1;  // a stop waits this long; a chunk boundary costs one pass over the grains
+  static constexpr double kPollSeconds =
+      0.1;  // a stop waits this long; a chunk boundary costs one pass over the grains
   static constexpr std::int64_t kMaxChunk = std::int64_t{1} << 20;
   std::int64_t pace = 1;         // steps per chunk; the first chunk measures the rate
   std::int64_t chunk_steps = 0;  // the chunk being run (0: none yet)

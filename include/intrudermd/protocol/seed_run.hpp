@@ -27,7 +27,7 @@ class SeedRun {
  private:
   // The production run's own state beyond the Simulation, stored in its checkpoints as bytes.
   struct RunState {
-    std::int64_t done = 0;                      // production steps taken
+    std::int64_t done = 0;                           // production steps taken
     double vs_sum = 0.0, T_sum = 0.0, a2_sum = 0.0;  // sums over the steady window's rows
     long n_steady = 0;
     Vec3 com0{}, start{};      // the grains' centre of mass and the intruder at t = 0 (unwrapped)
@@ -58,17 +58,17 @@ class SeedRun {
   const Scene& scene_;
   const std::size_t index_;
   const SeedOutput& out_;
-  const bool booked_;                // the energy books are kept and checked
-  const std::int64_t per_row_;       // steps between series rows
-  const std::int64_t total_;         // production steps
-  const std::int64_t per_frame_;     // steps between trajectory frames (0: none)
+  const bool booked_;             // the energy books are kept and checked
+  const std::int64_t per_row_;    // steps between series rows
+  const std::int64_t total_;      // production steps
+  const std::int64_t per_frame_;  // steps between trajectory frames (0: none)
   SeedResult result_;
   SeedCheckpointing ck_;
   std::optional<Simulation> sim_;
   RunState state_;
   std::optional<SeriesRecorder> series_;
   std::optional<SeedTrajectory> trajectory_;
-  bool resumed_run_ = false;         // continues a production checkpoint (t = 0 is behind it)
+  bool resumed_run_ = false;  // continues a production checkpoint (t = 0 is behind it)
   std::chrono::steady_clock::time_point wall_start_;  // this session's production run
 };
 

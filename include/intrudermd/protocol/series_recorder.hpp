@@ -26,8 +26,8 @@ class SeriesRecorder {
   // The series of a run resumed from its checkpoint at time `t_checkpoint`, which holds `rows`
   // and the file's length `bytes` when it was taken: the rows after those are cut (they are
   // redone); `note` says how many, up to what time.
-  SeriesRecorder(const std::string& path, std::vector<SeriesRow> rows, std::uint64_t bytes, double t_checkpoint,
-                 std::string& note);
+  SeriesRecorder(const std::string& path, std::vector<SeriesRow> rows, std::uint64_t bytes,
+                 double t_checkpoint, std::string& note);
 
   // Writes `row` to the file, flushed, and keeps it.
   void append(const SeriesRow& row);
