@@ -4,7 +4,8 @@ include(GoogleTest)
 # paper's full-size scenes or long elastic phases: too slow under sanitizers (label heavy, still
 # part of `make test`).
 set(HEAVY test_paper_scenes test_protocol)
-file(GLOB UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
+# tests/unit/<layer>/ holds the tests of that layer (docs/design/layers.md).
+file(GLOB UNIT_TESTS CONFIGURE_DEPENDS unit/*/*.cpp)
 foreach(src ${UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   set(labels unit)
