@@ -50,6 +50,11 @@ rm -rf "$dest/figures"
 "$bin" figures "${sweeps[@]}" --out "$dest/figures"
 # The tables name the run directories they came from; the logs of a successful gnuplot are empty.
 rm -f "$dest"/figures/*.log
+# The committed PNGs are palette images (pngquant, when installed: tools/install_deps.sh report):
+# line plots lose nothing a reader sees and take a third of the space; the SVGs stay exact.
+if command -v pngquant > /dev/null; then
+  pngquant --quality=80-98 --speed 1 --skip-if-larger --force --ext .png "$dest"/figures/*.png || true
+fi
 fields=0
 for prefix in ${FIELD_FIGURES-fig1_phi0.1_k3 fig1_phi0.3_k3}; do
   for table in "$dest"/figures/"$prefix"*.dat; do
