@@ -60,4 +60,40 @@ inline void write_fake(const fs::path& d, const Fake& f, std::mt19937_64& rng, b
   write_state((d / "seed_000_final.xyz").string(), sys, {{"Time", "100"}});
 }
 
+// The sweeps both figure tests draw from. Pulled: k = 5 at phi 0.1 ... 0.4 over nine forces from
+// 0.01 to 1e4 on the crossover law with V_cross = 2 and the mobility C^-1 (phi_J - phi)^gamma
+// (C = 2, gamma = 1.75, phi_J = 0.48), one run directory p<n> each; `with_states(phi, i)` asks for
+// a run's field file and final state, `extra(dir, phi)` adds files of the test's own. Heated: four
+// unforced runs at xi 0.25 ... 2 with T_s = 0.7 xi^(4/3), with final states.
+// GCC 12 reports a bogus overlap (-Wrestrict) in std::string's insert when a literal is prepended to
+// a temporary string, as in the directory names here: GCC bug 105329.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+template <class WithStates, class Extra>
+void write_pulled_runs(const fs::path& root, std::mt19937_64& rng, WithStates&& with_states, Extra&& extra) {
+  const double Vc = 2.0, C = 2.0, gamma = 1.75, phiJ = 0.48;
+  int n = 0;
+  for (double phi : {0.1, 0.2, 0.3, 0.4}) {
+    const double mu = std::pow(phiJ - phi, gamma) / C;
+    for (int i = 0; i < 9; ++i) {
+      const double F = 0.01 * std::pow(1e6, i / 8.0);
+      const fs::path d = root / ("p" + std::to_string(n++));
+      write_fake(d, {phi, 5.0, F, 1.0, analysis::crossover_model(F, Vc / mu, Vc, 1.0, 0.5, 2.0), 1.0}, rng,
+                 with_states(phi, i));
+      extra(d, phi);
+    }
+  }
+}
+
+inline void write_heated_runs(const fs::path& root, std::mt19937_64& rng) {
+  for (double xi : {0.25, 0.5, 1.0, 2.0})
+    write_fake(root / ("x" + std::to_string(xi)), {0.3, 0.0, 0.0, xi, 0.0, 0.7 * std::pow(xi, 4.0 / 3.0)},
+               rng, true);
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
 }  // namespace imd::test

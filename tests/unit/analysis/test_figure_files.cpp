@@ -66,27 +66,18 @@ fs::path fixture(const std::string& tag) {
   const fs::path root = test::scratch_dir(tag);
   fs::remove_all(root);
   std::mt19937_64 rng(21);
-  const double Vc = 2.0, C = 2.0, gamma = 1.75, phiJ = 0.48;
-  int n = 0;
-  for (double phi : {0.1, 0.2, 0.3, 0.4}) {
-    const double mu = std::pow(phiJ - phi, gamma) / C;
-    for (int i = 0; i < 9; ++i) {
-      const double F = 0.01 * std::pow(1e6, i / 8.0);
-      const fs::path d = root / "pulled" / ("p" + std::to_string(n++));
-      test::write_fake(d, {phi, 5.0, F, 1.0, crossover_model(F, Vc / mu, Vc, 1.0, 0.5, 2.0), 1.0}, rng,
-                       phi == 0.1 && (i == 4 || i == 6));
-      if (phi == 0.4) write_seed_series(d, rng);
-    }
-  }
+  test::write_pulled_runs(
+      root / "pulled", rng, [](double phi, int i) { return phi == 0.1 && (i == 4 || i == 6); },
+      [&](const fs::path& d, double phi) {
+        if (phi == 0.4) write_seed_series(d, rng);
+      });
   for (double Lx : {30.0, 60.0})
     for (double F : {1.0, 3.0, 10.0, 30.0, 100.0, 300.0}) {
       const double V = Lx == 30.0 && F < 5.0 ? -0.01 * F : 0.1 * F / std::sqrt(1.0 + F / 30.0);
       test::write_fake(root / "boxes" / ("L" + std::to_string(int(Lx)) + "_F" + std::to_string(int(F))),
                        {0.3, 3.0, F, 1.0, V, 1.0, {Lx, 15.0, 15.0}}, rng, false);
     }
-  for (double xi : {0.25, 0.5, 1.0, 2.0})
-    test::write_fake(root / "heated" / ("x" + std::to_string(xi)),
-                     {0.3, 0.0, 0.0, xi, 0.0, 0.7 * std::pow(xi, 4.0 / 3.0)}, rng, true);
+  test::write_heated_runs(root / "heated", rng);
   return root;
 }
 #if defined(__GNUC__) && !defined(__clang__)

@@ -192,19 +192,9 @@ fs::path fake_sweep(const std::string& tag) {
   const fs::path root = test::scratch_dir(tag);
   fs::remove_all(root);
   std::mt19937_64 rng(3);
-  const double Vc = 2.0, C = 2.0, gamma = 1.75, phiJ = 0.48;
-  int n = 0;
-  for (double phi : {0.1, 0.2, 0.3, 0.4}) {
-    const double mu = std::pow(phiJ - phi, gamma) / C;
-    for (int i = 0; i < 9; ++i) {
-      const double F = 0.01 * std::pow(1e6, i / 8.0);
-      const double V = crossover_model(F, Vc / mu, Vc, 1.0, 0.5, 2.0);
-      write_fake(root / "pulled" / ("p" + std::to_string(n++)), {phi, 5.0, F, 1.0, V, 1.0}, rng, i == 4);
-    }
-  }
-  for (double xi : {0.25, 0.5, 1.0, 2.0})
-    write_fake(root / "heated" / ("x" + std::to_string(xi)),
-               {0.3, 0.0, 0.0, xi, 0.0, 0.7 * std::pow(xi, 4.0 / 3.0)}, rng, true);
+  test::write_pulled_runs(
+      root / "pulled", rng, [](double, int i) { return i == 4; }, [](const fs::path&, double) {});
+  test::write_heated_runs(root / "heated", rng);
   return root;
 }
 #if defined(__GNUC__) && !defined(__clang__)
