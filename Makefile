@@ -11,7 +11,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
 WERROR     ?= OFF
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps configure build test validate check-bits run figures results results-quick bench bench-lammps accuracy stability asan tsan clean slurm-test
+.PHONY: all deps lint-deps configure build test validate check-bits run figures results results-quick bench bench-lammps accuracy stability asan tsan clean slurm-test
 
 all: build
 
@@ -19,6 +19,10 @@ all: build
 # goes on with what the machine has; CMake names any library it then cannot find.
 deps:
 	@bash tools/install_deps.sh --best-effort
+
+# The formatter and the static analyser that `make test` runs (tests format and tidy).
+lint-deps:
+	@bash tools/install_deps.sh --best-effort lint
 
 configure: deps
 	@cmake -S . -B $(BUILD) $(CMAKE_ARGS) > /dev/null
@@ -29,7 +33,7 @@ build: configure
 # Unit tests: the physics guards, minutes not hours.
 test validate asan: BUILD_TESTS = ON
 test: WERROR = ON
-test: build
+test: lint-deps build
 	@cd $(BUILD) && OMP_NUM_THREADS=$(NTHREADS) ctest --output-on-failure -LE validation
 
 # Long physics validations (statistical tests over long runs).

@@ -94,3 +94,11 @@ set_tests_properties(cli_install PROPERTIES LABELS cli)
 # layer and the layers below it.
 add_test(NAME layers COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_SOURCE_DIR}/tools/check_layers.py ${CMAKE_SOURCE_DIR})
 set_tests_properties(layers PROPERTIES LABELS unit)
+
+# The code's form: every C++ file as .clang-format writes it, and clang-tidy's bugprone-*,
+# performance-* and function-size checks (.clang-tidy) without a finding over src/. A missing
+# tool is a skip, except under CI=true.
+add_test(NAME format COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check_format.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(format PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+add_test(NAME tidy COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check_tidy.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(tidy PROPERTIES LABELS lint SKIP_RETURN_CODE 77 TIMEOUT 1500)

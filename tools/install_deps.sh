@@ -8,7 +8,9 @@
 #   figures     gnuplot with the pngcairo and svg terminals and the font the scripts name (DejaVu
 #               Sans: Greek letters, ±, ×, ≤), for `intrudermd figures` / `make figures`
 #               (optional: without it the figures command writes tables and scripts only)
-#   report      numpy, pandas and scipy for tools/fig1_drift.py (data/results/REPORT.md)
+#   report      numpy, pandas and scipy for tools/fig1_drift.py (data/results/REPORT.md), pngquant
+#               for the committed figures (tools/collect_results.sh)
+#   lint        clang-format 14 and clang-tidy 14 (tools/check_format.sh, tools/check_tidy.sh)
 set -euo pipefail
 # python3-ase and python3-mdanalysis: the tests read the program's extended-XYZ files with them;
 # python3-pandas: the tests read every CSV file with it (tests/python/check_formats.py).
@@ -20,8 +22,9 @@ for group in "$@"; do
   case "$group" in
     --best-effort) best_effort=1 ;;
     figures) packages=(gnuplot-nox fonts-dejavu-core) ;;
-    report) packages=(python3-numpy python3-pandas python3-scipy) ;;
-    *) echo "install_deps: unknown group '$group' (known: figures, report)" >&2; exit 2 ;;
+    report) packages=(python3-numpy python3-pandas python3-scipy pngquant) ;;
+    lint) packages=(clang-format-14 clang-tidy-14) ;;
+    *) echo "install_deps: unknown group '$group' (known: figures, report, lint)" >&2; exit 2 ;;
   esac
 done
 # Cannot install: say so, then fail, or with --best-effort leave the rest to CMake.

@@ -10,7 +10,7 @@ namespace imd::analysis {
 std::vector<double> asymptote_crossover(const std::vector<double>& F, const std::vector<double>& V,
                                         const std::vector<double>& se, std::size_t n_small,
                                         std::size_t n_large) {
-  const std::vector<double> none{kNaN, kNaN};
+  std::vector<double> none{kNaN, kNaN};
   const std::size_t n = F.size();
   if (n_small < 1 || n_large < 1 || n_small + n_large > n) return none;
   double sFF = 0.0, sFV = 0.0;  // V = mu F through the origin, weights 1/se^2
@@ -32,7 +32,7 @@ std::vector<double> asymptote_crossover(const std::vector<double>& F, const std:
 
 std::vector<double> slope_crossover(const std::vector<double>& F, const std::vector<double>& V,
                                     double slope) {
-  const std::vector<double> none{kNaN, kNaN};
+  std::vector<double> none{kNaN, kNaN};
   const std::size_t n = F.size();
   if (n < 3) return none;
   std::vector<double> lF(n), lV(n);

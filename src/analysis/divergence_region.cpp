@@ -55,7 +55,7 @@ std::vector<RangeFit> divergence_by_range(const DivergenceSet& d, std::size_t mi
       r.phi_lo = p.front(), r.phi_hi = p.back(), r.points = p.size();
       r.fit = fit_divergence(p, y, s, std::nullopt, fo);
       r.region = joint_region(r.fit, level);
-      out.push_back(std::move(r));
+      out.push_back(r);
     }
   return out;
 }

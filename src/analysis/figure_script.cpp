@@ -39,6 +39,7 @@ std::vector<std::string> file_names(const std::vector<std::pair<std::string, Box
   std::map<std::string, std::set<std::string>> boxes;
   for (const auto& [base, box] : items) boxes[base].insert(box_tag(box));
   std::vector<std::string> out;
+  out.reserve(items.size());
   for (const auto& [base, box] : items)
     out.push_back(boxes[base].size() > 1 ? base + "_" + box_tag(box) : base);
   return out;
@@ -46,6 +47,7 @@ std::vector<std::string> file_names(const std::vector<std::pair<std::string, Box
 
 std::vector<std::string> group_names(const std::string& fig, const std::vector<ForceGroup>& groups) {
   std::vector<std::pair<std::string, Box>> items;
+  items.reserve(groups.size());
   for (const auto& g : groups) items.push_back({fig + "_phi" + phi_tag(g.phi) + "_k" + tag(g.k), g.box});
   std::vector<std::string> names = file_names(items);
   // Groups that differ in the time step alone (a time-step check) take it in their names.

@@ -115,6 +115,7 @@ void fig3(Writer& w, const std::vector<ForceGroup>& groups) {
   for (const auto& g : groups)
     if (g.runs.size() >= 3) byphi[{std::lround(g.phi * 1e4), box_tag(g.box)}].push_back(&g);
   std::vector<std::pair<std::string, Box>> items;
+  items.reserve(byphi.size());
   for (const auto& [key, gs] : byphi)
     items.push_back({"fig3_phi" + phi_tag(gs.front()->phi), gs.front()->box});
   const std::vector<std::string> names = file_names(items);
@@ -292,6 +293,7 @@ void fig3_boxes(Writer& w, const std::vector<ForceGroup>& groups) {
 void fig4(Writer& w, const std::vector<ForceGroup>& groups, double phi_J) {
   const std::vector<DivergenceSet> sets = divergence_sets(groups, phi_J);
   std::vector<std::pair<std::string, Box>> items;
+  items.reserve(sets.size());
   for (const auto& d : sets) items.push_back({"fig4_k" + tag(d.k), d.box});
   const std::vector<std::string> names = file_names(items);
   for (std::size_t di = 0; di < sets.size(); ++di) {

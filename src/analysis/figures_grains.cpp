@@ -10,6 +10,7 @@ namespace imd::analysis::figure {
 // --- T_s(xi) --------------------------------------------------------------------------------------
 void fig_ts(Writer& w, const std::vector<TemperatureGroup>& tgs) {
   std::vector<std::pair<std::string, Box>> items;
+  items.reserve(tgs.size());
   for (const auto& g : tgs)
     items.push_back({"ts_xi_phi" + phi_tag(g.phi) + (g.k > 0 ? "_k" + tag(g.k) : ""), g.box});
   const std::vector<std::string> names = file_names(items);

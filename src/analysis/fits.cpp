@@ -25,6 +25,7 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, con
   LineFit out;
   if (x.size() < 2) return out;
   std::vector<double> w;
+  w.reserve(sig.size());
   for (double s : sig) w.push_back(1.0 / (s * s));
   const Line l = weighted_line(x, y, w);
   if (!std::isfinite(l.b)) return out;

@@ -125,11 +125,11 @@ std::vector<std::string> seed_series(const fs::path& dir) {
 
 }  // namespace
 
-RunData read_run(const std::string& dir) {
-  RunData r;
-  r.dir = dir;
-  // Only a complete result is analysed: its summary.json is written last, after run.json, and a
-  // run that failed or stopped carries its marker.
+namespace {
+
+// Only a complete result is analysed: its summary.json is written last, after run.json, and a
+// run that failed or stopped carries its marker.
+void check_complete(const std::string& dir) {
   for (const char* marker : {"FAILED", "INTERRUPTED", "RUNNING"})
     if (fs::exists(fs::path(dir) / marker))
       throw InputError(dir + ": not a complete result (" + marker + " is there: " +
@@ -140,8 +140,31 @@ RunData read_run(const std::string& dir) {
     throw InputError(dir +
                      ": not a complete result (summary.json without its run.json: the run did not finish "
                      "writing its outputs)");
-  const fs::path sp = fs::path(dir) / "summary.json";
-  const std::string sf = sp.string();
+}
+
+// xi, mu, dt and the box are in the resolved scene written with every run; summary.json (`s`, read
+// from `sf`) may carry the box too, for a run directory copied without its scene.
+void read_scene_keys(RunData& r, const std::string& dir, const Json& s, const std::string& sf) {
+  const fs::path scene = fs::path(dir) / "scene.toml";
+  if (fs::exists(scene)) {
+    const Scene sc = load_scene(scene.string());
+    r.xi = sc.xi;
+    r.mu = sc.mu;
+    r.dt = sc.dt;
+    r.box = sc.box;
+    return;
+  }
+  const auto b = json_numbers(s, "box", sf);
+  if (b.empty())
+    throw InputError(sf + ": no \"box\" key and no " + scene.string() +
+                     ": the box edges are needed to keep runs in different boxes apart");
+  if (b.size() != 3 || !std::all_of(b.begin(), b.end(), [](double v) { return v > 0.0; }))
+    throw InputError(sf + ": key \"box\" must be three positive edges [Lx, Ly, Lz]");
+  r.box = {b[0], b[1], b[2]};
+}
+
+void read_summary(RunData& r, const std::string& dir) {
+  const std::string sf = (fs::path(dir) / "summary.json").string();
   const Json s = read_json_file(sf);
   if (!s.is_object()) throw InputError(sf + ": not a JSON object");
   r.force = json_number(s, "force", sf, true);
@@ -156,32 +179,17 @@ RunData read_run(const std::string& dir) {
   r.seeds = std::isfinite(seeds) ? static_cast<std::size_t>(seeds) : 0;
   const auto w = json_numbers(s, "steady_window", sf);
   if (w.size() == 2) r.steady_from = w[0], r.steady_to = w[1];
-  // xi, mu and the box are in the resolved scene written with every run; summary.json may carry
-  // the box too, for a run directory copied without its scene.
-  const fs::path scene = fs::path(dir) / "scene.toml";
-  if (fs::exists(scene)) {
-    const Scene sc = load_scene(scene.string());
-    r.xi = sc.xi;
-    r.mu = sc.mu;
-    r.dt = sc.dt;
-    r.box = sc.box;
-  } else {
-    const auto b = json_numbers(s, "box", sf);
-    if (b.empty())
-      throw InputError(sf + ": no \"box\" key and no " + scene.string() +
-                       ": the box edges are needed to keep runs in different boxes apart");
-    if (b.size() != 3 || !std::all_of(b.begin(), b.end(), [](double v) { return v > 0.0; }))
-      throw InputError(sf + ": key \"box\" must be three positive edges [Lx, Ly, Lz]");
-    r.box = {b[0], b[1], b[2]};
-  }
+  read_scene_keys(r, dir, s, sf);
+}
 
-  const fs::path ep = fs::path(dir) / "ensemble.csv";
+// The ensemble's series, then each seed's transverse displacement at the ensemble's times: the
+// ensemble keeps the rows every seed has; a seed file must have them, at the same times.
+void read_series(RunData& r, const std::string& dir) {
   {
-    auto c = csv_columns(ep, {"t", "V_mean", "V_se", "d_rms", "d_rms_se"});
+    auto c = csv_columns(fs::path(dir) / "ensemble.csv", {"t", "V_mean", "V_se", "d_rms", "d_rms_se"});
     r.t = std::move(c[0]), r.V = std::move(c[1]), r.V_se = std::move(c[2]), r.d = std::move(c[3]);
     r.d_se = std::move(c[4]);
   }
-  // The ensemble keeps the rows every seed has; a seed file must have them, at the same times.
   for (const auto& sf : seed_series(dir)) {
     const auto c = csv_columns(sf, {"t", "dy", "dz"});
     if (c[0].size() < r.t.size())
@@ -198,6 +206,16 @@ RunData read_run(const std::string& dir) {
     r.seed_dy.emplace_back(c[1].begin(), c[1].begin() + static_cast<std::ptrdiff_t>(r.t.size()));
     r.seed_dz.emplace_back(c[2].begin(), c[2].begin() + static_cast<std::ptrdiff_t>(r.t.size()));
   }
+}
+
+}  // namespace
+
+RunData read_run(const std::string& dir) {
+  RunData r;
+  r.dir = dir;
+  check_complete(dir);
+  read_summary(r, dir);
+  read_series(r, dir);
   const fs::path seeds_csv = fs::path(dir) / "seeds.csv";
   if (fs::exists(seeds_csv)) {
     const auto c = csv_columns(seeds_csv, {"seed", "V_s"});

@@ -17,9 +17,9 @@ void take_snapshot(const System& sys, KineticSnapshot& snap) {
   std::size_t slots = 0;
   for (std::size_t i = 0; i < g.size(); ++i) slots = std::max<std::size_t>(slots, g.id[i] + 1);
   snap.slots = slots;
-  snap.state.assign(6 * (slots + 1), 0.0);  // x, y, z, fx, fy, fz per id; the last: the intruder
+  snap.state.assign(6 * std::size_t{slots + 1}, 0.0);  // x, y, z, fx, fy, fz per id; the last: the intruder
   for (std::size_t i = 0; i < g.size(); ++i) {
-    double* q = &snap.state[6 * g.id[i]];
+    double* q = &snap.state[6 * std::size_t{g.id[i]}];
     q[0] = g.x[i], q[1] = g.y[i], q[2] = g.z[i], q[3] = g.fx[i], q[4] = g.fy[i], q[5] = g.fz[i];
   }
   if (sys.intruder.present) {
@@ -46,7 +46,7 @@ double turnover_since(const System& sys, KineticSnapshot& snap) {
   const Grains& g = sys.grains;
   double most = 0.0;
   for (std::size_t i = 0; i < g.size(); ++i)
-    most = std::max(most, work_since(sys.box, &snap.state[6 * g.id[i]], {g.x[i], g.y[i], g.z[i]},
+    most = std::max(most, work_since(sys.box, &snap.state[6 * std::size_t{g.id[i]}], {g.x[i], g.y[i], g.z[i]},
                                      {g.fx[i], g.fy[i], g.fz[i]}));
   if (sys.intruder.present)
     most = std::max(most, work_since(sys.box, &snap.state[6 * snap.slots], sys.intruder.x, sys.intruder.f));

@@ -292,6 +292,7 @@ void run_seeds(const Scene& s, const EnsembleOptions& opt, const std::string& di
     }
   };
   std::vector<std::thread> pool;
+  pool.reserve(opt.jobs);
   for (int j = 0; j < opt.jobs; ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
 }

@@ -582,6 +582,7 @@ void choose_sweep_parallelism(const std::vector<Scene>& scenes, const std::vecto
   const MemoryLimit limit = memory_limit();
   choose_parallelism(largest, todo.size(), cores, largest_bytes, limit.bytes, threads, jobs);
   std::vector<Scene> pending;
+  pending.reserve(todo.size());
   for (std::size_t i : todo) pending.push_back(scenes[all_tasks[i].point]);
   check_resources(pending, threads, jobs, cores, opt.ensemble.oversubscribe, limit);
 }

@@ -74,7 +74,7 @@ NeighbourList::Displacement drift_grains(Grains& g, double dt, int threads, cons
   // Per thread, then combined in thread order. Not `omp parallel for simd` with the reductions:
   // clang 14 lost grains from the max there (the largest displacement came out short, so a
   // rebuild due was missed; found by the tsan build, test Drift.MeasuresTheLargestDisplacement).
-  constexpr int pad = 8;
+  constexpr std::size_t pad = kThreadSlot;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
   std::vector<std::size_t> bad(static_cast<std::size_t>(threads) * pad, NeighbourList::Displacement::none);
   on_threads(threads, [&](const int t, const int nt) {

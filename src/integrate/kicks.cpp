@@ -112,7 +112,7 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
 template <bool Friction, bool Books, bool Join>
 JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, double h_open, int threads) {
   const std::size_t n = g.size();
-  constexpr int pad = 8;
+  constexpr std::size_t pad = kThreadSlot;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
   on_threads(threads, [&](const int t, const int nt) {
     kick_chunk<Friction, Books, Join>(g, buf, h_close, h_open, static_chunk(n, t, nt), &part[t * pad]);

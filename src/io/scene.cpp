@@ -16,8 +16,6 @@ namespace imd {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 // One key of the scene: where it lives, its type (by member pointer), its range and its meaning.
 struct Key {
   const char* section;

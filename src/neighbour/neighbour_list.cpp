@@ -120,14 +120,15 @@ void build_half_list_sorted(const System& sys, NeighbourList& nl, double range, 
       const std::uint32_t c = cg.cell_of[i];
       const std::uint32_t s0 = cg.upper_start[c], s1 = cg.upper_start[c + 1];
       std::size_t candidates = 0;
-      for (std::uint32_t s = s0; s < s1; ++s) candidates += start[upper[2 * s + 1]] - start[upper[2 * s]];
+      for (std::uint32_t s = s0; s < s1; ++s)
+        candidates += start[upper[2 * std::size_t{s} + 1]] - start[upper[2 * std::size_t{s}]];
       if (out.size() < count + candidates) out.resize(2 * (count + candidates));
       if (cross.size() < ccount + candidates) cross.resize(2 * (ccount + candidates));
       std::uint32_t* __restrict dst = out.data();
       std::uint32_t* __restrict cdst = cross.data();
       for (std::uint32_t s = s0; s < s1; ++s) {
-        const std::uint32_t b = std::max(start[upper[2 * s]], static_cast<std::uint32_t>(i + 1));
-        const std::uint32_t e = start[upper[2 * s + 1]];
+        const std::uint32_t b = std::max(start[upper[2 * std::size_t{s}]], static_cast<std::uint32_t>(i + 1));
+        const std::uint32_t e = start[upper[2 * std::size_t{s} + 1]];
         const std::uint8_t code = image[s];
         if (((code & (code >> 1)) & 0x15) == 0) {
           // The run's image is known (CellGrid::upper_image): its pairs are all plain or all
@@ -292,7 +293,7 @@ void NeighbourList::build(System& sys, int threads) {
 NeighbourList::Displacement NeighbourList::displacement(const System& sys, int threads) const {
   const Grains& g = sys.grains;
   const std::size_t n = g.size();
-  constexpr int pad = 8;
+  constexpr std::size_t pad = kThreadSlot;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
   std::vector<std::size_t> bad(static_cast<std::size_t>(threads) * pad, n);
 #pragma omp parallel num_threads(threads)

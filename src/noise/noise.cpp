@@ -11,7 +11,7 @@ namespace imd {
 
 KickEnergy apply_kick(Grains& g, std::uint32_t seed, std::uint64_t kick, double amplitude, int threads) {
   const std::size_t n = g.size();
-  constexpr int pad = 8;
+  constexpr std::size_t pad = kThreadSlot;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
 #pragma omp parallel num_threads(threads)
   {

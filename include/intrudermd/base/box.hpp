@@ -35,10 +35,7 @@ struct Box {
   // Wraps x into [0, L) and returns the number of box lengths crossed (for unwrapping).
   int wrap(double& x, int a) const {
     int n = 0;
-    if (x >= L[a]) {
-      n = static_cast<int>(std::floor(x / L[a]));
-      x -= n * L[a];
-    } else if (x < 0.0) {
+    if (x >= L[a] || x < 0.0) {
       n = static_cast<int>(std::floor(x / L[a]));
       x -= n * L[a];
     }

@@ -9,6 +9,10 @@
 
 namespace imd {
 
+// Doubles between two threads' partial results in a per-thread buffer: one 64-byte cache line each,
+// so that no two threads write the same line (false sharing).
+inline constexpr std::size_t kThreadSlot = 8;
+
 struct Range {
   std::size_t begin, end;
 };
@@ -36,7 +40,7 @@ void on_threads(int threads, F&& body) {
 // sum over i of f(i), for any thread count always combined in the same order for that count.
 template <class F>
 double parallel_sum(std::size_t n, int threads, F&& f) {
-  constexpr int pad = 8;
+  constexpr std::size_t pad = kThreadSlot;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
 #pragma omp parallel num_threads(threads)
   {
