@@ -32,6 +32,7 @@
 #include "intrudermd/io/scene.hpp"
 #include "intrudermd/io/state_file.hpp"
 #include "intrudermd/ensemble/resources.hpp"
+#include "intrudermd/ensemble/structure_ensemble.hpp"
 #include "intrudermd/ensemble/task_lock.hpp"
 #include "intrudermd/base/version.hpp"
 
@@ -508,6 +509,7 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir,
   if (gone) throw IoError((out / "summary.json").string() + ": cannot remove: " + gone.message());
   write_ensemble_csv((out / "ensemble.csv").string(), results);
   write_file_atomically((out / "seeds.csv").string(), seeds_csv_text(results, s.books != 0));
+  write_structure_ensemble(s, dir, results);
   write_json_file((out / "run.json").string(), run_record(s, results, t, sum, threads, jobs, command_line));
   // Last: a summary.json means the run is complete, its run.json beside it.
   write_json_file((out / "summary.json").string(), summary_record(s, t, sum));

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "intrudermd/ensemble/structure_ensemble.hpp"
+
 namespace imd {
 
 Json run_units() {
@@ -48,6 +50,7 @@ Json run_file_notes(const Scene& s, const std::vector<SeedResult>& results) {
          "centre-of-mass frame (lab velocity minus lab_com_velocity)"},
         {"aligned", "1 where the velocity is within 0.2 pi of +x"},
         {"files", fields}};
+  add_structure_file_notes(notes, s, results);
   return notes;
 }
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <utility>
 #include <variant>
 
 #include <toml++/toml.h>
@@ -77,6 +78,15 @@ const std::vector<Key>& keys() {
       {"seeds", "count", &Scene::seeds, 1, 100000, "independent runs in the ensemble"},
       {"seeds", "base", &Scene::base_seed, 0, 4294967295.0,
        "base seed; run i uses a seed derived from (base, i)"},
+      {"structure", "msd_interval", &Scene::msd_interval, 0.0, 1e7,
+       "time between linear samples of the grains' mean-square displacement, alpha2 and F_s(2 pi / R1) "
+       "in their centre-of-mass frame, seed_NNN_msd.csv (0: off); a whole number of time steps"},
+      {"structure", "msd_per_decade", &Scene::msd_per_decade, 0, 1000,
+       "log-spaced MSD samples per decade of time from one time step up to structure.msd_interval (0: "
+       "the linear samples only)"},
+      {"structure", "crystal_interval", &Scene::crystal_interval, 0.0, 1e7,
+       "time between rows of the bond order (Steinhardt Q6, ten Wolde solid fraction; bonds below 1.3 "
+       "R1), seed_NNN_crystal.csv, from t = 0 (0: off); a whole number of time steps"},
   };
   return table;
 }
@@ -168,13 +178,14 @@ void read_table(Scene& s, const toml::table& root) {
     if (!t)
       throw InputError(s.source + ": unknown top-level key '" + section +
                        "'; sections are box, grains, intruder, drive, integration, preparation, run, output, "
-                       "seeds (and name)");
+                       "seeds, structure (and name)");
     bool any = false;
     for (const Key& k : keys()) any = any || section == k.section;
     if (!any)
       throw InputError(
           s.source + ": unknown section [" + section +
-          "]; sections are box, grains, intruder, drive, integration, preparation, run, output, seeds");
+          "]; sections are box, grains, intruder, drive, integration, preparation, run, output, seeds, "
+          "structure");
     for (const auto& [name, value] : *t) {
       const Key* k = find_key(section, std::string(name.str()));
       if (!k)
@@ -306,6 +317,14 @@ void validate(const Scene& s) {
     fail("output.snapshot_interval",
          "must be 0 (no trajectory) or a whole number of time steps (integration.dt = " + shortest(s.dt) +
              "); frames are written at exactly its multiples");
+  for (const auto& [key, interval] : {std::pair{"structure.msd_interval", s.msd_interval},
+                                      std::pair{"structure.crystal_interval", s.crystal_interval}}) {
+    const double steps = interval / s.dt;
+    if (interval > 0.0 && (steps < 0.5 || std::abs(steps - std::round(steps)) > 1e-6 * steps))
+      fail(key, "= " + shortest(interval) +
+                    " must be 0 (off) or a whole number of time steps (integration.dt = " + shortest(s.dt) +
+                    ")");
+  }
 }
 
 std::string to_toml(const Scene& s) {

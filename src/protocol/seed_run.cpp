@@ -60,6 +60,7 @@ SeedResult SeedRun::run() {
     }
   } catch (const Interrupted&) { throw; } catch (...) {
     series_->abandon();
+    if (structure_) structure_->abandon();
     write_failed_state(path("_failed.xyz"), sim_->system(), sim_->time());
     throw;
   }
@@ -88,6 +89,7 @@ void SeedRun::start() {
   switch_on(std::move(sys));
   ck_.last_step = 0;  // production steps count from here
   series_.emplace(path(".csv"));
+  if (StructureRecorder::wanted(scene_)) structure_.emplace(scene_, total_, out_.dir, index_, sim_->system());
   trajectory_.emplace(SeedTrajectory::create(path("_traj.xyz"), per_frame_, result_.seed));
 }
 
@@ -148,6 +150,7 @@ void SeedRun::restore_run(ByteReader& saved) {
   saved.get(rows);
   saved.get(result_.books);
   const auto csv_bytes = saved.get<std::uint64_t>();
+  if (StructureRecorder::wanted(scene_)) structure_.emplace(scene_, total_, out_.dir, index_, saved);
   sim_.emplace(Simulation::restore(saved, step_params(scene_, result_.seed, out_.threads, true)));
   started_at(sim_->time());
   std::string redone;
@@ -180,13 +183,16 @@ void SeedRun::switch_on(System sys) {
 // (or its cache read) is honoured before the run's first chunk of steps.
 void SeedRun::record_time_zero() {
   record_row();
+  if (structure_) structure_->record(sim_->system(), sim_->time(), state_.done);
   trajectory_->record(sim_->system(), sim_->time(), state_.done);
   if (ck_.stop_now(SeedCheckpointing::Run, 0) && total_ > 0) stop_with_checkpoint();
 }
 
-// One chunk of steps (SeedCheckpointing::until_poll), cut at the next series row and frame.
+// One chunk of steps (SeedCheckpointing::until_poll), cut at the next series row, structure
+// sample and frame.
 void SeedRun::advance_chunk() {
-  const std::int64_t to_row = per_row_ - state_.done % per_row_;
+  std::int64_t to_row = per_row_ - state_.done % per_row_;
+  if (structure_) to_row = structure_->steps_to_sample(state_.done, to_row);  // the nearer of the two
   const std::int64_t to_frame = trajectory_->steps_to_frame(state_.done, to_row);
   const std::int64_t n =
       ck_.until_poll(SeedCheckpointing::Run, state_.done, std::min({to_row, to_frame, total_ - state_.done}));
@@ -194,6 +200,7 @@ void SeedRun::advance_chunk() {
   state_.done += n;
   const bool row_due = state_.done % per_row_ == 0 || state_.done == total_;
   if (row_due) record_row();
+  if (structure_) structure_->record(sim_->system(), sim_->time(), state_.done);
   trajectory_->record(sim_->system(), sim_->time(), state_.done);
   if (row_due && out_.progress) out_.progress(sim_->time());
 }
@@ -236,6 +243,7 @@ void SeedRun::checkpoint() {
   w.put(series_->rows());
   w.put(result_.books);
   w.put<std::uint64_t>(series_->bytes());
+  if (structure_) structure_->save(w);
   sim_->save(w);
   ck_.write(w, state_.done);
 }
@@ -243,6 +251,7 @@ void SeedRun::checkpoint() {
 void SeedRun::stop_with_checkpoint() {
   checkpoint();
   series_->close();
+  if (structure_) structure_->close();
   ck_.interrupted(sim_->time());
 }
 
@@ -250,6 +259,7 @@ void SeedRun::stop_with_checkpoint() {
 // the field; the checkpoint goes last, once the result file stands.
 SeedResult SeedRun::finish() {
   series_->close();
+  if (structure_) structure_->close();
   trajectory_->close();
   SeedResult& r = result_;
   const System& cur = sim_->system();

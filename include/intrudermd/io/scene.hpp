@@ -40,6 +40,10 @@ struct Scene {
   double series_interval = 0.5, snapshot_interval = 0.0, field_radius = 7.5;
   // [seeds]
   std::int64_t seeds = 25, base_seed = 1;
+  // [structure] (docs/design/structure.md; 0: off, at no cost)
+  double msd_interval = 0.0;         // time between linear samples of the grain MSD, alpha2, F_s
+  std::int64_t msd_per_decade = 10;  // log-spaced samples per decade below msd_interval
+  double crystal_interval = 0.0;     // time between rows of the bond order (Q6, solid fraction)
 
   // Derived.
   std::size_t grain_count() const;  // from count, or from phi

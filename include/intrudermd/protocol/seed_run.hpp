@@ -15,6 +15,7 @@
 #include "intrudermd/protocol/seed_checkpointing.hpp"
 #include "intrudermd/io/seed_outputs.hpp"
 #include "intrudermd/protocol/series_recorder.hpp"
+#include "intrudermd/protocol/structure_recorder.hpp"
 #include "intrudermd/engine/simulation.hpp"
 
 namespace imd {
@@ -67,6 +68,7 @@ class SeedRun {
   std::optional<Simulation> sim_;
   RunState state_;
   std::optional<SeriesRecorder> series_;
+  std::optional<StructureRecorder> structure_;  // only when the scene's [structure] asks for it
   std::optional<SeedTrajectory> trajectory_;
   bool resumed_run_ = false;  // continues a production checkpoint (t = 0 is behind it)
   std::chrono::steady_clock::time_point wall_start_;  // this session's production run
