@@ -72,15 +72,17 @@ void merge(const std::string& dir, const std::vector<SeedResult>& results, const
                     ": its columns differ from those of the run's other seeds");
   }
   std::string text = "t";
-  for (std::size_t c = 1; c < seeds.front().columns.size(); ++c)
-    text += "," + seeds.front().columns[c] + "," + seeds.front().columns[c] + "_se";
+  for (std::size_t c = 1; c < seeds.front().columns.size(); ++c) {
+    const std::string& name = seeds.front().columns[c];
+    text.append(",").append(name).append(",").append(name).append("_se");
+  }
   text += ",seeds\n";
   for (std::size_t k = 0; k < rows; ++k) {
     text += seeds.front().t[k];
     for (std::size_t c = 0; c + 1 < seeds.front().columns.size(); ++c) {
       std::vector<double> x;
       for (const Table& tab : seeds) x.push_back(tab.values[k][c]);
-      text += "," + mean_and_error(x);
+      text.append(",").append(mean_and_error(x));
     }
     text += format_text(",%zu\n", seeds.size());
   }
