@@ -81,7 +81,13 @@ void merge(const std::string& dir, const std::vector<SeedResult>& results, const
     text += seeds.front().t[k];
     for (std::size_t c = 0; c + 1 < seeds.front().columns.size(); ++c) {
       std::vector<double> x;
-      for (const Table& tab : seeds) x.push_back(tab.values[k][c]);
+      for (const Table& tab : seeds) {
+        if (tab.t[k] != seeds.front().t[k])
+          throw IoError(seed_path(dir, results[&tab - seeds.data()].index, suffix) + ": its row " +
+                        std::to_string(k + 1) + " is at t = " + tab.t[k] +
+                        ", the first seed's at t = " + seeds.front().t[k]);
+        x.push_back(tab.values[k][c]);
+      }
       text.append(",").append(mean_and_error(x));
     }
     text += format_text(",%zu\n", seeds.size());

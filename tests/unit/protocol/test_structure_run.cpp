@@ -178,6 +178,18 @@ TEST_F(StructureRun, SeedsMergeIntoTheEnsembleFiles) {
   for (const char* f :
        {"seed_NNN_msd.csv", "msd_ensemble.csv", "seed_NNN_crystal.csv", "crystal_ensemble.csv"})
     EXPECT_TRUE(run["files"].contains(f)) << f;
+
+  // Seeds sampled at other times are refused, not averaged.
+  std::string text = imd::test::slurp(dir / "seed_001_msd.csv");
+  text.replace(text.find("\n5e-04,") + 1, 5, "6e-04");
+  std::ofstream(dir / "seed_001_msd.csv") << text;
+  try {
+    imd::write_ensemble_outputs(scene(true), dir.string(), results, 1, 1, 1.0, "test");
+    FAIL() << "merged rows of different times";
+  } catch (const imd::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("seed_001_msd.csv: its row 1 is at t = 6e-04"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
