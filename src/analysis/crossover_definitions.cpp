@@ -77,6 +77,7 @@ CrossoverDefinition resampled_definition(const std::string& name, const SeedBloc
   }
   d.F_cross = exp_estimate(r.params[0]);
   d.V_cross = exp_estimate(r.params[1]);
+  d.F_dof = r.dof[0], d.V_dof = r.dof[1];
   return d;
 }
 
@@ -90,12 +91,17 @@ CrossoverDefinition fitted_definition(double s, const std::vector<double>& F, co
   const CrossoverFit full = fit_crossover(F, V, se, co);
   char name[32];
   std::snprintf(name, sizeof name, "fit s = %g", s);
-  if (!full.ok) return CrossoverDefinition{name, {}, {}, {}, false};
   CrossoverDefinition d;
+  d.name = name;
+  if (!full.ok) return d;
   if (rejected(full.q)) {
     co.absolute_sigma = false;
     const CrossoverFit sc = fit_crossover(F, V, se, co);
-    d = CrossoverDefinition{name, sc.F_cross, sc.V_cross, full.q, true};
+    // Scaled errors: the t quantile of the fit's own degrees of freedom (fit_crossover).
+    d.F_cross = sc.F_cross, d.V_cross = sc.V_cross;
+    d.F_dof = d.V_dof = static_cast<double>(full.q.dof);
+    d.q = full.q;
+    d.is_rejected = true;
     return d;
   }
   d = resampled_definition(
@@ -152,7 +158,7 @@ SeedGroupStats seed_group_stats(const ForceGroup& g, const ResampleOptions& o) {
                                                                     : kNaN};
       },
       o);
-  if (top.ok) s.top_slope = top.params[0];
+  if (top.ok) s.top_slope = top.params[0], s.top_slope_dof = top.dof[0];
   if (n < 3 || g.critical.creep) return s;  // a threshold curve has no Stokes-to-F^(1/2) crossover
   const MobilityFit mob = fit_mobility(F, V, se);
   const std::size_t n_small = std::min(n - 2, std::max<std::size_t>(2, mob.found ? mob.n_linear : 2));
@@ -178,7 +184,8 @@ std::vector<CrossoverRatio> crossover_ratios(const SeedGroupStats& a, const Seed
       // se of ln V is se(V)/V (exp_estimate's delta method, inverted).
       const double la = da.V_cross.se / da.V_cross.value, lb = db.V_cross.se / db.V_cross.value;
       const double l = std::log(db.V_cross.value / da.V_cross.value), sl = std::hypot(la, lb);
-      out.push_back({da.name, exp_estimate(t_interval(l, sl, std::min(a.seeds, b.seeds), level))});
+      const double dof = satterthwaite_dof({la * la, lb * lb}, {da.V_dof, db.V_dof});
+      out.push_back({da.name, exp_estimate(t_interval_dof(l, sl, dof, level)), dof});
     }
   return out;
 }

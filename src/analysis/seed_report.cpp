@@ -51,16 +51,18 @@ void markdown_crossovers(const SeedAnalysis& a, std::FILE* md) {
       "asymptotes: the Stokes line through the smallest forces meets b F^(1/2) through the two largest; "
       "slope 3/4: where d ln V / d ln F falls through 3/4; fit s: the crossover form with exponents 1 "
       "and 1/2 at sharpness s. A fit with p < 0.01 is rejected: its values carry errors scaled by "
-      "chi2/dof. The spread is over the definitions.\n\n"
-      "| phi | k | box | seeds (method) | definition | F_cross | V_cross | chi2/dof (p) | status |\n"
-      "|---|---|---|---|---|---|---|---|---|\n");
+      "chi2/dof. The spread is over the definitions. t dof: the degrees of freedom of each interval's "
+      "t quantile (its own seeds: fewer than the group's where some forces have fewer seeds).\n\n"
+      "| phi | k | box | seeds (method) | definition | F_cross | V_cross | t dof (F, V) | chi2/dof (p) | "
+      "status |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& s : a.groups) {
     for (const auto& d : s.crossovers) {
       const bool fit = d.q.dof > 0;
       std::fprintf(
-          md, "| %s | %zu (%s) | %s | %s | %s | %s | %s |\n", where(*s.group).c_str(), s.seeds,
+          md, "| %s | %zu (%s) | %s | %s | %s | %s, %s | %s | %s |\n", where(*s.group).c_str(), s.seeds,
           d.is_rejected ? "scaled" : s.method.c_str(), d.name.c_str(), interval(d.F_cross, 4).c_str(),
-          interval(d.V_cross, 4).c_str(),
+          interval(d.V_cross, 4).c_str(), num(d.F_dof, 3).c_str(), num(d.V_dof, 3).c_str(),
           fit ? (num(d.q.chi2, 3) + "/" + std::to_string(d.q.dof) + " (" + num(d.q.p_value, 2) + ")").c_str()
               : "-",
           d.is_rejected                     ? "**rejected**"
@@ -69,7 +71,7 @@ void markdown_crossovers(const SeedAnalysis& a, std::FILE* md) {
                                             : "no error: undefined on some resamples");
     }
     if (!s.crossovers.empty())
-      std::fprintf(md, "| %s | | **spread** | F_cross %s - %s | V_cross %s - %s | | |\n",
+      std::fprintf(md, "| %s | | **spread** | F_cross %s - %s | V_cross %s - %s | | | |\n",
                    where(*s.group).c_str(), num(s.F_cross_lo).c_str(), num(s.F_cross_hi).c_str(),
                    num(s.V_cross_lo).c_str(), num(s.V_cross_hi).c_str());
   }
@@ -79,24 +81,27 @@ void markdown_ratios_and_slopes(const SeedAnalysis& a, std::FILE* md) {
   if (!a.ratios.empty()) {
     std::fprintf(md,
                  "\n## V_cross(phi_b) / V_cross(phi_a) by definition (the paper: 1)\n\n"
-                 "| k | box | phi_a -> phi_b | definition | ratio [t interval] |\n|---|---|---|---|---|\n");
+                 "| k | box | phi_a -> phi_b | definition | ratio [t interval] | t dof |\n"
+                 "|---|---|---|---|---|---|\n");
     for (const auto& r : a.ratios) {
       for (const auto& c : r.ratios)
-        std::fprintf(md, "| %s | %s | %s -> %s | %s | %s |\n", num(r.a->group->k, 3).c_str(),
+        std::fprintf(md, "| %s | %s | %s -> %s | %s | %s | %s |\n", num(r.a->group->k, 3).c_str(),
                      box_text(r.a->group->box).c_str(), num(r.a->group->phi).c_str(),
-                     num(r.b->group->phi).c_str(), c.name.c_str(), interval(c.ratio, 3).c_str());
-      std::fprintf(md, "| | | | **spread over definitions** | %s - %s |\n", num(r.lo, 3).c_str(),
+                     num(r.b->group->phi).c_str(), c.name.c_str(), interval(c.ratio, 3).c_str(),
+                     num(c.dof, 3).c_str());
+      std::fprintf(md, "| | | | **spread over definitions** | %s - %s | |\n", num(r.lo, 3).c_str(),
                    num(r.hi, 3).c_str());
     }
   }
   std::fprintf(md,
                "\n## Local slope between the two largest forces (seeds resampled together)\n\n"
-               "| phi | k | box | F | slope [t interval] | seeds (method) |\n|---|---|---|---|---|---|\n");
+               "| phi | k | box | F | slope [t interval] | seeds (method) | t dof |\n"
+               "|---|---|---|---|---|---|---|\n");
   for (const auto& s : a.groups)
     if (std::isfinite(s.top_slope.value))
-      std::fprintf(md, "| %s | %s -> %s | %s | %zu (%s) |\n", where(*s.group).c_str(),
+      std::fprintf(md, "| %s | %s -> %s | %s | %zu (%s) | %s |\n", where(*s.group).c_str(),
                    num(s.top_F_lo, 6).c_str(), num(s.top_F_hi, 6).c_str(), interval(s.top_slope, 3).c_str(),
-                   s.seeds, s.method.c_str());
+                   s.seeds, s.method.c_str(), num(s.top_slope_dof, 3).c_str());
 }
 
 void markdown_divergence(const SeedAnalysis& a, std::FILE* md) {
@@ -147,18 +152,19 @@ void markdown_displacements(const SeedAnalysis& a, std::FILE* md) {
 }
 
 json group_json(const SeedGroupStats& s) {
-  json j = {{"phi", s.group->phi},
-            {"k", s.group->k},
-            {"xi", s.group->xi},
-            {"box", {s.group->box[0], s.group->box[1], s.group->box[2]}},
-            {"seeds", s.seeds},
-            {"shared_seeds", s.shared_seeds},
-            {"method", s.method},
-            {"points", json::array()},
-            {"crossovers", json::array()},
-            {"top_slope", {{"F", {s.top_F_lo, s.top_F_hi}}, {"slope", est(s.top_slope)}}},
-            {"V_cross_spread", {s.V_cross_lo, s.V_cross_hi}},
-            {"F_cross_spread", {s.F_cross_lo, s.F_cross_hi}}};
+  json j = {
+      {"phi", s.group->phi},
+      {"k", s.group->k},
+      {"xi", s.group->xi},
+      {"box", {s.group->box[0], s.group->box[1], s.group->box[2]}},
+      {"seeds", s.seeds},
+      {"shared_seeds", s.shared_seeds},
+      {"method", s.method},
+      {"points", json::array()},
+      {"crossovers", json::array()},
+      {"top_slope", {{"F", {s.top_F_lo, s.top_F_hi}}, {"slope", est(s.top_slope)}, {"dof", s.top_slope_dof}}},
+      {"V_cross_spread", {s.V_cross_lo, s.V_cross_hi}},
+      {"F_cross_spread", {s.F_cross_lo, s.F_cross_hi}}};
   for (std::size_t i = 0; i < s.V.size(); ++i)
     j["points"].push_back(
         {{"force", s.group->runs[i]->force}, {"seeds", s.V_seeds[i]}, {"V_s", est(s.V[i])}});
@@ -166,6 +172,8 @@ json group_json(const SeedGroupStats& s) {
     j["crossovers"].push_back({{"definition", d.name},
                                {"F_cross", est(d.F_cross)},
                                {"V_cross", est(d.V_cross)},
+                               {"F_dof", d.F_dof},
+                               {"V_dof", d.V_dof},
                                {"chi2", d.q.chi2},
                                {"dof", d.q.dof},
                                {"p_value", d.q.p_value},
@@ -231,7 +239,8 @@ Json seed_json(const SeedAnalysis& a) {
               {"phi", {r.a->group->phi, r.b->group->phi}},
               {"spread", {r.lo, r.hi}},
               {"ratios", json::array()}};
-    for (const auto& c : r.ratios) x["ratios"].push_back({{"definition", c.name}, {"ratio", est(c.ratio)}});
+    for (const auto& c : r.ratios)
+      x["ratios"].push_back({{"definition", c.name}, {"ratio", est(c.ratio)}, {"dof", c.dof}});
     j["V_cross_ratios"].push_back(x);
   }
   for (const auto& d : a.divergence) {

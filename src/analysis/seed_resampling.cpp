@@ -21,6 +21,23 @@ Estimate t_interval(double mean, double se, std::size_t seeds, double level) {
   return Estimate{mean, se, mean - q * se, mean + q * se};
 }
 
+double t_quantile_dof(double level, double dof) {
+  if (!(dof > 0.0) || !(level > 0.0 && level < 1.0)) return kNaN;
+  return gsl_cdf_tdist_Pinv(0.5 * (1.0 + level), dof);
+}
+
+Estimate t_interval_dof(double mean, double se, double dof, double level) {
+  const double q = t_quantile_dof(level, dof);
+  return Estimate{mean, se, mean - q * se, mean + q * se};
+}
+
+double satterthwaite_dof(const std::vector<double>& v, const std::vector<double>& dof) {
+  double sum = 0.0, den = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (v[i] > 0.0) sum += v[i], den += v[i] * v[i] / dof[i];
+  return den > 0.0 ? sum * sum / den : kNaN;
+}
+
 Estimate exp_estimate(const Estimate& l) {
   const double v = std::exp(l.value);
   return Estimate{v, v * l.se, std::exp(l.lo), std::exp(l.hi)};
@@ -108,6 +125,50 @@ std::vector<double> spread(const std::vector<std::vector<double>>& draws, std::s
 
 }  // namespace
 
+std::vector<double> effective_dof(const SeedBlocks& b, const SeedEstimator& estimate,
+                                  const SeedSample& all_seeds, const std::vector<double>& full) {
+  const std::size_t np = full.size();
+  std::vector<std::vector<double>> v(np), dof(np);
+  std::vector<std::vector<std::size_t>> column(np);
+  for (std::size_t j = 0; j < b.columns; ++j) {
+    double nj = 0.0;
+    for (const auto& row : b.values) nj += std::isfinite(row[j]) ? 1.0 : 0.0;
+    const double se = all_seeds.se[j];
+    if (nj < 2.0 || !(se > 0.0)) continue;
+    const double h = 0.1 * se;
+    SeedSample up = all_seeds, down = all_seeds;
+    up.mean[j] += h, down.mean[j] -= h;
+    const std::vector<double> eu = estimate(up), ed = estimate(down);
+    if (eu.size() != np || ed.size() != np) continue;
+    for (std::size_t k = 0; k < np; ++k) {
+      const double g = (eu[k] - ed[k]) / (2.0 * h);
+      if (!std::isfinite(g)) continue;
+      v[k].push_back(g * g * se * se);
+      dof[k].push_back(nj - 1.0);
+      column[k].push_back(j);
+    }
+  }
+  std::vector<double> out(np, static_cast<double>(b.ids.size()) - 1.0);
+  for (std::size_t k = 0; k < np; ++k) {
+    // Differences below the estimator's own rounding are columns it does not depend on.
+    double total = 0.0;
+    for (double x : v[k]) total += x;
+    for (double& x : v[k])
+      if (x <= 1e-12 * total) x = 0.0;
+    // The columns share their seeds, so the seeds present in any column used bound the dof.
+    std::size_t present = 0;
+    for (const auto& row : b.values) {
+      bool in = false;
+      for (std::size_t i = 0; i < v[k].size(); ++i)
+        in = in || (v[k][i] > 0.0 && std::isfinite(row[column[k][i]]));
+      present += in;
+    }
+    const double nu = satterthwaite_dof(v[k], dof[k]);
+    if (std::isfinite(nu)) out[k] = std::min(nu, static_cast<double>(present) - 1.0);
+  }
+  return out;
+}
+
 Resampled resample_seeds(const SeedBlocks& b, const SeedEstimator& estimate, const ResampleOptions& o) {
   Resampled out;
   const std::size_t n = b.ids.size();
@@ -115,7 +176,8 @@ Resampled resample_seeds(const SeedBlocks& b, const SeedEstimator& estimate, con
   if (n < 2) return out;
   std::vector<std::size_t> all(n);
   for (std::size_t i = 0; i < n; ++i) all[i] = i;
-  const std::vector<double> full = estimate({column_means(b, all), column_se(b, all)});
+  const SeedSample all_seeds{column_means(b, all), column_se(b, all)};
+  const std::vector<double> full = estimate(all_seeds);
   const std::size_t np = full.size();
   if (np == 0) return out;
   const bool boot = n >= o.min_bootstrap;
@@ -144,9 +206,10 @@ Resampled resample_seeds(const SeedBlocks& b, const SeedEstimator& estimate, con
   std::vector<double> mean;
   const std::vector<double> ss = spread(draws, np, mean);
   const double dn = static_cast<double>(n), m = static_cast<double>(draws.size());
+  out.dof = effective_dof(b, estimate, all_seeds, full);
   for (std::size_t k = 0; k < np; ++k) {
     const double var = boot ? ss[k] / (m - 1.0) * dn / (dn - 1.0) : ss[k] * (dn - 1.0) / dn;
-    out.params.push_back(t_interval(full[k], std::sqrt(var), n, o.level));
+    out.params.push_back(t_interval_dof(full[k], std::sqrt(var), out.dof[k], o.level));
   }
   out.ok = all_finite(full);
   return out;

@@ -15,6 +15,11 @@
 // resampled estimates times sqrt(n / (n - 1)), which removes the bootstrap's (n - 1)/n bias of a
 // variance, so that for a mean the interval is the t interval. Below min_bootstrap seeds, the
 // seed-blocked jackknife: se^2 = (n - 1)/n sum_i (theta_(i) - theta_(.))^2, exact for a mean.
+//
+// The quantile of an estimate is that of its own number of seeds. Forces of one group can have
+// different numbers of seeds (8 at the small forces, 4 above): a point takes the t quantile of its
+// own seeds, an estimate over several forces that of its effective number (effective_dof), never
+// the group's largest.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -30,6 +35,12 @@ namespace imd::analysis {
 double t_quantile(double level, std::size_t seeds);
 // mean +- t_{n-1} se.
 Estimate t_interval(double mean, double se, std::size_t seeds, double level = 0.95);
+// The same for a (Welch-Satterthwaite, not whole) number of degrees of freedom dof > 0.
+double t_quantile_dof(double level, double dof);
+Estimate t_interval_dof(double mean, double se, double dof, double level = 0.95);
+// Welch-Satterthwaite: the degrees of freedom of sum_i v_i, where the variance part v_i has dof_i
+// degrees of freedom: (sum v_i)^2 / sum (v_i^2 / dof_i). NaN when no v_i is positive.
+double satterthwaite_dof(const std::vector<double>& v, const std::vector<double>& dof);
 // A fit is rejected when its chi2 p-value is below this.
 inline constexpr double kRejectP = 0.01;
 inline bool rejected(const FitQuality& q) { return q.dof > 0 && q.p_value < kRejectP; }
@@ -70,7 +81,16 @@ struct Resampled {
   std::size_t seeds = 0;  // blocks
   std::size_t used = 0;   // resamples (bootstrap) or leave-one-out fits (jackknife) that gave finite values
   std::vector<Estimate> params;  // value from all seeds, se from the resampling, t interval
+  std::vector<double> dof;       // per parameter: the degrees of freedom of its t quantile
 };
+// The degrees of freedom of an estimate over columns with different numbers of seeds n_j: its
+// variance split by column, v_j = (d theta / d mean_j)^2 se_j^2 (central differences of the
+// estimator at +-0.1 se_j), combined by Welch-Satterthwaite with n_j - 1 for column j, and capped at
+// n - 1 for the n seeds present in any of those columns, since the columns share their seeds.
+// Columns the estimate does not depend on do not count. An estimate over columns of n_j seeds each has n_j - 1; the top slope of
+// a group with 8 seeds at small F and 4 at the two largest forces has 3, not 7.
+std::vector<double> effective_dof(const SeedBlocks& b, const SeedEstimator& estimate,
+                                  const SeedSample& all_seeds, const std::vector<double>& full);
 // Applies `estimate` to all seeds and to the resamples. A bootstrap resample whose estimate is
 // not finite is dropped (counted out of `used`); a jackknife needs every leave-one-out finite.
 Resampled resample_seeds(const SeedBlocks& b, const SeedEstimator& estimate, const ResampleOptions& o = {});
@@ -96,9 +116,10 @@ std::vector<double> slope_crossover(const std::vector<double>& F, const std::vec
 
 struct CrossoverDefinition {
   std::string name;
-  Estimate F_cross, V_cross;  // seed-resampled, t intervals
-  FitQuality q;               // fits only (dof 0 otherwise)
-  bool is_rejected = false;   // a fit with p < kRejectP: its F, V carry errors scaled by chi2/dof
+  Estimate F_cross, V_cross;          // seed-resampled, t intervals
+  double F_dof = kNaN, V_dof = kNaN;  // degrees of freedom of their t quantiles
+  FitQuality q;                       // fits only (dof 0 otherwise)
+  bool is_rejected = false;           // a fit with p < kRejectP: its F, V carry errors scaled by chi2/dof
 };
 // Per force group: V_s at each force with its t interval, the crossover by every definition, the
 // spread between definitions, and the local slope between the two largest forces, with errors
@@ -113,15 +134,17 @@ struct SeedGroupStats {
   std::vector<CrossoverDefinition> crossovers;
   double V_cross_lo = kNaN, V_cross_hi = kNaN, F_cross_lo = kNaN, F_cross_hi = kNaN;  // over definitions
   Estimate top_slope;  // d ln V / d ln F between the two largest forces
+  double top_slope_dof = kNaN;
   double top_F_lo = kNaN, top_F_hi = kNaN;
 };
 SeedGroupStats seed_group_stats(const ForceGroup& g, const ResampleOptions& o = {});
 
 // The ratio V_cross(phi_b) / V_cross(phi_a) of two independent groups, per definition: the two
-// log errors added in quadrature, t quantile with the smaller seed count.
+// log errors added in quadrature, the t quantile of their Welch-Satterthwaite degrees of freedom.
 struct CrossoverRatio {
   std::string name;
   Estimate ratio;
+  double dof = kNaN;
 };
 std::vector<CrossoverRatio> crossover_ratios(const SeedGroupStats& a, const SeedGroupStats& b,
                                              double level = 0.95);

@@ -141,6 +141,65 @@ TEST(SeedStats, SeedResampledIntervalsCoverTheTruthWhereIndependentForcesDoNot) 
   }
 }
 
+// Forces with fewer seeds than the group: 8 seeds at column 0, seeds 0-3 only at columns 1 and 2.
+// Each interval takes the t quantile of its own seeds: a quantity of column 0 that of 8 seeds
+// (2.36 se), the slope between columns 1 and 2 that of 4 (3.18 se, not 2.36), and a sum of
+// columns 0 and 2 one in between (Welch-Satterthwaite).
+TEST(SeedStats, EachIntervalTakesTheQuantileOfItsOwnSeeds) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  SeedBlocks b;
+  b.columns = 3;
+  for (std::size_t s = 0; s < 8; ++s) {
+    b.ids.push_back(s);
+    b.values.push_back({1.0 + 0.1 * g(rng), s < 4 ? 10.0 + g(rng) : kNaN, s < 4 ? 20.0 + g(rng) : kNaN});
+  }
+  ResampleOptions o;
+  o.resamples = 4000;
+  const Resampled r = resample_seeds(
+      b,
+      [](const SeedSample& m) {
+        return std::vector<double>{m.mean[0], std::log(m.mean[2] / m.mean[1]), m.mean[0] + m.mean[2]};
+      },
+      o);
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.method, "bootstrap");
+  auto quantile_of = [](const Estimate& e) { return (e.hi - e.value) / e.se; };
+  EXPECT_NEAR(r.dof[0], 7.0, 1e-9);
+  EXPECT_NEAR(quantile_of(r.params[0]), t_quantile(0.95, 8), 1e-9);
+  EXPECT_NEAR(r.dof[1], 3.0, 1e-9);
+  EXPECT_NEAR(quantile_of(r.params[1]), t_quantile(0.95, 4), 1e-9);
+  // Column 2's part dominates the sum (sd 1 over 4 seeds against 0.1 over 8): close to 3 dof.
+  const SeedSample all{column_means(b, everyone(b)), column_se(b)};
+  const double v0 = all.se[0] * all.se[0], v2 = all.se[2] * all.se[2];
+  EXPECT_NEAR(r.dof[2], (v0 + v2) * (v0 + v2) / (v0 * v0 / 7.0 + v2 * v2 / 3.0), 1e-6);
+  EXPECT_GT(r.dof[2], 3.0);
+  EXPECT_LT(r.dof[2], 3.2);
+}
+
+// 2000 synthetic sweeps with 8 seeds at the six smaller forces and 4 at the two largest, as in the
+// long-box sweeps: the seed-resampled 95% interval of the top slope covers the truth in 93-97%
+// of them. With the quantile of the group's 8 seeds it covers about 90%.
+TEST(SeedStats, TopSlopeCoversWhereTheLargestForcesHaveFewerSeeds) {
+  const double truth = true_top_slope();
+  std::mt19937_64 rng(48);
+  ResampleOptions o;
+  o.resamples = 400;
+  int cover = 0;
+  const int trials = 2000;
+  for (int k = 0; k < trials; ++k) {
+    SeedBlocks b = sweep(rng, 8, 0.03, 0.02, 0.01);
+    for (std::size_t s = 4; s < 8; ++s) b.values[s][6] = b.values[s][7] = kNaN;
+    const Resampled r = resample_seeds(
+        b, [](const SeedSample& m) { return std::vector<double>{top_slope(m.mean)}; }, o);
+    ASSERT_TRUE(r.ok);
+    cover += r.params[0].contains(truth);
+  }
+  std::printf("top slope, 8 seeds with 4 at the largest forces: coverage %.3f\n", double(cover) / trials);
+  EXPECT_GE(cover, 0.93 * trials);
+  EXPECT_LE(cover, 0.97 * trials);
+}
+
 // The crossover fit (exponents 1 and 1/2) resampled by seed-blocked jackknife at 4 seeds covers
 // the law's F_cross and V_cross in 93-97% of 2000 sweeps.
 TEST(SeedStats, JackknifeOfTheCrossoverFitCovers) {
