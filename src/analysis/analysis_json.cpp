@@ -132,18 +132,6 @@ Json box_family_json(const BoxFamily& f) {
           {"lengths", lengths}};
 }
 
-Json trend_json(const CrossoverTrend& t) {
-  return {{"k", t.k},
-          {"box", box_json(t.box)},
-          {"phis", t.phis},
-          {"V_cross_mean", estimate_json(t.V_cross.mean)},
-          {"V_cross_chi2", t.V_cross.q.chi2},
-          {"V_cross_p_constant", t.V_cross.q.p_value},
-          {"F_cross_slope", estimate_json(t.F_cross.slope)},
-          {"F_cross_intercept", estimate_json(t.F_cross.intercept)},
-          {"F_cross_line_p", t.F_cross.q.p_value}};
-}
-
 Json divergence_json(const DivergenceSet& ds, const DivergenceFit& d) {
   return {{"k", ds.k},
           {"box", box_json(ds.box)},
@@ -187,7 +175,8 @@ Json analysis_json(const AnalysisResults& res) {
   for (const ForceGroup& g : res.groups)
     if (g.runs.size() >= 2) js["groups"].push_back(group_json(g));
   for (const BoxFamily& f : res.families) js["box_lengths"].push_back(box_family_json(f));
-  for (const CrossoverTrend& t : res.crossover_vs_phi) js["crossover_vs_phi"].push_back(trend_json(t));
+  for (const CrossoverAcrossPhi& c : res.seeds.across_phi)
+    js["crossover_vs_phi"].push_back(across_phi_json(c));
   for (const DivergenceSet& ds : res.divergence)
     for (const DivergenceFit* d : {&ds.free, &ds.fixed})
       if (d->ok) js["divergence"].push_back(divergence_json(ds, *d));

@@ -259,19 +259,6 @@ void box_lengths_section(const AnalysisResults& res, std::FILE* md) {
   for (const BoxComparison& c : res.box_comparisons) box_family_tables(c, md);
 }
 
-void crossover_trend_table(const AnalysisResults& res, std::FILE* md) {
-  if (res.crossover_vs_phi.empty()) return;
-  std::fprintf(md,
-               "\n## Crossover against phi (exponents fixed at 1 and 1/2)\n\n| k | box | phis | V_cross "
-               "(weighted mean) | p(V_cross constant) | dF_cross/dphi | F_cross at phi = 0 | p(line) "
-               "|\n|---|---|---|---|---|---|---|---|\n");
-  for (const CrossoverTrend& t : res.crossover_vs_phi)
-    std::fprintf(md, "| %.3g | %s | %zu | %s | %s | %s | %s | %s |\n", t.k, box_text(t.box).c_str(), t.phis,
-                 md_est(t.V_cross.mean).c_str(), fmt(t.V_cross.q.p_value, 3).c_str(),
-                 md_est(t.F_cross.slope).c_str(), md_est(t.F_cross.intercept).c_str(),
-                 fmt(t.F_cross.q.p_value, 3).c_str());
-}
-
 void divergence_table(const AnalysisResults& res, std::FILE* md) {
   if (res.divergence.empty()) return;
   std::fprintf(md,
@@ -313,7 +300,6 @@ void write_analysis_markdown(const AnalysisResults& res, std::FILE* md) {
   unknown_errors_note(res, md);
   creep_table(res, md);
   box_lengths_section(res, md);
-  crossover_trend_table(res, md);
   divergence_table(res, md);
   temperature_table(res, md);
   bool any_fit = false;

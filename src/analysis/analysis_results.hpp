@@ -39,16 +39,6 @@ struct BoxComparison {
   std::vector<std::pair<double, double>> shared_spans;
 };
 
-// The crossover (exponents fixed at 1 and 1/2) against phi at one (k, box), 2 or more phi:
-// V_cross as a weighted mean with its constancy test, F_cross as a weighted line in phi.
-struct CrossoverTrend {
-  double k = kNaN;
-  Box box = kNoBox;
-  std::size_t phis = 0;
-  MeanFit V_cross;
-  LineFit F_cross;
-};
-
 // Everything `analyze` reports. The groups, families and seed statistics point into the runs and
 // into each other, so the results move but do not copy.
 struct AnalysisResults {
@@ -57,7 +47,6 @@ struct AnalysisResults {
   std::vector<ForceGroup> groups;    // all of them; the reports show those of 2 or more forces
   std::vector<BoxFamily> families;
   std::vector<BoxComparison> box_comparisons;  // one per family, same order
-  std::vector<CrossoverTrend> crossover_vs_phi;
   std::vector<DivergenceSet> divergence;
   std::vector<TemperatureGroup> temperature;
   SeedAnalysis seeds;

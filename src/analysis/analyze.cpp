@@ -1,9 +1,7 @@
 // The `analyze` command: run or sweep directories -> the results (computed here), a Markdown
 // report on stdout (analysis_markdown.cpp) and analysis.json (analysis_json.cpp).
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <map>
 
 #include "analysis_results.hpp"
 #include "intrudermd/analysis/analysis.hpp"
@@ -67,35 +65,6 @@ BoxComparison compare_lengths(const BoxFamily& f) {
   return c;
 }
 
-// The paper: V_cross independent of phi, F_cross linear in phi (exponents fixed at 1 and 1/2).
-// Per (k, box): a group in a box too short for its forces has another crossover (the wake).
-std::vector<CrossoverTrend> crossover_trends(const std::vector<ForceGroup>& groups) {
-  struct Cross {
-    double phi, k;
-    Box box;
-    Estimate F, V;
-  };
-  auto key = [](double v) { return std::isfinite(v) ? std::lround(v * 1e3) : -1L; };
-  std::map<std::array<long, 4>, std::vector<Cross>> by_k_box;
-  for (const ForceGroup& g : groups) {
-    // The crossover form has V ~ F at small F: a curve with a threshold is not of that form, and
-    // its fitted F_cross, V_cross (any size, any error) must not enter the comparison across phi.
-    if (g.runs.size() < 2 || !g.fixed.ok || g.critical.creep) continue;
-    by_k_box[{key(g.k), key(g.box[0]), key(g.box[1]), key(g.box[2])}].push_back(
-        {g.phi, g.k, g.box, g.fixed.F_cross, g.fixed.V_cross});
-  }
-  std::vector<CrossoverTrend> out;
-  for (const auto& [kb, cs] : by_k_box) {
-    if (cs.size() < 2) continue;
-    std::vector<double> p, V, Vs, F, Fs;
-    for (const auto& c : cs)
-      p.push_back(c.phi), V.push_back(c.V.value), Vs.push_back(c.V.se), F.push_back(c.F.value),
-          Fs.push_back(c.F.se);
-    out.push_back({cs.front().k, cs.front().box, cs.size(), weighted_mean(V, Vs), fit_line(p, F, Fs)});
-  }
-  return out;
-}
-
 }  // namespace
 
 AnalysisResults compute_analysis(const std::vector<std::string>& args, double phi_J) {
@@ -106,7 +75,6 @@ AnalysisResults compute_analysis(const std::vector<std::string>& args, double ph
   r.groups = force_groups(r.runs);
   r.families = box_families(r.groups);
   for (const BoxFamily& f : r.families) r.box_comparisons.push_back(compare_lengths(f));
-  r.crossover_vs_phi = crossover_trends(r.groups);
   r.divergence = divergence_sets(r.groups, phi_J);
   r.temperature = temperature_groups(r.runs);
   r.seeds = seed_analysis(r.runs, r.groups, r.divergence);

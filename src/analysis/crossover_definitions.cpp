@@ -61,16 +61,20 @@ bool positive(const std::vector<double>& se) {
 }
 
 // A crossover definition resampled over the seeds: F, V on the log, t intervals.
+// summary: the runs' V_s and se, for a group without per-seed values.
 CrossoverDefinition resampled_definition(const std::string& name, const SeedBlocks& b,
-                                         const SeedEstimator& est, const ResampleOptions& o) {
+                                         const SeedEstimator& est, const SeedSample& summary,
+                                         const ResampleOptions& o) {
   CrossoverDefinition d;
   d.name = name;
   const Resampled r = resample_seeds(b, est, o);
   if (!r.ok || r.params.size() != 2) {
-    // Defined on all seeds but not on every resample: the value without an error.
+    // Defined on all seeds but not on every resample, or no per-seed values: the value without
+    // an error.
     std::vector<std::size_t> all(b.ids.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    const std::vector<double> v = est({column_means(b, all), column_se(b, all)});
+    const std::vector<double> v =
+        est(b.ids.size() < 2 ? summary : SeedSample{column_means(b, all), column_se(b, all)});
     if (v.size() == 2 && std::isfinite(v[0]) && std::isfinite(v[1]))
       d.F_cross.value = std::exp(v[0]), d.V_cross.value = std::exp(v[1]);
     return d;
@@ -104,6 +108,12 @@ CrossoverDefinition fitted_definition(double s, const std::vector<double>& F, co
     d.is_rejected = true;
     return d;
   }
+  if (b.ids.size() < 2) {  // no per-seed values: the fit's own covariance
+    d.F_cross = full.F_cross, d.V_cross = full.V_cross;
+    d.F_dof = d.V_dof = INFINITY;
+    d.q = full.q;
+    return d;
+  }
   d = resampled_definition(
       name, b,
       [&](const SeedSample& m) {
@@ -112,7 +122,7 @@ CrossoverDefinition fitted_definition(double s, const std::vector<double>& F, co
         if (!c.ok) return std::vector<double>{kNaN, kNaN};
         return std::vector<double>{std::log(c.F_cross.value), std::log(c.V_cross.value)};
       },
-      o);
+      {V, se}, o);
   d.q = full.q;
   return d;
 }
@@ -142,9 +152,9 @@ SeedGroupStats seed_group_stats(const ForceGroup& g, const ResampleOptions& o) {
   s.shared_seeds = s.seeds > 0 && std::all_of(b.values.begin(), b.values.end(), [](const auto& row) {
                      return std::all_of(row.begin(), row.end(), [](double v) { return std::isfinite(v); });
                    });
-  s.method = s.seeds >= o.min_bootstrap ? "bootstrap" : "jackknife";
+  s.method = s.seeds < 2 ? "fit covariance" : s.seeds >= o.min_bootstrap ? "bootstrap" : "jackknife";
   const std::size_t n = g.runs.size();
-  if (s.seeds < 2 || n < 2) return s;
+  if (n < 2) return s;
   std::vector<double> F, V, se;
   for (const RunData* r : g.runs) F.push_back(r->force), V.push_back(r->V_s), se.push_back(r->V_s_se);
   if (std::any_of(se.begin(), se.end(), [](double e) { return !(e > 0.0); })) return s;
@@ -168,9 +178,9 @@ SeedGroupStats seed_group_stats(const ForceGroup& g, const ResampleOptions& o) {
         if (!positive(m.se)) return std::vector<double>{kNaN, kNaN};
         return asymptote_crossover(F, m.mean, m.se, n_small, 2);
       },
-      o));
+      {V, se}, o));
   s.crossovers.push_back(resampled_definition(
-      "slope 3/4", b, [&](const SeedSample& m) { return slope_crossover(F, m.mean); }, o));
+      "slope 3/4", b, [&](const SeedSample& m) { return slope_crossover(F, m.mean); }, {V, se}, o));
   for (double sh : {1.0, 2.0, 4.0}) s.crossovers.push_back(fitted_definition(sh, F, se, b, V, o));
   spread_of(s);
   return s;

@@ -59,6 +59,7 @@ SeedAnalysis seed_analysis(const std::vector<RunData>& runs, const std::vector<F
   for (const auto& g : groups)
     if (g.runs.size() >= 2) a.groups.push_back(seed_group_stats(g, o));
   a.ratios = ratios_of(a.groups, o.level);
+  a.across_phi = crossovers_across_phi(a.groups, o.level);
   for (const auto& d : divergence)
     a.divergence.push_back({&d, joint_region(d.free, o.level), divergence_by_range(d, 4, o.level)});
   for (const auto& r : runs)

@@ -104,6 +104,45 @@ void markdown_ratios_and_slopes(const SeedAnalysis& a, std::FILE* md) {
                    s.seeds, s.method.c_str(), num(s.top_slope_dof, 3).c_str());
 }
 
+std::string list_of(const std::vector<double>& v) {
+  std::string out;
+  for (double x : v) out += (out.empty() ? "" : ", ") + num(x);
+  return out.empty() ? "-" : out;
+}
+std::string list_of(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
+  return out.empty() ? "-" : out;
+}
+std::string chi2_text(const FitQuality& q) {
+  return q.dof > 0 ? num(q.chi2, 3) + "/" + std::to_string(q.dof) + " (" + num(q.p_value, 2) + ")" : "-";
+}
+
+void markdown_across_phi(const SeedAnalysis& a, std::FILE* md) {
+  if (a.across_phi.empty()) return;
+  std::fprintf(
+      md,
+      "\n## Crossover against phi by definition (the paper: V_cross constant, F_cross linear)\n\n"
+      "Per definition, over the phi where it stands: a fit rejected at a phi (p < 0.01) and a value "
+      "without an error are left out there, never tested. V_cross: weighted mean of ln V_cross "
+      "(t interval, Welch-Satterthwaite dof), chi2 about it (p: V_cross constant); F_cross: weighted "
+      "line in phi (p: linear). The p-values take the seed errors as normal. The systematic "
+      "error is the spread of the tested definitions' means.\n\n"
+      "| k | box | definition | phi tested | left out | V_cross [t interval] | t dof | chi2/dof (p "
+      "constant) | dF_cross/dphi [t interval] | chi2/dof (p line) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& c : a.across_phi) {
+    const std::string kb = num(c.k, 3) + " | " + box_text(c.box);
+    for (const auto& d : c.definitions)
+      std::fprintf(md, "| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", kb.c_str(), d.name.c_str(),
+                   list_of(d.phi).c_str(), list_of(d.left_out).c_str(), interval(d.V_mean, 4).c_str(),
+                   num(d.V_dof, 3).c_str(), chi2_text(d.V_constant).c_str(), interval(d.F_slope, 4).c_str(),
+                   chi2_text(d.F_line).c_str());
+    std::fprintf(md, "| %s | **systematic** | | | V_cross %s - %s over the tested definitions | | | | |\n",
+                 kb.c_str(), num(c.V_sys_lo).c_str(), num(c.V_sys_hi).c_str());
+  }
+}
+
 void markdown_divergence(const SeedAnalysis& a, std::FILE* md) {
   if (a.divergence.empty()) return;
   std::fprintf(md,
@@ -223,8 +262,33 @@ void write_seed_markdown(const SeedAnalysis& a, std::FILE* md) {
   markdown_forces(a, md);
   markdown_crossovers(a, md);
   markdown_ratios_and_slopes(a, md);
+  markdown_across_phi(a, md);
   markdown_divergence(a, md);
   markdown_displacements(a, md);
+}
+
+Json across_phi_json(const CrossoverAcrossPhi& c) {
+  json j = {{"k", c.k},
+            {"xi", c.xi},
+            {"box", {c.box[0], c.box[1], c.box[2]}},
+            {"phis", c.groups.size()},
+            {"definitions", json::array()},
+            {"V_cross_systematic", {c.V_sys_lo, c.V_sys_hi}}};
+  for (const auto& d : c.definitions)
+    j["definitions"].push_back({{"definition", d.name},
+                                {"phi_tested", d.phi},
+                                {"left_out", d.left_out},
+                                {"V_cross_mean", est(d.V_mean)},
+                                {"V_dof", d.V_dof},
+                                {"V_chi2", d.V_constant.chi2},
+                                {"V_chi2_dof", d.V_constant.dof},
+                                {"p_constant", d.V_constant.p_value},
+                                {"F_cross_slope", est(d.F_slope)},
+                                {"F_dof", d.F_dof},
+                                {"F_chi2", d.F_line.chi2},
+                                {"F_chi2_dof", d.F_line.dof},
+                                {"p_line", d.F_line.p_value}});
+  return j;
 }
 
 Json seed_json(const SeedAnalysis& a) {

@@ -23,6 +23,7 @@ Estimate t_interval(double mean, double se, std::size_t seeds, double level) {
 
 double t_quantile_dof(double level, double dof) {
   if (!(dof > 0.0) || !(level > 0.0 && level < 1.0)) return kNaN;
+  if (std::isinf(dof)) return gsl_cdf_ugaussian_Pinv(0.5 * (1.0 + level));
   return gsl_cdf_tdist_Pinv(0.5 * (1.0 + level), dof);
 }
 
@@ -35,7 +36,8 @@ double satterthwaite_dof(const std::vector<double>& v, const std::vector<double>
   double sum = 0.0, den = 0.0;
   for (std::size_t i = 0; i < v.size(); ++i)
     if (v[i] > 0.0) sum += v[i], den += v[i] * v[i] / dof[i];
-  return den > 0.0 ? sum * sum / den : kNaN;
+  if (!(sum > 0.0)) return kNaN;
+  return den > 0.0 ? sum * sum / den : INFINITY;  // every part with infinitely many dof
 }
 
 Estimate exp_estimate(const Estimate& l) {

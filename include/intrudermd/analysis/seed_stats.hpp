@@ -35,11 +35,13 @@ namespace imd::analysis {
 double t_quantile(double level, std::size_t seeds);
 // mean +- t_{n-1} se.
 Estimate t_interval(double mean, double se, std::size_t seeds, double level = 0.95);
-// The same for a (Welch-Satterthwaite, not whole) number of degrees of freedom dof > 0.
+// The same for a (Welch-Satterthwaite, not whole) number of degrees of freedom dof > 0; infinite
+// dof: the normal quantile.
 double t_quantile_dof(double level, double dof);
 Estimate t_interval_dof(double mean, double se, double dof, double level = 0.95);
 // Welch-Satterthwaite: the degrees of freedom of sum_i v_i, where the variance part v_i has dof_i
-// degrees of freedom: (sum v_i)^2 / sum (v_i^2 / dof_i). NaN when no v_i is positive.
+// degrees of freedom: (sum v_i)^2 / sum (v_i^2 / dof_i). NaN when no v_i is positive; infinite
+// when every dof_i is.
 double satterthwaite_dof(const std::vector<double>& v, const std::vector<double>& dof);
 // A fit is rejected when its chi2 p-value is below this.
 inline constexpr double kRejectP = 0.01;
@@ -149,6 +151,37 @@ struct CrossoverRatio {
 std::vector<CrossoverRatio> crossover_ratios(const SeedGroupStats& a, const SeedGroupStats& b,
                                              double level = 0.95);
 
+// --- the crossover against phi, per definition ----------------------------------------------
+// The paper: V_cross independent of phi, F_cross linear in phi. Per (k, xi, box, dt) and per
+// crossover definition, over the phi where that definition stands: the weighted mean of ln V_cross
+// with its chi2 test of constancy, and the weighted line F_cross = a + b phi with its chi2 test.
+// A fit rejected at a phi (p < kRejectP), or a definition without an error there, is left out at
+// that phi and named: a rejected fit never feeds a test. The errors are the seed-resampled ones
+// (fits that stand: their own covariance when no per-seed values exist); the intervals take the
+// t quantile of their Welch-Satterthwaite degrees of freedom; the p-values take the errors as
+// normal (with few seeds they are somewhat too small). The spread of the tested definitions'
+// V_cross means is the systematic error of the definition.
+struct CrossoverAcrossPhi {
+  double k = kNaN, xi = kNaN, dt = kNaN;
+  Box box = kNoBox;
+  std::vector<const SeedGroupStats*> groups;  // in phi order, those with crossovers
+  struct Definition {
+    std::string name;
+    std::vector<double> phi;            // where it enters the tests
+    std::vector<std::string> left_out;  // "0.2 (rejected)", "0.4 (no error)"
+    Estimate V_mean;                    // exp of the weighted mean of ln V_cross, t interval
+    double V_dof = kNaN;
+    FitQuality V_constant;  // chi2 of ln V_cross about its mean (dof: phis - 1)
+    Estimate F_slope;       // dF_cross / dphi, t interval
+    double F_dof = kNaN;
+    FitQuality F_line;  // chi2 of the line (dof: phis - 2)
+  };
+  std::vector<Definition> definitions;
+  double V_sys_lo = kNaN, V_sys_hi = kNaN;  // range of V_mean over definitions tested on 2+ phi
+};
+std::vector<CrossoverAcrossPhi> crossovers_across_phi(const std::vector<SeedGroupStats>& groups,
+                                                      double level = 0.95);
+
 // --- the divergence fit's joint (phi_J, gamma) region ---------------------------------------------
 // The covariance ellipse of (phi_J, gamma) at `level` joint coverage: delta chi2 = chi2_2 quantile
 // (5.99 at 95%), half-axes sqrt(delta chi2 * eigenvalue), the projections of the region onto each
@@ -209,6 +242,7 @@ struct SeedAnalysis {
     double lo = kNaN, hi = kNaN;  // spread of the central ratios over definitions
   };
   std::vector<Ratio> ratios;
+  std::vector<CrossoverAcrossPhi> across_phi;
   struct Divergence {
     const DivergenceSet* set = nullptr;
     JointRegion free_region;
@@ -228,5 +262,6 @@ SeedAnalysis seed_analysis(const std::vector<RunData>& runs, const std::vector<F
                            const std::vector<DivergenceSet>& divergence, const ResampleOptions& o = {});
 void write_seed_markdown(const SeedAnalysis& a, std::FILE* md);
 Json seed_json(const SeedAnalysis& a);  // one JSON object
+Json across_phi_json(const CrossoverAcrossPhi& c);
 
 }  // namespace imd::analysis

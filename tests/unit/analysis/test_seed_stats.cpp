@@ -4,9 +4,14 @@
 // a brute-force delta chi2, and the multi-origin displacement of random walks and caged walkers.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <random>
 
 #include "intrudermd/analysis/seed_stats.hpp"
@@ -50,6 +55,40 @@ double top_slope(const std::vector<double>& m) {
 double true_top_slope() {
   const double a = crossover_model(1000, kFc, kVc, 1, 0.5, 2), b = crossover_model(2500, kFc, kVc, 1, 0.5, 2);
   return std::log(b / a) / std::log(2.5);
+}
+
+// A run directory of `seeds` seeds at force F with V_s = law(F) (1 + 1% independent noise per
+// seed): summary.json, a flat ensemble.csv and seeds.csv, as analyze reads them.
+std::string write_seeded_run(const std::filesystem::path& root, double phi, double F, double Fc, double s,
+                             std::size_t seeds, std::mt19937_64& rng) {
+  namespace fs = std::filesystem;
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double law = crossover_model(F, Fc, kVc, 1.0, 0.5, s);
+  std::vector<double> v;
+  double m = 0.0, m2 = 0.0;
+  for (std::size_t i = 0; i < seeds; ++i) v.push_back(law * (1.0 + 0.01 * g(rng))), m += v.back();
+  m /= double(seeds);
+  for (double x : v) m2 += (x - m) * (x - m);
+  const double se = std::sqrt(m2 / double(seeds - 1) / double(seeds));
+  const fs::path d = root / ("phi" + std::to_string(phi) + "_F" + std::to_string(F));
+  fs::create_directories(d);
+  std::ofstream(d / "run.json") << "{}\n";
+  std::ofstream(d / "summary.json") << nlohmann::json{
+      {"phi", phi},
+      {"force", F},
+      {"V_s", m},
+      {"V_s_se", se},
+      {"seeds", seeds},
+      {"intruder_k", 3},
+      {"box", {120, 15, 15}},
+      {"steady_window", {20, 60}}}.dump();
+  std::ofstream e(d / "ensemble.csv");
+  e << "t,V_mean,V_se,d_rms,d_rms_se\n";
+  for (int i = 0; i <= 60; ++i) e << i << "," << m << "," << se << "," << 0.1 * i << ",0.01\n";
+  std::ofstream c(d / "seeds.csv");
+  c << "seed,V_s\n";
+  for (std::size_t i = 0; i < seeds; ++i) c << i << "," << v[i] << "\n";
+  return d.string();
 }
 
 }  // namespace
@@ -340,4 +379,49 @@ TEST(SeedStats, AnalyzeReportsTheSeedStatisticsOfACommittedSweep) {
   const auto& ci = g.at("top_slope").at("slope").at("ci");
   EXPECT_NEAR(double(ci[1]) - slope, 3.182446 * se, 1e-5);  // t with 3 dof
   EXPECT_EQ(g.at("crossovers").size(), 5u);
+}
+
+// Three phi with one V_cross (5) and F_cross rising with phi, on the s = 1 crossover form with 1%
+// seed noise (6 seeds). The s = 2 and s = 4 fits are rejected at every phi: reported as rejected
+// and left out of the test of V_cross constant across phi (they never feed it), while the fit of
+// the data's own form is tested on all three phi, does not reject constancy and finds 5.
+TEST(SeedStats, VCrossConstancyIsTestedOnlyOnDefinitionsThatStand) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("imd_seed_across_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  std::mt19937_64 rng(30);
+  std::vector<std::string> dirs;
+  for (const auto& [phi, Fc] : std::vector<std::pair<double, double>>{{0.1, 20.0}, {0.2, 60.0}, {0.3, 180.0}})
+    for (double F : kForces) dirs.push_back(write_seeded_run(root, phi, F, Fc, 1.0, 6, rng));
+  AnalyzeOptions o;
+  o.out.clear();
+  std::FILE* md = std::tmpfile();
+  const nlohmann::json j = nlohmann::json::parse(analyze(dirs, o, md));
+  std::fclose(md);
+  fs::remove_all(root);
+  ASSERT_EQ(j.at("crossover_vs_phi").size(), 1u);
+  const auto& c = j.at("crossover_vs_phi").at(0);
+  EXPECT_EQ(c.at("phis"), 3);
+  std::map<std::string, nlohmann::json> by;
+  for (const auto& d : c.at("definitions")) by[d.at("definition")] = d;
+  for (const char* name : {"fit s = 2", "fit s = 4"}) {
+    const auto& d = by.at(name);
+    EXPECT_TRUE(d.at("phi_tested").empty()) << name;
+    ASSERT_EQ(d.at("left_out").size(), 3u) << name;
+    for (const auto& l : d.at("left_out"))
+      EXPECT_NE(l.get<std::string>().find("rejected"), std::string::npos);
+    EXPECT_TRUE(d.at("p_constant").is_null()) << name;
+  }
+  const auto& s1 = by.at("fit s = 1");
+  EXPECT_EQ(s1.at("phi_tested").size(), 3u);
+  EXPECT_GT(s1.at("p_constant").get<double>(), 0.01);
+  const auto& ci = s1.at("V_cross_mean").at("ci");
+  EXPECT_LT(double(ci[0]), kVc);
+  EXPECT_GT(double(ci[1]), kVc);
+  // Three independent 5-dof jackknives: between 5 and 15 dof.
+  EXPECT_GT(s1.at("V_dof").get<double>(), 5.0);
+  EXPECT_LE(s1.at("V_dof").get<double>(), 15.0 + 1e-9);
+  // The systematic error spans the tested definitions' means.
+  EXPECT_LE(c.at("V_cross_systematic").at(0).get<double>(), s1.at("V_cross_mean").at("value").get<double>());
+  EXPECT_GE(c.at("V_cross_systematic").at(1).get<double>(), s1.at("V_cross_mean").at("value").get<double>());
 }

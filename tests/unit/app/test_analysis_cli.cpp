@@ -147,9 +147,17 @@ TEST(AnalysisCli, FitsEachPhiAndTheDivergence) {
     EXPECT_NEAR(value(group["mobility"]["mu"]) / mobility(phis[g]), 1.0, 0.03) << "phi " << phis[g];
   }
 
-  // V_cross is the same at every phi here: the weighted mean finds it.
+  // V_cross is the same at every phi here: the weighted mean of the fit of the data's own form
+  // (s = 2) finds it, from the fit's own covariance (no per-seed values), and V_cross constant and
+  // F_cross linear in phi are not rejected.
   ASSERT_EQ(j["crossover_vs_phi"].size(), 1u);
-  EXPECT_NEAR(value(j["crossover_vs_phi"][0]["V_cross_mean"]), kVc, 1e-3);
+  const json* s2 = nullptr;
+  for (const json& d : j["crossover_vs_phi"][0]["definitions"])
+    if (d["definition"] == "fit s = 2") s2 = &d;
+  ASSERT_NE(s2, nullptr);
+  EXPECT_EQ((*s2)["phi_tested"].size(), 4u);
+  EXPECT_NEAR(value((*s2)["V_cross_mean"]), kVc, 1e-3);
+  EXPECT_GT((*s2)["p_constant"].get<double>(), 0.01);
 
   // The divergence: phi_J fixed at 0.48 and free (4 points, 1 dof).
   ASSERT_EQ(j["divergence"].size(), 2u);
