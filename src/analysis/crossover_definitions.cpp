@@ -129,7 +129,7 @@ CrossoverDefinition fitted_definition(double s, const std::vector<double>& F, co
 
 void spread_of(SeedGroupStats& s) {
   for (const auto& d : s.crossovers) {
-    if (!std::isfinite(d.V_cross.value)) continue;
+    if (!std::isfinite(d.V_cross.value) || d.is_rejected) continue;  // a rejected fit is no definition
     s.V_cross_lo = std::isfinite(s.V_cross_lo) ? std::min(s.V_cross_lo, d.V_cross.value) : d.V_cross.value;
     s.V_cross_hi = std::isfinite(s.V_cross_hi) ? std::max(s.V_cross_hi, d.V_cross.value) : d.V_cross.value;
     s.F_cross_lo = std::isfinite(s.F_cross_lo) ? std::min(s.F_cross_lo, d.F_cross.value) : d.F_cross.value;
@@ -191,6 +191,7 @@ std::vector<CrossoverRatio> crossover_ratios(const SeedGroupStats& a, const Seed
   for (const auto& da : a.crossovers)
     for (const auto& db : b.crossovers) {
       if (da.name != db.name || !(da.V_cross.value > 0.0) || !(db.V_cross.value > 0.0)) continue;
+      if (da.is_rejected || db.is_rejected) continue;  // a rejected fit feeds no comparison
       // se of ln V is se(V)/V (exp_estimate's delta method, inverted).
       const double la = da.V_cross.se / da.V_cross.value, lb = db.V_cross.se / db.V_cross.value;
       const double l = std::log(db.V_cross.value / da.V_cross.value), sl = std::hypot(la, lb);

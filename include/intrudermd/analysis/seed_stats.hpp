@@ -134,15 +134,17 @@ struct SeedGroupStats {
   std::vector<Estimate> V;  // per run: V_s with its t interval (the run's own seeds)
   std::vector<std::size_t> V_seeds;
   std::vector<CrossoverDefinition> crossovers;
-  double V_cross_lo = kNaN, V_cross_hi = kNaN, F_cross_lo = kNaN, F_cross_hi = kNaN;  // over definitions
+  // Over the definitions that stand (rejected fits left out): the systematic error of the crossover.
+  double V_cross_lo = kNaN, V_cross_hi = kNaN, F_cross_lo = kNaN, F_cross_hi = kNaN;
   Estimate top_slope;  // d ln V / d ln F between the two largest forces
   double top_slope_dof = kNaN;
   double top_F_lo = kNaN, top_F_hi = kNaN;
 };
 SeedGroupStats seed_group_stats(const ForceGroup& g, const ResampleOptions& o = {});
 
-// The ratio V_cross(phi_b) / V_cross(phi_a) of two independent groups, per definition: the two
-// log errors added in quadrature, the t quantile of their Welch-Satterthwaite degrees of freedom.
+// The ratio V_cross(phi_b) / V_cross(phi_a) of two independent groups, per definition that stands
+// at both (not a rejected fit): the two log errors added in quadrature, the t quantile of their
+// Welch-Satterthwaite degrees of freedom.
 struct CrossoverRatio {
   std::string name;
   Estimate ratio;

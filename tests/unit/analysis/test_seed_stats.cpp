@@ -421,6 +421,12 @@ TEST(SeedStats, VCrossConstancyIsTestedOnlyOnDefinitionsThatStand) {
   // Three independent 5-dof jackknives: between 5 and 15 dof.
   EXPECT_GT(s1.at("V_dof").get<double>(), 5.0);
   EXPECT_LE(s1.at("V_dof").get<double>(), 15.0 + 1e-9);
+  // No ratio across phi is formed from a rejected fit.
+  for (const auto& r : j.at("seed_statistics").at("V_cross_ratios"))
+    for (const auto& x : r.at("ratios")) {
+      EXPECT_NE(x.at("definition"), "fit s = 2");
+      EXPECT_NE(x.at("definition"), "fit s = 4");
+    }
   // The systematic error spans the tested definitions' means.
   EXPECT_LE(c.at("V_cross_systematic").at(0).get<double>(), s1.at("V_cross_mean").at("value").get<double>());
   EXPECT_GE(c.at("V_cross_systematic").at(1).get<double>(), s1.at("V_cross_mean").at("value").get<double>());
