@@ -61,22 +61,27 @@ bool positive(const std::vector<double>& se) {
 }
 
 // A crossover definition resampled over the seeds: F, V on the log, t intervals.
+// summary: the runs' V_s and se, for a group without per-seed values.
 CrossoverDefinition resampled_definition(const std::string& name, const SeedBlocks& b,
-                                         const SeedEstimator& est, const ResampleOptions& o) {
+                                         const SeedEstimator& est, const SeedSample& summary,
+                                         const ResampleOptions& o) {
   CrossoverDefinition d;
   d.name = name;
   const Resampled r = resample_seeds(b, est, o);
   if (!r.ok || r.params.size() != 2) {
-    // Defined on all seeds but not on every resample: the value without an error.
+    // Defined on all seeds but not on every resample, or no per-seed values: the value without
+    // an error.
     std::vector<std::size_t> all(b.ids.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    const std::vector<double> v = est({column_means(b, all), column_se(b, all)});
+    const std::vector<double> v =
+        est(b.ids.size() < 2 ? summary : SeedSample{column_means(b, all), column_se(b, all)});
     if (v.size() == 2 && std::isfinite(v[0]) && std::isfinite(v[1]))
       d.F_cross.value = std::exp(v[0]), d.V_cross.value = std::exp(v[1]);
     return d;
   }
   d.F_cross = exp_estimate(r.params[0]);
   d.V_cross = exp_estimate(r.params[1]);
+  d.F_dof = r.dof[0], d.V_dof = r.dof[1];
   return d;
 }
 
@@ -90,12 +95,23 @@ CrossoverDefinition fitted_definition(double s, const std::vector<double>& F, co
   const CrossoverFit full = fit_crossover(F, V, se, co);
   char name[32];
   std::snprintf(name, sizeof name, "fit s = %g", s);
-  if (!full.ok) return CrossoverDefinition{name, {}, {}, {}, false};
   CrossoverDefinition d;
+  d.name = name;
+  if (!full.ok) return d;
   if (rejected(full.q)) {
     co.absolute_sigma = false;
     const CrossoverFit sc = fit_crossover(F, V, se, co);
-    d = CrossoverDefinition{name, sc.F_cross, sc.V_cross, full.q, true};
+    // Scaled errors: the t quantile of the fit's own degrees of freedom (fit_crossover).
+    d.F_cross = sc.F_cross, d.V_cross = sc.V_cross;
+    d.F_dof = d.V_dof = static_cast<double>(full.q.dof);
+    d.q = full.q;
+    d.is_rejected = true;
+    return d;
+  }
+  if (b.ids.size() < 2) {  // no per-seed values: the fit's own covariance
+    d.F_cross = full.F_cross, d.V_cross = full.V_cross;
+    d.F_dof = d.V_dof = INFINITY;
+    d.q = full.q;
     return d;
   }
   d = resampled_definition(
@@ -106,14 +122,14 @@ CrossoverDefinition fitted_definition(double s, const std::vector<double>& F, co
         if (!c.ok) return std::vector<double>{kNaN, kNaN};
         return std::vector<double>{std::log(c.F_cross.value), std::log(c.V_cross.value)};
       },
-      o);
+      {V, se}, o);
   d.q = full.q;
   return d;
 }
 
 void spread_of(SeedGroupStats& s) {
   for (const auto& d : s.crossovers) {
-    if (!std::isfinite(d.V_cross.value)) continue;
+    if (!std::isfinite(d.V_cross.value) || d.is_rejected) continue;  // a rejected fit is no definition
     s.V_cross_lo = std::isfinite(s.V_cross_lo) ? std::min(s.V_cross_lo, d.V_cross.value) : d.V_cross.value;
     s.V_cross_hi = std::isfinite(s.V_cross_hi) ? std::max(s.V_cross_hi, d.V_cross.value) : d.V_cross.value;
     s.F_cross_lo = std::isfinite(s.F_cross_lo) ? std::min(s.F_cross_lo, d.F_cross.value) : d.F_cross.value;
@@ -136,9 +152,9 @@ SeedGroupStats seed_group_stats(const ForceGroup& g, const ResampleOptions& o) {
   s.shared_seeds = s.seeds > 0 && std::all_of(b.values.begin(), b.values.end(), [](const auto& row) {
                      return std::all_of(row.begin(), row.end(), [](double v) { return std::isfinite(v); });
                    });
-  s.method = s.seeds >= o.min_bootstrap ? "bootstrap" : "jackknife";
+  s.method = s.seeds < 2 ? "fit covariance" : s.seeds >= o.min_bootstrap ? "bootstrap" : "jackknife";
   const std::size_t n = g.runs.size();
-  if (s.seeds < 2 || n < 2) return s;
+  if (n < 2) return s;
   std::vector<double> F, V, se;
   for (const RunData* r : g.runs) F.push_back(r->force), V.push_back(r->V_s), se.push_back(r->V_s_se);
   if (std::any_of(se.begin(), se.end(), [](double e) { return !(e > 0.0); })) return s;
@@ -152,7 +168,7 @@ SeedGroupStats seed_group_stats(const ForceGroup& g, const ResampleOptions& o) {
                                                                     : kNaN};
       },
       o);
-  if (top.ok) s.top_slope = top.params[0];
+  if (top.ok) s.top_slope = top.params[0], s.top_slope_dof = top.dof[0];
   if (n < 3 || g.critical.creep) return s;  // a threshold curve has no Stokes-to-F^(1/2) crossover
   const MobilityFit mob = fit_mobility(F, V, se);
   const std::size_t n_small = std::min(n - 2, std::max<std::size_t>(2, mob.found ? mob.n_linear : 2));
@@ -162,9 +178,9 @@ SeedGroupStats seed_group_stats(const ForceGroup& g, const ResampleOptions& o) {
         if (!positive(m.se)) return std::vector<double>{kNaN, kNaN};
         return asymptote_crossover(F, m.mean, m.se, n_small, 2);
       },
-      o));
+      {V, se}, o));
   s.crossovers.push_back(resampled_definition(
-      "slope 3/4", b, [&](const SeedSample& m) { return slope_crossover(F, m.mean); }, o));
+      "slope 3/4", b, [&](const SeedSample& m) { return slope_crossover(F, m.mean); }, {V, se}, o));
   for (double sh : {1.0, 2.0, 4.0}) s.crossovers.push_back(fitted_definition(sh, F, se, b, V, o));
   spread_of(s);
   return s;
@@ -175,10 +191,12 @@ std::vector<CrossoverRatio> crossover_ratios(const SeedGroupStats& a, const Seed
   for (const auto& da : a.crossovers)
     for (const auto& db : b.crossovers) {
       if (da.name != db.name || !(da.V_cross.value > 0.0) || !(db.V_cross.value > 0.0)) continue;
+      if (da.is_rejected || db.is_rejected) continue;  // a rejected fit feeds no comparison
       // se of ln V is se(V)/V (exp_estimate's delta method, inverted).
       const double la = da.V_cross.se / da.V_cross.value, lb = db.V_cross.se / db.V_cross.value;
       const double l = std::log(db.V_cross.value / da.V_cross.value), sl = std::hypot(la, lb);
-      out.push_back({da.name, exp_estimate(t_interval(l, sl, std::min(a.seeds, b.seeds), level))});
+      const double dof = satterthwaite_dof({la * la, lb * lb}, {da.V_dof, db.V_dof});
+      out.push_back({da.name, exp_estimate(t_interval_dof(l, sl, dof, level)), dof});
     }
   return out;
 }

@@ -15,6 +15,11 @@
 // resampled estimates times sqrt(n / (n - 1)), which removes the bootstrap's (n - 1)/n bias of a
 // variance, so that for a mean the interval is the t interval. Below min_bootstrap seeds, the
 // seed-blocked jackknife: se^2 = (n - 1)/n sum_i (theta_(i) - theta_(.))^2, exact for a mean.
+//
+// The quantile of an estimate is that of its own number of seeds. Forces of one group can have
+// different numbers of seeds (8 at the small forces, 4 above): a point takes the t quantile of its
+// own seeds, an estimate over several forces that of its effective number (effective_dof), never
+// the group's largest.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -30,6 +35,14 @@ namespace imd::analysis {
 double t_quantile(double level, std::size_t seeds);
 // mean +- t_{n-1} se.
 Estimate t_interval(double mean, double se, std::size_t seeds, double level = 0.95);
+// The same for a (Welch-Satterthwaite, not whole) number of degrees of freedom dof > 0; infinite
+// dof: the normal quantile.
+double t_quantile_dof(double level, double dof);
+Estimate t_interval_dof(double mean, double se, double dof, double level = 0.95);
+// Welch-Satterthwaite: the degrees of freedom of sum_i v_i, where the variance part v_i has dof_i
+// degrees of freedom: (sum v_i)^2 / sum (v_i^2 / dof_i). NaN when no v_i is positive; infinite
+// when every dof_i is.
+double satterthwaite_dof(const std::vector<double>& v, const std::vector<double>& dof);
 // A fit is rejected when its chi2 p-value is below this.
 inline constexpr double kRejectP = 0.01;
 inline bool rejected(const FitQuality& q) { return q.dof > 0 && q.p_value < kRejectP; }
@@ -70,7 +83,16 @@ struct Resampled {
   std::size_t seeds = 0;  // blocks
   std::size_t used = 0;   // resamples (bootstrap) or leave-one-out fits (jackknife) that gave finite values
   std::vector<Estimate> params;  // value from all seeds, se from the resampling, t interval
+  std::vector<double> dof;       // per parameter: the degrees of freedom of its t quantile
 };
+// The degrees of freedom of an estimate over columns with different numbers of seeds n_j: its
+// variance split by column, v_j = (d theta / d mean_j)^2 se_j^2 (central differences of the
+// estimator at +-0.1 se_j), combined by Welch-Satterthwaite with n_j - 1 for column j, and capped at
+// n - 1 for the n seeds present in any of those columns, since the columns share their seeds.
+// Columns the estimate does not depend on do not count. An estimate over columns of n_j seeds each has n_j - 1; the top slope of
+// a group with 8 seeds at small F and 4 at the two largest forces has 3, not 7.
+std::vector<double> effective_dof(const SeedBlocks& b, const SeedEstimator& estimate,
+                                  const SeedSample& all_seeds, const std::vector<double>& full);
 // Applies `estimate` to all seeds and to the resamples. A bootstrap resample whose estimate is
 // not finite is dropped (counted out of `used`); a jackknife needs every leave-one-out finite.
 Resampled resample_seeds(const SeedBlocks& b, const SeedEstimator& estimate, const ResampleOptions& o = {});
@@ -96,9 +118,10 @@ std::vector<double> slope_crossover(const std::vector<double>& F, const std::vec
 
 struct CrossoverDefinition {
   std::string name;
-  Estimate F_cross, V_cross;  // seed-resampled, t intervals
-  FitQuality q;               // fits only (dof 0 otherwise)
-  bool is_rejected = false;   // a fit with p < kRejectP: its F, V carry errors scaled by chi2/dof
+  Estimate F_cross, V_cross;          // seed-resampled, t intervals
+  double F_dof = kNaN, V_dof = kNaN;  // degrees of freedom of their t quantiles
+  FitQuality q;                       // fits only (dof 0 otherwise)
+  bool is_rejected = false;           // a fit with p < kRejectP: its F, V carry errors scaled by chi2/dof
 };
 // Per force group: V_s at each force with its t interval, the crossover by every definition, the
 // spread between definitions, and the local slope between the two largest forces, with errors
@@ -111,20 +134,55 @@ struct SeedGroupStats {
   std::vector<Estimate> V;  // per run: V_s with its t interval (the run's own seeds)
   std::vector<std::size_t> V_seeds;
   std::vector<CrossoverDefinition> crossovers;
-  double V_cross_lo = kNaN, V_cross_hi = kNaN, F_cross_lo = kNaN, F_cross_hi = kNaN;  // over definitions
+  // Over the definitions that stand (rejected fits left out): the systematic error of the crossover.
+  double V_cross_lo = kNaN, V_cross_hi = kNaN, F_cross_lo = kNaN, F_cross_hi = kNaN;
   Estimate top_slope;  // d ln V / d ln F between the two largest forces
+  double top_slope_dof = kNaN;
   double top_F_lo = kNaN, top_F_hi = kNaN;
 };
 SeedGroupStats seed_group_stats(const ForceGroup& g, const ResampleOptions& o = {});
 
-// The ratio V_cross(phi_b) / V_cross(phi_a) of two independent groups, per definition: the two
-// log errors added in quadrature, t quantile with the smaller seed count.
+// The ratio V_cross(phi_b) / V_cross(phi_a) of two independent groups, per definition that stands
+// at both (not a rejected fit): the two log errors added in quadrature, the t quantile of their
+// Welch-Satterthwaite degrees of freedom.
 struct CrossoverRatio {
   std::string name;
   Estimate ratio;
+  double dof = kNaN;
 };
 std::vector<CrossoverRatio> crossover_ratios(const SeedGroupStats& a, const SeedGroupStats& b,
                                              double level = 0.95);
+
+// --- the crossover against phi, per definition ----------------------------------------------
+// The paper: V_cross independent of phi, F_cross linear in phi. Per (k, xi, box, dt) and per
+// crossover definition, over the phi where that definition stands: the weighted mean of ln V_cross
+// with its chi2 test of constancy, and the weighted line F_cross = a + b phi with its chi2 test.
+// A fit rejected at a phi (p < kRejectP), or a definition without an error there, is left out at
+// that phi and named: a rejected fit never feeds a test. The errors are the seed-resampled ones
+// (fits that stand: their own covariance when no per-seed values exist); the intervals take the
+// t quantile of their Welch-Satterthwaite degrees of freedom; the p-values take the errors as
+// normal (with few seeds they are somewhat too small). The spread of the tested definitions'
+// V_cross means is the systematic error of the definition.
+struct CrossoverAcrossPhi {
+  double k = kNaN, xi = kNaN, dt = kNaN;
+  Box box = kNoBox;
+  std::vector<const SeedGroupStats*> groups;  // in phi order, those with crossovers
+  struct Definition {
+    std::string name;
+    std::vector<double> phi;            // where it enters the tests
+    std::vector<std::string> left_out;  // "0.2 (rejected)", "0.4 (no error)"
+    Estimate V_mean;                    // exp of the weighted mean of ln V_cross, t interval
+    double V_dof = kNaN;
+    FitQuality V_constant;  // chi2 of ln V_cross about its mean (dof: phis - 1)
+    Estimate F_slope;       // dF_cross / dphi, t interval
+    double F_dof = kNaN;
+    FitQuality F_line;  // chi2 of the line (dof: phis - 2)
+  };
+  std::vector<Definition> definitions;
+  double V_sys_lo = kNaN, V_sys_hi = kNaN;  // range of V_mean over definitions tested on 2+ phi
+};
+std::vector<CrossoverAcrossPhi> crossovers_across_phi(const std::vector<SeedGroupStats>& groups,
+                                                      double level = 0.95);
 
 // --- the divergence fit's joint (phi_J, gamma) region ---------------------------------------------
 // The covariance ellipse of (phi_J, gamma) at `level` joint coverage: delta chi2 = chi2_2 quantile
@@ -186,6 +244,7 @@ struct SeedAnalysis {
     double lo = kNaN, hi = kNaN;  // spread of the central ratios over definitions
   };
   std::vector<Ratio> ratios;
+  std::vector<CrossoverAcrossPhi> across_phi;
   struct Divergence {
     const DivergenceSet* set = nullptr;
     JointRegion free_region;
@@ -205,5 +264,6 @@ SeedAnalysis seed_analysis(const std::vector<RunData>& runs, const std::vector<F
                            const std::vector<DivergenceSet>& divergence, const ResampleOptions& o = {});
 void write_seed_markdown(const SeedAnalysis& a, std::FILE* md);
 Json seed_json(const SeedAnalysis& a);  // one JSON object
+Json across_phi_json(const CrossoverAcrossPhi& c);
 
 }  // namespace imd::analysis
