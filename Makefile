@@ -11,7 +11,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
 WERROR     ?= OFF
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps configure build test validate check-bits run figures results results-quick bench bench-lammps accuracy stability asan tsan clean slurm-test
+.PHONY: all deps configure build test validate check-bits run figures results results-quick bench probe-layouts bench-lammps accuracy stability asan tsan clean slurm-test
 
 all: build
 
@@ -76,6 +76,13 @@ bench: build
 	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/bench/intrudermd_bench --benchmark_repetitions=5 \
 	    --benchmark_report_aggregates_only=true --benchmark_out=$(BUILD)/bench.json \
 	    --benchmark_out_format=json
+
+# The storage-layout probes of issue 21 (bench/probe_layouts.sh): tables in bench/results/
+# (layouts_l2_halves.tsv, layouts_engine.tsv, omp_sync_count.tsv); PASSES=20 checks that they run.
+PASSES ?= 3000
+probe-layouts: BUILD_BENCHMARKS = ON
+probe-layouts: build
+	@bash bench/probe_layouts.sh $(BUILD) $(PASSES) $(or $(PROBE_OUT),bench/results)
 
 # IntruderMD against LAMMPS on the same system (installs Debian's lammps and openmpi as root);
 # 10-20 minutes on 2 cores (longer when the machine is busy), table in bench/RESULTS_lammps.md.

@@ -1,0 +1,115 @@
+// Counts the OpenMP synchronisation of the time step (issue 21): the parallel regions opened and
+// the explicit barriers and `single` constructs met per step of Simulation::advance, for the
+// benchmarks' systems (bench/fixtures.hpp: the paper's box, k = 3; the full model and the
+// elastic step) on 1 and 2 threads. It counts calls, it times nothing, so it runs on a loaded
+// machine too.
+//
+// How: this program defines libgomp's entry points GOMP_parallel, GOMP_barrier and
+// GOMP_single_start itself; the engine's libraries are linked into it statically, so their calls
+// land here, are counted, and go on to libgomp's own (dlsym RTLD_NEXT). Every region also ends
+// in a barrier of its own (the join), which no call marks: a region is a fork and a join. A
+// barrier or `single` met outside a team of two or more threads waits for nobody (libgomp
+// returns at once) and is not counted.
+// Output: one tidy table, `model n threads steps regions_per_step barriers_per_step
+// singles_per_step builds prunes` (builds and prunes: the list builds and prunings in those
+// steps, each of which opens regions of its own).
+//
+// Built with the benchmarks (build/bench/probe_omp_sync_count); run by `make probe-layouts`.
+// Alone: probe_omp_sync_count [--n N] [--steps S].
+#include <dlfcn.h>
+#include <omp.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "../fixtures.hpp"
+
+namespace {
+
+std::atomic<long> regions{0}, barriers{0}, singles{0};
+
+template <class F>
+F next(const char* name) {
+  void* f = dlsym(RTLD_NEXT, name);
+  if (!f) {
+    std::fprintf(stderr, "probe_omp_sync_count: libgomp has no %s\n", name);
+    std::exit(1);
+  }
+  return reinterpret_cast<F>(f);
+}
+
+}  // namespace
+
+extern "C" {
+
+void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_threads, unsigned flags) {
+  using Real = void (*)(void (*)(void*), void*, unsigned, unsigned);
+  static const Real real = next<Real>("GOMP_parallel");
+  regions.fetch_add(1, std::memory_order_relaxed);
+  real(fn, data, num_threads, flags);
+}
+
+void GOMP_barrier() {
+  using Real = void (*)();
+  static const Real real = next<Real>("GOMP_barrier");
+  if (omp_get_num_threads() > 1) barriers.fetch_add(1, std::memory_order_relaxed);  // per thread
+  real();
+}
+
+bool GOMP_single_start() {
+  using Real = bool (*)();
+  static const Real real = next<Real>("GOMP_single_start");
+  if (omp_get_num_threads() > 1) singles.fetch_add(1, std::memory_order_relaxed);  // per thread
+  return real();
+}
+}
+
+namespace {
+
+long argument(int argc, char** argv, const char* name, long fallback) {
+  for (int k = 1; k + 1 < argc; ++k)
+    if (std::strcmp(argv[k], name) == 0) {
+      const long v = std::atol(argv[k + 1]);
+      if (v <= 0) {
+        std::fprintf(stderr, "probe_omp_sync_count: %s must be a positive integer, got '%s'\n", name,
+                     argv[k + 1]);
+        std::exit(2);
+      }
+      return v;
+    }
+  return fallback;
+}
+
+void count(const char* model, std::size_t n, int threads, long steps) {
+  imd::StepParams p;
+  p.threads = threads;
+  p.seed = imd::bench::kSeed;
+  const bool full = std::strcmp(model, "full") == 0;
+  p.xi = full ? imd::bench::kXi : 0.0;
+  p.n_kick = imd::bench::kNKick;
+  imd::Simulation sim(full ? imd::bench::full_model_system(n) : imd::bench::prepared(n).fluid, p);
+  const std::int64_t builds0 = sim.neighbours().builds, prunes0 = sim.pruned().prunes;
+  regions = 0, barriers = 0, singles = 0;
+  sim.advance(steps);
+  const double s = static_cast<double>(steps);
+  // A barrier or single is met by every thread of the team: counted once per team here.
+  std::printf("%s\t%zu\t%d\t%ld\t%.3f\t%.3f\t%.3f\t%lld\t%lld\n", model, n, threads, steps,
+              static_cast<double>(regions.load()) / s, static_cast<double>(barriers.load()) / threads / s,
+              static_cast<double>(singles.load()) / threads / s,
+              static_cast<long long>(sim.neighbours().builds - builds0),
+              static_cast<long long>(sim.pruned().prunes - prunes0));
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const auto n = static_cast<std::size_t>(argument(argc, argv, "--n", 36070));
+  const long steps = argument(argc, argv, "--steps", 1000);
+  std::printf(
+      "model\tn\tthreads\tsteps\tregions_per_step\tbarriers_per_step\tsingles_per_step\tbuilds\tprunes\n");
+  for (const char* model : {"full", "elastic"})
+    for (const int threads : {1, 2}) count(model, n, threads, steps);
+}
