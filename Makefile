@@ -71,11 +71,15 @@ results: build
 results-quick:
 	@$(MAKE) --no-print-directory results RUNS=runs/quick RESULTS=data/results/quick
 
+# BENCH_FILTER picks cases (a regex), e.g. '^step/(full|elastic)/' for the thread-scaling ones alone.
+BENCH_FILTER ?= .
 bench: BUILD_BENCHMARKS = ON
 bench: build
 	@OMP_NUM_THREADS=$(NTHREADS) $(BUILD)/bench/intrudermd_bench --benchmark_repetitions=5 \
+	    --benchmark_filter='$(BENCH_FILTER)' \
 	    --benchmark_report_aggregates_only=true --benchmark_out=$(BUILD)/bench.json \
 	    --benchmark_out_format=json
+	@python3 tools/thread_scaling.py $(BUILD)/bench.json bench/results/thread_scaling.md
 
 # The storage-layout probes of issue 21 (bench/probe_layouts.sh): tables in bench/results/
 # (layouts_l2_halves.tsv, layouts_engine.tsv, omp_sync_count.tsv); PASSES=20 checks that they run.

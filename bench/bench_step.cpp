@@ -15,11 +15,19 @@
 //   extra_substeps_per_1000_steps (the step guard's sub-steps beyond one per base step),
 //   t_run (time since t = 0 at the end of the call), bytes_per_particle (Simulation::heap_bytes / N:
 //   particle arrays, neighbour list and cells, force buffers).
-// "step/..." use the engine's default guard (Guard::Adapt); "step_unguarded" is Guard::None.
+// "step/..." use the engine's default guard (Guard::Adapt), on 1, 2, 4, ... threads up to the
+// machine's cores (step_thread_counts): tools/thread_scaling.py turns them into the thread-scaling
+// table (ns per particle-step and the speed-up over one thread) that `make bench` writes.
+// "step_unguarded" is Guard::None.
 // "step_skin" repeats the full model at one thread for other neighbour skins (default 0.3).
 // "step_unbooked/full" is the full model without the energy books (integration.books = 0).
 // "step_prune" repeats the full model at one thread for other inner skins of the pruned list
 // (PrunedList; default 0.025, 0 = none): prunes_per_1000_steps, pruned_pairs_per_particle.
+#include <omp.h>
+
+#include <algorithm>
+#include <vector>
+
 #include "fixtures.hpp"
 #include "intrudermd/base/errors.hpp"
 #include "intrudermd/engine/memory.hpp"
@@ -86,12 +94,21 @@ void step_case(benchmark::State& state, std::size_t n, int threads, bool full, d
   state.counters["bytes_per_particle"] = static_cast<double>(sim.heap_bytes()) / static_cast<double>(n);
 }
 
+// 1 and 2 threads, then doublings up to the machine's cores, and the cores themselves.
+std::vector<int> step_thread_counts() {
+  const int cores = std::max(2, omp_get_num_procs());
+  std::vector<int> counts{1, 2};
+  for (int t = 4; t < cores; t *= 2) counts.push_back(t);
+  if (counts.back() != cores) counts.push_back(cores);
+  return counts;
+}
+
 }  // namespace
 
 void register_step_benchmarks() {
   for (const bool full : {true, false})
     for (const std::size_t n : kGrainCounts)
-      for (const int t : kThreadCounts)
+      for (const int t : step_thread_counts())
         benchmark::RegisterBenchmark(case_name(full ? "step/full" : "step/elastic", n, t).c_str(), step_case,
                                      n, t, full, 0.3, Guard::Adapt, true, kPrune)
             ->MeasureProcessCPUTime()

@@ -60,6 +60,12 @@ add_test(NAME tools_formats COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_
          $<TARGET_FILE:intrudermd>)
 set_tests_properties(tools_formats PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 
+# The thread-scaling table of `make bench` (tools/thread_scaling.py) from a benchmark JSON of known
+# values: medians, speed-ups, efficiencies, the cases it skips.
+add_test(NAME tools_thread_scaling COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_thread_scaling.py
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(tools_thread_scaling PROPERTIES LABELS unit)
+
 # Fault injection: --force on what is not a run of ours, bad inputs under --force, names that would
 # leave runs/, a full disk and too few inodes (a tmpfs, as root), damaged cache entries; every
 # failing call held to one rule (tests/cli/lib_faults.sh).
