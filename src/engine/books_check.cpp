@@ -12,20 +12,32 @@
 
 namespace imd {
 
-void take_snapshot(const System& sys, KineticSnapshot& snap) {
+void size_snapshot(const System& sys, KineticSnapshot& snap) {
   const Grains& g = sys.grains;
   std::size_t slots = 0;
   for (std::size_t i = 0; i < g.size(); ++i) slots = std::max<std::size_t>(slots, g.id[i] + 1);
   snap.slots = slots;
   snap.state.assign(6 * (slots + 1), 0.0);  // x, y, z, fx, fy, fz per id; the last: the intruder
-  for (std::size_t i = 0; i < g.size(); ++i) {
+}
+
+void snapshot_grains(const System& sys, KineticSnapshot& snap, std::size_t begin, std::size_t end) {
+  const Grains& g = sys.grains;
+  for (std::size_t i = begin; i < end; ++i) {
     double* q = &snap.state[6 * g.id[i]];
     q[0] = g.x[i], q[1] = g.y[i], q[2] = g.z[i], q[3] = g.fx[i], q[4] = g.fy[i], q[5] = g.fz[i];
   }
-  if (sys.intruder.present) {
-    double* q = &snap.state[6 * slots];
-    for (int c = 0; c < 3; ++c) q[c] = sys.intruder.x[c], q[3 + c] = sys.intruder.f[c];
-  }
+}
+
+void snapshot_intruder(const System& sys, KineticSnapshot& snap) {
+  if (!sys.intruder.present) return;
+  double* q = &snap.state[6 * snap.slots];
+  for (int c = 0; c < 3; ++c) q[c] = sys.intruder.x[c], q[3 + c] = sys.intruder.f[c];
+}
+
+void take_snapshot(const System& sys, KineticSnapshot& snap) {
+  size_snapshot(sys, snap);
+  snapshot_grains(sys, snap, 0, sys.grains.size());
+  snapshot_intruder(sys, snap);
 }
 
 namespace {
@@ -42,15 +54,27 @@ double work_since(const Box& box, double* q, const std::array<double, 3>& x, con
 
 }  // namespace
 
-double turnover_since(const System& sys, KineticSnapshot& snap) {
+double grains_work_since(const System& sys, KineticSnapshot& snap, std::size_t begin, std::size_t end) {
   const Grains& g = sys.grains;
   double most = 0.0;
-  for (std::size_t i = 0; i < g.size(); ++i)
+  for (std::size_t i = begin; i < end; ++i)
     most = std::max(most, work_since(sys.box, &snap.state[6 * g.id[i]], {g.x[i], g.y[i], g.z[i]},
                                      {g.fx[i], g.fy[i], g.fz[i]}));
+  return most;
+}
+
+double turnover_of(const std::vector<double>& grains_most, int threads, const System& sys,
+                   KineticSnapshot& snap) {
+  double most = 0.0;
+  for (int t = 0; t < threads; ++t) most = std::max(most, grains_most[t]);
   if (sys.intruder.present)
     most = std::max(most, work_since(sys.box, &snap.state[6 * snap.slots], sys.intruder.x, sys.intruder.f));
   return 2.0 * most;
+}
+
+double turnover_since(const System& sys, KineticSnapshot& snap) {
+  const std::vector<double> most{grains_work_since(sys, snap, 0, sys.grains.size())};
+  return turnover_of(most, 1, sys, snap);
 }
 
 BooksCheck check_books(const Simulation& sim, double energy, double c) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "intrudermd/base/errors.hpp"
+#include "intrudermd/base/parallel.hpp"
 #include "intrudermd/integrate/integrator.hpp"
 #include "intrudermd/noise/noise.hpp"
 #include "intrudermd/observables/observables.hpp"
@@ -64,14 +65,15 @@ void Simulation::evaluate_forces(Kernel k) {
   tally_ = compute_forces(sys_, nl_, buf_, threads_, k, &pruned_);
 }
 
-double Simulation::guard_rate() const {
+double Simulation::guard_rate() const { return guard_rate(vmax2_, sys_.intruder.v); }
+
+double Simulation::guard_rate(double vmax2, const Vec3& v) const {
   // Contacts: their closing rate and stiffness. Pairs not yet in contact: their gap to the core
   // is at least the shell's thickness, closed at no more than twice the fastest grain's speed
   // (the intruder's speed plus it, for its pairs).
-  const double vmax = std::sqrt(vmax2_);
+  const double vmax = std::sqrt(vmax2);
   double enter = 2.0 * vmax / (sys_.grain_law.shell - sys_.grain_law.core);
   if (sys_.intruder.present) {
-    const Vec3& v = sys_.intruder.v;
     const double vi = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     enter = std::max(enter, (vi + vmax) / (sys_.intruder_law.shell - sys_.intruder_law.core));
   }
@@ -122,16 +124,44 @@ void Simulation::check_tally(std::int64_t step) const {
   throw SimulationError(msg.str());
 }
 
+double Simulation::kick_and_drift(double h, NeighbourList::Displacement& moved) {
+  // Each grain's drift needs only its own velocity, so each thread kicks and drifts its own
+  // grains with no barrier between: one region, the bits of half_kick and then drift.
+  const Kernel kernel = features_.kernel();
+  Grains& g = sys_.grains;
+  if (parts_.size() < static_cast<std::size_t>(threads_)) parts_.resize(threads_);
+  int team = 1;
+  on_threads(threads_, [&](const int t, const int nt) {
+    const Range r = static_chunk(g.size(), t, nt);
+    parts_[t].kick = half_kick_chunk(g, buf_, kernel, h, r);
+    parts_[t].moved = drift_chunk(g, h, nl_, r);
+    if (t == 0) team = nt;
+  });
+  double power = combined_kicks(parts_, team).power_close;
+  intruder_half_kick(sys_, buf_, kernel, h, power);  // as half_kick books it
+  if (books_friction()) books_.dissipated -= 0.5 * h * power;
+  moved = combined_moves(parts_, team);
+  return drift_intruder(sys_, h);
+}
+
 void Simulation::open_step(double h, bool kicked) {
   double dx_intruder;
   NeighbourList::Displacement moved;
   {
     ScopedPhase timer(timers_, Phase::Integrate);
-    if (!kicked) {
+    if (!kicked && nl_.x0.size() == sys_.grains.size()) {
+      dx_intruder = kick_and_drift(h, moved);
+    } else if (!kicked) {  // no build yet for these grains: the drift asks for one
       const BookedKick k = half_kick(sys_, buf_, features_.kernel(), h, threads_);
       if (books_friction()) books_.dissipated -= k.friction_work;
+      dx_intruder = drift(sys_, h, threads_, nl_, moved);
+    } else if (drifted_) {  // close_and_open drifted this step already
+      moved = drifted_moved_;
+      dx_intruder = drifted_dx_;
+      drifted_ = false;
+    } else {
+      dx_intruder = drift(sys_, h, threads_, nl_, moved);  // measures the rebuild criterion too
     }
-    dx_intruder = drift(sys_, h, threads_, nl_, moved);  // measures the rebuild criterion too
   }
   if (features_.intruder) books_.external_work += sys_.external_force * dx_intruder;
   {
@@ -153,10 +183,60 @@ void Simulation::close_step(double h) {
   vmax2_ = k.vmax2;
 }
 
-bool Simulation::close_and_open(double h, double& rate_dt) {
+Simulation::Next Simulation::next_after_kicks(double vmax2, const Vec3& intruder_v, double& rate_dt,
+                                              bool& ledger) const {
+  ledger = false;
+  if (features_.guard) {
+    rate_dt = guard_rate(vmax2, intruder_v) * p_.dt;
+    if (guard_takes_up(p_, rate_dt)) return Next::TakeBack;
+    ledger = features_.books && rate_dt >= kBooksLedgerRate;  // advance()'s weight > 0
+  }
+  // A ledger step snapshots its grains before its drift: into a snapshot sized for them.
+  const bool sized = guard_snapshot_.state.size() == 6 * (guard_snapshot_.slots + 1);
+  return nl_.x0.size() == sys_.grains.size() && (!ledger || sized) ? Next::Drift : Next::Open;
+}
+
+bool Simulation::close_and_open(double h, double& rate_dt, double weight) {
   ScopedPhase timer(timers_, Phase::Integrate);
   const Kernel kernel = features_.kernel();
-  const JoinedKick k = joined_kicks(sys_, buf_, kernel, h, h, threads_);
+  Grains& g = sys_.grains;
+  const std::size_t n = g.size();
+  // The guard's verdict needs the intruder's speed after its closing kick, which comes after the
+  // region (its power joins the grains' sum there): the same bits, computed ahead.
+  const Vec3 intruder_v =
+      sys_.intruder.present ? intruder_velocity_after_half_kick(sys_.intruder, h) : sys_.intruder.v;
+  if (parts_.size() < static_cast<std::size_t>(threads_)) parts_.resize(threads_);
+  turnover_parts_.assign(static_cast<std::size_t>(threads_), 0.0);
+  // One region: the joined kicks and, on a ledger step (weight > 0), the grains' share of its
+  // turnover, which reads positions and forces only (and leaves the snapshot at now); the threads'
+  // largest speeds combined (one barrier), from which every thread reads the same verdict; then
+  // the opening kick taken back, or the next step's drift with its displacement check (after its
+  // ledger snapshot, unless this step's turnover left it at now), each thread on its own grains.
+  // Each grain gets the bits of the separate passes (joined_kicks_chunk, drift_chunk).
+  Next next = Next::Open;
+  bool ledger = false;
+  int team = 1;
+  double verdict_rate = rate_dt;
+  on_threads(threads_, [&](const int t, const int nt) {
+    const Range r = static_chunk(n, t, nt);
+    parts_[t].kick = joined_kicks_chunk(g, buf_, kernel, h, h, r);
+    if (weight > 0.0) turnover_parts_[t] = grains_work_since(sys_, guard_snapshot_, r.begin, r.end);
+    if (nt > 1) {
+#pragma omp barrier
+    }
+    double rate = rate_dt;
+    bool next_ledger = false;
+    const Next mine = next_after_kicks(combined_kicks(parts_, nt).vmax2, intruder_v, rate, next_ledger);
+    if (mine == Next::TakeBack) unkick_chunk(g, kernel, h, r);
+    if (mine == Next::Drift) {
+      if (next_ledger && !(weight > 0.0)) snapshot_grains(sys_, guard_snapshot_, r.begin, r.end);
+      parts_[t].moved = drift_chunk(g, h, nl_, r);
+    }
+    if (t == 0) next = mine, team = nt, verdict_rate = rate, ledger = next_ledger;
+  });
+  if (weight > 0.0)
+    books_.guarded_turnover += weight * turnover_of(turnover_parts_, team, sys_, guard_snapshot_);
+  const JoinedKick k = combined_kicks(parts_, team);
   double close = k.power_close, open = k.power_open;
   intruder_half_kick(sys_, buf_, kernel, h, close);
   if (books_friction()) books_.dissipated -= 0.5 * h * close;
@@ -164,15 +244,17 @@ bool Simulation::close_and_open(double h, double& rate_dt) {
   // The velocities are those at the end of the step here (the intruder's too), as the guard reads
   // them after a plain closing kick. A next step the guard takes up (sub-steps, or stops with
   // guard 1) starts from the grains' opening kick taken back (advance() says why).
-  if (features_.guard) {
-    rate_dt = guard_rate() * p_.dt;
-    if (guard_takes_up(p_, rate_dt)) {
-      unkick_grains(sys_, kernel, h, threads_);
-      return false;
-    }
-  }
+  if (features_.guard) rate_dt = verdict_rate;
+  if (next == Next::TakeBack) return false;
   intruder_half_kick(sys_, buf_, kernel, h, open);
   if (books_friction()) books_.dissipated -= 0.5 * h * open;
+  if (next == Next::Drift) {
+    if (ledger && !(weight > 0.0)) snapshot_intruder(sys_, guard_snapshot_);
+    snapshot_taken_ = ledger;
+    drifted_moved_ = combined_moves(parts_, team);
+    drifted_dx_ = drift_intruder(sys_, h);
+    drifted_ = true;
+  }
   return true;
 }
 
@@ -231,6 +313,8 @@ void Simulation::advance(std::int64_t steps) {
   // was), so the trajectory is a function of the state at a step boundary alone: advance(n) and n
   // calls of advance(1) give the same bits, and a checkpoint between any two steps resumes them.
   bool opened = false, taken_back = false;
+  drifted_ = snapshot_taken_ = false;
+  if (guarded && features_.books) size_snapshot(sys_, guard_snapshot_);  // the ids do not change here
   double rate_dt = guarded ? guard_rate() * dt : 0.0;
   for (std::int64_t s = 0; s < steps; ++s) {
     const bool join = s + 1 < steps && !(noise && (step_ + 1) % p_.n_kick == 0);
@@ -255,17 +339,21 @@ void Simulation::advance(std::int64_t steps) {
       // (rate x dt)^2, its error's share.
       const double weight =
           guarded && features_.books && rate_dt >= kBooksLedgerRate ? rate_dt * rate_dt : 0.0;
-      if (weight > 0.0) take_snapshot(sys_, guard_snapshot_);
+      if (weight > 0.0 && !snapshot_taken_) take_snapshot(sys_, guard_snapshot_);
+      snapshot_taken_ = false;
       open_step(dt, opened);
       if (join) {
-        opened = close_and_open(dt, rate_dt);
+        // The next step is in this call and no noise kick comes first, so its drift (and its
+        // ledger snapshot) may join this pass, as the guard's verdict read in it allows; this
+        // step's turnover is booked in it too.
+        opened = close_and_open(dt, rate_dt, weight);
         taken_back = guarded && !opened;
       } else {
         close_step(dt);
         opened = false;
         if (guarded) rate_dt = guard_rate() * dt;
+        if (weight > 0.0) books_.guarded_turnover += weight * turnover_since(sys_, guard_snapshot_);
       }
-      if (weight > 0.0) books_.guarded_turnover += weight * turnover_since(sys_, guard_snapshot_);
     }
     ++step_;
     if (noise && step_ % p_.n_kick == 0) {

@@ -13,18 +13,6 @@ namespace imd {
 
 namespace {
 
-// Intruder drift; returns its x-displacement.
-double drift_intruder(System& sys, double dt) {
-  Intruder& in = sys.intruder;
-  if (!in.present) return 0.0;
-  const double dx = dt * in.v[0];
-  for (int c = 0; c < 3; ++c) {
-    in.x[c] += dt * in.v[c];
-    in.image[c] += sys.box.wrap(in.x[c], c);
-  }
-  return dx;
-}
-
 // One thread's part of drift_grains: grains `r`; out[0] = the largest squared displacement,
 // out[1] = the largest squared step, bad = the first grain whose displacement is not finite. A
 // function of its own, with its own restrict pointers to the arrays (on_threads says why).
@@ -90,6 +78,36 @@ NeighbourList::Displacement drift_grains(Grains& g, double dt, int threads, cons
 }
 
 }  // namespace
+
+double drift_intruder(System& sys, double dt) {
+  Intruder& in = sys.intruder;
+  if (!in.present) return 0.0;
+  const double dx = dt * in.v[0];
+  for (int c = 0; c < 3; ++c) {
+    in.x[c] += dt * in.v[c];
+    in.image[c] += sys.box.wrap(in.x[c], c);
+  }
+  return dx;
+}
+
+NeighbourList::Displacement drift_chunk(Grains& g, double dt, const NeighbourList& nl, Range r) {
+  double out[2] = {0.0, 0.0};
+  NeighbourList::Displacement d;
+  drift_chunk<true>(g, dt, &nl, r, out, d.first_bad);
+  d.max2 = out[0];
+  d.step2 = out[1];
+  return d;
+}
+
+NeighbourList::Displacement combined_moves(const std::vector<PassPart>& parts, int threads) {
+  NeighbourList::Displacement d;
+  for (int t = 0; t < threads; ++t) {
+    d.max2 = parts[t].moved.max2 > d.max2 ? parts[t].moved.max2 : d.max2;
+    d.step2 = parts[t].moved.step2 > d.step2 ? parts[t].moved.step2 : d.step2;
+    d.first_bad = parts[t].moved.first_bad < d.first_bad ? parts[t].moved.first_bad : d.first_bad;
+  }
+  return d;
+}
 
 double drift(System& sys, double dt, int threads) {
   drift_grains<false>(sys.grains, dt, threads, nullptr);

@@ -126,7 +126,80 @@ JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, doubl
   return k;
 }
 
+// One thread's share of unkick_grains and kick_and_take_back_grains: grains `r`, with their own
+// restrict pointers (on_threads says why). TakeBack: (u + e) - e; otherwise u - e.
+template <bool TakeBack>
+void take_back_chunk(Grains& g, bool spins, double h, Range r) {
+  const double a = 0.5 * h / g.mass, b = 0.5 * h / g.inertia;
+  double* __restrict vx = g.vx.data();
+  double* __restrict vy = g.vy.data();
+  double* __restrict vz = g.vz.data();
+  double* __restrict wx = g.wx.data();
+  double* __restrict wy = g.wy.data();
+  double* __restrict wz = g.wz.data();
+  const double* __restrict fx = g.fx.data();
+  const double* __restrict fy = g.fy.data();
+  const double* __restrict fz = g.fz.data();
+  const double* __restrict tx = g.tx.data();
+  const double* __restrict ty = g.ty.data();
+  const double* __restrict tz = g.tz.data();
+#pragma omp simd
+  for (std::size_t i = r.begin; i < r.end; ++i) {
+    const double ex = a * fx[i], ey = a * fy[i], ez = a * fz[i];
+    if constexpr (TakeBack) {
+      vx[i] = (vx[i] + ex) - ex, vy[i] = (vy[i] + ey) - ey, vz[i] = (vz[i] + ez) - ez;
+    } else {
+      vx[i] -= ex, vy[i] -= ey, vz[i] -= ez;
+    }
+  }
+  if (!spins) return;
+#pragma omp simd
+  for (std::size_t i = r.begin; i < r.end; ++i) {
+    const double sx = b * tx[i], sy = b * ty[i], sz = b * tz[i];
+    if constexpr (TakeBack) {
+      wx[i] = (wx[i] + sx) - sx, wy[i] = (wy[i] + sy) - sy, wz[i] = (wz[i] + sz) - sz;
+    } else {
+      wx[i] -= sx, wy[i] -= sy, wz[i] -= sz;
+    }
+  }
+}
+
 }  // namespace
+
+JoinedKick joined_kicks_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h_close, double h_open,
+                              Range r) {
+  return with_kernel(k, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
+    double out[3];
+    kick_chunk<Friction, Books, true>(g, &buf, h_close, h_open, r, out);
+    return JoinedKick{out[2], out[0], out[1]};
+  });
+}
+
+JoinedKick half_kick_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h, Range r) {
+  return with_kernel(k, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
+    double out[3];
+    kick_chunk<Friction, Books, false>(g, &buf, h, 0.0, r, out);
+    return JoinedKick{out[2], out[0], 0.0};
+  });
+}
+
+JoinedKick combined_kicks(const std::vector<PassPart>& parts, int threads) {
+  JoinedKick k;
+  for (int t = 0; t < threads; ++t) {
+    k.power_close += parts[t].kick.power_close;
+    k.power_open += parts[t].kick.power_open;
+    k.vmax2 = parts[t].kick.vmax2 > k.vmax2 ? parts[t].kick.vmax2 : k.vmax2;
+  }
+  return k;
+}
+
+void unkick_chunk(Grains& g, Kernel k, double h, Range r) { take_back_chunk<false>(g, k.friction, h, r); }
+
+Vec3 intruder_velocity_after_half_kick(const Intruder& in, double dt) {
+  Vec3 v = in.v;
+  for (int c = 0; c < 3; ++c) v[c] += 0.5 * dt / in.mass * in.f[c];  // intruder_half_kick's dv
+  return v;
+}
 
 BookedKick half_kick(System& sys, const ForceBuffers& buf, Kernel k, double dt, int threads) {
   return with_kernel(k, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
@@ -160,43 +233,19 @@ void intruder_half_kick(System& sys, const ForceBuffers& buf, Kernel k, double d
 }
 
 void kick_and_take_back_grains(System& sys, Kernel k, double h, int threads) {
-  Grains& g = sys.grains;
-  const std::size_t n = g.size();
   // The same products as kick_chunk's opening kick and unkick_grains (a = 0.5 h/m, e = a f), so
   // each grain ends with the bits of a joined kick taken back: (u + e) - e.
-  const bool spins = k.friction;
-  const double a = 0.5 * h / g.mass, b = 0.5 * h / g.inertia;
-#pragma omp parallel for simd num_threads(threads) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double ex = a * g.fx[i], ey = a * g.fy[i], ez = a * g.fz[i];
-    g.vx[i] = (g.vx[i] + ex) - ex;
-    g.vy[i] = (g.vy[i] + ey) - ey;
-    g.vz[i] = (g.vz[i] + ez) - ez;
-    if (spins) {
-      const double sx = b * g.tx[i], sy = b * g.ty[i], sz = b * g.tz[i];
-      g.wx[i] = (g.wx[i] + sx) - sx;
-      g.wy[i] = (g.wy[i] + sy) - sy;
-      g.wz[i] = (g.wz[i] + sz) - sz;
-    }
-  }
+  Grains& g = sys.grains;
+  on_threads(threads, [&](const int t, const int nt) {
+    take_back_chunk<true>(g, k.friction, h, static_chunk(g.size(), t, nt));
+  });
 }
 
 void unkick_grains(System& sys, Kernel k, double h, int threads) {
   Grains& g = sys.grains;
-  const std::size_t n = g.size();
-  const bool spins = k.friction;
-  const double a = 0.5 * h / g.mass, b = 0.5 * h / g.inertia;
-#pragma omp parallel for simd num_threads(threads) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    g.vx[i] -= a * g.fx[i];
-    g.vy[i] -= a * g.fy[i];
-    g.vz[i] -= a * g.fz[i];
-    if (spins) {
-      g.wx[i] -= b * g.tx[i];
-      g.wy[i] -= b * g.ty[i];
-      g.wz[i] -= b * g.tz[i];
-    }
-  }
+  on_threads(threads, [&](const int t, const int nt) {
+    take_back_chunk<false>(g, k.friction, h, static_chunk(g.size(), t, nt));
+  });
 }
 
 }  // namespace imd

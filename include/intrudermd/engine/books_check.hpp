@@ -35,6 +35,19 @@ void take_snapshot(const System& sys, KineticSnapshot& snap);
 // displacement| of one particle; snap then holds now.
 double turnover_since(const System& sys, KineticSnapshot& snap);
 
+// The same in parts, for a time loop that runs them inside its parallel regions, each thread on
+// its own grains (Simulation::close_and_open): the snapshot sized for the grains' ids (zeros),
+// then each thread's grains [begin, end) and the intruder; the turnover as the largest |work| of
+// each thread's grains, snap updated to now on the way, combined by turnover_of with the
+// intruder's. The same bits as the whole functions (copies, and maxima of the same values).
+void size_snapshot(const System& sys, KineticSnapshot& snap);
+void snapshot_grains(const System& sys, KineticSnapshot& snap, std::size_t begin, std::size_t end);
+void snapshot_intruder(const System& sys, KineticSnapshot& snap);
+double grains_work_since(const System& sys, KineticSnapshot& snap, std::size_t begin, std::size_t end);
+// 2 max(grains' largest, the intruder's), from the threads' grains_work_since in thread order.
+double turnover_of(const std::vector<double>& grains_most, int threads, const System& sys,
+                   KineticSnapshot& snap);
+
 struct BooksCheck {
   double residual = 0.0;         // E - (E0 + W_F + Q - D)
   double scale = 0.0;            // S

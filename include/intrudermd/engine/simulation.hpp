@@ -9,6 +9,7 @@
 #include "intrudermd/engine/books_check.hpp"
 #include "intrudermd/base/byte_io.hpp"
 #include "intrudermd/forces/forces.hpp"
+#include "intrudermd/integrate/integrator.hpp"
 #include "intrudermd/neighbour/neighbour_list.hpp"
 #include "intrudermd/neighbour/pruned_list.hpp"
 #include "intrudermd/base/system.hpp"
@@ -142,7 +143,21 @@ class Simulation {
   // opening one (false when the guard then asks for sub-steps, which takes the opening back).
   void open_step(double h, bool kicked);
   void close_step(double h);
-  bool close_and_open(double h, double& rate_dt);
+  // open_step's opening half kick and drift in one pass (grains with a built list); returns the
+  // intruder's x-displacement.
+  double kick_and_drift(double h, NeighbourList::Displacement& moved);
+  // The next step of this advance() call (no noise kick between) drifts in the same parallel
+  // region when the guard's verdict allows it (drifted_, which the next open_step reads); with
+  // weight > 0 (a ledger step, advance()) this step's turnover is booked there too.
+  bool close_and_open(double h, double& rate_dt, double weight);
+  // What follows the joined kicks, from the combined largest speed (every thread of the region
+  // computes it alike): the opening kick taken back (the guard takes the next step up), the next
+  // step's drift in the same pass, or nothing more (the next step drifts on its own). With the
+  // guard sets rate_dt, and `ledger` when the next step is a ledger step.
+  enum class Next { TakeBack, Drift, Open };
+  Next next_after_kicks(double vmax2, const Vec3& intruder_v, double& rate_dt, bool& ledger) const;
+  // The guard's rate for a largest grain speed squared and the intruder's velocity.
+  double guard_rate(double vmax2, const Vec3& intruder_v) const;
   void substep(double h);
   // The guard's sub-steps of one base step (Guard::Adapt, a step whose rate x dt is above 1).
   void guarded_step();
@@ -164,6 +179,14 @@ class Simulation {
   GuardStats guard_stats_;
   double vmax2_ = 0.0;              // largest grain speed squared after the last kick
   KineticSnapshot guard_snapshot_;  // the guard's ledger: positions and forces at the last look
+  std::vector<PassPart> parts_;     // the threads' results in close_and_open's region
+  // The next step's drift done by close_and_open (inside one advance() call only): its
+  // displacements and the intruder's x-displacement.
+  bool drifted_ = false;
+  bool snapshot_taken_ = false;         // and the next step's ledger snapshot
+  std::vector<double> turnover_parts_;  // the threads' largest |work| of a ledger step
+  NeighbourList::Displacement drifted_moved_;
+  double drifted_dx_ = 0.0;
   std::int64_t step_ = 0;
   double time_origin_ = 0.0;
   int threads_ = 1;

@@ -2,9 +2,12 @@
 // Velocity Verlet for positions, velocities and angular velocities. Forces are evaluated after
 // the drift, while v and w still hold their half-step values, so the friction sees
 // v + F dt/2m and w + tau dt/2I (as LAMMPS's fix nve/sphere does).
+#include <vector>
+
 #include "intrudermd/forces/forces.hpp"
 #include "intrudermd/forces/kernel_dispatch.hpp"
 #include "intrudermd/neighbour/neighbour_list.hpp"
+#include "intrudermd/base/parallel.hpp"
 #include "intrudermd/base/system.hpp"
 
 namespace imd {
@@ -65,5 +68,29 @@ double drift(System& sys, double dt, int threads);
 // NeighbourList::needs_rebuild(sys, moved).
 double drift(System& sys, double dt, int threads, const NeighbourList& nl,
              NeighbourList::Displacement& moved);
+
+// One thread's share of the passes above, grains `r` only, for a caller that runs several passes
+// in one parallel region (Simulation::close_and_open): the same arithmetic, grain by grain, as the
+// whole passes split by static_chunk, so the same bits. The caller combines the threads' results
+// in thread order (combined_kicks, combined_moves).
+JoinedKick joined_kicks_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h_close, double h_open,
+                              Range r);
+// A half kick of grains `r` (half_kick's grains): its power in power_close, its largest speed.
+JoinedKick half_kick_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h, Range r);
+void unkick_chunk(Grains& g, Kernel k, double h, Range r);
+// The measured drift of grains `r` (nl's build positions must be these grains').
+NeighbourList::Displacement drift_chunk(Grains& g, double dt, const NeighbourList& nl, Range r);
+// The intruder's drift (the whole drifts include it); returns its x-displacement.
+double drift_intruder(System& sys, double dt);
+// One thread's results of those passes, a cache line of its own (threads write theirs side by
+// side); and the first `threads` of them combined in thread order, as the whole passes combine.
+struct alignas(64) PassPart {
+  JoinedKick kick;
+  NeighbourList::Displacement moved;
+};
+JoinedKick combined_kicks(const std::vector<PassPart>& parts, int threads);
+NeighbourList::Displacement combined_moves(const std::vector<PassPart>& parts, int threads);
+// The intruder's velocity after intruder_half_kick(dt), without kicking it: the same bits.
+Vec3 intruder_velocity_after_half_kick(const Intruder& in, double dt);
 
 }  // namespace imd

@@ -98,7 +98,8 @@ std::size_t bit_differences(const Snapshot& a, const Snapshot& b, bool with_book
     n += !same_bits(a.books.initial, b.books.initial) +
          !same_bits(a.books.external_work, b.books.external_work) +
          !same_bits(a.books.noise_input, b.books.noise_input) +
-         !same_bits(a.books.dissipated, b.books.dissipated);
+         !same_bits(a.books.dissipated, b.books.dissipated) +
+         !same_bits(a.books.guarded_turnover, b.books.guarded_turnover);
   return n;
 }
 
@@ -213,6 +214,7 @@ TEST_P(AdvanceInPieces, GivesTheBitsOfOneCall) {
   if (c.books) {  // and the books close, to the run check's bound (integration.books_tolerance)
     const imd::EnergyBooks& b = whole.books();
     EXPECT_GT(b.dissipated, 0.0);
+    EXPECT_GT(b.guarded_turnover, 0.0);  // ledger steps, whose snapshot and turnover join the passes
     const double scale = std::abs(b.initial) + std::abs(b.external_work) + b.noise_input + b.dissipated;
     EXPECT_LT(std::abs(b.residual(whole.total_energy())), 2e-3 * scale);
   }
@@ -228,6 +230,34 @@ INSTANTIATE_TEST_SUITE_P(Determinism, AdvanceInPieces,
                            return std::string(c.substeps ? "SubSteps" : "NoSubSteps") +
                                   (c.books ? "BooksOn" : "BooksOff") + std::to_string(c.threads) + "Threads";
                          });
+
+// The guard's ledger (books on): a step whose rate x dt reaches kBooksLedgerRate snapshots its
+// grains before its drift, and books their turnover after its closing kick. Inside one advance()
+// call both join the kick-and-drift pass (Simulation::close_and_open); advance(1) never joins. A
+// dilute scene, where contacts come and go, takes steps in and out of the ledger, and the books'
+// ledger must have the same bits either way.
+TEST(Determinism, LedgerStepsJoinedOrApartGiveTheSameBits) {
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(::testing::Message() << threads << " thread(s)");
+    System start = imd::test::random_fluid(0.10, {14.0, 10.0, 10.0}, 0.1, 3, 3.0, 1.0);
+    imd::assign_maxwell_spins(start, 1.0, 3);
+    start.external_force = 20.0;
+    Simulation whole(start, scene_params(threads));
+    Simulation pieces(start, scene_params(threads));
+    int entries = 0;  // plain steps out of the ledger followed by one in it
+    bool before = false;
+    for (int s = 0; s < 400; ++s) {
+      const bool in = pieces.guard_rate() * pieces.params().dt >= imd::kBooksLedgerRate;
+      entries += in && !before && s > 0;
+      before = in;
+      pieces.advance(1);
+    }
+    whole.advance(400);
+    ASSERT_GT(entries, 3) << "the scene must step into the ledger between plain steps";
+    EXPECT_GT(whole.books().guarded_turnover, 0.0);
+    EXPECT_EQ(bit_differences(snapshot(whole), snapshot(pieces)), 0u);
+  }
+}
 
 // 1 versus 2 threads: the force sums associate differently, so the trajectories differ by
 // round-off that the chaotic dynamics then amplifies exponentially (printed below: ~1e-16 after

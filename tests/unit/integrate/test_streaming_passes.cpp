@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -111,4 +112,84 @@ TEST(Kicks, ReturnTheLargestSpeed) {
       EXPECT_NEAR(joined, between, 1e-14 * joined);
     }
   }
+}
+
+// Values of the grains' and the intruder's state whose bits differ between a and b.
+std::size_t differing_values(const System& a, const System& b) {
+  const Grains &p = a.grains, &q = b.grains;
+  std::size_t d = 0;
+  const Array Grains::*arrays[] = {&Grains::x,  &Grains::y,  &Grains::z,  &Grains::vx, &Grains::vy,
+                                   &Grains::vz, &Grains::wx, &Grains::wy, &Grains::wz};
+  for (const auto array : arrays)
+    for (std::size_t i = 0; i < p.size(); ++i)
+      d += std::memcmp(&(p.*array)[i], &(q.*array)[i], sizeof(double)) != 0;
+  for (int c = 0; c < 3; ++c)
+    d += std::memcmp(&a.intruder.x[c], &b.intruder.x[c], sizeof(double)) != 0 ||
+         std::memcmp(&a.intruder.v[c], &b.intruder.v[c], sizeof(double)) != 0;
+  return d;
+}
+
+// The passes' per-thread shares (what Simulation::close_and_open runs in one region) give each
+// grain, and the combined maxima and sums, the bits of the whole passes split by static_chunk:
+// the joined kicks, the opening kick taken back, the measured drift; and the intruder's velocity
+// after a half kick, computed ahead, is the one intruder_half_kick gives it.
+TEST(PassChunks, GiveTheBitsOfTheWholePasses) {
+  const double h = 0.0005;
+  for (const Kernel kernel :
+       {Kernel{true, true, true}, Kernel{true, false, false}, Kernel{false, true, true}})
+    for (const int threads : {1, 2, 3}) {
+      SCOPED_TRACE(::testing::Message()
+                   << threads << " thread(s), friction " << kernel.friction << ", books " << kernel.books);
+      System whole = moving_fluid(6u);
+      NeighbourList nl;
+      nl.build(whole, threads);  // wraps and sorts: both copies start from the built storage
+      std::mt19937 rng(6u);
+      std::normal_distribution<double> nd;
+      Grains& g = whole.grains;
+      const std::size_t n = g.size();
+      ForceBuffers buf;
+      buf.resize(threads, n);
+      for (std::size_t i = 0; i < n; ++i) {
+        g.wx[i] = nd(rng), g.wy[i] = nd(rng), g.wz[i] = nd(rng);
+        g.tx[i] = nd(rng), g.ty[i] = nd(rng), g.tz[i] = nd(rng);
+        buf.ffx[i] = nd(rng), buf.ffy[i] = nd(rng), buf.ffz[i] = nd(rng);
+      }
+      ASSERT_TRUE(whole.intruder.present);
+      whole.intruder.v = {1.5, -0.25, 0.75};
+      whole.intruder.f = {40.0, -3.0, 7.0};
+      System parts = whole;
+      std::vector<PassPart> part(static_cast<std::size_t>(threads));
+
+      const JoinedKick k = joined_kicks(whole, buf, kernel, h, 0.7 * h, threads);
+      for (int t = 0; t < threads; ++t)
+        part[t].kick = joined_kicks_chunk(parts.grains, buf, kernel, h, 0.7 * h, static_chunk(n, t, threads));
+      const JoinedKick c = combined_kicks(part, threads);
+      EXPECT_EQ(c.vmax2, k.vmax2);
+      EXPECT_EQ(c.power_close, k.power_close);
+      EXPECT_EQ(c.power_open, k.power_open);
+      EXPECT_EQ(differing_values(whole, parts), 0u) << "joined kicks";
+
+      unkick_grains(whole, kernel, 0.7 * h, threads);
+      for (int t = 0; t < threads; ++t)
+        unkick_chunk(parts.grains, kernel, 0.7 * h, static_chunk(n, t, threads));
+      EXPECT_EQ(differing_values(whole, parts), 0u) << "taken back";
+
+      NeighbourList::Displacement moved;
+      const double dx = drift(whole, h, threads, nl, moved);
+      for (int t = 0; t < threads; ++t)
+        part[t].moved = drift_chunk(parts.grains, h, nl, static_chunk(n, t, threads));
+      const NeighbourList::Displacement m = combined_moves(part, threads);
+      EXPECT_EQ(drift_intruder(parts, h), dx);
+      EXPECT_EQ(m.max2, moved.max2);
+      EXPECT_EQ(m.step2, moved.step2);
+      EXPECT_EQ(m.first_bad, moved.first_bad);
+      EXPECT_GT(m.step2, 0.0);
+      EXPECT_EQ(differing_values(whole, parts), 0u) << "drift";
+
+      const Vec3 ahead = intruder_velocity_after_half_kick(whole.intruder, h);
+      double power = 0.0;
+      intruder_half_kick(whole, buf, kernel, h, power);
+      for (int a = 0; a < 3; ++a) EXPECT_EQ(ahead[a], whole.intruder.v[a]) << "axis " << a;
+      EXPECT_NE(ahead[0], 1.5);
+    }
 }
