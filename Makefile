@@ -82,7 +82,8 @@ bench: build
 	@python3 tools/thread_scaling.py $(BUILD)/bench.json bench/results/thread_scaling.md
 
 # The storage-layout probes of issue 21 (bench/probe_layouts.sh): tables in bench/results/
-# (layouts_l2_halves.tsv, layouts_engine.tsv, omp_sync_count.tsv); PASSES=20 checks that they run.
+# (layouts_l2_halves.tsv, layouts_engine.tsv, omp_sync_count.tsv); PASSES=20 PROBE_OUT=<dir> checks
+# that they run without touching bench/results/.
 PASSES ?= 3000
 probe-layouts: BUILD_BENCHMARKS = ON
 probe-layouts: build
