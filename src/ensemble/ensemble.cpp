@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "intrudermd/analysis/cloud_table.hpp"
 #include "intrudermd/io/checkpoint.hpp"
 #include "intrudermd/io/output_file.hpp"
 #include "intrudermd/io/run_directory.hpp"
@@ -84,6 +85,18 @@ void write_ensemble_csv(const std::string& path, const std::vector<SeedResult>& 
                         error_field(mT.se).c_str(), runs.size());
   }
   write_file_atomically(path, text);
+}
+
+// ensemble_cloud.csv: the cloud's fields over the seeds, when the scene samples them.
+void write_ensemble_cloud(const Scene& s, const std::string& path, const std::vector<SeedResult>& runs) {
+  std::vector<CloudSums> seeds;
+  for (const SeedResult& r : runs) {
+    if (!r.cloud.written)
+      throw InputError(path + ": seed " + std::to_string(r.index) +
+                       " has no cloud sums though its scene samples the cloud (cloud.interval > 0)");
+    seeds.push_back(cloud_sums(s, r.cloud));
+  }
+  write_file_atomically(path, cloud_ensemble_csv(s, seeds));
 }
 
 }  // namespace
@@ -508,6 +521,7 @@ EnsembleSummary write_ensemble_outputs(const Scene& s, const std::string& dir,
   if (gone) throw IoError((out / "summary.json").string() + ": cannot remove: " + gone.message());
   write_ensemble_csv((out / "ensemble.csv").string(), results);
   write_file_atomically((out / "seeds.csv").string(), seeds_csv_text(results, s.books != 0));
+  if (s.cloud_interval > 0.0) write_ensemble_cloud(s, (out / "ensemble_cloud.csv").string(), results);
   write_json_file((out / "run.json").string(), run_record(s, results, t, sum, threads, jobs, command_line));
   // Last: a summary.json means the run is complete, its run.json beside it.
   write_json_file((out / "summary.json").string(), summary_record(s, t, sum));

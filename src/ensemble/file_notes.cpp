@@ -11,10 +11,49 @@ Json run_units() {
           {"time", "sqrt(m R1^2 / u)"}};
 }
 
+namespace {
+
+// What the cloud's tables hold (docs/design/cloud.md).
+Json cloud_notes(const Scene& s) {
+  return {
+      {"rows", "one per method and grid cell (x, r: the cell's centre)"},
+      {"frame",
+       "x: axial distance from the intruder along the force (minimum image, + ahead); r: distance from the "
+       "force axis through the intruder; velocities relative to the grains' centre of mass, components "
+       "along e_x and e_r"},
+      {"window", {s.steady_start, s.duration}},
+      {"interval", s.cloud_interval},
+      {"grid",
+       {{"x", {-s.cloud_behind, s.cloud_ahead}},
+        {"r", {0.0, s.cloud_radius}},
+        {"dx", s.cloud_dx},
+        {"dr", s.cloud_dr}}},
+      {"method",
+       {{"bins", "each grain (each point of a contact's segment) counted in the cell that holds it"},
+        {"gaussian",
+         "each grain spread over the cells with the shares of a 3D Gaussian of width w centred on it"},
+        {"w", s.cloud_width}}},
+      {"samples", "samples of the state averaged (every interval from the window's start)"},
+      {"grains", "mean (weighted) count of grains in the cell per sample"},
+      {"n, phi", "number density and core packing fraction"},
+      {"u_x, u_r", "mean grain velocity (momentum over mass)"},
+      {"T", "granular temperature m <|v - u|^2> / 3 about the cell's mean velocity"},
+      {"contact_fraction", "fraction of the cell's grains touching a grain or the intruder"},
+      {"s_ab_kin, s_ab_con",
+       "stress components xx, rr, tt (theta-theta), xr, positive in compression: kinetic sum m (v - u)_a "
+       "(v - u)_b and contact sum f_ij,a r_ij,b spread along each touching pair's branch vector, per unit "
+       "volume"}};
+}
+
+}  // namespace
+
 Json run_file_notes(const Scene& s, const std::vector<SeedResult>& results) {
-  Json series_seeds = Json::object(), fields = Json::object();
+  Json series_seeds = Json::object(), fields = Json::object(), clouds = Json::object();
   for (const SeedResult& r : results) {
     series_seeds[std::filesystem::path(seed_path("", r.index, ".csv")).filename().string()] = r.seed;
+    if (r.cloud.written)
+      clouds[std::filesystem::path(seed_path("", r.index, "_cloud.csv")).filename().string()] = {
+          {"seed", r.seed}, {"samples", r.cloud.samples}};
     if (!r.field.written) continue;
     const Vec3& c = r.field.lab_com_velocity;
     fields[std::filesystem::path(seed_path("", r.index, "_field.csv")).filename().string()] = {
@@ -48,6 +87,17 @@ Json run_file_notes(const Scene& s, const std::vector<SeedResult>& results) {
          "centre-of-mass frame (lab velocity minus lab_com_velocity)"},
         {"aligned", "1 where the velocity is within 0.2 pi of +x"},
         {"files", fields}};
+  if (!clouds.empty()) {
+    const Json cloud = cloud_notes(s);
+    notes["seed_NNN_cloud.csv"] = cloud;
+    notes["seed_NNN_cloud.csv"]["files"] = clouds;
+    notes["ensemble_cloud.csv"] = cloud;
+    notes["ensemble_cloud.csv"]["statistics"] =
+        "each field's mean over the seeds that know it (seeds: those whose cell saw a grain) and its "
+        "standard "
+        "error over them (empty for one seed)";
+    notes["ensemble_cloud.csv"]["seeds"] = clouds.size();
+  }
   return notes;
 }
 

@@ -77,6 +77,20 @@ const std::vector<Key>& keys() {
       {"seeds", "count", &Scene::seeds, 1, 100000, "independent runs in the ensemble"},
       {"seeds", "base", &Scene::base_seed, 0, 4294967295.0,
        "base seed; run i uses a seed derived from (base, i)"},
+      {"cloud", "interval", &Scene::cloud_interval, 0.0, 1e7,
+       "time between samples of the co-moving fields around the intruder over the steady window, a whole "
+       "number of time steps (0: not sampled, no cost; docs/design/cloud.md)"},
+      {"cloud", "behind", &Scene::cloud_behind, 0.0, 5e3,
+       "the fields' axial range behind the intruder (at most half the box length)"},
+      {"cloud", "ahead", &Scene::cloud_ahead, 0.0, 5e3,
+       "the fields' axial range ahead of the intruder (at most half the box length)"},
+      {"cloud", "radius", &Scene::cloud_radius, 0.01, 5e3,
+       "the fields' radial range about the force axis (at most half the smaller transverse edge)"},
+      {"cloud", "dx", &Scene::cloud_dx, 0.01, 1e3,
+       "axial bin width (the range holds the nearest whole number)"},
+      {"cloud", "dr", &Scene::cloud_dr, 0.01, 1e3, "radial bin width (likewise)"},
+      {"cloud", "width", &Scene::cloud_width, 0.0, 100.0,
+       "width w of the Gaussian kernel the fields are also coarse-grained with (0: bins only)"},
   };
   return table;
 }
@@ -174,7 +188,8 @@ void read_table(Scene& s, const toml::table& root) {
     if (!any)
       throw InputError(
           s.source + ": unknown section [" + section +
-          "]; sections are box, grains, intruder, drive, integration, preparation, run, output, seeds");
+          "]; sections are box, grains, intruder, drive, integration, preparation, run, output, seeds, "
+          "cloud");
     for (const auto& [name, value] : *t) {
       const Key* k = find_key(section, std::string(name.str()));
       if (!k)
@@ -183,6 +198,38 @@ void read_table(Scene& s, const toml::table& root) {
       assign(s, *k, value);
     }
   }
+}
+
+// The [cloud] keys across each other and the box, when the fields are sampled.
+void validate_cloud(const Scene& s) {
+  auto fail = [&](const std::string& key, const std::string& why) {
+    throw InputError(s.source + ": " + key + " " + why);
+  };
+  const double steps = s.cloud_interval / s.dt;
+  if (steps < 0.5 || std::abs(steps - std::round(steps)) > 1e-6 * steps)
+    fail("cloud.interval",
+         "must be 0 (off) or a whole number of time steps (integration.dt = " + shortest(s.dt) + ")");
+  if (s.k <= 0.0) fail("cloud.interval", "needs an intruder (intruder.k >= 1): the fields are in its frame");
+  const double half_x = 0.5 * s.box[0], half_t = 0.5 * std::min(s.box[1], s.box[2]);
+  if (s.cloud_behind > half_x)
+    fail("cloud.behind",
+         "= " + shortest(s.cloud_behind) + " must be in [0, " + shortest(half_x) + "] (half box.lengths x)");
+  if (s.cloud_ahead > half_x)
+    fail("cloud.ahead",
+         "= " + shortest(s.cloud_ahead) + " must be in [0, " + shortest(half_x) + "] (half box.lengths x)");
+  if (!(s.cloud_behind + s.cloud_ahead > 0.0)) fail("cloud.ahead", "plus cloud.behind must be above 0");
+  if (s.cloud_radius > half_t)
+    fail("cloud.radius", "= " + shortest(s.cloud_radius) + " must be in [0.01, " + shortest(half_t) +
+                             "] (half the smaller transverse edge)");
+  if (s.cloud_dx > s.cloud_behind + s.cloud_ahead)
+    fail("cloud.dx",
+         "must be at most cloud.behind + cloud.ahead (" + shortest(s.cloud_behind + s.cloud_ahead) + ")");
+  if (s.cloud_dr > s.cloud_radius)
+    fail("cloud.dr", "must be at most cloud.radius (" + shortest(s.cloud_radius) + ")");
+  const double cells =
+      std::round((s.cloud_behind + s.cloud_ahead) / s.cloud_dx) * std::round(s.cloud_radius / s.cloud_dr);
+  if (cells > 1e6)
+    fail("cloud.dx", "and cloud.dr give " + shortest(cells) + " cells, above the limit of 1e6");
 }
 
 }  // namespace
@@ -306,6 +353,7 @@ void validate(const Scene& s) {
     fail("output.snapshot_interval",
          "must be 0 (no trajectory) or a whole number of time steps (integration.dt = " + shortest(s.dt) +
              "); frames are written at exactly its multiples");
+  if (s.cloud_interval > 0.0) validate_cloud(s);
 }
 
 std::string to_toml(const Scene& s) {

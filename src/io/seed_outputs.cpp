@@ -88,6 +88,7 @@ void write_seed_result(const std::string& path, const SeedResult& r) {
   w.put(r.vs), w.put(r.T_s), w.put(r.a2), w.put(r.wall), w.put(r.particle_steps);
   w.put(r.builds), w.put(r.dangerous), w.put(r.guard), w.put(r.timers), w.put(r.books);
   w.put(r.field.written), w.put(r.field.t), w.put(r.field.radius), w.put(r.field.lab_com_velocity);
+  if (r.cloud.written) w.put(r.cloud.samples), w.put(r.cloud.sum);
   write_file_atomically(path, checkpoint_header("seed-result", w.bytes()) + w.bytes());
 }
 
@@ -103,6 +104,11 @@ SeedResult read_seed_result(const std::string& path) {
   // A result of an earlier version ends here (its field files carry their time in a first line).
   if (!in.done())
     in.get(r.field.written), in.get(r.field.t), in.get(r.field.radius), in.get(r.field.lab_com_velocity);
+  // The cloud's sums follow when the scene sampled them.
+  if (!in.done()) {
+    r.cloud.written = true;
+    in.get(r.cloud.samples), in.get(r.cloud.sum);
+  }
   if (!in.done()) in.fail("trailing bytes");
   return r;
 }

@@ -89,6 +89,7 @@ void SeedRun::start() {
   ck_.last_step = 0;  // production steps count from here
   series_.emplace(path(".csv"));
   trajectory_.emplace(SeedTrajectory::create(path("_traj.xyz"), per_frame_, result_.seed));
+  if (scene_.cloud_interval > 0.0) cloud_.emplace(scene_);
 }
 
 // The phase of the seed's newest usable checkpoint, its payload in `saved` read past the phase and
@@ -148,6 +149,10 @@ void SeedRun::restore_run(ByteReader& saved) {
   saved.get(rows);
   saved.get(result_.books);
   const auto csv_bytes = saved.get<std::uint64_t>();
+  if (scene_.cloud_interval > 0.0) {
+    cloud_.emplace(scene_);
+    cloud_->load(saved);
+  }
   sim_.emplace(Simulation::restore(saved, step_params(scene_, result_.seed, out_.threads, true)));
   started_at(sim_->time());
   std::string redone;
@@ -181,20 +186,24 @@ void SeedRun::switch_on(System sys) {
 void SeedRun::record_time_zero() {
   record_row();
   trajectory_->record(sim_->system(), sim_->time(), state_.done);
+  if (cloud_) cloud_->record(*sim_, state_.done);
   if (ck_.stop_now(SeedCheckpointing::Run, 0) && total_ > 0) stop_with_checkpoint();
 }
 
-// One chunk of steps (SeedCheckpointing::until_poll), cut at the next series row and frame.
+// One chunk of steps (SeedCheckpointing::until_poll), cut at the next series row, frame and cloud
+// sample.
 void SeedRun::advance_chunk() {
   const std::int64_t to_row = per_row_ - state_.done % per_row_;
   const std::int64_t to_frame = trajectory_->steps_to_frame(state_.done, to_row);
-  const std::int64_t n =
-      ck_.until_poll(SeedCheckpointing::Run, state_.done, std::min({to_row, to_frame, total_ - state_.done}));
+  const std::int64_t to_sample = cloud_ ? cloud_->steps_to_sample(state_.done) : to_row;
+  const std::int64_t n = ck_.until_poll(SeedCheckpointing::Run, state_.done,
+                                        std::min({to_row, to_frame, to_sample, total_ - state_.done}));
   sim_->advance(n);
   state_.done += n;
   const bool row_due = state_.done % per_row_ == 0 || state_.done == total_;
   if (row_due) record_row();
   trajectory_->record(sim_->system(), sim_->time(), state_.done);
+  if (cloud_) cloud_->record(*sim_, state_.done);
   if (row_due && out_.progress) out_.progress(sim_->time());
 }
 
@@ -236,6 +245,7 @@ void SeedRun::checkpoint() {
   w.put(series_->rows());
   w.put(result_.books);
   w.put<std::uint64_t>(series_->bytes());
+  if (cloud_) cloud_->save(w);
   sim_->save(w);
   ck_.write(w, state_.done);
 }
@@ -272,6 +282,10 @@ SeedResult SeedRun::finish() {
     const Vec3 c = grain_com_velocity(cur);
     r.field = {true, sim_->time(), scene_.field_radius, c};
     write_field_file(path("_field.csv"), cur, scene_.field_radius, c);
+  }
+  if (cloud_) {
+    cloud_->write(path("_cloud.csv"));
+    r.cloud = cloud_->record();
   }
   write_seed_result(path(".result"), r);
   remove_checkpoint(ck_.path);

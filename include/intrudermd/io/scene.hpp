@@ -40,6 +40,9 @@ struct Scene {
   double series_interval = 0.5, snapshot_interval = 0.0, field_radius = 7.5;
   // [seeds]
   std::int64_t seeds = 25, base_seed = 1;
+  // [cloud]: the co-moving fields around the intruder (cloud_fields.hpp; interval 0: not sampled)
+  double cloud_interval = 0.0, cloud_behind = 15.0, cloud_ahead = 15.0, cloud_radius = 7.5;
+  double cloud_dx = 0.5, cloud_dr = 0.5, cloud_width = 0.5;
 
   // Derived.
   std::size_t grain_count() const;  // from count, or from phi

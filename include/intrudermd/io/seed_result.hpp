@@ -45,6 +45,14 @@ struct FieldRecord {
   Vec3 lab_com_velocity{};
 };
 
+// The cloud around the intruder (seed_NNN_cloud.csv): the sums over the steady window's samples,
+// [method][quantity][cell] on the grid the scene's [cloud] keys give (CloudSums, cloud_fields.hpp).
+struct CloudRecord {
+  bool written = false;
+  std::int64_t samples = 0;
+  std::vector<double> sum;
+};
+
 struct SeedResult {
   std::size_t index = 0;
   std::uint32_t seed = 0;
@@ -60,6 +68,7 @@ struct SeedResult {
   BooksRecord books;   // the energy books' worst and final residual
   PhaseTimers timers;  // wall seconds per phase of the production steps
   FieldRecord field;   // the field file's time and frame (not written: none, or a result of an older version)
+  CloudRecord cloud;   // the cloud's sums (not written: cloud.interval = 0)
 };
 
 }  // namespace imd

@@ -2,15 +2,16 @@
 // One seed of a scene from its start to its result file (run_seed, protocol.hpp): the t = 0 state
 // (prepared, read from --init, or the elastic phase resumed from its checkpoint) and the switch-on
 // of friction, noise and force, or the production run resumed from its checkpoint; then the run in
-// chunks of steps, each followed by its series row and trajectory frame where one falls, a
-// checkpoint when due and the poll for a stop; at the end the final state, the velocity field
-// around the intruder and the result file.
+// chunks of steps, each followed by its series row, trajectory frame and cloud sample where one
+// falls, a checkpoint when due and the poll for a stop; at the end the final state, the velocity
+// field around the intruder, the cloud and the result file.
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
 
+#include "intrudermd/protocol/cloud_recorder.hpp"
 #include "intrudermd/protocol/protocol.hpp"
 #include "intrudermd/protocol/seed_checkpointing.hpp"
 #include "intrudermd/io/seed_outputs.hpp"
@@ -68,6 +69,7 @@ class SeedRun {
   RunState state_;
   std::optional<SeriesRecorder> series_;
   std::optional<SeedTrajectory> trajectory_;
+  std::optional<CloudRecorder> cloud_;  // only when the scene samples the cloud (cloud.interval > 0)
   bool resumed_run_ = false;  // continues a production checkpoint (t = 0 is behind it)
   std::chrono::steady_clock::time_point wall_start_;  // this session's production run
 };

@@ -133,3 +133,26 @@ TEST(Scene, MakeSystemFollowsMODELmd) {
   s.k = 0.0;
   EXPECT_FALSE(make_system(s).intruder.present);
 }
+
+TEST(Scene, CloudKeysAreOffByDefaultAndCheckedAgainstTheBox) {
+  // Off (the default), the grid is not checked against the box: the defaults exceed this one.
+  const Scene d = parse_scene(kMinimal, "scene.toml");
+  EXPECT_EQ(d.cloud_interval, 0.0);
+  const std::string box = "[grains]\nphi = 0.3\n[box]\nlengths = [20.0, 12.0, 10.0]\n";
+  const std::string on = box + "[cloud]\ninterval = 0.5\n";
+  expect_error(on, {"scene.toml", "cloud.behind = 15.0", "[0, 10.0]"});
+  const std::string fits = on + "behind = 10.0\nahead = 4.0\nradius = 5.0\n";
+  const Scene s = parse_scene(fits, "scene.toml");
+  EXPECT_EQ(s.cloud_interval, 0.5);
+  EXPECT_EQ(s.cloud_ahead, 4.0);
+  expect_error(on + "behind = 10.0\nahead = 10.5\nradius = 5.0\n", {"cloud.ahead = 10.5", "[0, 10.0]"});
+  expect_error(on + "behind = 10.0\nahead = 4.0\nradius = 5.5\n", {"cloud.radius = 5.5", "[0.01, 5.0]"});
+  expect_error(fits + "width = -1.0\n", {"cloud.width", "[0, 100]"});
+  expect_error(fits + "dr = 6.0\n", {"cloud.dr", "cloud.radius"});
+  expect_error(fits + "spacing = 1.0\n", {"unknown key cloud.spacing", "cloud.interval"});
+  expect_error(box + "[cloud]\ninterval = 0.00075\nbehind = 5.0\nahead = 5.0\nradius = 5.0\n",
+               {"cloud.interval", "whole number of time steps"});
+  expect_error(
+      box + "[intruder]\nk = 0.0\n[cloud]\ninterval = 0.5\nbehind = 5.0\nahead = 5.0\nradius = 5.0\n",
+      {"cloud.interval", "needs an intruder"});
+}
