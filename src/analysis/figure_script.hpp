@@ -83,6 +83,9 @@ void fig5(Writer& w, const std::vector<ForceGroup>& groups);
 void fig_ts(Writer& w, const std::vector<TemperatureGroup>& tgs);
 void fig_velocity(Writer& w, const std::vector<RunData>& runs, const std::vector<TemperatureGroup>& tgs,
                   const std::vector<ForceGroup>& groups);
+// The cloud around the intruder (figures_cloud.cpp): a map and an axial profile per run with an
+// ensemble_cloud.csv.
+void fig_cloud(Writer& w, const std::vector<RunData>& runs);
 
 // File names from base names, the box appended only where one base name has runs in two or more
 // boxes: an analysis of one box keeps the names REPORT.md links to.

@@ -206,6 +206,8 @@ RunData read_run(const std::string& dir) {
   }
   r.final_states = seed_files(dir, "_final.xyz");
   r.fields = seed_files(dir, "_field.csv");
+  if (fs::exists(fs::path(dir) / "ensemble_cloud.csv"))
+    r.cloud = (fs::path(dir) / "ensemble_cloud.csv").string();
   return r;
 }
 

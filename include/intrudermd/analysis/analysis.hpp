@@ -307,6 +307,7 @@ struct RunData {
   std::vector<std::uint64_t> seed_ids;
   std::vector<double> seed_V;
   std::vector<std::string> final_states, fields;  // seed_NNN_final.xyz, seed_NNN_field.csv (sorted)
+  std::string cloud;  // ensemble_cloud.csv when the run sampled the cloud, else empty
 };
 // Reads DIR/summary.json and DIR/ensemble.csv (and the seed_NNN.csv present, whose times must be
 // those of ensemble.csv); InputError naming the file on anything missing or inconsistent. The box

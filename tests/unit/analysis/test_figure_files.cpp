@@ -19,6 +19,7 @@
 
 #include "figure_fixture.hpp"
 #include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/analysis/cloud_table.hpp"
 #include "intrudermd/analysis/figures.hpp"
 #include "support.hpp"
 
@@ -52,6 +53,35 @@ void write_seed_series(const fs::path& d, std::mt19937_64& rng) {
   }
 }
 
+// ensemble_cloud.csv of two seeds of a fake cloud, written by the real table writer: a gas
+// thinned ahead of the intruder, so the map and the axial profile have structure.
+void write_cloud(const fs::path& d, std::mt19937_64& rng) {
+  Scene s = default_scene();
+  for (const char* set : {"cloud.interval=0.5", "cloud.behind=8.0", "cloud.ahead=8.0", "cloud.radius=6.0",
+                          "cloud.dx=1.0", "cloud.dr=1.0", "cloud.width=0.7"})
+    apply_override(s, set);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<CloudSums> seeds;
+  for (int k = 0; k < 2; ++k) {
+    System sys = test::make_system({20.0, 14.0, 14.0}, 0.0, 5.0);
+    sys.intruder.x = {10.0, 7.0, 7.0};
+    sys.grains.resize(3000);
+    std::size_t n = 0;
+    while (n < sys.grains.size()) {
+      const double x = 20.0 * u(rng);
+      if (x > 10.0 && u(rng) < 0.5 * (x - 10.0) / 10.0) continue;  // fewer ahead
+      sys.grains.x[n] = x, sys.grains.y[n] = 14.0 * u(rng), sys.grains.z[n] = 14.0 * u(rng);
+      sys.grains.vx[n] = 0.3 + g(rng), sys.grains.vy[n] = g(rng), sys.grains.vz[n] = g(rng);
+      ++n;
+    }
+    CloudSums sums(cloud_grid(s));
+    add_cloud_sample(sys, {}, std::vector<std::uint8_t>(n, 0), {}, sums);
+    seeds.push_back(std::move(sums));
+  }
+  std::ofstream(d / "ensemble_cloud.csv") << cloud_ensemble_csv(s, seeds);
+}
+
 // The fixture: k = 5 at phi 0.1 ... 0.4 over nine forces (Figs. 2-5; Fig. 1 at phi 0.1 with two
 // field files; per-seed series at phi 0.4), k = 3 at phi 0.3 in a 30- and a 60-long box with two
 // V_s < 0 in the short one (Fig. 3 per box, the box comparison, the note), and four heated runs
@@ -76,6 +106,7 @@ fs::path fixture(const std::string& tag) {
       test::write_fake(d, {phi, 5.0, F, 1.0, crossover_model(F, Vc / mu, Vc, 1.0, 0.5, 2.0), 1.0}, rng,
                        phi == 0.1 && (i == 4 || i == 6));
       if (phi == 0.4) write_seed_series(d, rng);
+      if (phi == 0.1 && i == 4) write_cloud(d, rng);
     }
   }
   for (double Lx : {30.0, 60.0})
@@ -236,10 +267,10 @@ class FigureFiles : public ::testing::Test {
 void FigureFiles::EveryFigureOfTheFixtureIsDrawn() {
   std::vector<std::string> names;
   for (const auto& f : result_->figures) names.push_back(f.name);
-  for (const char* want :
-       {"fig1_phi0.1_k5", "fig2_phi0.1_k5", "fig2_phi0.3_k3_L30x15x15", "fig3_phi0.1",
-        "fig3_phi0.3_L30x15x15", "fig3_phi0.3_L60x15x15", "fig3_boxes_phi0.3_k3", "fig4_k5", "fig5_phi0.1_k5",
-        "fig5_phi0.4_k5", "ts_xi_phi0.3", "velocity_distribution"})
+  for (const char* want : {"fig1_phi0.1_k5", "fig2_phi0.1_k5", "fig2_phi0.3_k3_L30x15x15", "fig3_phi0.1",
+                           "fig3_phi0.3_L30x15x15", "fig3_phi0.3_L60x15x15", "fig3_boxes_phi0.3_k3",
+                           "fig4_k5", "fig5_phi0.1_k5", "fig5_phi0.4_k5", "ts_xi_phi0.3",
+                           "velocity_distribution", "cloud_phi0.1_k5_F10_map", "cloud_phi0.1_k5_F10_axis"})
     EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
 }
 
