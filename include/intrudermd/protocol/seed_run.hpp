@@ -70,7 +70,7 @@ class SeedRun {
   std::optional<SeriesRecorder> series_;
   std::optional<SeedTrajectory> trajectory_;
   std::optional<CloudRecorder> cloud_;  // only when the scene samples the cloud (cloud.interval > 0)
-  bool resumed_run_ = false;  // continues a production checkpoint (t = 0 is behind it)
+  bool resumed_run_ = false;            // continues a production checkpoint (t = 0 is behind it)
   std::chrono::steady_clock::time_point wall_start_;  // this session's production run
 };
 
