@@ -64,7 +64,10 @@ std::string cloud_seed_csv(const Scene& s, const CloudSums& sums) {
         const CloudCell c = cloud_cell(sums, static_cast<CloudMethod>(m), i, j, s.mass, s.core);
         text += format_text("%s,%.9g,%.9g,%lld", cloud_method_name(static_cast<CloudMethod>(m)), c.x, c.r,
                             static_cast<long long>(sums.samples));
-        for (const double v : field_values(c)) text += "," + number(v);
+        for (const double v : field_values(c)) {
+          text += ',';
+          text += number(v);
+        }
         text += "\n";
       }
   return text;
@@ -89,7 +92,11 @@ std::string cloud_ensemble_csv(const Scene& s, const std::vector<CloudSums>& see
                             g.r_centre(j), values[1].size());
         for (int f = 0; f < kFields; ++f) {
           const auto [mean, se] = mean_se(values[f]);
-          text += "," + number(mean) + "," + number(se);
+          // Appended piece by piece: "," + std::string trips GCC 12's -Wrestrict (GCC bug 105329).
+          text += ',';
+          text += number(mean);
+          text += ',';
+          text += number(se);
         }
         text += "\n";
       }
