@@ -63,7 +63,7 @@ inline void write_fake(const fs::path& d, const Fake& f, std::mt19937_64& rng, b
 // The sweeps both figure tests draw from. Pulled: k = 5 at phi 0.1 ... 0.4 over nine forces from
 // 0.01 to 1e4 on the crossover law with V_cross = 2 and the mobility C^-1 (phi_J - phi)^gamma
 // (C = 2, gamma = 1.75, phi_J = 0.48), one run directory p<n> each; `with_states(phi, i)` asks for
-// a run's field file and final state, `extra(dir, phi)` adds files of the test's own. Heated: four
+// a run's field file and final state, `extra(dir, phi, i)` adds files of the test's own. Heated: four
 // unforced runs at xi 0.25 ... 2 with T_s = 0.7 xi^(4/3), with final states.
 // GCC 12 reports a bogus overlap (-Wrestrict) in std::string's insert when a literal is prepended to
 // a temporary string, as in the directory names here: GCC bug 105329.
@@ -82,7 +82,7 @@ void write_pulled_runs(const fs::path& root, std::mt19937_64& rng, WithStates&& 
       const fs::path d = root / ("p" + std::to_string(n++));
       write_fake(d, {phi, 5.0, F, 1.0, analysis::crossover_model(F, Vc / mu, Vc, 1.0, 0.5, 2.0), 1.0}, rng,
                  with_states(phi, i));
-      extra(d, phi);
+      extra(d, phi, i);
     }
   }
 }

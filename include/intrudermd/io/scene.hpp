@@ -44,6 +44,9 @@ struct Scene {
   double msd_interval = 0.0;         // time between linear samples of the grain MSD, alpha2, F_s
   std::int64_t msd_per_decade = 10;  // log-spaced samples per decade below msd_interval
   double crystal_interval = 0.0;     // time between rows of the bond order (Q6, solid fraction)
+  // [cloud]: the co-moving fields around the intruder (cloud_fields.hpp; interval 0: not sampled)
+  double cloud_interval = 0.0, cloud_behind = 15.0, cloud_ahead = 15.0, cloud_radius = 7.5;
+  double cloud_dx = 0.5, cloud_dr = 0.5, cloud_width = 0.5;
 
   // Derived.
   std::size_t grain_count() const;  // from count, or from phi

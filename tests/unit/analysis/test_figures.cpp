@@ -193,7 +193,7 @@ fs::path fake_sweep(const std::string& tag) {
   fs::remove_all(root);
   std::mt19937_64 rng(3);
   test::write_pulled_runs(
-      root / "pulled", rng, [](double, int i) { return i == 4; }, [](const fs::path&, double) {});
+      root / "pulled", rng, [](double, int i) { return i == 4; }, [](const fs::path&, double, int) {});
   test::write_heated_runs(root / "heated", rng);
   return root;
 }
