@@ -4,7 +4,7 @@
 # commit, so that later changes to scene keys, defaults or output formats cannot break their
 # resume or reuse stale prepared states. Resumable: run it again and finished seeds and points are
 # skipped. Each point's small results (summary.json, ensemble.csv, seeds.csv, run.json,
-# scene.toml) are copied to data/results/<sweep>/<point>/ and committed as soon as the point is
+# scene.toml, and the merged structure and cloud tables where recorded) are copied to data/results/<sweep>/<point>/ and committed as soon as the point is
 # complete; a finished sweep's sweep.csv likewise.
 # Usage: tools/run_science.sh            (environment: PIN, ROOT, JOBS, NICE, SWEEPS, COMMIT=0)
 set -euo pipefail
@@ -38,6 +38,10 @@ collect() {
     [ -f "$dest/summary.json" ] && continue
     mkdir -p "$dest"
     for f in scene.toml run.json seeds.csv ensemble.csv summary.json; do cp "$p/$f" "$dest/$f"; done
+    # The merged structure and cloud tables, where the scene records them (small, as the rest).
+    for f in msd_ensemble.csv crystal_ensemble.csv ensemble_cloud.csv; do
+      [ -f "$p/$f" ] && cp "$p/$f" "$dest/$f"
+    done
     new+=("$dest")
   done
   if [ -f "$dir/sweep.csv" ] && ! cmp -s "$dir/sweep.csv" "data/results/$name/sweep.csv"; then
