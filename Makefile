@@ -11,7 +11,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
 WERROR     ?= OFF
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps configure build test validate check-bits run figures results results-quick bench bench-lammps accuracy stability asan tsan clean slurm-test
+.PHONY: all deps configure build test validate check-bits run figures results results-quick bench bench-lammps accuracy accuracy-errors accuracy-cost stability asan tsan clean slurm-test
 
 all: build
 
@@ -82,12 +82,30 @@ bench: build
 bench-lammps: build
 	@INTRUDERMD=$(BUILD)/intrudermd bash bench/vs_lammps.sh
 
-# Accuracy against cost (issue 5): dt x skin grid, about 30 minutes on 2 cores; results, table and
-# plot in data/accuracy/ (gnuplot-nox is installed here, not by `make deps`: only the plot needs it).
+# The accuracy study (issue 22, docs/design/accuracy.md), in two stages and the answer, into
+# data/accuracy/. accuracy-errors: the errors of V_s, T_s and the elastic energy drift against
+# dt and the step guard, paired seeds, deterministic (any load; resumable: a rerun skips what is
+# done). accuracy-cost: timings only, refused above a 1-minute load of 0.5 (COST_FLAGS=--force to
+# time anyway). accuracy: both, then the table and the figure (gnuplot-nox, installed here as
+# root, not by `make deps`: only the figure needs it).
+ACCURACY_PY    ?= /usr/bin/python3
+ACCURACY_NICE  ?= 0
+COST_FLAGS     ?=
+accuracy-errors: build
+	@$(ACCURACY_PY) tools/accuracy/errors.py --bin $(BUILD)/intrudermd --out data/accuracy \
+	    --work runs/accuracy/errors --nice $(ACCURACY_NICE) --log runs/accuracy/errors.log
+
+accuracy-cost: build
+	@$(ACCURACY_PY) tools/accuracy/cost.py --bin $(BUILD)/intrudermd --out data/accuracy \
+	    --work runs/accuracy/cost --errors-work runs/accuracy/errors $(COST_FLAGS)
+
+# The stages one after the other (the timings must not share the machine with the error runs).
 accuracy: build
+	@$(MAKE) --no-print-directory accuracy-errors
+	@$(MAKE) --no-print-directory accuracy-cost
 	@command -v gnuplot > /dev/null || { [ "$$(id -u)" -eq 0 ] && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq gnuplot-nox; } \
-	    || { echo "make accuracy: the plot needs gnuplot: apt-get install -y gnuplot-nox"; exit 1; }
-	@python3 tools/accuracy_grid.py --bin $(BUILD)/intrudermd --out data/accuracy --work runs/accuracy
+	    || { echo "make accuracy: the figure needs gnuplot: apt-get install -y gnuplot-nox"; exit 1; }
+	@$(ACCURACY_PY) tools/accuracy/table.py --out data/accuracy
 
 # Where the fixed step dt = 0.0005 breaks (issue 5): table in data/stability/.
 stability: build

@@ -60,6 +60,13 @@ add_test(NAME tools_formats COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_
          $<TARGET_FILE:intrudermd>)
 set_tests_properties(tools_formats PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 
+# The accuracy study's tools (tools/accuracy/) on a tiny plan: the error stage's tables and one
+# paired difference against a hand computation, the skip of a finished case, the table step, and
+# the cost stage's refusal of a busy machine; skip and CI=true as above.
+add_test(NAME tools_accuracy COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_accuracy_tools.py
+         $<TARGET_FILE:intrudermd> ${CMAKE_SOURCE_DIR})
+set_tests_properties(tools_accuracy PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
 # Fault injection: --force on what is not a run of ours, bad inputs under --force, names that would
 # leave runs/, a full disk and too few inodes (a tmpfs, as root), damaged cache entries; every
 # failing call held to one rule (tests/cli/lib_faults.sh).

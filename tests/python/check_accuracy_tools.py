@@ -1,0 +1,132 @@
+"""The accuracy study's tools (tools/accuracy/, docs/design/accuracy.md) on a tiny plan.
+
+The error stage runs plan "tiny" (one (phi, F), three seeds, two dt, guards 0 and 2, and the
+elastic drift) into a fresh temporary directory; then:
+  - errors.csv, the runs table and drift.csv have their columns;
+  - one paired difference (V_s, dt 0.001 against the reference dt 0.0005, guard 2) equals the
+    hand computation from the runs table: mean over seeds of (V_i - R_i) / mean(R) and the 95%
+    t half-width with t(0.975, 2) = 4.302652729749464;
+  - a guard-0 variant that took no sub-step carries the guard-2 values;
+  - a second run of the stage skips the finished case and rewrites nothing;
+  - the table step writes choice.csv with its columns;
+  - the cost stage refuses a busy machine (a load file saying 3.00): exit 75, the message names the
+    load, and nothing is timed or written.
+
+usage: check_accuracy_tools.py INTRUDERMD SOURCE_DIR
+Exit 0 when every check passes, 1 on a failure, 77 (skip) when pandas or scipy is missing,
+unless CI=true, where a missing library is a failure.
+"""
+import atexit
+import math
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+
+binary, source = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+failures = []
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+        print("check_accuracy_tools: FAIL:", what)
+
+
+try:
+    import pandas as pd
+    import scipy  # noqa: F401  (the tools' t quantiles)
+except ImportError as e:
+    print(f"check_accuracy_tools: {e.name} is missing (python3-pandas, python3-scipy for /usr/bin/python3)")
+    sys.exit(1 if os.environ.get("CI") == "true" else 77)
+
+tools = os.path.join(source, "tools", "accuracy")
+tmp = tempfile.mkdtemp(prefix="imd_accuracy_")
+atexit.register(shutil.rmtree, tmp, True)
+out, work = os.path.join(tmp, "out"), os.path.join(tmp, "work")
+
+
+def errors_stage():
+    return subprocess.run([sys.executable, os.path.join(tools, "errors.py"), "--bin", binary, "--plan", "tiny",
+                           "--out", out, "--work", work], capture_output=True, text=True)
+
+
+p = errors_stage()
+check(p.returncode == 0, f"errors.py --plan tiny exits 0 (got {p.returncode}: {p.stderr[-2000:]})")
+if p.returncode != 0:
+    sys.exit(1)
+
+err = pd.read_csv(os.path.join(out, "errors.csv"))
+want = ["phi", "force", "dt", "guard", "measure", "reference_dt", "reference_guard", "reference_value", "value",
+        "seeds", "seeds_failed", "outcome", "rel_difference", "se", "ci_half_width", "ci_low", "ci_high",
+        "resolved", "bound", "substeps_per_step", "steps_per_time", "is_reference"]
+check(list(err.columns) == want, f"errors.csv columns {list(err.columns)}")
+check(len(err) == 2 * 2 * 2, f"errors.csv: 2 dt x 2 guards x 2 measures rows (got {len(err)})")
+runs = pd.read_csv(os.path.join(out, "errors", "runs_phi0.3_F20.csv"))
+check({"seed", "dt", "guard", "V_s", "T_s", "substeps", "outcome", "seeds_planned"} <= set(runs.columns),
+      f"runs table columns {list(runs.columns)}")
+check(len(runs) == 3 * 2 * 2 and (runs["outcome"] == "ran").all(), "runs table: 3 seeds x 4 variants, all ran")
+
+# The paired difference by hand.
+ref = runs[(runs["dt"] == 0.0005) & (runs["guard"] == 2)].sort_values("seed")["V_s"].tolist()
+var = runs[(runs["dt"] == 0.001) & (runs["guard"] == 2)].sort_values("seed")["V_s"].tolist()
+r_mean = sum(ref) / 3
+d = [(v - r) / r_mean for v, r in zip(var, ref)]
+mean, hw = sum(d) / 3, 4.302652729749464 * statistics.stdev(d) / math.sqrt(3)
+row = err[(err["dt"] == 0.001) & (err["guard"] == 2) & (err["measure"] == "V_s")].iloc[0]
+check(math.isclose(row["rel_difference"], mean, rel_tol=1e-8, abs_tol=1e-12),
+      f"V_s difference {row['rel_difference']} against the hand value {mean}")
+check(math.isclose(row["ci_half_width"], hw, rel_tol=1e-8), f"V_s half-width {row['ci_half_width']} against {hw}")
+check(math.isclose(row["reference_value"], r_mean, rel_tol=1e-9), "the reference's mean V_s")
+check(bool(row["resolved"]) == (abs(mean) > hw), "resolved: the interval excludes zero")
+check(math.isnan(row["bound"]) if row["resolved"] else math.isclose(row["bound"], abs(mean) + hw, rel_tol=1e-8),
+      "the bound of an unresolved difference is |mean| + half-width")
+ref_row = err[(err["dt"] == 0.0005) & (err["guard"] == 2) & (err["measure"] == "V_s")].iloc[0]
+check(bool(ref_row["is_reference"]) and ref_row["rel_difference"] == 0.0, "the reference's own difference is 0")
+
+# Guard 0 without a sub-step in the guard-2 run: the same values.
+g0 = runs[runs["guard"] == 0].set_index(["seed", "dt"])
+g2 = runs[runs["guard"] == 2].set_index(["seed", "dt"])
+same = g2["substeps"] == 0
+check(same.any(), "the tiny case has guard-2 runs without a sub-step")
+check((g0.loc[same[same].index, "V_s"] == g2.loc[same[same].index, "V_s"]).all(), "guard 0 = guard 2 without sub-steps")
+
+drift = pd.read_csv(os.path.join(out, "drift.csv"))
+check(list(drift.columns) == ["phi", "dt", "guard", "seeds", "abs_drift", "se", "ci_half_width", "max_dev",
+                              "outcome", "substeps"], f"drift.csv columns {list(drift.columns)}")
+check(len(drift) == 2 * 2 and (drift["abs_drift"] >= 0).all(), "drift.csv: 2 dt x 2 guards, |drift| >= 0")
+
+# A second run skips the finished case.
+table = os.path.join(out, "errors", "runs_phi0.3_F20.csv")
+before = os.stat(table).st_mtime_ns
+p = errors_stage()
+check(p.returncode == 0 and "skipped" in p.stderr, f"the rerun skips the finished case ({p.stderr[-500:]})")
+check(os.stat(table).st_mtime_ns == before, "the rerun leaves the case's table as it was")
+
+# The table step.
+p = subprocess.run([sys.executable, os.path.join(tools, "table.py"), "--out", out, "--no-plot"],
+                   capture_output=True, text=True)
+check(p.returncode == 0, f"table.py exits 0 ({p.stderr[-1000:]})")
+if p.returncode == 0:
+    choice = pd.read_csv(os.path.join(out, "choice.csv"))
+    check(list(choice.columns) == ["phi", "force", "target", "dt", "guard", "upper", "cost", "cost_source", "seeds",
+                                   "note"], f"choice.csv columns {list(choice.columns)}")
+    check(sorted(choice["target"]) == [0.001, 0.01], "choice.csv: the targets 0.1% and 1%")
+
+# The cost stage on a busy machine.
+busy = os.path.join(tmp, "loadavg")
+with open(busy, "w") as fh:
+    fh.write("3.00 2.50 2.00 3/200 4242\n")
+cost_out = os.path.join(tmp, "cost_out")
+p = subprocess.run([sys.executable, os.path.join(tools, "cost.py"), "--bin", binary, "--plan", "tiny", "--out", cost_out,
+                    "--work", os.path.join(tmp, "cost_work"), "--errors-work", work, "--loadavg-file", busy],
+                   capture_output=True, text=True)
+check(p.returncode == 75, f"cost.py on a busy machine exits 75 (got {p.returncode}: {p.stderr[-500:]})")
+check("3.00" in p.stderr and "load average" in p.stderr, f"the refusal names the load ({p.stderr[-500:]})")
+check(not os.path.exists(os.path.join(cost_out, "cost.csv")) and not os.path.exists(os.path.join(tmp, "cost_work")),
+      "the refused cost stage writes nothing")
+
+print("check_accuracy_tools:", "FAILED" if failures else "all checks passed")
+sys.exit(1 if failures else 0)

@@ -1,0 +1,181 @@
+#!/usr/bin/env python3
+"""The accuracy study's cost stage (`make accuracy-cost`, docs/design/accuracy.md): timings only.
+
+A timing on a loaded machine measures the load, so this stage refuses to start when the 1-minute
+load average is above --max-load (0.5) unless --force is given, and records the load at its
+start and end. Every item is a timed `intrudermd run` from a prepared state (`--init`), and its
+figure is run.json's production-loop cost (ns per particle-step, wall): the items of one group
+run one after the other within a round (A B C ..., the order reversed every other round), for
+--rounds rounds, and each item's figure is its median over the rounds.
+
+Groups:
+  paper   the paper's three scenes (data/scenes/paper_phi0{10,30,45}_k3.toml, their N), 1 and 2
+          threads: integration.skin 0.15-0.5 (prune skin at its default), integration.prune_skin
+          0-0.05 (skin at its default), integration.books 0 (the rest at the defaults);
+  variant every (dt, guard) variant of the error stage on its own steady states (seed 0 of each
+          (phi, F), the reduced box), one thread, so each variant's cost sits beside its error.
+Writes cost.csv (one row per item: the medians, the spread, core-seconds per unit of simulated
+time, the command) and meta.json (the command, the binary, the load at start and end, the wall).
+"""
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+import pandas as pd
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
+from errors import Study, scene_sets  # noqa: E402
+from plans import PLANS  # noqa: E402
+
+EXIT_BUSY = 75  # the machine is busy: nothing was timed; run again when it is quiet
+
+PAPER = {0.10: "paper_phi010_k3", 0.30: "paper_phi030_k3", 0.465: "paper_phi045_k3"}
+DEFAULTS = dict(skin=0.3, prune_skin=0.025, books=1, dt=0.0005, guard=2)
+SKINS = [0.15, 0.2, 0.3, 0.4, 0.5]
+PRUNES = [0.0, 0.015, 0.025, 0.05]
+# Simulated time per timed run: about a second of loop at one thread on a quiet machine.
+PAPER_DURATION = {0.10: 2.0, 0.30: 0.5, 0.465: 0.5}
+VARIANT_DURATION = 1.0
+
+
+def one_minute_load(path):
+    with open(path) as fh:
+        return float(fh.read().split()[0])
+
+
+def refuse_if_busy(path, max_load, force):
+    load = one_minute_load(path)
+    if load > max_load and not force:
+        print(f"accuracy-cost: the 1-minute load average is {load:.2f} ({path}), above {max_load}: "
+              "timings on a busy machine measure the load, not the code. Stop the other work and "
+              "run again, or pass --force to time anyway (the load is recorded in meta.json).",
+              file=sys.stderr)
+        sys.exit(EXIT_BUSY)
+    return load
+
+
+def paper_items(threads_list):
+    items = []
+    for phi in PAPER:
+        for th in threads_list:
+            base = dict(group="paper", phi=phi, force=100.0, threads=th, **DEFAULTS)
+            seen = set()
+            for key, values in (("skin", SKINS), ("prune_skin", PRUNES), ("books", [0])):
+                for v in values:
+                    it = dict(base, **{key: v}, scanned=key)
+                    tag = (it["skin"], it["prune_skin"], it["books"])
+                    if tag in seen:
+                        continue
+                    seen.add(tag)
+                    items.append(it)
+    return items
+
+
+def variant_items(plan):
+    return [dict(group="variant", phi=phi, force=force, threads=1, skin=DEFAULTS["skin"],
+                 prune_skin=DEFAULTS["prune_skin"], books=1, dt=dt, guard=g, scanned="dt_guard")
+            for phi, force in plan["cases"]
+            for dt in (plan["dts_large_force"] if force >= plan["large_force"] else plan["dts"])
+            for g in plan["guards"]]
+
+
+class Timer:
+    def __init__(self, args, plan):
+        self.args, self.plan = args, plan
+        self.work = args.work
+        self.scene_dir = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "scenes")
+        self.runners = {t: common.Runner(args.bin, threads=t) for t in (1, 2)}
+        self.study = Study(argparse.Namespace(out=args.out, work=args.errors_work, bin=args.bin, nice=0, log=""),
+                           plan)
+
+    def paper_state(self, phi):
+        """A fluid state of the paper's scene: a short elastic preparation (5 units), made once."""
+        d = os.path.join(self.work, f"state_{PAPER[phi]}")
+        if not os.path.exists(os.path.join(d, "summary.json")):
+            cmd = self.runners[1].command(d, ["preparation.duration=5", "run.duration=0.1", "run.steady_start=0",
+                                              "output.field_radius=0"], cache=os.path.join(self.work, "prepared"))
+            cmd.insert(cmd.index("run") + 1, os.path.join(self.scene_dir, PAPER[phi] + ".toml"))
+            subprocess.run(cmd, env=self.runners[1].env, check=True, capture_output=True)
+        return os.path.join(d, "seed_000_final.xyz")
+
+    def command(self, it, out):
+        r = self.runners[it["threads"]]
+        sets = [f"integration.skin={it['skin']}", f"integration.prune_skin={it['prune_skin']}",
+                f"integration.books={it['books']}"]
+        if it["group"] == "paper":
+            init = self.paper_state(it["phi"])
+            sets += [f"run.duration={PAPER_DURATION[it['phi']]}", f"drive.force={it['force']}",
+                     "run.steady_start=0", "output.field_radius=0"]
+            cmd = r.command(out, sets, init=init)
+            cmd.insert(cmd.index("run") + 1, os.path.join(self.scene_dir, PAPER[it["phi"]] + ".toml"))
+            return cmd
+        init = self.study.state(it["phi"], it["force"], 0)
+        sets = scene_sets(self.plan, it["phi"], it["force"], it["dt"], it["guard"], VARIANT_DURATION, 0.0) + sets
+        return r.command(out, sets + ["seeds.base=1000"], init=init)
+
+    def time_once(self, it):
+        out = os.path.join(self.work, "timed")
+        cmd = self.command(it, out)
+        subprocess.run(cmd, env=self.runners[it["threads"]].env, check=True, capture_output=True)
+        rec = common.read_run_json(out)
+        n = int(pd.read_json(os.path.join(out, "summary.json"), typ="series")["grains"])
+        return rec["ns_per_particle_step_per_core"], n + 1, cmd  # the grains and the intruder (k = 3)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bin", default="build/intrudermd")
+    ap.add_argument("--out", default="data/accuracy")
+    ap.add_argument("--work", default="runs/accuracy/cost")
+    ap.add_argument("--errors-work", default="runs/accuracy/errors", help="the error stage's --work (its states)")
+    ap.add_argument("--plan", default="full", choices=sorted(PLANS))
+    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--max-load", type=float, default=0.5)
+    ap.add_argument("--loadavg-file", default="/proc/loadavg")
+    ap.add_argument("--force", action="store_true", help="time even on a busy machine")
+    ap.add_argument("--groups", default="paper,variant")
+    a = ap.parse_args()
+    load0 = refuse_if_busy(a.loadavg_file, a.max_load, a.force)
+    plan = PLANS[a.plan]
+    os.makedirs(a.work, exist_ok=True)
+    timer = Timer(a, plan)
+    groups = a.groups.split(",")
+    threads = [int(t) for t in a.threads.split(",")]
+    items = (paper_items(threads) if "paper" in groups else []) + (variant_items(plan) if "variant" in groups else [])
+    t0 = time.monotonic()
+    start = common.loadavg()
+    samples = [[] for _ in items]
+    commands, particles = [""] * len(items), [0] * len(items)
+    for r in range(a.rounds):
+        order = list(range(len(items)))
+        if r % 2:
+            order.reverse()
+        for i in order:
+            ns, n, cmd = timer.time_once(items[i])
+            samples[i].append(ns)
+            commands[i], particles[i] = " ".join(cmd), n
+        print(f"[accuracy-cost] round {r + 1}/{a.rounds} done ({time.monotonic() - t0:.0f} s, load "
+              f"{common.loadavg().split()[0]})", file=sys.stderr, flush=True)
+    rows = []
+    for it, s, cmd, n in zip(items, samples, commands, particles):
+        med = statistics.median(s)
+        rows.append(dict(it, particles=n, rounds=len(s), ns_per_particle_step=med, ns_min=min(s), ns_max=max(s),
+                         core_ns_per_particle_step=med * it["threads"],
+                         core_s_per_time=med * 1e-9 * n / it["dt"] * it["threads"], command=cmd))
+    common.write_csv(os.path.join(a.out, "cost.csv"), pd.DataFrame(rows))
+    meta = dict(command=" ".join(sys.argv), binary=a.bin, rounds=a.rounds, max_load=a.max_load, forced=a.force,
+                version=subprocess.run([a.bin, "--version"], capture_output=True, text=True).stdout.strip(),
+                loadavg_start=start, loadavg_end=common.loadavg(), one_minute_load_checked=load0,
+                wall_s=round(time.monotonic() - t0, 1), nproc=os.cpu_count())
+    common.write_json(os.path.join(a.out, "meta.json"), meta)
+    print(f"[accuracy-cost] {len(items)} items x {a.rounds} rounds in {meta['wall_s']} s -> {a.out}/cost.csv",
+          file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
