@@ -22,6 +22,7 @@ import argparse
 import json
 import math
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -133,7 +134,7 @@ class Study:
             self.say(f"{name}: done before, skipped")
             return
         p = self.plan
-        t0 = time.monotonic()
+        t0, cpu0 = time.monotonic(), child_cpu()
         rows = [r for s in range(p["seeds_pilot"]) for r in self.seed_rows(phi, force, s)]
         need = seeds_needed(pd.DataFrame(rows), p["target"], p["seeds_pilot"], p["seeds_max"])
         self.say(f"{name}: pilot of {p['seeds_pilot']} seeds asks for {need}")
@@ -141,7 +142,7 @@ class Study:
         frame = pd.DataFrame(rows)[RUN_COLUMNS].sort_values(["seed", "dt", "guard"])
         frame["seeds_planned"] = need
         common.write_csv(table, frame)
-        self.say(f"{name}: {need} seeds in {time.monotonic() - t0:.0f} s -> {table}")
+        self.say(f"{name}: {need} seeds in {time.monotonic() - t0:.0f} s wall, {child_cpu() - cpu0:.0f} s cpu -> {table}")
 
     # --- the elastic energy drift -----------------------------------------------------------------
     def drift(self):
@@ -202,6 +203,12 @@ class Study:
         common.write_json(rec_path, rec)
         shutil.rmtree(d, ignore_errors=True)
         return rec
+
+
+def child_cpu():
+    """CPU seconds of the finished runs (user + system): the budget's measure on a shared machine."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def read_record(path):
@@ -301,7 +308,8 @@ def main():
         for phi, force in plan["cases"]:
             study.case(phi, force)
             summarize(a.out)
-        meta.update(loadavg_end=common.loadavg(), wall_s=round(time.monotonic() - t0, 1))
+        meta.update(loadavg_end=common.loadavg(), wall_s=round(time.monotonic() - t0, 1),
+                    cpu_s=round(child_cpu(), 1))
         common.write_json(os.path.join(a.out, "errors_meta.json"), meta)
     summarize(a.out)
 
