@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Accuracy against cost (issue 5): `make accuracy`.
+"""Accuracy against cost (issue 5): the dt x skin grid in data/accuracy/grid_issue5/, replaced by
+`make accuracy` (tools/accuracy/, docs/design/accuracy.md); kept to reproduce that grid.
 
 Runs `intrudermd run` over a grid of time steps and Verlet skins and measures, per grid point,
 the cost (wall seconds per unit simulated time, ns per particle-step) against four errors:
@@ -160,8 +161,8 @@ def particles_of(d):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bin", default="build/intrudermd")
-    ap.add_argument("--out", default="data/accuracy")
-    ap.add_argument("--work", default="runs/accuracy")
+    ap.add_argument("--out", default="data/accuracy/grid_issue5")
+    ap.add_argument("--work", default="runs/accuracy_grid")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--nice", type=int, default=10)
     ap.add_argument("--replot", action="store_true",
