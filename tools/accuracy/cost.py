@@ -58,9 +58,9 @@ def refuse_if_busy(path, max_load, force):
     return load
 
 
-def paper_items(threads_list):
+def paper_items(threads_list, phis):
     items = []
-    for phi in PAPER:
+    for phi in phis:
         for th in threads_list:
             base = dict(group="paper", phi=phi, force=100.0, threads=th, **DEFAULTS)
             seen = set()
@@ -139,6 +139,7 @@ def main():
     ap.add_argument("--loadavg-file", default="/proc/loadavg")
     ap.add_argument("--force", action="store_true", help="time even on a busy machine")
     ap.add_argument("--groups", default="paper,variant")
+    ap.add_argument("--phis", default="0.10,0.30,0.465", help="the paper scenes to time (of 0.10, 0.30, 0.465)")
     a = ap.parse_args()
     load0 = refuse_if_busy(a.loadavg_file, a.max_load, a.force)
     plan = PLANS[a.plan]
@@ -146,7 +147,8 @@ def main():
     timer = Timer(a, plan)
     groups = a.groups.split(",")
     threads = [int(t) for t in a.threads.split(",")]
-    items = (paper_items(threads) if "paper" in groups else []) + (variant_items(plan) if "variant" in groups else [])
+    phis = [p for p in PAPER if any(abs(p - float(x)) < 1e-9 for x in a.phis.split(","))]
+    items = (paper_items(threads, phis) if "paper" in groups else []) + (variant_items(plan) if "variant" in groups else [])
     t0 = time.monotonic()
     start = common.loadavg()
     samples = [[] for _ in items]

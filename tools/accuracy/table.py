@@ -161,16 +161,17 @@ def plot(out, err, v, drift):
     phis = sorted(err["phi"].unique())
     gp = [f"set terminal pngcairo size {460 * len(phis)},{330 * 4} font ',9'",
           f"set output '{os.path.join(out, 'accuracy.png')}'",
-          f"set multiplot layout 4,{len(phis)} title 'IntruderMD: error and cost against dt (paired seeds, 95% "
-          "intervals; open square: the default dt = 0.0005, guard 2)'",
-          "set logscale x", "set format x '%g'", "set xtics (0.000125, 0.00025, 0.0005, 0.001)",
-          "set xlabel 'dt'", "set key top left font ',8' spacing 0.9", "set grid ytics"]
+          f"set multiplot layout 4,{len(phis)} title \"IntruderMD accuracy study: paired seeds, 95% intervals\\n"
+          "open square: the default dt = 0.0005, guard 2\"",
+          "set logscale x", "set xrange [0.0001:0.0013]",
+          "set xtics ('1.25' 0.000125, '2.5' 0.00025, '5' 0.0005, '10' 0.001)",
+          "set xlabel 'dt (10^{-4})'", "set key top left font ',8' spacing 0.9", "set grid ytics"]
     c = None
     cost_label = "cost relative to the default ({})"
     panels = []
     for m, label in (("V_s", "V_s error (%)"), ("T_s", "T_s error (%)")):
         for phi in phis:
-            panels.append((f"{m}_phi{phi:g}", f"{m.replace('_', ' ')} at phi {phi:g}", label,
+            panels.append((f"{m}_phi{phi:g}", f"{m} against the smallest dt, phi = {phi:g}", label,
                            panel_blocks(err[(err["measure"] == m) & (err["phi"] == phi)], "rel_difference",
                                         "ci_half_width", 100.0), "yerrorlines"))
     for phi in phis:
@@ -179,7 +180,7 @@ def plot(out, err, v, drift):
         for f, grp in cv.groupby("force"):
             d = grp[(grp["dt"] == DEFAULT[0]) & (grp["guard"] == DEFAULT[1])]["cost"]
             cv.loc[grp.index, "rel_cost"] = grp["cost"] / (d.iloc[0] if len(d) else math.nan)
-        panels.append((f"cost_phi{phi:g}", f"cost at phi {phi:g}", cost_label.format(src),
+        panels.append((f"cost_phi{phi:g}", f"cost per unit time, phi = {phi:g}", cost_label.format(src),
                        panel_blocks(cv, "rel_cost", None, 1.0), "linespoints"))
     for name, title, ylabel, blocks, style in panels:
         path = os.path.join(out, f"accuracy_{name}.dat")
