@@ -56,7 +56,8 @@ def choose(v):
     for (phi, f), grp in v.groupby(["phi", "force"]):
         usable = grp[(grp["outcome"] == "ran") & grp["upper"].notna()]
         for e in TARGETS:
-            ok = usable[usable["upper"] <= e].sort_values("cost")
+            # Equal costs (a guard that never sub-steps): the guarded variant, the safe one.
+            ok = usable[usable["upper"] <= e].sort_values(["cost", "guard"], ascending=[True, False])
             if len(ok):
                 b = ok.iloc[0]
                 rows.append(dict(phi=phi, force=f, target=e, dt=b["dt"], guard=int(b["guard"]), upper=b["upper"],
