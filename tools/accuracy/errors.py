@@ -136,7 +136,8 @@ class Study:
         p = self.plan
         t0, cpu0 = time.monotonic(), child_cpu()
         rows = [r for s in range(p["seeds_pilot"]) for r in self.seed_rows(phi, force, s)]
-        need = seeds_needed(pd.DataFrame(rows), p["target"], p["seeds_pilot"], p["seeds_max"])
+        cap = p["seeds_max"][phi] if isinstance(p["seeds_max"], dict) else p["seeds_max"]
+        need = seeds_needed(pd.DataFrame(rows), p["target"], p["seeds_pilot"], cap)
         self.say(f"{name}: pilot of {p['seeds_pilot']} seeds asks for {need}")
         rows += [r for s in range(p["seeds_pilot"], need) for r in self.seed_rows(phi, force, s)]
         frame = pd.DataFrame(rows)[RUN_COLUMNS].sort_values(["seed", "dt", "guard"])

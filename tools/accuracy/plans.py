@@ -12,7 +12,9 @@ PLANS = {
         dts=[0.00025, 0.0005, 0.001], dts_large_force=[0.000125, 0.00025, 0.0005, 0.001],
         large_force=2500.0, guards=[0, 2],
         target=0.005,  # the 95% half-width the seed count aims at (relative)
-        seeds_pilot=8, seeds_max=32,
+        # Seeds: the cap is the budget (about 70 minutes of one core for the whole stage); phi 0.465
+        # costs about 5x phi 0.30 a seed and gets half the seeds.
+        seeds_pilot=8, seeds_max={0.10: 32, 0.30: 32, 0.465: 16},
         cases=[(0.10, 20.0), (0.10, 500.0), (0.10, 2500.0),
                (0.30, 20.0), (0.30, 500.0), (0.30, 2500.0),
                (0.465, 100.0), (0.465, 500.0), (0.465, 2500.0)],
