@@ -134,11 +134,12 @@ def write_markdown(out, choice, large, err, drift):
 
 def write_blocks(path, blocks):
     """One gnuplot data block per line of a panel: dt (shifted a little per line, so the bars do not
-    overlap), y, y's half-width, the default's flag."""
+    overlap), y, y's half-width, the default's flag, resolved (1) or only a bound (0)."""
     with open(path + ".tmp", "w") as fh:
         for j, (_, rows) in enumerate(blocks):
-            for dt, y, hw, default in rows:
-                fh.write(f"{dt * (1 + 0.05 * (j - len(blocks) / 2)):.6g} {y:.6g} {hw:.6g} {int(default)}\n")
+            for dt, y, hw, default, resolved in rows:
+                fh.write(f"{dt * (1 + 0.05 * (j - len(blocks) / 2)):.6g} {y:.6g} {hw:.6g} {int(default)} "
+                         f"{int(resolved)}\n")
             fh.write("\n\n")
     os.replace(path + ".tmp", path)
 
@@ -149,8 +150,8 @@ def panel_blocks(frame, ycol, hwcol, scale):
         ran = grp[grp["outcome"] == "ran"]
         if not len(ran):
             continue
-        rows = [(r["dt"], scale * r[ycol], scale * (r[hwcol] if hwcol else 0.0), (r["dt"], r["guard"]) == DEFAULT)
-                for _, r in ran.iterrows()]
+        rows = [(r["dt"], scale * r[ycol], scale * (r[hwcol] if hwcol else 0.0), (r["dt"], r["guard"]) == DEFAULT,
+                 bool(r["resolved"]) if "resolved" in r else True) for _, r in ran.iterrows()]
         blocks.append((f"F = {f:g}, guard {g}", rows))
     return blocks
 
@@ -163,7 +164,7 @@ def plot(out, err, v, drift):
     gp = [f"set terminal pngcairo size {460 * len(phis)},{330 * 4} font ',9'",
           f"set output '{os.path.join(out, 'accuracy.png')}'",
           f"set multiplot layout 4,{len(phis)} title \"IntruderMD accuracy study: paired seeds, 95% intervals\\n"
-          "open square: the default dt = 0.0005, guard 2\"",
+          "filled point: resolved; bar alone: a bound; open square: the default dt = 0.0005, guard 2\"",
           "set logscale x", "set xrange [0.0001:0.0013]",
           "set xtics ('1.25' 0.000125, '2.5' 0.00025, '5' 0.0005, '10' 0.001)",
           "set xlabel 'dt (10^{-4})'", "set key top left font ',8' spacing 0.9", "set grid ytics"]
@@ -194,8 +195,14 @@ def plot(out, err, v, drift):
             continue
         parts = []
         for j, (t, _) in enumerate(blocks):
-            use = "1:2:3" if style == "yerrorlines" else "1:2"
-            parts.append(f"'{path}' index {j} u {use} w {style} pt {j % 7 + 1} lc {j + 1} title '{t}'")
+            if style == "yerrorlines":
+                # The interval always; a filled point only where the difference is resolved (else
+                # the bar is the bound).
+                parts += [f"'{path}' index {j} u 1:2:3 w yerrorbars ps 0 lc {j + 1} notitle",
+                          f"'{path}' index {j} u 1:2 w lines lc {j + 1} title '{t}'",
+                          f"'{path}' index {j} u 1:($5 == 1 ? $2 : 1/0) w p pt 7 ps 0.8 lc {j + 1} notitle"]
+            else:
+                parts.append(f"'{path}' index {j} u 1:2 w {style} pt {j % 7 + 1} lc {j + 1} title '{t}'")
         parts.append(f"'{path}' u ($4 == 1 ? $1 : 1/0):2 w p pt 4 ps 2.5 lc rgb 'black' notitle")
         gp.append("plot " + ", \\\n     ".join(parts))
     if drift is not None and len(drift):
@@ -205,7 +212,8 @@ def plot(out, err, v, drift):
             ran = grp[grp["outcome"] == "ran"]
             blocks.append((f"phi {phi:g}, guard {g}", [(r["dt"], r["abs_drift"], r["ci_half_width"]
                                                          if not math.isnan(r["ci_half_width"]) else 0.0,
-                                                         (r["dt"], r["guard"]) == DEFAULT) for _, r in ran.iterrows()]))
+                                                         (r["dt"], r["guard"]) == DEFAULT, True)
+                                                        for _, r in ran.iterrows()]))
         write_blocks(path, blocks)
         gp += ["set title 'elastic energy drift (mu = 0, xi = 0, F = 0)'", "set ylabel '|dE/dt| per particle'",
                "set logscale y", "set format y '%.0e'",
