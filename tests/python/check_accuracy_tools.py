@@ -61,7 +61,8 @@ if p.returncode != 0:
 err = pd.read_csv(os.path.join(out, "errors.csv"))
 want = ["phi", "force", "dt", "guard", "measure", "reference_dt", "reference_guard", "reference_value", "value",
         "seeds", "seeds_failed", "outcome", "rel_difference", "se", "ci_half_width", "ci_low", "ci_high",
-        "resolved", "bound", "substeps_per_step", "steps_per_time", "is_reference"]
+        "resolved", "bound", "pair_correlation", "unpaired_half_width", "substeps_per_step", "steps_per_time",
+        "is_reference"]
 check(list(err.columns) == want, f"errors.csv columns {list(err.columns)}")
 check(len(err) == 2 * 2 * 2, f"errors.csv: 2 dt x 2 guards x 2 measures rows (got {len(err)})")
 runs = pd.read_csv(os.path.join(out, "errors", "runs_phi0.3_F20.csv"))
@@ -83,6 +84,9 @@ check(math.isclose(row["reference_value"], r_mean, rel_tol=1e-9), "the reference
 check(bool(row["resolved"]) == (abs(mean) > hw), "resolved: the interval excludes zero")
 check(math.isnan(row["bound"]) if row["resolved"] else math.isclose(row["bound"], abs(mean) + hw, rel_tol=1e-8),
       "the bound of an unresolved difference is |mean| + half-width")
+r_sd, v_sd = statistics.stdev(ref), statistics.stdev(var)
+check(math.isclose(row["unpaired_half_width"], 2.7764451051977987 * math.sqrt((r_sd ** 2 + v_sd ** 2) / 3) / r_mean,
+                   rel_tol=1e-8), "the unpaired half-width: t(0.975, 4) sqrt((s_x^2 + s_r^2) / n) / mean(r)")
 ref_row = err[(err["dt"] == 0.0005) & (err["guard"] == 2) & (err["measure"] == "V_s")].iloc[0]
 check(bool(ref_row["is_reference"]) and ref_row["rel_difference"] == 0.0, "the reference's own difference is 0")
 

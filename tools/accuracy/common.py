@@ -117,6 +117,19 @@ def paired_difference(variant, reference):
     return m, se, hw, n, ref_mean
 
 
+def pairing_gain(variant, reference):
+    """What the pairing buys: the correlation of the two over the seeds, and the 95% half-width the
+    same seeds would give as independent runs, t sqrt((s_x^2 + s_r^2) / n) / mean(r)."""
+    both = pd.concat([pd.Series(variant, dtype=float), pd.Series(reference, dtype=float)], axis=1,
+                     keys=["x", "r"]).dropna()
+    n = len(both)
+    if n < 3 or both["x"].std() == 0 or both["r"].std() == 0:
+        return math.nan, math.nan
+    t = float(stats.t.ppf(0.975, 2 * n - 2))
+    spread = math.sqrt((both["x"].var(ddof=1) + both["r"].var(ddof=1)) / n)
+    return float(both["x"].corr(both["r"])), t * spread / float(both["r"].mean())
+
+
 def resolved_or_bound(mean, half_width):
     """A difference is resolved when its interval excludes zero; otherwise only a bound on its size
     is reported: |error| < |mean| + half-width."""

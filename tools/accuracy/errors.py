@@ -258,15 +258,17 @@ def summarize(out):
             failed = grp[grp["outcome"] != "ran"]["outcome"]
             work = (grp["base_steps"] + grp["substeps"].clip(lower=0)).mean() / (grp["base_steps"].mean() * dt)
             for m in ("V_s", "T_s"):
-                mean, se, hw, n, ref_mean = common.paired_difference(*paired_columns(runs, ref, (dt, g), m))
+                x, r = paired_columns(runs, ref, (dt, g), m)
+                mean, se, hw, n, ref_mean = common.paired_difference(x, r)
                 resolved, bound = common.resolved_or_bound(mean, hw)
+                corr, unpaired = common.pairing_gain(x, r)
                 rows.append(dict(
                     phi=grp["phi"].iloc[0], force=grp["force"].iloc[0], dt=dt, guard=g, measure=m,
                     reference_dt=ref[0], reference_guard=ref[1], reference_value=ref_mean,
                     value=float(ran[m].mean()) if len(ran) else math.nan, seeds=n,
                     seeds_failed=int(len(failed)), outcome=failed.iloc[0] if len(failed) else "ran",
                     rel_difference=mean, se=se, ci_half_width=hw, ci_low=mean - hw, ci_high=mean + hw,
-                    resolved=bool(resolved), bound=bound,
+                    resolved=bool(resolved), bound=bound, pair_correlation=corr, unpaired_half_width=unpaired,
                     substeps_per_step=float((ran["substeps"] / ran["base_steps"]).mean()) if len(ran) else math.nan,
                     steps_per_time=work, is_reference=(dt, g) == ref))
     if rows:

@@ -115,12 +115,16 @@ def write_markdown(out, choice, large, err, drift):
                      f"{r['fixed_outcome']} | {fmt(r['fixed_upper'], True)} | {fmt(r['fixed_cost'])} | "
                      f"{fmt(r['cost_ratio_fixed_over_guarded'])} |")
     lines += ["", "## Every paired difference (errors.csv)", "",
-              "| phi | F | dt | guard | measure | seeds | difference | 95% half-width | resolved | bound | sub-steps/step | outcome |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "pairing: the correlation of variant and reference over the seeds, and the half-width the same "
+              "seeds would give unpaired.", "",
+              "| phi | F | dt | guard | measure | seeds | difference | 95% half-width | resolved | bound | "
+              "correlation | unpaired half-width | sub-steps/step | outcome |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for _, r in err.iterrows():
         lines.append(f"| {r['phi']:g} | {r['force']:g} | {r['dt']:g} | {r['guard']} | {r['measure']} | {r['seeds']} | "
                      f"{fmt(r['rel_difference'], True)} | {fmt(r['ci_half_width'], True)} | "
-                     f"{'yes' if r['resolved'] else 'no'} | {fmt(r['bound'], True)} | {fmt(r['substeps_per_step'])} | "
+                     f"{'yes' if r['resolved'] else 'no'} | {fmt(r['bound'], True)} | {fmt(r['pair_correlation'])} | "
+                     f"{fmt(r['unpaired_half_width'], True)} | {fmt(r['substeps_per_step'])} | "
                      f"{r['outcome']} |")
     if drift is not None:
         lines += ["", "## Elastic energy drift (drift.csv): |dE/dt| per particle", "",
