@@ -5,9 +5,10 @@ errors.csv, drift.csv and, where the cost stage has run, cost.csv, under --out:
                            (dt, guard) whose error is certified below the target, and at
                            F = 2500 the guard at dt = 0.0005 against a fixed smaller dt;
   accuracy.png (.gp, accuracy_*.dat)   the figure: one panel per measure and phi.
-A variant's error on V_s is certified below e when the upper end of its 95% interval,
-|difference| + half-width, is below e; the reference (the smallest dt, guard on) is given the
-first-order estimate of its own error from the next guarded dt, d(dt_2) dt_ref / (dt_2 - dt_ref).
+A variant's error on V_s is certified below e when its bound is: the upper end of its 95%
+interval, |difference| + half-width, plus the reference's own error (the reference is the
+smallest dt with the guard on), estimated to first order in dt from the next guarded dt dt_2 as
+u(dt_2) dt_ref / (dt_2 - dt_ref), u(dt_2) that dt's upper end.
 Cost: the cost stage's core-seconds per unit of simulated time where it has run ("measured"),
 otherwise the deterministic work per unit time, base steps plus guard sub-steps ("steps").
 """
@@ -41,13 +42,18 @@ def with_costs(err, cost):
         v = v.merge(c, on=["phi", "force", "dt", "guard"], how="left")
         has = v["core_s_per_time"].notna()
         v.loc[has, "cost"], v.loc[has, "cost_source"] = v.loc[has, "core_s_per_time"], "measured"
-    # The reference's own error, first order in dt, from the next guarded dt.
+    # The reference's own error, first order in dt, from the next guarded dt, is added to every
+    # variant's bound: |error(x)| <= |x - r| + |error(r)|.
+    v["reference_error"] = math.nan
     for (phi, f), grp in v.groupby(["phi", "force"]):
         ref = grp[grp["is_reference"]]
+        if not len(ref):
+            continue
         nxt = grp[(grp["guard"] == ref["guard"].iloc[0]) & (grp["dt"] > ref["dt"].iloc[0])].sort_values("dt")
-        if len(ref) and len(nxt):
+        if len(nxt):
             d_ref, d2 = ref["dt"].iloc[0], nxt["dt"].iloc[0]
-            v.loc[ref.index, "upper"] = nxt["upper"].iloc[0] * d_ref / (d2 - d_ref)
+            v.loc[grp.index, "reference_error"] = nxt["upper"].iloc[0] * d_ref / (d2 - d_ref)
+    v["upper"] = v["upper"] + v["reference_error"]
     return v
 
 
@@ -85,7 +91,8 @@ def large_force_answer(v):
                 continue
             rows.append(dict(phi=phi, force=grp["force"].iloc[0], guarded_dt=DEFAULT[0], guarded_upper=d["upper"],
                              guarded_cost=d["cost"], fixed_dt=dt, fixed_outcome=r["outcome"], fixed_upper=r["upper"],
-                             fixed_cost=r["cost"], cost_ratio_fixed_over_guarded=r["cost"] / d["cost"],
+                             fixed_cost=r["cost"] if r["outcome"] == "ran" else math.nan,
+                             cost_ratio_fixed_over_guarded=r["cost"] / d["cost"] if r["outcome"] == "ran" else math.nan,
                              cost_source=d["cost_source"]))
     return pd.DataFrame(rows)
 
@@ -100,8 +107,8 @@ def write_markdown(out, choice, large, err, drift):
     lines = ["# Cheapest (dt, guard) for a target error on V_s (tools/accuracy/table.py)", "",
              "Reduced box 30 x 15 x 15, k = 3; errors from errors.csv (paired seeds against the smallest dt "
              "with the guard on), cost per unit of simulated time (`measured`: core-seconds, cost.csv; "
-             "`steps`: base steps plus guard sub-steps, the load-free proxy). upper: the 95% upper bound "
-             "on |error|.", "",
+             "`steps`: base steps plus guard sub-steps, the load-free proxy). upper: the bound on |error|: "
+             "the 95% upper end of the paired difference plus the reference's own first-order error.", "",
              "| phi | F | target | dt | guard | upper | cost | source | seeds | note |", "|---|---|---|---|---|---|---|---|---|---|"]
     for _, r in choice.iterrows():
         lines.append(f"| {r['phi']:g} | {r['force']:g} | {fmt(r['target'], True)} | {fmt(r['dt'])} | "
