@@ -189,7 +189,8 @@ std::vector<CloudContact> touching_pairs(const System& sys, const NeighbourList&
   return out;
 }
 
-CloudSums::CloudSums(const CloudGrid& g) : grid(g), sum(kCloudMethods * kCloudSums * g.cells(), 0.0) {}
+CloudSums::CloudSums(const CloudGrid& g)
+    : grid(g), sum(std::size_t{kCloudMethods} * kCloudSums * g.cells(), 0.0) {}
 
 void CloudSums::save(ByteWriter& w) const {
   w.put(samples);

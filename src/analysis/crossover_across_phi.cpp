@@ -66,6 +66,7 @@ CrossoverAcrossPhi::Definition test_definition(const std::string& name,
   double sw = 0.0;
   for (double s : slV) sw += 1.0 / (s * s);
   std::vector<double> c;
+  c.reserve(slV.size());
   for (double s : slV) c.push_back(1.0 / (s * s) / sw);
   const auto [se, dof] = linear_combination(c, slV, dV);
   d.V_mean = exp_estimate(t_interval_dof(m.mean.value, se, dof, level));

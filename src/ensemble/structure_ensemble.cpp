@@ -63,6 +63,7 @@ std::string mean_and_error(const std::vector<double>& x) {
 void merge(const std::string& dir, const std::vector<SeedResult>& results, const std::string& suffix,
            const std::string& out) {
   std::vector<Table> seeds;
+  seeds.reserve(results.size());
   for (const SeedResult& r : results) seeds.push_back(read_table(seed_path(dir, r.index, suffix)));
   std::size_t rows = seeds.front().t.size();
   for (const Table& tab : seeds) {
