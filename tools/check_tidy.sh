@@ -25,4 +25,4 @@ if grep -q -E "(warning|error): " "$log"; then
   echo "check_tidy: $(grep -c -E '(warning|error): ' "$log") findings" >&2
   exit 1
 fi
-echo "check_tidy: $(grep -c '"file"' "$build/compile_commands.json") translation units, no findings"
+echo "check_tidy: $(grep -c '"file": ".*/src/' "$build/compile_commands.json") translation units of src/, no findings"

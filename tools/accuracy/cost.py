@@ -120,10 +120,16 @@ class Timer:
     def time_once(self, it):
         out = os.path.join(self.work, "timed")
         cmd = self.command(it, out)
-        subprocess.run(cmd, env=self.runners[it["threads"]].env, check=True, capture_output=True)
+        p = subprocess.run(cmd, env=self.runners[it["threads"]].env, capture_output=True)
+        if p.returncode == 4:  # the run stopped with its diagnosis (a fixed step too long here): no cost
+            return None, 0, cmd
+        if p.returncode != 0:
+            raise subprocess.CalledProcessError(p.returncode, cmd, p.stdout, p.stderr)
         rec = common.read_run_json(out)
         n = int(pd.read_json(os.path.join(out, "summary.json"), typ="series")["grains"])
-        return rec["ns_per_particle_step_per_core"], n + 1, cmd  # the grains and the intruder (k = 3)
+        # run.json's figure is core-ns (wall times threads) per particle-step; the grains and the
+        # intruder (k = 3) are the particles.
+        return rec["ns_per_particle_step_per_core"], n + 1, cmd
 
 
 def main():
@@ -153,22 +159,36 @@ def main():
     start = common.loadavg()
     samples = [[] for _ in items]
     commands, particles = [""] * len(items), [0] * len(items)
+    stopped = [False] * len(items)  # the variant's run stops (exit 4): it has no cost to time
     for r in range(a.rounds):
         order = list(range(len(items)))
         if r % 2:
             order.reverse()
         for i in order:
+            if stopped[i]:
+                continue
             ns, n, cmd = timer.time_once(items[i])
+            commands[i] = " ".join(cmd)
+            if ns is None:
+                stopped[i] = True
+                continue
             samples[i].append(ns)
-            commands[i], particles[i] = " ".join(cmd), n
+            particles[i] = n
         print(f"[accuracy-cost] round {r + 1}/{a.rounds} done ({time.monotonic() - t0:.0f} s, load "
               f"{common.loadavg().split()[0]})", file=sys.stderr, flush=True)
     rows = []
-    for it, s, cmd, n in zip(items, samples, commands, particles):
+    for it, s, cmd, n, halted in zip(items, samples, commands, particles, stopped):
+        if halted:
+            rows.append(dict(it, particles=n, rounds=0, stopped=True, ns_per_particle_step=float("nan"),
+                             ns_min=float("nan"), ns_max=float("nan"), core_ns_per_particle_step=float("nan"),
+                             core_s_per_time=float("nan"), command=cmd))
+            continue
         med = statistics.median(s)
-        rows.append(dict(it, particles=n, rounds=len(s), ns_per_particle_step=med, ns_min=min(s), ns_max=max(s),
-                         core_ns_per_particle_step=med * it["threads"],
-                         core_s_per_time=med * 1e-9 * n / it["dt"] * it["threads"], command=cmd))
+        # Samples are core-ns; the wall figures divide by the threads.
+        t = it["threads"]
+        rows.append(dict(it, particles=n, rounds=len(s), stopped=False, ns_per_particle_step=med / t,
+                         ns_min=min(s) / t, ns_max=max(s) / t, core_ns_per_particle_step=med,
+                         core_s_per_time=med * 1e-9 * n / it["dt"], command=cmd))
     common.write_csv(os.path.join(a.out, "cost.csv"), pd.DataFrame(rows))
     meta = dict(command=" ".join(sys.argv), binary=a.bin, rounds=a.rounds, max_load=a.max_load, forced=a.force,
                 version=subprocess.run([a.bin, "--version"], capture_output=True, text=True).stdout.strip(),
