@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "intrudermd/io/seed_outputs.hpp"
 #include "intrudermd/protocol/preparation.hpp"
 #include "intrudermd/engine/simulation.hpp"
 #include "intrudermd/base/system.hpp"
@@ -127,6 +128,16 @@ inline std::string slurp(const std::filesystem::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// One seed's outputs in `dir` on one thread, resuming what a checkpoint there holds: how the
+// resume tests run a seed by itself.
+inline SeedOutput resumable_seed_output(const std::filesystem::path& dir) {
+  SeedOutput o;
+  o.dir = dir.string();
+  o.threads = 1;
+  o.resume = true;
+  return o;
 }
 
 }  // namespace imd::test

@@ -223,14 +223,6 @@ imd::Scene small_scene() {
   return s;
 }
 
-imd::SeedOutput seed_output(const fs::path& dir) {
-  imd::SeedOutput o;
-  o.dir = dir.string();
-  o.threads = 1;
-  o.resume = true;
-  return o;
-}
-
 // The files a finished seed leaves, as bytes (the result file holds wall times: compared by field).
 std::string outputs(const fs::path& dir) {
   std::string all;
@@ -255,7 +247,7 @@ class SeedRestart : public ::testing::Test {
   void SetUp() override {
     root = imd::test::scratch_dir("seedrestart");
     fs::create_directories(root / "ref");
-    ref = imd::run_seed(scene, 0, seed_output(root / "ref"));
+    ref = imd::run_seed(scene, 0, imd::test::resumable_seed_output(root / "ref"));
   }
   void TearDown() override { fs::remove_all(root); }
   imd::Scene scene = small_scene();
@@ -266,7 +258,7 @@ class SeedRestart : public ::testing::Test {
 TEST_F(SeedRestart, StopsInThePreparationAndBetweenKicksResumeBitwise) {
   const fs::path dir = root / "stopped";
   fs::create_directories(dir);
-  imd::SeedOutput o = seed_output(dir);
+  imd::SeedOutput o = imd::test::resumable_seed_output(dir);
   o.stop_after_prep_steps = 1234;
   EXPECT_THROW(imd::run_seed(scene, 0, o), imd::Interrupted);
   ASSERT_TRUE(fs::exists(dir / "seed_000.ckpt"));
@@ -293,7 +285,7 @@ TEST_F(SeedRestart, StopsInThePreparationAndBetweenKicksResumeBitwise) {
 TEST_F(SeedRestart, AfterACrashTheSeriesIsCutBackToTheCheckpointAndATornFileIsRefused) {
   const fs::path dir = root / "crashed";
   fs::create_directories(dir);
-  imd::SeedOutput o = seed_output(dir);
+  imd::SeedOutput o = imd::test::resumable_seed_output(dir);
   o.checkpoint_every = 1.0;       // every 2000 steps
   o.stop_after_run_steps = 5100;  // newest checkpoint at 5100, the one before at 4000
   EXPECT_THROW(imd::run_seed(scene, 0, o), imd::Interrupted);
@@ -321,7 +313,7 @@ TEST_F(SeedRestart, AfterACrashTheSeriesIsCutBackToTheCheckpointAndATornFileIsRe
 TEST_F(SeedRestart, ATrajectoryShorterThanItsCheckpointIsRefused) {
   const fs::path dir = root / "short_traj";
   fs::create_directories(dir);
-  imd::SeedOutput o = seed_output(dir);
+  imd::SeedOutput o = imd::test::resumable_seed_output(dir);
   o.stop_after_run_steps = 3100;
   EXPECT_THROW(imd::run_seed(scene, 0, o), imd::Interrupted);
   const fs::path traj = dir / "seed_000_traj.xyz";
@@ -345,7 +337,7 @@ TEST_F(SeedRestart, ATrajectoryShorterThanItsCheckpointIsRefused) {
 TEST_F(SeedRestart, ACheckpointOfAnotherSceneIsRefused) {
   const fs::path dir = root / "other";
   fs::create_directories(dir);
-  imd::SeedOutput o = seed_output(dir);
+  imd::SeedOutput o = imd::test::resumable_seed_output(dir);
   o.stop_after_run_steps = 100;
   EXPECT_THROW(imd::run_seed(scene, 0, o), imd::Interrupted);
   imd::Scene other = scene;

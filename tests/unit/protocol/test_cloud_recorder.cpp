@@ -36,20 +36,12 @@ imd::Scene cloud_scene(bool on) {
   return s;
 }
 
-imd::SeedOutput seed_output(const fs::path& dir) {
-  imd::SeedOutput o;
-  o.dir = dir.string();
-  o.threads = 1;
-  o.resume = true;
-  return o;
-}
-
 class CloudRun : public ::testing::Test {
  protected:
   void SetUp() override {
     root = imd::test::scratch_dir("cloudrun");
     fs::create_directories(root / "ref");
-    ref = imd::run_seed(on, 0, seed_output(root / "ref"));
+    ref = imd::run_seed(on, 0, imd::test::resumable_seed_output(root / "ref"));
   }
   void TearDown() override { fs::remove_all(root); }
   imd::Scene on = cloud_scene(true);
@@ -61,7 +53,8 @@ class CloudRun : public ::testing::Test {
 
 TEST_F(CloudRun, SamplingChangesNoBitOfTheTrajectory) {
   fs::create_directories(root / "off");
-  const imd::SeedResult off = imd::run_seed(cloud_scene(false), 0, seed_output(root / "off"));
+  const imd::SeedResult off =
+      imd::run_seed(cloud_scene(false), 0, imd::test::resumable_seed_output(root / "off"));
   ASSERT_EQ(off.rows.size(), ref.rows.size());
   EXPECT_EQ(std::memcmp(off.rows.data(), ref.rows.data(), ref.rows.size() * sizeof(imd::SeriesRow)), 0);
   EXPECT_EQ(imd::test::slurp(root / "off" / "seed_000_final.xyz"),
@@ -83,7 +76,7 @@ TEST_F(CloudRun, SamplingChangesNoBitOfTheTrajectory) {
 TEST_F(CloudRun, AResumedRunWritesTheSameCloudFile) {
   const fs::path dir = root / "stopped";
   fs::create_directories(dir);
-  imd::SeedOutput o = seed_output(dir);
+  imd::SeedOutput o = imd::test::resumable_seed_output(dir);
   o.stop_after_run_steps = 2345;  // before the window
   EXPECT_THROW(imd::run_seed(on, 0, o), imd::Interrupted);
   o.stop_after_run_steps = 3210;  // inside the window, between two samples

@@ -34,14 +34,6 @@ imd::Scene scene(bool structure) {
   return s;
 }
 
-imd::SeedOutput seed_output(const fs::path& dir) {
-  imd::SeedOutput o;
-  o.dir = dir.string();
-  o.threads = 1;
-  o.resume = true;
-  return o;
-}
-
 std::string files(const fs::path& dir, const std::vector<std::string>& names) {
   std::string all;
   for (const std::string& f : names) all += f + ":" + imd::test::slurp(dir / f);
@@ -69,7 +61,7 @@ class StructureRun : public ::testing::Test {
   void SetUp() override {
     root = imd::test::scratch_dir("structure_run");
     fs::create_directories(root / "ref");
-    ref = imd::run_seed(scene(true), 0, seed_output(root / "ref"));
+    ref = imd::run_seed(scene(true), 0, imd::test::resumable_seed_output(root / "ref"));
   }
   void TearDown() override { fs::remove_all(root); }
   fs::path root;
@@ -78,7 +70,7 @@ class StructureRun : public ::testing::Test {
 
 TEST_F(StructureRun, WritesItsRowsAndChangesNoBitOfTheTrajectory) {
   fs::create_directories(root / "off");
-  imd::run_seed(scene(false), 0, seed_output(root / "off"));
+  imd::run_seed(scene(false), 0, imd::test::resumable_seed_output(root / "off"));
   EXPECT_EQ(files(root / "off", kTrajectory), files(root / "ref", kTrajectory));
   EXPECT_FALSE(fs::exists(root / "off" / "seed_000_msd.csv")) << "off writes nothing";
   EXPECT_FALSE(fs::exists(root / "off" / "seed_000_crystal.csv"));
@@ -107,7 +99,7 @@ TEST_F(StructureRun, WritesItsRowsAndChangesNoBitOfTheTrajectory) {
 TEST_F(StructureRun, StoppedAndResumedWritesTheSameBytes) {
   const fs::path dir = root / "stopped";
   fs::create_directories(dir);
-  imd::SeedOutput o = seed_output(dir);
+  imd::SeedOutput o = imd::test::resumable_seed_output(dir);
   o.stop_after_run_steps = 2345;
   EXPECT_THROW(imd::run_seed(scene(true), 0, o), imd::Interrupted);
   o.stop_after_run_steps = 5001;
@@ -121,7 +113,7 @@ TEST_F(StructureRun, StoppedAndResumedWritesTheSameBytes) {
 TEST_F(StructureRun, AfterACrashTheRowsPastTheCheckpointAreCutAndRedone) {
   const fs::path dir = root / "crashed";
   fs::create_directories(dir);
-  imd::SeedOutput o = seed_output(dir);
+  imd::SeedOutput o = imd::test::resumable_seed_output(dir);
   o.checkpoint_every = 1.0;       // every 2000 steps
   o.stop_after_run_steps = 5100;  // newest checkpoint at 5100, the one before at 4000
   EXPECT_THROW(imd::run_seed(scene(true), 0, o), imd::Interrupted);
@@ -135,7 +127,7 @@ TEST_F(StructureRun, AfterACrashTheRowsPastTheCheckpointAreCutAndRedone) {
   // A structure file shorter than its checkpoint says is refused, never continued with rows lost.
   const fs::path cut = root / "cut";
   fs::create_directories(cut);
-  imd::SeedOutput c = seed_output(cut);
+  imd::SeedOutput c = imd::test::resumable_seed_output(cut);
   c.stop_after_run_steps = 3100;
   EXPECT_THROW(imd::run_seed(scene(true), 0, c), imd::Interrupted);
   fs::resize_file(cut / "seed_000_crystal.csv", 40);
@@ -153,7 +145,8 @@ TEST_F(StructureRun, SeedsMergeIntoTheEnsembleFiles) {
   const fs::path dir = root / "ensemble";
   fs::create_directories(dir);
   std::vector<imd::SeedResult> results;
-  for (std::size_t i = 0; i < 2; ++i) results.push_back(imd::run_seed(scene(true), i, seed_output(dir)));
+  for (std::size_t i = 0; i < 2; ++i)
+    results.push_back(imd::run_seed(scene(true), i, imd::test::resumable_seed_output(dir)));
   imd::write_ensemble_outputs(scene(true), dir.string(), results, 1, 1, 1.0, "test");
   std::string h0, h1, he;
   const auto a = read_csv(dir / "seed_000_msd.csv", h0);
