@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "intrudermd/io/seed_outputs.hpp"
 #include "intrudermd/protocol/preparation.hpp"
+#include "intrudermd/protocol/protocol.hpp"
 #include "intrudermd/engine/simulation.hpp"
 #include "intrudermd/base/system.hpp"
 
