@@ -8,10 +8,10 @@ endif()
 # Probes (bench/probes/): small programs that isolate one effect, run by `make probe-layouts`.
 # The streaming-pass layouts on plain arrays (OpenMP only, nothing of the engine).
 add_executable(probe_l2_halves probes/l2_halves.cpp)
-target_link_libraries(probe_l2_halves PRIVATE OpenMP::OpenMP_CXX intrudermd_options)
+target_link_libraries(probe_l2_halves PRIVATE OpenMP::OpenMP_CXX intrudermd_options CLI11::CLI11)
 # The same layouts with the engine's drift and kicks.
 add_executable(probe_layouts_engine probes/layouts_engine.cpp)
-target_link_libraries(probe_layouts_engine PRIVATE intrudermd_libs intrudermd_options)
+target_link_libraries(probe_layouts_engine PRIVATE intrudermd_libs intrudermd_options CLI11::CLI11)
 # The parallel regions and barriers of a step, counted (not timed).
 add_executable(probe_omp_sync_count probes/omp_sync_count.cpp)
-target_link_libraries(probe_omp_sync_count PRIVATE intrudermd_libs intrudermd_options benchmark::benchmark ${CMAKE_DL_LIBS})
+target_link_libraries(probe_omp_sync_count PRIVATE intrudermd_libs intrudermd_options benchmark::benchmark CLI11::CLI11 ${CMAKE_DL_LIBS})

@@ -32,6 +32,7 @@
 #include <string>
 #include <utility>
 #include <vector>
+#include "probe_options.hpp"
 
 namespace {
 
@@ -187,24 +188,14 @@ void two_processes(std::size_t n, long passes) {
   }
 }
 
-long argument(int argc, char** argv, const char* name, long fallback) {
-  for (int k = 1; k + 1 < argc; ++k)
-    if (std::strcmp(argv[k], name) == 0) {
-      const long v = std::atol(argv[k + 1]);
-      if (v <= 0) {
-        std::fprintf(stderr, "probe_l2_halves: %s must be a positive integer, got '%s'\n", name, argv[k + 1]);
-        std::exit(2);
-      }
-      return v;
-    }
-  return fallback;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto n = static_cast<std::size_t>(argument(argc, argv, "--n", 36070));  // the paper's N, phi 0.30
-  const long passes = argument(argc, argv, "--passes", 3000);
+  const imd::probe::Options opt = imd::probe::parse_options(
+      argc, argv, "probe_l2_halves: the streaming pass x += c v over six arrays in each storage layout",
+      "passes", 3000);
+  const std::size_t n = opt.n;
+  const long passes = opt.repeats;
   std::printf("# x += c v over six arrays of n doubles; n %zu (%.2f MB), %ld passes\n", n, n * 48 / 1e6,
               passes);
   std::printf("layout\tthread\tus_per_pass\n");

@@ -35,6 +35,7 @@
 #include "intrudermd/forces/forces.hpp"
 #include "intrudermd/integrate/integrator.hpp"
 #include "intrudermd/neighbour/neighbour_list.hpp"
+#include "probe_options.hpp"
 
 namespace {
 
@@ -186,25 +187,14 @@ void two_processes(std::size_t n, long passes) {
       row("two_processes", static_cast<int>(which), std::to_string(rank), t[rank][which], passes);
 }
 
-long argument(int argc, char** argv, const char* name, long fallback) {
-  for (int k = 1; k + 1 < argc; ++k)
-    if (std::strcmp(argv[k], name) == 0) {
-      const long v = std::atol(argv[k + 1]);
-      if (v <= 0) {
-        std::fprintf(stderr, "probe_layouts_engine: %s must be a positive integer, got '%s'\n", name,
-                     argv[k + 1]);
-        std::exit(2);
-      }
-      return v;
-    }
-  return fallback;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto n = static_cast<std::size_t>(argument(argc, argv, "--n", 36070));  // the paper's N, phi 0.30
-  const long passes = argument(argc, argv, "--passes", 3000);
+  const imd::probe::Options opt = imd::probe::parse_options(
+      argc, argv, "probe_layouts_engine: the engine's drift and kicks in each storage layout", "passes",
+      3000);
+  const std::size_t n = opt.n;
+  const long passes = opt.repeats;
   std::printf("# the engine's passes (full model's kernel), n %zu grains, %ld passes each\n", n, passes);
   std::printf("layout\tpass\tthread\tus_per_pass\n");
   std::fflush(stdout);  // before the fork: the children must not print the parent's buffer again

@@ -25,6 +25,7 @@
 #include <cstring>
 
 #include "../fixtures.hpp"
+#include "probe_options.hpp"
 
 namespace {
 
@@ -68,20 +69,6 @@ bool GOMP_single_start() {
 
 namespace {
 
-long argument(int argc, char** argv, const char* name, long fallback) {
-  for (int k = 1; k + 1 < argc; ++k)
-    if (std::strcmp(argv[k], name) == 0) {
-      const long v = std::atol(argv[k + 1]);
-      if (v <= 0) {
-        std::fprintf(stderr, "probe_omp_sync_count: %s must be a positive integer, got '%s'\n", name,
-                     argv[k + 1]);
-        std::exit(2);
-      }
-      return v;
-    }
-  return fallback;
-}
-
 void count(const char* model, std::size_t n, int threads, long steps) {
   imd::StepParams p;
   p.threads = threads;
@@ -106,8 +93,11 @@ void count(const char* model, std::size_t n, int threads, long steps) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto n = static_cast<std::size_t>(argument(argc, argv, "--n", 36070));
-  const long steps = argument(argc, argv, "--steps", 1000);
+  const imd::probe::Options opt = imd::probe::parse_options(
+      argc, argv, "probe_omp_sync_count: OpenMP regions, barriers and singles a step, counted", "steps",
+      1000);
+  const std::size_t n = opt.n;
+  const long steps = opt.repeats;
   std::printf(
       "model\tn\tthreads\tsteps\tregions_per_step\tbarriers_per_step\tsingles_per_step\tbuilds\tprunes\n");
   for (const char* model : {"full", "elastic"})
