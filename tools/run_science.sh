@@ -6,7 +6,8 @@
 # skipped. Each point's small results (summary.json, ensemble.csv, seeds.csv, run.json,
 # scene.toml, and the merged structure and cloud tables where recorded) are copied to data/results/<sweep>/<point>/ and committed as soon as the point is
 # complete; a finished sweep's sweep.csv likewise.
-# Usage: tools/run_science.sh            (environment: PIN, ROOT, JOBS, NICE, SWEEPS, COMMIT=0)
+# Usage: tools/run_science.sh            (environment: PIN, ROOT, JOBS, NICE, SWEEPS, KEEP, COMMIT=0)
+# KEEP: per-seed file globs also copied, e.g. KEEP='seed_[0-9][0-9][0-9].csv seed_*_field.csv'.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 pin=${PIN:-20d7092}
@@ -41,6 +42,11 @@ collect() {
     # The merged structure and cloud tables, where the scene records them (small, as the rest).
     for f in msd_ensemble.csv crystal_ensemble.csv ensemble_cloud.csv; do
       [ -f "$p/$f" ] && cp "$p/$f" "$dest/$f"
+    done
+    # Per-seed files the sweep's analysis needs (KEEP: globs, e.g. the series and field files).
+    local g
+    for g in ${KEEP:-}; do
+      for f in "$p"/$g; do [ -f "$f" ] && cp "$f" "$dest/"; done
     done
     new+=("$dest")
   done
