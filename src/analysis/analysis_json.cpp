@@ -103,6 +103,7 @@ Json group_json(const ForceGroup& g) {
           {"forces", g.runs.size()},
           {"left_out_of_weighted_fits", unweighted},
           {"crossover_applies", !g.critical.creep},
+          {"interval_method", g.interval_method},
           {"crossover_free", crossover_json(g.free)},
           {"crossover_fixed_exponents", crossover_json(g.fixed)},
           {"mobility",

@@ -32,13 +32,24 @@ std::string group_where(const ForceGroup& g) {
   return box_text(g.box) + (std::isfinite(g.dt) ? ", dt " + fmt(g.dt, 4) : "");
 }
 
+// The interval's quantile after it: "t7" (Student t, 7 dof; Welch-Satterthwaite dof are not
+// whole), "z" (normal: errors taken as known); nothing for other intervals.
+std::string md_quantile(double dof) {
+  if (std::isnan(dof)) return "";
+  if (std::isinf(dof)) return " z";
+  char b[32];
+  std::snprintf(b, sizeof b, " t%.2g", dof);
+  return b;
+}
+
 std::string md_est(const Estimate& e) {
   if (!std::isfinite(e.value)) return "-";
   char b[160];
   if (e.se == 0.0)
     std::snprintf(b, sizeof b, "%.4g (fixed)", e.value);
   else
-    std::snprintf(b, sizeof b, "%.4g +- %.2g [%.4g, %.4g]", e.value, e.se, e.lo, e.hi);
+    std::snprintf(b, sizeof b, "%.4g +- %.2g [%.4g, %.4g]%s", e.value, e.se, e.lo, e.hi,
+                  md_quantile(e.dof).c_str());
   return b;
 }
 
@@ -119,13 +130,13 @@ void force_groups_table(const AnalysisResults& res, std::FILE* md) {
                    "95%% CI)\n\n"
                    "| phi | k | box | forces | a1 (small F) | a2 (large F) | F_cross | V_cross | chi2/dof | "
                    "F_cross (a1=1, a2=1/2) | V_cross (a1=1, a2=1/2) | mu_m (linear regime) | linear points | "
-                   "mu_m = Vc/Fc (a1=1, a2=1/2) |\n"
-                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+                   "mu_m = Vc/Fc (a1=1, a2=1/2) | intervals |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
       header = true;
     }
     std::fprintf(
-        md, "| %.4g | %.3g | %s | %zu | %s | %s | %s%s | %s | %s/%d | %s | %s | %s | %s | %s |\n", g.phi, g.k,
-        group_where(g).c_str(), g.runs.size(), md_est(free.small_exponent).c_str(),
+        md, "| %.4g | %.3g | %s | %zu | %s | %s | %s%s | %s | %s/%d | %s | %s | %s | %s | %s | %s |\n", g.phi,
+        g.k, group_where(g).c_str(), g.runs.size(), md_est(free.small_exponent).c_str(),
         md_est(free.large_exponent).c_str(), md_est(free.F_cross).c_str(),
         g.critical.creep                  ? " (creep: the crossover form does not apply)"
         : free.ok && !free.cross_in_range ? " (outside the data)"
@@ -136,7 +147,7 @@ void force_groups_table(const AnalysisResults& res, std::FILE* md) {
         : mob.found      ? md_est(mob.mu).c_str()
                          : "no linear regime",
         mob.found ? (std::to_string(mob.n_linear) + " (F <= " + fmt(mob.F_max_linear, 4) + ")").c_str() : "0",
-        md_est(fixed.small_prefactor).c_str());
+        md_est(fixed.small_prefactor).c_str(), g.interval_method.c_str());
   }
 }
 
@@ -203,7 +214,8 @@ void box_slopes_table(const BoxComparison& c, const std::string& rule, std::FILE
   for (const auto& l : f.lengths) sh += " slope (Lx = " + fmt(l.Lx, 4) + ") |";
   std::fprintf(md,
                "\nLocal exponent d ln V_s / d ln F between consecutive forces (error propagated from the two "
-               "V_s, taken as independent; 95%% interval):\n\n| F |%s\n|---|%s\n",
+               "V_s, taken as independent; 95%% interval, t quantile of the two seed sets' "
+               "Welch-Satterthwaite dof):\n\n| F |%s\n|---|%s\n",
                sh.c_str(), rule.c_str());
   for (const auto& [lo, hi] : c.shared_spans) {
     std::string row = "| " + fmt(lo, 6) + " -> " + fmt(hi, 6) + " |";
@@ -212,8 +224,8 @@ void box_slopes_table(const BoxComparison& c, const std::string& rule, std::FILE
       // Not md_est: a zero error (one seed) is a missing error here, not a fixed value.
       char b[128] = "-";
       if (sl && std::isfinite(sl->slope.value))
-        std::snprintf(b, sizeof b, "%.3f +- %.2g [%.3f, %.3f]", sl->slope.value, sl->slope.se, sl->slope.lo,
-                      sl->slope.hi);
+        std::snprintf(b, sizeof b, "%.3f +- %.2g [%.3f, %.3f]%s", sl->slope.value, sl->slope.se, sl->slope.lo,
+                      sl->slope.hi, md_quantile(sl->slope.dof).c_str());
       row += std::string(" ") + b + " |";
     }
     std::fprintf(md, "%s\n", row.c_str());
@@ -293,6 +305,10 @@ void temperature_table(const AnalysisResults& res, std::FILE* md) {
 }  // namespace
 
 void write_analysis_markdown(const AnalysisResults& res, std::FILE* md) {
+  std::fprintf(md,
+               "Intervals are 95%%. After an interval, tN names its Student t quantile with N degrees of "
+               "freedom (the seeds behind it; Welch-Satterthwaite where they differ between points), z a "
+               "normal quantile (errors taken as known).\n\n");
   runs_table(res, md);
   bootstrap_table(res, md);
   velocity_table(res, md);

@@ -73,6 +73,7 @@ AnalysisResults compute_analysis(const std::vector<std::string>& args, double ph
   for (const auto& d : expand_run_dirs(args)) r.runs.push_back(read_run(d));
   for (const RunData& run : r.runs) r.per_run.push_back(analyse_run(run));
   r.groups = force_groups(r.runs);
+  for (ForceGroup& g : r.groups) resample_group_fits(g);
   r.families = box_families(r.groups);
   for (const BoxFamily& f : r.families) r.box_comparisons.push_back(compare_lengths(f));
   r.divergence = divergence_sets(r.groups, phi_J);

@@ -6,7 +6,7 @@
 #include <tuple>
 
 #include "intrudermd/analysis/analysis.hpp"
-#include "least_squares.hpp"
+#include "intrudermd/analysis/seed_stats.hpp"
 
 namespace imd::analysis {
 
@@ -21,16 +21,23 @@ bool same_force(double a, double b) {
 
 }  // namespace
 
-LocalSlope local_slope(double F1, double V1, double se1, double F2, double V2, double se2, double level) {
+LocalSlope local_slope(double F1, double V1, double se1, double F2, double V2, double se2, double level,
+                       std::size_t seeds1, std::size_t seeds2) {
   LocalSlope s;
   s.F_lo = F1, s.F_hi = F2;
   if (!(V1 > 0.0) || !(V2 > 0.0) || !(F1 > 0.0) || !(F2 > 0.0) || F1 == F2) return s;
   const double lf = std::log(F2 / F1);
   s.slope.value = std::log(V2 / V1) / lf;
   s.slope.se = std::hypot(se1 / V1, se2 / V2) / std::fabs(lf);
-  const double z = detail::quantile(level, 0, false);
-  s.slope.lo = s.slope.value - z * s.slope.se;
-  s.slope.hi = s.slope.value + z * s.slope.se;
+  double dof = INFINITY;
+  if (seeds1 >= 2 && seeds2 >= 2) {
+    // The two forces' parts, each with its seeds' dof; one sweep's forces share their seeds, so
+    // no more than the larger set's n - 1.
+    const double v1 = std::pow(se1 / V1, 2), v2 = std::pow(se2 / V2, 2);
+    const double n1 = static_cast<double>(seeds1), n2 = static_cast<double>(seeds2);
+    dof = std::min(satterthwaite_dof({v1, v2}, {n1 - 1.0, n2 - 1.0}), std::max(n1, n2) - 1.0);
+  }
+  s.slope = t_interval_dof(s.slope.value, s.slope.se, dof, level);
   return s;
 }
 
@@ -48,7 +55,8 @@ std::vector<BoxFamily> box_families(const std::vector<ForceGroup>& groups, doubl
     l.group = &g;
     for (std::size_t i = 0; i + 1 < g.runs.size(); ++i) {
       const RunData &a = *g.runs[i], &b = *g.runs[i + 1];
-      l.slopes.push_back(local_slope(a.force, a.V_s, a.V_s_se, b.force, b.V_s, b.V_s_se, level));
+      l.slopes.push_back(
+          local_slope(a.force, a.V_s, a.V_s_se, b.force, b.V_s, b.V_s_se, level, a.seeds, b.seeds));
     }
     f.lengths.push_back(std::move(l));
   }

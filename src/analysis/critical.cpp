@@ -60,8 +60,8 @@ CriticalForce fit_critical_force(const std::vector<double>& F, const std::vector
 
   if (out.moving < 3) return out;
   std::vector<double> x, y, s;
-  for (std::size_t j = first_moving; j < n; ++j)
-    x.push_back(F[idx[j]]), y.push_back(V[idx[j]]), s.push_back(sig[idx[j]]);
+  const std::vector<std::size_t> kept(idx.begin() + static_cast<std::ptrdiff_t>(first_moving), idx.end());
+  for (std::size_t i : kept) x.push_back(F[i]), y.push_back(V[i]), s.push_back(sig[i]);
   // Start: for F_c on a grid below the smallest moving force (denser near it, down to -F_min),
   // a weighted line of ln V on ln(F - F_c); the smallest chi2 of the lines wins.
   const double Fmin = x.front();
@@ -83,10 +83,10 @@ CriticalForce fit_critical_force(const std::vector<double>& F, const std::vector
   };
   const Nls r = nls(f, x, y, s, {Fc0, beta0, lA0});
   if (!r.ok) return out;
-  const double zq = quantile(o.level, r.dof, scaled);
-  out.F_c = param(r, 0, zq, scaled);
-  out.beta = param(r, 1, zq, scaled);
-  out.A = exp_of(param(r, 2, zq, scaled));
+  const IntervalRule rule = interval_rule(o, scaled, r.dof, kept);
+  out.F_c = param(r, 0, rule);
+  out.beta = param(r, 1, rule);
+  out.A = exp_of(param(r, 2, rule));
   out.q = quality(r.chi2, r.dof);
   out.fit_ok = std::isfinite(out.F_c.se) && std::isfinite(out.beta.se) && std::isfinite(out.A.se);
   const double lo = std::isfinite(out.F_stuck) ? out.F_stuck : -INFINITY;

@@ -20,7 +20,11 @@ JointRegion joint_region(const DivergenceFit& f, double level) {
   j.var_gamma = f.gamma.se * f.gamma.se;
   j.cov = f.cov_gamma_phi_J;
   j.corr = j.cov / (f.phi_J.se * f.gamma.se);
-  j.delta_chi2 = gsl_cdf_chisq_Pinv(level, 2.0);
+  // With seed errors of nu dof, the region of two parameters is 2 F_{2,nu} wide in delta chi2 (as
+  // a t quantile is for one); known errors (nu infinite): the chi2_2 quantile.
+  j.dof = std::min(f.phi_J.dof, f.gamma.dof);
+  j.delta_chi2 = std::isfinite(j.dof) && j.dof > 0.0 ? 2.0 * gsl_cdf_fdist_Pinv(level, 2.0, j.dof)
+                                                     : gsl_cdf_chisq_Pinv(level, 2.0);
   Eigen::Matrix2d c;
   c << j.var_phi_J, j.cov, j.cov, j.var_gamma;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(c);
@@ -41,16 +45,20 @@ std::vector<RangeFit> divergence_by_range(const DivergenceSet& d, std::size_t mi
   std::iota(idx.begin(), idx.end(), 0);
   std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return d.phi[a] < d.phi[b]; });
   std::vector<RangeFit> out;
-  FitOptions fo;
-  fo.level = level;
+  const bool dof_known =
+      std::all_of(d.inv_mu_dof.begin(), d.inv_mu_dof.end(), [](double v) { return v > 0.0; });
   for (std::size_t lo = 0; lo < idx.size(); ++lo)
     for (std::size_t hi = lo + min_points; hi <= idx.size(); ++hi) {
       std::vector<double> p, y, s;
+      FitOptions fo;
+      fo.level = level;
       for (std::size_t k = lo; k < hi; ++k) {
         p.push_back(d.phi[idx[k]]);
         y.push_back(d.inv_mu[idx[k]]);
         s.push_back(d.inv_mu_se[idx[k]]);
+        if (dof_known && idx[k] < d.inv_mu_dof.size()) fo.point_dof.push_back(d.inv_mu_dof[idx[k]]);
       }
+      if (fo.point_dof.size() != p.size()) fo.point_dof.clear();
       RangeFit r;
       r.phi_lo = p.front(), r.phi_hi = p.back(), r.points = p.size();
       r.fit = fit_divergence(p, y, s, std::nullopt, fo);

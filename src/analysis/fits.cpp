@@ -17,6 +17,20 @@ using namespace detail;
 
 // ------------------------------------------------------------------------------------------------
 
+namespace {
+
+Eigen::Map<const Eigen::VectorXd> column(const std::vector<double>& v) {
+  return {v.data(), static_cast<Eigen::Index>(v.size())};
+}
+
+// Coefficient j of a linear fit f with dof degrees of freedom, interval by `rule`.
+Estimate coefficient(const LinearLsq& f, Eigen::Index j, int dof, const IntervalRule& rule) {
+  const double se = std::sqrt(cov_scale(f.chi2, dof, rule.scaled) * f.cov(j, j));
+  return rule.interval(f.c(j), se, rule.dof(f.cov, f.jw, Eigen::VectorXd::Unit(f.cov.rows(), j)));
+}
+
+}  // namespace
+
 LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& se,
                  const FitOptions& o) {
   check_sizes(x, y, "line fit");
@@ -24,19 +38,18 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, con
   const std::vector<double> sig = sigmas(y, se, scaled, o);
   LineFit out;
   if (x.size() < 2) return out;
-  std::vector<double> w;
-  w.reserve(sig.size());
-  for (double s : sig) w.push_back(1.0 / (s * s));
-  const Line l = weighted_line(x, y, w);
-  if (!std::isfinite(l.b)) return out;
+  const auto n = static_cast<Eigen::Index>(x.size());
+  Eigen::MatrixXd X(n, 2);
+  X.col(0).setOnes();
+  X.col(1) = column(x);
+  const LinearLsq f = linear_lsq(X, column(y), column(sig).array().square().inverse().matrix());
+  if (!f.ok || !std::isfinite(f.c(1))) return out;
   const int dof = static_cast<int>(x.size()) - 2;
-  const double c = cov_scale(l.chi2, dof, scaled);
-  const double z = quantile(o.level, dof, scaled);
-  const double sa = std::sqrt(l.var_a * c), sb = std::sqrt(l.var_b * c);
-  out.intercept = Estimate{l.a, sa, l.a - z * sa, l.a + z * sa};
-  out.slope = Estimate{l.b, sb, l.b - z * sb, l.b + z * sb};
-  out.q = quality(l.chi2, dof);
-  out.ok = std::isfinite(sa) && std::isfinite(sb);
+  const IntervalRule rule = interval_rule(o, scaled, dof);
+  out.intercept = coefficient(f, 0, dof, rule);
+  out.slope = coefficient(f, 1, dof, rule);
+  out.q = quality(f.chi2, dof);
+  out.ok = std::isfinite(out.intercept.se) && std::isfinite(out.slope.se);
   return out;
 }
 
@@ -46,17 +59,13 @@ MeanFit weighted_mean(const std::vector<double>& y, const std::vector<double>& s
   MeanFit out;
   if (y.empty()) return out;
   const auto n = static_cast<Eigen::Index>(y.size());
-  const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(sig.data(), n).array().square().inverse();
   const LinearLsq f =
-      linear_lsq(Eigen::MatrixXd::Ones(n, 1), Eigen::Map<const Eigen::VectorXd>(y.data(), n), w);
+      linear_lsq(Eigen::MatrixXd::Ones(n, 1), column(y), column(sig).array().square().inverse().matrix());
   if (!f.ok) return out;
-  const double m = f.c(0);
   const int dof = static_cast<int>(y.size()) - 1;
-  const double c = cov_scale(f.chi2, dof, scaled);
-  const double s = std::sqrt(c * f.cov(0, 0)), z = quantile(o.level, dof, scaled);
-  out.mean = Estimate{m, s, m - z * s, m + z * s};
+  out.mean = coefficient(f, 0, dof, interval_rule(o, scaled, dof));
   out.q = quality(f.chi2, dof);
-  out.ok = std::isfinite(s);
+  out.ok = std::isfinite(out.mean.se);
   return out;
 }
 
@@ -81,9 +90,9 @@ PowerLawFit fit_power_law(const std::vector<double>& x, const std::vector<double
   const Model f = [](double xx, const std::vector<double>& p) { return p[0] * std::pow(xx, p[1]); };
   const Nls r = nls(f, x, y, sig, {std::exp(l.a), l.b});
   if (!r.ok) return out;
-  const double z = quantile(o.level, r.dof, scaled);
-  out.A = param(r, 0, z, scaled);
-  out.beta = param(r, 1, z, scaled);
+  const IntervalRule rule = interval_rule(o, scaled, r.dof);
+  out.A = param(r, 0, rule);
+  out.beta = param(r, 1, rule);
   out.q = quality(r.chi2, r.dof);
   out.ok = std::isfinite(out.A.se) && std::isfinite(out.beta.se);
   return out;
@@ -123,18 +132,14 @@ std::pair<double, double> crossover_start(const std::vector<double>& x, const st
 // A prefactor c = Vc Fc^(-a) of the crossover fit r in (ln Fc, ln Vc[, a1, a2]), a its exponent
 // (index ia among the parameters when they are free): ln c = p1 - a p0, its error by the delta
 // method over the covariance, var ln c = g^T C g with g its gradient in the parameters.
-Estimate prefactor(const Nls& r, Eigen::Index ia, double a, bool fixed_exponents, double z, bool scaled) {
+Estimate prefactor(const Nls& r, Eigen::Index ia, double a, bool fixed_exponents, const IntervalRule& rule) {
   Eigen::VectorXd gr = Eigen::VectorXd::Zero(r.cov.rows());
   gr(0) = -a;
   gr(1) = 1.0;
   if (!fixed_exponents) gr(ia) = -r.p[0];
   const double var = gr.dot(r.cov * gr);
-  Estimate l;
-  l.value = r.p[1] - a * r.p[0];
-  l.se = std::sqrt(var * cov_scale(r.chi2, r.dof, scaled));
-  l.lo = l.value - z * l.se;
-  l.hi = l.value + z * l.se;
-  return exp_of(l);
+  return exp_of(rule.interval(r.p[1] - a * r.p[0], std::sqrt(var * cov_scale(r.chi2, r.dof, rule.scaled)),
+                              rule.dof(r.cov, r.jw, gr)));
 }
 
 }  // namespace
@@ -156,8 +161,10 @@ CrossoverFit fit_crossover(const std::vector<double>& F, const std::vector<doubl
   CrossoverFit out;
   out.sharpness = o.sharpness;
   std::vector<double> x, y, s;
+  std::vector<std::size_t> kept;
   for (std::size_t i = 0; i < F.size(); ++i)
     if (F[i] > 0.0) {
+      kept.push_back(i);
       x.push_back(F[i]);
       y.push_back(V[i]);
       s.push_back(sig[i]);
@@ -182,18 +189,18 @@ CrossoverFit fit_crossover(const std::vector<double>& F, const std::vector<doubl
   }
   const Nls r = nls(f, x, y, s, p0);
   if (!r.ok) return out;
-  const double z = quantile(o.level, r.dof, scaled);
-  out.F_cross = exp_of(param(r, 0, z, scaled));
-  out.V_cross = exp_of(param(r, 1, z, scaled));
+  const IntervalRule rule = interval_rule(o, scaled, r.dof, kept);
+  out.F_cross = exp_of(param(r, 0, rule));
+  out.V_cross = exp_of(param(r, 1, rule));
   if (o.fix_exponents) {
     out.small_exponent = Estimate{a1f, 0.0, a1f, a1f};
     out.large_exponent = Estimate{a2f, 0.0, a2f, a2f};
   } else {
-    out.small_exponent = param(r, 2, z, scaled);
-    out.large_exponent = param(r, 3, z, scaled);
+    out.small_exponent = param(r, 2, rule);
+    out.large_exponent = param(r, 3, rule);
   }
-  out.small_prefactor = prefactor(r, 2, out.small_exponent.value, o.fix_exponents, z, scaled);
-  out.large_prefactor = prefactor(r, 3, out.large_exponent.value, o.fix_exponents, z, scaled);
+  out.small_prefactor = prefactor(r, 2, out.small_exponent.value, o.fix_exponents, rule);
+  out.large_prefactor = prefactor(r, 3, out.large_exponent.value, o.fix_exponents, rule);
   out.cross_in_range = out.F_cross.value >= Fmin && out.F_cross.value <= Fmax;
   out.q = quality(r.chi2, r.dof);
   out.ok = std::isfinite(out.F_cross.se) && std::isfinite(out.small_exponent.se) &&
@@ -219,14 +226,17 @@ MobilityFit fit_mobility(const std::vector<double>& F, const std::vector<double>
     const FitQuality q = quality(chi2, dof);
     bool linear = scaled ? true : (dof == 0 || q.p_value >= o.alpha);
     Estimate slope;
+    const std::vector<std::size_t> kept(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(m));
     if (linear && m >= 3) {
       std::vector<double> x, y, s;
-      for (std::size_t j = 0; j < m; ++j) {
-        x.push_back(F[idx[j]]);
-        y.push_back(V[idx[j]]);
-        s.push_back(sig[idx[j]]);
+      for (std::size_t i : kept) {
+        x.push_back(F[i]);
+        y.push_back(V[i]);
+        s.push_back(sig[i]);
       }
-      const PowerLawFit pl = fit_power_law(x, y, se.empty() ? std::vector<double>{} : s, o);
+      FitOptions sub = o;
+      sub.point_dof = interval_rule(o, scaled, 0, kept).point_dof;
+      const PowerLawFit pl = fit_power_law(x, y, se.empty() ? std::vector<double>{} : s, sub);
       linear = pl.ok && pl.beta.contains(1.0);
       slope = pl.beta;
     }
@@ -237,11 +247,9 @@ MobilityFit fit_mobility(const std::vector<double>& F, const std::vector<double>
     out.slope = slope;
     out.q = q;
     const double var = line.var_mu * cov_scale(chi2, dof, scaled);
-    const double z = quantile(o.level, dof, scaled);
-    out.mu.value = mu;
-    out.mu.se = std::sqrt(var);
-    out.mu.lo = mu - z * out.mu.se;
-    out.mu.hi = mu + z * out.mu.se;
+    const IntervalRule rule = interval_rule(o, scaled, dof, kept);
+    const Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(1, 1, line.var_mu);
+    out.mu = rule.interval(mu, std::sqrt(var), rule.dof(cov, line.jw, Eigen::VectorXd::Ones(1)));
     return out;
   }
   return out;
@@ -256,8 +264,10 @@ DivergenceFit fit_divergence(const std::vector<double>& phi, const std::vector<d
   DivergenceFit out;
   out.phi_J_fixed = phi_J_fixed.has_value();
   std::vector<double> x, y, s;
+  std::vector<std::size_t> kept;
   for (std::size_t i = 0; i < phi.size(); ++i)
     if (inv_mu[i] > 0.0) {
+      kept.push_back(i);
       x.push_back(phi[i]);
       y.push_back(inv_mu[i]);
       s.push_back(sig[i]);
@@ -305,13 +315,13 @@ DivergenceFit fit_divergence(const std::vector<double>& phi, const std::vector<d
         x, y, s, {l0.a, -l0.b, pj0});
   }
   if (!r.ok) return out;
-  const double z = quantile(o.level, r.dof, scaled);
-  out.C = exp_of(param(r, 0, z, scaled));
-  out.gamma = param(r, 1, z, scaled);
+  const IntervalRule rule = interval_rule(o, scaled, r.dof, kept);
+  out.C = exp_of(param(r, 0, rule));
+  out.gamma = param(r, 1, rule);
   if (out.phi_J_fixed)
     out.phi_J = Estimate{pj0, 0.0, pj0, pj0};
   else {
-    out.phi_J = param(r, 2, z, scaled);
+    out.phi_J = param(r, 2, rule);
     out.cov_gamma_phi_J = r.cov(1, 2) * cov_scale(r.chi2, r.dof, scaled);
   }
   out.q = quality(r.chi2, r.dof);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "intrudermd/analysis/analysis.hpp"
@@ -28,6 +29,26 @@ std::string edge(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4g", v);
   return b;
+}
+
+// Intervals of fits over `runs` take the t quantile of their seeds (analysis.hpp, "Conventions"):
+// each point's standard error has seeds - 1 dof, and the points of one sweep share their seeds,
+// so no estimate has more than n - 1 for the n distinct seeds (seed ids where every run lists
+// them, else the largest count). Without every run's seed count, the errors count as known.
+FitOptions seed_options(const std::vector<const RunData*>& runs) {
+  FitOptions o;
+  std::set<std::uint64_t> ids;
+  bool all_ids = true;
+  std::size_t most = 0;
+  for (const RunData* r : runs) {
+    if (r->seeds < 2) return FitOptions{};
+    o.point_dof.push_back(static_cast<double>(r->seeds) - 1.0);
+    most = std::max(most, r->seeds);
+    all_ids = all_ids && !r->seed_ids.empty();
+    ids.insert(r->seed_ids.begin(), r->seed_ids.end());
+  }
+  o.dof_cap = static_cast<double>(all_ids ? std::max(ids.size(), most) : most) - 1.0;
+  return o;
 }
 
 }  // namespace
@@ -64,22 +85,31 @@ std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs) {
   for (auto& [key, g] : by) {
     std::sort(g.runs.begin(), g.runs.end(), [](auto* a, auto* b) { return a->force < b->force; });
     std::vector<double> F, V, S;
+    std::vector<const RunData*> weighted;
     for (auto* r : g.runs) {
       if (!has_error(r->V_s_se)) {
         g.unweighted.push_back(r);
         continue;
       }
+      weighted.push_back(r);
       F.push_back(r->force), V.push_back(r->V_s), S.push_back(r->V_s_se);
     }
+    const FitOptions seeds = seed_options(weighted);
     if (F.size() >= 3) {
-      g.free = fit_crossover(F, V, S);
-      CrossoverOptions fx;
+      CrossoverOptions free;
+      static_cast<FitOptions&>(free) = seeds;
+      g.free = fit_crossover(F, V, S, free);
+      CrossoverOptions fx = free;
       fx.fix_exponents = true;
       g.fixed = fit_crossover(F, V, S, fx);
     }
     if (F.size() >= 2) {
-      g.mobility = fit_mobility(F, V, S);
-      g.critical = fit_critical_force(F, V, S);
+      MobilityOptions mo;
+      static_cast<FitOptions&>(mo) = seeds;
+      g.mobility = fit_mobility(F, V, S, mo);
+      CriticalOptions co;
+      static_cast<FitOptions&>(co) = seeds;
+      g.critical = fit_critical_force(F, V, S, co);
     }
     out.push_back(std::move(g));
   }
@@ -103,7 +133,7 @@ std::vector<TemperatureGroup> temperature_groups(const std::vector<RunData>& run
     std::vector<double> distinct = xi;
     distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
     if (distinct.size() < 3) continue;
-    g.fit = fit_power_law(xi, T, S);
+    g.fit = fit_power_law(xi, T, S, seed_options(g.runs));
     FitOptions scaled;
     scaled.absolute_sigma = false;
     g.fit_scaled = fit_power_law(xi, T, S, scaled);
@@ -122,13 +152,18 @@ std::vector<DivergenceSet> divergence_sets(const std::vector<ForceGroup>& groups
     d.phi.push_back(g.phi);
     d.inv_mu.push_back(1.0 / mu);
     d.inv_mu_se.push_back(g.mobility.mu.se / (mu * mu));  // delta method
+    d.inv_mu_dof.push_back(g.mobility.mu.dof);
   }
   std::vector<DivergenceSet> out;
   for (auto& [key, d] : by) {
     if (d.phi.size() < 3) continue;
     const double pmax = *std::max_element(d.phi.begin(), d.phi.end());
-    if (phi_J > pmax) d.fixed = fit_divergence(d.phi, d.inv_mu, d.inv_mu_se, phi_J);
-    if (d.phi.size() >= 4) d.free = fit_divergence(d.phi, d.inv_mu, d.inv_mu_se);
+    // Each 1/mu_m carries its mobility's dof; the densities are independent packings (no cap).
+    FitOptions o;
+    if (std::all_of(d.inv_mu_dof.begin(), d.inv_mu_dof.end(), [](double v) { return v > 0.0; }))
+      o.point_dof = d.inv_mu_dof;
+    if (phi_J > pmax) d.fixed = fit_divergence(d.phi, d.inv_mu, d.inv_mu_se, phi_J, o);
+    if (d.phi.size() >= 4) d.free = fit_divergence(d.phi, d.inv_mu, d.inv_mu_se, {}, o);
     out.push_back(std::move(d));
   }
   return out;

@@ -6,9 +6,12 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit_nlinear.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
+#include "intrudermd/analysis/seed_stats.hpp"
 #include "intrudermd/base/errors.hpp"
 
 namespace imd::analysis::detail {
@@ -57,13 +60,18 @@ Nls nls(const Model& f, const std::vector<double>& x, const std::vector<double>&
   int info = 0;
   const int status = gsl_multifit_nlinear_driver(500, 1e-12, 1e-12, 1e-12, nullptr, nullptr, &info, w);
   gsl_matrix* cov = gsl_matrix_alloc(np, np);
-  gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 0.0, cov);
+  const gsl_matrix* jac = gsl_multifit_nlinear_jac(w);
+  gsl_multifit_nlinear_covar(jac, 0.0, cov);
   const gsl_vector* r = gsl_multifit_nlinear_residual(w);
   double chi2 = 0.0;
   gsl_blas_ddot(r, r, &chi2);
   out.p.resize(np);
   const auto m = static_cast<Eigen::Index>(np);
   out.cov.resize(m, m);
+  out.jw.resize(static_cast<Eigen::Index>(n), m);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < np; ++j)
+      out.jw(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = gsl_matrix_get(jac, i, j);
   for (std::size_t j = 0; j < np; ++j) {
     out.p[j] = gsl_vector_get(gsl_multifit_nlinear_position(w), j);
     for (std::size_t k = 0; k < np; ++k)
@@ -92,10 +100,44 @@ std::vector<double> sigmas(const std::vector<double>& y, const std::vector<doubl
   return se;
 }
 
-double quantile(double level, int dof, bool scaled) {
-  const double p = 0.5 * (1.0 + level);
-  if (scaled && dof > 0) return gsl_cdf_tdist_Pinv(p, dof);
-  return gsl_cdf_ugaussian_Pinv(p);
+double IntervalRule::dof(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& jw,
+                         const Eigen::VectorXd& g) const {
+  if (scaled) return fit_dof > 0 ? static_cast<double>(fit_dof) : kNaN;
+  if (point_dof.empty()) return INFINITY;
+  if (static_cast<std::size_t>(jw.rows()) != point_dof.size())
+    throw std::logic_error("interval rule: " + std::to_string(point_dof.size()) + " point dof for " +
+                           std::to_string(jw.rows()) + " points");
+  // Point i's part of the variance of g . p: ((jw cov g)_i)^2, since d(g . p)/d y_i = (jw cov g)_i / sig_i.
+  const Eigen::VectorXd d = jw * (cov * g);
+  std::vector<double> v(point_dof.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = d(static_cast<Eigen::Index>(i)) * d(static_cast<Eigen::Index>(i));
+  return std::min(satterthwaite_dof(v, point_dof), cap);
+}
+
+Estimate IntervalRule::interval(double value, double se, double nu) const {
+  return t_interval_dof(value, se, nu, level);
+}
+
+IntervalRule interval_rule(const FitOptions& o, bool scaled, int fit_dof,
+                           const std::vector<std::size_t>& kept) {
+  IntervalRule r;
+  r.level = o.level;
+  r.scaled = scaled;
+  r.fit_dof = fit_dof;
+  r.cap = o.dof_cap;
+  if (o.point_dof.empty()) return r;
+  if (kept.empty()) {
+    r.point_dof = o.point_dof;
+    return r;
+  }
+  for (std::size_t i : kept) {
+    if (i >= o.point_dof.size())
+      throw InputError("fit: point_dof has " + std::to_string(o.point_dof.size()) + " entries, point " +
+                       std::to_string(i) + " asked");
+    r.point_dof.push_back(o.point_dof[i]);
+  }
+  return r;
 }
 
 FitQuality quality(double chi2, int dof) {
@@ -111,15 +153,11 @@ double cov_scale(double chi2, int dof, bool scaled) {
   return dof > 0 ? chi2 / dof : kNaN;
 }
 
-Estimate param(const Nls& r, std::size_t j, double z, bool scaled) {
+Estimate param(const Nls& r, std::size_t j, const IntervalRule& rule) {
   const auto k = static_cast<Eigen::Index>(j);
-  const double var = r.cov(k, k) * cov_scale(r.chi2, r.dof, scaled);
-  Estimate e;
-  e.value = r.p[j];
-  e.se = std::sqrt(var);
-  e.lo = e.value - z * e.se;
-  e.hi = e.value + z * e.se;
-  return e;
+  const double var = r.cov(k, k) * cov_scale(r.chi2, r.dof, rule.scaled);
+  const Eigen::VectorXd g = Eigen::VectorXd::Unit(r.cov.rows(), k);
+  return rule.interval(r.p[j], std::sqrt(var), rule.dof(r.cov, r.jw, g));
 }
 
 Estimate exp_of(const Estimate& l) {
@@ -128,6 +166,7 @@ Estimate exp_of(const Estimate& l) {
   e.se = e.value * l.se;
   e.lo = std::exp(l.lo);
   e.hi = std::exp(l.hi);
+  e.dof = l.dof;
   return e;
 }
 

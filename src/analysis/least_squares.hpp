@@ -17,6 +17,7 @@ struct Nls {
   bool ok = false;
   std::vector<double> p;
   Eigen::MatrixXd cov;  // unscaled (J^T W J)^-1
+  Eigen::MatrixXd jw;   // the Jacobian of the weighted residuals (m_i - y_i) / sig_i, n x np
   double chi2 = kNaN;
   int dof = 0;
 };
@@ -28,11 +29,27 @@ Nls nls(const Model& f, const std::vector<double>& x, const std::vector<double>&
 // Sigmas to use (unit if none given) and whether the covariance is to be scaled by chi2/dof.
 std::vector<double> sigmas(const std::vector<double>& y, const std::vector<double>& se, bool& scaled,
                            const FitOptions& o);
-// Two-sided quantile at `level`: Student t with dof when scaled, normal otherwise.
-double quantile(double level, int dof, bool scaled);
 FitQuality quality(double chi2, int dof);
+
+// How a fit's intervals get their quantile (analysis.hpp, "Conventions"): scaled, the t quantile
+// of the fit's dof; absolute with point dof, the Welch-Satterthwaite dof of the estimate's linear
+// combination of the points; absolute without, the normal quantile.
+struct IntervalRule {
+  double level = 0.95;
+  bool scaled = false;
+  int fit_dof = 0;
+  std::vector<double> point_dof;  // of the points fitted, in their order; empty: known errors
+  double cap = INFINITY;
+  // The dof of the estimate g . p of a fit with unscaled covariance cov and weighted Jacobian jw:
+  // the estimate moves by (cov jw^T)_i . g per unit sig_i of point i.
+  double dof(const Eigen::MatrixXd& cov, const Eigen::MatrixXd& jw, const Eigen::VectorXd& g) const;
+  Estimate interval(double value, double se, double dof) const;
+};
+// The rule of a fit over the points `kept` of its arguments (all of them when kept is empty).
+IntervalRule interval_rule(const FitOptions& o, bool scaled, int fit_dof,
+                           const std::vector<std::size_t>& kept = {});
 // The parameter j's estimate from an Nls result (covariance scaled by chi2/dof if asked).
-Estimate param(const Nls& r, std::size_t j, double z, bool scaled);
+Estimate param(const Nls& r, std::size_t j, const IntervalRule& rule);
 // exp of a log-parameter estimate: interval from the log, se by the delta method.
 Estimate exp_of(const Estimate& l);
 void check_sizes(const std::vector<double>& x, const std::vector<double>& y, const char* what);
@@ -49,6 +66,7 @@ struct LinearLsq {
   bool ok = false;
   Eigen::VectorXd c;
   Eigen::MatrixXd cov;
+  Eigen::MatrixXd jw;  // W^(1/2) X
   double chi2 = kNaN;
 };
 LinearLsq linear_lsq(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& w);
@@ -63,6 +81,7 @@ Line weighted_line(const std::vector<double>& x, const std::vector<double>& y, c
 // mobility's linear regime and the creep test's "is it Stokes after all" both ask this.
 struct OriginLine {
   double mu = kNaN, chi2 = kNaN, var_mu = kNaN;  // var_mu = 1 / sum w F^2 (unscaled)
+  Eigen::MatrixXd jw;                            // W^(1/2) F of the points used
 };
 OriginLine origin_line(const std::vector<double>& F, const std::vector<double>& V,
                        const std::vector<double>& sig, const std::vector<std::size_t>& idx, std::size_t m);

@@ -36,6 +36,7 @@ LinearLsq linear_lsq(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const E
       qr.matrixR().topLeftCorner(p, p).triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(p, p));
   out.cov = qr.colsPermutation() * (Ri * Ri.transpose()) * qr.colsPermutation().transpose();
   out.chi2 = (A * out.c - b).squaredNorm();
+  out.jw = A;
   out.ok = true;
   return out;
 }
@@ -69,6 +70,7 @@ OriginLine origin_line(const std::vector<double>& F, const std::vector<double>& 
   out.mu = f.c(0);
   out.var_mu = f.cov(0, 0);
   out.chi2 = f.chi2;
+  out.jw = f.jw;
   return out;
 }
 

@@ -18,7 +18,7 @@ double t_quantile(double level, std::size_t seeds) {
 
 Estimate t_interval(double mean, double se, std::size_t seeds, double level) {
   const double q = t_quantile(level, seeds);
-  return Estimate{mean, se, mean - q * se, mean + q * se};
+  return Estimate{mean, se, mean - q * se, mean + q * se, seeds >= 2 ? static_cast<double>(seeds - 1) : kNaN};
 }
 
 double t_quantile_dof(double level, double dof) {
@@ -29,7 +29,7 @@ double t_quantile_dof(double level, double dof) {
 
 Estimate t_interval_dof(double mean, double se, double dof, double level) {
   const double q = t_quantile_dof(level, dof);
-  return Estimate{mean, se, mean - q * se, mean + q * se};
+  return Estimate{mean, se, mean - q * se, mean + q * se, dof};
 }
 
 double satterthwaite_dof(const std::vector<double>& v, const std::vector<double>& dof) {
@@ -42,7 +42,7 @@ double satterthwaite_dof(const std::vector<double>& v, const std::vector<double>
 
 Estimate exp_estimate(const Estimate& l) {
   const double v = std::exp(l.value);
-  return Estimate{v, v * l.se, std::exp(l.lo), std::exp(l.hi)};
+  return Estimate{v, v * l.se, std::exp(l.lo), std::exp(l.hi), l.dof};
 }
 
 SeedBlocks seed_blocks(const std::vector<const RunData*>& runs) {

@@ -4,11 +4,17 @@
 //
 // Conventions. Every Estimate carries value, standard error and a two-sided confidence interval
 // at FitOptions::level (default 95%). Weighted fits take per-point standard errors `se`; with
-// absolute_sigma (the default) they are taken as the true errors (covariance (J^T W J)^-1, normal
-// quantiles); otherwise the covariance is scaled by chi2/dof and Student-t quantiles are used.
-// An empty `se` means unit weights and forces the scaled mode. Intervals of positive scale
+// absolute_sigma (the default) they are taken as the errors (covariance (J^T W J)^-1); otherwise the
+// covariance is scaled by chi2/dof and the Student t quantile of the fit's dof is used. With
+// absolute errors that are seed standard errors (FitOptions::point_dof given), an interval takes
+// the Student t quantile of its Welch-Satterthwaite dof: the estimate is, to first order, a linear
+// combination sum_i g_i y_i of the points, its variance parts v_i = g_i^2 se_i^2 each carry the
+// point's dof (seeds - 1), nu = (sum v_i)^2 / sum (v_i^2 / dof_i), capped at dof_cap (points that
+// share their seeds: n - 1 for the n seeds). Absolute errors without point dof are taken as known
+// (normal quantile, infinite dof). An empty `se` means unit weights and forces the scaled mode. Intervals of positive scale
 // parameters (F_cross, V_cross, C) are computed on their logarithm, so they stay positive.
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -23,6 +29,9 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Estimate {
   double value = kNaN, se = kNaN, lo = kNaN, hi = kNaN;
+  // The degrees of freedom of the interval's Student t quantile; infinite for a normal quantile;
+  // NaN where the interval is not value +- quantile se (percentiles, fixed values).
+  double dof = kNaN;
   bool contains(double v) const { return lo <= v && v <= hi; }
 };
 
@@ -35,6 +44,10 @@ struct FitQuality {
 struct FitOptions {
   double level = 0.95;
   bool absolute_sigma = true;
+  // Per point (in the order of the fit's arguments): the dof of its standard error, seeds - 1.
+  // Empty: the errors are known (normal quantiles with absolute_sigma).
+  std::vector<double> point_dof;
+  double dof_cap = INFINITY;  // points sharing n seeds: n - 1
 };
 
 // --- straight line y = a + b x and weighted mean (linear least squares by QR) --------------------
@@ -336,6 +349,9 @@ struct ForceGroup {
   CrossoverFit free, fixed;                // exponents free; fixed at 1 and 1/2
   MobilityFit mobility;
   CriticalForce critical;  // 2 or more forces
+  // How the intervals of free, fixed and mobility were made: "fit covariance" (t quantile of the
+  // Welch-Satterthwaite seed dof), or "seed bootstrap" / "seed jackknife" (resample_group_fits).
+  std::string interval_method = "fit covariance";
 };
 std::vector<ForceGroup> force_groups(const std::vector<RunData>& runs);
 // T_s(xi) at one (phi, k, F, box, dt) with 3 or more distinct xi that have a standard error
@@ -357,6 +373,7 @@ struct DivergenceSet {
   double k = kNaN;
   Box box = kNoBox;
   std::vector<double> phi, inv_mu, inv_mu_se;
+  std::vector<double> inv_mu_dof;  // the dof of each mobility's interval (infinite: known errors)
   DivergenceFit free, fixed;
 };
 std::vector<DivergenceSet> divergence_sets(const std::vector<ForceGroup>& groups, double phi_J);
@@ -365,11 +382,13 @@ std::vector<DivergenceSet> divergence_sets(const std::vector<ForceGroup>& groups
 // two or more lengths. Per length (ascending) its group's points, and the local exponent
 // s = d ln V_s / d ln F between each pair of consecutive forces of that group,
 //   s = ln(V2/V1) / ln(F2/F1),  se(s) = [(se1/V1)^2 + (se2/V2)^2]^(1/2) / ln(F2/F1)
-// (first order, the two V_s independent; NaN unless both V_s > 0). `forces` lists the forces
+// (first order, the two V_s independent; NaN unless both V_s > 0), its interval the t quantile
+// of the Welch-Satterthwaite dof of the two parts (seeds - 1 each, at most the larger seeds - 1;
+// normal without seed counts). `forces` lists the forces
 // present in two or more lengths. Families sorted by (phi, k, xi, Ly, Lz).
 struct LocalSlope {
   double F_lo = kNaN, F_hi = kNaN;
-  Estimate slope;  // interval: normal quantile at `level`
+  Estimate slope;  // t interval at `level` (its dof in slope.dof)
 };
 struct BoxLength {
   double Lx = kNaN;
@@ -382,7 +401,7 @@ struct BoxFamily {
   std::vector<double> forces;
 };
 LocalSlope local_slope(double F1, double V1, double se1, double F2, double V2, double se2,
-                       double level = 0.95);
+                       double level = 0.95, std::size_t seeds1 = 0, std::size_t seeds2 = 0);
 std::vector<BoxFamily> box_families(const std::vector<ForceGroup>& groups, double level = 0.95);
 
 struct AnalyzeOptions {

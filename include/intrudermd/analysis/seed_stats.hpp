@@ -96,6 +96,13 @@ std::vector<double> effective_dof(const SeedBlocks& b, const SeedEstimator& esti
 // Applies `estimate` to all seeds and to the resamples. A bootstrap resample whose estimate is
 // not finite is dropped (counted out of `used`); a jackknife needs every leave-one-out finite.
 Resampled resample_seeds(const SeedBlocks& b, const SeedEstimator& estimate, const ResampleOptions& o = {});
+// The intervals of a force group's fits from resampling its seeds, where every weighted run has
+// per-seed values (seeds.csv): the free crossover (a1, a2, F_cross, V_cross), the fixed one
+// (F_cross, V_cross, mu = Vc/Fc) and the mobility (mu and the log-log slope over the linear set
+// chosen on all seeds), each refitted with its weights on every resample; values stay those of
+// the fit, positive scales are resampled on their logarithm. A parameter the resampling cannot
+// give (a jackknife fit that fails) keeps its fit interval. Returns whether it resampled.
+bool resample_group_fits(ForceGroup& g, const ResampleOptions& o = {});
 // exp of an estimate of a logarithm (positive parameters are resampled on their logarithm).
 Estimate exp_estimate(const Estimate& log_e);
 
@@ -186,7 +193,8 @@ std::vector<CrossoverAcrossPhi> crossovers_across_phi(const std::vector<SeedGrou
 
 // --- the divergence fit's joint (phi_J, gamma) region ---------------------------------------------
 // The covariance ellipse of (phi_J, gamma) at `level` joint coverage: delta chi2 = chi2_2 quantile
-// (5.99 at 95%), half-axes sqrt(delta chi2 * eigenvalue), the projections of the region onto each
+// (5.99 at 95%) with known errors, 2 F_{2,nu} (the F quantile) when the fit's intervals carry nu
+// seed dof (the smaller of phi_J's and gamma's), half-axes sqrt(delta chi2 * eigenvalue), the projections of the region onto each
 // axis, and the correlation coefficient. By fitted phi range: the free fit over every contiguous
 // range of 4 or more of the sorted phi.
 struct JointRegion {
@@ -194,6 +202,7 @@ struct JointRegion {
   double phi_J = kNaN, gamma = kNaN;
   double var_phi_J = kNaN, var_gamma = kNaN, cov = kNaN, corr = kNaN;
   double delta_chi2 = kNaN;
+  double dof = kNaN;  // of the region's quantile (infinite: chi2_2)
   double axis_major = kNaN, axis_minor = kNaN,
          angle = kNaN;  // angle of the major axis to the phi_J axis (rad)
   double phi_J_lo = kNaN, phi_J_hi = kNaN, gamma_lo = kNaN, gamma_hi = kNaN;  // projections

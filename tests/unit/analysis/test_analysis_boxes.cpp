@@ -179,7 +179,17 @@ TEST(BoxLengths, LocalSlopeOfAnExactPowerLawAndItsError) {
   const LocalSlope s = local_slope(F1, V1, 0.03 * V1, F2, V2, 0.04 * V2);
   EXPECT_NEAR(s.slope.value, 0.7, 1e-12);
   EXPECT_NEAR(s.slope.se, 0.05 / std::log(3.0), 1e-12);
-  EXPECT_NEAR(s.slope.hi - s.slope.lo, 2 * 1.959963985 * s.slope.se, 1e-8);
+  EXPECT_NEAR(s.slope.hi - s.slope.lo, 2 * 1.959963985 * s.slope.se, 1e-8);  // no seed counts: known errors
+  EXPECT_TRUE(std::isinf(s.slope.dof));
+  // 8 seeds at F1, 4 at F2: the parts 3^2 and 4^2 (in 1e-4 / ln^2 3) with 7 and 3 dof,
+  // Welch-Satterthwaite 25^2 / (9^2/7 + 16^2/3) = 6.4496 dof, t quantile 2.40615 (scipy).
+  const LocalSlope st = local_slope(F1, V1, 0.03 * V1, F2, V2, 0.04 * V2, 0.95, 8, 4);
+  EXPECT_NEAR(st.slope.dof, 625.0 / (81.0 / 7.0 + 256.0 / 3.0), 1e-9);
+  EXPECT_NEAR(st.slope.hi - st.slope.lo, 2 * 2.4061504961 * st.slope.se, 1e-8);
+  // Both 4 seeds: the Satterthwaite dof (near 6) are capped at 3, the seeds being shared.
+  const LocalSlope s4 = local_slope(F1, V1, 0.03 * V1, F2, V2, 0.04 * V2, 0.95, 4, 4);
+  EXPECT_DOUBLE_EQ(s4.slope.dof, 3.0);
+  EXPECT_NEAR(s4.slope.hi - s4.slope.lo, 2 * 3.1824463053 * s4.slope.se, 1e-8);
   // A V_s that is not positive has no logarithm: no slope, not a wrong one.
   EXPECT_TRUE(std::isnan(local_slope(F1, -0.01, 0.02, F2, V2, 0.1).slope.value));
   EXPECT_TRUE(std::isnan(local_slope(F1, V1, 0.1, F2, 0.0, 0.1).slope.value));

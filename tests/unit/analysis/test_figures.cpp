@@ -430,7 +430,8 @@ TEST(Figures, BoxLengthsSideBySideWithTheSyntheticValuesAndSlopes) {
       EXPECT_NEAR(row[2], std::sqrt(2.0) * 0.01 / lf, 1e-5 * row[2]);  // V_s_se is written to 6 digits
       EXPECT_EQ(row[3], forces[i]);
       EXPECT_EQ(row[4], forces[i + 1]);
-      EXPECT_NEAR(row[6] - row[5], 2 * 1.959963985 * row[2], 1e-7);
+      // 8 seeds at both forces, shared: the t quantile of 7 dof (not 1.96).
+      EXPECT_NEAR(row[6] - row[5], 2 * 2.364624252 * row[2], 1e-7);
     }
   }
   // The script draws both lengths in both panels, the F^(1/2) line through the longest box's last
