@@ -9,7 +9,9 @@
 #include <sstream>
 
 #include "figure_script.hpp"
+#include "intrudermd/analysis/seed_stats.hpp"
 #include "intrudermd/base/errors.hpp"
+#include "intrudermd/io/json_file.hpp"
 
 namespace imd::analysis::figure {
 
@@ -31,7 +33,35 @@ struct FieldRow {
 struct FieldCount {
   std::size_t aligned = 0, total = 0, aligned_lab = 0;
   std::size_t seeds_com = 0;  // seeds whose velocities were taken in the COM frame
+  // Per seed with a noted lab COM velocity: the aligned fraction in the grains' frame and in the
+  // lab frame, and the lab COM velocity's x component (the drift).
+  std::vector<double> com_fraction, lab_fraction, drift;
 };
+
+bool aligned_velocity(double ux, double uy, double uz) {
+  const double s = std::sqrt(ux * ux + uy * uy + uz * uz);
+  return s > 0.0 && std::acos(std::clamp(ux / s, -1.0, 1.0)) < 0.2 * std::numbers::pi;
+}
+
+// The lab-frame COM velocity run.json notes for a field file of this version (its files entry);
+// false for files of earlier versions or a run.json without it.
+bool noted_lab_velocity(const std::string& path, std::array<double, 3>& lab) {
+  const fs::path run = fs::path(path).parent_path() / "run.json";
+  if (!fs::exists(run)) return false;
+  const Json j = read_json_file(run.string());
+  const Json* e = &j;
+  for (const char* key : {"files", "seed_NNN_field.csv", "files"}) {
+    if (!e->is_object() || !e->contains(key)) return false;
+    e = &(*e)[key];
+  }
+  const std::string name = fs::path(path).filename().string();
+  if (!e->contains(name) || !(*e)[name].contains("lab_com_velocity")) return false;
+  const Json& v = (*e)[name]["lab_com_velocity"];
+  if (!v.is_array() || v.size() != 3)
+    throw InputError(run.string() + ": files entry " + name + ": lab_com_velocity is not 3 numbers");
+  for (std::size_t a = 0; a < 3; ++a) lab[a] = v[a].get<double>();
+  return true;
+}
 
 constexpr const char* kFieldHeader = "id,rx,ry,rz,vx,vy,vz,aligned";
 
@@ -55,6 +85,9 @@ std::vector<FieldRow> read_field(const std::string& path, FieldCount& n) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot read");
   const std::array<double, 3> com = lab_com_velocity(path, n);
+  std::array<double, 3> lab{0.0, 0.0, 0.0};
+  const bool has_lab = field_in_com_frame(path) && noted_lab_velocity(path, lab);
+  std::size_t in_com = 0, in_lab = 0, rows = 0;
   std::vector<FieldRow> out;
   std::string line;
   bool header = false;
@@ -74,14 +107,53 @@ std::vector<FieldRow> read_field(const std::string& path, FieldCount& n) {
       throw InputError(path + ":" + std::to_string(lineno) + ": expected 8 numbers");
     const double ux = v[4] - com[0], uy = v[5] - com[1], uz = v[6] - com[2];
     const double s = std::sqrt(ux * ux + uy * uy + uz * uz);
-    const bool aligned = s > 0.0 && std::acos(std::clamp(ux / s, -1.0, 1.0)) < 0.2 * std::numbers::pi;
+    const bool aligned = aligned_velocity(ux, uy, uz);
+    ++rows;
+    in_com += aligned;
+    if (has_lab) in_lab += aligned_velocity(v[4] + lab[0], v[5] + lab[1], v[6] + lab[2]);
     // Unit velocity (the paper normalises lengths to one), then projected on x-y.
     out.push_back({v[1], v[2], s > 0 ? ux / s : 0.0, s > 0 ? uy / s : 0.0, aligned});
     n.aligned += aligned;
     n.aligned_lab += v[7] > 0.5;
     ++n.total;
   }
+  if (has_lab && rows > 0) {
+    n.com_fraction.push_back(static_cast<double>(in_com) / static_cast<double>(rows));
+    n.lab_fraction.push_back(static_cast<double>(in_lab) / static_cast<double>(rows));
+    n.drift.push_back(lab[0]);
+  }
   return out;
+}
+
+// mean +- t se over the seeds' values, "a [lo, hi]" in percent.
+std::string percent_interval(const std::vector<double>& x) {
+  double m = 0.0, m2 = 0.0;
+  for (double v : x) m += v / static_cast<double>(x.size());
+  for (double v : x) m2 += (v - m) * (v - m);
+  const double se = x.size() >= 2
+                        ? std::sqrt(m2 / static_cast<double>(x.size() - 1) / static_cast<double>(x.size()))
+                        : kNaN;
+  const Estimate e = t_interval(m, se, x.size());
+  char b[96];
+  std::snprintf(b, sizeof b, "%.1f%% [%.1f, %.1f]", 100 * e.value, 100 * e.lo, 100 * e.hi);
+  return b;
+}
+
+// The aligned fraction in both frames over the seeds (t intervals), and the lab-frame fraction
+// the drift alone gives (isotropic Gaussian velocities of variance T_s per component shifted by
+// the seeds' mean lab COM velocity, drift_aligned_fraction); empty without noted lab velocities.
+std::string frames_line(const RunData& r, const FieldCount& n) {
+  if (n.lab_fraction.empty() || n.lab_fraction.size() != r.fields.size()) return "";
+  double drift = 0.0;
+  for (double v : n.drift) drift += v / static_cast<double>(n.drift.size());
+  const double alone = r.T_s > 0.0 ? drift_aligned_fraction(drift, r.T_s, 0.2 * std::numbers::pi) : kNaN;
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "aligned (95%% t over %zu seeds): lab frame %s, grains' frame %s; drift alone (v_x %.3g, "
+                "T_s %.3g): %.1f%%",
+                n.lab_fraction.size(), percent_interval(n.lab_fraction).c_str(),
+                percent_interval(n.com_fraction).c_str(), drift, r.T_s, 100 * alone);
+  return b;
 }
 
 // The runs drawn: the paper's panels are F = 10 and F = 600 (the nearest on a log scale).
@@ -117,6 +189,8 @@ std::string panel(Writer& w, Figure& f, const RunData& r, char letter, bool& com
     << (com ? "grains' COM frame (COM from the final states)" : "LAB frame (final states missing)")
     << "\n# aligned over all " << r.fields.size() << " seeds: " << n.aligned << " of " << n.total
     << "; in the lab frame: " << n.aligned_lab << "\n";
+  const std::string frames = frames_line(r, n);
+  if (!frames.empty()) t << "# " << frames << "\n";
   for (const auto& row : rows)
     t << num(row.rx) << ' ' << num(row.ry) << ' ' << num(row.ux) << ' ' << num(row.uy) << ' ' << row.aligned
       << '\n';

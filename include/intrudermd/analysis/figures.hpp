@@ -44,4 +44,14 @@ FiguresResult make_figures(const std::vector<std::string>& args, const FiguresOp
 // Whether `gnuplot` runs here and has the pngcairo and svg terminals.
 bool gnuplot_available(const std::string& gnuplot = "gnuplot");
 
+// Fig. 1's drift-alone expectation.
+// The fraction of velocities u = g + v e_x within `cone` (radians, below pi/2) of +x, g isotropic
+// Gaussian with variance T per component: the lab frame's expectation when the grains' COM
+// drifts at v and nothing else orders them. u is aligned when u_x > 0 and its transverse part,
+// Rayleigh distributed with P(u_perp < a) = 1 - exp(-a^2 / 2T), is below u_x tan(cone):
+//   f = int_0^inf N(x; v, T) [1 - exp(-(x tan cone)^2 / 2T)] dx
+//     = Phi(m) - cos(cone) exp(-m^2 sin^2(cone) / 2) Phi(m cos cone),   m = v / sqrt(T),
+// the Gaussian integral done in closed form (Phi the normal CDF). v = 0 gives (1 - cos cone)/2.
+double drift_aligned_fraction(double v, double T, double cone);
+
 }  // namespace imd::analysis
