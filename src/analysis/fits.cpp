@@ -234,11 +234,20 @@ MobilityFit fit_mobility(const std::vector<double>& F, const std::vector<double>
         y.push_back(V[i]);
         s.push_back(sig[i]);
       }
-      FitOptions sub = o;
-      sub.point_dof = interval_rule(o, scaled, 0, kept).point_dof;
-      const PowerLawFit pl = fit_power_law(x, y, se.empty() ? std::vector<double>{} : s, sub);
-      linear = pl.ok && pl.beta.contains(1.0);
-      slope = pl.beta;
+      // The linear set is chosen with the errors taken as known (normal quantile): a test that
+      // only fails to reject admits more forces as its interval widens, and with few seeds the t
+      // interval would take in forces at the crossover, whose small relative errors then set mu.
+      // The slope and mu quoted for the chosen set take the t quantile of their seeds.
+      FitOptions test = o;
+      test.point_dof.clear();
+      const std::vector<double> s_fit = se.empty() ? std::vector<double>{} : s;
+      const PowerLawFit chosen = fit_power_law(x, y, s_fit, test);
+      linear = chosen.ok && chosen.beta.contains(1.0);
+      if (linear) {
+        FitOptions sub = o;
+        sub.point_dof = interval_rule(o, scaled, 0, kept).point_dof;
+        slope = fit_power_law(x, y, s_fit, sub).beta;
+      }
     }
     if (!linear) continue;
     out.found = true;

@@ -163,3 +163,19 @@ TEST(TIntervals, ForceGroupsPassTheSeedsOfTheirRuns) {
   ASSERT_TRUE(g.fixed.ok);
   EXPECT_DOUBLE_EQ(g.fixed.V_cross.dof, 7.0);
 }
+
+// The linear set is chosen with known-error intervals, whatever quantile mu is quoted with: the
+// committed phi 0.10 long-box points (F = 1, 3: 8 seeds; 10, 30: 4 seeds; F_cross near 28) keep
+// F = 30 out, whose 1% error would otherwise set mu (0.098 instead of the Stokes line's 0.12).
+TEST(TIntervals, TheLinearSetDoesNotGrowWithTheQuantile) {
+  const std::vector<double> F{1, 3, 10, 30}, V{0.116, 0.371, 1.17, 2.92}, se{0.031, 0.047, 0.17, 0.034};
+  MobilityOptions o;
+  o.point_dof = {7.0, 7.0, 3.0, 3.0};
+  const MobilityFit m = fit_mobility(F, V, se, o);
+  ASSERT_TRUE(m.found);
+  EXPECT_EQ(m.n_linear, 3u);
+  EXPECT_DOUBLE_EQ(m.F_max_linear, 10.0);
+  EXPECT_NEAR(m.mu.value, 0.12, 0.01);
+  EXPECT_GT(m.mu.dof, 3.0);  // quoted with the t quantile of its points
+  EXPECT_TRUE(std::isfinite(m.mu.dof));
+}
