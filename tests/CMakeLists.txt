@@ -4,6 +4,9 @@ include(GoogleTest)
 # paper's full-size scenes or long elastic phases: too slow under sanitizers (label heavy, still
 # part of `make test`).
 set(HEAVY test_paper_scenes test_protocol)
+# Tests whose reference arithmetic must round as the engine's does: compiled without FMA
+# contraction (docs/design/fp-contract.md).
+set(EXACT_FP test_guard_ledger)
 # tests/unit/<layer>/ holds the tests of that layer (docs/design/layers.md).
 file(GLOB UNIT_TESTS CONFIGURE_DEPENDS unit/*/*.cpp)
 foreach(src ${UNIT_TESTS})
@@ -16,6 +19,9 @@ foreach(src ${UNIT_TESTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE intrudermd_libs intrudermd_support intrudermd_options GSL::gsl nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE INTRUDERMD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  if(name IN_LIST EXACT_FP)
+    target_link_libraries(${name} PRIVATE intrudermd_exact_fp)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${labels})
 endforeach()
 

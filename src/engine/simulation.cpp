@@ -166,7 +166,14 @@ void Simulation::open_step(double h, bool kicked) {
   if (features_.intruder) books_.external_work += sys_.external_force * dx_intruder;
   {
     ScopedPhase timer(timers_, Phase::Neighbour);
-    if (nl_.needs_rebuild(sys_, moved)) nl_.build(sys_, threads_);
+    if (nl_.needs_rebuild(sys_, moved)) {
+      // A ledger step's snapshot is in storage order: it follows a re-sort of the grains.
+      const bool follow = guard_snapshot_.sized_for(sys_.grains);
+      const std::int64_t sorts = nl_.sorts;
+      if (follow) hold_order(sys_, guard_snapshot_);
+      nl_.build(sys_, threads_);
+      if (follow && nl_.sorts != sorts) follow_order(sys_, guard_snapshot_);
+    }
     if (pruned_.skin > 0.0) {
       pruned_.moved_by(std::sqrt(moved.step2));
       if (!pruned_.usable(nl_, threads_)) pruned_.prune(sys_, nl_, threads_);
@@ -192,7 +199,7 @@ Simulation::Next Simulation::next_after_kicks(double vmax2, const Vec3& intruder
     ledger = features_.books && rate_dt >= kBooksLedgerRate;  // advance()'s weight > 0
   }
   // A ledger step snapshots its grains before its drift: into a snapshot sized for them.
-  const bool sized = guard_snapshot_.state.size() == 6 * (guard_snapshot_.slots + 1);
+  const bool sized = guard_snapshot_.sized_for(sys_.grains);
   return nl_.x0.size() == sys_.grains.size() && (!ledger || sized) ? Next::Drift : Next::Open;
 }
 
@@ -264,7 +271,7 @@ void Simulation::substep(double h) {
 }
 
 void Simulation::guarded_step() {
-  if (features_.books) take_snapshot(sys_, guard_snapshot_);
+  if (features_.books) take_snapshot(sys_, guard_snapshot_, threads_);
   // Sub-steps that land exactly on the end of the base step; each re-reads the rate.
   double remaining = p_.dt;
   int taken = 0;
@@ -272,7 +279,7 @@ void Simulation::guarded_step() {
     const double n = std::ceil(remaining * guard_rate() * (1.0 - 1e-12));
     if (n <= 1.0) {
       substep(remaining);
-      if (features_.books) books_.guarded_turnover += turnover_since(sys_, guard_snapshot_);
+      if (features_.books) books_.guarded_turnover += turnover_since(sys_, guard_snapshot_, threads_);
       ++taken;
       break;
     }
@@ -285,7 +292,7 @@ void Simulation::guarded_step() {
     }
     const double h = remaining / n;
     substep(h);
-    if (features_.books) books_.guarded_turnover += turnover_since(sys_, guard_snapshot_);
+    if (features_.books) books_.guarded_turnover += turnover_since(sys_, guard_snapshot_, threads_);
     remaining -= h;
     ++taken;
   }
@@ -314,7 +321,7 @@ void Simulation::advance(std::int64_t steps) {
   // calls of advance(1) give the same bits, and a checkpoint between any two steps resumes them.
   bool opened = false, taken_back = false;
   drifted_ = snapshot_taken_ = false;
-  if (guarded && features_.books) size_snapshot(sys_, guard_snapshot_);  // the ids do not change here
+  if (guarded && features_.books) size_snapshot(sys_, guard_snapshot_);
   double rate_dt = guarded ? guard_rate() * dt : 0.0;
   for (std::int64_t s = 0; s < steps; ++s) {
     const bool join = s + 1 < steps && !(noise && (step_ + 1) % p_.n_kick == 0);
@@ -339,7 +346,7 @@ void Simulation::advance(std::int64_t steps) {
       // (rate x dt)^2, its error's share.
       const double weight =
           guarded && features_.books && rate_dt >= kBooksLedgerRate ? rate_dt * rate_dt : 0.0;
-      if (weight > 0.0 && !snapshot_taken_) take_snapshot(sys_, guard_snapshot_);
+      if (weight > 0.0 && !snapshot_taken_) take_snapshot(sys_, guard_snapshot_, threads_);
       snapshot_taken_ = false;
       open_step(dt, opened);
       if (join) {
@@ -352,7 +359,7 @@ void Simulation::advance(std::int64_t steps) {
         close_step(dt);
         opened = false;
         if (guarded) rate_dt = guard_rate() * dt;
-        if (weight > 0.0) books_.guarded_turnover += weight * turnover_since(sys_, guard_snapshot_);
+        if (weight > 0.0) books_.guarded_turnover += weight * turnover_since(sys_, guard_snapshot_, threads_);
       }
     }
     ++step_;

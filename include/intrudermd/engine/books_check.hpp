@@ -10,43 +10,14 @@
 //     that their error does not fall with dt: theta^2 (2 rho^2 U + L / 2), theta the larger
 //     guard fraction, rho = rate x dt now (at most kBooksRateCap), U the potential energy now,
 //     L the guard's ledger (EnergyBooks::guarded_turnover).
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
-#include <vector>
 
 namespace imd {
 
 class Simulation;
 struct System;
-
-// The guard's ledger (EnergyBooks::guarded_turnover). The energy a contact turns over in a step
-// is the work its force does, measured from positions and forces only (the same bits whether a
-// run is split into several advance() calls or restored from a checkpoint): every particle's
-// position and force, indexed by id (the intruder's last: a neighbour rebuild inside a step may
-// reorder the grains).
-struct KineticSnapshot {
-  std::vector<double> state;
-  std::size_t slots = 0;
-};
-void take_snapshot(const System& sys, KineticSnapshot& snap);
-// The energy the fastest contact turned over since snap: twice the largest |mean force x
-// displacement| of one particle; snap then holds now.
-double turnover_since(const System& sys, KineticSnapshot& snap);
-
-// The same in parts, for a time loop that runs them inside its parallel regions, each thread on
-// its own grains (Simulation::close_and_open): the snapshot sized for the grains' ids (zeros),
-// then each thread's grains [begin, end) and the intruder; the turnover as the largest |work| of
-// each thread's grains, snap updated to now on the way, combined by turnover_of with the
-// intruder's. The same bits as the whole functions (copies, and maxima of the same values).
-void size_snapshot(const System& sys, KineticSnapshot& snap);
-void snapshot_grains(const System& sys, KineticSnapshot& snap, std::size_t begin, std::size_t end);
-void snapshot_intruder(const System& sys, KineticSnapshot& snap);
-double grains_work_since(const System& sys, KineticSnapshot& snap, std::size_t begin, std::size_t end);
-// 2 max(grains' largest, the intruder's), from the threads' grains_work_since in thread order.
-double turnover_of(const std::vector<double>& grains_most, int threads, const System& sys,
-                   KineticSnapshot& snap);
 
 struct BooksCheck {
   double residual = 0.0;         // E - (E0 + W_F + Q - D)

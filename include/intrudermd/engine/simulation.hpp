@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "intrudermd/engine/books_check.hpp"
+#include "intrudermd/engine/guard_ledger.hpp"
 #include "intrudermd/base/byte_io.hpp"
 #include "intrudermd/forces/forces.hpp"
 #include "intrudermd/integrate/integrator.hpp"
