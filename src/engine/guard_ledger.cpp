@@ -49,9 +49,22 @@ void take_snapshot(const System& sys, KineticSnapshot& snap, int threads) {
   snapshot_intruder(sys, snap);
 }
 
+namespace {
+
+// Box::min_image's arithmetic as two selects, which the vectoriser takes (this file is compiled
+// without trapping math, CMakeLists.txt): d - L above h = L/2, d + L below -h, else d (h > 0, so
+// at most one of the two applies): the same value as Box::min_image.
+inline double nearest_image(double d, double L, double h) {
+  const double above = d > h ? d - L : d;
+  return d < -h ? d + L : above;
+}
+
+}  // namespace
+
 double grains_work_since(const System& sys, KineticSnapshot& snap, std::size_t begin, std::size_t end) {
   const Grains& g = sys.grains;
-  const Box::Image image = sys.box.image();  // the same bits as Box::min_image
+  const double Lx = sys.box.L[0], Ly = sys.box.L[1], Lz = sys.box.L[2];
+  const double hx = 0.5 * Lx, hy = 0.5 * Ly, hz = 0.5 * Lz;  // as Box::min_image computes them
   const double* __restrict x = g.x.data();
   const double* __restrict y = g.y.data();
   const double* __restrict z = g.z.data();
@@ -69,9 +82,9 @@ double grains_work_since(const System& sys, KineticSnapshot& snap, std::size_t b
   for (std::size_t i = begin; i < end; ++i) {
     // The components in order x, y, z, each product rounded before its addition (this layer
     // is compiled without contraction): the bits of the ledger's definition.
-    double w = 0.5 * (qfx[i] + fx[i]) * image(x[i] - qx[i], 0);
-    w += 0.5 * (qfy[i] + fy[i]) * image(y[i] - qy[i], 1);
-    w += 0.5 * (qfz[i] + fz[i]) * image(z[i] - qz[i], 2);
+    double w = 0.5 * (qfx[i] + fx[i]) * nearest_image(x[i] - qx[i], Lx, hx);
+    w += 0.5 * (qfy[i] + fy[i]) * nearest_image(y[i] - qy[i], Ly, hy);
+    w += 0.5 * (qfz[i] + fz[i]) * nearest_image(z[i] - qz[i], Lz, hz);
     qx[i] = x[i], qy[i] = y[i], qz[i] = z[i];
     qfx[i] = fx[i], qfy[i] = fy[i], qfz[i] = fz[i];
     const double a = std::abs(w);
