@@ -8,10 +8,10 @@
 #include <numbers>
 #include <sstream>
 
+#include "csv_table.hpp"
+#include "field_frames.hpp"
 #include "figure_script.hpp"
 #include "intrudermd/analysis/seed_stats.hpp"
-#include "intrudermd/base/errors.hpp"
-#include "intrudermd/io/json_file.hpp"
 
 namespace imd::analysis::figure {
 
@@ -19,111 +19,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Field files hold velocities in the grains' COM frame where field_in_com_frame says so (the
-// header as the first line, with the lab-frame COM velocity in run.json, or a prose first line
-// saying so). Other files hold lab-frame velocities, and the lab frame drifts (total momentum
-// F t): at t = 100 and F = 10 the drift is about half the thermal speed, at F = 1000 it dwarfs
-// it, so in the lab frame every grain looks aligned with +x. For those the grains' COM velocity
-// of the same instant comes from the seed's final state (same t) and is subtracted when that
-// file exists.
-struct FieldRow {
-  double rx, ry, ux, uy;
-  bool aligned;
-};
+// Per panel, over its seeds: the aligned counts in each frame, and per seed with both frames the
+// aligned fraction in each, the drift, and the steady-window estimate where the series exists.
 struct FieldCount {
-  std::size_t aligned = 0, total = 0, aligned_lab = 0;
-  std::size_t seeds_com = 0;  // seeds whose velocities were taken in the COM frame
-  // Per seed with a noted lab COM velocity: the aligned fraction in the grains' frame and in the
-  // lab frame, and the lab COM velocity's x component (the drift).
+  std::size_t com_aligned = 0, com_total = 0, lab_aligned = 0, lab_total = 0;
+  std::size_t seeds_com = 0, seeds_lab = 0;
   std::vector<double> com_fraction, lab_fraction, drift;
+  std::vector<double> steady_lab, steady_alone;  // steady_lab_fraction per seed with a series
 };
-
-bool aligned_velocity(double ux, double uy, double uz) {
-  const double s = std::sqrt(ux * ux + uy * uy + uz * uz);
-  return s > 0.0 && std::acos(std::clamp(ux / s, -1.0, 1.0)) < 0.2 * std::numbers::pi;
-}
-
-// The lab-frame COM velocity run.json notes for a field file of this version (its files entry);
-// false for files of earlier versions or a run.json without it.
-bool noted_lab_velocity(const std::string& path, std::array<double, 3>& lab) {
-  const fs::path run = fs::path(path).parent_path() / "run.json";
-  if (!fs::exists(run)) return false;
-  const Json j = read_json_file(run.string());
-  const Json* e = &j;
-  for (const char* key : {"files", "seed_NNN_field.csv", "files"}) {
-    if (!e->is_object() || !e->contains(key)) return false;
-    e = &(*e)[key];
-  }
-  const std::string name = fs::path(path).filename().string();
-  if (!e->contains(name) || !(*e)[name].contains("lab_com_velocity")) return false;
-  const Json& v = (*e)[name]["lab_com_velocity"];
-  if (!v.is_array() || v.size() != 3)
-    throw InputError(run.string() + ": files entry " + name + ": lab_com_velocity is not 3 numbers");
-  for (std::size_t a = 0; a < 3; ++a) lab[a] = v[a].get<double>();
-  return true;
-}
-
-constexpr const char* kFieldHeader = "id,rx,ry,rz,vx,vy,vz,aligned";
-
-// The grains' lab-frame COM velocity to subtract from one field file (zero when it is in the COM
-// frame already or the final state is missing); counts the seeds in the COM frame.
-std::array<double, 3> lab_com_velocity(const std::string& path, FieldCount& n) {
-  std::array<double, 3> com{0.0, 0.0, 0.0};
-  const std::string stem = path.substr(0, path.size() - std::string("_field.csv").size());
-  if (field_in_com_frame(path)) {
-    ++n.seeds_com;
-  } else if (fs::exists(stem + "_final.xyz")) {
-    const Velocities v = read_grain_velocities(stem + "_final.xyz");
-    for (const auto& u : v)
-      for (int a = 0; a < 3; ++a) com[a] += u[a] / static_cast<double>(v.size());
-    ++n.seeds_com;
-  }
-  return com;
-}
-
-std::vector<FieldRow> read_field(const std::string& path, FieldCount& n) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot read");
-  const std::array<double, 3> com = lab_com_velocity(path, n);
-  std::array<double, 3> lab{0.0, 0.0, 0.0};
-  const bool has_lab = field_in_com_frame(path) && noted_lab_velocity(path, lab);
-  std::size_t in_com = 0, in_lab = 0, rows = 0;
-  std::vector<FieldRow> out;
-  std::string line;
-  bool header = false;
-  std::size_t lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    if (!header) {
-      if (line.rfind(kFieldHeader, 0) != 0)
-        throw InputError(path + ":" + std::to_string(lineno) + ": expected the header " + kFieldHeader);
-      header = true;
-      continue;
-    }
-    double v[8];
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5],
-                    &v[6], &v[7]) != 8)
-      throw InputError(path + ":" + std::to_string(lineno) + ": expected 8 numbers");
-    const double ux = v[4] - com[0], uy = v[5] - com[1], uz = v[6] - com[2];
-    const double s = std::sqrt(ux * ux + uy * uy + uz * uz);
-    const bool aligned = aligned_velocity(ux, uy, uz);
-    ++rows;
-    in_com += aligned;
-    if (has_lab) in_lab += aligned_velocity(v[4] + lab[0], v[5] + lab[1], v[6] + lab[2]);
-    // Unit velocity (the paper normalises lengths to one), then projected on x-y.
-    out.push_back({v[1], v[2], s > 0 ? ux / s : 0.0, s > 0 ? uy / s : 0.0, aligned});
-    n.aligned += aligned;
-    n.aligned_lab += v[7] > 0.5;
-    ++n.total;
-  }
-  if (has_lab && rows > 0) {
-    n.com_fraction.push_back(static_cast<double>(in_com) / static_cast<double>(rows));
-    n.lab_fraction.push_back(static_cast<double>(in_lab) / static_cast<double>(rows));
-    n.drift.push_back(lab[0]);
-  }
-  return out;
-}
 
 // mean +- t se over the seeds' values, "a [lo, hi]" in percent.
 std::string percent_interval(const std::vector<double>& x) {
@@ -139,13 +42,56 @@ std::string percent_interval(const std::vector<double>& x) {
   return b;
 }
 
+double mean(const std::vector<double>& x) {
+  double m = 0.0;
+  for (double v : x) m += v / static_cast<double>(x.size());
+  return x.empty() ? kNaN : m;
+}
+
+// The steady-window estimate for one seed's field file, when its series (seed_NNN.csv, same stem)
+// and the run's window, N, k and T_s are known.
+void add_steady_estimate(const RunData& r, const std::string& field, const FieldFile& f, FieldCount& n) {
+  const std::string series = field.substr(0, field.size() - std::string("_field.csv").size()) + ".csv";
+  if (!fs::exists(series) || !std::isfinite(r.steady_from) || !std::isfinite(r.grains) ||
+      !std::isfinite(r.k) || !(r.T_s > 0.0))
+    return;
+  const auto c = csv_columns(series, {"t", "V_x"});
+  std::vector<std::array<double, 3>> com;
+  for (const auto& g : f.grains) com.push_back(g.com);
+  const SteadyLabFraction s = steady_lab_fraction(com, c[0], c[1], r.steady_from, r.force, r.k * r.k * r.k,
+                                                  r.grains, r.T_s, 0.2 * std::numbers::pi);
+  if (s.rows == 0) return;
+  n.steady_lab.push_back(s.aligned);
+  n.steady_alone.push_back(s.drift_alone);
+}
+
+void count_field(const RunData& r, const std::string& path, const FieldFile& f, FieldCount& n) {
+  const std::size_t size = f.grains.size();
+  if (f.com) {
+    ++n.seeds_com;
+    n.com_total += size;
+    for (const auto& g : f.grains) n.com_aligned += aligned_velocity(g.com);
+  }
+  if (f.lab) {
+    ++n.seeds_lab;
+    n.lab_total += size;
+    for (const auto& g : f.grains) n.lab_aligned += aligned_velocity(g.lab);
+  }
+  if (f.com && f.lab && size > 0) {
+    n.com_fraction.push_back(aligned_share(f.grains, false));
+    n.lab_fraction.push_back(aligned_share(f.grains, true));
+    n.drift.push_back(f.drift);
+    add_steady_estimate(r, path, f, n);
+  }
+}
+
 // The aligned fraction in both frames over the seeds (t intervals), and the lab-frame fraction
 // the drift alone gives (isotropic Gaussian velocities of variance T_s per component shifted by
-// the seeds' mean lab COM velocity, drift_aligned_fraction); empty without noted lab velocities.
+// the seeds' mean lab COM velocity, drift_aligned_fraction); empty without both frames in every
+// seed.
 std::string frames_line(const RunData& r, const FieldCount& n) {
   if (n.lab_fraction.empty() || n.lab_fraction.size() != r.fields.size()) return "";
-  double drift = 0.0;
-  for (double v : n.drift) drift += v / static_cast<double>(n.drift.size());
+  const double drift = mean(n.drift);
   const double alone = r.T_s > 0.0 ? drift_aligned_fraction(drift, r.T_s, 0.2 * std::numbers::pi) : kNaN;
   char b[320];
   std::snprintf(b, sizeof b,
@@ -153,6 +99,21 @@ std::string frames_line(const RunData& r, const FieldCount& n) {
                 "T_s %.3g): %.1f%%",
                 n.lab_fraction.size(), percent_interval(n.lab_fraction).c_str(),
                 percent_interval(n.com_fraction).c_str(), drift, r.T_s, 100 * alone);
+  return b;
+}
+
+// The steady-window estimate of the lab-frame fraction beside the snapshot's (empty without the
+// series of every seed).
+std::string steady_line(const RunData& r, const FieldCount& n) {
+  if (n.steady_lab.empty() || n.steady_lab.size() != r.fields.size()) return "";
+  char b[320];
+  std::snprintf(
+      b, sizeof b,
+      "steady-window estimate, lab frame (the COM-frame velocities taken as stationary over t >= %g, "
+      "shifted by v_g(t) = (F t - m_int V_x(t))/(N + m_int) of each seed's series; 95%% t over %zu "
+      "seeds): %s; drift alone over the same rows: %s",
+      r.steady_from, n.steady_lab.size(), percent_interval(n.steady_lab).c_str(),
+      percent_interval(n.steady_alone).c_str());
   return b;
 }
 
@@ -172,38 +133,87 @@ std::vector<const RunData*> panel_runs(const ForceGroup& g) {
   return pick;
 }
 
-// One panel: its table (one seed's snapshot, as in the paper; the aligned count over every seed)
-// and its plot. `com` says whether every seed was taken in the grains' COM frame.
-std::string panel(Writer& w, Figure& f, const RunData& r, char letter, bool& com) {
-  FieldCount n;
-  std::vector<FieldRow> rows;
-  for (std::size_t s = 0; s < r.fields.size(); ++s) {
-    auto rs = read_field(r.fields[s], n);
-    if (s == 0) rows = std::move(rs);
+const char* source_text(FrameSource s) {
+  switch (s) {
+    case FrameSource::noted:
+      return "grains' COM frame as written, lab frame plus run.json's lab_com_velocity";
+    case FrameSource::final_state:
+      return "lab frame as written, grains' COM frame less the final state's COM velocity";
+    case FrameSource::momentum:
+      return "lab frame as written, grains' COM frame less the drift (F t - m_int V_s)/(N + m_int)";
+    case FrameSource::none:
+      break;
   }
-  com = n.seeds_com == r.fields.size();
+  return "one frame only (no COM velocity known)";
+}
+
+// The two arrow sets of one frame's panel: columns ux, ux + 1 the unit velocity, `aligned` the flag.
+std::string arrows(const std::string& file, int ux, int aligned) {
+  std::ostringstream p;
+  for (const bool a : {false, true}) {
+    p << (a ? "     '' u 1:2:($" : "plot " + quoted(file) + " u 1:2:($") << aligned
+      << (a ? " > 0.5" : " < 0.5") << " ? 0.8*$" << ux << " : 1/0):(0.8*$" << ux + 1
+      << ") w vectors head size 0.25,20 "
+      << (a ? "lw 2 lc rgb '#d62728' t 'aligned: angle with +x < 0.2π'\n"
+            : "lc rgb '#bbbbbb' t 'not aligned', \\\n");
+  }
+  return p.str();
+}
+
+// Unit velocity projected on x-y (the paper normalises lengths to one), and whether aligned.
+std::string unit_columns(const std::array<double, 3>& v) {
+  const double s = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  return num(s > 0 ? v[0] / s : 0.0) + ' ' + num(s > 0 ? v[1] / s : 0.0) + ' ' +
+         std::to_string(static_cast<int>(aligned_velocity(v)));
+}
+
+double percent(std::size_t a, std::size_t n) { return n ? 100.0 * static_cast<double>(a) / n : kNaN; }
+
+// One force's panels: the grains' frame above, the lab frame below (empty when the lab velocities
+// of the first seed are not known).
+struct Panels {
+  std::string com, lab;
+  bool all_com = true;
+};
+
+// One force: its table (one seed's snapshot, as in the paper; the aligned counts over every seed)
+// and its plots in both frames.
+Panels panel(Writer& w, Figure& f, const RunData& r, char com_letter, char lab_letter) {
+  FieldCount n;
+  FieldFile first;
+  for (std::size_t s = 0; s < r.fields.size(); ++s) {
+    FieldFile ff = read_field_file(r, r.fields[s]);
+    count_field(r, r.fields[s], ff, n);
+    if (s == 0) first = std::move(ff);
+  }
+  Panels p;
+  p.all_com = n.seeds_com == r.fields.size();
   std::ostringstream t;
   t << "# " << r.dir << "/" << fs::path(r.fields[0]).filename().string()
-    << ": relative position x y, unit velocity projected ux uy, aligned (1: within 0.2 pi of +x)\n"
-    << "# velocities in the "
-    << (com ? "grains' COM frame (COM from the final states)" : "LAB frame (final states missing)")
-    << "\n# aligned over all " << r.fields.size() << " seeds: " << n.aligned << " of " << n.total
-    << "; in the lab frame: " << n.aligned_lab << "\n";
-  const std::string frames = frames_line(r, n);
-  if (!frames.empty()) t << "# " << frames << "\n";
-  for (const auto& row : rows)
-    t << num(row.rx) << ' ' << num(row.ry) << ' ' << num(row.ux) << ' ' << num(row.uy) << ' ' << row.aligned
-      << '\n';
+    << ": relative position x y; unit velocity projected ux uy and aligned (1: within 0.2 pi of +x) in the "
+       "grains' COM frame (columns 3-5) and in the lab frame (columns 6-8)\n"
+    << "# velocities: " << source_text(first.source) << "\n# aligned over all " << r.fields.size()
+    << " seeds: " << n.com_aligned << " of " << n.com_total << "; in the lab frame: " << n.lab_aligned
+    << " of " << n.lab_total << "\n";
+  for (const std::string& line : {frames_line(r, n), steady_line(r, n)})
+    if (!line.empty()) t << "# " << line << "\n";
+  for (const auto& g : first.grains)
+    t << num(g.rx) << ' ' << num(g.ry) << ' ' << unit_columns(g.com) << ' ' << unit_columns(g.lab) << '\n';
   const std::string file = f.name + "_F" + tag(r.force) + ".dat";
   w.table(f, file, t.str());
-  char title[256];
-  std::snprintf(title, sizeof title, "(%c) F = %g: %zu of %zu aligned (%.1f%%, %zu seeds)", letter, r.force,
-                n.aligned, n.total, n.total ? 100.0 * n.aligned / n.total : 0.0, r.fields.size());
-  return "set title " + quoted(title) + "\nplot " + quoted(file) +
-         " u 1:2:($5 < 0.5 ? 0.8*$3 : 1/0):(0.8*$4) w vectors head size 0.25,20 lc rgb '#bbbbbb' t 'not "
-         "aligned', \\\n"
-         "     '' u 1:2:($5 > 0.5 ? 0.8*$3 : 1/0):(0.8*$4) w vectors head size 0.25,20 lw 2 lc rgb '#d62728' "
-         "t 'aligned: angle with +x < 0.2π'\n";
+  char title[160];
+  std::snprintf(title, sizeof title, "(%c) F = %g, %s: %.1f%% aligned (%zu seeds)", com_letter, r.force,
+                p.all_com ? "grains' frame" : "LAB frame", percent(n.com_aligned, n.com_total),
+                r.fields.size());
+  p.com = "set title " + quoted(title) + "\n" + arrows(file, 3, 5);
+  if (!first.lab || !first.com) return p;
+  const double alone = r.T_s > 0.0 && !n.drift.empty()
+                           ? drift_aligned_fraction(mean(n.drift), r.T_s, 0.2 * std::numbers::pi)
+                           : kNaN;
+  std::snprintf(title, sizeof title, "(%c) F = %g, lab: %.1f%% aligned, drift alone %.1f%%", lab_letter,
+                r.force, percent(n.lab_aligned, n.lab_total), 100 * alone);
+  p.lab = "set title " + quoted(title) + "\n" + arrows(file, 6, 8);
+  return p;
 }
 
 }  // namespace
@@ -218,27 +228,35 @@ void fig1(Writer& w, const std::vector<ForceGroup>& groups) {
     f.name = names[gi];
     f.caption =
         "Fig. 1: unit grain velocities within the field radius, x-y projection, aligned (< 0.2π of +x) in "
-        "red";
-    std::string panels;
-    bool all_com = true;
+        "red; the grains' COM frame above, the lab frame (the paper's) below";
+    std::vector<Panels> panels;
+    bool all_com = true, all_lab = true;
     for (std::size_t i = 0; i < pick.size(); ++i) {
-      bool com = true;
-      panels += panel(w, f, *pick[i], static_cast<char>('a' + i), com);
-      all_com = all_com && com;
+      panels.push_back(
+          panel(w, f, *pick[i], static_cast<char>('a' + i), static_cast<char>('a' + pick.size() + i)));
+      all_com = all_com && panels.back().all_com;
+      all_lab = all_lab && !panels.back().lab.empty();
     }
-    // The panels share everything but the force: the common part is the figure's title, and each
-    // panel's own title is short enough not to run into its neighbour's.
+    // The panels share everything but the force and the frame: the common part is the figure's
+    // title, and each panel's own title is short enough not to run into its neighbour's.
     const std::string title = "φ = " + phi_tag(g.phi) + ", k = " + tag(g.k) + box_title(g.box) +
-                              ": unit grain velocities (" + (all_com ? "grains' COM frame" : "LAB frame") +
+                              ": unit grain velocities (" +
+                              (all_lab ? "grains' COM frame above, lab frame below"
+                                       : (all_com ? "grains' COM frame" : "LAB frame")) +
                               "), x–y projection\ndisc: the intruder; dashed circle: the field radius";
+    const std::size_t rows = all_lab ? 2 : 1;
     std::ostringstream gp;
-    gp << "set multiplot layout 1," << pick.size() << " title " << quoted_lines(title) << " font ',13'\n"
+    gp << "set multiplot layout " << rows << "," << pick.size() << " title " << quoted_lines(title)
+       << " font ',13'\n"
        << "set size ratio -1\nset xlabel 'x - x_{int}  (R_1)'\nset ylabel 'y - y_{int}  (R_1)'\n"
        << "set xrange [-8.5:8.5]\nset yrange [-8.5:8.5]\nset key below horizontal box opaque\n"
        << "set object 1 circle at 0,0 size " << num(g.k / 2) << " fc rgb '#444444' fs solid 0.4 noborder\n"
-       << "set object 2 circle at 0,0 size 7.5 fs empty border lc rgb '#888888' dt 2\n"
-       << panels << "unset multiplot\n";
-    w.script(f, gp.str(), {600 * static_cast<int>(pick.size()), 680});
+       << "set object 2 circle at 0,0 size 7.5 fs empty border lc rgb '#888888' dt 2\n";
+    for (const auto& p : panels) gp << p.com;
+    if (all_lab)
+      for (const auto& p : panels) gp << p.lab;
+    gp << "unset multiplot\n";
+    w.script(f, gp.str(), {600 * static_cast<int>(pick.size()), 680 * static_cast<int>(rows)});
   }
 }
 

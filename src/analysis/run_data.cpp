@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "csv_table.hpp"
 #include "intrudermd/analysis/analysis.hpp"
 #include "intrudermd/base/errors.hpp"
 #include "intrudermd/io/json_file.hpp"
@@ -78,8 +79,22 @@ double csv_number(const std::string& field, const fs::path& p, std::size_t linen
   return v;
 }
 
-// The named columns of a CSV file as numbers. The header is the first line; files of earlier
-// versions (the committed results) start with one '#' line before it, which is skipped.
+// seed_NNN.csv (the per-seed series), in seed order.
+std::vector<std::string> seed_series(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n.size() <= 9 || n.rfind("seed_", 0) != 0 || n.compare(n.size() - 4, 4, ".csv") != 0) continue;
+    const std::string mid = n.substr(5, n.size() - 9);
+    if (std::all_of(mid.begin(), mid.end(), [](unsigned char c) { return std::isdigit(c); }))
+      out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
 std::vector<std::vector<double>> csv_columns(const fs::path& p, const std::vector<std::string>& names) {
   std::istringstream in(slurp(p));
   std::string line;
@@ -108,22 +123,6 @@ std::vector<std::vector<double>> csv_columns(const fs::path& p, const std::vecto
   }
   return out;
 }
-
-// seed_NNN.csv (the per-seed series), in seed order.
-std::vector<std::string> seed_series(const fs::path& dir) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string n = e.path().filename().string();
-    if (n.size() <= 9 || n.rfind("seed_", 0) != 0 || n.compare(n.size() - 4, 4, ".csv") != 0) continue;
-    const std::string mid = n.substr(5, n.size() - 9);
-    if (std::all_of(mid.begin(), mid.end(), [](unsigned char c) { return std::isdigit(c); }))
-      out.push_back(e.path().string());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-}  // namespace
 
 namespace {
 
@@ -175,6 +174,7 @@ void read_summary(RunData& r, const std::string& dir) {
   r.T_s_se = json_number(s, "T_s_se", sf, false);
   r.a2 = json_number(s, "a2", sf, false);
   r.k = json_number(s, "intruder_k", sf, false);
+  r.grains = json_number(s, "grains", sf, false);
   const double seeds = json_number(s, "seeds", sf, false);
   r.seeds = std::isfinite(seeds) ? static_cast<std::size_t>(seeds) : 0;
   const auto w = json_numbers(s, "steady_window", sf);

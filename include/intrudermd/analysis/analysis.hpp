@@ -310,6 +310,7 @@ struct RunData {
   Box box = kNoBox;                             // scene.toml [box] lengths (or summary.json "box")
   double T_s = kNaN, T_s_se = kNaN, a2 = kNaN;  // summary.json (steady window)
   double xi = kNaN, mu = kNaN, dt = kNaN;       // scene.toml, when present
+  double grains = kNaN;                         // summary.json "grains" (N), when present
   double steady_from = kNaN, steady_to = kNaN;
   std::size_t seeds = 0;
   std::vector<double> t, V, V_se, d, d_se;  // ensemble.csv

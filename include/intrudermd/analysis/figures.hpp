@@ -5,6 +5,9 @@
 // `gnuplot NAME.gp` draws NAME.png, `gnuplot -e "fmt='svg'" NAME.gp` NAME.svg. The tables are
 // the figures' numbers, so a figure can be redrawn with any tool; the fits drawn are the ones
 // `analyze` reports.
+#include <array>
+#include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -53,5 +56,22 @@ bool gnuplot_available(const std::string& gnuplot = "gnuplot");
 //     = Phi(m) - cos(cone) exp(-m^2 sin^2(cone) / 2) Phi(m cos cone),   m = v / sqrt(T),
 // the Gaussian integral done in closed form (Phi the normal CDF). v = 0 gives (1 - cos cone)/2.
 double drift_aligned_fraction(double v, double T, double cone);
+
+// Fig. 1's steady-window estimate of the lab-frame aligned fraction. The COM-frame velocities
+// `com` around the intruder (one field file) are taken as stationary over the window, and shifted
+// at each series row t >= t_from (seed_NNN.csv: t, V_x) by the grains' lab COM velocity
+//   v_g(t) = (F t - m_int V_x(t)) / (N + m_int)
+// along +x (the total momentum is F t; m_int = k^3, N the grains). `aligned` is the mean over the
+// rows of the share of com + v_g e_x within `cone` of +x; `drift_alone` the mean over the same
+// rows of drift_aligned_fraction(v_g(t), T, cone). NaN (rows 0) when no row is in the window.
+struct SteadyLabFraction {
+  double aligned = std::numeric_limits<double>::quiet_NaN();
+  double drift_alone = std::numeric_limits<double>::quiet_NaN();
+  std::size_t rows = 0;
+};
+SteadyLabFraction steady_lab_fraction(const std::vector<std::array<double, 3>>& com,
+                                      const std::vector<double>& t, const std::vector<double>& V_x,
+                                      double t_from, double force, double m_int, double grains, double T,
+                                      double cone);
 
 }  // namespace imd::analysis

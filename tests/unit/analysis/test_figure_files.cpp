@@ -338,16 +338,19 @@ void FigureFiles::PointsALogAxisCannotShowAreCountedOnTheFigure() {
 }
 
 void FigureFiles::PanelsKeepTheirOwnShortTitlesAndTsHasATickPerNoiseStrength() {
-  // Fig. 1: the shared part is the figure's title, each panel names only its force.
+  // Fig. 1: the shared part is the figure's title, each panel names only its force and frame.
   const auto& t1 = texts("fig1_phi0.1_k5");
   ASSERT_EQ(std::count_if(t1.begin(), t1.end(),
-                          [](const std::string& s) { return s.rfind("(a) F = 10: ", 0) == 0; }),
+                          [](const std::string& s) { return s.rfind("(a) F = 10, ", 0) == 0; }),
             1);
   ASSERT_EQ(std::count_if(t1.begin(), t1.end(),
-                          [](const std::string& s) { return s.rfind("(b) F = 316.228: ", 0) == 0; }),
+                          [](const std::string& s) { return s.rfind("(b) F = 316.228, ", 0) == 0; }),
             1);
   for (const auto& s : t1) {
-    if (s.rfind("(a)", 0) == 0 || s.rfind("(b)", 0) == 0) { EXPECT_LT(s.size(), 60u) << s; }
+    if (s.rfind("(a)", 0) == 0 || s.rfind("(b)", 0) == 0 || s.rfind("(c)", 0) == 0 ||
+        s.rfind("(d)", 0) == 0) {
+      EXPECT_LT(s.size(), 60u) << s;
+    }
   }
   // T_s(xi): a tick label at each xi run, not the single decade tick of a short log axis.
   for (const char* tick : {"0.25", "0.5", "1", "2"})
