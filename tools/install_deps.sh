@@ -8,7 +8,7 @@
 #   figures     gnuplot with the pngcairo and svg terminals and the font the scripts name (DejaVu
 #               Sans: Greek letters, ±, ×, ≤), for `intrudermd figures` / `make figures`
 #               (optional: without it the figures command writes tables and scripts only)
-#   report      numpy, pandas and scipy for tools/fig1_drift.py (data/results/REPORT.md), pngquant
+#   report      numpy, pandas and scipy for tools/accuracy, pngquant for the committed figures
 #               for the committed figures (tools/collect_results.sh)
 #   lint        clang-format 14 and clang-tidy 14 (tools/check_format.sh, tools/check_tidy.sh)
 set -euo pipefail
