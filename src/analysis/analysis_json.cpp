@@ -57,6 +57,24 @@ Json crossover_json(const CrossoverFit& c) {
           {"p_value", c.q.p_value}};
 }
 
+Json timed_json(const TimedEstimate& e) { return {{"t", e.t}, {"estimate", estimate_json(e.value)}}; }
+
+// The structure tables' summary (null without msd_ensemble.csv and crystal_ensemble.csv).
+Json structure_json(const StructureSummary& s) {
+  if (!s.msd && !s.crystal) return nullptr;
+  Json at = Json::array();
+  for (std::size_t i = 0; i < s.msd_at.size(); ++i)
+    at.push_back(
+        {{"t_asked", s.msd_asked[i]}, {"t", s.msd_at[i].t}, {"msd", estimate_json(s.msd_at[i].value)}});
+  return {{"msd_at", at},
+          {"late_exponent", estimate_json(s.late_exponent)},
+          {"late_exponent_from", s.exponent_from},
+          {"late_exponent_to", s.exponent_to},
+          {"alpha2_peak", timed_json(s.alpha2_peak)},
+          {"solid_fraction_first", timed_json(s.solid_first)},
+          {"solid_fraction_last", timed_json(s.solid_last)}};
+}
+
 Json run_json(const RunAnalysis& a) {
   const RunData& r = *a.run;
   const SteadyState& ss = a.steady;
@@ -88,7 +106,8 @@ Json run_json(const RunAnalysis& a) {
             {"a2_final", estimate_json(vd.a2)},
             {"a2_steady", r.a2},
             {"ks_D", vd.ks_D},
-            {"ks_p", vd.ks_p}}}};
+            {"ks_p", vd.ks_p}}},
+          {"structure", structure_json(a.structure)}};
 }
 
 Json group_json(const ForceGroup& g) {

@@ -318,6 +318,7 @@ void write_analysis_markdown(const AnalysisResults& res, std::FILE* md) {
   box_lengths_section(res, md);
   divergence_table(res, md);
   temperature_table(res, md);
+  write_structure_markdown(res, md);
   bool any_fit = false;
   for (const ForceGroup& g : res.groups) any_fit = any_fit || fitted(g);
   if (!any_fit) std::fprintf(md, "\n(no (phi, k) with 3 or more forces: no V_s(F) fit)\n");

@@ -10,11 +10,13 @@
 #include "intrudermd/analysis/analysis.hpp"
 #include "intrudermd/io/json_file.hpp"
 #include "intrudermd/analysis/seed_stats.hpp"
+#include "intrudermd/analysis/structure_summary.hpp"
 
 namespace imd::analysis::detail {
 
 // One run's own analysis: the steady state of V(t), the transverse motion (regression and
-// bootstrap over seeds), the local exponents of d_rms, the grains' velocity distribution.
+// bootstrap over seeds), the local exponents of d_rms, the grains' velocity distribution, the
+// structure tables where the run has them.
 struct RunAnalysis {
   const RunData* run = nullptr;
   SteadyState steady;
@@ -22,6 +24,7 @@ struct RunAnalysis {
   BootstrapExponent bootstrap;
   std::vector<LocalExponent> local_exponents;
   VelocityDistribution velocity;
+  StructureSummary structure;
 };
 
 // One force of a box family: its run in each length (null where the length lacks it) and the
@@ -62,6 +65,8 @@ struct AnalysisResults {
 // the divergence fit.
 AnalysisResults compute_analysis(const std::vector<std::string>& args, double phi_J);
 void write_analysis_markdown(const AnalysisResults& r, std::FILE* md);
+// The structure table (structure_markdown.cpp); nothing when no run has a structure table.
+void write_structure_markdown(const AnalysisResults& r, std::FILE* md);
 Json analysis_json(const AnalysisResults& r);
 
 }  // namespace imd::analysis::detail

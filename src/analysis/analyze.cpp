@@ -24,6 +24,7 @@ RunAnalysis analyse_run(const RunData& r) {
   std::vector<Velocities> states;
   for (const auto& f : r.final_states) states.push_back(read_grain_velocities(f));
   a.velocity = velocity_distribution(states);
+  a.structure = structure_summary(r.dir);
   return a;
 }
 
