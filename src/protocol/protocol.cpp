@@ -204,8 +204,11 @@ System prepare_seed(const Scene& s, const PreparationSetup& p, PreparationReport
       place_random(sys, s.grain_count(), p.seed, s.placement_distance, [] { return stop_requested(); });
     } catch (const Interrupted& e) {
       const int sig = stop_signal();
-      throw Interrupted("seed " + std::to_string(p.checkpoints->index) + " " + e.what() +
-                        (sig ? " (signal " + std::to_string(sig) + ")" : std::string()) +
+      char seen[80] = "";
+      if (sig)
+        std::snprintf(seen, sizeof seen, " (signal %d, seen %.3f s after it)", sig,
+                      seconds_since_stop_request());
+      throw Interrupted("seed " + std::to_string(p.checkpoints->index) + " " + e.what() + seen +
                         "; nothing to checkpoint: it starts afresh on --resume");
     }
   } else {

@@ -1,8 +1,10 @@
 #include "intrudermd/protocol/seed_checkpointing.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "intrudermd/base/errors.hpp"
+#include "intrudermd/base/stop_request.hpp"
 
 namespace imd {
 
@@ -32,8 +34,12 @@ std::int64_t SeedCheckpointing::until_poll(Phase phase, std::int64_t step, std::
   return n;
 }
 
-bool SeedCheckpointing::stop_now(Phase phase, std::int64_t step) const {
-  return stop_requested() || step == (phase == Prep ? stop_prep : stop_run);
+bool SeedCheckpointing::stop_now(Phase phase, std::int64_t step) {
+  if (stop_requested()) {
+    if (noticed_after < 0.0) noticed_after = seconds_since_stop_request();
+    return true;
+  }
+  return step == (phase == Prep ? stop_prep : stop_run);
 }
 
 bool SeedCheckpointing::due(std::int64_t step) const {
@@ -49,16 +55,22 @@ ByteWriter SeedCheckpointing::begin(Phase phase) const {
 }
 
 void SeedCheckpointing::write(const ByteWriter& w, std::int64_t step) {
+  const auto t0 = std::chrono::steady_clock::now();
   write_checkpoint(path, "seed", w.bytes());
   last = std::chrono::steady_clock::now();
+  write_seconds = std::chrono::duration<double>(last - t0).count();
   last_step = step;
 }
 
 void SeedCheckpointing::interrupted(double t) const {
   const int sig = stop_signal();
+  char timing[96] = "";
+  if (sig && noticed_after >= 0.0)
+    std::snprintf(timing, sizeof timing, " (seen %.3f s after the signal, checkpoint written in %.3f s)",
+                  noticed_after, write_seconds);
   throw Interrupted("seed " + std::to_string(index) + " stopped " +
                     (sig ? "by signal " + std::to_string(sig) : std::string("as asked")) +
-                    " at t = " + std::to_string(t) + "; checkpoint " + path + " written");
+                    " at t = " + std::to_string(t) + timing + "; checkpoint " + path + " written");
 }
 
 }  // namespace imd

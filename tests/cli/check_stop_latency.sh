@@ -8,8 +8,12 @@
 # with a series row every 100 and a checkpoint every 40. One run is stopped three times and
 # resumed after each: during the placement, in the elastic phase just after its checkpoint at
 # step 40, and just after the production row at step 100. A stop answered only at the next
-# 100-step boundary takes about as long as the 100 steps before it; the test asks for less than
-# half of that.
+# 100-step boundary is seen about as long after the signal as the 100 steps before it take; the
+# test asks for less than half of that. What it bounds is the time to see the stop, which the
+# program reports (the signal handler notes the monotonic clock): the checkpoint written after
+# it costs what the disk costs (an fsync of the whole state), which scales with the grains as the
+# steps do and so cannot be separated from them by a larger scene. The outside clock checks the
+# report: the exit comes after the stop was seen and its checkpoint written.
 set -uo pipefail
 bin=$(readlink -f "$1")
 work=$(mktemp -d)
@@ -97,14 +101,22 @@ else
 fi
 [ -n "$where2" ] || { cat b3.log; fail "the resume does not say where in the elastic phase it starts"; }
 [ -n "$where3" ] || { cat b4.log; fail "the resume does not say where in the production run it starts"; }
-# The bound: well under the 100 steps before the stop (a stop answered every 100 steps waits
-# about all of them here), whatever the machine's load.
-for late in "$late1" "$late2"; do
-  awk -v l="$late" -v c="$chunk_ref" 'BEGIN { exit !(l < 0.5 * c) }' ||
-    fail "a stop took ${late} s; 100 steps take ${chunk_ref} s (the stop must not wait for a 100-step chunk)"
-done
-awk -v l="$late3" -v c="$chunk" 'BEGIN { exit !(l < 0.5 * c) }' ||
-  fail "the stop after step 100 took ${late3} s; 100 steps took ${chunk} s (the stop must not wait for a 100-step chunk)"
+# The bound: the stop is seen well within the 100 steps before it (a stop answered every 100
+# steps waits about all of them here), whatever the machine's load.
+check_seen() {  # log, outside latency, 100-step time, where
+  local seen write
+  seen=$(grep -o 'seen [0-9.]* s after' "$1" | grep -o '[0-9.]*')
+  [ -n "$seen" ] || { cat "$1"; fail "the stop $4 does not say when it was seen"; }
+  awk -v s="$seen" -v c="$3" 'BEGIN { exit !(s < 0.5 * c) }' ||
+    fail "the stop $4 was seen ${seen} s after the signal; 100 steps take $3 s (it must not wait for a 100-step chunk)"
+  write=$(grep -o 'checkpoint written in [0-9.]* s' "$1" | grep -o '[0-9.]*')
+  awk -v s="$seen" -v w="${write:-0}" -v l="$2" 'BEGIN { exit !(s + w <= l + 0.002) }' ||
+    fail "the stop $4 reports ${seen} s to see it and ${write:-0} s for its checkpoint, yet the run exited ${2} s after the signal"
+  echo "check_stop_latency: the stop $4 was seen ${seen} s after the signal${write:+, its checkpoint written in ${write} s}"
+}
+check_seen b1.log "$late1" "$chunk_ref" "in the placement"
+check_seen b2.log "$late2" "$chunk_ref" "in the elastic phase"
+check_seen b3.log "$late3" "$chunk" "after step 100"
 # The stops landed inside the phases, off the checkpoint and row boundaries.
 # The phase's last step boundary (t = 0) is in it too: a stop there checkpoints before the switch-on.
 awk -v t="$where2" 'BEGIN { exit !(t > -0.03 && t <= 0) }' || fail "the elastic-phase stop landed at t = $where2"

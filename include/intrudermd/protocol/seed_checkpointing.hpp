@@ -26,14 +26,17 @@ struct SeedCheckpointing {
   // that long (or one step, when a step takes longer) whatever a step costs. Every step boundary
   // is a checkpoint boundary, so the chunks' lengths do not change the trajectory.
   std::int64_t until_poll(Phase phase, std::int64_t step, std::int64_t limit);
-  // A stop is asked for (a signal, or the tests' step count of this phase).
-  bool stop_now(Phase phase, std::int64_t step) const;
+  // A stop is asked for (a signal, or the tests' step count of this phase); notes how long after
+  // the signal it was seen.
+  bool stop_now(Phase phase, std::int64_t step);
   // A checkpoint is due at `step` (every_steps since the last one, or every_wall seconds).
   bool due(std::int64_t step) const;
   // A payload that starts with the phase and the fingerprint.
   ByteWriter begin(Phase phase) const;
   void write(const ByteWriter& w, std::int64_t step);
-  // Throws Interrupted saying at what time the seed stopped and where its checkpoint is.
+  // Throws Interrupted saying at what time the seed stopped, how long after the signal it saw the
+  // stop and took to write its checkpoint (what a batch system's grace period must cover), and
+  // where the checkpoint is.
   [[noreturn]] void interrupted(double t) const;
 
   static constexpr double kPollSeconds =
@@ -41,6 +44,8 @@ struct SeedCheckpointing {
   static constexpr std::int64_t kMaxChunk = std::int64_t{1} << 20;
   std::int64_t pace = 1;         // steps per chunk; the first chunk measures the rate
   std::int64_t chunk_steps = 0;  // the chunk being run (0: none yet)
+  double noticed_after = -1.0;   // seconds from the stop signal to the poll that saw it (-1: none)
+  double write_seconds = 0.0;    // the last checkpoint's write, fsync included
   std::chrono::steady_clock::time_point chunk_start;
 };
 
