@@ -164,18 +164,31 @@ TEST(TIntervals, ForceGroupsPassTheSeedsOfTheirRuns) {
   EXPECT_DOUBLE_EQ(g.fixed.V_cross.dof, 7.0);
 }
 
-// The linear set is chosen with known-error intervals, whatever quantile mu is quoted with: the
-// committed phi 0.10 long-box points (F = 1, 3: 8 seeds; 10, 30: 4 seeds; F_cross near 28) keep
-// F = 30 out, whose 1% error would otherwise set mu (0.098 instead of the Stokes line's 0.12).
+// The linear set is chosen with known-error intervals, whatever quantile mu is quoted with. Four
+// seeds a point at the phi 0.10 long-box forces (F_cross near 28), with V(30) where the t interval
+// of the four-point slope takes in 1 and the normal one does not (the test checks that first): a
+// choice made with the t quantile keeps F = 30, whose 1% error then sets mu (0.100 instead of the
+// Stokes line's 0.12).
 TEST(TIntervals, TheLinearSetDoesNotGrowWithTheQuantile) {
   const std::vector<double> F{1, 3, 10, 30}, V{0.116, 0.371, 1.17, 2.92}, se{0.031, 0.047, 0.17, 0.034};
+  FitOptions t;
+  t.point_dof = {3.0, 3.0, 3.0, 3.0};
+  const PowerLawFit with_t = fit_power_law(F, V, se, t), with_z = fit_power_law(F, V, se, FitOptions{});
+  ASSERT_TRUE(with_t.ok && with_z.ok);
+  ASSERT_TRUE(with_t.beta.contains(1.0)) << with_t.beta.lo << " " << with_t.beta.hi;
+  ASSERT_FALSE(with_z.beta.contains(1.0)) << with_z.beta.lo << " " << with_z.beta.hi;
+
   MobilityOptions o;
-  o.point_dof = {7.0, 7.0, 3.0, 3.0};
+  o.point_dof = t.point_dof;
   const MobilityFit m = fit_mobility(F, V, se, o);
   ASSERT_TRUE(m.found);
   EXPECT_EQ(m.n_linear, 3u);
   EXPECT_DOUBLE_EQ(m.F_max_linear, 10.0);
-  EXPECT_NEAR(m.mu.value, 0.12, 0.01);
+  EXPECT_NEAR(m.mu.value, 0.12, 0.005);
   EXPECT_GT(m.mu.dof, 3.0);  // quoted with the t quantile of its points
   EXPECT_TRUE(std::isfinite(m.mu.dof));
+  // With the errors known throughout, the same set.
+  const MobilityFit known = fit_mobility(F, V, se, MobilityOptions{});
+  EXPECT_EQ(known.n_linear, 3u);
+  EXPECT_DOUBLE_EQ(known.mu.value, m.mu.value);
 }
