@@ -13,27 +13,6 @@ void size_snapshot(const System& sys, KineticSnapshot& snap) {
   for (Array* a : {&snap.x, &snap.y, &snap.z, &snap.fx, &snap.fy, &snap.fz}) a->assign(n, 0.0);
 }
 
-void snapshot_grains(const System& sys, KineticSnapshot& snap, std::size_t begin, std::size_t end) {
-  const Grains& g = sys.grains;
-  const double* __restrict x = g.x.data();
-  const double* __restrict y = g.y.data();
-  const double* __restrict z = g.z.data();
-  const double* __restrict fx = g.fx.data();
-  const double* __restrict fy = g.fy.data();
-  const double* __restrict fz = g.fz.data();
-  double* __restrict qx = snap.x.data();
-  double* __restrict qy = snap.y.data();
-  double* __restrict qz = snap.z.data();
-  double* __restrict qfx = snap.fx.data();
-  double* __restrict qfy = snap.fy.data();
-  double* __restrict qfz = snap.fz.data();
-#pragma omp simd
-  for (std::size_t i = begin; i < end; ++i) {
-    qx[i] = x[i], qy[i] = y[i], qz[i] = z[i];
-    qfx[i] = fx[i], qfy[i] = fy[i], qfz[i] = fz[i];
-  }
-}
-
 void snapshot_intruder(const System& sys, KineticSnapshot& snap) {
   if (!sys.intruder.present) return;
   for (int c = 0; c < 3; ++c) snap.intruder[c] = sys.intruder.x[c], snap.intruder[3 + c] = sys.intruder.f[c];
@@ -59,9 +38,11 @@ inline double nearest_image(double d, double L, double h) {
   return d < -h ? d + L : above;
 }
 
-}  // namespace
-
-double grains_work_since(const System& sys, KineticSnapshot& snap, std::size_t begin, std::size_t end) {
+// One pass over grains [begin, end): with Work, the largest |work| of a grain since the snapshot
+// (the mean of the two forces dotted with the minimum-image displacement); then the snapshot
+// taken anew. One kernel for both, so that the copy the ledger's next step reads is the same code.
+template <bool Work>
+double grains_pass(const System& sys, KineticSnapshot& snap, std::size_t begin, std::size_t end) {
   const Grains& g = sys.grains;
   const double Lx = sys.box.L[0], Ly = sys.box.L[1], Lz = sys.box.L[2];
   const double hx = 0.5 * Lx, hy = 0.5 * Ly, hz = 0.5 * Lz;  // as Box::min_image computes them
@@ -80,17 +61,29 @@ double grains_work_since(const System& sys, KineticSnapshot& snap, std::size_t b
   double most = 0.0;
 #pragma omp simd reduction(max : most)
   for (std::size_t i = begin; i < end; ++i) {
-    // The components in order x, y, z, each product rounded before its addition (this layer
-    // is compiled without contraction): the bits of the ledger's definition.
-    double w = 0.5 * (qfx[i] + fx[i]) * nearest_image(x[i] - qx[i], Lx, hx);
-    w += 0.5 * (qfy[i] + fy[i]) * nearest_image(y[i] - qy[i], Ly, hy);
-    w += 0.5 * (qfz[i] + fz[i]) * nearest_image(z[i] - qz[i], Lz, hz);
+    if constexpr (Work) {
+      // The components in order x, y, z, each product rounded before its addition (this layer
+      // is compiled without contraction): the bits of the ledger's definition.
+      double w = 0.5 * (qfx[i] + fx[i]) * nearest_image(x[i] - qx[i], Lx, hx);
+      w += 0.5 * (qfy[i] + fy[i]) * nearest_image(y[i] - qy[i], Ly, hy);
+      w += 0.5 * (qfz[i] + fz[i]) * nearest_image(z[i] - qz[i], Lz, hz);
+      const double a = std::abs(w);
+      most = a > most ? a : most;
+    }
     qx[i] = x[i], qy[i] = y[i], qz[i] = z[i];
     qfx[i] = fx[i], qfy[i] = fy[i], qfz[i] = fz[i];
-    const double a = std::abs(w);
-    most = a > most ? a : most;
   }
   return most;
+}
+
+}  // namespace
+
+void snapshot_grains(const System& sys, KineticSnapshot& snap, std::size_t begin, std::size_t end) {
+  grains_pass<false>(sys, snap, begin, end);
+}
+
+double grains_work_since(const System& sys, KineticSnapshot& snap, std::size_t begin, std::size_t end) {
+  return grains_pass<true>(sys, snap, begin, end);
 }
 
 double turnover_of(const std::vector<double>& grains_most, int threads, const System& sys,
