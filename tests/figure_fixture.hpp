@@ -92,6 +92,36 @@ inline void write_heated_runs(const fs::path& root, std::mt19937_64& rng) {
     write_fake(root / ("x" + std::to_string(xi)), {0.3, 0.0, 0.0, xi, 0.0, 0.7 * std::pow(xi, 4.0 / 3.0)},
                rng, true);
 }
+
+// Grain runs without an intruder, with the structure tables the structure recorder's ensemble
+// writes (the header of src/ensemble/structure_ensemble.cpp): a fluid (phi 0.40: MSD t^2 then t,
+// F_s to zero) and a caged one (0.465: a plateau, a growing solid-like fraction). The fluid's
+// first MSD row has an error larger than itself, so its band's lower end is not positive.
+inline void write_structure_runs(const fs::path& root, std::mt19937_64& rng) {
+  for (const double phi : {0.40, 0.465}) {
+    const fs::path d = root / ("phi" + std::to_string(phi));
+    write_fake(d, {phi, 0.0, 0.0, 1.0, 0.0, 1.0, {30.0, 15.0, 15.0}}, rng, false);
+    const bool caged = phi > 0.45;
+    std::ofstream m(d / "msd_ensemble.csv");
+    m.precision(17);
+    m << "t,msd,msd_se,msd_x,msd_x_se,alpha2,alpha2_se,F_s,F_s_se,seeds\n";
+    for (int i = 0; i <= 40; ++i) {
+      const double t = 1e-3 * std::pow(10.0, i / 8.0);
+      const double msd = caged ? 0.05 * t * t / (t * t + 0.01) + 1e-3 * t : t * t / (1.0 + t);
+      const double se = i == 0 && !caged ? 2.0 * msd : 0.02 * msd;
+      const double a2 = caged ? 0.6 * t / (t + 10.0) : -0.01 + 0.1 * t / (1.0 + t * t);
+      const double Fs = std::exp(-msd);
+      m << t << ',' << msd << ',' << se << ',' << msd / 3 << ',' << se / 3 << ',' << a2 << ",0.02," << Fs
+        << ",0.01,4\n";
+    }
+    std::ofstream c(d / "crystal_ensemble.csv");
+    c << "t,q6,q6_se,solid_fraction,solid_fraction_se,neighbours,neighbours_se,seeds\n";
+    for (int i = 0; i <= 20; ++i) {
+      const double t = 10.0 * i;
+      c << t << ",0.02,0.001," << (caged ? 0.08 + 0.001 * t : 0.0002) << ",0.005,8.3,0.01,4\n";
+    }
+  }
+}
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif

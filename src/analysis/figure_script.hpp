@@ -86,6 +86,9 @@ void fig_velocity(Writer& w, const std::vector<RunData>& runs, const std::vector
 // The cloud around the intruder (figures_cloud.cpp): a map and an axial profile per run with an
 // ensemble_cloud.csv.
 void fig_cloud(Writer& w, const std::vector<RunData>& runs);
+// The grains' structure against time (figures_structure.cpp): one figure per box and intruder
+// with the runs that have msd_ensemble.csv or crystal_ensemble.csv.
+void fig_structure(Writer& w, const std::vector<RunData>& runs);
 
 // File names from base names, the box appended only where one base name has runs in two or more
 // boxes: an analysis of one box keeps the names REPORT.md links to.

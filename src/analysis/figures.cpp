@@ -30,6 +30,7 @@ FiguresResult make_figures(const std::vector<std::string>& args, const FiguresOp
   figure::fig_ts(w, tgs);
   figure::fig_velocity(w, runs, tgs, groups);
   figure::fig_cloud(w, runs);
+  figure::fig_structure(w, runs);
 
   FiguresResult res;
   res.figures = w.figures;

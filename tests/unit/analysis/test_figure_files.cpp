@@ -85,7 +85,7 @@ void write_cloud(const fs::path& d, std::mt19937_64& rng) {
 // The fixture: k = 5 at phi 0.1 ... 0.4 over nine forces (Figs. 2-5; Fig. 1 at phi 0.1 with two
 // field files; per-seed series at phi 0.4), k = 3 at phi 0.3 in a 30- and a 60-long box with two
 // V_s < 0 in the short one (Fig. 3 per box, the box comparison, the note), and four heated runs
-// with final states (T_s(xi), the velocity distribution).
+// with final states (T_s(xi), the velocity distribution), and two grain runs with structure tables.
 // GCC 12 reports a bogus overlap (-Wrestrict) in std::string's insert when a literal is prepended to
 // a temporary string, as in the directory names here: GCC bug 105329.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -109,6 +109,7 @@ fs::path fixture(const std::string& tag) {
                        {0.3, 3.0, F, 1.0, V, 1.0, {Lx, 15.0, 15.0}}, rng, false);
     }
   test::write_heated_runs(root / "heated", rng);
+  test::write_structure_runs(root / "grains", rng);
   return root;
 }
 #if defined(__GNUC__) && !defined(__clang__)
@@ -212,8 +213,9 @@ class FigureFiles : public ::testing::Test {
     root_ = new fs::path(fixture("figure_files"));
     FiguresOptions o;
     o.out = (*root_ / "figs").string();
-    result_ = new FiguresResult(make_figures(
-        {(*root_ / "pulled").string(), (*root_ / "boxes").string(), (*root_ / "heated").string()}, o));
+    result_ = new FiguresResult(make_figures({(*root_ / "pulled").string(), (*root_ / "boxes").string(),
+                                              (*root_ / "heated").string(), (*root_ / "grains").string()},
+                                             o));
     std::string cmd = std::string(kPython) + " '" + INTRUDERMD_SOURCE_DIR + "/tests/python/svg_texts.py' '" +
                       o.out + "/texts.json'";
     for (const auto& f : result_->figures) cmd += " '" + o.out + "/" + f.name + ".svg'";
@@ -258,10 +260,11 @@ class FigureFiles : public ::testing::Test {
 void FigureFiles::EveryFigureOfTheFixtureIsDrawn() {
   std::vector<std::string> names;
   for (const auto& f : result_->figures) names.push_back(f.name);
-  for (const char* want : {"fig1_phi0.1_k5", "fig2_phi0.1_k5", "fig2_phi0.3_k3_L30x15x15", "fig3_phi0.1",
-                           "fig3_phi0.3_L30x15x15", "fig3_phi0.3_L60x15x15", "fig3_boxes_phi0.3_k3",
-                           "fig4_k5", "fig5_phi0.1_k5", "fig5_phi0.4_k5", "ts_xi_phi0.3",
-                           "velocity_distribution", "cloud_phi0.1_k5_F10_map", "cloud_phi0.1_k5_F10_axis"})
+  for (const char* want :
+       {"fig1_phi0.1_k5", "fig2_phi0.1_k5", "fig2_phi0.3_k3_L30x15x15", "fig3_phi0.1",
+        "fig3_phi0.3_L30x15x15", "fig3_phi0.3_L60x15x15", "fig3_boxes_phi0.3_k3", "fig4_k5", "fig5_phi0.1_k5",
+        "fig5_phi0.4_k5", "ts_xi_phi0.3", "velocity_distribution", "cloud_phi0.1_k5_F10_map",
+        "cloud_phi0.1_k5_F10_axis", "structure"})
     EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
 }
 

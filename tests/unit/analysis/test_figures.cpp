@@ -453,3 +453,47 @@ TEST(Figures, BoxLengthsSideBySideWithTheSyntheticValuesAndSlopes) {
   for (const auto& name : one) EXPECT_NE(name.rfind("fig3_boxes", 0), 0u) << name;
   EXPECT_FALSE(fs::exists(fs::path(o.out) / "fig3_boxes_phi0.3_k3.dat"));
 }
+
+// The structure figure's bands are each row's 95% t interval over its seeds (4: 3.182 standard
+// errors); the MSD band, on a log axis, keeps the mean as its lower end where mean - half-width is
+// not positive; alpha2's band goes below zero as it is.
+TEST(Figures, StructureBandsAreEachRowsTInterval) {
+  const fs::path root = test::scratch_dir("figures_structure");
+  fs::remove_all(root);
+  std::mt19937_64 rng(5);
+  test::write_structure_runs(root / "grains", rng);
+  FiguresOptions o;
+  o.out = (root / "figs").string();
+  o.render = false;
+  const FiguresResult r = make_figures({(root / "grains").string()}, o);
+  ASSERT_EQ(names(r), std::vector<std::string>{"structure"});
+  std::ifstream in(fs::path(o.out) / "structure_msd.dat");
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  while (std::getline(in, line) && rows.size() < 2) {  // the fluid's first two rows
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream f(line);
+    std::vector<double> v(10);
+    for (double& x : v) f >> x;
+    rows.push_back(v);
+  }
+  ASSERT_EQ(rows.size(), 2u);
+  const double q = 3.182446305;  // t quantile, 3 dof
+  const double t1 = 1e-3 * std::pow(10.0, 1.0 / 8.0), msd1 = t1 * t1 / (1.0 + t1);
+  EXPECT_NEAR(rows[1][0], t1, 1e-12);
+  EXPECT_NEAR(rows[1][1], msd1, 1e-9 * msd1);
+  EXPECT_NEAR(rows[1][3] - rows[1][1], q * 0.02 * msd1, 1e-6 * msd1);
+  EXPECT_NEAR(rows[1][1] - rows[1][2], q * 0.02 * msd1, 1e-6 * msd1);
+  EXPECT_NEAR(rows[1][6] - rows[1][4], q * 0.02, 1e-8);
+  EXPECT_NEAR(rows[1][9] - rows[1][7], q * 0.01, 1e-8);
+  // Row 0: an error of twice the MSD; the band's lower end is the mean, its upper end as computed.
+  EXPECT_DOUBLE_EQ(rows[0][2], rows[0][1]);
+  EXPECT_NEAR(rows[0][3], rows[0][1] * (1.0 + 2.0 * q), 1e-6 * rows[0][3]);
+  EXPECT_LT(rows[0][5], 0.0);  // alpha2 - 3.18 * 0.02 with alpha2 near -0.01
+  // Four panels, each run drawn in each.
+  const std::string gp = test::slurp(fs::path(o.out) / "structure.gp");
+  EXPECT_NE(gp.find("multiplot layout 2,2"), std::string::npos);
+  for (const char* panel : {"(a) mean-square", "(b) non-Gaussian", "(c) self-intermediate", "(d) solid-like"})
+    EXPECT_NE(gp.find(panel), std::string::npos) << panel;
+  EXPECT_NE(gp.find("'structure_crystal.dat' index 1"), std::string::npos);
+}
