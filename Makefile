@@ -106,10 +106,11 @@ bench-lammps: build
 # root, not by `make deps`: only the figure needs it).
 ACCURACY_PY    ?= /usr/bin/python3
 ACCURACY_NICE  ?= 0
+ACCURACY_JOBS  ?= $(shell nproc)
 COST_FLAGS     ?=
 accuracy-errors: build
 	@$(ACCURACY_PY) tools/accuracy/errors.py --bin $(BUILD)/intrudermd --out data/accuracy \
-	    --work runs/accuracy/errors --nice $(ACCURACY_NICE) --log runs/accuracy/errors.log
+	    --work runs/accuracy/errors --nice $(ACCURACY_NICE) --jobs $(ACCURACY_JOBS) --log runs/accuracy/errors.log
 
 accuracy-cost: build
 	@$(ACCURACY_PY) tools/accuracy/cost.py --bin $(BUILD)/intrudermd --out data/accuracy \

@@ -8,6 +8,7 @@ elastic drift) into a fresh temporary directory; then:
     t half-width with t(0.975, 2) = 4.302652729749464;
   - a guard-0 variant that took no sub-step carries the guard-2 values;
   - a second run of the stage skips the finished case and rewrites nothing;
+  - --jobs 2 gives the same runs table (wall times aside); the seed budget by (phi, F), else phi;
   - the table step writes choice.csv with its columns;
   - the cost stage refuses a busy machine (a load file saying 3.00): exit 75, the message names the
     load, and nothing is timed or written.
@@ -108,6 +109,26 @@ before = os.stat(table).st_mtime_ns
 p = errors_stage()
 check(p.returncode == 0 and "skipped" in p.stderr, f"the rerun skips the finished case ({p.stderr[-500:]})")
 check(os.stat(table).st_mtime_ns == before, "the rerun leaves the case's table as it was")
+
+# Two seeds at once (--jobs 2) into fresh directories: the same runs table, wall times aside.
+out2, work2 = os.path.join(tmp, "out_jobs2"), os.path.join(tmp, "work_jobs2")
+p = subprocess.run([sys.executable, os.path.join(tools, "errors.py"), "--bin", binary, "--plan", "tiny",
+                    "--out", out2, "--work", work2, "--jobs", "2"], capture_output=True, text=True)
+check(p.returncode == 0, f"errors.py --jobs 2 exits 0 ({p.stderr[-1000:]})")
+if p.returncode == 0:
+    runs2 = pd.read_csv(os.path.join(out2, "errors", "runs_phi0.3_F20.csv"))
+    check(runs.drop(columns="wall_s").equals(runs2.drop(columns="wall_s")),
+          "--jobs 2 gives the runs table of --jobs 1")
+    check('"jobs": 2' in open(os.path.join(out2, "errors_meta.json")).read(), "errors_meta.json records the jobs")
+
+# The seed budget: by (phi, F), else by phi.
+sys.path.insert(0, tools)
+import errors  # noqa: E402
+
+plan = dict(seeds_max={0.1: 32, (0.1, 2500.0): 200})
+check(errors.seed_cap(plan, 0.1, 2500.0) == 200 and errors.seed_cap(plan, 0.1, 20.0) == 32,
+      "seed_cap: the (phi, F) cap, else phi's")
+check(errors.jsonable(plan) == {"seeds_max": {0.1: 32, "0.1,2500": 200}}, "the plan's (phi, F) keys in the meta")
 
 # The table step.
 p = subprocess.run([sys.executable, os.path.join(tools, "table.py"), "--out", out, "--no-plot"],

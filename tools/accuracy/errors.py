@@ -19,6 +19,7 @@ table at once (--out/errors/); a rerun skips what is there. Writes, under --out:
   errors_meta.json         the plan, the command, the binary, the load (not used by any result)
 """
 import argparse
+import concurrent.futures
 import json
 import math
 import os
@@ -56,6 +57,7 @@ class Study:
     def __init__(self, args, plan):
         self.plan, self.out, self.work = plan, args.out, args.work
         self.runner = common.Runner(args.bin, nice=args.nice, threads=1)
+        self.jobs = max(1, args.jobs)
         self.cache = os.path.join(self.work, "prepared")
         self.log = args.log
         if self.log:
@@ -123,6 +125,17 @@ class Study:
                     rows.append(self.variant(phi, force, seed, dt, g, init))
         return rows
 
+    def seeds_rows(self, phi, force, seeds):
+        """seed_rows of each seed, `jobs` seeds at a time (each seed's runs are independent
+        processes of one thread, deterministic: the rows do not depend on the jobs), in seed order."""
+        seeds = list(seeds)
+        if self.jobs == 1 or len(seeds) < 2:
+            parts = [self.seed_rows(phi, force, s) for s in seeds]
+        else:
+            with concurrent.futures.ThreadPoolExecutor(self.jobs) as pool:
+                parts = list(pool.map(lambda s: self.seed_rows(phi, force, s), seeds))
+        return [r for part in parts for r in part]
+
     def dts(self, force):
         return self.plan["dts_large_force"] if force >= self.plan["large_force"] else self.plan["dts"]
 
@@ -135,11 +148,10 @@ class Study:
             return
         p = self.plan
         t0, cpu0 = time.monotonic(), child_cpu()
-        rows = [r for s in range(p["seeds_pilot"]) for r in self.seed_rows(phi, force, s)]
-        cap = p["seeds_max"][phi] if isinstance(p["seeds_max"], dict) else p["seeds_max"]
-        need = seeds_needed(pd.DataFrame(rows), p["target"], p["seeds_pilot"], cap)
+        rows = self.seeds_rows(phi, force, range(p["seeds_pilot"]))
+        need = seeds_needed(pd.DataFrame(rows), p["target"], p["seeds_pilot"], seed_cap(p, phi, force))
         self.say(f"{name}: pilot of {p['seeds_pilot']} seeds asks for {need}")
-        rows += [r for s in range(p["seeds_pilot"], need) for r in self.seed_rows(phi, force, s)]
+        rows += self.seeds_rows(phi, force, range(p["seeds_pilot"], need))
         frame = pd.DataFrame(rows)[RUN_COLUMNS].sort_values(["seed", "dt", "guard"])
         frame["seeds_planned"] = need
         common.write_csv(table, frame)
@@ -215,6 +227,22 @@ def child_cpu():
 def read_record(path):
     with open(path) as fh:
         return json.load(fh)
+
+
+def jsonable(value):
+    """The plan for errors_meta.json: a (phi, F) key as "phi,F"."""
+    if isinstance(value, dict):
+        return {(",".join(f"{k:g}" for k in key) if isinstance(key, tuple) else key): jsonable(v)
+                for key, v in value.items()}
+    return value
+
+
+def seed_cap(plan, phi, force):
+    """The case's seed budget: seeds_max keyed by (phi, F), else by phi, else one number."""
+    cap = plan["seeds_max"]
+    if not isinstance(cap, dict):
+        return cap
+    return cap.get((phi, force), cap.get(phi))
 
 
 def seeds_needed(runs, target, pilot, cap):
@@ -294,6 +322,7 @@ def main():
     ap.add_argument("--work", default="runs/accuracy/errors")
     ap.add_argument("--plan", default="full", choices=sorted(PLANS))
     ap.add_argument("--nice", type=int, default=0)
+    ap.add_argument("--jobs", type=int, default=1, help="seeds run at once, one thread each (the results do not change)")
     ap.add_argument("--log", default="", help="append progress lines to this file")
     ap.add_argument("--summarize", action="store_true", help="only rewrite errors.csv and drift.csv")
     a = ap.parse_args()
@@ -301,9 +330,9 @@ def main():
     os.makedirs(os.path.join(a.out, "errors"), exist_ok=True)
     if not a.summarize:
         study = Study(a, plan)
-        meta = dict(command=" ".join(sys.argv), plan_name=a.plan, plan=plan, binary=a.bin,
+        meta = dict(command=" ".join(sys.argv), plan_name=a.plan, plan=jsonable(plan), binary=a.bin,
                     version=subprocess.run([a.bin, "--version"], capture_output=True, text=True).stdout.strip(),
-                    loadavg_start=common.loadavg(), nice=a.nice, threads=1, jobs=1)
+                    loadavg_start=common.loadavg(), nice=a.nice, threads=1, jobs=a.jobs)
         common.write_json(os.path.join(a.out, "errors_meta.json"), meta)
         t0 = time.monotonic()
         study.drift()

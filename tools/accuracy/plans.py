@@ -12,9 +12,16 @@ PLANS = {
         dts=[0.00025, 0.0005, 0.001], dts_large_force=[0.000125, 0.00025, 0.0005, 0.001],
         large_force=2500.0, guards=[0, 2],
         target=0.005,  # the 95% half-width the seed count aims at (relative)
-        # Seeds: the cap is the budget (about 70 minutes of one core for the whole stage); phi 0.465
-        # costs about 5x phi 0.30 a seed and gets half the seeds.
-        seeds_pilot=8, seeds_max={0.10: 32, 0.30: 32, 0.465: 16},
+        # Seeds: the cap is the budget. At F = 500 and 2500 it is what a 0.5% half-width of V_s
+        # costs, sized from the 32-seed (16 at phi 0.465) run's relative sd of V_s (1.2-3.1%) and
+        # pair correlations (-0.2 to 0.4): n = (2 t sqrt(2) sd / 0.005)^2 (docs/design/accuracy.md,
+        # "Seeds"); phi 0.465 at F = 500 (sd 3.1%, 300 seeds) is held at 96. At the Stokes forces V_s
+        # needs thousands of seeds and is reported as a bound at 32 (16 at phi 0.465, whose seed
+        # costs about 5x phi 0.30's).
+        seeds_pilot=8,
+        seeds_max={0.10: 32, 0.30: 32, 0.465: 16,
+                   (0.10, 500.0): 250, (0.10, 2500.0): 200, (0.30, 500.0): 96, (0.30, 2500.0): 90,
+                   (0.465, 500.0): 96, (0.465, 2500.0): 48},
         cases=[(0.10, 20.0), (0.10, 500.0), (0.10, 2500.0),
                (0.30, 20.0), (0.30, 500.0), (0.30, 2500.0),
                (0.465, 100.0), (0.465, 500.0), (0.465, 2500.0)],
