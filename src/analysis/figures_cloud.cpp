@@ -98,6 +98,23 @@ std::string profile_table(const std::string& source, const CloudTable& t) {
   return o.str();
 }
 
+// The maps' shape: the cells' true aspect (r against x at one scale) where it is 1/4 or more;
+// a longer domain (the whole length of a paper-sized box is 70 against a radius of 7.5) has its
+// r axis stretched to 1/4 of its length, and the label says by how much, so that the map and its
+// colour bar keep a readable height.
+std::string map_shape(const CloudTable& t) {
+  const auto &x = t.column.at("x"), &r = t.column.at("r");
+  const auto [xlo, xhi] = std::minmax_element(x.begin(), x.end());
+  const double length = *xhi - *xlo, radius = *std::max_element(r.begin(), r.end());
+  constexpr double kLeast = 0.25;
+  if (!(length > 0.0) || !(radius > 0.0) || radius / length >= kLeast)
+    return "set size ratio -1\nset ylabel 'r  (R_1)'\n";
+  char b[160];
+  std::snprintf(b, sizeof b, "set size ratio %g\nset ylabel 'r  (R_1, stretched %.3g×)'\n", kLeast,
+                kLeast * length / radius);
+  return b;
+}
+
 }  // namespace
 
 void fig_cloud(Writer& w, const std::vector<RunData>& runs) {
@@ -120,8 +137,8 @@ void fig_cloud(Writer& w, const std::vector<RunData>& runs) {
     map.caption = "the cloud in the intruder's frame: packing fraction and granular temperature over (x, r)";
     w.table(map, map.name + ".dat", map_table(source, t));
     std::ostringstream gm;
-    gm << "set multiplot layout 2,1 title " << quoted(title) << "\nset view map\nset size ratio -1\n"
-       << "set xlabel 'x - x_{int}  (R_1, + ahead)'\nset ylabel 'r  (R_1)'\nset pm3d corners2color c1\n"
+    gm << "set multiplot layout 2,1 title " << quoted(title) << "\nset view map\n"
+       << map_shape(t) << "set xlabel 'x - x_{int}  (R_1, + ahead)'\nset pm3d corners2color c1\n"
        << "set title 'packing fraction φ'\nsplot " << quoted(map.name + ".dat") << " u 1:2:3 w pm3d notitle\n"
        << "set title 'granular temperature T  (u / k_B)'\nsplot " << quoted(map.name + ".dat")
        << " u 1:2:4 w pm3d notitle\nunset multiplot\n";

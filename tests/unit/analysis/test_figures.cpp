@@ -10,8 +10,11 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/analysis/cloud_fields.hpp"
+#include "intrudermd/analysis/cloud_table.hpp"
 #include "intrudermd/base/errors.hpp"
 #include "intrudermd/analysis/figures.hpp"
 #include "intrudermd/io/scene.hpp"
@@ -496,4 +499,52 @@ TEST(Figures, StructureBandsAreEachRowsTInterval) {
   for (const char* panel : {"(a) mean-square", "(b) non-Gaussian", "(c) self-intermediate", "(d) solid-like"})
     EXPECT_NE(gp.find(panel), std::string::npos) << panel;
   EXPECT_NE(gp.find("'structure_crystal.dat' index 1"), std::string::npos);
+}
+
+// The cloud map keeps the cells' true aspect unless the domain is longer than 4 radii, where r is
+// stretched to a quarter of the length and the label says by how much (a paper-sized box's whole
+// length, 70 against a radius of 7.5, is otherwise a strip a few pixels high).
+TEST(Figures, ALongCloudMapIsStretchedAndSaysSo) {
+  const fs::path root = test::scratch_dir("figures_cloud_shape");
+  fs::remove_all(root);
+  for (const auto& [name, half, radius] :
+       {std::tuple<const char*, double, double>{"short", 8.0, 6.0}, {"long", 35.0, 7.0}}) {
+    Scene s = default_scene();
+    s.box = {2.0 * half + 2.0, 2.0 * radius + 1.0, 2.0 * radius + 1.0};
+    for (const std::string set : {"cloud.interval=0.5", "cloud.dx=1.0", "cloud.dr=1.0", "cloud.width=0.7"})
+      apply_override(s, set);
+    apply_override(s, "cloud.behind=" + std::to_string(half));
+    apply_override(s, "cloud.ahead=" + std::to_string(half));
+    apply_override(s, "cloud.radius=" + std::to_string(radius));
+    System sys = test::make_system(s.box, 0.0, 5.0);
+    sys.intruder.x = {half + 1.0, radius + 0.5, radius + 0.5};
+    sys.grains.resize(200);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (std::size_t i = 0; i < 200; ++i)
+      sys.grains.x[i] = s.box[0] * u(rng), sys.grains.y[i] = s.box[1] * u(rng),
+      sys.grains.z[i] = s.box[2] * u(rng);
+    CloudSums sums(cloud_grid(s));
+    add_cloud_sample(sys, {}, std::vector<std::uint8_t>(200, 0), {}, sums);
+    const fs::path d = root / name;
+    write_fake(d, {0.1, 5.0, 10.0, 1.0, 1.0, 1.0, s.box}, rng, false);
+    std::ofstream(d / "ensemble_cloud.csv") << cloud_ensemble_csv(s, {sums});
+  }
+  FiguresOptions o;
+  o.out = (root / "figs").string();
+  o.render = false;
+  const FiguresResult r = make_figures({(root / "short").string(), (root / "long").string()}, o);
+  std::string short_map, long_map;
+  for (const auto& f : r.figures) {
+    if (f.name.find("_map") == std::string::npos) continue;
+    const std::string gp = test::slurp(fs::path(o.out) / (f.name + ".gp"));
+    (gp.find("box 18 × 13 × 13") != std::string::npos ? short_map : long_map) = gp;
+  }
+  ASSERT_FALSE(short_map.empty());
+  ASSERT_FALSE(long_map.empty());
+  EXPECT_NE(short_map.find("set size ratio -1"), std::string::npos);
+  EXPECT_EQ(short_map.find("stretched"), std::string::npos);
+  EXPECT_NE(long_map.find("set size ratio 0.25"), std::string::npos);
+  // Cells from x = -35 to 35 (centres -34.5 ... 34.5) and r to 6.5: 0.25 x 69 / 6.5 = 2.65.
+  EXPECT_NE(long_map.find("stretched 2.65×"), std::string::npos) << long_map;
 }
