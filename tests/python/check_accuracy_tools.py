@@ -18,6 +18,7 @@ Exit 0 when every check passes, 1 on a failure, 77 (skip) when pandas or scipy i
 unless CI=true, where a missing library is a failure.
 """
 import atexit
+import json
 import math
 import os
 import shutil
@@ -128,7 +129,9 @@ import errors  # noqa: E402
 plan = dict(seeds_max={0.1: 32, (0.1, 2500.0): 200})
 check(errors.seed_cap(plan, 0.1, 2500.0) == 200 and errors.seed_cap(plan, 0.1, 20.0) == 32,
       "seed_cap: the (phi, F) cap, else phi's")
-check(errors.jsonable(plan) == {"seeds_max": {0.1: 32, "0.1,2500": 200}}, "the plan's (phi, F) keys in the meta")
+check(errors.jsonable(plan) == {"seeds_max": {"0.1": 32, "0.1,2500": 200}}, "the plan's (phi, F) keys in the meta")
+check(json.dumps(errors.jsonable(errors.PLANS["full"]), sort_keys=True).count('"0.1,2500": 200') == 1,
+      "the full plan writes as errors_meta.json does (sorted keys)")
 
 # The table step.
 p = subprocess.run([sys.executable, os.path.join(tools, "table.py"), "--out", out, "--no-plot"],

@@ -230,10 +230,15 @@ def read_record(path):
 
 
 def jsonable(value):
-    """The plan for errors_meta.json: a (phi, F) key as "phi,F"."""
+    """The plan for errors_meta.json, whose keys are sorted: every key a string, a number as
+    "%g", a (phi, F) key as "phi,F"."""
+    def key_text(key):
+        if isinstance(key, tuple):
+            return ",".join(f"{k:g}" for k in key)
+        return f"{key:g}" if isinstance(key, (int, float)) else key
+
     if isinstance(value, dict):
-        return {(",".join(f"{k:g}" for k in key) if isinstance(key, tuple) else key): jsonable(v)
-                for key, v in value.items()}
+        return {key_text(key): jsonable(v) for key, v in value.items()}
     return value
 
 
