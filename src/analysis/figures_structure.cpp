@@ -99,6 +99,7 @@ std::string panel(const std::string& file, const std::vector<const RunData*>& ru
 void fig_structure(Writer& w, const std::vector<RunData>& runs) {
   const std::vector<StructureRuns> groups = structure_runs(runs);
   std::vector<std::pair<std::string, Box>> items;
+  items.reserve(groups.size());
   for (const auto& g : groups)
     items.push_back({"structure" + (g.k > 0.0 ? "_k" + tag(g.k) : std::string()), g.box});
   const std::vector<std::string> names = file_names(items);
