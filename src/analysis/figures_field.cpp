@@ -238,12 +238,17 @@ void fig1(Writer& w, const std::vector<ForceGroup>& groups) {
       all_lab = all_lab && !panels.back().lab.empty();
     }
     // The panels share everything but the force and the frame: the common part is the figure's
-    // title, and each panel's own title is short enough not to run into its neighbour's.
-    const std::string title = "φ = " + phi_tag(g.phi) + ", k = " + tag(g.k) + box_title(g.box) +
-                              ": unit grain velocities (" +
-                              (all_lab ? "grains' COM frame above, lab frame below"
-                                       : (all_com ? "grains' COM frame" : "LAB frame")) +
-                              "), x–y projection\ndisc: the intruder; dashed circle: the field radius";
+    // title, and each panel's own title is short enough not to run into its neighbour's. One
+    // column (600 px) takes the title in shorter lines than two or more.
+    const std::string frames =
+        all_lab ? "grains' COM frame above, lab frame below" : (all_com ? "grains' COM frame" : "LAB frame");
+    const std::string head = "φ = " + phi_tag(g.phi) + ", k = " + tag(g.k) + box_title(g.box);
+    const bool narrow = pick.size() == 1;
+    const std::string title =
+        narrow ? head + "\nunit grain velocities, x–y projection\n" + frames +
+                     "\ndisc: the intruder; dashed circle: the field radius"
+               : head + ": unit grain velocities (" + frames +
+                     "), x–y projection\ndisc: the intruder; dashed circle: the field radius";
     const std::size_t rows = all_lab ? 2 : 1;
     std::ostringstream gp;
     gp << "set multiplot layout " << rows << "," << pick.size() << " title " << quoted_lines(title)
@@ -256,7 +261,8 @@ void fig1(Writer& w, const std::vector<ForceGroup>& groups) {
     if (all_lab)
       for (const auto& p : panels) gp << p.lab;
     gp << "unset multiplot\n";
-    w.script(f, gp.str(), {600 * static_cast<int>(pick.size()), 680 * static_cast<int>(rows)});
+    w.script(f, gp.str(),
+             {600 * static_cast<int>(pick.size()), 680 * static_cast<int>(rows) + (narrow ? 40 : 0)});
   }
 }
 

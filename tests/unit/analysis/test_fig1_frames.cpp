@@ -105,6 +105,21 @@ TEST(Fig1Frames, TableStatesTheAlignedFractionInBothFramesAndFromTheDrift) {
   std::snprintf(lab, sizeof lab, "(b) F = 10, lab: 60.0%% aligned, drift alone %.1f%%", 100 * alone);
   EXPECT_NE(gp.find(lab), std::string::npos) << gp;
   EXPECT_NE(gp.find("u 1:2:($8 > 0.5 ? 0.8*$6 : 1/0):(0.8*$7)"), std::string::npos) << gp;
+  // One column is 600 px wide: the figure's title comes in lines its ',13' font fits there (at
+  // most 55 characters; "φ", "×" and "–" count as one).
+  const auto at = gp.find("title \"");
+  ASSERT_NE(at, std::string::npos) << gp;
+  const std::string title = gp.substr(at + 7, gp.find('"', at + 7) - at - 7);
+  std::size_t from = 0;
+  for (;;) {
+    const auto to = title.find("\\n", from);
+    const std::string line = title.substr(from, to == std::string::npos ? std::string::npos : to - from);
+    std::size_t chars = 0;
+    for (const unsigned char c : line) chars += (c & 0xC0) != 0x80;  // UTF-8 code points
+    EXPECT_LE(chars, 55u) << line;
+    if (to == std::string::npos) break;
+    from = to + 2;
+  }
   fs::remove_all(root);
 }
 
