@@ -89,7 +89,7 @@ class Timer:
         self.work = args.work
         self.scene_dir = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "scenes")
         self.runners = {t: common.Runner(args.bin, threads=t) for t in (1, 2)}
-        self.study = Study(argparse.Namespace(out=args.out, work=args.errors_work, bin=args.bin, nice=0, log=""),
+        self.study = Study(argparse.Namespace(out=args.out, work=args.errors_work, bin=args.bin, nice=0, log="", jobs=1),
                            plan)
 
     def paper_state(self, phi):

@@ -57,7 +57,7 @@ class Study:
     def __init__(self, args, plan):
         self.plan, self.out, self.work = plan, args.out, args.work
         self.runner = common.Runner(args.bin, nice=args.nice, threads=1)
-        self.jobs = max(1, getattr(args, "jobs", 1))  # the cost stage times one run at a time
+        self.jobs = max(1, args.jobs)
         self.cache = os.path.join(self.work, "prepared")
         self.log = args.log
         if self.log:
