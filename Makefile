@@ -11,7 +11,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
 WERROR     ?= OFF
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps lint-deps configure build test validate check-bits run figures results results-quick bench probe-layouts bench-lammps accuracy accuracy-errors accuracy-cost stability asan tsan clean slurm-test
+.PHONY: all deps lint-deps configure build test validate check-bits run figures results results-quick bench probe-layouts bench-wait bench-lammps accuracy accuracy-errors accuracy-cost stability asan tsan clean slurm-test
 
 all: build
 
@@ -92,6 +92,11 @@ PASSES ?= 3000
 probe-layouts: BUILD_BENCHMARKS = ON
 probe-layouts: build
 	@bash bench/probe_layouts.sh $(BUILD) $(PASSES) $(or $(PROBE_OUT),bench/results)
+
+# One seed on 1 and 2 threads under libgomp's default wait and OMP_WAIT_POLICY=passive, whole runs
+# at the paper's N (bench/wait_policy.sh; about 4 minutes on 2 quiet cores; bench/RESULTS.md).
+bench-wait: build
+	@bash bench/wait_policy.sh $(BUILD)/intrudermd $(or $(ROUNDS),3)
 
 # IntruderMD against LAMMPS on the same system (installs Debian's lammps and openmpi as root);
 # 10-20 minutes on 2 cores (longer when the machine is busy), table in bench/RESULTS_lammps.md.

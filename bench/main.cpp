@@ -11,6 +11,8 @@
 // barrier waits make this dramatic; OMP_WAIT_POLICY=passive caps the damage).
 #include <omp.h>
 
+#include <cstdlib>
+
 #include "fixtures.hpp"
 #include "intrudermd/base/version.hpp"
 
@@ -26,6 +28,12 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("intrudermd_git", imd::git_version());
   benchmark::AddCustomContext("intrudermd_cxx_flags", INTRUDERMD_CXX_FLAGS);
   benchmark::AddCustomContext("omp_max_threads", std::to_string(omp_get_max_threads()));
+  // How the threads wait at barriers decides the omp:2 cases (bench/RESULTS.md, "Waiting at
+  // barriers"): the table says which it was.
+  for (const char* v : {"OMP_WAIT_POLICY", "GOMP_SPINCOUNT"}) {
+    const char* value = std::getenv(v);
+    benchmark::AddCustomContext(v, value ? value : "unset");
+  }
 #ifdef INTRUDERMD_TIMERS
   benchmark::AddCustomContext("phase_timers", "on");
 #else

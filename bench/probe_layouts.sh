@@ -13,7 +13,8 @@ out=${3:-bench/results}
 mkdir -p "$out"
 stamp() {
   echo "# commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown), $(nproc) cores," \
-       "load $(cut -d' ' -f1-3 /proc/loadavg), $(date -u +%Y-%m-%dT%H:%M:%SZ)"
+       "load $(cut -d' ' -f1-3 /proc/loadavg), $(date -u +%Y-%m-%dT%H:%M:%SZ)," \
+       "OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-unset}"
 }
 run() {  # run NAME COMMAND...: COMMAND's table into OUT/NAME.tsv
   local name=$1 tmp
@@ -25,7 +26,10 @@ run() {  # run NAME COMMAND...: COMMAND's table into OUT/NAME.tsv
   echo "probe_layouts: $out/$name.tsv"
   cat "$out/$name.tsv"
 }
-# The layouts are two threads by construction; passive waiting keeps the idle thread off the core.
+# The layouts are two threads by construction, with a parallel region per pass; a thread that
+# sleeps between passes (passive) streams its half slower than one that spins (active), so the
+# plain-array probe runs both ways (bench/RESULTS.md, "Waiting at barriers").
+OMP_WAIT_POLICY=active run layouts_l2_halves_active "$build/bench/probe_l2_halves" --passes "$passes"
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 run layouts_l2_halves "$build/bench/probe_l2_halves" --passes "$passes"
 run layouts_engine "$build/bench/probe_layouts_engine" --passes "$passes"

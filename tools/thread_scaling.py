@@ -91,7 +91,8 @@ def main(argv):
     ctx = data.get("context", {})
     load = ctx.get("load_avg")
     load = ", ".join(f"{v:.2f}" for v in load) if isinstance(load, list) else "?"
-    context = f"{ctx.get('num_cpus', '?')} cpus, {ctx.get('date', 'date unknown')}, load {load}"
+    wait = ", ".join(f"{v}={ctx.get(v, '?')}" for v in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT"))
+    context = f"{ctx.get('num_cpus', '?')} cpus, {ctx.get('date', 'date unknown')}, load {load}, {wait}"
     text = markdown(rows(table), context)
     write_atomically(argv[2], text)
     sys.stdout.write(text)

@@ -112,9 +112,23 @@ std::string result_line(const EnsembleSummary& r) {
          format_text(", T_s = %.4g", r.T_s) + pm(r.T_s_se, "%.2g") + format_text(", a2 = %.3g", r.a2);
 }
 
-void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, double seed_bytes,
-                        double memory_bytes, int& threads, int& jobs) {
+std::size_t grains_per_thread(BarrierWait wait, bool elastic) {
+  // One seed on 2 cores, 2 threads against 1 (bench/RESULTS.md, "Waiting at barriers"). With
+  // friction and noise (whole runs, bench/results/wait_policy.txt): spinning threads gain at
+  // 3793 grains (1.18x, 1896 a thread) and lose at 1262 (0.85x, 631 a thread); sleeping ones gain
+  // at 55922 (1.92x, 27961 a thread) and lose at 36069 (0.97x, 18035 a thread). Elastic (the step
+  // benchmark, thread_scaling.md and thread_scaling_passive.md): spinning, 1.18x at 36070 and
+  // 0.82x at 12007; sleeping, 1.10x at 36070 and 1.03x at 55960, as good as even. Counted per
+  // thread so that a machine of more cores gives a seed no more threads than its grains keep
+  // busy; beyond 2 cores this is not measured, and a barrier of more threads costs more.
+  if (wait == BarrierWait::Spin) return elastic ? 9000 : 1250;
+  return elastic ? 28000 : 23000;
+}
+
+std::string choose_parallelism(std::size_t particles, std::size_t seeds, int cores, double seed_bytes,
+                               double memory_bytes, BarrierWait wait, bool elastic, int& threads, int& jobs) {
   cores = std::max(1, cores);
+  std::string why;
   if (threads <= 0 && jobs <= 0) {
     // Seeds side by side, one thread each, as many as fit: independent seeds share nothing, so
     // they scale where the threads of one seed do not (docs/performance.md, "Seeds or threads":
@@ -123,9 +137,19 @@ void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, dou
     jobs = static_cast<int>(
         std::min<std::size_t>(static_cast<std::size_t>(cores), std::max<std::size_t>(seeds, 1)));
     threads = std::max(1, cores / jobs);
-    // Cores left over by too few seeds go to threads only where a seed is large enough for them
-    // not to lose: at 12000 grains two threads are slower than one (the same table).
-    if (jobs == 1 && particles < 20000) threads = 1;
+    why = "seeds side by side";
+    // Cores left over by too few seeds go to threads only as far as the grains keep them busy.
+    const std::size_t per = grains_per_thread(wait, elastic);
+    const int busy = static_cast<int>(std::max<std::size_t>(1, particles / per));
+    if (threads > busy) {
+      threads = busy;
+      why = format_text("at most a thread per %zu particles in %s step, as threads %s at barriers%s", per,
+                        elastic ? "an elastic" : "a frictional or noisy",
+                        wait == BarrierWait::Spin ? "spin" : "sleep",
+                        wait == BarrierWait::Spin ? "" : " (OMP_WAIT_POLICY=passive or GOMP_SPINCOUNT=0)");
+    } else if (threads > 1) {
+      why = format_text("%zu particles keep %d threads busy", particles, threads);
+    }
     // Memory caps the seeds at a time, never the threads: the thread count is part of a result's
     // identity, so it must not depend on the memory free when a run starts or resumes.
     while (jobs > 1 && memory_bytes > 0.0 && seed_bytes * jobs > memory_bytes) --jobs;
@@ -135,6 +159,7 @@ void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, dou
     jobs = std::max(1, cores / threads);
   }
   jobs = static_cast<int>(std::min<std::size_t>(jobs, seeds));
+  return why;
 }
 
 namespace {
@@ -343,12 +368,15 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   const int cores = available_cores();
   const MemoryLimit limit = memory_limit();
   const bool chosen = opt.threads <= 0 || opt.jobs <= 0;
-  choose_parallelism(particles, seeds, cores, seed_memory_bytes(s, 1), limit.bytes, opt.threads, opt.jobs);
+  const std::string why =
+      choose_parallelism(particles, seeds, cores, seed_memory_bytes(s, 1), limit.bytes, barrier_wait(),
+                         s.mu == 0.0 && s.xi == 0.0, opt.threads, opt.jobs);
   check_resources({s}, opt.threads, opt.jobs, cores, opt.oversubscribe, limit);
   if (!opt.quiet)
-    std::fprintf(stderr, "[intrudermd] %zu seeds, %d at a time with %d thread%s each (%s)\n", seeds, opt.jobs,
-                 opt.threads, opt.threads == 1 ? "" : "s",
-                 chosen ? "chosen for throughput: --jobs/--threads to set" : "as asked");
+    std::fprintf(
+        stderr, "[intrudermd] %zu seed%s, %d at a time with %d thread%s each (%s)\n", seeds,
+        seeds == 1 ? "" : "s", opt.jobs, opt.threads, opt.threads == 1 ? "" : "s",
+        chosen ? ("chosen for throughput: " + why + "; --jobs/--threads to set").c_str() : "as asked");
   const std::string scene_text = to_toml(s);
   RunPlace place;
   open_run_place(place, s, opt, scene_text);

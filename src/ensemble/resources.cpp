@@ -3,12 +3,15 @@
 #include <sched.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include "intrudermd/base/errors.hpp"
 
@@ -126,6 +129,34 @@ double seed_memory_bytes(const Scene& s, int threads) {
   for (double L : s.box) cells *= std::max(1.0, std::floor(L / reach));
   return kMargin * (kProgram + n * (kPerParticle + kPerParticlePhi * s.actual_phi()) + kPerCell * cells +
                     kPerParticleThread * n * std::max(1, threads));
+}
+
+BarrierWait barrier_wait(const char* wait_policy, const char* spin_count) {
+  const auto trimmed = [](const char* v) {
+    std::string t(v);
+    const auto b = t.find_first_not_of(" \t"), e = t.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+  };
+  if (spin_count) {
+    std::string c = trimmed(spin_count);
+    std::transform(c.begin(), c.end(), c.begin(), [](unsigned char ch) { return std::tolower(ch); });
+    if (c == "infinite" || c == "infinity") return BarrierWait::Spin;
+    char* end = nullptr;
+    const double n = std::strtod(c.c_str(), &end);
+    // libgomp takes a count with an optional k, M, G or T multiplier; it ignores what it cannot read.
+    if (!c.empty() && end != c.c_str() && (*end == '\0' || std::strchr("kKmMgGtT", *end)))
+      return n > 0.0 ? BarrierWait::Spin : BarrierWait::Sleep;
+  }
+  if (wait_policy) {
+    std::string w = trimmed(wait_policy);
+    std::transform(w.begin(), w.end(), w.begin(), [](unsigned char ch) { return std::tolower(ch); });
+    if (w == "passive") return BarrierWait::Sleep;
+  }
+  return BarrierWait::Spin;
+}
+
+BarrierWait barrier_wait() {
+  return barrier_wait(std::getenv("OMP_WAIT_POLICY"), std::getenv("GOMP_SPINCOUNT"));
 }
 
 int available_cores() {

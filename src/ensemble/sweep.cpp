@@ -569,22 +569,27 @@ namespace {
 
 // Threads per task and tasks at a time for the tasks still to run (threads and jobs hold what
 // the options asked for, 0 for a choice), checked against the machine's cores and memory.
-void choose_sweep_parallelism(const std::vector<Scene>& scenes, const std::vector<SweepTask>& all_tasks,
-                              const std::vector<std::size_t>& todo, const SweepOptions& opt, int& threads,
-                              int& jobs) {
+std::string choose_sweep_parallelism(const std::vector<Scene>& scenes,
+                                     const std::vector<SweepTask>& all_tasks,
+                                     const std::vector<std::size_t>& todo, const SweepOptions& opt,
+                                     int& threads, int& jobs) {
   std::size_t largest = 0;
   double largest_bytes = 0.0;
+  bool elastic = true;
   for (const Scene& s : scenes) {
     largest = std::max(largest, s.grain_count() + 1);
     largest_bytes = std::max(largest_bytes, seed_memory_bytes(s, 1));
+    elastic = elastic && s.mu == 0.0 && s.xi == 0.0;
   }
   const int cores = available_cores();
   const MemoryLimit limit = memory_limit();
-  choose_parallelism(largest, todo.size(), cores, largest_bytes, limit.bytes, threads, jobs);
+  std::string why = choose_parallelism(largest, todo.size(), cores, largest_bytes, limit.bytes,
+                                       barrier_wait(), elastic, threads, jobs);
   std::vector<Scene> pending;
   pending.reserve(todo.size());
   for (std::size_t i : todo) pending.push_back(scenes[all_tasks[i].point]);
   check_resources(pending, threads, jobs, cores, opt.ensemble.oversubscribe, limit);
+  return why;
 }
 
 // Runs the tasks `todo` on `jobs` workers, merging each point as its last seed is done; false
@@ -647,13 +652,15 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& comma
     if (task_state(sw, opt, t) != TaskState::Done) todo.push_back(t.index);
   }
   int threads = opt.ensemble.threads, jobs = opt.ensemble.jobs;
-  if (!todo.empty()) choose_sweep_parallelism(scenes, all_tasks, todo, opt, threads, jobs);
+  std::string why;
+  if (!todo.empty()) why = choose_sweep_parallelism(scenes, all_tasks, todo, opt, threads, jobs);
   SweepOptions o = opt;
   o.ensemble.threads = threads;
   if (!opt.ensemble.quiet)
     std::fprintf(stderr,
-                 "[intrudermd] sweep %s: %zu of %zu tasks to run, %d at a time with %d threads each\n",
-                 sw.name.c_str(), todo.size(), all_tasks.size(), jobs, threads);
+                 "[intrudermd] sweep %s: %zu of %zu tasks to run, %d at a time with %d thread%s each%s\n",
+                 sw.name.c_str(), todo.size(), all_tasks.size(), jobs, threads, threads == 1 ? "" : "s",
+                 why.empty() ? "" : (" (" + why + ")").c_str());
   // One progress line over the whole sweep; the tasks done before count as done, not as speed.
   Progress progress("sweep " + sw.name + ": tasks", units, opt.ensemble.progress_every, opt.ensemble.quiet);
   {

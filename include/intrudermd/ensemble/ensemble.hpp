@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "intrudermd/ensemble/resources.hpp"
 #include "intrudermd/protocol/protocol.hpp"
 #include "intrudermd/io/scene.hpp"
 
@@ -44,10 +45,16 @@ std::string result_line(const EnsembleSummary& r);
 
 // Threads and jobs for `seeds` seeds of `particles` on `cores` cores, where the user gave neither
 // (<= 0): as many seeds side by side as there are cores and seeds, the cores left over as threads
-// of large seeds, then fewer seeds at a time where memory asks (`seed_bytes` each against
-// `memory_bytes`, 0 when unknown); the thread count never depends on the memory.
-void choose_parallelism(std::size_t particles, std::size_t seeds, int cores, double seed_bytes,
-                        double memory_bytes, int& threads, int& jobs);
+// of seeds large enough to keep them busy (grains_per_thread), then fewer seeds at a time where
+// memory asks (`seed_bytes` each against `memory_bytes`, 0 when unknown); the thread count never
+// depends on the memory. Returns what decided the threads when they were chosen ("" otherwise).
+// `elastic`: the seeds have neither friction nor noise, a step of less work a particle.
+std::string choose_parallelism(std::size_t particles, std::size_t seeds, int cores, double seed_bytes,
+                               double memory_bytes, BarrierWait wait, bool elastic, int& threads, int& jobs);
+
+// The fewest particles a thread of one seed needs to be worth having, for threads that wait at
+// the step's barriers as `wait` says, in a step with friction or noise or (`elastic`) neither.
+std::size_t grains_per_thread(BarrierWait wait, bool elastic);
 
 // Runs the seeds into opt.out and writes the ensemble outputs. Throws Interrupted (after every
 // running seed wrote its checkpoint, the directory marked INTERRUPTED) on a stop request.

@@ -37,4 +37,16 @@ void check_resources(const std::vector<Scene>& scenes, int threads, int jobs, in
 // The cores this process may run on (its CPU affinity mask).
 int available_cores();
 
+// How OpenMP's threads wait at a barrier. The step meets two or three a step, and a thread that
+// sleeps there wakes too late on a paravirtualised machine: at 12005 grains two such threads run
+// at half the speed of one, two spinning threads at 1.47x (bench/results/wait_policy.txt).
+enum class BarrierWait { Spin, Sleep };
+
+// As libgomp reads it at start-up: GOMP_SPINCOUNT, where it is a number or "infinite", decides
+// (0: sleep at once); otherwise OMP_WAIT_POLICY=passive sleeps and anything else spins first.
+// The arguments are the two variables' values (nullptr: unset).
+BarrierWait barrier_wait(const char* wait_policy, const char* spin_count);
+// The same from this process's environment.
+BarrierWait barrier_wait();
+
 }  // namespace imd

@@ -275,33 +275,73 @@ TEST(Ensemble, SeedsAreDistinctAndDeterministic) {
 }
 
 TEST(Ensemble, ParallelismDefaults) {
+  constexpr BarrierWait spin = BarrierWait::Spin;
   int t = 0, j = 0;
-  choose_parallelism(2000, 25, 2, 1e8, 0.0, t, j);
-  EXPECT_EQ(j, 2);  // seeds side by side
+  EXPECT_EQ(choose_parallelism(2000, 25, 2, 1e8, 0.0, spin, false, t, j), "seeds side by side");
+  EXPECT_EQ(j, 2);
   EXPECT_EQ(t, 1);
   t = j = 0;
-  choose_parallelism(56000, 25, 2, 1e8, 0.0, t, j);
+  choose_parallelism(56000, 25, 2, 1e8, 0.0, spin, false, t, j);
   EXPECT_EQ(j, 2);  // paper-size seeds too: jobs beat threads at every N measured
   EXPECT_EQ(t, 1);
   t = j = 0;
-  choose_parallelism(56000, 25, 8, 1e9, 3.5e9, t, j);
+  choose_parallelism(56000, 25, 8, 1e9, 3.5e9, spin, false, t, j);
   EXPECT_EQ(j, 3);  // as many as fit in memory
   EXPECT_EQ(t, 1);  // and the thread count as without the limit: it is part of the result
   t = j = 0;
-  choose_parallelism(56000, 25, 2, 1e9, 0.5e9, t, j);
+  choose_parallelism(56000, 25, 2, 1e9, 0.5e9, spin, false, t, j);
   EXPECT_EQ(j, 1);  // one that does not fit is left to check_resources
   EXPECT_EQ(t, 1);
+  t = 0, j = 4;
+  EXPECT_EQ(choose_parallelism(2000, 2, 8, 1e8, 0.0, spin, false, t, j), "");  // as asked: nothing chosen
+  EXPECT_EQ(j, 2);                                                             // never more jobs than seeds
+  EXPECT_EQ(t, 2);
+}
+
+// One seed on 2 cores, at the grain counts of bench/results/wait_policy.txt: two threads where
+// they were measured faster than one, one thread where they were slower.
+TEST(Ensemble, ASingleSeedGetsTheThreadsItsGrainsKeepBusy) {
+  const auto threads_for = [](std::size_t grains, int cores, BarrierWait wait) {
+    int t = 0, j = 0;
+    choose_parallelism(grains, 1, cores, 1e8, 0.0, wait, false, t, j);
+    EXPECT_EQ(j, 1);
+    return t;
+  };
+  EXPECT_EQ(threads_for(1262, 2, BarrierWait::Spin), 1);    // 0.85x
+  EXPECT_EQ(threads_for(3793, 2, BarrierWait::Spin), 2);    // 1.18x
+  EXPECT_EQ(threads_for(12005, 2, BarrierWait::Spin), 2);   // 1.47x
+  EXPECT_EQ(threads_for(12005, 2, BarrierWait::Sleep), 1);  // 0.49x
+  EXPECT_EQ(threads_for(36069, 2, BarrierWait::Sleep), 1);  // 0.97x
+  EXPECT_EQ(threads_for(55922, 2, BarrierWait::Sleep), 2);  // 1.92x
+  // More cores: no more threads than the grains keep busy.
+  EXPECT_EQ(threads_for(12005, 16, BarrierWait::Spin), 9);
+  EXPECT_EQ(threads_for(55922, 16, BarrierWait::Sleep), 2);
+  // An elastic step has less work a particle to share (the step benchmark: 0.82x at 12007, 1.18x
+  // at 36070, spinning).
+  int t = 0, j = 0;
+  choose_parallelism(12007, 1, 2, 1e8, 0.0, BarrierWait::Spin, true, t, j);
+  EXPECT_EQ(t, 1);
   t = j = 0;
-  choose_parallelism(56000, 1, 2, 1e8, 0.0, t, j);
-  EXPECT_EQ(j, 1);  // one large seed: the cores as its threads
+  choose_parallelism(36070, 1, 2, 1e8, 0.0, BarrierWait::Spin, true, t, j);
   EXPECT_EQ(t, 2);
   t = j = 0;
-  choose_parallelism(12000, 1, 2, 1e8, 0.0, t, j);
-  EXPECT_EQ(j, 1);  // one small seed: two threads would be slower than one
-  EXPECT_EQ(t, 1);
-  t = 0, j = 4;
-  choose_parallelism(2000, 2, 8, 1e8, 0.0, t, j);
-  EXPECT_EQ(j, 2);  // never more jobs than seeds
+  const std::string why = choose_parallelism(12005, 1, 2, 1e8, 0.0, BarrierWait::Sleep, false, t, j);
+  EXPECT_NE(why.find("a thread per 23000 particles"), std::string::npos) << why;
+  EXPECT_NE(why.find("OMP_WAIT_POLICY=passive"), std::string::npos) << why;
+}
+
+// As libgomp reads its environment: GOMP_SPINCOUNT, where it parses, before OMP_WAIT_POLICY.
+TEST(Ensemble, BarrierWaitFollowsLibgompsReadingOfTheEnvironment) {
+  EXPECT_EQ(barrier_wait(nullptr, nullptr), BarrierWait::Spin);
+  EXPECT_EQ(barrier_wait("passive", nullptr), BarrierWait::Sleep);
+  EXPECT_EQ(barrier_wait(" PASSIVE ", nullptr), BarrierWait::Sleep);
+  EXPECT_EQ(barrier_wait("active", nullptr), BarrierWait::Spin);
+  EXPECT_EQ(barrier_wait("passive", "1000"), BarrierWait::Spin);
+  EXPECT_EQ(barrier_wait("passive", "10k"), BarrierWait::Spin);
+  EXPECT_EQ(barrier_wait(nullptr, "infinite"), BarrierWait::Spin);
+  EXPECT_EQ(barrier_wait(nullptr, "0"), BarrierWait::Sleep);
+  EXPECT_EQ(barrier_wait("active", "0"), BarrierWait::Sleep);
+  EXPECT_EQ(barrier_wait("passive", "lots"), BarrierWait::Sleep);  // unreadable: the policy decides
 }
 
 // Fig. 1's field: velocities in the grains' COM frame (the lab frame drifts with F t), so the
