@@ -25,6 +25,7 @@
 #include "intrudermd/io/output_file.hpp"
 #include "intrudermd/io/run_directory.hpp"
 #include "intrudermd/protocol/run_inputs.hpp"
+#include "intrudermd/protocol/seed_checkpointing.hpp"
 #include "intrudermd/base/errors.hpp"
 #include "intrudermd/ensemble/file_notes.hpp"
 #include "intrudermd/io/json_file.hpp"
@@ -367,10 +368,17 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   const std::size_t particles = s.grain_count() + (s.k > 0.0 ? 1 : 0);
   const int cores = available_cores();
   const MemoryLimit limit = memory_limit();
+  // A resume that chooses its threads takes those its checkpoints were written with: the choice
+  // depends on the cores and the wait policy, which may differ where and when it resumes.
+  bool from_checkpoints = false;
+  if (opt.resume && opt.threads <= 0)
+    for (std::size_t i = 0; i < seeds && !from_checkpoints; ++i)
+      if (const int t = checkpoint_threads(seed_path(opt.out, i, ".ckpt")); t > 0)
+        opt.threads = t, from_checkpoints = true;
   const bool chosen = opt.threads <= 0 || opt.jobs <= 0;
-  const std::string why =
-      choose_parallelism(particles, seeds, cores, seed_memory_bytes(s, 1), limit.bytes, barrier_wait(),
-                         s.mu == 0.0 && s.xi == 0.0, opt.threads, opt.jobs);
+  std::string why = choose_parallelism(particles, seeds, cores, seed_memory_bytes(s, 1), limit.bytes,
+                                       barrier_wait(), s.mu == 0.0 && s.xi == 0.0, opt.threads, opt.jobs);
+  if (from_checkpoints) why = "the threads its checkpoints were written with";
   check_resources({s}, opt.threads, opt.jobs, cores, opt.oversubscribe, limit);
   if (!opt.quiet)
     std::fprintf(

@@ -26,6 +26,7 @@
 #include "intrudermd/io/output_file.hpp"
 #include "intrudermd/ensemble/progress.hpp"
 #include "intrudermd/protocol/protocol.hpp"
+#include "intrudermd/protocol/seed_checkpointing.hpp"
 #include "intrudermd/ensemble/resources.hpp"
 #include "intrudermd/io/run_directory.hpp"
 #include "intrudermd/protocol/run_inputs.hpp"
@@ -652,8 +653,22 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& comma
     if (task_state(sw, opt, t) != TaskState::Done) todo.push_back(t.index);
   }
   int threads = opt.ensemble.threads, jobs = opt.ensemble.jobs;
+  // Interrupted tasks resume on the threads their checkpoints were written with (the choice
+  // depends on the cores and the wait policy, which may differ where and when the sweep resumes).
+  bool from_checkpoints = false;
+  if (threads <= 0)
+    for (std::size_t i : todo) {
+      const SweepTask& t = all_tasks[i];
+      const std::string ckpt =
+          seed_path((fs::path(sweep_root(sw, opt)) / sw.points[t.point].label).string(), t.seed, ".ckpt");
+      if (const int n = checkpoint_threads(ckpt); n > 0) {
+        threads = n, from_checkpoints = true;
+        break;
+      }
+    }
   std::string why;
   if (!todo.empty()) why = choose_sweep_parallelism(scenes, all_tasks, todo, opt, threads, jobs);
+  if (from_checkpoints) why = "the threads its interrupted tasks' checkpoints were written with";
   SweepOptions o = opt;
   o.ensemble.threads = threads;
   if (!opt.ensemble.quiet)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 
 #include "intrudermd/base/errors.hpp"
 #include "intrudermd/base/stop_request.hpp"
@@ -71,6 +72,23 @@ void SeedCheckpointing::interrupted(double t) const {
   throw Interrupted("seed " + std::to_string(index) + " stopped " +
                     (sig ? "by signal " + std::to_string(sig) : std::string("as asked")) +
                     " at t = " + std::to_string(t) + timing + "; checkpoint " + path + " written");
+}
+
+int checkpoint_threads(const std::string& path) {
+  try {
+    ByteReader saved;
+    std::string note;
+    if (!read_latest_checkpoint(path, "seed", saved, note)) return 0;
+    saved.get<std::uint32_t>();  // the phase
+    std::string fingerprint;
+    saved.get(fingerprint);
+    // The fingerprint is the scene's TOML, then "\nindex=I threads=T init=PATH".
+    const auto tail = fingerprint.rfind("\nindex=");
+    const std::string key = " threads=";
+    const auto at = tail == std::string::npos ? tail : fingerprint.find(key, tail);
+    if (at == std::string::npos) return 0;
+    return std::max(0, std::atoi(fingerprint.c_str() + at + key.size()));
+  } catch (const std::exception&) { return 0; }
 }
 
 }  // namespace imd

@@ -49,4 +49,10 @@ struct SeedCheckpointing {
   std::chrono::steady_clock::time_point chunk_start;
 };
 
+// The thread count the newest readable checkpoint at `path` (a seed's .ckpt, or its .prev) was
+// written with; 0 when there is none or it cannot be read (the seed's own resume then says why).
+// The thread count is part of a checkpoint's identity, so a resume that chooses its threads
+// takes them from here rather than from the machine or the environment it resumes in.
+int checkpoint_threads(const std::string& path);
+
 }  // namespace imd

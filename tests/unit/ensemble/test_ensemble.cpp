@@ -2,6 +2,7 @@
 // (reused bit for bit, keyed so a changed parameter never reuses a stale state), --init.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "intrudermd/io/json_file.hpp"
 #include "support.hpp"
 #include "intrudermd/protocol/protocol.hpp"
+#include "intrudermd/protocol/seed_checkpointing.hpp"
 #include "intrudermd/observables/observables.hpp"
 #include "intrudermd/io/state_file.hpp"
 #include "intrudermd/io/scene.hpp"
@@ -328,6 +330,49 @@ TEST(Ensemble, ASingleSeedGetsTheThreadsItsGrainsKeepBusy) {
   const std::string why = choose_parallelism(12005, 1, 2, 1e8, 0.0, BarrierWait::Sleep, false, t, j);
   EXPECT_NE(why.find("a thread per 23000 particles"), std::string::npos) << why;
   EXPECT_NE(why.find("OMP_WAIT_POLICY=passive"), std::string::npos) << why;
+}
+
+// A resume that chooses its threads takes those of its checkpoints: the choice depends on the
+// cores and the wait policy, which may differ when it resumes, and a checkpoint of another thread
+// count is refused.
+TEST(Ensemble, AResumeChoosesTheThreadsItsCheckpointsWereWrittenWith) {
+  const fs::path d = scratch() / "resume_threads";
+  fs::remove_all(d);
+  const Scene s = tiny();
+  EnsembleOptions first = options(d, "");
+  first.threads = 2;
+  first.jobs = 1;
+  first.oversubscribe = true;
+  run_ensemble(s, first, "test");
+  // Seed 1 as if stopped mid-run on its 2 threads.
+  fs::remove(d / "seed_001.result");
+  SeedOutput o = test::resumable_seed_output(d);
+  o.threads = 2;
+  o.stop_after_run_steps = 300;
+  EXPECT_THROW(run_seed(s, 1, o), Interrupted);
+  EXPECT_EQ(checkpoint_threads((d / "seed_001.ckpt").string()), 2);
+  EXPECT_EQ(checkpoint_threads((d / "seed_000.ckpt").string()), 0);  // none: seed 0 finished
+  {
+    std::ofstream bad(d / "junk.ckpt");
+    bad << "not a checkpoint";
+  }
+  EXPECT_EQ(checkpoint_threads((d / "junk.ckpt").string()), 0);
+  // Where threads sleep at barriers the tiny scene alone would get one thread.
+  const char* was = std::getenv("OMP_WAIT_POLICY");
+  const std::string keep = was ? was : "";
+  setenv("OMP_WAIT_POLICY", "passive", 1);
+  EnsembleOptions again = options(d, "");
+  again.threads = 0;
+  again.jobs = 0;
+  again.resume = true;
+  again.oversubscribe = true;
+  EXPECT_NO_THROW(run_ensemble(s, again, "test"));
+  if (was)
+    setenv("OMP_WAIT_POLICY", keep.c_str(), 1);
+  else
+    unsetenv("OMP_WAIT_POLICY");
+  const Json run = read_json_file((d / "run.json").string());
+  EXPECT_EQ(run.at("threads_per_seed").get<int>(), 2);
 }
 
 // As libgomp reads its environment: GOMP_SPINCOUNT, where it parses, before OMP_WAIT_POLICY.
