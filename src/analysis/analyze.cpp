@@ -72,6 +72,7 @@ AnalysisResults compute_analysis(const std::vector<std::string>& args, double ph
   if (args.empty()) throw InputError("analyze: no run directories given");
   AnalysisResults r;
   for (const auto& d : expand_run_dirs(args)) r.runs.push_back(read_run(d));
+  r.runs = pooled_runs(std::move(r.runs));
   for (const RunData& run : r.runs) r.per_run.push_back(analyse_run(run));
   r.groups = force_groups(r.runs);
   for (ForceGroup& g : r.groups) resample_group_fits(g);

@@ -18,6 +18,7 @@ bool gnuplot_available(const std::string& gnuplot) {
 FiguresResult make_figures(const std::vector<std::string>& args, const FiguresOptions& o) {
   std::vector<RunData> runs;
   for (const auto& d : expand_run_dirs(args)) runs.push_back(read_run(d));
+  runs = pooled_runs(std::move(runs));
   const std::vector<ForceGroup> groups = force_groups(runs);
   const std::vector<TemperatureGroup> tgs = temperature_groups(runs);
   figure::Writer w(o);

@@ -327,6 +327,14 @@ struct RunData {
 // those of ensemble.csv); InputError naming the file on anything missing or inconsistent. The box
 // comes from DIR/scene.toml, else from summary.json's "box"; a run with neither is an error.
 RunData read_run(const std::string& dir);
+// Runs of one point (phi, k, xi, mu, box, dt, F) given more than once. Runs of one protocol (the
+// same steady window and series times), e.g. a sweep and the sweep that adds seeds to it, are
+// pooled into one run of all their seeds: V_s, T_s, the series and their errors as one ensemble
+// of them would give; its dir is "A + B", and its cloud table is dropped (the co-moving fields
+// are not pooled). Runs of another window stay points of their own: independent estimates of the
+// same V_s. InputError naming both directories when two runs share a seed: they are not
+// independent samples, and a fit would count the same trajectories twice.
+std::vector<RunData> pooled_runs(std::vector<RunData> runs);
 // Whether the velocities of a field file (seed_NNN_field.csv) are in the grains' centre-of-mass
 // frame. Files of this version start with their header and are (run.json lists their lab COM
 // velocity); files of earlier versions start with one '#' line, which names the COM frame when
