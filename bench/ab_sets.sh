@@ -8,6 +8,7 @@
 #   e.g. bench/ab_sets.sh "integration.skin=0.3" "integration.skin=0.4"   (a quiet machine only)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. bench/one_seed_run.sh
 A=${1:?usage: bench/ab_sets.sh SETS_A SETS_B [BINARY] [ROUNDS] [THREADS] [WORKDIR]}
 B=${2:?usage: bench/ab_sets.sh SETS_A SETS_B [BINARY] [ROUNDS] [THREADS] [WORKDIR]}
 bin=${3:-build/intrudermd}
@@ -24,16 +25,10 @@ for phi in ${PHIS:-0.10 0.30 0.465}; do
     for tag in A B; do
       sets=()
       for kv in ${!tag}; do sets+=(--set "$kv"); done
-      out="$work/o-$phi-$tag-$r"
-      rm -rf "$out"
-      "$bin" run data/scenes/paper_phi030_k3.toml --threads "$threads" --jobs 1 --seeds 1 \
-        --cache "$work/cache" --out "$out" --quiet --set grains.count=0 --set grains.phi="$phi" \
-        --set drive.force=100.0 --set preparation.duration=10.0 --set run.duration=2.0 \
-        --set run.steady_start=1.0 "${sets[@]}" > /dev/null || { echo "ab_sets: run $out failed" >&2; exit 1; }
+      v=$(one_seed_run "$bin" "$work/o-$phi-$tag-$r" "$work/cache" "$threads" "$phi" "${sets[@]}")
       [ "$r" = 0 ] && continue
-      v=$(python3 -c "import json; print(json.load(open('$out/run.json'))['ns_per_particle_step_per_core'] / $threads)")
+      v=${v#* }  # the wall time alone
       echo "$phi $r $tag $v" | tee -a "$res"
-      rm -rf "$out"
     done
   done
 done

@@ -9,6 +9,7 @@
 # Usage: bench/wait_policy.sh [BINARY] [ROUNDS] [WORKDIR]   (make bench-wait; a quiet machine only)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. bench/one_seed_run.sh
 bin=${1:-build/intrudermd}
 rounds=${2:-3}
 work=${3:-$(mktemp -d /tmp/imd_wait.XXXXXX)}
@@ -23,18 +24,11 @@ for c in $cases; do
   for r in $(seq 0 "$rounds"); do
     for policy in default passive; do
       for th in 1 2; do
-        out="$work/o-$c-$policy-$th-$r"
-        rm -rf "$out"
-        if [ "$policy" = passive ]; then env=(env OMP_WAIT_POLICY=passive); else env=(env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT); fi
-        "${env[@]}" "$bin" run data/scenes/paper_phi030_k3.toml --threads "$th" --jobs 1 --seeds 1 \
-          --cache "$work/cache" --out "$out" --quiet --set "box.lengths=[$lx.0, $ly.0, $lz.0]" \
-          --set grains.count=0 --set grains.phi="$phi" \
-          --set drive.force=100.0 --set preparation.duration=10.0 --set run.duration=2.0 --set run.steady_start=1.0 > /dev/null ||
-          { echo "wait_policy: run $out failed" >&2; exit 1; }
+        if [ "$policy" = passive ]; then export OMP_WAIT_POLICY=passive; else unset OMP_WAIT_POLICY GOMP_SPINCOUNT; fi
+        v=$(one_seed_run "$bin" "$work/o-$c-$policy-$th-$r" "$work/cache" "$th" "$phi" \
+          --set "box.lengths=[$lx.0, $ly.0, $lz.0]")
         [ "$r" = 0 ] && continue
-        v=$(python3 -c "import json; d = '$out/'; print(json.load(open(d + 'summary.json'))['grains'], json.load(open(d + 'run.json'))['ns_per_particle_step_per_core'] / $th)")
         echo "$phi $policy $th $r $v" | tee -a "$res"
-        rm -rf "$out"
       done
     done
   done
