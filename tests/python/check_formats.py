@@ -58,7 +58,9 @@ def run(*args):
 
 
 common = ["--threads", "1", "--cache", "none", "--quiet"]
-said_two = run("run", "small.toml", "--out", "two", *common)
+# "two" at a force of its own: beside the sweep's F = 10 it would be the same point with the same
+# seed 0, which analyze refuses (the same trajectory counted twice).
+said_two = run("run", "small.toml", "--out", "two", "--set", "drive.force=30.0", *common)
 said_one = run("run", "small.toml", "--out", "one", "--seeds", "1", *common)
 run("sweep", "sweep.toml", "--out", "sweep", "--seeds", "1", *common)
 report = run("analyze", "sweep", "two", "--out", "analysis.json")
