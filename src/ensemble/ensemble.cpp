@@ -371,10 +371,13 @@ EnsembleSummary run_ensemble(const Scene& s, EnsembleOptions opt, const std::str
   // A resume that chooses its threads takes those its checkpoints were written with: the choice
   // depends on the cores and the wait policy, which may differ where and when it resumes.
   bool from_checkpoints = false;
-  if (opt.resume && opt.threads <= 0)
-    for (std::size_t i = 0; i < seeds && !from_checkpoints; ++i)
-      if (const int t = checkpoint_threads(seed_path(opt.out, i, ".ckpt")); t > 0)
-        opt.threads = t, from_checkpoints = true;
+  if (opt.resume && opt.threads <= 0) {
+    std::vector<std::string> ckpts;
+    ckpts.reserve(seeds);
+    for (std::size_t i = 0; i < seeds; ++i) ckpts.push_back(seed_path(opt.out, i, ".ckpt"));
+    opt.threads = first_checkpoint_threads(ckpts);
+    from_checkpoints = opt.threads > 0;
+  }
   const bool chosen = opt.threads <= 0 || opt.jobs <= 0;
   std::string why = choose_parallelism(particles, seeds, cores, seed_memory_bytes(s, 1), limit.bytes,
                                        barrier_wait(), s.mu == 0.0 && s.xi == 0.0, opt.threads, opt.jobs);

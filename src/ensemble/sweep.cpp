@@ -656,16 +656,17 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt, const std::string& comma
   // Interrupted tasks resume on the threads their checkpoints were written with (the choice
   // depends on the cores and the wait policy, which may differ where and when the sweep resumes).
   bool from_checkpoints = false;
-  if (threads <= 0)
+  if (threads <= 0) {
+    std::vector<std::string> ckpts;
+    ckpts.reserve(todo.size());
     for (std::size_t i : todo) {
       const SweepTask& t = all_tasks[i];
-      const std::string ckpt =
-          seed_path((fs::path(sweep_root(sw, opt)) / sw.points[t.point].label).string(), t.seed, ".ckpt");
-      if (const int n = checkpoint_threads(ckpt); n > 0) {
-        threads = n, from_checkpoints = true;
-        break;
-      }
+      ckpts.push_back(
+          seed_path((fs::path(sweep_root(sw, opt)) / sw.points[t.point].label).string(), t.seed, ".ckpt"));
     }
+    threads = first_checkpoint_threads(ckpts);
+    from_checkpoints = threads > 0;
+  }
   std::string why;
   if (!todo.empty()) why = choose_sweep_parallelism(scenes, all_tasks, todo, opt, threads, jobs);
   if (from_checkpoints) why = "the threads its interrupted tasks' checkpoints were written with";

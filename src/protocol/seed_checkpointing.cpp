@@ -91,4 +91,10 @@ int checkpoint_threads(const std::string& path) {
   } catch (const std::exception&) { return 0; }
 }
 
+int first_checkpoint_threads(const std::vector<std::string>& paths) {
+  for (const std::string& p : paths)
+    if (const int t = checkpoint_threads(p); t > 0) return t;
+  return 0;
+}
+
 }  // namespace imd

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "intrudermd/io/checkpoint.hpp"
 
@@ -54,5 +55,8 @@ struct SeedCheckpointing {
 // The thread count is part of a checkpoint's identity, so a resume that chooses its threads
 // takes them from here rather than from the machine or the environment it resumes in.
 int checkpoint_threads(const std::string& path);
+// The thread count of the first of `paths` whose checkpoint gives one (0: none does): what a run
+// or sweep resumes on when --threads is not given.
+int first_checkpoint_threads(const std::vector<std::string>& paths);
 
 }  // namespace imd
