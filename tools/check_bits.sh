@@ -51,7 +51,8 @@ else
 fi
 
 # The cases: each a scene and its keys, short enough that the whole check takes a few minutes.
-# guarded: a large force whose impacts the guard sub-steps; books: the energy books off.
+# guarded: a large force whose impacts the guard sub-steps; books: the energy books off; longprep:
+# the scenes' full preparation, whose temperature sets the spins at t = 0 (docs/design/bit_identity.md).
 short=(--set output.series_interval=0.05 --set run.steady_start=0)
 case_args() {
   case $1 in
@@ -61,6 +62,9 @@ case_args() {
                     --set run.duration=0.3" ;;
     guarded) echo "--set drive.force=3000 --set preparation.duration=0.2 --set run.duration=0.3" ;;
     books) echo "--set integration.books=0 --set preparation.duration=0.5 --set run.duration=0.5" ;;
+    longprep) echo "--set box.lengths=[120.0,15.0,15.0] --set grains.phi=0.1 --set drive.force=1
+                    --set seeds.base=1 --set preparation.initial_speed=1.0
+                    --set preparation.duration=50 --set run.duration=0.5" ;;
     *) echo "check_bits: unknown case $1" >&2; exit 2 ;;
   esac
 }
@@ -70,7 +74,7 @@ trap 'rm -rf "$work"' EXIT
 # Idle OpenMP threads sleep instead of spinning: the same bits, and no crawl on a busy machine.
 export OMP_WAIT_POLICY=passive
 failed=0
-for c in ${CASES:-default paper465 guarded books}; do
+for c in ${CASES:-default paper465 guarded books longprep}; do
   read -r -a args <<< "$(case_args "$c" | tr '\n' ' ')"
   for t in ${THREADS:-1 2}; do
     for side in ref new; do
