@@ -11,7 +11,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
 WERROR     ?= OFF
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps lint-deps configure build test validate check-bits run figures results results-quick bench probe-layouts bench-wait bench-lammps accuracy accuracy-errors accuracy-cost stability asan tsan clean slurm-test
+.PHONY: all deps lint-deps configure build test validate check-bits run figures results results-quick bench probe-layouts probe-regions bench-wait bench-lammps accuracy accuracy-errors accuracy-cost stability asan tsan clean slurm-test
 
 all: build
 
@@ -92,6 +92,15 @@ PASSES ?= 3000
 probe-layouts: BUILD_BENCHMARKS = ON
 probe-layouts: build
 	@bash bench/probe_layouts.sh $(BUILD) $(PASSES) $(or $(PROBE_OUT),bench/results)
+
+# The regions of a step timed thread by thread and the per-phase model drawn from them
+# (bench/probe_regions.sh: omp_region_times.tsv, omp_region_model.md in bench/results/; ROUNDS
+# rounds, default 5, and their medians); STEPS=20 ROUNDS=1 PROBE_OUT=<dir> checks that it runs
+# without touching bench/results/.
+STEPS ?= 1000
+probe-regions: BUILD_BENCHMARKS = ON
+probe-regions: build
+	@bash bench/probe_regions.sh $(BUILD) $(STEPS) $(or $(PROBE_OUT),bench/results) $(or $(ROUNDS),5)
 
 # One seed on 1 and 2 threads under libgomp's default wait and OMP_WAIT_POLICY=passive, whole runs
 # at the paper's N (bench/wait_policy.sh; about 4 minutes on 2 quiet cores; bench/RESULTS.md).

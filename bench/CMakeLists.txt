@@ -15,3 +15,8 @@ target_link_libraries(probe_layouts_engine PRIVATE intrudermd_libs intrudermd_op
 # The parallel regions and barriers of a step, counted (not timed).
 add_executable(probe_omp_sync_count probes/omp_sync_count.cpp)
 target_link_libraries(probe_omp_sync_count PRIVATE intrudermd_libs intrudermd_options benchmark::benchmark CLI11::CLI11 ${CMAKE_DL_LIBS})
+# The same regions timed thread by thread (fork, work, barrier waits, join); -rdynamic so that
+# dladdr names the function that opens each region.
+add_executable(probe_omp_region_times probes/omp_region_times.cpp)
+target_link_libraries(probe_omp_region_times PRIVATE intrudermd_libs intrudermd_options benchmark::benchmark CLI11::CLI11 ${CMAKE_DL_LIBS})
+set_target_properties(probe_omp_region_times PROPERTIES ENABLE_EXPORTS ON)

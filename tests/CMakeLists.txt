@@ -72,6 +72,13 @@ add_test(NAME tools_thread_scaling COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_C
          ${CMAKE_SOURCE_DIR})
 set_tests_properties(tools_thread_scaling PROPERTIES LABELS unit)
 
+# The per-phase model of a threaded step (tools/region_model.py) on region times of known values,
+# and the probe that times the regions (bench/probes/omp_region_times.cpp) on a small system,
+# where the benchmarks are built.
+add_test(NAME tools_region_model COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_region_model.py
+         ${CMAKE_SOURCE_DIR} $<$<BOOL:${INTRUDERMD_BUILD_BENCHMARKS}>:${CMAKE_BINARY_DIR}/bench/probe_omp_region_times>)
+set_tests_properties(tools_region_model PROPERTIES LABELS unit)
+
 # The accuracy study's tools (tools/accuracy/) on a tiny plan: the error stage's tables and one
 # paired difference against a hand computation, the skip of a finished case, the table step, and
 # the cost stage's refusal of a busy machine; skip and CI=true as above.
