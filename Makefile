@@ -11,7 +11,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
 WERROR     ?= OFF
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps lint-deps configure build test validate check-bits run figures results results-quick bench probe-layouts probe-regions bench-wait bench-lammps accuracy accuracy-errors accuracy-cost stability asan tsan clean slurm-test
+.PHONY: all deps lint-deps configure build test validate check-bits run figures results results-quick bench probe-layouts probe-regions bench-splits bench-wait bench-lammps accuracy accuracy-errors accuracy-cost stability asan tsan clean slurm-test
 
 all: build
 
@@ -101,6 +101,12 @@ STEPS ?= 1000
 probe-regions: BUILD_BENCHMARKS = ON
 probe-regions: build
 	@bash bench/probe_regions.sh $(BUILD) $(STEPS) $(or $(PROBE_OUT),bench/results) $(or $(ROUNDS),5)
+
+# Seeds per hour for every split of the cores between seeds and threads, 4 seeds of 4 time units
+# of the paper's k = 3 scenes from one prepared state (bench/ensemble_splits.sh; about 15 minutes
+# on 2 quiet cores; bench/results/ensemble_splits.csv, docs/performance.md).
+bench-splits: build
+	@bash bench/ensemble_splits.sh $(BUILD)/intrudermd $(or $(ROUNDS),3)
 
 # One seed on 1 and 2 threads under libgomp's default wait and OMP_WAIT_POLICY=passive, whole runs
 # at the paper's N (bench/wait_policy.sh; about 4 minutes on 2 quiet cores; bench/RESULTS.md).
