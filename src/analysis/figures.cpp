@@ -7,6 +7,7 @@
 
 #include "figure_script.hpp"
 #include "intrudermd/analysis/analysis.hpp"
+#include "intrudermd/analysis/seed_stats.hpp"
 
 namespace imd::analysis {
 
@@ -19,7 +20,10 @@ FiguresResult make_figures(const std::vector<std::string>& args, const FiguresOp
   std::vector<RunData> runs;
   for (const auto& d : expand_run_dirs(args)) runs.push_back(read_run(d));
   runs = pooled_runs(std::move(runs));
-  const std::vector<ForceGroup> groups = force_groups(runs);
+  // The fits drawn are analyze's: their errors (so the weights of the fits built on them, such
+  // as the divergence's over the mobilities) come from resampling whole seeds.
+  std::vector<ForceGroup> groups = force_groups(runs);
+  for (ForceGroup& g : groups) resample_group_fits(g);
   const std::vector<TemperatureGroup> tgs = temperature_groups(runs);
   figure::Writer w(o);
   figure::fig1(w, groups);
