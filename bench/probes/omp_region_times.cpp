@@ -38,8 +38,8 @@
 #include <cstring>
 #include <string>
 
-#include "../fixtures.hpp"
 #include "probe_options.hpp"
+#include "step_probe.hpp"
 
 namespace {
 
@@ -94,16 +94,6 @@ Region* region_of(const void* caller) {
   return &regions[region_count++];
 }
 
-template <class F>
-F next(const char* name) {
-  void* f = dlsym(RTLD_NEXT, name);
-  if (!f) {
-    std::fprintf(stderr, "probe_omp_region_times: libgomp has no %s\n", name);
-    std::exit(1);
-  }
-  return reinterpret_cast<F>(f);
-}
-
 // "Simulation::close_and_open+0x1a4": the function that opens the region, without namespace and
 // arguments (for imd::on_threads, the function whose lambda it runs).
 std::string region_name(const void* caller) {
@@ -140,7 +130,7 @@ extern "C" {
 
 void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_threads, unsigned flags) {
   using Real = void (*)(void (*)(void*), void*, unsigned, unsigned);
-  static const Real real = next<Real>("GOMP_parallel");
+  static const Real real = imd::probe::libgomp_next<Real>("GOMP_parallel");
   Region* r = recording ? region_of(__builtin_return_address(0)) : nullptr;
   Trampoline tr{fn, data, r};
   const double entry = now_us();
@@ -170,7 +160,7 @@ void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_threads, unsigned
 
 void GOMP_barrier() {
   using Real = void (*)();
-  static const Real real = next<Real>("GOMP_barrier");
+  static const Real real = imd::probe::libgomp_next<Real>("GOMP_barrier");
   if (!current || current_thread >= kMaxThreads) {
     real();
     return;
@@ -184,13 +174,8 @@ void GOMP_barrier() {
 namespace {
 
 void time_case(const char* model, std::size_t n, int threads, long steps) {
-  imd::StepParams p;
-  p.threads = threads;
-  p.seed = imd::bench::kSeed;
-  const bool full = std::strcmp(model, "full") == 0;
-  p.xi = full ? imd::bench::kXi : 0.0;
-  p.n_kick = imd::bench::kNKick;
-  imd::Simulation sim(full ? imd::bench::full_model_system(n) : imd::bench::prepared(n).fluid, p);
+  const std::unique_ptr<imd::Simulation> owned = imd::probe::step_simulation(model, n, threads);
+  imd::Simulation& sim = *owned;
   sim.advance(steps / 10 + 1);  // warm the caches, the lists and the thread pool
   for (int i = 0; i < region_count; ++i) regions[i] = Region{};
   region_count = 0;

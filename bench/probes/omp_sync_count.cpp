@@ -24,22 +24,12 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "../fixtures.hpp"
 #include "probe_options.hpp"
+#include "step_probe.hpp"
 
 namespace {
 
 std::atomic<long> regions{0}, barriers{0}, singles{0};
-
-template <class F>
-F next(const char* name) {
-  void* f = dlsym(RTLD_NEXT, name);
-  if (!f) {
-    std::fprintf(stderr, "probe_omp_sync_count: libgomp has no %s\n", name);
-    std::exit(1);
-  }
-  return reinterpret_cast<F>(f);
-}
 
 }  // namespace
 
@@ -47,21 +37,21 @@ extern "C" {
 
 void GOMP_parallel(void (*fn)(void*), void* data, unsigned num_threads, unsigned flags) {
   using Real = void (*)(void (*)(void*), void*, unsigned, unsigned);
-  static const Real real = next<Real>("GOMP_parallel");
+  static const Real real = imd::probe::libgomp_next<Real>("GOMP_parallel");
   regions.fetch_add(1, std::memory_order_relaxed);
   real(fn, data, num_threads, flags);
 }
 
 void GOMP_barrier() {
   using Real = void (*)();
-  static const Real real = next<Real>("GOMP_barrier");
+  static const Real real = imd::probe::libgomp_next<Real>("GOMP_barrier");
   if (omp_get_num_threads() > 1) barriers.fetch_add(1, std::memory_order_relaxed);  // per thread
   real();
 }
 
 bool GOMP_single_start() {
   using Real = bool (*)();
-  static const Real real = next<Real>("GOMP_single_start");
+  static const Real real = imd::probe::libgomp_next<Real>("GOMP_single_start");
   if (omp_get_num_threads() > 1) singles.fetch_add(1, std::memory_order_relaxed);  // per thread
   return real();
 }
@@ -70,13 +60,8 @@ bool GOMP_single_start() {
 namespace {
 
 void count(const char* model, std::size_t n, int threads, long steps) {
-  imd::StepParams p;
-  p.threads = threads;
-  p.seed = imd::bench::kSeed;
-  const bool full = std::strcmp(model, "full") == 0;
-  p.xi = full ? imd::bench::kXi : 0.0;
-  p.n_kick = imd::bench::kNKick;
-  imd::Simulation sim(full ? imd::bench::full_model_system(n) : imd::bench::prepared(n).fluid, p);
+  const std::unique_ptr<imd::Simulation> owned = imd::probe::step_simulation(model, n, threads);
+  imd::Simulation& sim = *owned;
   const std::int64_t builds0 = sim.neighbours().builds, prunes0 = sim.pruned().prunes;
   regions = 0, barriers = 0, singles = 0;
   sim.advance(steps);
