@@ -30,7 +30,7 @@ Features features_of(const System& sys, const StepParams& p) {
   f.friction = kernel_for(sys).friction;
   f.noise = p.xi > 0.0 && p.n_kick > 0;
   f.guard = p.guard != Guard::None;
-  f.books = p.books || !f.friction;
+  f.books = p.books;
   return f;
 }
 

@@ -52,9 +52,9 @@ const std::vector<Key>& keys() {
        "collision guard: 0 none (core crossing only), 1 stop when a contact is too fast for dt, 2 sub-step "
        "such contacts"},
       {"integration", "books", &Scene::books, 0, 1,
-       "energy books: 1 kept every step (friction's exact work) and checked; 0 off, no residual and no "
-       "check: a frictional step skips the per-particle frictional forces, the same trajectory for less "
-       "work"},
+       "energy books: 1 kept every step of the run (friction's exact work, the guard's ledger) and "
+       "checked; 0 off, no residual and no check: a step skips the per-particle frictional forces and the "
+       "ledger's pass, the same trajectory for less work (the preparation never keeps them)"},
       {"integration", "books_tolerance", &Scene::books_tolerance, 0.0, 1.0,
        "energy books: stop when abs(E - (E0 + W_F + Q - D)) > c (dt/0.0005)^2 S + the guard's share, S = "
        "abs(E0) + abs(W_F) + Q + D (docs/design/books.md; 0: no check)"},

@@ -81,7 +81,9 @@ StepParams step_params(const Scene& s, std::uint32_t seed, int threads, bool pro
   p.xi = production ? s.xi : 0.0;
   p.seed = seed;
   p.threads = threads;
-  p.books = s.books != 0;
+  // The preparation's books are never checked (the production starts books of its own): kept,
+  // they would cost the guard's ledger pass nearly every step of the elastic phase.
+  p.books = production && s.books != 0;
   return p;
 }
 

@@ -75,7 +75,11 @@ struct Features {
   bool noise = false;
   bool intruder = false;
   bool guard = false;  // guard rates computed in the force loop (Check or Adapt)
-  bool books = true;   // friction's work booked (StepParams::books); always true without friction
+  // The energy books kept (StepParams::books): friction's work booked in the force loop and the
+  // kicks, and the guard's ledger of the energy its sub-stepped and near-limit steps turn over.
+  // Without friction the kernels are the booked ones either way (Kernel::normalised); the ledger
+  // is not, and runs only when the books are kept.
+  bool books = true;
   Kernel kernel() const { return Kernel{friction, books, guard}; }
 };
 

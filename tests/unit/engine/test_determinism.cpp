@@ -429,7 +429,9 @@ TEST(BooksOff, SameTrajectoryBitsWithoutTheBooks) {
 }
 
 // The same through the guard's sub-steps (close_step and open_step without books, and the
-// opening kick taken back), and the books' switch is a no-op without friction.
+// opening kick taken back); and without friction, where the kernels are the booked ones either
+// way, the switch still takes the guard's ledger away (its pass ran nearly every step of an
+// elastic phase) and leaves the trajectory's bits alone.
 TEST(BooksOff, SameTrajectoryBitsThroughSubSteps) {
   System start = imd::test::random_fluid(0.45, {16.0, 11.0, 11.0}, 0.1, 11, 3.0, 1.5);
   start.external_force = 5000.0;
@@ -445,8 +447,18 @@ TEST(BooksOff, SameTrajectoryBitsThroughSubSteps) {
   EXPECT_EQ(booked.guard_stats().guarded_steps, unbooked.guard_stats().guarded_steps);
   EXPECT_EQ(bit_differences(snapshot(booked), snapshot(unbooked), false), 0u);
 
-  const System elastic = imd::test::random_fluid(0.30, {12.0, 8.0, 8.0}, 0.0, 9, 3.0, 1.0);
-  EXPECT_TRUE(Simulation(elastic, off).features().books) << "frictionless books cost nothing: kept";
+  System elastic = imd::test::random_fluid(0.45, {16.0, 11.0, 11.0}, 0.0, 11, 3.0, 1.5);
+  elastic.external_force = 5000.0;
+  Simulation elastic_booked(elastic, on);
+  Simulation elastic_unbooked(elastic, off);
+  EXPECT_TRUE(elastic_booked.features().books);
+  EXPECT_FALSE(elastic_unbooked.features().books);
+  elastic_booked.advance(300);
+  elastic_unbooked.advance(300);
+  ASSERT_GT(elastic_booked.guard_stats().guarded_steps, 20);
+  EXPECT_GT(elastic_booked.books().guarded_turnover, 0.0);
+  EXPECT_EQ(elastic_unbooked.books().guarded_turnover, 0.0);
+  EXPECT_EQ(bit_differences(snapshot(elastic_booked), snapshot(elastic_unbooked), false), 0u);
 }
 
 // More threads than this machine's two cores: three and four threads split the rows, the seam

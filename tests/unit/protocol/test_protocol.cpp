@@ -9,6 +9,7 @@
 #include "intrudermd/observables/observables.hpp"
 #include "intrudermd/protocol/protocol.hpp"
 #include "intrudermd/observables/structure.hpp"
+#include "intrudermd/engine/simulation.hpp"
 
 using namespace imd;
 
@@ -66,3 +67,20 @@ TEST_P(Prepared, OverlapFreeMaxwellianAmorphous) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperDensities, Prepared, ::testing::Values(0.10, 0.30, 0.465));
+
+// The elastic phase runs without the energy books (nothing checks them there; the production
+// keeps books of its own), so without the guard's ledger, whose pass would cost nearly every
+// step; the production keeps them as the scene asks, and the other parameters are the scene's.
+TEST(StepParams, ThePreparationRunsWithoutTheBooks) {
+  Scene s = reduced(0.30);
+  for (const std::int64_t books : {1, 0}) {
+    s.books = books;
+    const StepParams prep = step_params(s, 7, 1, false), production = step_params(s, 7, 1, true);
+    EXPECT_FALSE(prep.books);
+    EXPECT_EQ(production.books, books != 0);
+    EXPECT_FALSE(features_of(System{}, prep).books);
+    EXPECT_EQ(prep.dt, production.dt);
+    EXPECT_EQ(prep.xi, 0.0);
+    EXPECT_EQ(production.xi, s.xi);
+  }
+}
