@@ -59,7 +59,8 @@ TEST(KernelFor, FrictionComesFromTheContactLawsInUse) {
   EXPECT_EQ(imd::kernel_for(make_system({10, 10, 10}, 0.0), false, false), (Kernel{false, true, false}));
 }
 
-// The time loop's kernel is the scene's features: friction, books, guard.
+// The time loop's kernel is the scene's features: friction, books, guard; the kernel that runs
+// without friction is the booked one either way (the books flag still decides the guard's ledger).
 TEST(StepLoop, RunsTheKernelOfItsFeatures) {
   imd::StepParams p;
   p.threads = 1;
@@ -71,7 +72,8 @@ TEST(StepLoop, RunsTheKernelOfItsFeatures) {
         p.guard = guard;
         const imd::Simulation sim(imd::test::random_fluid(0.2, {8, 8, 8}, mu, 4u, 2.0), p);
         const bool guarded = guard != imd::Guard::None;
-        EXPECT_EQ(sim.features().kernel(), (Kernel{mu > 0.0, books || mu == 0.0, guarded}));
+        EXPECT_EQ(sim.features().kernel(), (Kernel{mu > 0.0, books, guarded}));
+        EXPECT_EQ(sim.features().kernel().normalised(), (Kernel{mu > 0.0, books || mu == 0.0, guarded}));
       }
 }
 
