@@ -80,7 +80,9 @@ for c in ${CASES:-default paper465 guarded books longprep}; do
     for side in ref new; do
       bin=$refbin; [ $side = new ] && bin=$new
       out=$work/$c-$t-$side
-      if ! "$bin" run "${args[@]}" "${short[@]}" --seeds 1 --threads "$t" --jobs 1 --cache none --quiet \
+      # Two seeds: a change seen through a rounding (the prepared temperature through the spins'
+      # scale, docs/design/bit_identity.md) shows in about half the seeds.
+      if ! "$bin" run "${args[@]}" "${short[@]}" --seeds 2 --threads "$t" --jobs 1 --cache none --quiet \
            --out "$out" > "$out.log" 2>&1; then
         cat "$out.log"; echo "check_bits: $c on $t thread(s): the $side binary failed" >&2; exit 1
       fi

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
-"""Compares the physical content of two run directories of `intrudermd run` (one seed each): the
-final state, the time series, the per-seed and ensemble tables and the velocity field, each read
-by the column names of its header, old names mapped to new ones through the alias tables below.
+"""Compares the physical content of two run directories of `intrudermd run`: the final state, the
+time series and the velocity field of every seed REF_DIR has, and the per-seed and ensemble
+tables, each read by the column names of its header, old names mapped to new ones through the
+alias tables below.
 Every value must be the same text or the same double. The state files print round-trip numbers, so
 their values must be the same doubles; where a table prints a column with fewer digits in one file
 (a rounded format, not round-trip numbers), the more precise value must round to the other's digits
@@ -197,6 +198,28 @@ def find(directory, patterns):
     return None
 
 
+def seed_indices(directory):
+    """The seeds whose final state REF holds (seed_NNN in any of the final state's patterns)."""
+    found = set()
+    for p in OUTPUTS[0][1]:
+        for hit in glob.glob(os.path.join(directory, p.replace("000", "[0-9][0-9][0-9]"))):
+            m = re.search(r"seed_(\d{3})", os.path.relpath(hit, directory))
+            if m:
+                found.add(int(m.group(1)))
+    return sorted(found) or [0]
+
+
+def outputs(directory):
+    """OUTPUTS with the per-seed ones (their patterns name seed_000) for every seed of the run."""
+    for name, patterns, required in OUTPUTS:
+        if not any("seed_000" in p for p in patterns):
+            yield name, patterns, required
+            continue
+        for k in seed_indices(directory):
+            label = name if k == 0 else f"{name} (seed {k})"
+            yield label, [p.replace("000", f"{k:03d}") for p in patterns], required
+
+
 def main(argv):
     if len(argv) != 3:
         print(__doc__, file=sys.stderr)
@@ -204,7 +227,7 @@ def main(argv):
     ref, new = argv[1], argv[2]
     tally = Tally()
     essential_columns = {"final state": {"id", "pos_0", "pos_1", "pos_2"}, "series": {"t"}}
-    for name, patterns, required in OUTPUTS:
+    for name, patterns, required in outputs(ref):
         a, b = find(ref, patterns), find(new, patterns)
         if a is None or b is None:
             if required:
@@ -212,11 +235,12 @@ def main(argv):
             continue
         identical = filecmp.cmp(a, b, shallow=False)
         before = tally.compared
-        if name == "final state":
+        kind = name.split(" (seed")[0]
+        if kind == "final state":
             common = compare_xyz(a, b, tally)
         else:
-            common = compare_table(name, a, b, tally, key="id" if name == "field" else None)
-        missing = essential_columns.get(name, set()) - set(common)
+            common = compare_table(name, a, b, tally, key="id" if kind == "field" else None)
+        missing = essential_columns.get(kind, set()) - set(common)
         if missing:
             tally.differences.append(f"{name}: essential columns not in both files: {', '.join(sorted(missing))}")
         print(f"  {name}: {os.path.relpath(a, ref)} vs {os.path.relpath(b, new)}: "
