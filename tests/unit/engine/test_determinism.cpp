@@ -433,32 +433,26 @@ TEST(BooksOff, SameTrajectoryBitsWithoutTheBooks) {
 // way, the switch still takes the guard's ledger away (its pass ran nearly every step of an
 // elastic phase) and leaves the trajectory's bits alone.
 TEST(BooksOff, SameTrajectoryBitsThroughSubSteps) {
-  System start = imd::test::random_fluid(0.45, {16.0, 11.0, 11.0}, 0.1, 11, 3.0, 1.5);
-  start.external_force = 5000.0;
   StepParams on;
   on.threads = 1;
   StepParams off = on;
   off.books = false;
-  Simulation booked(start, on);
-  Simulation unbooked(start, off);
-  booked.advance(300);
-  unbooked.advance(300);
-  ASSERT_GT(booked.guard_stats().guarded_steps, 20);
-  EXPECT_EQ(booked.guard_stats().guarded_steps, unbooked.guard_stats().guarded_steps);
-  EXPECT_EQ(bit_differences(snapshot(booked), snapshot(unbooked), false), 0u);
-
-  System elastic = imd::test::random_fluid(0.45, {16.0, 11.0, 11.0}, 0.0, 11, 3.0, 1.5);
-  elastic.external_force = 5000.0;
-  Simulation elastic_booked(elastic, on);
-  Simulation elastic_unbooked(elastic, off);
-  EXPECT_TRUE(elastic_booked.features().books);
-  EXPECT_FALSE(elastic_unbooked.features().books);
-  elastic_booked.advance(300);
-  elastic_unbooked.advance(300);
-  ASSERT_GT(elastic_booked.guard_stats().guarded_steps, 20);
-  EXPECT_GT(elastic_booked.books().guarded_turnover, 0.0);
-  EXPECT_EQ(elastic_unbooked.books().guarded_turnover, 0.0);
-  EXPECT_EQ(bit_differences(snapshot(elastic_booked), snapshot(elastic_unbooked), false), 0u);
+  for (const double mu : {0.1, 0.0}) {
+    SCOPED_TRACE("mu = " + std::to_string(mu));
+    System start = imd::test::random_fluid(0.45, {16.0, 11.0, 11.0}, mu, 11, 3.0, 1.5);
+    start.external_force = 5000.0;
+    Simulation booked(start, on);
+    Simulation unbooked(start, off);
+    EXPECT_TRUE(booked.features().books);
+    EXPECT_FALSE(unbooked.features().books);
+    booked.advance(300);
+    unbooked.advance(300);
+    ASSERT_GT(booked.guard_stats().guarded_steps, 20);
+    EXPECT_EQ(booked.guard_stats().guarded_steps, unbooked.guard_stats().guarded_steps);
+    EXPECT_GT(booked.books().guarded_turnover, 0.0);
+    EXPECT_EQ(unbooked.books().guarded_turnover, 0.0);
+    EXPECT_EQ(bit_differences(snapshot(booked), snapshot(unbooked), false), 0u);
+  }
 }
 
 // More threads than this machine's two cores: three and four threads split the rows, the seam
