@@ -78,6 +78,12 @@ set_tests_properties(tools_thread_scaling PROPERTIES LABELS unit)
 add_test(NAME tools_region_model COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_region_model.py
          ${CMAKE_SOURCE_DIR} $<$<BOOL:${INTRUDERMD_BUILD_BENCHMARKS}>:${CMAKE_BINARY_DIR}/bench/probe_omp_region_times>)
 set_tests_properties(tools_region_model PROPERTIES LABELS unit)
+# bench/probe_regions.sh end to end, a few steps at the paper's three N (heavy: their preparation).
+if(INTRUDERMD_BUILD_BENCHMARKS)
+  add_test(NAME tools_probe_regions COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_probe_regions.py
+           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(tools_probe_regions PROPERTIES LABELS heavy)
+endif()
 
 # The accuracy study's tools (tools/accuracy/) on a tiny plan: the error stage's tables and one
 # paired difference against a hand computation, the skip of a finished case, the table step, and
