@@ -84,6 +84,10 @@ if(INTRUDERMD_BUILD_BENCHMARKS)
            ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(tools_probe_regions PROPERTIES LABELS heavy)
 endif()
+# bench/ensemble_splits.sh end to end on the phi 0.10 scene, 2 seeds of 0.01 (heavy: its preparation).
+add_test(NAME tools_ensemble_splits COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_ensemble_splits.py
+         ${CMAKE_SOURCE_DIR} $<TARGET_FILE:intrudermd>)
+set_tests_properties(tools_ensemble_splits PROPERTIES LABELS heavy)
 
 # The accuracy study's tools (tools/accuracy/) on a tiny plan: the error stage's tables and one
 # paired difference against a hand computation, the skip of a finished case, the table step, and
