@@ -210,14 +210,15 @@ def seed_indices(directory):
 
 
 def outputs(directory):
-    """OUTPUTS with the per-seed ones (their patterns name seed_000) for every seed of the run."""
+    """(label, name, patterns, required): OUTPUTS with the per-seed ones (their patterns name
+    seed_000) for every seed of the run, labelled by seed beyond the first."""
     for name, patterns, required in OUTPUTS:
         if not any("seed_000" in p for p in patterns):
-            yield name, patterns, required
+            yield name, name, patterns, required
             continue
         for k in seed_indices(directory):
             label = name if k == 0 else f"{name} (seed {k})"
-            yield label, [p.replace("000", f"{k:03d}") for p in patterns], required
+            yield label, name, [p.replace("000", f"{k:03d}") for p in patterns], required
 
 
 def main(argv):
@@ -227,23 +228,22 @@ def main(argv):
     ref, new = argv[1], argv[2]
     tally = Tally()
     essential_columns = {"final state": {"id", "pos_0", "pos_1", "pos_2"}, "series": {"t"}}
-    for name, patterns, required in outputs(ref):
+    for label, kind, patterns, required in outputs(ref):
         a, b = find(ref, patterns), find(new, patterns)
         if a is None or b is None:
             if required:
-                tally.differences.append(f"{name}: missing ({a or 'none in ' + ref}, {b or 'none in ' + new})")
+                tally.differences.append(f"{label}: missing ({a or 'none in ' + ref}, {b or 'none in ' + new})")
             continue
         identical = filecmp.cmp(a, b, shallow=False)
         before = tally.compared
-        kind = name.split(" (seed")[0]
         if kind == "final state":
             common = compare_xyz(a, b, tally)
         else:
-            common = compare_table(name, a, b, tally, key="id" if kind == "field" else None)
+            common = compare_table(label, a, b, tally, key="id" if kind == "field" else None)
         missing = essential_columns.get(kind, set()) - set(common)
         if missing:
-            tally.differences.append(f"{name}: essential columns not in both files: {', '.join(sorted(missing))}")
-        print(f"  {name}: {os.path.relpath(a, ref)} vs {os.path.relpath(b, new)}: "
+            tally.differences.append(f"{label}: essential columns not in both files: {', '.join(sorted(missing))}")
+        print(f"  {label}: {os.path.relpath(a, ref)} vs {os.path.relpath(b, new)}: "
               f"{tally.compared - before} values in {len(common)} columns"
               f"{', byte-identical (cmp)' if identical else ''}")
     if tally.rounded:
