@@ -131,10 +131,6 @@ intrudermd_layer(intrudermd_analysis DIRS analysis)
 intrudermd_layer(intrudermd_run      DIRS protocol ensemble)
 intrudermd_layer(intrudermd_app      DIRS app EXCLUDE app/main.cpp)
 set_source_files_properties(${INTRUDERMD_CONTRACTED_SOURCES} PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)
-# The guard's ledger takes the minimum image as selects in its streaming pass; with trapping math
-# on, GCC will not if-convert a select on a floating-point comparison and leaves the loop scalar
-# (about 4x the instructions). No value changes: only exceptions nothing reads are given up.
-set_source_files_properties(src/engine/guard_ledger.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 
 # engine (base, neighbour, forces, integrate, noise, observables, engine): the time loop and all
 # it calls, with OpenMP and nothing else.

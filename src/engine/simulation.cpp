@@ -129,11 +129,12 @@ double Simulation::kick_and_drift(double h, NeighbourList::Displacement& moved) 
   // grains with no barrier between: one region, the bits of half_kick and then drift.
   const Kernel kernel = features_.kernel();
   Grains& g = sys_.grains;
+  double* ledger = ledger_array();
   if (parts_.size() < static_cast<std::size_t>(threads_)) parts_.resize(threads_);
   int team = 1;
   on_threads(threads_, [&](const int t, const int nt) {
     const Range r = static_chunk(g.size(), t, nt);
-    parts_[t].kick = half_kick_chunk(g, buf_, kernel, h, r);
+    parts_[t].kick = half_kick_chunk(g, buf_, kernel, h, r, LedgerPart::Open, ledger);
     parts_[t].moved = drift_chunk(g, h, nl_, r);
     if (t == 0) team = nt;
   });
@@ -141,6 +142,7 @@ double Simulation::kick_and_drift(double h, NeighbourList::Displacement& moved) 
   intruder_half_kick(sys_, buf_, kernel, h, power);  // as half_kick books it
   if (books_friction()) books_.dissipated -= 0.5 * h * power;
   moved = combined_moves(parts_, team);
+  if (ledger != nullptr) snapshot_intruder(sys_, ledger_);
   return drift_intruder(sys_, h);
 }
 
@@ -152,14 +154,17 @@ void Simulation::open_step(double h, bool kicked) {
     if (!kicked && nl_.x0.size() == sys_.grains.size()) {
       dx_intruder = kick_and_drift(h, moved);
     } else if (!kicked) {  // no build yet for these grains: the drift asks for one
-      const BookedKick k = half_kick(sys_, buf_, features_.kernel(), h, threads_);
+      const BookedKick k =
+          half_kick(sys_, buf_, features_.kernel(), h, threads_, LedgerPart::Open, ledger_array());
       if (books_friction()) books_.dissipated -= k.friction_work;
+      if (ledger_on()) snapshot_intruder(sys_, ledger_);
       dx_intruder = drift(sys_, h, threads_, nl_, moved);
     } else if (drifted_) {  // close_and_open drifted this step already
       moved = drifted_moved_;
       dx_intruder = drifted_dx_;
       drifted_ = false;
     } else {
+      if (ledger_on()) snapshot_intruder(sys_, ledger_);
       dx_intruder = drift(sys_, h, threads_, nl_, moved);  // measures the rebuild criterion too
     }
   }
@@ -167,12 +172,12 @@ void Simulation::open_step(double h, bool kicked) {
   {
     ScopedPhase timer(timers_, Phase::Neighbour);
     if (nl_.needs_rebuild(sys_, moved)) {
-      // A ledger step's snapshot is in storage order: it follows a re-sort of the grains.
-      const bool follow = guard_snapshot_.sized_for(sys_.grains);
+      // The ledger's opening terms are in storage order: they follow a re-sort of the grains.
+      const bool follow = ledger_on();
       const std::int64_t sorts = nl_.sorts;
-      if (follow) hold_order(sys_, guard_snapshot_);
+      if (follow) hold_order(sys_, ledger_);
       nl_.build(sys_, threads_);
-      if (follow && nl_.sorts != sorts) follow_order(sys_, guard_snapshot_);
+      if (follow && nl_.sorts != sorts) follow_order(sys_, ledger_);
     }
     if (pruned_.skin > 0.0) {
       pruned_.moved_by(std::sqrt(moved.step2));
@@ -183,24 +188,21 @@ void Simulation::open_step(double h, bool kicked) {
   check_tally(step_ + 1);
 }
 
-void Simulation::close_step(double h) {
+double Simulation::close_step(double h, bool look) {
   ScopedPhase timer(timers_, Phase::Integrate);
-  const BookedKick k = half_kick(sys_, buf_, features_.kernel(), h, threads_);
+  const BookedKick k = half_kick(sys_, buf_, features_.kernel(), h, threads_,
+                                 look ? LedgerPart::Close : LedgerPart::None, ledger_array());
   if (books_friction()) books_.dissipated -= k.friction_work;
   vmax2_ = k.vmax2;
+  return k.work_most;
 }
 
-Simulation::Next Simulation::next_after_kicks(double vmax2, const Vec3& intruder_v, double& rate_dt,
-                                              bool& ledger) const {
-  ledger = false;
+Simulation::Next Simulation::next_after_kicks(double vmax2, const Vec3& intruder_v, double& rate_dt) const {
   if (features_.guard) {
     rate_dt = guard_rate(vmax2, intruder_v) * p_.dt;
     if (guard_takes_up(p_, rate_dt)) return Next::TakeBack;
-    ledger = features_.books && rate_dt >= kBooksLedgerRate;  // advance()'s weight > 0
   }
-  // A ledger step snapshots its grains before its drift: into a snapshot sized for them.
-  const bool sized = guard_snapshot_.sized_for(sys_.grains);
-  return nl_.x0.size() == sys_.grains.size() && (!ledger || sized) ? Next::Drift : Next::Open;
+  return nl_.x0.size() == sys_.grains.size() ? Next::Drift : Next::Open;
 }
 
 bool Simulation::close_and_open(double h, double& rate_dt, double weight) {
@@ -212,38 +214,30 @@ bool Simulation::close_and_open(double h, double& rate_dt, double weight) {
   // region (its power joins the grains' sum there): the same bits, computed ahead.
   const Vec3 intruder_v =
       sys_.intruder.present ? intruder_velocity_after_half_kick(sys_.intruder, h) : sys_.intruder.v;
+  double* ledger = ledger_array();
   if (parts_.size() < static_cast<std::size_t>(threads_)) parts_.resize(threads_);
-  turnover_parts_.assign(static_cast<std::size_t>(threads_), 0.0);
-  // One region: the joined kicks and, on a ledger step (weight > 0), the grains' share of its
-  // turnover, which reads positions and forces only (and leaves the snapshot at now); the threads'
-  // largest speeds combined (one barrier), from which every thread reads the same verdict; then
-  // the opening kick taken back, or the next step's drift with its displacement check (after its
-  // ledger snapshot, unless this step's turnover left it at now), each thread on its own grains.
-  // Each grain gets the bits of the separate passes (joined_kicks_chunk, drift_chunk).
+  // One region: the joined kicks, with the ledger's closing and opening terms where it is kept;
+  // the threads' largest speeds combined (one barrier), from which every thread reads the same
+  // verdict; then the opening kick taken back, or the next step's drift with its displacement
+  // check, each thread on its own grains. Each grain gets the bits of the separate passes
+  // (joined_kicks_chunk, drift_chunk).
   Next next = Next::Open;
-  bool ledger = false;
   int team = 1;
   double verdict_rate = rate_dt;
   on_threads(threads_, [&](const int t, const int nt) {
     const Range r = static_chunk(n, t, nt);
-    parts_[t].kick = joined_kicks_chunk(g, buf_, kernel, h, h, r);
-    if (weight > 0.0) turnover_parts_[t] = grains_work_since(sys_, guard_snapshot_, r.begin, r.end);
+    parts_[t].kick = joined_kicks_chunk(g, buf_, kernel, h, h, r, ledger);
     if (nt > 1) {
 #pragma omp barrier
     }
     double rate = rate_dt;
-    bool next_ledger = false;
-    const Next mine = next_after_kicks(combined_kicks(parts_, nt).vmax2, intruder_v, rate, next_ledger);
+    const Next mine = next_after_kicks(combined_kicks(parts_, nt).vmax2, intruder_v, rate);
     if (mine == Next::TakeBack) unkick_chunk(g, kernel, h, r);
-    if (mine == Next::Drift) {
-      if (next_ledger && !(weight > 0.0)) snapshot_grains(sys_, guard_snapshot_, r.begin, r.end);
-      parts_[t].moved = drift_chunk(g, h, nl_, r);
-    }
-    if (t == 0) next = mine, team = nt, verdict_rate = rate, ledger = next_ledger;
+    if (mine == Next::Drift) parts_[t].moved = drift_chunk(g, h, nl_, r);
+    if (t == 0) next = mine, team = nt, verdict_rate = rate;
   });
-  if (weight > 0.0)
-    books_.guarded_turnover += weight * turnover_of(turnover_parts_, team, sys_, guard_snapshot_);
   const JoinedKick k = combined_kicks(parts_, team);
+  if (weight > 0.0) books_.guarded_turnover += weight * turnover_of(k.work_most, sys_, ledger_);
   double close = k.power_close, open = k.power_open;
   intruder_half_kick(sys_, buf_, kernel, h, close);
   if (books_friction()) books_.dissipated -= 0.5 * h * close;
@@ -256,8 +250,7 @@ bool Simulation::close_and_open(double h, double& rate_dt, double weight) {
   intruder_half_kick(sys_, buf_, kernel, h, open);
   if (books_friction()) books_.dissipated -= 0.5 * h * open;
   if (next == Next::Drift) {
-    if (ledger && !(weight > 0.0)) snapshot_intruder(sys_, guard_snapshot_);
-    snapshot_taken_ = ledger;
+    if (ledger != nullptr) snapshot_intruder(sys_, ledger_);
     drifted_moved_ = combined_moves(parts_, team);
     drifted_dx_ = drift_intruder(sys_, h);
     drifted_ = true;
@@ -265,21 +258,20 @@ bool Simulation::close_and_open(double h, double& rate_dt, double weight) {
   return true;
 }
 
-void Simulation::substep(double h) {
+double Simulation::substep(double h) {
   open_step(h, false);
-  close_step(h);
+  return close_step(h, features_.books);
 }
 
 void Simulation::guarded_step() {
-  if (features_.books) take_snapshot(sys_, guard_snapshot_, threads_);
   // Sub-steps that land exactly on the end of the base step; each re-reads the rate.
   double remaining = p_.dt;
   int taken = 0;
   for (;;) {
     const double n = std::ceil(remaining * guard_rate() * (1.0 - 1e-12));
     if (n <= 1.0) {
-      substep(remaining);
-      if (features_.books) books_.guarded_turnover += turnover_since(sys_, guard_snapshot_, threads_);
+      const double most = substep(remaining);
+      if (features_.books) books_.guarded_turnover += turnover_of(most, sys_, ledger_);
       ++taken;
       break;
     }
@@ -291,8 +283,8 @@ void Simulation::guarded_step() {
       throw SimulationError(msg.str());
     }
     const double h = remaining / n;
-    substep(h);
-    if (features_.books) books_.guarded_turnover += turnover_since(sys_, guard_snapshot_, threads_);
+    const double most = substep(h);
+    if (features_.books) books_.guarded_turnover += turnover_of(most, sys_, ledger_);
     remaining -= h;
     ++taken;
   }
@@ -320,8 +312,8 @@ void Simulation::advance(std::int64_t steps) {
   // was), so the trajectory is a function of the state at a step boundary alone: advance(n) and n
   // calls of advance(1) give the same bits, and a checkpoint between any two steps resumes them.
   bool opened = false, taken_back = false;
-  drifted_ = snapshot_taken_ = false;
-  if (guarded && features_.books) size_snapshot(sys_, guard_snapshot_);
+  drifted_ = false;
+  if (ledger_on()) size_ledger(sys_, ledger_);
   double rate_dt = guarded ? guard_rate() * dt : 0.0;
   for (std::int64_t s = 0; s < steps; ++s) {
     const bool join = s + 1 < steps && !(noise && (step_ + 1) % p_.n_kick == 0);
@@ -346,20 +338,17 @@ void Simulation::advance(std::int64_t steps) {
       // (rate x dt)^2, its error's share.
       const double weight =
           guarded && features_.books && rate_dt >= kBooksLedgerRate ? rate_dt * rate_dt : 0.0;
-      if (weight > 0.0 && !snapshot_taken_) take_snapshot(sys_, guard_snapshot_, threads_);
-      snapshot_taken_ = false;
       open_step(dt, opened);
       if (join) {
-        // The next step is in this call and no noise kick comes first, so its drift (and its
-        // ledger snapshot) may join this pass, as the guard's verdict read in it allows; this
-        // step's turnover is booked in it too.
+        // The next step is in this call and no noise kick comes first, so its drift may join this
+        // pass, as the guard's verdict read in it allows; this step's turnover is booked in it.
         opened = close_and_open(dt, rate_dt, weight);
         taken_back = guarded && !opened;
       } else {
-        close_step(dt);
+        const double most = close_step(dt, weight > 0.0);
         opened = false;
         if (guarded) rate_dt = guard_rate() * dt;
-        if (weight > 0.0) books_.guarded_turnover += weight * turnover_since(sys_, guard_snapshot_, threads_);
+        if (weight > 0.0) books_.guarded_turnover += weight * turnover_of(most, sys_, ledger_);
       }
     }
     ++step_;

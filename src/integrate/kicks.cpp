@@ -1,6 +1,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "intrudermd/integrate/integrator.hpp"
@@ -25,9 +26,13 @@ inline void add_in_lanes(const double* __restrict p, std::size_t len, double (&a
 // One thread's part of grain_kicks: grains `r`; out[0], out[1], out[2] = its closing and opening
 // powers and its largest speed squared. A function of its own, with its own restrict pointers to
 // the arrays (on_threads says why). The spins are kicked with Friction, friction's power summed
-// with Friction and Books (kernel_dispatch.hpp).
-template <bool Friction, bool Books, bool Join>
-void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_open, Range r, double* out) {
+// with Friction and Books (kernel_dispatch.hpp). lp is the guard's ledger (guard_ledger.hpp):
+// with Look the first kick is a closing one, and out[3] = the largest |h_close/2 (lp[i] + f . u)|
+// over the grains, u the velocity it starts from (the drift's); with Store the last kick is an
+// opening one, and lp[i] = f . u with u the velocity it leaves (the next drift's).
+template <bool Friction, bool Books, bool Join, bool Look, bool Store>
+void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_open, Range r,
+                double* __restrict lp, double* out) {
   const double ac = 0.5 * h_close / g.mass, ao = 0.5 * h_open / g.mass;
   const double bc = 0.5 * h_close / g.inertia, bo = 0.5 * h_open / g.inertia;
   double* __restrict vx = g.vx.data();
@@ -52,16 +57,20 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
   // differently, and D differed in its last bits between them.
   alignas(64) double pc_of[kBlock], po_of[kBlock];
   double pc[kLanes] = {}, po[kLanes] = {};
-  double m = 0.0;
+  double m = 0.0, most = 0.0;
   const std::size_t block = booked ? kBlock : r.end - r.begin + 1;  // unbooked: one loop
   for (std::size_t b0 = r.begin; b0 < r.end; b0 += block) {
     const std::size_t b1 = std::min(b0 + block, r.end);
-#pragma omp simd reduction(max : m)
+#pragma omp simd reduction(max : m, most)
     for (std::size_t i = b0; i < b1; ++i) {
       // Each kick is the same statements (a change, then its addition), so that a joined pair
       // rounds as two separate kicks do (this file is compiled without FMA contraction, so
       // every product is rounded before its addition, booked or not).
       double ux = vx[i], uy = vy[i], uz = vz[i];
+      if constexpr (Look) {
+        const double a = std::abs(lp[i] + (fx[i] * ux + fy[i] * uy + fz[i] * uz));
+        most = a > most ? a : most;
+      }
       const double dvx = ac * fx[i], dvy = ac * fy[i], dvz = ac * fz[i];
       double sx = 0.0, sy = 0.0, sz = 0.0;
       if constexpr (Friction) {
@@ -89,6 +98,7 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
       }
       vx[i] = ux, vy[i] = uy, vz[i] = uz;
       if constexpr (Friction) wx[i] = sx, wy[i] = sy, wz[i] = sz;
+      if constexpr (Store) lp[i] = fx[i] * ux + fy[i] * uy + fz[i] * uz;
     }
     if constexpr (booked) {
       add_in_lanes(pc_of, b1 - b0, pc);
@@ -97,9 +107,27 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
   }
   double pc_sum = 0.0, po_sum = 0.0;
   for (std::size_t l = 0; l < kLanes; ++l) pc_sum += pc[l], po_sum += po[l];
-  out[0] = pc_sum;
-  out[1] = po_sum;
-  out[2] = m;
+  out[0] = pc_sum, out[1] = po_sum, out[2] = m;
+  // Rounding is monotone, so the largest scaled value is the scaled largest: the bits of
+  // h_close/2 (f0 . u + f . u) taken grain by grain.
+  out[3] = Look ? 0.5 * h_close * most : 0.0;
+}
+
+// kick_chunk with the ledger's part chosen at run time (nothing without a ledger array).
+template <bool Friction, bool Books, bool Join>
+void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_open, Range r, LedgerPart part,
+                double* ledger, double* out) {
+  if (ledger == nullptr) part = LedgerPart::None;
+  switch (part) {
+    case LedgerPart::None:
+      return kick_chunk<Friction, Books, Join, false, false>(g, buf, h_close, h_open, r, ledger, out);
+    case LedgerPart::Open:
+      return kick_chunk<Friction, Books, Join, false, true>(g, buf, h_close, h_open, r, ledger, out);
+    case LedgerPart::Close:
+      return kick_chunk<Friction, Books, Join, true, false>(g, buf, h_close, h_open, r, ledger, out);
+    case LedgerPart::CloseOpen:
+      return kick_chunk<Friction, Books, Join, true, true>(g, buf, h_close, h_open, r, ledger, out);
+  }
 }
 
 // The grains' half kicks, one pass: the closing kick v += F h_close/2m (with Friction the spins
@@ -110,18 +138,21 @@ void kick_chunk(Grains& g, const ForceBuffers* buf, double h_close, double h_ope
 // combine in any order, and the books must be bit-identical on a rerun). Booking changes no
 // velocity: the kick's additions are the same statements with or without it.
 template <bool Friction, bool Books, bool Join>
-JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, double h_open, int threads) {
+JoinedKick grain_kicks(Grains& g, const ForceBuffers* buf, double h_close, double h_open, int threads,
+                       LedgerPart ledger_part, double* ledger) {
   const std::size_t n = g.size();
   constexpr std::size_t pad = kThreadSlot;
   std::vector<double> part(static_cast<std::size_t>(threads) * pad, 0.0);
   on_threads(threads, [&](const int t, const int nt) {
-    kick_chunk<Friction, Books, Join>(g, buf, h_close, h_open, static_chunk(n, t, nt), &part[t * pad]);
+    kick_chunk<Friction, Books, Join>(g, buf, h_close, h_open, static_chunk(n, t, nt), ledger_part, ledger,
+                                      &part[t * pad]);
   });
   JoinedKick k;
   for (int t = 0; t < threads; ++t) {
     k.power_close += part[t * pad];
     k.power_open += part[t * pad + 1];
     k.vmax2 = part[t * pad + 2] > k.vmax2 ? part[t * pad + 2] : k.vmax2;
+    k.work_most = part[t * pad + 3] > k.work_most ? part[t * pad + 3] : k.work_most;
   }
   return k;
 }
@@ -167,19 +198,20 @@ void take_back_chunk(Grains& g, bool spins, double h, Range r) {
 }  // namespace
 
 JoinedKick joined_kicks_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h_close, double h_open,
-                              Range r) {
+                              Range r, double* ledger) {
   return with_kernel(k, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
-    double out[3];
-    kick_chunk<Friction, Books, true>(g, &buf, h_close, h_open, r, out);
-    return JoinedKick{out[2], out[0], out[1]};
+    double out[4];
+    kick_chunk<Friction, Books, true>(g, &buf, h_close, h_open, r, LedgerPart::CloseOpen, ledger, out);
+    return JoinedKick{out[2], out[0], out[1], out[3]};
   });
 }
 
-JoinedKick half_kick_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h, Range r) {
+JoinedKick half_kick_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h, Range r, LedgerPart part,
+                           double* ledger) {
   return with_kernel(k, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
-    double out[3];
-    kick_chunk<Friction, Books, false>(g, &buf, h, 0.0, r, out);
-    return JoinedKick{out[2], out[0], 0.0};
+    double out[4];
+    kick_chunk<Friction, Books, false>(g, &buf, h, 0.0, r, part, ledger, out);
+    return JoinedKick{out[2], out[0], 0.0, out[3]};
   });
 }
 
@@ -189,6 +221,7 @@ JoinedKick combined_kicks(const std::vector<PassPart>& parts, int threads) {
     k.power_close += parts[t].kick.power_close;
     k.power_open += parts[t].kick.power_open;
     k.vmax2 = parts[t].kick.vmax2 > k.vmax2 ? parts[t].kick.vmax2 : k.vmax2;
+    k.work_most = parts[t].kick.work_most > k.work_most ? parts[t].kick.work_most : k.work_most;
   }
   return k;
 }
@@ -201,19 +234,22 @@ Vec3 intruder_velocity_after_half_kick(const Intruder& in, double dt) {
   return v;
 }
 
-BookedKick half_kick(System& sys, const ForceBuffers& buf, Kernel k, double dt, int threads) {
+BookedKick half_kick(System& sys, const ForceBuffers& buf, Kernel k, double dt, int threads, LedgerPart part,
+                     double* ledger) {
   return with_kernel(k, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
-    const JoinedKick grains = grain_kicks<Friction, Books, false>(sys.grains, &buf, dt, 0.0, threads);
+    const JoinedKick grains =
+        grain_kicks<Friction, Books, false>(sys.grains, &buf, dt, 0.0, threads, part, ledger);
     double power = grains.power_close;
     intruder_half_kick(sys, buf, k, dt, power);
-    return BookedKick{grains.vmax2, 0.5 * dt * power};
+    return BookedKick{grains.vmax2, 0.5 * dt * power, grains.work_most};
   });
 }
 
 JoinedKick joined_kicks(System& sys, const ForceBuffers& buf, Kernel k, double h_close, double h_open,
-                        int threads) {
+                        int threads, double* ledger) {
   return with_kernel(k, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
-    return grain_kicks<Friction, Books, true>(sys.grains, &buf, h_close, h_open, threads);
+    return grain_kicks<Friction, Books, true>(sys.grains, &buf, h_close, h_open, threads,
+                                              LedgerPart::CloseOpen, ledger);
   });
 }
 

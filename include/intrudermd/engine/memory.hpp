@@ -4,6 +4,7 @@
 // (only their imports, NeighbourList::import_owner).
 #include <cstddef>
 
+#include "intrudermd/engine/guard_ledger.hpp"
 #include "intrudermd/forces/forces.hpp"
 #include "intrudermd/neighbour/neighbour_list.hpp"
 #include "intrudermd/base/particles.hpp"
@@ -19,5 +20,6 @@ std::size_t heap_bytes(const Grains& g);
 std::size_t heap_bytes(const CellGrid& c);
 std::size_t heap_bytes(const NeighbourList& nl);  // cells and build scratch included
 std::size_t heap_bytes(const ForceBuffers& b);
+std::size_t heap_bytes(const GuardLedger& l);  // its build-time scratch included
 
 }  // namespace imd

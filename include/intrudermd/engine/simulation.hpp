@@ -147,7 +147,9 @@ class Simulation {
   // lists and forces; the closing half kick; or the closing kick joined with the next step's
   // opening one (false when the guard then asks for sub-steps, which takes the opening back).
   void open_step(double h, bool kicked);
-  void close_step(double h);
+  // The closing half kick; with `look`, the ledger's: the grains' largest |work| of the step it
+  // closes (0 otherwise).
+  double close_step(double h, bool look);
   // open_step's opening half kick and drift in one pass (grains with a built list); returns the
   // intruder's x-displacement.
   double kick_and_drift(double h, NeighbourList::Displacement& moved);
@@ -158,17 +160,20 @@ class Simulation {
   // What follows the joined kicks, from the combined largest speed (every thread of the region
   // computes it alike): the opening kick taken back (the guard takes the next step up), the next
   // step's drift in the same pass, or nothing more (the next step drifts on its own). With the
-  // guard sets rate_dt, and `ledger` when the next step is a ledger step.
+  // guard sets rate_dt.
   enum class Next { TakeBack, Drift, Open };
-  Next next_after_kicks(double vmax2, const Vec3& intruder_v, double& rate_dt, bool& ledger) const;
+  Next next_after_kicks(double vmax2, const Vec3& intruder_v, double& rate_dt) const;
   // The guard's rate for a largest grain speed squared and the intruder's velocity.
   double guard_rate(double vmax2, const Vec3& intruder_v) const;
-  void substep(double h);
+  double substep(double h);  // returns close_step's look
   // The guard's sub-steps of one base step (Guard::Adapt, a step whose rate x dt is above 1).
   void guarded_step();
   void evaluate_forces(Kernel k);
   // Friction's work booked in this step's kicks (friction with books on).
   bool books_friction() const { return features_.friction && features_.books; }
+  // The guard's ledger is kept (every opening kick leaves its terms) with a guard and the books.
+  bool ledger_on() const { return features_.guard && features_.books; }
+  double* ledger_array() { return ledger_on() ? ledger_.opening.data() : nullptr; }
   void check_tally(std::int64_t step) const;
   void check_rate(double rate_dt) const;  // rate_dt = guard_rate() dt
 
@@ -182,14 +187,12 @@ class Simulation {
   EnergyBooks books_;
   PhaseTimers timers_;
   GuardStats guard_stats_;
-  double vmax2_ = 0.0;              // largest grain speed squared after the last kick
-  KineticSnapshot guard_snapshot_;  // the guard's ledger: positions and forces at the last look
-  std::vector<PassPart> parts_;     // the threads' results in close_and_open's region
+  double vmax2_ = 0.0;           // largest grain speed squared after the last kick
+  GuardLedger ledger_;           // the guard's ledger: each grain's opening term (guard_ledger.hpp)
+  std::vector<PassPart> parts_;  // the threads' results in close_and_open's region
   // The next step's drift done by close_and_open (inside one advance() call only): its
   // displacements and the intruder's x-displacement.
   bool drifted_ = false;
-  bool snapshot_taken_ = false;         // and the next step's ledger snapshot
-  std::vector<double> turnover_parts_;  // the threads' largest |work| of a ledger step
   NeighbourList::Displacement drifted_moved_;
   double drifted_dx_ = 0.0;
   std::int64_t step_ = 0;

@@ -24,13 +24,22 @@ namespace imd {
 // keeps only the conservative forces' integrator error (O(dt^2)). A book of the half-step power
 // mu |F_n| |v_ij| would over-count wherever the slip chatters (docs/design/exact-energy-books.md).
 // Booking changes no velocity or spin bit.
+//
+// The guard's ledger (guard_ledger.hpp) rides on the kicks, given its array: an opening kick
+// (LedgerPart::Open) leaves each grain's f . v_half in it, with v_half the velocity the kick
+// leaves; a closing kick (Close) reads it and returns the largest |work| h/2 (f0 . v_half +
+// f . v_half) of a grain over the (sub)step it closes, with v_half the velocity it starts from;
+// a joined pair of kicks does both (CloseOpen). No velocity bit changes.
+enum class LedgerPart { None, Open, Close, CloseOpen };
 struct BookedKick {
   double vmax2 = 0.0;          // the largest grain speed squared after the kick (the step guard
                                // bounds closing speeds with it)
   double friction_work = 0.0;  // work done by friction during this half kick (<= 0 in the mean;
                                // 0 unless booked)
+  double work_most = 0.0;      // a closing kick's largest |work| of a grain (0 without the ledger)
 };
-BookedKick half_kick(System& sys, const ForceBuffers& buf, Kernel k, double dt, int threads);
+BookedKick half_kick(System& sys, const ForceBuffers& buf, Kernel k, double dt, int threads,
+                     LedgerPart part = LedgerPart::None, double* ledger = nullptr);
 
 // The intruder's half kick alone (half_kick includes it). Booked, it adds friction's power
 // F_f . (u + F h/4m) + tau . (w + tau h/4I) to `power`, component by component as half_kick does.
@@ -45,9 +54,10 @@ void intruder_half_kick(System& sys, const ForceBuffers& buf, Kernel k, double d
 struct JoinedKick {
   double vmax2 = 0.0;
   double power_close = 0.0, power_open = 0.0;
+  double work_most = 0.0;  // the closing kick's largest |work| of a grain (0 without the ledger)
 };
 JoinedKick joined_kicks(System& sys, const ForceBuffers& buf, Kernel k, double h_close, double h_open,
-                        int threads);
+                        int threads, double* ledger = nullptr);
 // Takes back the grains' opening kick of joined_kicks (to round-off), when the guard finds that
 // the next step must be sub-stepped after all.
 void unkick_grains(System& sys, Kernel k, double h, int threads);
@@ -74,9 +84,10 @@ double drift(System& sys, double dt, int threads, const NeighbourList& nl,
 // whole passes split by static_chunk, so the same bits. The caller combines the threads' results
 // in thread order (combined_kicks, combined_moves).
 JoinedKick joined_kicks_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h_close, double h_open,
-                              Range r);
+                              Range r, double* ledger = nullptr);
 // A half kick of grains `r` (half_kick's grains): its power in power_close, its largest speed.
-JoinedKick half_kick_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h, Range r);
+JoinedKick half_kick_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h, Range r,
+                           LedgerPart part = LedgerPart::None, double* ledger = nullptr);
 void unkick_chunk(Grains& g, Kernel k, double h, Range r);
 // The measured drift of grains `r` (nl's build positions must be these grains').
 NeighbourList::Displacement drift_chunk(Grains& g, double dt, const NeighbourList& nl, Range r);

@@ -231,9 +231,9 @@ INSTANTIATE_TEST_SUITE_P(Determinism, AdvanceInPieces,
                                   (c.books ? "BooksOn" : "BooksOff") + std::to_string(c.threads) + "Threads";
                          });
 
-// The guard's ledger (books on): a step whose rate x dt reaches kBooksLedgerRate snapshots its
-// grains before its drift, and books their turnover after its closing kick. Inside one advance()
-// call both join the kick-and-drift pass (Simulation::close_and_open); advance(1) never joins. A
+// The guard's ledger (books on): every opening kick leaves each grain's opening term, and a step
+// whose rate x dt reaches kBooksLedgerRate books its turnover in its closing kick. Inside one
+// advance() call both are in the joined kicks (Simulation::close_and_open); advance(1) never joins. A
 // dilute scene, where contacts come and go, takes steps in and out of the ledger, and the books'
 // ledger must have the same bits either way.
 TEST(Determinism, LedgerStepsJoinedOrApartGiveTheSameBits) {
