@@ -11,7 +11,7 @@ CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
 WERROR     ?= OFF
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
-.PHONY: all deps lint-deps configure build test validate check-bits run figures results results-quick bench probe-layouts probe-regions bench-splits bench-wait bench-lammps accuracy accuracy-errors accuracy-cost stability asan tsan clean slurm-test
+.PHONY: all deps lint-deps figure-deps configure build test validate check-bits run figures results results-quick bench probe-layouts probe-regions bench-splits bench-wait bench-lammps accuracy accuracy-errors accuracy-cost stability asan tsan clean slurm-test
 
 all: build
 
@@ -24,6 +24,11 @@ deps:
 lint-deps:
 	@bash tools/install_deps.sh --best-effort lint
 
+# gnuplot and its font, for the figure tests of `make test` (FigureFiles, Figures), which skip
+# without it.
+figure-deps:
+	@bash tools/install_deps.sh --best-effort figures
+
 configure: deps
 	@cmake -S . -B $(BUILD) $(CMAKE_ARGS) > /dev/null
 
@@ -33,7 +38,7 @@ build: configure
 # Unit tests: the physics guards, minutes not hours.
 test validate asan: BUILD_TESTS = ON
 test: WERROR = ON
-test: lint-deps build
+test: lint-deps figure-deps build
 	@cd $(BUILD) && OMP_NUM_THREADS=$(NTHREADS) ctest --output-on-failure -LE validation
 
 # Long physics validations (statistical tests over long runs).
