@@ -22,10 +22,11 @@ void Grains::resize(std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
 }
 
-void Grains::permute(const std::vector<std::uint32_t>& order) {
+void Grains::permute(const std::vector<std::uint32_t>& order, Array* along) {
   Array scratch;
   for (Array* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz})
     apply(*a, order, scratch);
+  if (along != nullptr) apply(*along, order, scratch);
   std::vector<std::int32_t> si;
   apply(ix, order, si);
   apply(iy, order, si);

@@ -28,20 +28,4 @@ double turnover_of(double grains_most, const System& sys, GuardLedger& ledger) {
   return 2.0 * most;
 }
 
-void hold_order(const System& sys, GuardLedger& ledger) { ledger.held_id = sys.grains.id; }
-
-void follow_order(const System& sys, GuardLedger& ledger) {
-  const Grains& g = sys.grains;
-  const std::size_t n = g.size();
-  if (ledger.held_id == g.id) return;
-  // where[id] = the grain's index in the held order; entry i moves from where[g.id[i]].
-  std::uint32_t slots = 0;
-  for (std::size_t k = 0; k < n; ++k) slots = std::max(slots, ledger.held_id[k] + 1);
-  ledger.where.assign(slots, 0);
-  for (std::size_t k = 0; k < n; ++k) ledger.where[ledger.held_id[k]] = static_cast<std::uint32_t>(k);
-  ledger.scratch.resize(n);
-  for (std::size_t i = 0; i < n; ++i) ledger.scratch[i] = ledger.opening[ledger.where[g.id[i]]];
-  ledger.opening.swap(ledger.scratch);
-}
-
 }  // namespace imd

@@ -34,10 +34,7 @@ std::size_t heap_bytes(const ForceBuffers& f) {
   return capacity_bytes(f.tally) + capacity_bytes(f.ffx) + capacity_bytes(f.ffy) + capacity_bytes(f.ffz);
 }
 
-std::size_t heap_bytes(const GuardLedger& l) {
-  return capacity_bytes(l.opening) + capacity_bytes(l.held_id) + capacity_bytes(l.where) +
-         capacity_bytes(l.scratch);
-}
+std::size_t heap_bytes(const GuardLedger& l) { return capacity_bytes(l.opening); }
 
 std::size_t Simulation::heap_bytes() const {
   return imd::heap_bytes(sys_.grains) + imd::heap_bytes(nl_) + pruned_.heap_bytes() + imd::heap_bytes(buf_) +

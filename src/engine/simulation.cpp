@@ -172,12 +172,8 @@ void Simulation::open_step(double h, bool kicked) {
   {
     ScopedPhase timer(timers_, Phase::Neighbour);
     if (nl_.needs_rebuild(sys_, moved)) {
-      // The ledger's opening terms are in storage order: they follow a re-sort of the grains.
-      const bool follow = ledger_on();
-      const std::int64_t sorts = nl_.sorts;
-      if (follow) hold_order(sys_, ledger_);
-      nl_.build(sys_, threads_);
-      if (follow && nl_.sorts != sorts) follow_order(sys_, ledger_);
+      // The ledger's opening terms are in storage order: a re-sort of the grains carries them.
+      nl_.build(sys_, threads_, ledger_on() ? &ledger_.opening : nullptr);
     }
     if (pruned_.skin > 0.0) {
       pruned_.moved_by(std::sqrt(moved.step2));
@@ -215,6 +211,8 @@ bool Simulation::close_and_open(double h, double& rate_dt, double weight) {
   const Vec3 intruder_v =
       sys_.intruder.present ? intruder_velocity_after_half_kick(sys_.intruder, h) : sys_.intruder.v;
   double* ledger = ledger_array();
+  // The closing kick looks only on a ledger step; the opening one always leaves its terms.
+  const LedgerPart look = weight > 0.0 ? LedgerPart::CloseOpen : LedgerPart::Open;
   if (parts_.size() < static_cast<std::size_t>(threads_)) parts_.resize(threads_);
   // One region: the joined kicks, with the ledger's closing and opening terms where it is kept;
   // the threads' largest speeds combined (one barrier), from which every thread reads the same
@@ -226,7 +224,7 @@ bool Simulation::close_and_open(double h, double& rate_dt, double weight) {
   double verdict_rate = rate_dt;
   on_threads(threads_, [&](const int t, const int nt) {
     const Range r = static_chunk(n, t, nt);
-    parts_[t].kick = joined_kicks_chunk(g, buf_, kernel, h, h, r, ledger);
+    parts_[t].kick = joined_kicks_chunk(g, buf_, kernel, h, h, r, look, ledger);
     if (nt > 1) {
 #pragma omp barrier
     }

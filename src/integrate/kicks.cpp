@@ -198,10 +198,10 @@ void take_back_chunk(Grains& g, bool spins, double h, Range r) {
 }  // namespace
 
 JoinedKick joined_kicks_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h_close, double h_open,
-                              Range r, double* ledger) {
+                              Range r, LedgerPart part, double* ledger) {
   return with_kernel(k, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
     double out[4];
-    kick_chunk<Friction, Books, true>(g, &buf, h_close, h_open, r, LedgerPart::CloseOpen, ledger, out);
+    kick_chunk<Friction, Books, true>(g, &buf, h_close, h_open, r, part, ledger, out);
     return JoinedKick{out[2], out[0], out[1], out[3]};
   });
 }
@@ -246,10 +246,10 @@ BookedKick half_kick(System& sys, const ForceBuffers& buf, Kernel k, double dt, 
 }
 
 JoinedKick joined_kicks(System& sys, const ForceBuffers& buf, Kernel k, double h_close, double h_open,
-                        int threads, double* ledger) {
+                        int threads) {
   return with_kernel(k, [&]<bool Friction, bool Books, bool Guarded>(KernelFlags<Friction, Books, Guarded>) {
-    return grain_kicks<Friction, Books, true>(sys.grains, &buf, h_close, h_open, threads,
-                                              LedgerPart::CloseOpen, ledger);
+    return grain_kicks<Friction, Books, true>(sys.grains, &buf, h_close, h_open, threads, LedgerPart::None,
+                                              nullptr);
   });
 }
 

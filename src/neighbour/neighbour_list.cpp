@@ -248,7 +248,7 @@ void NeighbourList::fill_owner(Range rows) {
   }
 }
 
-void NeighbourList::build(System& sys, int threads) {
+void NeighbourList::build(System& sys, int threads, Array* along) {
   Grains& g = sys.grains;
   const double range = sys.grain_law.shell + skin;
   cells.resize(sys.box, range);
@@ -273,7 +273,7 @@ void NeighbourList::build(System& sys, int threads) {
   }
   cells.bin(g);
   if (sort_every > 0 && builds % sort_every == 0) {
-    g.permute(cells.order);
+    g.permute(cells.order, along);
     cells.relabel_sorted();
     ++sorts;
   }

@@ -25,8 +25,9 @@ struct Grains {
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);
 
-  // Reorders every per-particle array so that new index k holds old index order[k].
-  void permute(const std::vector<std::uint32_t>& order);
+  // Reorders every per-particle array so that new index k holds old index order[k]; `along`, a
+  // per-grain array kept outside (in storage order: the guard's ledger), goes with them.
+  void permute(const std::vector<std::uint32_t>& order, Array* along = nullptr);
 };
 
 using Vec3 = std::array<double, 3>;

@@ -6,12 +6,11 @@
 //   w = h/2 (f0 . v_half + f1 . v_half),
 // the first term left by the opening kick (which makes v_half from f0), the second read by the
 // closing kick before it changes v_half (kicks.cpp): no pass of its own and one array beside the
-// particle arrays, in their storage order. The turnover is a largest value, not a sum: any split
+// particle arrays, in their storage order (a neighbour build's re-sort carries it along:
+// NeighbourList::build's `along`). The turnover is a largest value, not a sum: any split
 // of the grains between threads gives the same bits. The intruder's work is taken from its
 // positions and forces (a snapshot of six numbers at its drift).
 #include <array>
-#include <cstdint>
-#include <vector>
 
 #include "intrudermd/base/aligned.hpp"
 #include "intrudermd/base/system.hpp"
@@ -19,11 +18,8 @@
 namespace imd {
 
 struct GuardLedger {
-  Array opening;                       // f0 . v_half of every grain, storage order (opening kick)
-  std::array<double, 6> intruder{};    // the intruder's position, then its force, at its drift
-  std::vector<std::uint32_t> held_id;  // the grains' ids when hold_order was called
-  std::vector<std::uint32_t> where;    // follow_order's scratch: storage index by id
-  Array scratch;                       // follow_order's scratch: the array reordered
+  Array opening;                     // f0 . v_half of every grain, storage order (opening kick)
+  std::array<double, 6> intruder{};  // the intruder's position, then its force, at its drift
   bool sized_for(const Grains& g) const { return opening.size() == g.size(); }
 };
 
@@ -35,11 +31,5 @@ void snapshot_intruder(const System& sys, GuardLedger& ledger);
 // the grains' largest |work| (from the closing kick: JoinedKick::work_most) and the intruder's
 // |(f0 + f)/2 . min_image(x - x0)| since its snapshot, which is then set to now.
 double turnover_of(double grains_most, const System& sys, GuardLedger& ledger);
-
-// Around a neighbour build that may re-sort the grains' storage between a (sub)step's two kicks:
-// hold_order records their ids, follow_order moves the ledger's entries to where those grains
-// stand after it (nothing when the order did not change).
-void hold_order(const System& sys, GuardLedger& ledger);
-void follow_order(const System& sys, GuardLedger& ledger);
 
 }  // namespace imd

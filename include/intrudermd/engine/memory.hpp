@@ -20,6 +20,6 @@ std::size_t heap_bytes(const Grains& g);
 std::size_t heap_bytes(const CellGrid& c);
 std::size_t heap_bytes(const NeighbourList& nl);  // cells and build scratch included
 std::size_t heap_bytes(const ForceBuffers& b);
-std::size_t heap_bytes(const GuardLedger& l);  // its build-time scratch included
+std::size_t heap_bytes(const GuardLedger& l);
 
 }  // namespace imd

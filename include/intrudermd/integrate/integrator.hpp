@@ -57,7 +57,7 @@ struct JoinedKick {
   double work_most = 0.0;  // the closing kick's largest |work| of a grain (0 without the ledger)
 };
 JoinedKick joined_kicks(System& sys, const ForceBuffers& buf, Kernel k, double h_close, double h_open,
-                        int threads, double* ledger = nullptr);
+                        int threads);
 // Takes back the grains' opening kick of joined_kicks (to round-off), when the guard finds that
 // the next step must be sub-stepped after all.
 void unkick_grains(System& sys, Kernel k, double h, int threads);
@@ -84,7 +84,7 @@ double drift(System& sys, double dt, int threads, const NeighbourList& nl,
 // whole passes split by static_chunk, so the same bits. The caller combines the threads' results
 // in thread order (combined_kicks, combined_moves).
 JoinedKick joined_kicks_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h_close, double h_open,
-                              Range r, double* ledger = nullptr);
+                              Range r, LedgerPart part = LedgerPart::None, double* ledger = nullptr);
 // A half kick of grains `r` (half_kick's grains): its power in power_close, its largest speed.
 JoinedKick half_kick_chunk(Grains& g, const ForceBuffers& buf, Kernel k, double h, Range r,
                            LedgerPart part = LedgerPart::None, double* ledger = nullptr);

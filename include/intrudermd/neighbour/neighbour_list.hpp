@@ -56,8 +56,9 @@ struct NeighbourList {
   std::int64_t sorts = 0;
 
   // Wraps the grains into the box (their image counts follow) and builds the lists; re-sorts
-  // the grain storage by cell when due, so indices may change.
-  void build(System& sys, int threads);
+  // the grain storage by cell when due, so indices may change, and `along` (a per-grain array
+  // in storage order, Grains::permute) with it.
+  void build(System& sys, int threads, Array* along = nullptr);
 
   // The grains' largest squared displacement since the last build and the first grain (storage
   // index) whose displacement is not finite; drift() measures it on the way (integrator.hpp).

@@ -16,6 +16,7 @@
 
 #include "intrudermd/engine/guard_ledger.hpp"
 #include "intrudermd/engine/simulation.hpp"
+#include "intrudermd/neighbour/neighbour_list.hpp"
 #include "intrudermd/observables/observables.hpp"
 #include "support.hpp"
 
@@ -81,20 +82,24 @@ double turnover_from_positions(const System& s, const LookById& q) {
 }
 
 TEST(GuardLedger, OpeningTermsFollowAReSortOfTheGrains) {
+  // The mechanism the run uses: a neighbour build that re-sorts the grains carries the ledger.
   System s = imd::test::random_fluid(0.3, {10.0, 8.0, 8.0}, 0.1, 5, 3.0, 1.0);
+  s.grains.permute(imd::test::random_permutation(s.grains.size(), 3));  // storage not by cell
   imd::GuardLedger ledger;
   imd::size_ledger(s, ledger);
   ASSERT_TRUE(ledger.sized_for(s.grains));
   for (std::size_t i = 0; i < s.grains.size(); ++i) ledger.opening[i] = 0.5 + s.grains.id[i];
-  imd::hold_order(s, ledger);
-  s.grains.permute(imd::test::random_permutation(s.grains.size(), 3));
-  imd::follow_order(s, ledger);
+  const std::vector<std::uint32_t> before = s.grains.id;
+  imd::NeighbourList nl;
+  nl.sort_every = 1;
+  nl.build(s, 1, &ledger.opening);
+  ASSERT_EQ(nl.sorts, 1);
   std::size_t moved = 0;
   for (std::size_t i = 0; i < s.grains.size(); ++i) {
     EXPECT_EQ(ledger.opening[i], 0.5 + s.grains.id[i]) << "grain " << i;
-    moved += ledger.opening[i] != 0.5 + static_cast<double>(i);
+    moved += s.grains.id[i] != before[i];
   }
-  EXPECT_GT(moved, s.grains.size() / 2) << "the permutation must move most grains";
+  EXPECT_GT(moved, s.grains.size() / 2) << "the sort must move most grains";
 }
 
 // The intruder's share: its work since its snapshot, the snapshot then at now.
