@@ -133,8 +133,10 @@ std::string choose_parallelism(std::size_t particles, std::size_t seeds, int cor
   if (threads <= 0 && jobs <= 0) {
     // Seeds side by side, one thread each, as many as fit: independent seeds share nothing, so
     // they scale where the threads of one seed do not (docs/performance.md, "Seeds or threads":
-    // 4 paper-size seeds on 2 cores run 1.85x and 1.96x faster as 2 jobs than on 1 thread at
-    // phi 0.10 and 0.30, where 2 threads give 0.95x and 1.02x; at phi 0.465 both give 1.41x).
+    // 25 paper-size seeds on 2 cores run 1.91x and 1.86x faster as 2 jobs than on 1 thread at
+    // phi 0.10 and 0.30, where 2 threads a seed give 1.62x and 1.33x. At phi 0.465 2 threads a
+    // seed win 4 rounds of 6 there, by about 11%: a rule for that, measured at two densities of
+    // one 2-core machine, would not carry to many-core nodes, so it is not made).
     jobs = static_cast<int>(
         std::min<std::size_t>(static_cast<std::size_t>(cores), std::max<std::size_t>(seeds, 1)));
     threads = std::max(1, cores / jobs);
@@ -156,8 +158,10 @@ std::string choose_parallelism(std::size_t particles, std::size_t seeds, int cor
     while (jobs > 1 && memory_bytes > 0.0 && seed_bytes * jobs > memory_bytes) --jobs;
   } else if (threads <= 0) {
     threads = std::max(1, cores / jobs);
+    why = format_text("threads from --jobs %d on %d cores", jobs, cores);
   } else if (jobs <= 0) {
     jobs = std::max(1, cores / threads);
+    why = format_text("seeds at a time from --threads %d on %d cores", threads, cores);
   }
   jobs = static_cast<int>(std::min<std::size_t>(jobs, seeds));
   return why;

@@ -1,5 +1,6 @@
 #include "intrudermd/ensemble/resources.hpp"
 
+#include <omp.h>
 #include <sched.h>
 
 #include <algorithm>
@@ -11,7 +12,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "intrudermd/base/errors.hpp"
 
@@ -160,9 +163,23 @@ BarrierWait barrier_wait() {
 }
 
 int available_cores() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  int cores = sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : 1;
+  // With OMP_PLACES or OMP_PROC_BIND set, libgomp binds the initial thread to its first place as
+  // the program starts, so the affinity mask then names one core; the threads run on the union of
+  // the places, which libgomp drew from the mask it started with.
+  int cores = 0;
+  if (const int places = omp_get_num_places(); places > 0) {
+    std::set<int> cpus;
+    for (int p = 0; p < places; ++p) {
+      std::vector<int> ids(static_cast<std::size_t>(std::max(0, omp_get_place_num_procs(p))));
+      omp_get_place_proc_ids(p, ids.data());
+      cpus.insert(ids.begin(), ids.end());
+    }
+    cores = static_cast<int>(cpus.size());
+  } else {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    cores = sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : 1;
+  }
   // A CPU quota (cgroup v2 cpu.max "quota period", v1 cfs_quota_us / cfs_period_us) caps what the
   // affinity mask allows.
   for (const auto& [controllers, path] : own_cgroups()) {

@@ -36,6 +36,14 @@ expect_fault 2 "the run needs about [0-9.]* [MG]B of memory.*SLURM_MEM_PER_NODE 
 expect_fault 2 "grains.phi = 0.3 gives N = [0-9]* grains.*above the limit of 1e8" "" -- \
   timeout 10 "$bin" run --set grains.core=0.001 --set grains.shell=0.0011 --set grains.phi=0.3 --out in5
 expect_fault 2 "expected a Slurm name" "" -- "$bin" sweep sw.toml --emit-slurm --partition $'a\nb' --out in6
+# Threads bound to OpenMP's places (OMP_PLACES, OMP_PROC_BIND, as cluster scripts set them) count
+# the places' cores, not the one core libgomp binds the starting thread to.
+expect_fault 2 "threads exceed the 1 cores this process may use" "" -- \
+  env OMP_PLACES='{0}' OMP_PROC_BIND=close "$bin" run "${tiny[@]}" --seeds 1 --threads 2 --out in7
+if [ "$(nproc)" -ge 2 ]; then
+  row 0 "" env OMP_PLACES=cores OMP_PROC_BIND=close "$bin" run "${tiny[@]}" --seeds 1 --threads 2 --out bound
+  grep -q '"threads_per_seed": 2' bound/run.json || faults_fail "OMP_PROC_BIND=close: 2 threads not run"
+fi
 # With --oversubscribe the thread count is run as asked (and recorded as such).
 row 0 "" "$bin" run "${tiny[@]}" --seeds 1 --threads 3 --oversubscribe --out over
 grep -q '"threads_per_seed": 3' over/run.json || faults_fail "--oversubscribe did not run 3 threads"

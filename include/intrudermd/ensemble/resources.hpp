@@ -34,7 +34,8 @@ double seed_memory_bytes(const Scene& s, int threads);
 void check_resources(const std::vector<Scene>& scenes, int threads, int jobs, int cores, bool oversubscribe,
                      const MemoryLimit& limit);
 
-// The cores this process may run on (its CPU affinity mask).
+// The cores this process's threads may run on: OpenMP's places where they are set (OMP_PLACES,
+// OMP_PROC_BIND), else its CPU affinity mask; a CPU quota of its cgroup caps either.
 int available_cores();
 
 // How OpenMP's threads wait at a barrier. The step meets two or three a step, and a thread that

@@ -294,9 +294,19 @@ TEST(Ensemble, ParallelismDefaults) {
   choose_parallelism(56000, 25, 2, 1e9, 0.5e9, spin, false, t, j);
   EXPECT_EQ(j, 1);  // one that does not fit is left to check_resources
   EXPECT_EQ(t, 1);
+  t = 4, j = 4;
+  EXPECT_EQ(choose_parallelism(2000, 8, 8, 1e8, 0.0, spin, false, t, j), "");  // as asked: nothing chosen
+  EXPECT_EQ(j, 4);
+  EXPECT_EQ(t, 4);
+  // One of the two given: the other from the cores, and the run's first line says how.
   t = 0, j = 4;
-  EXPECT_EQ(choose_parallelism(2000, 2, 8, 1e8, 0.0, spin, false, t, j), "");  // as asked: nothing chosen
-  EXPECT_EQ(j, 2);                                                             // never more jobs than seeds
+  EXPECT_EQ(choose_parallelism(2000, 2, 8, 1e8, 0.0, spin, false, t, j), "threads from --jobs 4 on 8 cores");
+  EXPECT_EQ(j, 2);  // never more jobs than seeds
+  EXPECT_EQ(t, 2);
+  t = 2, j = 0;
+  EXPECT_EQ(choose_parallelism(2000, 25, 8, 1e8, 0.0, spin, false, t, j),
+            "seeds at a time from --threads 2 on 8 cores");
+  EXPECT_EQ(j, 4);
   EXPECT_EQ(t, 2);
 }
 
