@@ -60,6 +60,13 @@ add_test(NAME tools_extxyz COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_S
          $<TARGET_FILE:intrudermd> ${CMAKE_SOURCE_DIR})
 set_tests_properties(tools_extxyz PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 
+# The LAMMPS comparison's converter (bench/lammps/xyz2data.py) on a state the program writes, read
+# back by ASE's LAMMPS-data reader and, where Debian's lmp is installed, by LAMMPS itself; skip
+# and CI=true as above.
+add_test(NAME tools_lammps_data COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_lammps_data.py
+         $<TARGET_FILE:intrudermd> ${CMAKE_SOURCE_DIR})
+set_tests_properties(tools_lammps_data PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
 # Every CSV file of a run, a one-seed run and a sweep with its analysis opened by plain
 # pandas.read_csv, every JSON file by a strict parser (no NaN, no key twice); skip and CI=true as above.
 add_test(NAME tools_formats COMMAND ${INTRUDERMD_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_formats.py

@@ -17,7 +17,26 @@ import math
 import sys
 
 
+def columns_of(header):
+    """The columns of an extended-XYZ comment line: {name: (first column, count)}.
+
+    Properties=name:type:count:... as ASE and OVITO read it. A comment line without it is the
+    program's earlier layout: id species pos(3) velo(3) omega(3) image(3), species G or I.
+    """
+    if "Properties=" not in header:
+        return {"id": (0, 1), "species": (1, 1), "pos": (2, 3), "velo": (5, 3), "omega": (8, 3),
+                "map_shift": (11, 3)}
+    fields = header.split("Properties=", 1)[1].split()[0].split(":")
+    columns, at = {}, 0
+    for k in range(0, len(fields), 3):
+        count = int(fields[k + 2])
+        columns[fields[k]] = (at, count)
+        at += count
+    return columns
+
+
 def read_state(path):
+    """The grains of a state file: (box lengths, [(id, x, v, w, image)], intruders left out)."""
     with open(path) as f:
         n = int(f.readline())
         header = f.readline()
@@ -25,13 +44,25 @@ def read_state(path):
         L = [float(lat[0]), float(lat[4]), float(lat[8])]
         if any(float(lat[i]) != 0.0 for i in (1, 2, 3, 5, 6, 7)):
             sys.exit(f"{path}: only orthogonal boxes are supported")
+        cols = columns_of(header)
+        missing = [c for c in ("species", "pos", "velo", "omega", "id", "map_shift") if c not in cols]
+        if missing:
+            sys.exit(f"{path}: no {', '.join(missing)} column in its Properties")
+
+        def take(w, name):
+            at, count = cols[name]
+            return w[at:at + count]
+
         grains, intruders = [], 0
         for _ in range(n):
             w = f.readline().split()
-            if w[1] != "G":
+            if take(w, "species")[0] == "I":
                 intruders += 1
                 continue
-            grains.append((int(w[0]), [float(x) for x in w[2:5]], w[5:8], w[8:11], [int(x) for x in w[11:14]]))
+            grains.append((int(take(w, "id")[0]), [float(x) for x in take(w, "pos")], take(w, "velo"),
+                           take(w, "omega"), [int(x) for x in take(w, "map_shift")]))
+    if not grains:
+        sys.exit(f"{path}: no grains")
     return L, grains, intruders
 
 
