@@ -11,7 +11,9 @@ elastic drift) into a fresh temporary directory; then:
   - --jobs 2 gives the same runs table (wall times aside); the seed budget by (phi, F), else phi;
   - the table step writes choice.csv with its columns;
   - the cost stage refuses a busy machine (a load file saying 3.00): exit 75, the message names the
-    load, and nothing is timed or written.
+    load, and nothing is timed or written;
+  - one group timed on its own (--groups variant) replaces that group's rows of cost.csv and its
+    record in meta.json and keeps the other group's rows and record as they were.
 
 usage: check_accuracy_tools.py INTRUDERMD SOURCE_DIR
 Exit 0 when every check passes, 1 on a failure, 77 (skip) when pandas or scipy is missing,
@@ -155,6 +157,37 @@ check(p.returncode == 75, f"cost.py on a busy machine exits 75 (got {p.returncod
 check("3.00" in p.stderr and "load average" in p.stderr, f"the refusal names the load ({p.stderr[-500:]})")
 check(not os.path.exists(os.path.join(cost_out, "cost.csv")) and not os.path.exists(os.path.join(tmp, "cost_work")),
       "the refused cost stage writes nothing")
+
+# One group timed again on its own: the variants here, beside paper rows (and a meta.json of one
+# run of both groups) from an earlier run, which are kept as they were.
+regroup = os.path.join(tmp, "regroup")
+os.makedirs(regroup)
+paper_rows = pd.DataFrame([dict(group="paper", phi=0.3, force=100.0, threads=t, skin=0.3, prune_skin=0.025, books=1,
+                                dt=0.0005, guard=2, scanned="skin", particles=36071, rounds=5, stopped=False,
+                                ns_per_particle_step=14.0 / t, command="earlier") for t in (1, 2)])
+paper_rows.to_csv(os.path.join(regroup, "cost.csv"), index=False)
+with open(os.path.join(regroup, "meta.json"), "w") as fh:
+    json.dump(dict(command="cost.py earlier", loadavg_start="0.10"), fh)
+p = subprocess.run([sys.executable, os.path.join(tools, "cost.py"), "--bin", binary, "--plan", "tiny", "--out", regroup,
+                    "--work", os.path.join(tmp, "regroup_work"), "--errors-work", work, "--groups", "variant",
+                    "--rounds", "1", "--force"], capture_output=True, text=True)
+check(p.returncode == 0, f"cost.py --groups variant runs (exit {p.returncode}: {p.stderr[-500:]})")
+if p.returncode == 0:
+    table = pd.read_csv(os.path.join(regroup, "cost.csv"))
+    kept = table[table["group"] == "paper"]
+    check(len(kept) == 2 and list(kept["command"]) == ["earlier", "earlier"]
+          and list(kept["ns_per_particle_step"]) == [14.0, 7.0], "the paper rows not timed are kept as they were")
+    variants = table[table["group"] == "variant"]
+    check(len(variants) > 0 and (variants["rounds"] == 1).all(), "the variant rows are the new run's")
+    check(list(table["group"]) == sorted(table["group"]), "cost.csv lists the paper rows before the variants")
+    with open(os.path.join(regroup, "meta.json")) as fh:
+        meta = json.load(fh)["groups"]
+    check(meta["paper"]["command"] == "cost.py earlier", "meta.json keeps the paper rows' earlier record")
+    check("--groups variant" in meta["variant"]["command"] and meta["variant"]["forced"],
+          "meta.json records the run that timed the variants")
+p = subprocess.run([sys.executable, os.path.join(tools, "cost.py"), "--bin", binary, "--plan", "tiny", "--out", regroup,
+                    "--groups", "paper,varient", "--force"], capture_output=True, text=True)
+check(p.returncode == 2 and "varient" in p.stderr, f"an unknown group is refused by name ({p.stderr[-300:]})")
 
 print("check_accuracy_tools:", "FAILED" if failures else "all checks passed")
 sys.exit(1 if failures else 0)

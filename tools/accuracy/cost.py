@@ -18,6 +18,7 @@ Writes cost.csv (one row per item: the medians, the spread, core-seconds per uni
 time, the command) and meta.json (the command, the binary, the load at start and end, the wall).
 """
 import argparse
+import json
 import os
 import statistics
 import subprocess
@@ -40,6 +41,7 @@ PRUNES = [0.0, 0.015, 0.025, 0.05]
 # Simulated time per timed run: about a second of loop at one thread on a quiet machine.
 PAPER_DURATION = {0.10: 2.0, 0.30: 0.5, 0.465: 0.5}
 VARIANT_DURATION = 1.0
+GROUPS = ["paper", "variant"]
 
 
 def one_minute_load(path):
@@ -132,6 +134,34 @@ class Timer:
         return rec["ns_per_particle_step_per_core"], n + 1, cmd
 
 
+def keep_other_groups(out, groups, new_rows, timed):
+    """cost.csv and meta.json with the groups just timed replaced and the others kept as they were.
+
+    A group can be timed again on its own (the paper scan needs no error-stage states; the variants
+    do), and a table whose rows came from different runs says so: meta.json holds one record per
+    group, each with the command, binary and load of the run that timed it.
+    """
+    table_path, meta_path = os.path.join(out, "cost.csv"), os.path.join(out, "meta.json")
+    kept = pd.DataFrame()
+    if os.path.exists(table_path):
+        old = pd.read_csv(table_path)
+        kept = old[~old["group"].isin(groups)]
+    meta = {}
+    if os.path.exists(meta_path):
+        with open(meta_path) as fh:
+            meta = json.load(fh)
+        # A meta.json of one run of every group (its command without --groups) is that run's record
+        # for each of them.
+        meta = meta["groups"] if "groups" in meta else {g: meta for g in GROUPS}
+    for g in groups:
+        meta[g] = timed
+    table = pd.concat([kept, new_rows], ignore_index=True) if not kept.empty else new_rows
+    order = {g: i for i, g in enumerate(GROUPS)}
+    table = table.sort_values("group", key=lambda c: c.map(order), kind="stable").reset_index(drop=True)
+    present = set(table["group"])
+    return table, dict(groups={g: m for g, m in sorted(meta.items()) if g in present})
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bin", default="build/intrudermd")
@@ -144,7 +174,8 @@ def main():
     ap.add_argument("--max-load", type=float, default=0.5)
     ap.add_argument("--loadavg-file", default="/proc/loadavg")
     ap.add_argument("--force", action="store_true", help="time even on a busy machine")
-    ap.add_argument("--groups", default="paper,variant")
+    ap.add_argument("--groups", default=",".join(GROUPS),
+                    help="the groups to time; cost.csv keeps the rows of the others from an earlier run")
     ap.add_argument("--phis", default="0.10,0.30,0.465", help="the paper scenes to time (of 0.10, 0.30, 0.465)")
     a = ap.parse_args()
     load0 = refuse_if_busy(a.loadavg_file, a.max_load, a.force)
@@ -152,6 +183,8 @@ def main():
     os.makedirs(a.work, exist_ok=True)
     timer = Timer(a, plan)
     groups = a.groups.split(",")
+    if not groups or any(g not in GROUPS for g in groups):
+        ap.error(f"--groups {a.groups}: a comma-separated list of {', '.join(GROUPS)}")
     threads = [int(t) for t in a.threads.split(",")]
     phis = [p for p in PAPER if any(abs(p - float(x)) < 1e-9 for x in a.phis.split(","))]
     items = (paper_items(threads, phis) if "paper" in groups else []) + (variant_items(plan) if "variant" in groups else [])
@@ -189,13 +222,14 @@ def main():
         rows.append(dict(it, particles=n, rounds=len(s), stopped=False, ns_per_particle_step=med / t,
                          ns_min=min(s) / t, ns_max=max(s) / t, core_ns_per_particle_step=med,
                          core_s_per_time=med * 1e-9 * n / it["dt"], command=cmd))
-    common.write_csv(os.path.join(a.out, "cost.csv"), pd.DataFrame(rows))
-    meta = dict(command=" ".join(sys.argv), binary=a.bin, rounds=a.rounds, max_load=a.max_load, forced=a.force,
-                version=subprocess.run([a.bin, "--version"], capture_output=True, text=True).stdout.strip(),
-                loadavg_start=start, loadavg_end=common.loadavg(), one_minute_load_checked=load0,
-                wall_s=round(time.monotonic() - t0, 1), nproc=os.cpu_count())
+    timed = dict(command=" ".join(sys.argv), binary=a.bin, rounds=a.rounds, max_load=a.max_load, forced=a.force,
+                 version=subprocess.run([a.bin, "--version"], capture_output=True, text=True).stdout.strip(),
+                 loadavg_start=start, loadavg_end=common.loadavg(), one_minute_load_checked=load0,
+                 wall_s=round(time.monotonic() - t0, 1), nproc=os.cpu_count())
+    table, meta = keep_other_groups(a.out, groups, pd.DataFrame(rows), timed)
+    common.write_csv(os.path.join(a.out, "cost.csv"), table)
     common.write_json(os.path.join(a.out, "meta.json"), meta)
-    print(f"[accuracy-cost] {len(items)} items x {a.rounds} rounds in {meta['wall_s']} s -> {a.out}/cost.csv",
+    print(f"[accuracy-cost] {len(items)} items x {a.rounds} rounds in {timed['wall_s']} s -> {a.out}/cost.csv",
           file=sys.stderr)
 
 
