@@ -13,7 +13,8 @@ elastic drift) into a fresh temporary directory; then:
   - the cost stage refuses a busy machine (a load file saying 3.00): exit 75, the message names the
     load, and nothing is timed or written;
   - one group timed on its own (--groups variant) replaces that group's rows of cost.csv and its
-    record in meta.json and keeps the other group's rows and record as they were.
+    record in meta.json and keeps the other group's rows and record as they were;
+  - the timed runs' wait policy: passive for one thread, libgomp's default for a seed's threads.
 
 usage: check_accuracy_tools.py INTRUDERMD SOURCE_DIR
 Exit 0 when every check passes, 1 on a failure, 77 (skip) when pandas or scipy is missing,
@@ -157,6 +158,15 @@ check(p.returncode == 75, f"cost.py on a busy machine exits 75 (got {p.returncod
 check("3.00" in p.stderr and "load average" in p.stderr, f"the refusal names the load ({p.stderr[-500:]})")
 check(not os.path.exists(os.path.join(cost_out, "cost.csv")) and not os.path.exists(os.path.join(tmp, "cost_work")),
       "the refused cost stage writes nothing")
+
+# The timed runs' wait policy: one-thread runs sleep at once, a seed's threads wait as a user's do.
+sys.path.insert(0, tools)
+import common  # noqa: E402
+os.environ["OMP_WAIT_POLICY"] = "passive"
+check(common.Runner(binary, threads=1).env["OMP_WAIT_POLICY"] == "passive", "one thread: OMP_WAIT_POLICY=passive")
+check("OMP_WAIT_POLICY" not in common.Runner(binary, threads=2).env,
+      "two threads: libgomp's default wait, even where the caller's environment says passive")
+del os.environ["OMP_WAIT_POLICY"]
 
 # One group timed again on its own: the variants here, beside paper rows (and a meta.json of one
 # run of both groups) from an earlier run, which are kept as they were.

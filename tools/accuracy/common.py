@@ -48,11 +48,20 @@ def loadavg():
 
 
 class Runner:
-    """One `intrudermd run` per call, one seed, one thread; its stderr kept for failures."""
+    """One `intrudermd run` per call, one seed, `threads` threads; its stderr kept for failures."""
 
     def __init__(self, binary, nice=0, threads=1):
         self.binary, self.nice, self.threads = os.path.abspath(binary), nice, threads
-        self.env = dict(os.environ, OMP_WAIT_POLICY="passive", OMP_NUM_THREADS=str(threads))
+        self.env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+        if threads == 1:
+            # One-thread runs go side by side (--jobs): a waiting thread should not spin.
+            self.env["OMP_WAIT_POLICY"] = "passive"
+        else:
+            # The threads of one seed meet barriers every step, and what a user gets is libgomp's
+            # default wait; sleeping at once makes two threads slower than one below about 40000
+            # particles on a virtual machine (docs/performance.md), which is not the cost to time.
+            for key in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT"):
+                self.env.pop(key, None)
 
     def command(self, out, sets, init=None, cache="none", seeds=1):
         cmd = ["nice", "-n", str(self.nice)] if self.nice else []

@@ -225,7 +225,8 @@ def main():
     timed = dict(command=" ".join(sys.argv), binary=a.bin, rounds=a.rounds, max_load=a.max_load, forced=a.force,
                  version=subprocess.run([a.bin, "--version"], capture_output=True, text=True).stdout.strip(),
                  loadavg_start=start, loadavg_end=common.loadavg(), one_minute_load_checked=load0,
-                 wall_s=round(time.monotonic() - t0, 1), nproc=os.cpu_count())
+                 wall_s=round(time.monotonic() - t0, 1), nproc=os.cpu_count(),
+                 wait_policy={t: r.env.get("OMP_WAIT_POLICY", "libgomp default") for t, r in timer.runners.items()})
     table, meta = keep_other_groups(a.out, groups, pd.DataFrame(rows), timed)
     common.write_csv(os.path.join(a.out, "cost.csv"), table)
     common.write_json(os.path.join(a.out, "meta.json"), meta)
