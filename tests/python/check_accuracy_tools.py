@@ -14,7 +14,8 @@ elastic drift) into a fresh temporary directory; then:
     load, and nothing is timed or written;
   - one group timed on its own (--groups variant) replaces that group's rows of cost.csv and its
     record in meta.json and keeps the other group's rows and record as they were;
-  - the timed runs' wait policy: passive for one thread, libgomp's default for a seed's threads.
+  - the timed runs' wait policy: passive for one thread, libgomp's default for a seed's threads;
+  - each item's ratio to its default in the same round, on made-up timings with known ratios.
 
 usage: check_accuracy_tools.py INTRUDERMD SOURCE_DIR
 Exit 0 when every check passes, 1 on a failure, 77 (skip) when pandas or scipy is missing,
@@ -167,6 +168,19 @@ check(common.Runner(binary, threads=1).env["OMP_WAIT_POLICY"] == "passive", "one
 check("OMP_WAIT_POLICY" not in common.Runner(binary, threads=2).env,
       "two threads: libgomp's default wait, even where the caller's environment says passive")
 del os.environ["OMP_WAIT_POLICY"]
+
+# Ratios to the default timed in the same round: a host that runs a whole round 1.5x slower
+# leaves them alone, and a round where one of the two did not run is left out.
+import cost  # noqa: E402
+base = dict(group="paper", phi=0.3, force=100.0, threads=1, skin=0.3, prune_skin=0.025, books=1, dt=0.0005, guard=2)
+items = [dict(base, scanned="skin"), dict(base, skin=0.5, scanned="skin"), dict(base, books=0, scanned="books"),
+         dict(base, group="variant", dt=0.001, scanned="dt_guard")]
+per_round = [[10.0, 15.0, 10.0, 10.0], [9.0, 13.5, None, 8.0], [12.0, 18.0, 11.0, 13.0], [5.0, 5.0, 5.0, 5.0]]
+ratios = cost.round_ratios(items, per_round)
+check(ratios[0] == (1.0, 1.0, 1.0), f"the default against itself: {ratios[0]}")
+check(ratios[1] == (0.9, 0.8, 0.9), f"skin 0.5: per-round ratios 0.9, 0.9, 0.8 (round 3 missing): {ratios[1]}")
+check(ratios[2] == (1.2, 1.1, 1.3), f"books off: per-round ratios 1.2, 1.2, 1.1, 1.3: {ratios[2]}")
+check(ratios[3] is None, "a variant whose default (dt 0.0005, guard 2) was not timed has no ratio")
 
 # One group timed again on its own: the variants here, beside paper rows (and a meta.json of one
 # run of both groups) from an earlier run, which are kept as they were.

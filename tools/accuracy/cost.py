@@ -15,7 +15,7 @@ Groups:
   variant every (dt, guard) variant of the error stage on its own steady states (seed 0 of each
           (phi, F), the reduced box), one thread, so each variant's cost sits beside its error.
 Writes cost.csv (one row per item: the medians, the spread, core-seconds per unit of simulated
-time, the command) and meta.json (the command, the binary, the load at start and end, the wall).
+time, the ratio to the default item timed in the same round with its range, the command) and meta.json (the command, the binary, the load at start and end, the wall).
 """
 import argparse
 import json
@@ -134,6 +134,28 @@ class Timer:
         return rec["ns_per_particle_step_per_core"], n + 1, cmd
 
 
+def default_of(it):
+    """The item an item is compared with, round by round: the defaults in the same scene and
+    threads (paper), the default (dt, guard) in the same case (variant)."""
+    if it["group"] == "paper":
+        return dict(it, **{k: DEFAULTS[k] for k in ("skin", "prune_skin", "books")})
+    return dict(it, dt=DEFAULTS["dt"], guard=DEFAULTS["guard"])
+
+
+def round_ratios(items, per_round):
+    """Each item's time over its default's in the same round: (median, min, max) over the rounds
+    where both ran, or None. A round's items run back to back, so a slow spell of the host that
+    lasts a round scales both, and the ratio keeps what the medians of each lose to it."""
+    key = lambda it: tuple(sorted((k, v) for k, v in it.items() if k != "scanned"))  # noqa: E731
+    index = {key(it): i for i, it in enumerate(items)}
+    out = []
+    for it, rounds in zip(items, per_round):
+        ref = index.get(key(default_of(it)))
+        ratios = [] if ref is None else [x / y for x, y in zip(rounds, per_round[ref]) if x is not None and y is not None]
+        out.append((statistics.median(ratios), min(ratios), max(ratios)) if ratios else None)
+    return out
+
+
 def keep_other_groups(out, groups, new_rows, timed):
     """cost.csv and meta.json with the groups just timed replaced and the others kept as they were.
 
@@ -190,7 +212,7 @@ def main():
     items = (paper_items(threads, phis) if "paper" in groups else []) + (variant_items(plan) if "variant" in groups else [])
     t0 = time.monotonic()
     start = common.loadavg()
-    samples = [[] for _ in items]
+    per_round = [[None] * a.rounds for _ in items]  # core-ns of each item in each round
     commands, particles = [""] * len(items), [0] * len(items)
     stopped = [False] * len(items)  # the variant's run stops (exit 4): it has no cost to time
     for r in range(a.rounds):
@@ -205,23 +227,28 @@ def main():
             if ns is None:
                 stopped[i] = True
                 continue
-            samples[i].append(ns)
+            per_round[i][r] = ns
             particles[i] = n
         print(f"[accuracy-cost] round {r + 1}/{a.rounds} done ({time.monotonic() - t0:.0f} s, load "
               f"{common.loadavg().split()[0]})", file=sys.stderr, flush=True)
     rows = []
-    for it, s, cmd, n, halted in zip(items, samples, commands, particles, stopped):
+    nan = float("nan")
+    for it, rounds, ratio, cmd, n, halted in zip(items, per_round, round_ratios(items, per_round), commands,
+                                                  particles, stopped):
         if halted:
-            rows.append(dict(it, particles=n, rounds=0, stopped=True, ns_per_particle_step=float("nan"),
-                             ns_min=float("nan"), ns_max=float("nan"), core_ns_per_particle_step=float("nan"),
-                             core_s_per_time=float("nan"), command=cmd))
+            rows.append(dict(it, particles=n, rounds=0, stopped=True, ns_per_particle_step=nan, ns_min=nan,
+                             ns_max=nan, core_ns_per_particle_step=nan, core_s_per_time=nan, ratio_to_default=nan,
+                             ratio_min=nan, ratio_max=nan, command=cmd))
             continue
+        s = [x for x in rounds if x is not None]
         med = statistics.median(s)
         # Samples are core-ns; the wall figures divide by the threads.
         t = it["threads"]
         rows.append(dict(it, particles=n, rounds=len(s), stopped=False, ns_per_particle_step=med / t,
                          ns_min=min(s) / t, ns_max=max(s) / t, core_ns_per_particle_step=med,
-                         core_s_per_time=med * 1e-9 * n / it["dt"], command=cmd))
+                         core_s_per_time=med * 1e-9 * n / it["dt"],
+                         ratio_to_default=ratio[0] if ratio else nan, ratio_min=ratio[1] if ratio else nan,
+                         ratio_max=ratio[2] if ratio else nan, command=cmd))
     timed = dict(command=" ".join(sys.argv), binary=a.bin, rounds=a.rounds, max_load=a.max_load, forced=a.force,
                  version=subprocess.run([a.bin, "--version"], capture_output=True, text=True).stdout.strip(),
                  loadavg_start=start, loadavg_end=common.loadavg(), one_minute_load_checked=load0,
