@@ -31,22 +31,16 @@ import subprocess
 import sys
 import tempfile
 
+from checks import Checks
+
 binary, source = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("check_accuracy_tools: FAIL:", what)
-
+check = Checks("check_accuracy_tools")
 
 try:
     import pandas as pd
     import scipy  # noqa: F401  (the tools' t quantiles)
 except ImportError as e:
-    print(f"check_accuracy_tools: {e.name} is missing (python3-pandas, python3-scipy for /usr/bin/python3)")
-    sys.exit(1 if os.environ.get("CI") == "true" else 77)
+    check.missing(e, "python3-pandas, python3-scipy for /usr/bin/python3")
 
 tools = os.path.join(source, "tools", "accuracy")
 tmp = tempfile.mkdtemp(prefix="imd_accuracy_")
@@ -213,5 +207,4 @@ p = subprocess.run([sys.executable, os.path.join(tools, "cost.py"), "--bin", bin
                     "--groups", "paper,varient", "--force"], capture_output=True, text=True)
 check(p.returncode == 2 and "varient" in p.stderr, f"an unknown group is refused by name ({p.stderr[-300:]})")
 
-print("check_accuracy_tools:", "FAILED" if failures else "all checks passed")
-sys.exit(1 if failures else 0)
+check.finish("all checks passed")

@@ -17,17 +17,12 @@ import sys
 import tempfile
 import warnings
 
+from checks import Checks
+
 warnings.simplefilter("ignore")
 
 binary, source = sys.argv[1], sys.argv[2]
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("check_extxyz: FAIL:", what)
-
+check = Checks("check_extxyz")
 
 try:
     import numpy as np
@@ -35,9 +30,7 @@ try:
     import ase.io
     import MDAnalysis
 except ImportError as e:
-    print(f"check_extxyz: {e.name} is missing (tools/install_deps.sh installs python3-ase and "
-          "python3-mdanalysis for /usr/bin/python3)")
-    sys.exit(1 if os.environ.get("CI") == "true" else 77)
+    check.missing(e, "tools/install_deps.sh installs python3-ase and python3-mdanalysis for /usr/bin/python3")
 
 work = tempfile.mkdtemp(prefix="imd_extxyz_")
 atexit.register(shutil.rmtree, work, True)
@@ -167,6 +160,4 @@ with open(os.path.join(a, "ensemble.csv")) as f:
     t = [line.split(",")[0] for line in f if line[:1].isdigit()]
 check(t == ["0", "0.5", "1", "1.5", "2", "2.5", "3"], f"ensemble.csv times {t}")
 
-print(f"check_extxyz: {'ok' if not failures else str(len(failures)) + ' failures'} "
-      f"(ASE {ase.__version__}, MDAnalysis {MDAnalysis.__version__})")
-sys.exit(1 if failures else 0)
+check.finish(f"ok (ASE {ase.__version__}, MDAnalysis {MDAnalysis.__version__})")

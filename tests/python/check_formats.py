@@ -20,21 +20,15 @@ import subprocess
 import sys
 import tempfile
 
+from checks import Checks
+
 binary = os.path.abspath(sys.argv[1])
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("check_formats: FAIL:", what)
-
+check = Checks("check_formats")
 
 try:
     import pandas as pd
-except ImportError:
-    print("check_formats: pandas is missing (tools/install_deps.sh installs python3-pandas for /usr/bin/python3)")
-    sys.exit(1 if os.environ.get("CI") == "true" else 77)
+except ImportError as e:
+    check.missing(e, "tools/install_deps.sh installs python3-pandas for /usr/bin/python3")
 
 work = tempfile.mkdtemp(prefix="imd_formats_")
 atexit.register(shutil.rmtree, work, True)
@@ -215,7 +209,4 @@ for rel, t in tables.items():
     if rel.endswith("seeds.csv"):
         check(t["seed"].is_unique, f"{rel}: a seed twice")
 
-if failures:
-    print(f"check_formats: {len(failures)} failure(s)")
-    sys.exit(1)
-print(f"check_formats: ok: {len(tables)} CSV files read by pandas {pd.__version__}, {len(documents)} JSON files strict")
+check.finish(f"ok: {len(tables)} CSV files read by pandas {pd.__version__}, {len(documents)} JSON files strict")

@@ -20,26 +20,20 @@ import sys
 import tempfile
 import warnings
 
+from checks import Checks
+
 warnings.simplefilter("ignore")
 
 binary, source = sys.argv[1], sys.argv[2]
 convert = os.path.join(source, "bench", "lammps", "xyz2data.py")
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("check_lammps_data: FAIL:", what)
-
+check = Checks("check_lammps_data")
 
 try:
     import numpy as np
     import ase.io
     import ase.units
 except ImportError as e:
-    print(f"check_lammps_data: {e.name} is missing (tools/install_deps.sh installs python3-ase)")
-    sys.exit(1 if os.environ.get("CI") == "true" else 77)
+    check.missing(e, "tools/install_deps.sh installs python3-ase")
 
 work = tempfile.mkdtemp(prefix="imd_lammps_data_")
 atexit.register(shutil.rmtree, work, True)
@@ -137,7 +131,4 @@ if r.returncode == 0:
           f"brute force {(upper < 1.4).sum() / len(x):.4f}")
     check(abs(closest - upper.min()) < 1e-5, f"--pairs: closest {closest}, brute force {upper.min():.5f}")
 
-if failures:
-    sys.exit(1)
-print(f"check_lammps_data: {len(ids)} grains converted and read back"
-      + ("" if lmp is None else " by ASE and LAMMPS"))
+check.finish(f"{len(ids)} grains converted and read back" + ("" if lmp is None else " by ASE and LAMMPS"))
