@@ -5,10 +5,13 @@ BUILD      ?= build
 CMAKE_ARGS  = -DCMAKE_CXX_COMPILER=$(CXX) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
               -DINTRUDERMD_OPTFLAGS="$(OPTFLAGS)" -DINTRUDERMD_ARCHFLAGS="$(ARCHFLAGS)" \
               -DINTRUDERMD_BUILD_TESTS=$(BUILD_TESTS) -DINTRUDERMD_BUILD_BENCHMARKS=$(BUILD_BENCHMARKS) \
-              -DINTRUDERMD_WERROR=$(WERROR)
-# Warnings are errors in `make test` (CI), not in a user's `make build`: another compiler may warn
-# about what this one does not, and that must not stop a build.
-WERROR     ?= OFF
+              $(if $(WERROR),-DINTRUDERMD_WERROR=$(WERROR))
+# Warnings are errors in `make test` (CI), not in a user's first `make build`: another compiler may
+# warn about what this one does not, and that must not stop a build. Other targets keep what the
+# build directory has (after `make test`, on), because a change of flags recompiles every file:
+# `make test` then `make run` would otherwise build the program twice. `WERROR=OFF make build`
+# turns it off.
+WERROR     ?=
 NTHREADS    = $(if $(filter 0,$(THREADS)),$(shell nproc),$(THREADS))
 
 .PHONY: all deps lint-deps figure-deps configure build test validate check-bits run figures results results-quick bench probe-layouts probe-regions bench-splits bench-wait bench-lammps accuracy accuracy-errors accuracy-cost stability asan tsan clean slurm-test
