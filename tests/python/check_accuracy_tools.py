@@ -15,7 +15,8 @@ elastic drift) into a fresh temporary directory; then:
   - one group timed on its own (--groups variant) replaces that group's rows of cost.csv and its
     record in meta.json and keeps the other group's rows and record as they were;
   - the timed runs' wait policy: passive for one thread, libgomp's default for a seed's threads;
-  - each item's ratio to its default in the same round, on made-up timings with known ratios.
+  - each item's ratio to its default in the same round, on made-up timings with known ratios;
+  - the choice's note where the cheapest certified variant's cost range overlaps the next one's.
 
 usage: check_accuracy_tools.py INTRUDERMD SOURCE_DIR
 Exit 0 when every check passes, 1 on a failure, 77 (skip) when pandas or scipy is missing,
@@ -175,6 +176,27 @@ check(ratios[0] == (1.0, 1.0, 1.0), f"the default against itself: {ratios[0]}")
 check(ratios[1] == (0.9, 0.8, 0.9), f"skin 0.5: per-round ratios 0.9, 0.9, 0.8 (round 3 missing): {ratios[1]}")
 check(ratios[2] == (1.2, 1.1, 1.3), f"books off: per-round ratios 1.2, 1.2, 1.1, 1.3: {ratios[2]}")
 check(ratios[3] is None, "a variant whose default (dt 0.0005, guard 2) was not timed has no ratio")
+
+# The pick's note where its cost is not told apart from the runner-up's: the in-round ranges of
+# cost per unit time relative to the default, per-step ratios times 0.0005 / dt.
+import table  # noqa: E402
+v = pd.DataFrame([dict(measure="V_s", phi=0.3, force=500.0, dt=dt, guard=g, rel_difference=0.0, ci_half_width=0.004,
+                       steps_per_time=1.0 / dt, is_reference=dt == 0.00025, outcome="ran", seeds=8)
+                  for dt, g in ((0.00025, 2), (0.0005, 0), (0.0005, 2))])
+c = pd.DataFrame([dict(group="variant", phi=0.3, force=500.0, dt=0.00025, guard=2, core_s_per_time=2.0, ratio_min=1.5,
+                       ratio_max=1.7),
+                  dict(group="variant", phi=0.3, force=500.0, dt=0.0005, guard=0, core_s_per_time=0.9, ratio_min=0.85,
+                       ratio_max=1.02),
+                  dict(group="variant", phi=0.3, force=500.0, dt=0.0005, guard=2, core_s_per_time=1.0, ratio_min=1.0,
+                       ratio_max=1.0)])
+picks = table.choose(table.with_costs(v, c))
+one = picks[picks["target"] == 0.01].iloc[0]
+check(one["dt"] == 0.0005 and one["guard"] == 0 and "not resolved against dt 0.0005, guard 2" in one["note"],
+      f"guard 0 at 0.9 [0.85-1.02] against guard 2 at 1.0: overlapping, so noted ({one.to_dict()})")
+c.loc[1, "ratio_max"] = 0.95
+one = table.choose(table.with_costs(v, c)).iloc[0]
+check(one["note"] == "", f"0.85-0.95 against 1.0: resolved, no note ({one['note']})")
+check(table.with_costs(v, c)["cost_low"].iloc[0] == 3.0, "dt 0.00025: the per-step ratio 1.5 is 3.0 per unit time")
 
 # One group timed again on its own: the variants here, beside paper rows (and a meta.json of one
 # run of both groups) from an earlier run, which are kept as they were.

@@ -26,6 +26,7 @@ import common  # noqa: E402
 
 TARGETS = [0.01, 0.001]
 DEFAULT = (0.0005, 2)
+DEFAULT_DT = DEFAULT[0]
 
 
 def error_upper(row):
@@ -37,11 +38,19 @@ def with_costs(err, cost):
     v = err[err["measure"] == "V_s"].copy()
     v["upper"] = v.apply(error_upper, axis=1)
     v["cost"], v["cost_source"] = v["steps_per_time"], "steps"
+    v["cost_low"], v["cost_high"] = math.nan, math.nan
     if cost is not None:
-        c = cost[cost["group"] == "variant"][["phi", "force", "dt", "guard", "core_s_per_time"]]
+        cols = ["phi", "force", "dt", "guard", "core_s_per_time"]
+        ranged = {"ratio_min", "ratio_max"} <= set(cost.columns)
+        c = cost[cost["group"] == "variant"][cols + (["ratio_min", "ratio_max"] if ranged else [])]
         v = v.merge(c, on=["phi", "force", "dt", "guard"], how="left")
         has = v["core_s_per_time"].notna()
         v.loc[has, "cost"], v.loc[has, "cost_source"] = v.loc[has, "core_s_per_time"], "measured"
+        if ranged:
+            # The range of the cost per unit time over the default's (dt 0.0005, guard 2) in the
+            # same rounds: the per-step ratios, times the steps per unit time.
+            v["cost_low"] = v["ratio_min"] * DEFAULT_DT / v["dt"]
+            v["cost_high"] = v["ratio_max"] * DEFAULT_DT / v["dt"]
     # The reference's own error, first order in dt, from the next guarded dt, is added to every
     # variant's bound: |error(x)| <= |x - r| + |error(r)|.
     v["reference_error"] = math.nan
@@ -57,6 +66,17 @@ def with_costs(err, cost):
     return v
 
 
+def unresolved_runner_up(best, nxt):
+    """A note where the cheapest certified variant's cost is not told apart from the next one's:
+    their in-round cost ranges (relative to the default) overlap."""
+    if nxt is None or any(math.isnan(x) for x in (best["cost_high"], nxt["cost_low"])):
+        return ""
+    if best["cost_high"] < nxt["cost_low"]:
+        return ""
+    return (f"cost not resolved against dt {nxt['dt']:g}, guard {int(nxt['guard'])} ({nxt['cost']:.3g}): "
+            "their rounds' ranges overlap")
+
+
 def choose(v):
     rows = []
     for (phi, f), grp in v.groupby(["phi", "force"]):
@@ -68,7 +88,7 @@ def choose(v):
                 b = ok.iloc[0]
                 rows.append(dict(phi=phi, force=f, target=e, dt=b["dt"], guard=int(b["guard"]), upper=b["upper"],
                                  cost=b["cost"], cost_source=b["cost_source"], seeds=int(b["seeds"]),
-                                 note=""))
+                                 note=unresolved_runner_up(b, ok.iloc[1] if len(ok) > 1 else None)))
             else:
                 best = usable.sort_values("upper").iloc[0] if len(usable) else None
                 rows.append(dict(phi=phi, force=f, target=e, dt=math.nan, guard=-1,
