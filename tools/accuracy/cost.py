@@ -15,7 +15,9 @@ Groups:
   variant every (dt, guard) variant of the error stage on its own steady states (seed 0 of each
           (phi, F), the reduced box), one thread, so each variant's cost sits beside its error.
 Writes cost.csv (one row per item: the medians, the spread, core-seconds per unit of simulated
-time, the ratio to the default item timed in the same round with its range, the command) and meta.json (the command, the binary, the load at start and end, the wall).
+time, the ratio to the default item timed in the same round with its range, the command) and
+meta.json (per group: the command, the binary, the load at start and end, the wall, the wait
+policy). --groups times some groups only; the others' rows and records are kept.
 """
 import argparse
 import json
