@@ -14,55 +14,42 @@ usage: xyz2data.py --pairs STATE.xyz RANGE
   pair once, as LAMMPS's "Ave neighs/atom" for a half list with newton on).
 """
 import math
+import os
 import sys
 
-
-def columns_of(header):
-    """The columns of an extended-XYZ comment line: {name: (first column, count)}.
-
-    Properties=name:type:count:... as ASE and OVITO read it. A comment line without it is the
-    program's earlier layout: id species pos(3) velo(3) omega(3) image(3), species G or I.
-    """
-    if "Properties=" not in header:
-        return {"id": (0, 1), "species": (1, 1), "pos": (2, 3), "velo": (5, 3), "omega": (8, 3),
-                "map_shift": (11, 3)}
-    fields = header.split("Properties=", 1)[1].split()[0].split(":")
-    columns, at = {}, 0
-    for k in range(0, len(fields), 3):
-        count = int(fields[k + 2])
-        columns[fields[k]] = (at, count)
-        at += count
-    return columns
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+from compare_runs import read_xyz  # noqa: E402
 
 
 def read_state(path):
-    """The grains of a state file: (box lengths, [(id, x, v, w, image)], intruders left out)."""
-    with open(path) as f:
-        n = int(f.readline())
-        header = f.readline()
-        lat = header.split('Lattice="', 1)[1].split('"', 1)[0].split()
-        L = [float(lat[0]), float(lat[4]), float(lat[8])]
-        if any(float(lat[i]) != 0.0 for i in (1, 2, 3, 5, 6, 7)):
-            sys.exit(f"{path}: only orthogonal boxes are supported")
-        cols = columns_of(header)
-        missing = [c for c in ("species", "pos", "velo", "omega", "id", "map_shift") if c not in cols]
+    """The grains of a state file: (box lengths, [(id, x, v, w, image)], intruders left out).
+
+    The extended-XYZ reader is tools/compare_runs.py's (its Properties= columns, by name, as text,
+    so that velocities and spins are carried digit for digit)."""
+    try:
+        _, rows, header = read_xyz(path)
+    except ValueError as e:
+        sys.exit(str(e))
+    lat = header.get("Lattice", "").split()
+    if len(lat) != 9:
+        sys.exit(f"{path}: no Lattice of 9 numbers on the comment line")
+    L = [float(lat[0]), float(lat[4]), float(lat[8])]
+    if any(float(lat[i]) != 0.0 for i in (1, 2, 3, 5, 6, 7)):
+        sys.exit(f"{path}: only orthogonal boxes are supported")
+    names = [f"{c}_{a}" for c in ("pos", "velo", "omega", "map_shift") for a in range(3)] + ["species"]
+    grains, intruders = [], 0
+    for key, row in rows.items():
+        missing = [c for c in names if c not in row]
         if missing:
             sys.exit(f"{path}: no {', '.join(missing)} column in its Properties")
-
-        def take(w, name):
-            at, count = cols[name]
-            return w[at:at + count]
-
-        grains, intruders = [], 0
-        for _ in range(n):
-            w = f.readline().split()
-            if take(w, "species")[0] == "I":
-                intruders += 1
-                continue
-            grains.append((int(take(w, "id")[0]), [float(x) for x in take(w, "pos")], take(w, "velo"),
-                           take(w, "omega"), [int(x) for x in take(w, "map_shift")]))
+        if row["species"] == "I":
+            intruders += 1
+            continue
+        grains.append((int(key), [float(row[f"pos_{a}"]) for a in range(3)], [row[f"velo_{a}"] for a in range(3)],
+                       [row[f"omega_{a}"] for a in range(3)], [int(row[f"map_shift_{a}"]) for a in range(3)]))
     if not grains:
         sys.exit(f"{path}: no grains")
+    grains.sort()
     return L, grains, intruders
 
 
